@@ -1,0 +1,159 @@
+//! The command line: the one edge of skelc that reads files, writes files
+//! and prints. Each command is a thin driver over the library's stages.
+//!
+//! Exit codes: 0 success (warnings allowed), 1 problems found (errors, or
+//! warnings under `--deny warnings`), 2 the tool could not run (bad
+//! arguments, unreadable or unwritable files).
+
+mod build;
+mod check;
+mod explain;
+mod fmt;
+mod import;
+pub mod inputs;
+mod markers;
+pub mod output;
+mod tree;
+
+use std::io::IsTerminal;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::diagnostics::render::Format;
+use crate::diagnostics::{Diagnostic, LintLevels, Tally};
+use crate::source::SourceMap;
+
+/// skelc: compile character skeletons (.skel, .xml) and motion captures
+/// (.trc) into Maya MEL.
+#[derive(Debug, Parser)]
+#[command(name = "skelc", version, about, max_term_width = 100)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Evaluate a skeleton on a capture and write the MEL that builds it.
+    Build(build::BuildArgs),
+    /// Run every static check (and capture checks with --trc).
+    Check(check::CheckArgs),
+    /// Translate an XML skeleton into .skel.
+    Import(import::ImportArgs),
+    /// Format .skel files canonically.
+    Fmt(fmt::FmtArgs),
+    /// Print the long explanation of a diagnostic code.
+    Explain(explain::ExplainArgs),
+    /// Print the resolved joint tree of a skeleton.
+    Tree(tree::TreeArgs),
+    /// Show what a TRC capture holds: markers, frames, rate, units, gaps.
+    Markers(markers::MarkersArgs),
+}
+
+/// What `--deny` takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Deny {
+    /// Turn every warning that is not allowed into an error.
+    Warnings,
+}
+
+/// Lint options shared by the commands that check.
+#[derive(Debug, Clone, Args, Default)]
+pub struct LintArgs {
+    /// Silence the lint NAME (repeatable), e.g. `--allow unused_marker`.
+    #[arg(long = "allow", value_name = "NAME")]
+    pub allow: Vec<String>,
+    /// `--deny warnings`: fail (exit 1) on warnings too.
+    #[arg(long = "deny", value_name = "WHAT")]
+    pub deny: Option<Deny>,
+}
+
+impl LintArgs {
+    pub fn levels(&self) -> LintLevels {
+        LintLevels {
+            allowed: self.allow.clone(),
+            deny_warnings: self.deny == Some(Deny::Warnings),
+        }
+    }
+}
+
+/// The outcome of a command that could run.
+pub enum Outcome {
+    /// Nothing failed.
+    Success,
+    /// Problems were found and reported (exit 1).
+    ProblemsFound,
+}
+
+/// Runs the command line and returns the process exit code.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            let code = if err.use_stderr() { 2 } else { 0 };
+            let _ = err.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(Outcome::Success) => ExitCode::SUCCESS,
+        Ok(Outcome::ProblemsFound) => ExitCode::from(1),
+        Err(report) => {
+            eprintln!("{report:?}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Dispatches a parsed command line. `Err` means the tool could not run.
+pub fn run(cli: Cli) -> miette::Result<Outcome> {
+    match cli.command {
+        Command::Build(args) => build::run(args),
+        Command::Check(args) => check::run(args),
+        Command::Import(args) => import::run(args),
+        Command::Fmt(args) => fmt::run(args),
+        Command::Explain(args) => explain::run(args),
+        Command::Tree(args) => tree::run(args),
+        Command::Markers(args) => markers::run(args),
+    }
+}
+
+/// Whether stderr is a terminal (colour is used only there).
+pub fn stderr_is_terminal() -> bool {
+    std::io::stderr().is_terminal()
+}
+
+/// Prints diagnostics to stderr for people (the format of commands other
+/// than `check`, which chooses its own), and returns their tally.
+pub fn report(diagnostics: &[Diagnostic], sources: &SourceMap) -> Tally {
+    let color = stderr_is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    let mut text = String::new();
+    for diagnostic in diagnostics {
+        text.push_str(&crate::diagnostics::render::human(diagnostic, sources, color));
+    }
+    eprint!("{text}");
+    Tally::of(diagnostics)
+}
+
+/// The format chosen for diagnostics, for commands that accept `--format`.
+pub fn default_format() -> Format {
+    Format::Human
+}
+
+/// Replaces Rust's panic message and backtrace with a short request for a
+/// bug report, and exits with 101. A panic is always a bug in skelc: user
+/// input must produce diagnostics.
+pub fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let location = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "error: skelc crashed{location}; this is a bug in skelc, not in your files.\n\
+             Please report it with the command line and the input files that caused it."
+        );
+        std::process::exit(101);
+    }));
+}

@@ -1,0 +1,318 @@
+//! The registry of every diagnostic code, in one place and sorted.
+//!
+//! `E` codes are errors, `W` codes are warnings (lints, which have a name
+//! that `allow NAME`, `--allow NAME` and `--deny warnings` refer to).
+//! `skelc explain CODE`, the SARIF rules and `docs/diagnostics.md` all come
+//! from this table. Ranges by stage: E00xx input text and limits, E01xx
+//! syntax, E02xx resolution and checking, E03xx capture, E04xx evaluation,
+//! E05xx XML, E06xx output; W00xx static lints, W03xx capture lints,
+//! W04xx runtime lints, W05xx XML lints.
+
+use super::Severity;
+
+/// One registered diagnostic code.
+#[derive(Debug, PartialEq, Eq)]
+pub struct Code {
+    /// `E0201`, `W0001`, ...
+    pub id: &'static str,
+    /// A stable snake_case name; for lints it is the name `allow` takes.
+    pub name: &'static str,
+    pub severity: Severity,
+    /// Set on warnings that can be allowed by name.
+    pub lint: Option<Lint>,
+    /// One line: what the problem is.
+    pub summary: &'static str,
+    /// The long explanation `skelc explain` prints: what it means, why it
+    /// matters, an example, and the fix.
+    pub explanation: &'static str,
+}
+
+/// Marks a code as an allowable lint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Lint {
+    pub name: &'static str,
+}
+
+macro_rules! registry {
+    ($( $konst:ident = $id:literal $name:literal $kind:ident, $summary:literal, $explanation:expr; )*) => {
+        $(
+            #[doc = $summary]
+            pub static $konst: Code = Code {
+                id: $id,
+                name: $name,
+                severity: registry!(@severity $kind),
+                lint: registry!(@lint $kind $name),
+                summary: $summary,
+                explanation: $explanation,
+            };
+        )*
+        /// Every code, sorted by id.
+        pub static ALL: &[&Code] = &[ $( &$konst ),* ];
+    };
+    (@severity error) => { Severity::Error };
+    (@severity lint) => { Severity::Warning };
+    (@severity warning) => { Severity::Warning };
+    (@lint error $name:literal) => { None };
+    (@lint warning $name:literal) => { None };
+    (@lint lint $name:literal) => { Some(Lint { name: $name }) };
+}
+
+/// Looks a code up by id (`E0201`, case-insensitive) or by name
+/// (`unknown_name`).
+pub fn lookup(query: &str) -> Option<&'static Code> {
+    ALL.iter()
+        .copied()
+        .find(|c| c.id.eq_ignore_ascii_case(query) || c.name == query)
+}
+
+/// Looks a lint up by its name.
+pub fn lint_named(name: &str) -> Option<&'static Code> {
+    ALL.iter()
+        .copied()
+        .find(|c| c.lint.is_some_and(|l| l.name == name))
+}
+
+registry! {
+    // ---- E00xx: input text and limits ------------------------------------
+    INVALID_UTF8 = "E0001" "invalid_utf8" error,
+        "the file is not valid UTF-8",
+        "The file contains bytes that are not valid UTF-8. skelc reads `.skel`, `.xml` and `.trc` files as UTF-8 text (ASCII is valid UTF-8).\n\nThe diagnostic gives the byte offset of the first invalid byte. Files saved by some Windows tools are in Windows-1252 or UTF-16.\n\nFix: re-save the file as UTF-8.";
+    FILE_TOO_LARGE = "E0002" "file_too_large" error,
+        "the file is larger than skelc accepts for its kind",
+        "skelc refuses `.skel` and `.xml` files above a fixed size limit so that a wrong or hostile input cannot exhaust memory. Captures (`.trc`) are streamed and have no such limit.\n\nFix: check that the right file was passed; skeleton definitions are small.";
+    NESTING_TOO_DEEP = "E0003" "nesting_too_deep" error,
+        "joint blocks or XML elements are nested too deeply",
+        "skelc limits how deeply joint blocks (in `.skel`) or elements (in XML) may nest. Real skeletons are a few dozen levels deep at most; a much deeper file is almost certainly generated wrongly or hostile, and walking it could overflow the stack.\n\nFix: flatten the hierarchy, or check the generator that wrote the file.";
+    NAME_TOO_LONG = "E0004" "name_too_long" error,
+        "a name is longer than skelc accepts",
+        "Joint, marker and skeleton names are limited in length. Maya itself handles long names badly, and a name of many kilobytes is a sign of a broken file.\n\nFix: use a shorter name.";
+    TOO_MANY_ITEMS = "E0005" "too_many_items" error,
+        "the file declares more joints, markers or items than skelc accepts",
+        "skelc limits the number of joints, markers and items per file so that a hostile input cannot exhaust memory. The limits are far above any real skeleton.\n\nFix: check that the right file was passed.";
+    NUL_BYTE = "E0006" "nul_byte" error,
+        "the file contains a NUL byte",
+        "A NUL byte (0x00) never belongs in a text file; it usually means the file is binary, UTF-16 encoded, or corrupted.\n\nFix: re-save the file as UTF-8 text.";
+
+    // ---- E01xx: syntax -----------------------------------------------------
+    SYNTAX_ERROR = "E0101" "syntax_error" error,
+        "the text does not follow the `.skel` grammar",
+        "The parser expected something else at this place. The message says what was expected and what was found.\n\nExample:\n\n    joint knee = {\n\nFix: write the missing piece (here a rule after `=`, such as `LKNE`).";
+    INVALID_NUMBER = "E0102" "invalid_number" error,
+        "a number literal is out of range",
+        "A number in a `.skel` file must be finite: `1e999` overflows to infinity and is refused.\n\nFix: write the number in range.";
+    UNKNOWN_UNIT = "E0103" "unknown_unit" error,
+        "a length has a unit skelc does not know",
+        "Lengths take the suffix `mm`, `cm` or `m` (`-20mm`, `1.5cm`).\n\nFix: use one of those units.";
+
+    // ---- E02xx: resolution and checking -----------------------------------
+    UNRESOLVED_IMPORT = "E0201" "unresolved_import" error,
+        "a `use` names a file that does not exist",
+        "`use \"std/NAME\"` loads a skeleton file shipped inside skelc; any other path is relative to the importing file. The named file could not be found.\n\nFix: correct the path, or run `skelc explain E0201` to see the std files.";
+    IMPORT_CYCLE = "E0202" "import_cycle" error,
+        "files import each other in a cycle",
+        "A file imports itself through a chain of `use` items. Imports must form a tree.\n\nFix: move the shared definitions into a third file that both import.";
+    UNKNOWN_MARKERSET = "E0203" "unknown_markerset" error,
+        "a skeleton names a marker set that is not defined",
+        "`skeleton NAME : SET` requires a `markerset SET` in this file or an imported one.\n\nFix: define the set, import the file that defines it, or correct the name.";
+    UNKNOWN_BASE = "E0204" "unknown_base_skeleton" error,
+        "a skeleton extends a skeleton that is not defined",
+        "`skeleton NAME extends BASE` requires a skeleton BASE in this file or an imported one.\n\nFix: define or import BASE, or correct the name.";
+    DUPLICATE_JOINT = "E0205" "duplicate_joint" error,
+        "two joints have the same name",
+        "Joint names must be unique within a skeleton, inherited joints included, because Maya addresses joints by name.\n\nFix: rename one of them.";
+    UNKNOWN_NAME = "E0206" "unknown_name" error,
+        "a rule names something that is neither a joint nor a marker",
+        "In a skeleton with a marker set, every name in a rule must be a joint of the skeleton or a marker of the set.\n\nFix: correct the spelling (skelc suggests close names), or add the marker to the set.";
+    AMBIGUOUS_NAME = "E0207" "ambiguous_name" error,
+        "a name is both a joint and a marker",
+        "A rule cannot tell whether the name means the joint or the marker.\n\nFix: rename the joint.";
+    RULE_CYCLE = "E0208" "rule_cycle" error,
+        "joint rules depend on each other in a cycle",
+        "A joint's rule uses another joint's position, which uses ... the first joint again; no order of evaluation exists. The cycle is listed as a chain.\n\nFix: base one of the joints on markers only.";
+    WRONG_ARITY = "E0209" "wrong_arity" error,
+        "a rule function has the wrong number of arguments",
+        "Each rule function takes a fixed number of arguments: `avg` two or more points, `collinear(A, B, at = H)`, `lerp(A, B, T)`, `offset(P, x = L, y = L, z = L)`, `point(x = L, y = L, z = L)`.\n\nFix: pass the arguments the function takes.";
+    TYPE_MISMATCH = "E0210" "type_mismatch" error,
+        "an argument has the wrong type",
+        "Rules have three types: Point (markers, joints, rule functions), Length (`-20mm`, `P.y`) and Number (`0.15`). The message says which was expected and which was found.\n\nFix: pass a value of the expected type, e.g. add a unit to a Number where a Length is needed.";
+    UNKNOWN_ARGUMENT = "E0211" "unknown_argument" error,
+        "a named argument is not one the function takes",
+        "Named arguments: `collinear` takes `at`, `offset` and `point` take `x`, `y`, `z`.\n\nFix: correct the argument name.";
+    DUPLICATE_ARGUMENT = "E0212" "duplicate_argument" error,
+        "a named argument is given twice",
+        "Each named argument may be given once.\n\nFix: remove one of them.";
+    MISSING_ARGUMENT = "E0213" "missing_argument" error,
+        "a required argument is missing",
+        "`collinear` needs `at = H`; `point` needs all of `x`, `y` and `z`; `offset` needs at least one of them.\n\nFix: add the argument.";
+    UNKNOWN_FUNCTION = "E0214" "unknown_function" error,
+        "a rule calls a function that does not exist",
+        "The rule functions are `avg`, `collinear`, `lerp`, `offset` and `point`.\n\nFix: use one of them.";
+    NO_ROOT = "E0215" "no_root" error,
+        "the skeleton has no root joint",
+        "A skeleton needs exactly one top-level joint, the root of the tree.\n\nFix: add a joint.";
+    MULTIPLE_ROOTS = "E0216" "multiple_roots" error,
+        "the skeleton has more than one root joint",
+        "A skeleton needs exactly one top-level joint; Maya builds one tree per skeleton.\n\nFix: nest the other top-level joints under the root.";
+    INVALID_MAYA_NAME = "E0217" "invalid_maya_name" error,
+        "a name is not a valid Maya node name",
+        "Maya node names start with a letter or `_` and hold only letters, digits and `_`.\n\nFix: rename the joint.";
+    RESERVED_MAYA_NAME = "E0218" "reserved_maya_name" error,
+        "a joint name clashes with a node every Maya scene has",
+        "Every Maya scene has the cameras `persp`, `top`, `front`, `side` and their shapes; a joint of that name would be renamed by Maya.\n\nFix: rename the joint.";
+    UNKNOWN_EDIT_TARGET = "E0219" "unknown_edit_target" error,
+        "`remove`, `remap` or `under` names a joint that does not exist",
+        "In a skeleton that extends another, `remove`, `remap` and `under` must name a joint the base has.\n\nFix: correct the name.";
+    REMOVED_JOINT_USED = "E0220" "removed_joint_used" error,
+        "a removed joint is still used by a rule",
+        "`remove NAME` drops the joint and its subtree, but a remaining joint's rule still refers to one of the removed joints.\n\nFix: `remap` the remaining joint to a rule that does not use it, or do not remove it.";
+    MARKER_NOT_IN_SET = "E0221" "marker_not_in_set" error,
+        "a rule uses a marker that its skeleton's marker set does not list",
+        "A skeleton declared with `: MARKERSET` may use only that set's markers.\n\nFix: add the marker to the set, or correct the name.";
+    DUPLICATE_ITEM = "E0222" "duplicate_item" error,
+        "two skeletons or marker sets have the same name",
+        "Skeleton and marker set names must be unique across a file and its imports.\n\nFix: rename one of them.";
+    SKELETON_CHOICE = "E0223" "skeleton_choice" error,
+        "the skeleton to build is unclear",
+        "`skelc build` builds one skeleton: a file with several needs `--skeleton NAME`, and the name must exist.\n\nFix: pass `--skeleton` with one of the listed names.";
+    EDIT_WITHOUT_BASE = "E0224" "edit_without_base" error,
+        "`remove`, `remap` or `under` in a skeleton that extends nothing",
+        "These edit an inherited skeleton and only make sense after `extends BASE`.\n\nFix: add `extends BASE`, or write the joint directly.";
+    UNKNOWN_LINT = "E0225" "unknown_lint" error,
+        "`allow` names a lint that does not exist",
+        "`allow NAME` and `--allow NAME` take a lint name such as `unused_marker`.\n\nFix: use one of the names listed by `skelc explain`.";
+    DUPLICATE_MARKER = "E0226" "duplicate_marker" error,
+        "a marker set lists the same marker twice",
+        "Each marker appears once in a set.\n\nFix: remove the repeated name.";
+    DUPLICATE_SETTING = "E0227" "duplicate_setting" error,
+        "a skeleton sets `up` twice",
+        "`up` may be given once per skeleton.\n\nFix: remove one of them.";
+    INHERITANCE_CYCLE = "E0228" "inheritance_cycle" error,
+        "skeletons extend each other in a cycle",
+        "A skeleton extends itself through a chain of `extends`.\n\nFix: break the chain.";
+
+    // ---- E03xx: capture (TRC) ---------------------------------------------
+    NOT_A_TRC = "E0301" "not_a_trc" error,
+        "the file is not a TRC capture",
+        "A TRC file starts with `PathFileType`, then the header keys, the marker names and the data rows.\n\nFix: pass a `.trc` marker capture.";
+    COMMA_SEPARATED_TRC = "E0302" "comma_separated_trc" error,
+        "the TRC file is comma-separated",
+        "TRC files are TAB-separated. This one was re-saved as CSV (every delimiter is a comma), which skelc does not read, because the marker columns cannot be recovered reliably.\n\nFix: export the capture again as TRC from the original tool, or replace the commas with TABs.";
+    BAD_TRC_HEADER = "E0303" "bad_trc_header" error,
+        "the TRC header is missing a key or has an unreadable value",
+        "Lines 2 and 3 of a TRC hold the keys (`DataRate ... Units ...`) and their values. `DataRate`, `NumMarkers` and `Units` are required.\n\nFix: repair the header.";
+    UNKNOWN_TRC_UNITS = "E0304" "unknown_trc_units" error,
+        "the TRC declares units skelc does not know",
+        "`Units` must be `mm`, `cm` or `m`.\n\nFix: correct the header.";
+    DUPLICATE_TRC_MARKER = "E0305" "duplicate_trc_marker" error,
+        "two markers of the capture have the same name",
+        "Rules refer to markers by name, so a duplicated name would silently lose one of the markers.\n\nFix: rename one of the markers in the capture.";
+    TRC_ROW_TOO_LONG = "E0306" "trc_row_too_long" error,
+        "a data row has more values than the capture has markers",
+        "Each row holds the frame number, the time and three values per marker. Extra values are never shifted into other markers.\n\nFix: repair the row, or the marker list.";
+    BAD_TRC_VALUE = "E0307" "bad_trc_value" error,
+        "a cell of the capture is not a number",
+        "Cells hold decimal numbers, or are empty or `NaN` for a missing marker.\n\nFix: repair the cell.";
+    EMPTY_CAPTURE = "E0308" "empty_capture" error,
+        "the capture has no data rows",
+        "The header was read but no frame follows it.\n\nFix: pass a capture that holds frames.";
+
+    // ---- E04xx: evaluation --------------------------------------------------
+    MARKER_NOT_IN_CAPTURE = "E0401" "marker_not_in_capture" error,
+        "the skeleton needs a marker that the capture does not have",
+        "Every marker a rule uses (outside an `else` fallback that covers it) must be in the capture's marker list.\n\nFix: correct the marker name, use `else` to fall back, or use a capture of the right protocol.";
+    MARKER_MISSING_IN_FRAME = "E0402" "marker_missing_in_frame" error,
+        "a needed marker is missing in the chosen frame",
+        "The cell is empty or NaN in the chosen frame, and no `else` alternative applies.\n\nFix: choose a frame where it is present (the message lists the nearest), add an `else` fallback, or use `--mean`.";
+    FRAME_OUT_OF_RANGE = "E0403" "frame_out_of_range" error,
+        "the chosen frame or time is not in the capture",
+        "`--frame N` takes a Frame# as written in the file; `--time T` and `--mean A..B` must lie within the capture.\n\nFix: choose a value within the range the message names.";
+    DEGENERATE_COLLINEAR = "E0404" "degenerate_collinear" error,
+        "a `collinear` rule's two points are at the same height",
+        "`collinear(A, B, at = H)` finds the point on line A-B at height H; when A and B are at the same height the line is horizontal and there is no such single point.\n\nFix: choose points at different heights, or another frame.";
+    NO_COMPLETE_FRAME = "E0405" "no_complete_frame" error,
+        "no frame has every marker the skeleton needs",
+        "Without `--frame`, `--time` or `--mean`, skelc uses the first frame where every needed marker is present; no such frame exists.\n\nFix: add `else` fallbacks, or use `--mean A..B`.";
+    NON_FINITE_RESULT = "E0406" "non_finite_result" error,
+        "a joint position is not a finite number",
+        "Evaluating a rule produced NaN or infinity (from extreme values in the capture), which must never reach Maya.\n\nFix: check the capture values in that frame.";
+
+    // ---- E05xx: XML ---------------------------------------------------------
+    MALFORMED_XML = "E0501" "malformed_xml" error,
+        "the XML is not well-formed",
+        "The XML parser stopped at this place.\n\nFix: repair the XML.";
+    UNKNOWN_XML_ELEMENT = "E0502" "unknown_xml_element" error,
+        "an XML element is not part of a skeleton file",
+        "Form B skeleton files hold `<skeleton>`, `<use>` and `<joint>` elements.\n\nFix: remove or rename the element.";
+    UNKNOWN_XML_ATTRIBUTE = "E0503" "unknown_xml_attribute" error,
+        "an XML attribute is not one skelc knows",
+        "Joint elements take `name`, `marker`, `avg`, `collinear`, `at` and `rule`.\n\nFix: remove or rename the attribute.";
+    JOINT_WITHOUT_RULE = "E0504" "joint_without_rule" error,
+        "a joint has no rule",
+        "A joint needs a rule, from its attributes or from a rule table (`--rules FILE.skel[:SKELETON]`).\n\nFix: add `marker=\"...\"`, `avg=\"...\"`, `collinear=\"A B\" at=\"H\"` or `rule=\"...\"`.";
+    XML_DTD_REFUSED = "E0505" "xml_dtd_refused" error,
+        "the XML has a document type declaration",
+        "skelc does not process DTDs or entities, so that no file can expand entities without bound or reach outside itself.\n\nFix: remove the `<!DOCTYPE ...>`.";
+
+    // ---- E06xx: output ------------------------------------------------------
+    OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
+        "the output file is one of the input files",
+        "Writing the output over an input would destroy it.\n\nFix: choose another output path.";
+
+    // ---- W00xx: static lints ------------------------------------------------
+    UNUSED_MARKER = "W0001" "unused_marker" lint,
+        "a marker of the set is used by no joint",
+        "The skeleton's marker set lists a marker that no rule uses. Often a typo in a rule, or a set copied from another protocol.\n\nExample:\n\n    markerset lab { LASI RASI LKNE }\n    skeleton s : lab { joint root = avg(LASI, RASI) }\n\nFix: use the marker, remove it from the set, or `allow unused_marker`.";
+    UNPAIRED_JOINT = "W0002" "unpaired_joint" lint,
+        "a left or right joint has no mirror partner",
+        "A joint named `left_*`, `l_*` or `L*` (or `right_*`, `r_*`, `R*`) has no partner on the other side. Usually a forgotten or misspelled joint; for deliberately asymmetric characters, `allow unpaired_joint`.\n\nFix: add the partner, or `allow unpaired_joint`.";
+    LERP_FRACTION = "W0003" "lerp_fraction" lint,
+        "a `lerp` fraction is outside [0, 1]",
+        "`lerp(A, B, T)` with T outside [0, 1] extrapolates beyond A or B, which is rarely intended.\n\nFix: use a fraction between 0 and 1, or `allow lerp_fraction`.";
+
+    // ---- W03xx: capture lints ----------------------------------------------
+    TRC_HEADER_MISMATCH = "W0301" "trc_header_mismatch" lint,
+        "the TRC header disagrees with the data",
+        "A header count (`NumFrames`, `NumMarkers`) disagrees with what the file holds. The rows and names win.\n\nFix: none needed; re-export the capture to fix the header.";
+    TRC_ODD_LAYOUT = "W0302" "trc_odd_layout" lint,
+        "the TRC layout deviates from the usual form",
+        "Something in the file's layout is unusual (a `Times` label, frame numbers that repeat or go back, time going backwards, data after an empty line). skelc reads it, but check the capture.\n\nFix: none needed if the data is right.";
+
+    // ---- W04xx: runtime lints ----------------------------------------------
+    ZERO_LENGTH_BONE = "W0401" "zero_length_bone" lint,
+        "a joint sits exactly on its parent",
+        "The joint's position equals its parent's in the chosen frame, so the bone between them has no length and Maya cannot orient it.\n\nFix: change one of the rules.";
+    MARKER_GAP = "W0402" "marker_gap" lint,
+        "a needed marker has gaps in the capture",
+        "A marker a rule needs is missing in some frames. The chosen frame is fine, but other frames would fail.\n\nFix: fill the gaps in the capture, or add an `else` fallback.";
+    MARKER_AT_ORIGIN = "W0403" "marker_at_origin" lint,
+        "a marker is exactly at the origin",
+        "A marker at exactly (0, 0, 0) is almost always a gap written as zeros by the exporting tool.\n\nFix: treat it as missing in the capture, or choose another frame.";
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn registry_is_sorted_and_unique() {
+        for pair in ALL.windows(2) {
+            assert!(pair[0].id < pair[1].id, "{} before {}", pair[0].id, pair[1].id);
+        }
+        let mut names: Vec<_> = ALL.iter().map(|c| c.name).collect();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), ALL.len());
+    }
+
+    #[test]
+    fn errors_are_e_and_warnings_are_w() {
+        for code in ALL {
+            let expected = if code.id.starts_with('E') {
+                Severity::Error
+            } else {
+                Severity::Warning
+            };
+            assert_eq!(code.severity, expected, "{}", code.id);
+        }
+    }
+}

@@ -1,0 +1,230 @@
+//! The checked skeleton: names resolved, inheritance applied, types
+//! checked, and the joints in an evaluation order. Built only from
+//! skeletons without errors; `eval` relies on every invariant below.
+
+use crate::source::Span;
+use crate::syntax::ast::Axis;
+
+/// Index of a joint in [`Skeleton::joints`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct JointId(pub u32);
+
+impl JointId {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// All skeletons of a file (and what they were built from).
+#[derive(Debug, Clone, Default)]
+pub struct Program {
+    /// The skeletons defined in the root file, in file order. A skeleton
+    /// with errors is absent.
+    pub skeletons: Vec<Skeleton>,
+    /// `//!` lines of the root file.
+    pub file_docs: Vec<String>,
+}
+
+/// One resolved skeleton.
+///
+/// Invariants: `joints[0]` is the root; joints are in depth-first
+/// pre-order (children in the order written, inherited joints first);
+/// every `parent` precedes its children; `eval_order` lists every joint
+/// once, each after every joint its rule uses.
+#[derive(Debug, Clone)]
+pub struct Skeleton {
+    pub name: String,
+    pub name_span: Span,
+    /// `///` lines before the skeleton.
+    pub docs: Vec<String>,
+    /// The capture's vertical axis (`up = ...`, default `y`).
+    pub up: Axis,
+    /// The marker set declared with `: NAME`, if any.
+    pub markerset: Option<String>,
+    pub joints: Vec<Joint>,
+    pub eval_order: Vec<JointId>,
+    /// Lints allowed by `allow NAME` in this skeleton or its bases.
+    pub allowed_lints: Vec<String>,
+}
+
+impl Skeleton {
+    pub fn joint(&self, id: JointId) -> &Joint {
+        &self.joints[id.index()]
+    }
+
+    pub fn root(&self) -> JointId {
+        JointId(0)
+    }
+
+    /// Every marker name a rule uses, each once, in first-use order.
+    pub fn markers_used(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for joint in &self.joints {
+            joint.rule.visit_markers(&mut |name, _| {
+                if !out.contains(&name) {
+                    out.push(name);
+                }
+            });
+        }
+        out
+    }
+}
+
+/// One joint.
+#[derive(Debug, Clone)]
+pub struct Joint {
+    pub name: String,
+    pub name_span: Span,
+    pub parent: Option<JointId>,
+    pub children: Vec<JointId>,
+    pub rule: Point,
+    /// `///` lines before the joint (or its XML element).
+    pub docs: Vec<String>,
+}
+
+/// An expression of type Point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Point {
+    /// A marker of the capture, by name.
+    Marker { name: String, span: Span },
+    /// Another joint's position.
+    Joint { joint: JointId, span: Span },
+    /// `avg(P, P, ...)`: two or more points.
+    Avg { points: Vec<Point>, span: Span },
+    /// `collinear(A, B, at = H)`.
+    Collinear {
+        a: Box<Point>,
+        b: Box<Point>,
+        at: Height,
+        span: Span,
+    },
+    /// `lerp(A, B, T)`.
+    Lerp {
+        a: Box<Point>,
+        b: Box<Point>,
+        t: f64,
+        span: Span,
+    },
+    /// `offset(P, x = L, y = L, z = L)`: at least one of the three.
+    Offset {
+        point: Box<Point>,
+        by: [Option<Length>; 3],
+        span: Span,
+    },
+    /// `point(x = L, y = L, z = L)`.
+    Build { coordinates: [Length; 3], span: Span },
+    /// `RULE else RULE`.
+    Else {
+        first: Box<Point>,
+        fallback: Box<Point>,
+        span: Span,
+    },
+}
+
+impl Point {
+    pub fn span(&self) -> Span {
+        match self {
+            Point::Marker { span, .. }
+            | Point::Joint { span, .. }
+            | Point::Avg { span, .. }
+            | Point::Collinear { span, .. }
+            | Point::Lerp { span, .. }
+            | Point::Offset { span, .. }
+            | Point::Build { span, .. }
+            | Point::Else { span, .. } => *span,
+        }
+    }
+
+    /// Calls `f` for every marker use in this expression, fallbacks
+    /// included.
+    pub fn visit_markers<'a>(&'a self, f: &mut dyn FnMut(&'a str, Span)) {
+        self.visit(&mut |p| {
+            if let Point::Marker { name, span } = p {
+                f(name, *span);
+            }
+        });
+    }
+
+    /// Calls `f` for every joint this expression uses, fallbacks included.
+    pub fn visit_joints(&self, f: &mut dyn FnMut(JointId, Span)) {
+        self.visit(&mut |p| {
+            if let Point::Joint { joint, span } = p {
+                f(*joint, *span);
+            }
+        });
+    }
+
+    /// Pre-order walk over every Point sub-expression.
+    pub fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        f(self);
+        match self {
+            Point::Marker { .. } | Point::Joint { .. } => {}
+            Point::Avg { points, .. } => points.iter().for_each(|p| p.visit(f)),
+            Point::Collinear { a, b, at, .. } => {
+                a.visit(f);
+                b.visit(f);
+                at.visit(f);
+            }
+            Point::Lerp { a, b, .. } => {
+                a.visit(f);
+                b.visit(f);
+            }
+            Point::Offset { point, by, .. } => {
+                point.visit(f);
+                by.iter().flatten().for_each(|l| l.visit(f));
+            }
+            Point::Build { coordinates, .. } => coordinates.iter().for_each(|l| l.visit(f)),
+            Point::Else {
+                first, fallback, ..
+            } => {
+                first.visit(f);
+                fallback.visit(f);
+            }
+        }
+    }
+}
+
+/// The height argument of `collinear`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Height {
+    /// Its coordinate along the skeleton's `up` axis is used.
+    Point(Box<Point>),
+    Length(Length),
+}
+
+impl Height {
+    fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        match self {
+            Height::Point(p) => p.visit(f),
+            Height::Length(l) => l.visit(f),
+        }
+    }
+}
+
+/// An expression of type Length.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Length {
+    /// A literal, stored in millimetres; `eval` converts it to the
+    /// capture's unit.
+    Literal { millimetres: f64, span: Span },
+    /// `P.x`, `P.y`, `P.z`, or `P.up` (already resolved to an axis).
+    Component {
+        point: Box<Point>,
+        axis: Axis,
+        span: Span,
+    },
+}
+
+impl Length {
+    pub fn span(&self) -> Span {
+        match self {
+            Length::Literal { span, .. } | Length::Component { span, .. } => *span,
+        }
+    }
+
+    fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        if let Length::Component { point, .. } = self {
+            point.visit(f);
+        }
+    }
+}

@@ -1,0 +1,265 @@
+//! The syntax tree of a `.skel` file, exactly as written (no names
+//! resolved, no types checked). The XML front end produces the same tree.
+//!
+//! Every node keeps its span. Comments are kept as trivia on the node they
+//! precede so that the formatter can print them back; doc comments (`///`,
+//! `//!`) are kept as `docs` because they also reach the MEL output.
+
+use crate::source::{FileId, Span};
+
+/// A whole file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct File {
+    pub file: FileId,
+    /// `//!` lines at the top of the file, without the `//!` marker.
+    pub docs: Vec<String>,
+    pub items: Vec<Item>,
+    /// Comments after the last item.
+    pub trailing_comments: Vec<Comment>,
+}
+
+/// A `//` or `/* */` comment, with its text including the delimiters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comment {
+    pub text: String,
+    pub span: Span,
+    /// True when the comment stands on the same line as the code before it
+    /// (`joint a = LASI // left hip`).
+    pub trailing: bool,
+}
+
+/// A name as written: an identifier or, for marker names that are not
+/// identifiers, a string (`"R.ASIS"`). Both name the same marker.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Name {
+    /// The name without quotes and with escapes resolved.
+    pub text: String,
+    pub span: Span,
+    pub quoted: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item {
+    Use(Use),
+    MarkerSet(MarkerSet),
+    Skeleton(Skeleton),
+}
+
+impl Item {
+    pub fn span(&self) -> Span {
+        match self {
+            Item::Use(u) => u.span,
+            Item::MarkerSet(m) => m.span,
+            Item::Skeleton(s) => s.span,
+        }
+    }
+}
+
+/// `use "PATH"`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Use {
+    pub comments: Vec<Comment>,
+    /// The path as written, without quotes.
+    pub path: String,
+    pub path_span: Span,
+    pub span: Span,
+}
+
+/// `markerset NAME { MARKER ... }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarkerSet {
+    pub comments: Vec<Comment>,
+    pub docs: Vec<String>,
+    pub name: Name,
+    pub markers: Vec<MarkerEntry>,
+    /// Comments before the closing `}`.
+    pub closing_comments: Vec<Comment>,
+    pub span: Span,
+}
+
+/// One marker of a marker set, with the comments before it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarkerEntry {
+    pub comments: Vec<Comment>,
+    pub name: Name,
+}
+
+/// `skeleton NAME [: MARKERSET] [extends BASE] { BODY }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skeleton {
+    pub comments: Vec<Comment>,
+    pub docs: Vec<String>,
+    pub name: Name,
+    pub markerset: Option<Name>,
+    pub extends: Option<Name>,
+    pub body: Vec<Statement>,
+    pub closing_comments: Vec<Comment>,
+    pub span: Span,
+}
+
+/// One statement of a skeleton body.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Statement {
+    /// `up = x | y | z`.
+    Up {
+        comments: Vec<Comment>,
+        axis: Axis,
+        axis_span: Span,
+        span: Span,
+    },
+    /// `allow LINT_NAME`.
+    Allow {
+        comments: Vec<Comment>,
+        lint: Name,
+        span: Span,
+    },
+    /// `joint NAME = RULE [under PARENT] [{ ... }]`.
+    Joint(Joint),
+    /// `remove NAME`.
+    Remove {
+        comments: Vec<Comment>,
+        name: Name,
+        span: Span,
+    },
+    /// `remap NAME = RULE`.
+    Remap {
+        comments: Vec<Comment>,
+        name: Name,
+        rule: Expr,
+        span: Span,
+    },
+}
+
+impl Statement {
+    pub fn span(&self) -> Span {
+        match self {
+            Statement::Up { span, .. }
+            | Statement::Allow { span, .. }
+            | Statement::Remove { span, .. }
+            | Statement::Remap { span, .. } => *span,
+            Statement::Joint(j) => j.span,
+        }
+    }
+}
+
+/// A joint and its children.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    pub comments: Vec<Comment>,
+    /// `///` lines before the joint, without the `///` marker.
+    pub docs: Vec<String>,
+    pub name: Name,
+    pub rule: Expr,
+    /// `under PARENT`: attach below an inherited joint.
+    pub under: Option<Name>,
+    pub children: Vec<Joint>,
+    /// Comments before the closing `}` of the children block.
+    pub closing_comments: Vec<Comment>,
+    /// Whether the joint was written with a `{ }` block (even an empty one).
+    pub has_block: bool,
+    pub span: Span,
+}
+
+/// The capture's vertical axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+impl Axis {
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+
+    pub fn letter(self) -> &'static str {
+        match self {
+            Axis::X => "x",
+            Axis::Y => "y",
+            Axis::Z => "z",
+        }
+    }
+}
+
+/// A length unit suffix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Unit {
+    Mm,
+    Cm,
+    M,
+}
+
+impl Unit {
+    /// How many millimetres one unit is.
+    pub fn in_mm(self) -> f64 {
+        match self {
+            Unit::Mm => 1.0,
+            Unit::Cm => 10.0,
+            Unit::M => 1000.0,
+        }
+    }
+
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Unit::Mm => "mm",
+            Unit::Cm => "cm",
+            Unit::M => "m",
+        }
+    }
+}
+
+/// A rule expression.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExprKind {
+    /// A marker or joint name (which one is decided by `resolve`).
+    Name(Name),
+    /// A bare number: `0.15`, `-3`, `1e-3`. `text` is the literal as
+    /// written, kept for the formatter.
+    Number { value: f64, text: String },
+    /// A number with a unit: `-20mm`. `text` is the number part as written.
+    Length {
+        value: f64,
+        text: String,
+        unit: Unit,
+    },
+    /// `FUNCTION(ARG, ..., NAME = ARG, ...)`.
+    Call { function: Name, args: Vec<Arg> },
+    /// `P.x`, `P.y`, `P.z`, `P.up`.
+    Component {
+        point: Box<Expr>,
+        component: Component,
+        component_span: Span,
+    },
+    /// `RULE else RULE`.
+    Else {
+        first: Box<Expr>,
+        fallback: Box<Expr>,
+    },
+}
+
+/// A call argument, positional or named.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arg {
+    pub name: Option<Name>,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// Which coordinate `P.COMPONENT` takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Component {
+    Axis(Axis),
+    /// `.up`: the skeleton's `up` axis.
+    Up,
+}
