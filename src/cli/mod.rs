@@ -7,6 +7,7 @@
 
 mod build;
 mod check;
+pub mod compile;
 mod explain;
 mod fmt;
 mod import;
