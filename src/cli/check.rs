@@ -1,11 +1,20 @@
 //! `skelc check`: every static check (and the capture checks with --trc).
+//!
+//! Diagnostics of all files are rendered together, in one format: the
+//! machine formats (json, github, sarif) on stdout for the program reading
+//! them, human and short on stderr like every other message to people.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
+use miette::miette;
 
 use super::{LintArgs, Outcome};
+use crate::capture::TrcReader;
 use crate::diagnostics::render::Format;
+use crate::diagnostics::{Diagnostic, Tally};
+use crate::resolve::ir;
+use crate::source::SourceMap;
 
 #[derive(Debug, Args)]
 pub struct CheckArgs {
@@ -26,6 +35,94 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
-    let _ = args;
-    Err(miette::miette!("`skelc check` is not available yet"))
+    let mut sources = SourceMap::new();
+    let mut diagnostics = Vec::new();
+    let mut programs = Vec::new();
+    for path in &args.files {
+        let (_, _, program, found) =
+            super::compile::compile_into(path, args.rules.as_deref(), &mut sources)?;
+        diagnostics.extend(found);
+        programs.push(program);
+    }
+    if let Some(trc) = &args.trc {
+        diagnostics.extend(check_capture(trc, &programs, &mut sources)?);
+    }
+    let diagnostics = args.lints.levels().apply(diagnostics);
+    let tally = super::print_diagnostics(args.format, &diagnostics, &sources);
+    Ok(outcome(tally))
+}
+
+/// Exit 1 when errors remain after the lint levels were applied.
+fn outcome(tally: Tally) -> Outcome {
+    if tally.errors > 0 {
+        Outcome::ProblemsFound
+    } else {
+        Outcome::Success
+    }
+}
+
+/// Reads the whole capture (one row at a time) and returns its problems
+/// and those of the skeletons against it.
+fn check_capture(
+    path: &Path,
+    programs: &[ir::Program],
+    sources: &mut SourceMap,
+) -> miette::Result<Vec<Diagnostic>> {
+    let name = path.display().to_string();
+    if path.is_dir() {
+        return Err(miette!(
+            help = "pass a .trc file",
+            "`{name}` is a directory, not a capture"
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(|e| super::inputs::cannot_read(&name, &e))?;
+    let input = std::io::BufReader::new(file);
+    let (mut reader, mut diagnostics) = match TrcReader::open(&name, input, sources) {
+        Ok(opened) => opened,
+        Err(problems) if problems.is_empty() => {
+            // The reader always explains why it could not read a header;
+            // this keeps the run honest if it ever does not.
+            return Err(miette!(
+                help = "check that the file is a TRC capture",
+                "cannot read the header of the capture `{name}`"
+            ));
+        }
+        Err(problems) => return Ok(problems),
+    };
+    let header = reader.header().clone();
+    let mut frame = crate::capture::Frame::default();
+    loop {
+        match reader.next_frame(&mut frame, sources) {
+            Ok(true) => {}
+            Ok(false) => {
+                diagnostics.extend(reader.finish(sources));
+                break;
+            }
+            Err(problem) => {
+                // Later rows cannot be trusted to line up after a broken one.
+                diagnostics.push(problem);
+                break;
+            }
+        }
+    }
+    diagnostics.extend(capture_checks(&header, programs, sources));
+    Ok(diagnostics)
+}
+
+// ---- capture checks ----------------------------------------------------------
+//
+// The checks of skeletons against a capture (every marker a rule needs is in
+// the capture, gaps in needed markers, ...) plug in here; they belong to the
+// eval stage, which provides them as a library function over the header and
+// the resolved programs. Until then `check --trc` reports the capture's own
+// problems only.
+
+/// The problems of `programs` against the capture described by `header`.
+fn capture_checks(
+    header: &crate::capture::TrcHeader,
+    programs: &[ir::Program],
+    sources: &mut SourceMap,
+) -> Vec<Diagnostic> {
+    let _ = (header, programs, sources);
+    Vec::new()
 }

@@ -40,9 +40,19 @@ pub fn compile_file(path: &Path, rules: Option<&str>) -> miette::Result<Compiled
     })
 }
 
-type FrontEnd = (Option<FileId>, Option<ast::File>, ir::Program, Vec<Diagnostic>);
+/// What [`compile_into`] returns: the input file and its syntax tree (when
+/// it could be read as text), the program and every diagnostic.
+pub type FrontEnd = (
+    Option<FileId>,
+    Option<ast::File>,
+    ir::Program,
+    Vec<Diagnostic>,
+);
 
-fn compile_into(
+/// Like [`compile_file`], adding the texts to a map shared with other
+/// files, so that commands over several files (`check a.skel b.skel`)
+/// render all their diagnostics together.
+pub fn compile_into(
     path: &Path,
     rules: Option<&str>,
     sources: &mut SourceMap,

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use miette::{miette, IntoDiagnostic, WrapErr};
+use miette::miette;
 
 use crate::diagnostics::{codes, Diagnostic};
 use crate::resolve::{Loaded, Loader};
@@ -23,9 +23,7 @@ pub fn read_source(
     sources: &mut SourceMap,
 ) -> miette::Result<Result<FileId, Diagnostic>> {
     let name = path.display().to_string();
-    let metadata = std::fs::metadata(path)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("cannot read `{name}`"))?;
+    let metadata = std::fs::metadata(path).map_err(|e| cannot_read(&name, &e))?;
     if metadata.is_dir() {
         return Err(miette!(
             help = "pass a .skel or .xml file",
@@ -45,9 +43,7 @@ pub fn read_source(
         .with_primary(Span::new(id, 0..0), "this file")
         .with_help("check that this is the skeleton file you meant to pass")));
     }
-    let bytes = std::fs::read(path)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("cannot read `{name}`"))?;
+    let bytes = std::fs::read(path).map_err(|e| cannot_read(&name, &e))?;
     Ok(add_text(name, bytes, sources))
 }
 
@@ -62,12 +58,18 @@ pub fn add_text(
     match String::from_utf8(bytes) {
         Ok(text) => {
             if let Some(nul) = text.find('\0') {
-                let id = sources.add(name.clone(), text);
+                // NUL bytes are shown as the visible symbol for NUL; the file
+                // is refused, so its spans need not match the bytes on disk
+                // after the first NUL, and columns count characters anyway.
+                let id = sources.add(name.clone(), text.replace('\0', "\u{2400}"));
                 return Err(Diagnostic::new(
                     &codes::NUL_BYTE,
                     format!("`{name}` contains a NUL byte at byte offset {nul}"),
                 )
-                .with_primary(Span::new(id, nul..nul + 1), "NUL byte here")
+                .with_primary(
+                    Span::new(id, nul..nul + '\u{2400}'.len_utf8()),
+                    "NUL byte here",
+                )
                 .with_help("re-save the file as UTF-8 text"));
             }
             Ok(sources.add(name, text))
@@ -89,6 +91,19 @@ pub fn add_text(
             .with_help("re-save the file as UTF-8 (ASCII is valid UTF-8)"))
         }
     }
+}
+
+/// The failure to run when an input cannot be read: the reason in plain
+/// words and what to check.
+pub fn cannot_read(name: &str, err: &std::io::Error) -> miette::Report {
+    let help = match err.kind() {
+        std::io::ErrorKind::NotFound => {
+            "check the path; a relative path starts at the current directory"
+        }
+        std::io::ErrorKind::PermissionDenied => "check the file's permissions",
+        _ => "check that the file exists and can be read",
+    };
+    miette!(help = help, "cannot read `{name}`: {}", plain_io_error(err))
 }
 
 /// Loads `use "PATH"` files relative to the importing file.

@@ -21,7 +21,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use crate::diagnostics::render::Format;
+use crate::diagnostics::render::{render, Format};
 use crate::diagnostics::{Diagnostic, LintLevels, Tally};
 use crate::source::SourceMap;
 
@@ -101,7 +101,10 @@ pub fn main() -> ExitCode {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::ProblemsFound) => ExitCode::from(1),
         Err(report) => {
-            eprintln!("{report:?}");
+            eprint!(
+                "{}",
+                render_report(&report, stderr_is_terminal() && colour_allowed())
+            );
             ExitCode::from(2)
         }
     }
@@ -125,21 +128,62 @@ pub fn stderr_is_terminal() -> bool {
     std::io::stderr().is_terminal()
 }
 
-/// Prints diagnostics to stderr for people (the format of commands other
-/// than `check`, which chooses its own), and returns their tally.
-pub fn report(diagnostics: &[Diagnostic], sources: &SourceMap) -> Tally {
-    let color = stderr_is_terminal() && std::env::var_os("NO_COLOR").is_none();
-    let mut text = String::new();
-    for diagnostic in diagnostics {
-        text.push_str(&crate::diagnostics::render::human(diagnostic, sources, color));
+/// Whether stdout is a terminal.
+pub fn stdout_is_terminal() -> bool {
+    std::io::stdout().is_terminal()
+}
+
+/// Whether the user allows colour at all (<https://no-color.org>).
+pub fn colour_allowed() -> bool {
+    std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+}
+
+/// Prints diagnostics in `format` and returns their tally: the machine
+/// formats (json, github, sarif) on stdout, where a pipeline reads them,
+/// human and short on stderr, beside every other message to people.
+/// Colour only on a terminal and when `NO_COLOR` is unset.
+pub fn print_diagnostics(format: Format, diagnostics: &[Diagnostic], sources: &SourceMap) -> Tally {
+    let machine = format.is_machine_readable();
+    let terminal = if machine {
+        stdout_is_terminal()
+    } else {
+        stderr_is_terminal()
+    };
+    let text = render(format, diagnostics, sources, terminal && colour_allowed());
+    if machine {
+        print!("{text}");
+    } else {
+        eprint!("{text}");
     }
-    eprint!("{text}");
     Tally::of(diagnostics)
+}
+
+/// Prints diagnostics to stderr for people (the format of commands that
+/// take no `--format`), and returns their tally.
+pub fn report(diagnostics: &[Diagnostic], sources: &SourceMap) -> Tally {
+    print_diagnostics(Format::Human, diagnostics, sources)
 }
 
 /// The format chosen for diagnostics, for commands that accept `--format`.
 pub fn default_format() -> Format {
     Format::Human
+}
+
+/// Renders a failure to run (a miette report: unreadable file, bad
+/// argument) in plain words with its help, and never a backtrace: miette's
+/// graphical handler, drawn like the human diagnostics.
+pub fn render_report(report: &miette::Report, color: bool) -> String {
+    let theme = if color {
+        miette::GraphicalTheme::unicode()
+    } else {
+        miette::GraphicalTheme::unicode_nocolor()
+    };
+    let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(100);
+    let mut out = String::new();
+    if handler.render_report(&mut out, report.as_ref()).is_err() {
+        out = format!("error: {report}\n");
+    }
+    out
 }
 
 /// Replaces Rust's panic message and backtrace with a short request for a

@@ -1,0 +1,301 @@
+//! Renders diagnostics for people (`human`, `short`) and for machines
+//! (`json`, `github`, `sarif`). This is the only place diagnostics become
+//! text; every command goes through [`render`].
+//!
+//! Renderers never panic on a bad label (a span outside its file is a bug
+//! in a stage, but the user must still see the message): positions are
+//! clamped into the file, and a label naming a file the map does not hold
+//! is left out.
+
+mod github;
+mod json;
+mod sarif;
+
+use std::ops::Range;
+
+use codespan_reporting::diagnostic as cs;
+use codespan_reporting::term;
+
+use super::{Diagnostic, Label, Severity, Tally};
+use crate::source::{SourceMap, Span};
+
+pub use github::github;
+pub use json::json;
+pub use sarif::sarif;
+
+/// The output formats of `skelc check --format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// For people: source excerpts with labels (codespan-reporting).
+    Human,
+    /// One line per diagnostic: `file:line:col: error[E0206]: message`.
+    Short,
+    /// One JSON object (schema in `docs/diagnostics.md`).
+    Json,
+    /// GitHub Actions workflow annotations (`::error ...::message`).
+    Github,
+    /// SARIF 2.1.0, for code scanning.
+    Sarif,
+}
+
+impl Format {
+    /// Whether the format is read by programs (printed on stdout) rather
+    /// than by people (printed on stderr, beside other messages).
+    pub fn is_machine_readable(self) -> bool {
+        matches!(self, Format::Json | Format::Github | Format::Sarif)
+    }
+}
+
+/// Renders all diagnostics of a run in `format`. `color` only affects
+/// `human` and is decided by the caller (a terminal, and `NO_COLOR` unset).
+/// The `human` output ends with a summary line (`2 errors, 1 warning`)
+/// unless there is nothing to report.
+pub fn render(
+    format: Format,
+    diagnostics: &[Diagnostic],
+    sources: &SourceMap,
+    color: bool,
+) -> String {
+    match format {
+        Format::Human => {
+            let mut out: String = diagnostics
+                .iter()
+                .map(|d| human(d, sources, color))
+                .collect();
+            if let Some(line) = summary(Tally::of(diagnostics)) {
+                out.push_str(&line);
+                out.push('\n');
+            }
+            out
+        }
+        Format::Short => diagnostics.iter().map(|d| short(d, sources)).collect(),
+        Format::Json => json(diagnostics, sources),
+        Format::Github => github(diagnostics, sources),
+        Format::Sarif => sarif(diagnostics, sources),
+    }
+}
+
+/// `2 errors, 1 warning`, `1 error`, `3 warnings`; `None` when clean.
+pub fn summary(tally: Tally) -> Option<String> {
+    let count = |n: usize, word: &str| match n {
+        1 => format!("1 {word}"),
+        n => format!("{n} {word}s"),
+    };
+    match (tally.errors, tally.warnings) {
+        (0, 0) => None,
+        (errors, 0) => Some(count(errors, "error")),
+        (0, warnings) => Some(count(warnings, "warning")),
+        (errors, warnings) => Some(format!(
+            "{}, {}",
+            count(errors, "error"),
+            count(warnings, "warning")
+        )),
+    }
+}
+
+/// Renders one diagnostic the way a person reads it, through
+/// codespan-reporting. `color` is decided by the caller (only on a terminal).
+pub fn human(diagnostic: &Diagnostic, sources: &SourceMap, color: bool) -> String {
+    let severity = match diagnostic.severity {
+        Severity::Error => cs::Severity::Error,
+        Severity::Warning => cs::Severity::Warning,
+    };
+    let labels = diagnostic
+        .labels
+        .iter()
+        .filter_map(|label| {
+            let range = byte_range(label.span, sources)?;
+            let style = if label.primary {
+                cs::LabelStyle::Primary
+            } else {
+                cs::LabelStyle::Secondary
+            };
+            Some(cs::Label::new(style, label.span.file, range).with_message(label.message.clone()))
+        })
+        .collect();
+    let mut notes: Vec<String> = diagnostic
+        .notes
+        .iter()
+        .map(|n| format!("note: {n}"))
+        .collect();
+    if let Some(help) = &diagnostic.help {
+        notes.push(format!("help: {help}"));
+    }
+    let code = code_with_lint(diagnostic);
+    let rendered = cs::Diagnostic::new(severity)
+        .with_code(code.clone())
+        .with_message(diagnostic.message.clone())
+        .with_labels(labels)
+        .with_notes(notes);
+    let config = term::Config::default();
+    let mut out = Vec::new();
+    let result = if color {
+        let mut writer = term::termcolor::Ansi::new(&mut out);
+        term::emit_to_write_style(&mut writer, &config, sources, &rendered)
+    } else {
+        let mut writer = term::termcolor::NoColor::new(&mut out);
+        term::emit_to_write_style(&mut writer, &config, sources, &rendered)
+    };
+    if result.is_err() {
+        // Cannot happen with clamped labels, but the user must still see
+        // the message if it does.
+        return format!(
+            "{}[{}]: {}\n",
+            severity_word(diagnostic.severity),
+            code,
+            diagnostic.message
+        );
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// One line per diagnostic, like compilers' terse output:
+/// `file:line:col: error[E0206]: message`, or without the location when the
+/// diagnostic has no primary label. Line breaks in the message are written
+/// as `\n` so that every diagnostic stays on one line.
+pub fn short(diagnostic: &Diagnostic, sources: &SourceMap) -> String {
+    let location = diagnostic
+        .primary()
+        .and_then(|label| locate(label, sources))
+        .map(|l| format!("{}:{}:{}: ", l.file, l.start.line, l.start.column))
+        .unwrap_or_default();
+    format!(
+        "{location}{}[{}]: {}\n",
+        severity_word(diagnostic.severity),
+        diagnostic.code.id,
+        one_line(&diagnostic.message)
+    )
+}
+
+/// `error` or `warning`.
+pub fn severity_word(severity: Severity) -> &'static str {
+    match severity {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+    }
+}
+
+/// `E0206`, or `W0001(unused_marker)` for a lint, so that people see the
+/// name `allow` takes.
+fn code_with_lint(diagnostic: &Diagnostic) -> String {
+    match diagnostic.code.lint {
+        Some(lint) => format!("{}({})", diagnostic.code.id, lint.name),
+        None => diagnostic.code.id.to_string(),
+    }
+}
+
+/// Escapes line breaks so that text fits on one line.
+fn one_line(text: &str) -> String {
+    text.replace('\r', "\\r").replace('\n', "\\n")
+}
+
+/// A line and column as users count them: both 1-based, columns in
+/// characters (not bytes), lines of the original file (snippets of large
+/// captures keep their real line numbers).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct Position {
+    pub line: usize,
+    pub column: usize,
+}
+
+/// Where a label lies. `end` is exclusive: the position just after the
+/// last character (equal to `start` for an empty span).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Location<'a> {
+    pub file: &'a str,
+    pub start: Position,
+    pub end: Position,
+}
+
+/// The user-facing location of a label; `None` when the label names a file
+/// the map does not hold.
+pub fn locate<'a>(label: &Label, sources: &'a SourceMap) -> Option<Location<'a>> {
+    let range = byte_range(label.span, sources)?;
+    let file = sources.get(label.span.file);
+    let position = |byte: usize| {
+        let (line, column) = file.line_column(byte);
+        Position { line, column }
+    };
+    Some(Location {
+        file: &file.name,
+        start: position(range.start),
+        end: position(range.end),
+    })
+}
+
+/// The span's byte range clamped into its file and onto character
+/// boundaries; `None` when the map does not hold the file.
+fn byte_range(span: Span, sources: &SourceMap) -> Option<Range<usize>> {
+    if span.file.0 as usize >= sources.len() {
+        return None;
+    }
+    let text = sources.text(span.file);
+    let floor = |mut byte: usize| {
+        byte = byte.min(text.len());
+        while !text.is_char_boundary(byte) {
+            byte -= 1;
+        }
+        byte
+    };
+    let start = floor(span.start as usize);
+    let end = floor(span.end as usize).max(start);
+    Some(start..end)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnostics::codes;
+    use crate::source::FileId;
+
+    #[test]
+    fn summary_counts_in_words() {
+        let tally = |errors, warnings| Tally { errors, warnings };
+        assert_eq!(summary(tally(0, 0)), None);
+        assert_eq!(summary(tally(1, 0)).as_deref(), Some("1 error"));
+        assert_eq!(summary(tally(0, 3)).as_deref(), Some("3 warnings"));
+        assert_eq!(summary(tally(2, 1)).as_deref(), Some("2 errors, 1 warning"));
+    }
+
+    #[test]
+    fn labels_outside_their_file_render_without_panicking() {
+        let mut sources = SourceMap::new();
+        let file = sources.add("a.skel", "é\n");
+        let diagnostic = Diagnostic::new(&codes::UNKNOWN_NAME, "unknown name `x`")
+            .with_primary(
+                Span {
+                    file,
+                    start: 1,
+                    end: 99,
+                },
+                "past the end",
+            )
+            .with_secondary(
+                Span {
+                    file: FileId(7),
+                    start: 0,
+                    end: 1,
+                },
+                "no such file",
+            );
+        for format in [
+            Format::Human,
+            Format::Short,
+            Format::Json,
+            Format::Github,
+            Format::Sarif,
+        ] {
+            let out = render(format, std::slice::from_ref(&diagnostic), &sources, false);
+            assert!(out.contains("unknown name"), "{format:?}: {out}");
+        }
+        let location = locate(&diagnostic.labels[0], &sources);
+        assert_eq!(
+            location.map(|l| (l.start, l.end)),
+            Some((
+                Position { line: 1, column: 1 },
+                Position { line: 2, column: 1 }
+            ))
+        );
+        assert_eq!(locate(&diagnostic.labels[1], &sources), None);
+    }
+}
