@@ -157,3 +157,63 @@ pub fn plain_io_error(err: &std::io::Error) -> String {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnostics::render;
+
+    #[test]
+    fn a_file_above_the_limit_is_refused_with_e0002_without_reading_it() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let path = dir.path().join("huge.skel");
+        // A sparse file: the limit is checked on the size, so no disk space
+        // or reading is needed.
+        let file = std::fs::File::create(&path).expect("create");
+        file.set_len(MAX_SOURCE_BYTES + 1).expect("set_len");
+        let mut sources = SourceMap::new();
+        let diagnostic = read_source(&path, &mut sources)
+            .expect("the file can be opened")
+            .expect_err("the file is too large");
+        assert_eq!(diagnostic.code.id, "E0002");
+        let label = diagnostic.primary().expect("a primary label");
+        assert_eq!(sources.name(label.span.file), path.display().to_string());
+        let short = render::short(&diagnostic, &sources);
+        assert!(short.contains(":1:1: error[E0002]: `"), "{short}");
+        assert!(
+            short.contains("is 16777217 bytes, more than the 16777216 bytes"),
+            "{short}"
+        );
+    }
+
+    #[test]
+    fn missing_files_and_directories_cannot_run_and_say_why_in_plain_words() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let mut sources = SourceMap::new();
+        let missing =
+            read_source(&dir.path().join("nope.skel"), &mut sources).expect_err("cannot run");
+        let text = format!("{missing}");
+        assert!(text.ends_with("nope.skel`: no such file"), "{text}");
+        assert!(!text.contains("os error"), "{text}");
+        let help = missing.help().map(|h| h.to_string()).unwrap_or_default();
+        assert!(help.contains("check the path"), "{help}");
+        let folder = read_source(dir.path(), &mut sources).expect_err("cannot run");
+        assert!(format!("{folder}").contains("is a directory"), "{folder}");
+    }
+
+    #[test]
+    fn invalid_utf8_is_labelled_at_the_first_bad_byte() {
+        let mut sources = SourceMap::new();
+        let diagnostic = add_text("a.skel".into(), b"ab\ncd\xffe".to_vec(), &mut sources)
+            .expect_err("not UTF-8");
+        assert_eq!(diagnostic.code.id, "E0001");
+        let label = diagnostic.primary().expect("a primary label");
+        assert_eq!(sources.slice(label.span), "\u{fffd}");
+        assert_eq!(
+            sources
+                .get(label.span.file)
+                .line_column(label.span.start as usize),
+            (2, 3)
+        );
+    }
+}

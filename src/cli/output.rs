@@ -61,3 +61,56 @@ pub fn refuse_overwriting_inputs(output: &Path, inputs: &[&Path]) -> miette::Res
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writing_over_an_input_is_refused_with_e0601() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let input = dir.path().join("human.skel");
+        std::fs::write(&input, "skeleton s {}\n").expect("write");
+        // The same file named another way is still the input.
+        let output = dir.path().join(".").join("human.skel");
+        let refused = refuse_overwriting_inputs(&output, &[&input]).expect_err("refused");
+        assert_eq!(
+            refused.code().map(|c| c.to_string()).as_deref(),
+            Some("E0601")
+        );
+        assert!(format!("{refused}").contains("would destroy the input"));
+        assert!(refused.help().is_some());
+        assert_eq!(
+            std::fs::read_to_string(&input).expect("read"),
+            "skeleton s {}\n"
+        );
+    }
+
+    #[test]
+    fn other_outputs_are_allowed() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let input = dir.path().join("human.skel");
+        std::fs::write(&input, "skeleton s {}\n").expect("write");
+        let existing = dir.path().join("old.mel");
+        std::fs::write(&existing, "// old\n").expect("write");
+        assert!(refuse_overwriting_inputs(&existing, &[&input]).is_ok());
+        assert!(refuse_overwriting_inputs(&dir.path().join("new.mel"), &[&input]).is_ok());
+    }
+
+    #[test]
+    fn atomic_writes_replace_the_whole_file_or_leave_it_untouched() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let target = dir.path().join("out.mel");
+        std::fs::write(&target, "old\n").expect("write");
+        let failed = write_atomically_with(&target, |file| {
+            file.write_all(b"half")?;
+            Err(std::io::Error::other("disk full"))
+        });
+        assert!(failed.is_err());
+        assert_eq!(std::fs::read_to_string(&target).expect("read"), "old\n");
+        write_atomically(&target, b"new\n").expect("written");
+        assert_eq!(std::fs::read_to_string(&target).expect("read"), "new\n");
+        let leftovers = std::fs::read_dir(dir.path()).expect("list").count();
+        assert_eq!(leftovers, 1, "no temporary files are left behind");
+    }
+}

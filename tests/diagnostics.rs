@@ -1,0 +1,229 @@
+//! The shared diagnostic-case harness.
+//!
+//! Every directory `tests/diagnostics/<CODE>-<what>/` is one case: input
+//! files and a file `cmd` holding one line of skelc arguments (split at
+//! spaces; `"..."` keeps spaces in one argument). The real binary runs that
+//! command with the case directory as its working directory and `NO_COLOR`
+//! set, and one insta snapshot per case (named after the directory) holds
+//! the command, every input file, the exit code, stdout and stderr.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use skelc::diagnostics::codes;
+
+/// When every stage has landed, the lead sets this to `true`: then every
+/// registered code must have at least one case directory.
+const EVERY_CODE_NEEDS_A_CASE: bool = false;
+
+/// The most bytes of a binary (or not UTF-8) input shown in a snapshot.
+const BINARY_EXCERPT_BYTES: usize = 512;
+
+fn cases_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/diagnostics")
+}
+
+/// The case directories, sorted by name.
+fn cases() -> Vec<(String, PathBuf)> {
+    let mut cases: Vec<(String, PathBuf)> = std::fs::read_dir(cases_dir())
+        .expect("tests/diagnostics exists")
+        .map(|entry| entry.expect("readable directory entry").path())
+        .filter(|path| path.is_dir())
+        .map(|path| {
+            let name = path
+                .file_name()
+                .and_then(|n| n.to_str())
+                .expect("case directory names are UTF-8")
+                .to_string();
+            (name, path)
+        })
+        .collect();
+    cases.sort();
+    cases
+}
+
+/// Splits the `cmd` line into arguments: at spaces, with `"..."` keeping
+/// spaces inside one argument.
+fn split_arguments(line: &str) -> Vec<String> {
+    let mut arguments = Vec::new();
+    let mut current = String::new();
+    let mut quoted = false;
+    let mut started = false;
+    for c in line.trim().chars() {
+        match c {
+            '"' => {
+                quoted = !quoted;
+                started = true;
+            }
+            c if c.is_whitespace() && !quoted => {
+                if started {
+                    arguments.push(std::mem::take(&mut current));
+                    started = false;
+                }
+            }
+            c => {
+                current.push(c);
+                started = true;
+            }
+        }
+    }
+    if started {
+        arguments.push(current);
+    }
+    arguments
+}
+
+/// Every file of the case except `cmd`, with paths relative to the case
+/// directory, sorted.
+fn input_files(dir: &Path) -> Vec<PathBuf> {
+    fn walk(dir: &Path, base: &Path, out: &mut Vec<PathBuf>) {
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+            .expect("readable case directory")
+            .map(|e| e.expect("readable directory entry").path())
+            .collect();
+        entries.sort();
+        for path in entries {
+            if path.is_dir() {
+                walk(&path, base, out);
+            } else {
+                let relative = path
+                    .strip_prefix(base)
+                    .expect("inside the case")
+                    .to_path_buf();
+                if relative != Path::new("cmd") {
+                    out.push(relative);
+                }
+            }
+        }
+    }
+    let mut files = Vec::new();
+    walk(dir, dir, &mut files);
+    files
+}
+
+/// A file's content for the snapshot: text as it is; anything that is not
+/// plain UTF-8 text (invalid UTF-8, NUL or other control bytes) as an
+/// escaped excerpt, so that the snapshot stays readable text.
+fn show_file(bytes: &[u8]) -> String {
+    if let Ok(text) = std::str::from_utf8(bytes) {
+        if !text
+            .chars()
+            .any(|c| c.is_control() && !matches!(c, '\n' | '\r' | '\t'))
+        {
+            return text.to_string();
+        }
+    }
+    let excerpt = &bytes[..bytes.len().min(BINARY_EXCERPT_BYTES)];
+    let mut out = format!("(not plain UTF-8 text: {} bytes, escaped)\n", bytes.len());
+    out.push_str(&excerpt.escape_ascii().to_string().replace("\\n", "\\n\n"));
+    if excerpt.len() < bytes.len() {
+        let _ = write!(out, "\n... {} more bytes", bytes.len() - excerpt.len());
+    }
+    out
+}
+
+/// Runs one case and renders everything the snapshot shows.
+fn run_case(dir: &Path) -> String {
+    let cmd = std::fs::read_to_string(dir.join("cmd"))
+        .unwrap_or_else(|e| panic!("{}: cannot read `cmd`: {e}", dir.display()));
+    let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(split_arguments(&cmd))
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .env_remove("RUST_BACKTRACE")
+        .env_remove("RUST_LIB_BACKTRACE")
+        .output()
+        .expect("the skelc binary runs");
+    let mut shown = format!("$ skelc {}\n", cmd.trim());
+    for file in input_files(dir) {
+        let bytes = std::fs::read(dir.join(&file)).expect("readable input");
+        let _ = write!(shown, "\n--- {}\n{}", file.display(), show_file(&bytes));
+        if !shown.ends_with('\n') {
+            shown.push('\n');
+        }
+    }
+    let exit = match output.status.code() {
+        Some(code) => code.to_string(),
+        None => "killed by a signal".to_string(),
+    };
+    let _ = write!(
+        shown,
+        "\n--- exit code: {exit}\n--- stdout\n{}\n--- stderr\n{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    shown
+}
+
+#[test]
+fn every_case_matches_its_snapshot() {
+    let cases = cases();
+    assert!(
+        !cases.is_empty(),
+        "no case directories in tests/diagnostics"
+    );
+    for (name, dir) in cases {
+        let shown = run_case(&dir);
+        // A panic is never an acceptable outcome of any input.
+        assert!(
+            !shown.contains("panicked at") && !shown.contains("skelc crashed"),
+            "{name}: skelc crashed:\n{shown}"
+        );
+        insta::assert_snapshot!(name, shown);
+    }
+}
+
+/// The registered codes that no case directory shows yet.
+fn codes_without_cases() -> Vec<&'static str> {
+    let cases = cases();
+    codes::ALL
+        .iter()
+        .map(|code| code.id)
+        .filter(|id| !cases.iter().any(|(name, _)| case_code(name) == Some(id)))
+        .collect()
+}
+
+/// The code a case directory is named after (`E0206` of `E0206-typo`).
+fn case_code(name: &str) -> Option<&str> {
+    name.split_once('-').map(|(code, _)| code)
+}
+
+#[test]
+fn every_case_is_named_after_a_registered_code() {
+    for (name, dir) in cases() {
+        let code = case_code(&name);
+        assert!(
+            code.is_some_and(|c| codes::ALL.iter().any(|known| known.id == c)),
+            "`{name}` must be named `<CODE>-<what>` with a code of the registry"
+        );
+        assert!(dir.join("cmd").is_file(), "`{name}` has no `cmd` file");
+    }
+    let missing = codes_without_cases();
+    if !missing.is_empty() {
+        println!("codes without a case directory: {}", missing.join(", "));
+    }
+    assert!(
+        !EVERY_CODE_NEEDS_A_CASE || missing.is_empty(),
+        "codes without a case directory: {}",
+        missing.join(", ")
+    );
+}
+
+#[test]
+fn arguments_split_at_spaces_and_keep_quoted_ones_whole() {
+    assert_eq!(
+        split_arguments("  check  \"my rig.skel\" --format json\n"),
+        ["check", "my rig.skel", "--format", "json"]
+    );
+    assert_eq!(split_arguments("explain \"\""), ["explain", ""]);
+}
+
+#[test]
+fn binary_inputs_are_shown_escaped() {
+    assert_eq!(show_file(b"joint a = B\n"), "joint a = B\n");
+    assert_eq!(
+        show_file(b"a\0b\xff\n"),
+        "(not plain UTF-8 text: 5 bytes, escaped)\na\\x00b\\xff\\n\n"
+    );
+}
