@@ -5,15 +5,23 @@
 //! `glam::DVec3` in the capture's own units; a missing cell is `None`.
 //! Picking one frame reads only up to it, and a pass over all frames holds
 //! one row at a time. See `../shared/design/trc.md` for the variations of
-//! the format this reader accepts.
+//! the format this reader accepts, and `docs/trc.md` for what it does with
+//! each.
+
+mod header;
+mod row;
+mod summary;
 
 use std::io::BufRead;
 
 use glam::DVec3;
 
-use crate::diagnostics::Diagnostic;
-use crate::source::{SourceMap, Span};
+use crate::diagnostics::{codes, Diagnostic};
+use crate::source::{FileId, SourceMap, Span};
 use crate::syntax::ast::Unit;
+
+pub use header::MAX_MARKERS;
+pub use summary::CaptureSummary;
 
 /// One marker of the capture: its name and where the name is written.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,12 +47,37 @@ pub struct TrcHeader {
     pub marker_row_span: Span,
     /// The `Units` value in line 3.
     pub units_span: Span,
+    /// The number after `PathFileType` on line 1 (3 and 4 are seen; it is
+    /// informational).
+    pub path_type: Option<i64>,
+    /// `CameraRate` as declared.
+    pub camera_rate: Option<f64>,
+    /// The `DataRate` value in line 3.
+    pub data_rate_span: Span,
+    /// `NumMarkers` as declared (the names of line 4 win).
+    pub declared_markers: u64,
+    /// The `NumMarkers` value in line 3.
+    pub declared_markers_span: Span,
+    /// The `NumFrames` value in line 3, when there is one.
+    pub declared_frames_span: Option<Span>,
+    /// `OrigDataStartFrame` as declared.
+    pub orig_data_start_frame: Option<i64>,
+    /// The header's text in the [`SourceMap`] (lines 1-5, named by the
+    /// capture's file name).
+    pub header_file: FileId,
 }
 
 impl TrcHeader {
     /// The index of a marker by exact name.
     pub fn marker_index(&self, name: &str) -> Option<usize> {
         self.markers.iter().position(|m| m.name == name)
+    }
+
+    /// The 0-based data columns (TAB fields of a row) of marker `index`:
+    /// marker k owns columns 2+3k .. 2+3k+2, whatever the spacing of the
+    /// names on line 4.
+    pub fn data_columns(index: usize) -> std::ops::Range<usize> {
+        2 + 3 * index..2 + 3 * index + 3
     }
 }
 
@@ -62,10 +95,64 @@ pub struct Frame {
     pub positions: Vec<Option<DVec3>>,
 }
 
+/// What the reader remembers about the rows it has read, for the checks
+/// that need the whole file.
+#[derive(Debug, Default)]
+struct RowHistory {
+    rows: u64,
+    first_number: Option<i64>,
+    last_number: i64,
+    last_time: f64,
+    /// The 1-based line of an empty line seen after the data started.
+    blank_after_data: Option<usize>,
+    reported_blank: bool,
+    reported_numbering: bool,
+    reported_time: bool,
+}
+
 /// Reads a TRC capture row by row.
+///
+/// The reader holds one line buffer and the header; memory does not grow
+/// with the number of frames. Warnings found while reading rows (frame
+/// numbers going back, data after an empty line) are kept, at most one of
+/// each kind, and returned by [`TrcReader::finish`].
 pub struct TrcReader<R: BufRead> {
     header: TrcHeader,
     input: R,
+    /// The current line's bytes, line end removed; reused for every row.
+    line: Vec<u8>,
+    /// 0-based index of the next line to read.
+    next_line: usize,
+    /// Line 5 was a data row and sits in `line`, not yet returned.
+    pending_row: bool,
+    at_end: bool,
+    history: RowHistory,
+    warnings: Vec<Diagnostic>,
+}
+
+/// Reads one line into `buffer` (cleared first) without its `\n` and every
+/// `\r` before it. `Ok(false)` at the end of the input.
+fn read_line<R: BufRead>(input: &mut R, buffer: &mut Vec<u8>) -> std::io::Result<bool> {
+    buffer.clear();
+    if input.read_until(b'\n', buffer)? == 0 {
+        return Ok(false);
+    }
+    if buffer.last() == Some(&b'\n') {
+        buffer.pop();
+    }
+    while buffer.last() == Some(&b'\r') {
+        buffer.pop();
+    }
+    Ok(true)
+}
+
+fn io_diagnostic(file_name: &str, err: &std::io::Error, span: Span) -> Diagnostic {
+    Diagnostic::new(
+        &codes::NOT_A_TRC,
+        format!("`{file_name}` could not be read to the end: {err}"),
+    )
+    .with_primary(span, "reading stopped after this")
+    .with_help("check that the file is readable and not being written to")
 }
 
 impl<R: BufRead> TrcReader<R> {
@@ -75,33 +162,356 @@ impl<R: BufRead> TrcReader<R> {
     /// `file_name`.
     pub fn open(
         file_name: &str,
-        input: R,
+        mut input: R,
         sources: &mut SourceMap,
     ) -> Result<(TrcReader<R>, Vec<Diagnostic>), Vec<Diagnostic>> {
-        let _ = (file_name, input, sources);
-        Err(Vec::new())
+        let mut text = header::HeaderText::new();
+        let mut line = Vec::new();
+        let mut read_error = None;
+        for index in 0..5 {
+            match read_line(&mut input, &mut line) {
+                Ok(true) => {
+                    let mut bytes: &[u8] = &line;
+                    if index == 0 {
+                        bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+                    }
+                    text.push(&String::from_utf8_lossy(bytes));
+                }
+                Ok(false) => break,
+                Err(err) => {
+                    read_error = Some(err);
+                    break;
+                }
+            }
+        }
+        let lines_read = text.lines.len();
+        let file = sources.add_snippet(file_name, text.text.clone(), 0);
+        if let Some(err) = read_error {
+            let end = text.text.len();
+            return Err(vec![io_diagnostic(
+                file_name,
+                &err,
+                Span::new(file, end..end),
+            )]);
+        }
+        let parsed = header::parse(file_name, file, &text)?;
+        let reader = TrcReader {
+            header: parsed.header,
+            input,
+            line,
+            next_line: lines_read,
+            pending_row: parsed.line5_is_data,
+            at_end: false,
+            history: RowHistory::default(),
+            warnings: Vec::new(),
+        };
+        Ok((reader, parsed.warnings))
     }
 
     pub fn header(&self) -> &TrcHeader {
         &self.header
     }
 
+    /// How many data rows have been returned so far.
+    pub fn rows_read(&self) -> u64 {
+        self.history.rows
+    }
+
     /// Reads the next data row into `frame` (reusing its buffers). Returns
     /// `Ok(false)` at the end of the data. A malformed row is an error
-    /// whose label points at the row (a snippet added to `sources`).
+    /// whose label points at the row (a snippet added to `sources`); the
+    /// row is consumed, so reading may go on with the next one.
     pub fn next_frame(
         &mut self,
         frame: &mut Frame,
         sources: &mut SourceMap,
     ) -> Result<bool, Diagnostic> {
-        let _ = (frame, sources, &mut self.input);
-        Ok(false)
+        loop {
+            let line_index = if self.pending_row {
+                self.pending_row = false;
+                self.next_line - 1
+            } else {
+                if self.at_end {
+                    return Ok(false);
+                }
+                match read_line(&mut self.input, &mut self.line) {
+                    Ok(true) => {}
+                    Ok(false) => {
+                        self.at_end = true;
+                        return Ok(false);
+                    }
+                    Err(err) => {
+                        self.at_end = true;
+                        let span = self.header.marker_row_span;
+                        return Err(io_diagnostic(&self.header.file_name, &err, span));
+                    }
+                }
+                self.next_line += 1;
+                self.next_line - 1
+            };
+            if self.line.iter().all(|b| b.is_ascii_whitespace()) {
+                if self.history.rows > 0 && self.history.blank_after_data.is_none() {
+                    self.history.blank_after_data = Some(line_index + 1);
+                }
+                continue;
+            }
+            let markers = self.header.markers.len();
+            frame.line = line_index + 1;
+            if let Err(problem) = row::parse_row(&self.line, markers, frame) {
+                return Err(self.row_diagnostic(problem, line_index, sources));
+            }
+            self.check_order(frame, line_index, sources);
+            return Ok(true);
+        }
+    }
+
+    /// Adds the current line to `sources` as a one-line snippet, so that a
+    /// label on it shows the real line number without keeping the file.
+    fn row_snippet(&self, line_index: usize, sources: &mut SourceMap) -> FileId {
+        let text = String::from_utf8_lossy(&self.line).into_owned();
+        sources.add_snippet(self.header.file_name.clone(), text, line_index)
+    }
+
+    fn row_diagnostic(
+        &self,
+        problem: row::RowProblem,
+        line_index: usize,
+        sources: &mut SourceMap,
+    ) -> Diagnostic {
+        let markers = self.header.markers.len();
+        let snippet = self.row_snippet(line_index, sources);
+        let span = |r: std::ops::Range<usize>| {
+            // The snippet is the lossy text of the line; clamp in case a
+            // non-UTF-8 byte changed its length.
+            let len = sources_len(sources, snippet);
+            Span::new(snippet, r.start.min(len)..r.end.min(len))
+        };
+        let marker_row = self.header.marker_row_span;
+        match problem {
+            row::RowProblem::TooLong { values, extra } => Diagnostic::new(
+                &codes::TRC_ROW_TOO_LONG,
+                format!(
+                    "this row has {values} values but the capture has {markers} markers ({} values)",
+                    2 + 3 * markers
+                ),
+            )
+            .with_primary(span(extra), "values beyond the last marker's columns")
+            .with_secondary(marker_row, format!("{markers} markers named here"))
+            .with_note("each row holds the frame number, the time and three values per marker; extra values are never shifted into other markers")
+            .with_help("repair the row, or add the missing marker names to the marker row"),
+            row::RowProblem::BadCell { column, range } => {
+                let cell = String::from_utf8_lossy(self.line.get(range.clone()).unwrap_or(b"")).into_owned();
+                let (what, mut diagnostic) = match column {
+                    0 => (
+                        "the frame number".to_string(),
+                        Diagnostic::new(
+                            &codes::BAD_TRC_VALUE,
+                            format!("the frame number `{cell}` is not a whole number"),
+                        ),
+                    ),
+                    1 => (
+                        "the time".to_string(),
+                        Diagnostic::new(
+                            &codes::BAD_TRC_VALUE,
+                            format!("the time `{cell}` is not a number"),
+                        ),
+                    ),
+                    _ => {
+                        let marker = (column - 2) / 3;
+                        let axis = ["X", "Y", "Z"][(column - 2) % 3];
+                        let name = self
+                            .header
+                            .markers
+                            .get(marker)
+                            .map_or("?", |m| m.name.as_str());
+                        (
+                            format!("{axis} of `{name}`"),
+                            Diagnostic::new(
+                                &codes::BAD_TRC_VALUE,
+                                format!("the cell `{cell}` ({axis} of marker `{name}`) is not a number"),
+                            ),
+                        )
+                    }
+                };
+                if column >= 2 {
+                    if let Some(m) = self.header.markers.get((column - 2) / 3) {
+                        diagnostic = diagnostic.with_secondary(m.span, "the marker's name");
+                    }
+                }
+                let label = if cell.is_empty() { format!("{what} is missing") } else { format!("{what} is not a number") };
+                diagnostic
+                    .with_primary(span(range), label)
+                    .with_help("cells hold decimal numbers; leave a cell empty or write `NaN` where a marker is missing")
+            }
+        }
+    }
+
+    /// Frame numbers that repeat or go back, and time that goes back, are
+    /// odd but readable: one warning of each kind.
+    fn check_order(&mut self, frame: &Frame, line_index: usize, sources: &mut SourceMap) {
+        let history = &mut self.history;
+        if let Some(blank) = history.blank_after_data.filter(|_| !history.reported_blank) {
+            history.reported_blank = true;
+            let text = String::from_utf8_lossy(&self.line).into_owned();
+            let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
+            self.warnings.push(
+                Diagnostic::new(
+                    &codes::TRC_ODD_LAYOUT,
+                    format!("the capture's data goes on after an empty line (line {blank})"),
+                )
+                .with_primary(Span::new(snippet, 0..first_field_len(&self.line)), "a frame after the empty line")
+                .with_note("some tools stop reading at the first empty line; skelc reads the rows after it too")
+                .with_help("remove the empty line if these rows belong to the capture"),
+            );
+        }
+        let history = &mut self.history;
+        if history.rows > 0 {
+            if frame.number <= history.last_number && !history.reported_numbering {
+                history.reported_numbering = true;
+                let what = if frame.number == history.last_number {
+                    "repeats"
+                } else {
+                    "goes back"
+                };
+                let message = format!(
+                    "the frame number {} {what} after frame {}",
+                    frame.number, history.last_number
+                );
+                let text = String::from_utf8_lossy(&self.line).into_owned();
+                let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
+                self.warnings.push(
+                    Diagnostic::new(&codes::TRC_ODD_LAYOUT, message)
+                        .with_primary(
+                            Span::new(snippet, 0..first_field_len(&self.line)),
+                            "this frame number",
+                        )
+                        .with_note("`--frame N` picks the first row numbered N")
+                        .with_help(
+                            "check that the capture was not concatenated from several takes",
+                        ),
+                );
+            }
+            let history = &mut self.history;
+            if frame.time < history.last_time && !history.reported_time {
+                history.reported_time = true;
+                let message = format!(
+                    "the time goes back from {} to {} at frame {}",
+                    history.last_time, frame.time, frame.number
+                );
+                let text = String::from_utf8_lossy(&self.line).into_owned();
+                let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
+                let start = first_field_len(&self.line) + 1;
+                let end = start + first_field_len(self.line.get(start..).unwrap_or(b""));
+                self.warnings.push(
+                    Diagnostic::new(&codes::TRC_ODD_LAYOUT, message)
+                        .with_primary(Span::new(snippet, start.min(end)..end), "this time")
+                        .with_note("`--time T` picks the row whose time is nearest to T")
+                        .with_help("check the capture's Time column"),
+                );
+            }
+        }
+        let history = &mut self.history;
+        history.rows += 1;
+        history.first_number.get_or_insert(frame.number);
+        history.last_number = frame.number;
+        history.last_time = frame.time;
     }
 
     /// Warnings that need the whole file (declared counts against the
-    /// rows, frame numbering); call after the last frame.
+    /// rows, frame numbering); call after the last frame. When reading
+    /// stopped early, only the warnings about the rows read are returned.
+    /// A capture without a single row is an error here.
     pub fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
         let _ = sources;
-        Vec::new()
+        let mut diagnostics = self.warnings;
+        let header = &self.header;
+        if !self.at_end {
+            return diagnostics;
+        }
+        let rows = self.history.rows;
+        if rows == 0 {
+            diagnostics.push(
+                Diagnostic::new(
+                    &codes::EMPTY_CAPTURE,
+                    format!("the capture `{}` has no frames", header.file_name),
+                )
+                .with_primary(
+                    header.marker_row_span,
+                    "the header names the markers, but no data row follows",
+                )
+                .with_help("pass a capture that holds frames"),
+            );
+            return diagnostics;
+        }
+        if let (Some(declared), Some(span)) = (header.declared_frames, header.declared_frames_span)
+        {
+            if declared != rows {
+                let rows_word = if rows == 1 { "row" } else { "rows" };
+                diagnostics.push(
+                    Diagnostic::new(
+                        &codes::TRC_HEADER_MISMATCH,
+                        format!("the header declares {declared} frames but the capture has {rows} {rows_word}"),
+                    )
+                    .with_primary(span, format!("`NumFrames` is {declared}"))
+                    .with_note("skelc uses the rows")
+                    .with_help("none needed; re-export the capture to correct `NumFrames`"),
+                );
+            }
+        }
+        diagnostics
     }
+
+    /// Reads every remaining row and counts frames, gaps and exact zeros
+    /// per marker, with one reused [`Frame`] (no allocation per row).
+    /// Row errors are collected and reading goes on; the warnings of
+    /// [`TrcReader::finish`] are included.
+    pub fn summarize(mut self, sources: &mut SourceMap) -> (CaptureSummary, Vec<Diagnostic>) {
+        let mut summary = CaptureSummary::new(self.header.markers.len());
+        let mut frame = Frame::default();
+        let mut diagnostics = Vec::new();
+        let mut row_errors = 0usize;
+        loop {
+            match self.next_frame(&mut frame, sources) {
+                Ok(true) => summary.add(&frame),
+                Ok(false) => break,
+                Err(d) => {
+                    row_errors += 1;
+                    if row_errors <= summary::MAX_ROW_ERRORS {
+                        diagnostics.push(d);
+                    }
+                    if self.at_end {
+                        break;
+                    }
+                }
+            }
+        }
+        if row_errors > summary::MAX_ROW_ERRORS {
+            if let Some(last) = diagnostics.last_mut() {
+                last.notes.push(format!(
+                    "{} more rows have problems; only the first {} are shown",
+                    row_errors - summary::MAX_ROW_ERRORS,
+                    summary::MAX_ROW_ERRORS
+                ));
+            }
+        }
+        let has_errors = row_errors > 0;
+        let mut finished = self.finish(sources);
+        if has_errors {
+            // A row that failed is not counted, so the declared frame count
+            // would be compared against a wrong number.
+            finished.retain(|d| {
+                d.code != &codes::TRC_HEADER_MISMATCH && d.code != &codes::EMPTY_CAPTURE
+            });
+        }
+        diagnostics.extend(finished);
+        (summary, diagnostics)
+    }
+}
+
+fn sources_len(sources: &SourceMap, file: FileId) -> usize {
+    sources.text(file).len()
+}
+
+fn first_field_len(line: &[u8]) -> usize {
+    memchr::memchr(b'\t', line).unwrap_or(line.len())
 }
