@@ -35,6 +35,7 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
+    let levels = args.lints.checked_levels()?;
     let mut sources = SourceMap::new();
     let mut diagnostics = Vec::new();
     let mut programs = Vec::new();
@@ -47,7 +48,7 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
     if let Some(trc) = &args.trc {
         diagnostics.extend(check_capture(trc, &programs, &mut sources)?);
     }
-    let diagnostics = args.lints.levels().apply(diagnostics);
+    let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics(args.format, &diagnostics, &sources);
     Ok(outcome(tally))
 }

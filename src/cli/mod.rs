@@ -71,6 +71,34 @@ pub struct LintArgs {
 }
 
 impl LintArgs {
+    /// The lint levels, after checking that every `--allow NAME` names a
+    /// lint: a misspelt name would otherwise silence nothing, unnoticed.
+    pub fn checked_levels(&self) -> miette::Result<LintLevels> {
+        for name in &self.allow {
+            if crate::diagnostics::codes::lint_named(name).is_none() {
+                let lints: Vec<&str> = crate::diagnostics::codes::ALL
+                    .iter()
+                    .filter_map(|code| code.lint.map(|l| l.name))
+                    .collect();
+                let closest = lints
+                    .iter()
+                    .map(|lint| (strsim::normalized_damerau_levenshtein(name, lint), lint))
+                    .filter(|(score, _)| *score >= 0.6)
+                    .max_by(|a, b| a.0.total_cmp(&b.0));
+                let help = match closest {
+                    Some((_, lint)) => format!("did you mean `{lint}`?"),
+                    None => format!("the lints are {}", lints.join(", ")),
+                };
+                return Err(miette::miette!(
+                    help = help,
+                    "`--allow {name}`: there is no lint named `{name}`"
+                ));
+            }
+        }
+        Ok(self.levels())
+    }
+
+    /// The lint levels as given, unchecked.
     pub fn levels(&self) -> LintLevels {
         LintLevels {
             allowed: self.allow.clone(),

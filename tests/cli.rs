@@ -1,0 +1,290 @@
+//! The real `skelc` binary: exit codes (0 clean or warnings only, 1 errors
+//! or warnings under `--deny warnings`, 2 could not run), lint options,
+//! where each format is printed, `explain`, and failures in plain words.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// A skeleton with nothing to report.
+const CLEAN: &str = "markerset lab { LASI RASI }\n\
+                     skeleton s : lab {\n    joint root = avg(LASI, RASI)\n}\n";
+
+/// A capture whose header declares 5 frames but holds 2 rows: a warning
+/// (`trc_header_mismatch`) and nothing else.
+const CAPTURE_WITH_A_WARNING: &str = "PathFileType\t4\t(X/Y/Z)\tcap.trc\n\
+    DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n\
+    100\t100\t5\t2\tmm\t100\t1\t5\n\
+    Frame#\tTime\tLASI\t\t\tRASI\t\t\n\
+    \t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\
+    \n\
+    1\t0.00\t1\t2\t3\t4\t5\t6\n\
+    2\t0.01\t1\t2\t3\t4\t5\t6\n";
+
+/// A directory holding the fixture files every test uses.
+fn fixtures() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let write =
+        |name: &str, bytes: &[u8]| std::fs::write(dir.path().join(name), bytes).expect("write");
+    write("clean.skel", CLEAN.as_bytes());
+    write("cap.trc", CAPTURE_WITH_A_WARNING.as_bytes());
+    write(
+        "latin1.skel",
+        b"skeleton s {\n    joint \xe9paule = LSHO\n}\n",
+    );
+    write("nul.skel", b"skeleton s {\0}\n");
+    dir
+}
+
+fn skelc(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("the skelc binary runs")
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// What a user must never see, even with `RUST_BACKTRACE=1` set.
+fn assert_no_rust_internals(output: &Output) {
+    let text = format!("{}{}", stdout(output), stderr(output));
+    for internal in [
+        "panicked",
+        "backtrace",
+        "stack backtrace",
+        "os error",
+        "Os {",
+        "src/",
+    ] {
+        assert!(!text.contains(internal), "`{internal}` in:\n{text}");
+    }
+}
+
+#[test]
+fn a_clean_file_exits_0_and_prints_nothing() {
+    let dir = fixtures();
+    let output = skelc(dir.path(), &["check", "clean.skel"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    assert_eq!(stdout(&output), "");
+    assert_eq!(stderr(&output), "");
+}
+
+#[test]
+fn errors_exit_1_with_a_summary() {
+    let dir = fixtures();
+    let output = skelc(dir.path(), &["check", "latin1.skel", "nul.skel"]);
+    assert_eq!(output.status.code(), Some(1));
+    let err = stderr(&output);
+    assert!(err.contains("error[E0001]"), "{err}");
+    assert!(err.contains("error[E0006]"), "{err}");
+    assert!(err.ends_with("\n2 errors\n"), "{err}");
+    assert_eq!(stdout(&output), "");
+    assert_no_rust_internals(&output);
+}
+
+#[test]
+fn warnings_alone_exit_0_and_exit_1_under_deny_warnings() {
+    let dir = fixtures();
+    let warned = skelc(dir.path(), &["check", "clean.skel", "--trc", "cap.trc"]);
+    assert_eq!(warned.status.code(), Some(0), "{}", stderr(&warned));
+    let err = stderr(&warned);
+    assert!(err.contains("warning[W0301(trc_header_mismatch)]"), "{err}");
+    assert!(err.ends_with("\n1 warning\n"), "{err}");
+
+    let denied = skelc(
+        dir.path(),
+        &[
+            "check",
+            "clean.skel",
+            "--trc",
+            "cap.trc",
+            "--deny",
+            "warnings",
+        ],
+    );
+    assert_eq!(denied.status.code(), Some(1));
+    let err = stderr(&denied);
+    assert!(err.contains("error[W0301(trc_header_mismatch)]"), "{err}");
+    assert!(err.contains("because of `--deny warnings`"), "{err}");
+    assert!(err.ends_with("\n1 error\n"), "{err}");
+}
+
+#[test]
+fn allow_silences_a_lint_even_under_deny_warnings() {
+    let dir = fixtures();
+    let output = skelc(
+        dir.path(),
+        &[
+            "check",
+            "clean.skel",
+            "--trc",
+            "cap.trc",
+            "--allow",
+            "trc_header_mismatch",
+            "--deny",
+            "warnings",
+        ],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    assert_eq!(stderr(&output), "");
+}
+
+#[test]
+fn allowing_an_unknown_lint_cannot_run_and_suggests_the_name() {
+    let dir = fixtures();
+    let output = skelc(
+        dir.path(),
+        &["check", "clean.skel", "--allow", "unused_markers"],
+    );
+    assert_eq!(output.status.code(), Some(2));
+    let err = stderr(&output);
+    assert!(
+        err.contains("there is no lint named `unused_markers`"),
+        "{err}"
+    );
+    assert!(err.contains("help: did you mean `unused_marker`?"), "{err}");
+}
+
+#[test]
+fn machine_formats_go_to_stdout_and_human_ones_to_stderr() {
+    let dir = fixtures();
+    for format in ["json", "github", "sarif"] {
+        let output = skelc(dir.path(), &["check", "latin1.skel", "--format", format]);
+        assert_eq!(output.status.code(), Some(1), "{format}");
+        assert_eq!(stderr(&output), "", "{format}");
+        assert!(stdout(&output).contains("E0001"), "{format}");
+    }
+    for format in ["human", "short"] {
+        let output = skelc(dir.path(), &["check", "latin1.skel", "--format", format]);
+        assert_eq!(output.status.code(), Some(1), "{format}");
+        assert_eq!(stdout(&output), "", "{format}");
+        assert!(stderr(&output).contains("E0001"), "{format}");
+    }
+    let short = skelc(dir.path(), &["check", "latin1.skel", "--format", "short"]);
+    assert_eq!(
+        stderr(&short),
+        "latin1.skel:2:11: error[E0001]: `latin1.skel` is not valid UTF-8: invalid byte at byte offset 23\n"
+    );
+}
+
+#[test]
+fn json_of_several_files_is_one_object() {
+    let dir = fixtures();
+    let output = skelc(
+        dir.path(),
+        &[
+            "check",
+            "latin1.skel",
+            "clean.skel",
+            "nul.skel",
+            "--format",
+            "json",
+        ],
+    );
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).expect("one JSON object");
+    assert_eq!(json["errors"], 2);
+    assert_eq!(json["warnings"], 0);
+    assert_eq!(json["diagnostics"][0]["labels"][0]["file"], "latin1.skel");
+    assert_eq!(json["diagnostics"][1]["labels"][0]["file"], "nul.skel");
+}
+
+#[test]
+fn a_missing_file_exits_2_in_plain_words_without_a_backtrace() {
+    let dir = fixtures();
+    let output = skelc(dir.path(), &["check", "clean.skel", "missing.skel"]);
+    assert_eq!(output.status.code(), Some(2));
+    let err = stderr(&output);
+    assert!(
+        err.contains("cannot read `missing.skel`: no such file"),
+        "{err}"
+    );
+    assert!(err.contains("help: check the path"), "{err}");
+    assert_eq!(stdout(&output), "");
+    assert_no_rust_internals(&output);
+}
+
+#[test]
+fn a_missing_or_folder_capture_exits_2() {
+    let dir = fixtures();
+    let missing = skelc(dir.path(), &["check", "clean.skel", "--trc", "none.trc"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(stderr(&missing).contains("cannot read `none.trc`: no such file"));
+    assert_no_rust_internals(&missing);
+    let folder = skelc(dir.path(), &["check", "clean.skel", "--trc", "."]);
+    assert_eq!(folder.status.code(), Some(2));
+    assert!(stderr(&folder).contains("is a directory, not a capture"));
+}
+
+#[test]
+fn bad_arguments_exit_2() {
+    let dir = fixtures();
+    for args in [
+        &["check"][..],
+        &["check", "clean.skel", "--format", "xml"],
+        &["check", "clean.skel", "--deny", "errors"],
+        &["no-such-command"],
+    ] {
+        let output = skelc(dir.path(), args);
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&output).contains("error:"), "{args:?}");
+        assert_no_rust_internals(&output);
+    }
+    let folder = skelc(dir.path(), &["check", "."]);
+    assert_eq!(folder.status.code(), Some(2));
+    assert!(stderr(&folder).contains("is a directory, not a file"));
+}
+
+#[test]
+fn explain_prints_the_long_form_of_a_code_or_lint() {
+    let dir = fixtures();
+    let code = skelc(dir.path(), &["explain", "E0206"]);
+    assert_eq!(code.status.code(), Some(0));
+    let out = stdout(&code);
+    assert!(out.starts_with("E0206: a rule names something"), "{out}");
+    assert!(out.contains("Fix:"), "{out}");
+
+    let lint = skelc(dir.path(), &["explain", "unused_marker"]);
+    assert_eq!(lint.status.code(), Some(0));
+    let out = stdout(&lint);
+    assert!(out.starts_with("W0001: "), "{out}");
+    assert!(out.contains("lint `unused_marker`"), "{out}");
+
+    let lowercase = skelc(dir.path(), &["explain", "e0001"]);
+    assert!(stdout(&lowercase).starts_with("E0001: "));
+}
+
+#[test]
+fn explain_of_an_unknown_code_exits_2_with_help() {
+    let dir = fixtures();
+    let output = skelc(dir.path(), &["explain", "E9999"]);
+    assert_eq!(output.status.code(), Some(2));
+    let err = stderr(&output);
+    assert!(
+        err.contains("`E9999` is not a skelc diagnostic code or name"),
+        "{err}"
+    );
+    assert!(
+        err.contains("help: run `skelc explain` without a code"),
+        "{err}"
+    );
+    assert_no_rust_internals(&output);
+}
+
+#[test]
+fn explain_without_a_code_lists_every_registered_code() {
+    let dir = fixtures();
+    let output = skelc(dir.path(), &["explain"]);
+    assert_eq!(output.status.code(), Some(0));
+    let listed = stdout(&output);
+    for code in skelc::diagnostics::codes::ALL {
+        assert!(listed.contains(code.id), "{} missing", code.id);
+    }
+}
