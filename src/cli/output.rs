@@ -3,7 +3,9 @@
 use std::io::Write;
 use std::path::Path;
 
-use miette::{miette, IntoDiagnostic, WrapErr};
+use miette::miette;
+
+use super::inputs::plain_io_error;
 
 /// Writes `contents` to `path` atomically: to a temporary file beside it,
 /// flushed to disk, then renamed over the target. A failed run never leaves
@@ -27,19 +29,28 @@ pub fn write_atomically_with(
         .prefix(".skelc-")
         .suffix(".tmp")
         .tempfile_in(dir)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("cannot write `{name}`: cannot create a file in its folder"))?;
+        .map_err(|e| {
+            miette!(
+                help = "check that the folder exists and can be written to",
+                "cannot write `{name}`: cannot create a file in its folder: {}",
+                plain_io_error(&e)
+            )
+        })?;
     write(temp.as_file_mut())
         .and_then(|()| temp.as_file_mut().sync_all())
-        .into_diagnostic()
-        .wrap_err_with(|| format!("cannot write `{name}`"))?;
-    temp.persist(path).map_err(|e| {
-        miette!(
-            "cannot write `{name}`: {}",
-            super::inputs::plain_io_error(&e.error)
-        )
-    })?;
+        .map_err(|e| cannot_write(&name, &e))?;
+    temp.persist(path)
+        .map_err(|e| cannot_write(&name, &e.error))?;
     Ok(())
+}
+
+/// The failure to run when an output cannot be written, in plain words.
+fn cannot_write(name: &dyn std::fmt::Display, err: &std::io::Error) -> miette::Report {
+    miette!(
+        help = "check the free disk space and the permissions of the target",
+        "cannot write `{name}`: {}",
+        plain_io_error(err)
+    )
 }
 
 /// Refuses an output path that names one of the inputs.
@@ -106,7 +117,11 @@ mod tests {
             file.write_all(b"half")?;
             Err(std::io::Error::other("disk full"))
         });
-        assert!(failed.is_err());
+        let failed = failed.expect_err("the write failed");
+        assert_eq!(
+            format!("{failed}"),
+            format!("cannot write `{}`: disk full", target.display())
+        );
         assert_eq!(std::fs::read_to_string(&target).expect("read"), "old\n");
         write_atomically(&target, b"new\n").expect("written");
         assert_eq!(std::fs::read_to_string(&target).expect("read"), "new\n");
