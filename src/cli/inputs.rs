@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use miette::{miette, IntoDiagnostic, WrapErr};
+use miette::miette;
 
 use crate::diagnostics::{codes, Diagnostic};
 use crate::resolve::{Loaded, Loader};
@@ -23,9 +23,7 @@ pub fn read_source(
     sources: &mut SourceMap,
 ) -> miette::Result<Result<FileId, Diagnostic>> {
     let name = path.display().to_string();
-    let metadata = std::fs::metadata(path)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("cannot read `{name}`"))?;
+    let metadata = std::fs::metadata(path).map_err(|e| cannot_read(&name, &e))?;
     if metadata.is_dir() {
         return Err(miette!(
             help = "pass a .skel or .xml file",
@@ -45,9 +43,7 @@ pub fn read_source(
         .with_primary(Span::new(id, 0..0), "this file")
         .with_help("check that this is the skeleton file you meant to pass")));
     }
-    let bytes = std::fs::read(path)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("cannot read `{name}`"))?;
+    let bytes = std::fs::read(path).map_err(|e| cannot_read(&name, &e))?;
     Ok(add_text(name, bytes, sources))
 }
 
@@ -62,12 +58,18 @@ pub fn add_text(
     match String::from_utf8(bytes) {
         Ok(text) => {
             if let Some(nul) = text.find('\0') {
-                let id = sources.add(name.clone(), text);
+                // NUL bytes are shown as the visible symbol for NUL; the file
+                // is refused, so its spans need not match the bytes on disk
+                // after the first NUL, and columns count characters anyway.
+                let id = sources.add(name.clone(), text.replace('\0', "\u{2400}"));
                 return Err(Diagnostic::new(
                     &codes::NUL_BYTE,
                     format!("`{name}` contains a NUL byte at byte offset {nul}"),
                 )
-                .with_primary(Span::new(id, nul..nul + 1), "NUL byte here")
+                .with_primary(
+                    Span::new(id, nul..nul + '\u{2400}'.len_utf8()),
+                    "NUL byte here",
+                )
                 .with_help("re-save the file as UTF-8 text"));
             }
             Ok(sources.add(name, text))
@@ -89,6 +91,19 @@ pub fn add_text(
             .with_help("re-save the file as UTF-8 (ASCII is valid UTF-8)"))
         }
     }
+}
+
+/// The failure to run when an input cannot be read: the reason in plain
+/// words and what to check.
+pub fn cannot_read(name: &str, err: &std::io::Error) -> miette::Report {
+    let help = match err.kind() {
+        std::io::ErrorKind::NotFound => {
+            "check the path; a relative path starts at the current directory"
+        }
+        std::io::ErrorKind::PermissionDenied => "check the file's permissions",
+        _ => "check that the file exists and can be read",
+    };
+    miette!(help = help, "cannot read `{name}`: {}", plain_io_error(err))
 }
 
 /// Loads `use "PATH"` files relative to the importing file.
@@ -140,5 +155,65 @@ pub fn plain_io_error(err: &std::io::Error) -> String {
                 None => text,
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnostics::render;
+
+    #[test]
+    fn a_file_above_the_limit_is_refused_with_e0002_without_reading_it() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let path = dir.path().join("huge.skel");
+        // A sparse file: the limit is checked on the size, so no disk space
+        // or reading is needed.
+        let file = std::fs::File::create(&path).expect("create");
+        file.set_len(MAX_SOURCE_BYTES + 1).expect("set_len");
+        let mut sources = SourceMap::new();
+        let diagnostic = read_source(&path, &mut sources)
+            .expect("the file can be opened")
+            .expect_err("the file is too large");
+        assert_eq!(diagnostic.code.id, "E0002");
+        let label = diagnostic.primary().expect("a primary label");
+        assert_eq!(sources.name(label.span.file), path.display().to_string());
+        let short = render::short(&diagnostic, &sources);
+        assert!(short.contains(":1:1: error[E0002]: `"), "{short}");
+        assert!(
+            short.contains("is 16777217 bytes, more than the 16777216 bytes"),
+            "{short}"
+        );
+    }
+
+    #[test]
+    fn missing_files_and_directories_cannot_run_and_say_why_in_plain_words() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let mut sources = SourceMap::new();
+        let missing =
+            read_source(&dir.path().join("nope.skel"), &mut sources).expect_err("cannot run");
+        let text = format!("{missing}");
+        assert!(text.ends_with("nope.skel`: no such file"), "{text}");
+        assert!(!text.contains("os error"), "{text}");
+        let help = missing.help().map(|h| h.to_string()).unwrap_or_default();
+        assert!(help.contains("check the path"), "{help}");
+        let folder = read_source(dir.path(), &mut sources).expect_err("cannot run");
+        assert!(format!("{folder}").contains("is a directory"), "{folder}");
+    }
+
+    #[test]
+    fn invalid_utf8_is_labelled_at_the_first_bad_byte() {
+        let mut sources = SourceMap::new();
+        let diagnostic = add_text("a.skel".into(), b"ab\ncd\xffe".to_vec(), &mut sources)
+            .expect_err("not UTF-8");
+        assert_eq!(diagnostic.code.id, "E0001");
+        let label = diagnostic.primary().expect("a primary label");
+        assert_eq!(sources.slice(label.span), "\u{fffd}");
+        assert_eq!(
+            sources
+                .get(label.span.file)
+                .line_column(label.span.start as usize),
+            (2, 3)
+        );
     }
 }
