@@ -1,3 +1,639 @@
 //! The eval stage: a checked [`ir::Skeleton`](crate::resolve::ir::Skeleton)
 //! and a capture in, a posed skeleton (the joint tree with positions in
 //! Maya's scene units and axes) out.
+//!
+//! Rules are compiled once (marker names become slots into the needed
+//! markers, length literals become capture units), the pose is chosen in
+//! one streaming pass over the capture ([`pose`]), then every joint is
+//! evaluated in the skeleton's `eval_order` with `glam::DVec3` in the
+//! capture's own units and axes, and only then converted to Maya's scene
+//! unit and up axis ([`SceneSpace`]).
+
+mod pose;
+pub mod rules;
+mod space;
+
+use std::collections::HashMap;
+use std::io::BufRead;
+
+use glam::DVec3;
+
+pub use space::{MayaUp, SceneSpace};
+
+use crate::capture::{TrcHeader, TrcReader};
+use crate::diagnostics::{codes, Diagnostic};
+use crate::resolve::ir;
+use crate::source::{SourceMap, Span};
+use crate::syntax::ast::Unit;
+use rules::{Compiler, Evaluator, Failure, MissingUse, Rule};
+
+/// Which pose of the capture to build the skeleton in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PoseChoice {
+    /// The first frame in which every needed marker is present (and, if
+    /// any frame has that, none is at exactly (0, 0, 0)).
+    FirstComplete,
+    /// `--frame N`: the Frame# as written in the capture.
+    Frame(i64),
+    /// `--time T`: the row whose Time is nearest to T seconds.
+    Time(f64),
+    /// `--mean A..B`: each marker's mean over frames A to B (inclusive),
+    /// skipping the frames where it is missing.
+    Mean { first: i64, last: i64 },
+}
+
+/// What the eval stage needs besides the skeleton and the capture.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    pub pose: PoseChoice,
+    /// Maya's scene unit (centimetres unless the scene says otherwise).
+    pub scene_unit: Unit,
+    pub maya_up: MayaUp,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            pose: PoseChoice::FirstComplete,
+            scene_unit: Unit::Cm,
+            maya_up: MayaUp::Y,
+        }
+    }
+}
+
+/// The pose the skeleton was built in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pose {
+    Frame {
+        number: i64,
+        time: f64,
+        chosen: Chosen,
+    },
+    Mean {
+        first: i64,
+        last: i64,
+        frames: u64,
+    },
+}
+
+/// Why this frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Chosen {
+    /// `--frame N`.
+    Requested,
+    /// `--time T`: the row nearest to T.
+    NearestTo(f64),
+    /// The default: the first frame with every needed marker present and
+    /// none at exactly (0, 0, 0).
+    FirstComplete,
+    /// The default when every frame has a needed marker at (0, 0, 0): the
+    /// first frame with every needed marker present.
+    FirstPresent,
+}
+
+impl Pose {
+    /// The pose in words: `frame 30 (time 0.3 s)`, `the mean of frames 1..100`.
+    pub fn describe(&self) -> String {
+        match self {
+            Pose::Frame { number, time, .. } => format!("frame {number} (time {time} s)"),
+            Pose::Mean { first, last, .. } => format!("the mean of frames {first}..{last}"),
+        }
+    }
+
+    /// The pose in words, with why it was chosen (for the MEL header and
+    /// the CLI's note on stderr).
+    pub fn explain(&self) -> String {
+        match self {
+            Pose::Frame { chosen, .. } => {
+                let why = match chosen {
+                    Chosen::Requested => "as requested with --frame".to_string(),
+                    Chosen::NearestTo(t) => format!("the row nearest to --time {t}"),
+                    Chosen::FirstComplete => "the first frame with every needed marker".to_string(),
+                    Chosen::FirstPresent => {
+                        "the first frame with every needed marker present (every frame has one at 0, 0, 0)"
+                            .to_string()
+                    }
+                };
+                format!("{}, {why}", self.describe())
+            }
+            Pose::Mean { frames, .. } => {
+                format!("{} ({frames} frames, gaps skipped)", self.describe())
+            }
+        }
+    }
+}
+
+/// The evaluated skeleton, ready for an emitter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PosedSkeleton {
+    pub name: String,
+    /// The display names of the inputs.
+    pub skeleton_file: String,
+    pub capture_file: String,
+    /// `//!` lines of the skeleton's file, and `///` lines of the skeleton.
+    pub file_docs: Vec<String>,
+    pub docs: Vec<String>,
+    /// In depth-first pre-order, the root first, as in the IR.
+    pub joints: Vec<PosedJoint>,
+    pub pose: Pose,
+    pub space: SceneSpace,
+}
+
+/// One joint with its position.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PosedJoint {
+    pub name: String,
+    /// Index into [`PosedSkeleton::joints`]; `None` for the root.
+    pub parent: Option<usize>,
+    /// Absolute, in Maya's scene unit and axes; always finite.
+    pub position: DVec3,
+    /// `///` lines of the joint.
+    pub docs: Vec<String>,
+    /// The joint's rule in `.skel` syntax (lengths in mm).
+    pub rule: String,
+}
+
+/// The needed markers that the capture has, each with a slot.
+struct Needed<'a> {
+    /// Per slot: the marker name, its capture column and its first use.
+    markers: Vec<(&'a str, usize, Span)>,
+    slots: HashMap<String, usize>,
+}
+
+impl<'a> Needed<'a> {
+    fn new(skeleton: &'a ir::Skeleton, header: &TrcHeader) -> Needed<'a> {
+        let mut markers: Vec<(&str, usize, Span)> = Vec::new();
+        let mut slots = HashMap::new();
+        for joint in &skeleton.joints {
+            joint.rule.visit_markers(&mut |name, span| {
+                if slots.contains_key(name) {
+                    return;
+                }
+                if let Some(column) = header.marker_index(name) {
+                    slots.insert(name.to_string(), markers.len());
+                    markers.push((name, column, span));
+                }
+            });
+        }
+        Needed { markers, slots }
+    }
+
+    fn compile(&self, skeleton: &ir::Skeleton, unit: Unit) -> Vec<Rule> {
+        let compiler = Compiler {
+            slots: &self.slots,
+            per_mm: 1.0 / unit.in_mm(),
+            up: skeleton.up.index(),
+        };
+        skeleton
+            .joints
+            .iter()
+            .map(|j| compiler.point(&j.rule))
+            .collect()
+    }
+}
+
+/// The checks that need only the capture's header: every marker the
+/// skeleton needs (outside an `else` alternative that covers it) is in the
+/// capture. Used by `skelc build` and `skelc check --trc`.
+pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
+    let needed = Needed::new(skeleton, header);
+    let rules = needed.compile(skeleton, header.units);
+    // One diagnostic per absent marker, labelled at every use.
+    let mut absent: Vec<(String, Vec<Span>)> = Vec::new();
+    for rule in &rules {
+        for MissingUse { name, span, .. } in rules::absent_markers(rule) {
+            match absent.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, spans)) => spans.push(span),
+                None => absent.push((name, vec![span])),
+            }
+        }
+    }
+    absent
+        .into_iter()
+        .map(|(name, spans)| {
+            let mut d = Diagnostic::new(
+                &codes::MARKER_NOT_IN_CAPTURE,
+                format!(
+                    "marker `{name}` is not in the capture `{}`",
+                    header.file_name
+                ),
+            );
+            for (i, span) in spans.iter().enumerate() {
+                d = if i == 0 {
+                    d.with_primary(*span, "not a marker of the capture")
+                } else {
+                    d.with_secondary(*span, "also used here")
+                };
+            }
+            d = d
+                .with_secondary(header.marker_row_span, "the capture's markers")
+                .with_note(format!(
+                    "`{}` has {} markers",
+                    header.file_name,
+                    header.markers.len()
+                ));
+            let close = close_names(&name, header.markers.iter().map(|m| m.name.as_str()));
+            match close.as_slice() {
+                [] => d.with_help(
+                    "correct the marker name, add an `else` fallback, or use a capture of the right protocol",
+                ),
+                [one] => d.with_help(format!("did you mean `{one}`?")),
+                [one, two, ..] => d.with_help(format!("did you mean `{one}` or `{two}`?")),
+            }
+        })
+        .collect()
+}
+
+/// Up to two names close to `name`: a case-insensitive exact match first,
+/// then by normalized Damerau-Levenshtein similarity.
+fn close_names<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let candidates: Vec<&str> = candidates.collect();
+    if let Some(exact) = candidates.iter().find(|c| c.eq_ignore_ascii_case(name)) {
+        return vec![exact];
+    }
+    let mut scored: Vec<(f64, &str)> = candidates
+        .iter()
+        .map(|c| (strsim::normalized_damerau_levenshtein(name, c), *c))
+        .filter(|(score, _)| *score >= 0.7)
+        .collect();
+    scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(b.1)));
+    scored.into_iter().take(2).map(|(_, c)| c).collect()
+}
+
+/// Evaluates `skeleton` on the capture behind `reader`: chooses the pose,
+/// evaluates every rule, converts to Maya's scene unit and axes. Returns
+/// the posed skeleton unless an error was found, and every diagnostic
+/// (errors, and the runtime lints not allowed by the skeleton).
+pub fn evaluate<R: BufRead>(
+    skeleton: &ir::Skeleton,
+    reader: TrcReader<R>,
+    sources: &mut SourceMap,
+    options: &Options,
+) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
+    let header = reader.header().clone();
+    let mut diagnostics = check_capture(skeleton, &header);
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return (None, diagnostics);
+    }
+    let needed = Needed::new(skeleton, &header);
+    let rules = needed.compile(skeleton, header.units);
+    let file = header.file_name.as_str();
+    let mut scan = pose::Scan::new(reader, needed.markers.iter().map(|m| m.1).collect());
+    let picked = pose::choose(
+        &mut scan,
+        &options.pose,
+        &rules,
+        header.data_rate,
+        file,
+        skeleton.name_span,
+        sources,
+    );
+    let mut picked = match picked {
+        Ok(picked) => picked,
+        Err(mut errors) => {
+            for d in &mut errors {
+                if d.code == &codes::NO_COMPLETE_FRAME {
+                    add_gap_notes(d, &needed, &scan.gaps, scan.frames_read);
+                }
+            }
+            diagnostics.extend(errors);
+            return (None, diagnostics);
+        }
+    };
+
+    let up = skeleton.up.index();
+    let mut positions: Vec<Option<DVec3>> = vec![None; skeleton.joints.len()];
+    let mut failures: Vec<(ir::JointId, Failure)> = Vec::new();
+    for &id in &skeleton.eval_order {
+        let Some(rule) = rules.get(id.index()) else {
+            continue;
+        };
+        let evaluator = Evaluator {
+            cells: &picked.cells,
+            joints: &positions,
+            up,
+        };
+        match evaluator.point(rule) {
+            Ok(p) => {
+                if let Some(slot) = positions.get_mut(id.index()) {
+                    *slot = Some(p);
+                }
+            }
+            Err(Failure::Upstream) => {}
+            Err(failure) => failures.push((id, failure)),
+        }
+    }
+    if !failures.is_empty() {
+        // The nearest frames where the missing markers are present.
+        let missing_slots: Vec<usize> = failures
+            .iter()
+            .filter_map(|(_, f)| match f {
+                Failure::Missing(uses) => Some(uses.iter().filter_map(|u| u.slot)),
+                _ => None,
+            })
+            .flatten()
+            .collect();
+        if matches!(picked.pose, Pose::Frame { .. }) && !missing_slots.is_empty() {
+            if let Err(d) = scan.find_after(&mut picked, &missing_slots, sources) {
+                diagnostics.push(d);
+            }
+        }
+        for (id, failure) in failures {
+            diagnostics.push(failure_diagnostic(skeleton, id, failure, &picked, &header));
+        }
+        return (None, diagnostics);
+    }
+
+    let space = SceneSpace {
+        capture_unit: header.units,
+        scene_unit: options.scene_unit,
+        capture_up: skeleton.up,
+        maya_up: options.maya_up,
+    };
+    let mut joints = Vec::with_capacity(skeleton.joints.len());
+    let mut lints = Vec::new();
+    for (index, joint) in skeleton.joints.iter().enumerate() {
+        let Some(position) = positions.get(index).copied().flatten() else {
+            continue;
+        };
+        let scene = space.to_scene(position);
+        if !scene.is_finite() {
+            diagnostics.push(
+                Diagnostic::new(
+                    &codes::NON_FINITE_RESULT,
+                    format!(
+                        "joint `{}` evaluates to a position that is not a finite number in {}",
+                        joint.name,
+                        picked.pose.describe()
+                    ),
+                )
+                .with_primary(joint.rule.span(), "this rule gives NaN or infinity")
+                .with_help("check the capture's values for the markers of this rule in that frame"),
+            );
+            continue;
+        }
+        if let Some(parent) = joint.parent {
+            let parent_position = positions.get(parent.index()).copied().flatten();
+            if parent_position
+                .is_some_and(|pp| pp.distance(position) <= f64::EPSILON * pp.length().max(1.0))
+            {
+                let parent_joint = skeleton.joint(parent);
+                lints.push(
+                    Diagnostic::new(
+                        &codes::ZERO_LENGTH_BONE,
+                        format!(
+                            "joint `{}` sits exactly on its parent `{}` in {}",
+                            joint.name,
+                            parent_joint.name,
+                            picked.pose.describe()
+                        ),
+                    )
+                    .with_primary(joint.name_span, "at the same position as its parent")
+                    .with_secondary(parent_joint.name_span, "the parent")
+                    .with_note(
+                        "a bone of length zero has no direction, so Maya cannot orient the joint",
+                    )
+                    .with_help("change one of the two rules, or `allow zero_length_bone`"),
+                );
+            }
+        }
+        joints.push(PosedJoint {
+            name: joint.name.clone(),
+            parent: joint.parent.map(|p| p.index()),
+            position: scene,
+            docs: joint.docs.clone(),
+            rule: crate::emit::rule::rule_text(&joint.rule, skeleton),
+        });
+    }
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return (None, diagnostics);
+    }
+
+    lints.extend(gap_lints(
+        &needed,
+        &scan.gaps,
+        scan.frames_read,
+        &header,
+        file,
+    ));
+    lints.extend(origin_lints(&rules, &needed, &picked));
+    lints.retain(|d| {
+        d.code
+            .lint
+            .is_none_or(|l| !skeleton.allowed_lints.iter().any(|a| a == l.name))
+    });
+    diagnostics.extend(lints);
+    if let Some(finish) = scan.finish.take() {
+        diagnostics.extend(finish);
+    }
+
+    let posed = PosedSkeleton {
+        name: skeleton.name.clone(),
+        skeleton_file: sources.name(skeleton.name_span.file).to_string(),
+        capture_file: header.file_name.clone(),
+        file_docs: Vec::new(),
+        docs: skeleton.docs.clone(),
+        joints,
+        pose: picked.pose,
+        space,
+    };
+    (Some(posed), diagnostics)
+}
+
+fn marker_list(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    match quoted.as_slice() {
+        [] => String::new(),
+        [one] => format!("marker {one}"),
+        [rest @ .., last] => format!("markers {} and {last}", rest.join(", ")),
+    }
+}
+
+fn failure_diagnostic(
+    skeleton: &ir::Skeleton,
+    id: ir::JointId,
+    failure: Failure,
+    picked: &pose::Picked,
+    header: &TrcHeader,
+) -> Diagnostic {
+    let joint = skeleton.joint(id);
+    let pose = picked.pose.describe();
+    match failure {
+        Failure::Missing(uses) => {
+            let mut names: Vec<&str> = Vec::new();
+            for u in &uses {
+                if !names.contains(&u.name.as_str()) {
+                    names.push(&u.name);
+                }
+            }
+            let where_missing = match picked.pose {
+                Pose::Frame { .. } => format!("missing in {pose}"),
+                Pose::Mean { first, last, .. } => {
+                    format!("missing in every frame of {first}..{last}")
+                }
+            };
+            let verb = if names.len() == 1 { "is" } else { "are" };
+            let mut d = Diagnostic::new(
+                &codes::MARKER_MISSING_IN_FRAME,
+                format!(
+                    "joint `{}` needs {}, which {verb} {where_missing}",
+                    joint.name,
+                    marker_list(&names)
+                ),
+            );
+            for (i, u) in uses.iter().enumerate() {
+                d = if i == 0 {
+                    d.with_primary(u.span, where_missing.clone())
+                } else {
+                    d.with_secondary(u.span, where_missing.clone())
+                };
+            }
+            let mut seen: Vec<&str> = Vec::new();
+            for u in &uses {
+                if seen.contains(&u.name.as_str()) {
+                    continue;
+                }
+                seen.push(&u.name);
+                let Some(slot) = u.slot else {
+                    d = d.with_note(format!(
+                        "`{}` is not in the capture `{}`",
+                        u.name, header.file_name
+                    ));
+                    continue;
+                };
+                if let Pose::Frame { .. } = picked.pose {
+                    let before = picked.before.get(slot).copied().flatten();
+                    let after = picked.after.get(slot).copied().flatten();
+                    let note = match (before, after) {
+                        (Some(b), Some(a)) => format!(
+                            "`{}` is present in frame {b} (the nearest before) and frame {a} (the nearest after)",
+                            u.name
+                        ),
+                        (Some(b), None) => format!(
+                            "`{}` is present last in frame {b}, and in no frame after",
+                            u.name
+                        ),
+                        (None, Some(a)) => format!(
+                            "`{}` is present first in frame {a}, and in no frame before",
+                            u.name
+                        ),
+                        (None, None) => format!("`{}` is present in no frame of the capture", u.name),
+                    };
+                    d = d.with_note(note);
+                }
+            }
+            d.with_help("choose a frame where the markers are present (`--frame N`), add an `else` fallback, or pose from `--mean A..B`")
+        }
+        Failure::Degenerate { span, a, b } => {
+            let up = skeleton.up.letter();
+            let unit = header.units.suffix();
+            Diagnostic::new(
+                &codes::DEGENERATE_COLLINEAR,
+                format!(
+                    "the `collinear` rule of joint `{}` is degenerate in {pose}",
+                    joint.name
+                ),
+            )
+            .with_primary(span, format!("its two points are at the same height ({up} = {}{unit})", a[skeleton.up.index()]))
+            .with_note(format!(
+                "the line runs from ({}, {}, {}) to ({}, {}, {}) {unit}, level along `{up}`: no single point of it has the height asked for",
+                a.x, a.y, a.z, b.x, b.y, b.z
+            ))
+            .with_help("base `collinear` on points at different heights, or choose another frame")
+        }
+        Failure::Upstream => Diagnostic::new(
+            &codes::NON_FINITE_RESULT,
+            format!("joint `{}` could not be evaluated", joint.name),
+        )
+        .with_primary(joint.rule.span(), "this rule"),
+    }
+}
+
+fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[pose::Gaps], frames_read: u64) {
+    let mut worst: Vec<(u64, &str)> = needed
+        .markers
+        .iter()
+        .zip(gaps)
+        .filter(|(_, g)| g.frames > g.at_origin)
+        .map(|((name, _, _), g)| (g.frames - g.at_origin, *name))
+        .collect();
+    worst.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(b.1)));
+    for (frames, name) in worst.into_iter().take(3) {
+        d.notes.push(format!(
+            "`{name}` is missing in {frames} of the {frames_read} frames"
+        ));
+    }
+}
+
+fn gap_lints(
+    needed: &Needed,
+    gaps: &[pose::Gaps],
+    frames_read: u64,
+    header: &TrcHeader,
+    file: &str,
+) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for ((name, column, span), g) in needed.markers.iter().zip(gaps) {
+        if g.frames == 0 {
+            continue;
+        }
+        let range = if g.first == g.last {
+            format!("frame {}", g.first)
+        } else {
+            format!("frames {} to {}", g.first, g.last)
+        };
+        let mut d = Diagnostic::new(
+            &codes::MARKER_GAP,
+            format!(
+                "marker `{name}` has gaps in {} of the {frames_read} frames of `{file}` read",
+                g.frames
+            ),
+        )
+        .with_primary(*span, format!("missing in {} frames", g.frames));
+        if let Some(m) = header.markers.get(*column) {
+            d = d.with_secondary(m.span, "this marker of the capture");
+        }
+        d = d.with_note(format!("the gaps lie between {range}"));
+        if g.at_origin > 0 {
+            d = d.with_note(format!(
+                "{} of them are written as (0, 0, 0), which skelc reads as a gap",
+                g.at_origin
+            ));
+        }
+        out.push(d.with_help("fill the gaps in the capture, or add an `else` fallback"));
+    }
+    out
+}
+
+fn origin_lints(rules: &[Rule], needed: &Needed, picked: &pose::Picked) -> Vec<Diagnostic> {
+    let Pose::Frame { .. } = picked.pose else {
+        // The mean skips cells at the origin (see `--mean`).
+        return Vec::new();
+    };
+    let mut reported: Vec<usize> = Vec::new();
+    let mut out = Vec::new();
+    for rule in rules {
+        rules::used_slots(rule, &picked.cells, &mut |slot, span| {
+            if reported.contains(&slot)
+                || picked.cells.get(slot).copied().flatten() != Some(DVec3::ZERO)
+            {
+                return;
+            }
+            reported.push(slot);
+            let name = needed.markers.get(slot).map_or("?", |m| m.0);
+            out.push(
+                Diagnostic::new(
+                    &codes::MARKER_AT_ORIGIN,
+                    format!(
+                        "marker `{name}` is exactly at (0, 0, 0) in {}",
+                        picked.pose.describe()
+                    ),
+                )
+                .with_primary(span, "used here at the origin")
+                .with_note("many capture tools write a gap as 0, 0, 0")
+                .with_help("choose another frame, or mark the gap as empty cells in the capture"),
+            );
+        });
+    }
+    out
+}

@@ -1,0 +1,360 @@
+//! Choosing the pose: one streaming pass over the capture that keeps only
+//! what the choice needs (one frame's cells, or running sums for
+//! `--mean`), whatever the number of frames.
+
+use std::io::BufRead;
+
+use glam::DVec3;
+
+use super::rules::{usable, Rule, Usable};
+use super::{Chosen, Pose, PoseChoice};
+use crate::capture::{Frame, TrcReader};
+use crate::diagnostics::{codes, Diagnostic};
+use crate::source::{SourceMap, Span};
+
+/// Gaps of one needed marker in the frames read: cells that are empty,
+/// NaN or exactly (0, 0, 0), which several writers use for gaps.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Gaps {
+    pub frames: u64,
+    /// Of those, how many are written as (0, 0, 0).
+    pub at_origin: u64,
+    pub first: i64,
+    pub last: i64,
+}
+
+/// The streaming pass and what it learned about the frames read.
+pub struct Scan<R: BufRead> {
+    reader: Option<TrcReader<R>>,
+    frame: Frame,
+    /// The capture column of each needed marker (by slot).
+    columns: Vec<usize>,
+    /// The current row's cells, by slot.
+    pub cells: Vec<Option<DVec3>>,
+    pub frames_read: u64,
+    pub first: Option<(i64, f64)>,
+    pub last: Option<(i64, f64)>,
+    pub gaps: Vec<Gaps>,
+    /// Per slot, the last frame before the current row where the marker
+    /// is present.
+    last_present: Vec<Option<i64>>,
+    /// The diagnostics of [`TrcReader::finish`] once the end is reached.
+    pub finish: Option<Vec<Diagnostic>>,
+}
+
+/// The chosen pose: cells by slot, and where the missing ones are present.
+pub struct Picked {
+    pub pose: Pose,
+    pub cells: Vec<Option<DVec3>>,
+    /// Per slot: the nearest frames before and after where the marker is
+    /// present (for `--frame`, `--time` and the default).
+    pub before: Vec<Option<i64>>,
+    pub after: Vec<Option<i64>>,
+}
+
+impl<R: BufRead> Scan<R> {
+    pub fn new(reader: TrcReader<R>, columns: Vec<usize>) -> Scan<R> {
+        let n = columns.len();
+        Scan {
+            reader: Some(reader),
+            frame: Frame::default(),
+            columns,
+            cells: vec![None; n],
+            frames_read: 0,
+            first: None,
+            last: None,
+            gaps: vec![Gaps::default(); n],
+            last_present: vec![None; n],
+            finish: None,
+        }
+    }
+
+    /// Reads the next row. `Ok(false)` at the end of the data.
+    pub fn next(&mut self, sources: &mut SourceMap) -> Result<bool, Diagnostic> {
+        if self.frames_read > 0 {
+            for (slot, cell) in self.cells.iter().enumerate() {
+                if cell.is_some() {
+                    if let Some(p) = self.last_present.get_mut(slot) {
+                        *p = Some(self.frame.number);
+                    }
+                }
+            }
+        }
+        let Some(reader) = self.reader.as_mut() else {
+            return Ok(false);
+        };
+        if !reader.next_frame(&mut self.frame, sources)? {
+            if let Some(reader) = self.reader.take() {
+                self.finish = Some(reader.finish(sources));
+            }
+            return Ok(false);
+        }
+        self.frames_read += 1;
+        let here = (self.frame.number, self.frame.time);
+        self.first.get_or_insert(here);
+        self.last = Some(here);
+        for (slot, &column) in self.columns.iter().enumerate() {
+            let cell = self.frame.positions.get(column).copied().flatten();
+            let cell = cell.filter(|p| p.is_finite());
+            if let Some(c) = self.cells.get_mut(slot) {
+                *c = cell;
+            }
+            let at_origin = cell == Some(DVec3::ZERO);
+            if cell.is_none() || at_origin {
+                if let Some(g) = self.gaps.get_mut(slot) {
+                    if g.frames == 0 {
+                        g.first = here.0;
+                    }
+                    g.frames += 1;
+                    g.at_origin += u64::from(at_origin);
+                    g.last = here.0;
+                }
+            }
+        }
+        Ok(true)
+    }
+
+    pub fn number(&self) -> i64 {
+        self.frame.number
+    }
+
+    pub fn time(&self) -> f64 {
+        self.frame.time
+    }
+
+    fn pick(&self, chosen: Chosen) -> Picked {
+        Picked {
+            pose: Pose::Frame {
+                number: self.frame.number,
+                time: self.frame.time,
+                chosen,
+            },
+            cells: self.cells.clone(),
+            before: self.last_present.clone(),
+            after: vec![None; self.cells.len()],
+        }
+    }
+
+    /// Fills in `picked.after` for the current row (read after the pick).
+    fn note_after(&self, picked: &mut Picked) {
+        for (slot, cell) in self.cells.iter().enumerate() {
+            if let (Some(_), Some(a @ None)) = (cell, picked.after.get_mut(slot)) {
+                *a = Some(self.frame.number);
+            }
+        }
+    }
+
+    /// Reads on until every slot of `wanted` has been present after the
+    /// pick, or the capture ends: for "the nearest frames where it is
+    /// present" in errors only.
+    pub fn find_after(
+        &mut self,
+        picked: &mut Picked,
+        wanted: &[usize],
+        sources: &mut SourceMap,
+    ) -> Result<(), Diagnostic> {
+        let pending = |p: &Picked| {
+            wanted
+                .iter()
+                .any(|&s| p.after.get(s).is_some_and(|a| a.is_none()))
+        };
+        while pending(picked) && self.next(sources)? {
+            self.note_after(picked);
+        }
+        Ok(())
+    }
+
+    /// Reads the rest of the capture (for the range named in errors).
+    fn drain(&mut self, sources: &mut SourceMap) -> Result<(), Diagnostic> {
+        while self.next(sources)? {}
+        Ok(())
+    }
+
+    /// The frames and times the capture holds, in words, once known.
+    pub fn range_note(&self, file: &str) -> String {
+        match (self.first, self.last) {
+            (Some((f, ft)), Some((l, lt))) => format!(
+                "`{file}` holds frames {f} to {l} (times {ft} s to {lt} s, {} rows)",
+                self.frames_read
+            ),
+            _ => format!("`{file}` holds no frames"),
+        }
+    }
+}
+
+/// Runs the pass for `choice`. `Err` carries the diagnostics that end
+/// the evaluation (out of range, no complete frame, unreadable rows).
+pub fn choose<R: BufRead>(
+    scan: &mut Scan<R>,
+    choice: &PoseChoice,
+    rules: &[Rule],
+    data_rate: f64,
+    file: &str,
+    skeleton_span: Span,
+    sources: &mut SourceMap,
+) -> Result<Picked, Vec<Diagnostic>> {
+    let one = |d: Diagnostic| vec![d];
+    match *choice {
+        PoseChoice::Frame(n) => {
+            while scan.next(sources).map_err(one)? {
+                if scan.number() == n {
+                    return Ok(scan.pick(Chosen::Requested));
+                }
+            }
+            Err(vec![Diagnostic::new(
+                &codes::FRAME_OUT_OF_RANGE,
+                format!("frame {n} is not in the capture `{file}`"),
+            )
+            .with_note(scan.range_note(file))
+            .with_help(
+                "pass a Frame# as written in the capture's first column to `--frame`",
+            )])
+        }
+        PoseChoice::Time(t) => {
+            let mut best: Option<(f64, Picked)> = None;
+            let mut stopped_early = false;
+            while scan.next(sources).map_err(one)? {
+                let distance = (scan.time() - t).abs();
+                if best.as_ref().is_none_or(|(d, _)| distance < *d) {
+                    best = Some((distance, scan.pick(Chosen::NearestTo(t))));
+                } else {
+                    if let Some((_, picked)) = best.as_mut() {
+                        scan.note_after(picked);
+                    }
+                    // Times grow down the file, so once past `t` and moving
+                    // away, the nearest row is behind us.
+                    if scan.time() > t {
+                        stopped_early = true;
+                        break;
+                    }
+                }
+            }
+            let half_period = if data_rate > 0.0 {
+                0.5 / data_rate
+            } else {
+                0.0
+            };
+            let inside = match (scan.first, scan.last) {
+                (Some((_, first)), Some((_, last))) => {
+                    t >= first - half_period && (stopped_early || t <= last + half_period)
+                }
+                _ => false,
+            };
+            match best {
+                Some((_, picked)) if inside => Ok(picked),
+                _ => {
+                    scan.drain(sources).map_err(one)?;
+                    Err(vec![Diagnostic::new(
+                        &codes::FRAME_OUT_OF_RANGE,
+                        format!("time {t} s is outside the capture `{file}`"),
+                    )
+                    .with_note(scan.range_note(file))
+                    .with_help("pass a time within that range to `--time`")])
+                }
+            }
+        }
+        PoseChoice::Mean { first, last } => mean(scan, first, last, file, sources),
+        PoseChoice::FirstComplete => {
+            let mut present_only: Option<Picked> = None;
+            while scan.next(sources).map_err(one)? {
+                let worst = rules
+                    .iter()
+                    .map(|r| usable(r, &scan.cells))
+                    .min()
+                    .unwrap_or(Usable::Clean);
+                match worst {
+                    Usable::Clean => return Ok(scan.pick(Chosen::FirstComplete)),
+                    Usable::AtOrigin if present_only.is_none() => {
+                        present_only = Some(scan.pick(Chosen::FirstPresent));
+                    }
+                    _ => {}
+                }
+            }
+            present_only.ok_or_else(|| vec![no_complete_frame(scan, file, skeleton_span)])
+        }
+    }
+}
+
+fn mean<R: BufRead>(
+    scan: &mut Scan<R>,
+    first: i64,
+    last: i64,
+    file: &str,
+    sources: &mut SourceMap,
+) -> Result<Picked, Vec<Diagnostic>> {
+    let one = |d: Diagnostic| vec![d];
+    let out_of_range = |scan: &Scan<R>, what: String| {
+        vec![Diagnostic::new(&codes::FRAME_OUT_OF_RANGE, what)
+            .with_note(scan.range_note(file))
+            .with_help("pass `--mean A..B` with A and B Frame#s of the capture, A not after B")]
+    };
+    if first > last {
+        return Err(out_of_range(
+            scan,
+            format!("the frame range {first}..{last} is empty: it starts after it ends"),
+        ));
+    }
+    let n = scan.cells.len();
+    let mut sums = vec![DVec3::ZERO; n];
+    let mut counts = vec![0u64; n];
+    let mut frames = 0u64;
+    while scan.next(sources).map_err(one)? {
+        let number = scan.number();
+        if number > last {
+            break;
+        }
+        if number < first {
+            continue;
+        }
+        frames += 1;
+        for (slot, cell) in scan.cells.iter().enumerate() {
+            // Cells at exactly (0, 0, 0) are gaps written as zeros; averaging
+            // them in would pull the marker towards the origin.
+            if let Some(p) = cell.filter(|p| *p != DVec3::ZERO) {
+                if let (Some(s), Some(c)) = (sums.get_mut(slot), counts.get_mut(slot)) {
+                    *s += p;
+                    *c += 1;
+                }
+            }
+        }
+    }
+    let starts_inside = scan.first.is_some_and(|(f, _)| f <= first);
+    let ends_inside = scan.finish.is_none() || scan.last.is_some_and(|(l, _)| l >= last);
+    if !starts_inside || !ends_inside || frames == 0 {
+        if scan.finish.is_none() {
+            scan.drain(sources).map_err(one)?;
+        }
+        return Err(out_of_range(
+            scan,
+            format!("the frame range {first}..{last} is not within the capture `{file}`"),
+        ));
+    }
+    let cells = sums
+        .iter()
+        .zip(&counts)
+        .map(|(s, &c)| (c > 0).then(|| *s / c as f64))
+        .collect();
+    Ok(Picked {
+        pose: Pose::Mean {
+            first,
+            last,
+            frames,
+        },
+        cells,
+        before: vec![None; n],
+        after: vec![None; n],
+    })
+}
+
+fn no_complete_frame<R: BufRead>(scan: &Scan<R>, file: &str, skeleton_span: Span) -> Diagnostic {
+    Diagnostic::new(
+        &codes::NO_COMPLETE_FRAME,
+        format!("no frame of `{file}` has every marker the skeleton needs"),
+    )
+    .with_primary(
+        skeleton_span,
+        "this skeleton needs markers that no single frame has",
+    )
+    .with_note(scan.range_note(file))
+    .with_help("add `else` fallbacks for the markers with gaps, or pose from `--mean A..B`")
+}

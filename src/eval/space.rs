@@ -1,0 +1,166 @@
+//! Units and axes: from the capture's unit and vertical axis to Maya's
+//! scene unit and up axis.
+
+use glam::DVec3;
+
+use crate::syntax::ast::{Axis, Unit};
+
+/// Maya's up axis (Preferences > Settings > World Coordinate System).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MayaUp {
+    Y,
+    Z,
+}
+
+impl MayaUp {
+    pub fn letter(self) -> &'static str {
+        match self {
+            MayaUp::Y => "y",
+            MayaUp::Z => "z",
+        }
+    }
+
+    fn axis(self) -> Axis {
+        match self {
+            MayaUp::Y => Axis::Y,
+            MayaUp::Z => Axis::Z,
+        }
+    }
+}
+
+/// How capture coordinates become Maya scene coordinates: a scale (units)
+/// and a proper rotation (axes) that takes the skeleton's `up` axis onto
+/// Maya's up axis. A rotation, never a swap of two axes, so that left and
+/// right stay where they are (a swap would mirror the character).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneSpace {
+    pub capture_unit: Unit,
+    pub scene_unit: Unit,
+    pub capture_up: Axis,
+    pub maya_up: MayaUp,
+}
+
+impl SceneSpace {
+    /// Scene units per capture unit.
+    pub fn scale(&self) -> f64 {
+        self.capture_unit.in_mm() / self.scene_unit.in_mm()
+    }
+
+    /// Maps a point in capture units and axes to scene units and axes.
+    pub fn to_scene(&self, p: DVec3) -> DVec3 {
+        let [x, y, z] = self.rotation().map(|(sign, from)| sign * p[from]);
+        DVec3::new(x, y, z) * self.scale()
+    }
+
+    /// For each Maya axis (X, Y, Z): the sign and the capture axis it takes.
+    pub fn rotation(&self) -> [(f64, usize); 3] {
+        match (self.capture_up, self.maya_up.axis()) {
+            // Same up axis: nothing to turn.
+            (from, to) if from == to => [(1.0, 0), (1.0, 1), (1.0, 2)],
+            // Z-up capture (Vicon's lab frame) into Y-up Maya: -90 degrees
+            // about X, so the capture's Y (forward or left) becomes -Z.
+            (Axis::Z, Axis::Y) => [(1.0, 0), (1.0, 2), (-1.0, 1)],
+            // The inverse: Y-up capture into Z-up Maya, +90 degrees about X.
+            (Axis::Y, Axis::Z) => [(1.0, 0), (-1.0, 2), (1.0, 1)],
+            // X-up capture into Y-up Maya: +90 degrees about Z.
+            (Axis::X, Axis::Y) => [(-1.0, 1), (1.0, 0), (1.0, 2)],
+            // X-up capture into Z-up Maya: -90 degrees about Y.
+            (Axis::X, Axis::Z) => [(-1.0, 2), (1.0, 1), (1.0, 0)],
+            // Maya's up is Y or Z, so no other pair occurs; keep the
+            // identity rather than fail.
+            _ => [(1.0, 0), (1.0, 1), (1.0, 2)],
+        }
+    }
+
+    /// The mapping in words, for the MEL header:
+    /// `Maya (X, Y, Z) = capture (x, z, -y)`.
+    pub fn describe_rotation(&self) -> String {
+        let parts: Vec<String> = self
+            .rotation()
+            .iter()
+            .map(|&(sign, from)| {
+                let letter = ["x", "y", "z"].get(from).copied().unwrap_or("?");
+                if sign < 0.0 {
+                    format!("-{letter}")
+                } else {
+                    letter.to_string()
+                }
+            })
+            .collect();
+        format!("Maya (X, Y, Z) = capture ({})", parts.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn space(capture_up: Axis, maya_up: MayaUp) -> SceneSpace {
+        SceneSpace {
+            capture_unit: Unit::Mm,
+            scene_unit: Unit::Mm,
+            capture_up,
+            maya_up,
+        }
+    }
+
+    /// Every mapping is a proper rotation (determinant +1) that puts the
+    /// capture's up axis on Maya's up axis.
+    #[test]
+    fn every_mapping_is_a_rotation_onto_maya_up() {
+        for capture_up in [Axis::X, Axis::Y, Axis::Z] {
+            for maya_up in [MayaUp::Y, MayaUp::Z] {
+                let s = space(capture_up, maya_up);
+                let cols = [DVec3::X, DVec3::Y, DVec3::Z].map(|v| s.to_scene(v));
+                let det = cols[0].dot(cols[1].cross(cols[2]));
+                assert_eq!(det, 1.0, "{capture_up:?} -> {maya_up:?}");
+                let mut up = DVec3::ZERO;
+                up[capture_up.index()] = 1.0;
+                let mut expected = DVec3::ZERO;
+                expected[maya_up.axis().index()] = 1.0;
+                assert_eq!(s.to_scene(up), expected, "{capture_up:?} -> {maya_up:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn z_up_capture_in_y_up_maya() {
+        let s = space(Axis::Z, MayaUp::Y);
+        assert_eq!(
+            s.to_scene(DVec3::new(1.0, 2.0, 3.0)),
+            DVec3::new(1.0, 3.0, -2.0)
+        );
+        assert_eq!(s.describe_rotation(), "Maya (X, Y, Z) = capture (x, z, -y)");
+    }
+
+    #[test]
+    fn y_up_capture_in_z_up_maya() {
+        let s = space(Axis::Y, MayaUp::Z);
+        assert_eq!(
+            s.to_scene(DVec3::new(1.0, 2.0, 3.0)),
+            DVec3::new(1.0, -3.0, 2.0)
+        );
+    }
+
+    #[test]
+    fn units_scale() {
+        let mut s = space(Axis::Y, MayaUp::Y);
+        s.capture_unit = Unit::M;
+        s.scene_unit = Unit::Cm;
+        assert_eq!(
+            s.to_scene(DVec3::new(1.0, 0.5, -2.0)),
+            DVec3::new(100.0, 50.0, -200.0)
+        );
+        s.capture_unit = Unit::Mm;
+        s.scene_unit = Unit::M;
+        assert_eq!(
+            s.to_scene(DVec3::new(1000.0, 0.0, 0.0)),
+            DVec3::new(1.0, 0.0, 0.0)
+        );
+        s.scene_unit = Unit::Cm;
+        assert_eq!(
+            s.to_scene(DVec3::new(15.0, 0.0, 0.0)),
+            DVec3::new(1.5, 0.0, 0.0)
+        );
+    }
+}
