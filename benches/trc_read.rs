@@ -1,0 +1,254 @@
+//! TRC reading throughput against the limit of the machine.
+//!
+//! Generates a capture of 100,000 frames x 60 markers (about 190 MB) in
+//! the target directory (deterministically, once), then, in the same run
+//! and best of 3 each:
+//! - the reader end to end (`TrcReader::open`, `next_frame` over every
+//!   row, `finish`);
+//! - the limit: a minimal loop that only splits lines and cells and parses
+//!   every float with `fast-float2` (and the same loop with `str::parse`,
+//!   to show which parser is faster);
+//! - the peak memory of `skelc markers` on the file (a child process, its
+//!   max RSS from `getrusage(RUSAGE_CHILDREN)`), and on a capture ten times
+//!   shorter, to show it does not grow with the number of frames;
+//! - pandas' `read_csv` on the same file, when `python3 -c 'import pandas'`
+//!   works.
+//!
+//! Run: `cargo bench --bench trc_read`.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+use skelc::capture::{Frame, TrcReader};
+use skelc::source::SourceMap;
+
+const MARKERS: usize = 60;
+const FRAMES: usize = 100_000;
+const READ_BUFFER_BYTES: usize = 256 * 1024;
+
+/// A deterministic generator (64-bit LCG): the file is the same on every
+/// machine and run.
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn generate(path: &Path, frames: usize) -> std::io::Result<()> {
+    if path.exists() {
+        return Ok(());
+    }
+    let partial = path.with_extension("partial");
+    let mut out = BufWriter::with_capacity(1 << 20, File::create(&partial)?);
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("bench.trc");
+    writeln!(out, "PathFileType\t4\t(X/Y/Z)\t{name}")?;
+    writeln!(out, "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames")?;
+    writeln!(
+        out,
+        "120.00\t120.00\t{frames}\t{MARKERS}\tmm\t120.00\t1\t{frames}"
+    )?;
+    write!(out, "Frame#\tTime")?;
+    for m in 0..MARKERS {
+        write!(out, "\tM{m:02}\t\t")?;
+    }
+    writeln!(out)?;
+    write!(out, "\t")?;
+    for m in 1..=MARKERS {
+        write!(out, "\tX{m}\tY{m}\tZ{m}")?;
+    }
+    writeln!(out, "\n")?;
+    let mut random = Lcg(0x5EED);
+    for frame in 0..frames {
+        write!(out, "{}\t{:.6}", frame + 1, frame as f64 / 120.0)?;
+        for _ in 0..MARKERS * 3 {
+            let value = (random.next() - 0.5) * 3000.0;
+            write!(out, "\t{value:.5}")?;
+        }
+        writeln!(out)?;
+    }
+    out.flush()?;
+    drop(out);
+    std::fs::rename(partial, path)
+}
+
+/// The reader end to end; returns a checksum so nothing is optimised away.
+fn read_with_reader(path: &Path) -> f64 {
+    let input = BufReader::with_capacity(READ_BUFFER_BYTES, File::open(path).expect("bench file"));
+    let mut sources = SourceMap::new();
+    let (mut reader, _) = TrcReader::open("bench.trc", input, &mut sources).expect("bench header");
+    let mut frame = Frame::default();
+    let mut sum = 0.0;
+    while reader
+        .next_frame(&mut frame, &mut sources)
+        .expect("bench row")
+    {
+        if let Some(Some(p)) = frame.positions.first() {
+            sum += p.x;
+        }
+        sum += frame.time;
+    }
+    let diagnostics = reader.finish(&mut sources);
+    assert!(
+        diagnostics.is_empty(),
+        "the bench capture must read cleanly"
+    );
+    sum
+}
+
+/// The limit: split lines and cells, parse every float, nothing else.
+fn read_minimal(path: &Path, parse: fn(&[u8]) -> f64) -> f64 {
+    let mut input =
+        BufReader::with_capacity(READ_BUFFER_BYTES, File::open(path).expect("bench file"));
+    let mut line = Vec::new();
+    let mut sum = 0.0;
+    let mut index = 0;
+    loop {
+        line.clear();
+        if input.read_until(b'\n', &mut line).expect("read") == 0 {
+            break;
+        }
+        index += 1;
+        if index <= 6 {
+            continue;
+        }
+        if line.last() == Some(&b'\n') {
+            line.pop();
+        }
+        for cell in line.split(|&b| b == b'\t') {
+            sum += parse(cell);
+        }
+    }
+    sum
+}
+
+fn parse_fast(cell: &[u8]) -> f64 {
+    fast_float2::parse(cell).unwrap_or(0.0)
+}
+
+fn parse_std(cell: &[u8]) -> f64 {
+    std::str::from_utf8(cell)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.0)
+}
+
+/// Best of three wall-clock runs, in seconds.
+fn best_of_3(mut run: impl FnMut() -> f64) -> f64 {
+    let mut best = f64::INFINITY;
+    let mut check = 0.0;
+    for _ in 0..3 {
+        let start = Instant::now();
+        check += run();
+        best = best.min(start.elapsed().as_secs_f64());
+    }
+    std::hint::black_box(check);
+    best
+}
+
+/// Runs `skelc markers FILE --format json` and returns (seconds, peak RSS
+/// in MB) of that child alone: RUSAGE_CHILDREN is the maximum over the
+/// children waited for so far, so this is called before any other child.
+fn skelc_markers(path: &Path) -> (f64, f64) {
+    let start = Instant::now();
+    let status = Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .arg("markers")
+        .arg(path)
+        .args(["--format", "json"])
+        .stdout(Stdio::null())
+        .status()
+        .expect("run skelc");
+    let seconds = start.elapsed().as_secs_f64();
+    assert!(
+        status.success(),
+        "skelc markers failed on the bench capture"
+    );
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: getrusage only writes into the struct we pass.
+    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) };
+    (seconds, usage.ru_maxrss as f64 / 1024.0)
+}
+
+fn pandas_seconds(path: &Path) -> Option<f64> {
+    let has_pandas = Command::new("python3")
+        .args(["-c", "import pandas"])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !has_pandas {
+        return None;
+    }
+    let script = "import sys, time, pandas as pd\n\
+        best = float('inf')\n\
+        for _ in range(3):\n\
+        \x20   t = time.perf_counter()\n\
+        \x20   pd.read_csv(sys.argv[1], sep='\\t', skiprows=6, header=None, engine='c')\n\
+        \x20   best = min(best, time.perf_counter() - t)\n\
+        print(best)\n";
+    let output = Command::new("python3")
+        .args(["-c", script])
+        .arg(path)
+        .output()
+        .ok()?;
+    String::from_utf8_lossy(&output.stdout).trim().parse().ok()
+}
+
+fn main() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let big = dir.join(format!("trc_bench_{FRAMES}x{MARKERS}.trc"));
+    let small = dir.join(format!("trc_bench_{}x{MARKERS}.trc", FRAMES / 10));
+    generate(&big, FRAMES).expect("generate the bench capture");
+    generate(&small, FRAMES / 10).expect("generate the short bench capture");
+    let megabytes = std::fs::metadata(&big).expect("bench file").len() as f64 / 1e6;
+    println!(
+        "capture: {} ({megabytes:.1} MB, {FRAMES} frames x {MARKERS} markers)",
+        big.display()
+    );
+
+    // Warm the page cache so every contender reads from memory.
+    read_minimal(&big, parse_fast);
+
+    let (_, peak_small) = skelc_markers(&small);
+    let (cli_seconds, peak_big) = skelc_markers(&big);
+    let reader = best_of_3(|| read_with_reader(&big));
+    let limit = best_of_3(|| read_minimal(&big, parse_fast));
+    let limit_std = best_of_3(|| read_minimal(&big, parse_std));
+
+    let rate = |seconds: f64| megabytes / seconds;
+    println!(
+        "reader (TrcReader, end to end): {:>7.1} MB/s  ({reader:.3} s)",
+        rate(reader)
+    );
+    println!(
+        "limit (split + fast-float2):    {:>7.1} MB/s  ({limit:.3} s)",
+        rate(limit)
+    );
+    println!(
+        "limit with str::parse:          {:>7.1} MB/s  ({limit_std:.3} s)",
+        rate(limit_std)
+    );
+    println!("ratio reader / limit:           {:>7.2}", limit / reader);
+    println!(
+        "skelc markers (process):        {:>7.1} MB/s  ({cli_seconds:.3} s)",
+        rate(cli_seconds)
+    );
+    println!("peak RSS of skelc markers:      {peak_big:>7.1} MB on {FRAMES} frames, {peak_small:.1} MB on {} frames", FRAMES / 10);
+    match pandas_seconds(&big) {
+        Some(seconds) => println!(
+            "pandas read_csv (C engine):     {:>7.1} MB/s  ({seconds:.3} s)",
+            rate(seconds)
+        ),
+        None => println!("pandas read_csv: unavailable (python3 -c 'import pandas' failed)"),
+    }
+}
