@@ -100,6 +100,9 @@ pub struct Frame {
 #[derive(Debug, Default)]
 struct RowHistory {
     rows: u64,
+    /// Rows that were reported as errors (they still count as rows of the
+    /// file when comparing with `NumFrames`).
+    failed_rows: u64,
     first_number: Option<i64>,
     last_number: i64,
     last_time: f64,
@@ -258,6 +261,7 @@ impl<R: BufRead> TrcReader<R> {
             let markers = self.header.markers.len();
             frame.line = line_index + 1;
             if let Err(problem) = row::parse_row(&self.line, markers, frame) {
+                self.history.failed_rows += 1;
                 return Err(self.row_diagnostic(problem, line_index, sources));
             }
             self.check_order(frame, line_index, sources);
@@ -428,7 +432,7 @@ impl<R: BufRead> TrcReader<R> {
         if !self.at_end {
             return diagnostics;
         }
-        let rows = self.history.rows;
+        let rows = self.history.rows + self.history.failed_rows;
         if rows == 0 {
             diagnostics.push(
                 Diagnostic::new(

@@ -1,0 +1,232 @@
+//! Hand-written captures for the cases no real file has (names with spaces
+//! and `Subject:` prefixes, over-long rows, `\r\r\n`, a truncated last row,
+//! an empty file, a header only, ...). Each snapshot shows the input (TABs
+//! as `→`, CRs as `␍`, a BOM as `<BOM>`), the frames read and the rendered
+//! diagnostics.
+
+use std::io::BufReader;
+
+use skelc::capture::{Frame, TrcReader};
+use skelc::diagnostics::{render, Diagnostic};
+use skelc::source::SourceMap;
+
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/trc/");
+
+struct Read {
+    names: Vec<String>,
+    frames: Vec<Frame>,
+    diagnostics: Vec<Diagnostic>,
+    sources: SourceMap,
+}
+
+/// Reads a fixture to the end, going on after row errors.
+fn read(name: &str) -> Read {
+    let bytes = std::fs::read(format!("{DIR}{name}")).unwrap();
+    let mut sources = SourceMap::new();
+    let mut frames = Vec::new();
+    let (names, diagnostics) = match TrcReader::open(name, BufReader::new(&bytes[..]), &mut sources)
+    {
+        Err(errors) => (Vec::new(), errors),
+        Ok((mut reader, mut diagnostics)) => {
+            let names = reader
+                .header()
+                .markers
+                .iter()
+                .map(|m| m.name.clone())
+                .collect();
+            let mut frame = Frame::default();
+            loop {
+                match reader.next_frame(&mut frame, &mut sources) {
+                    Ok(true) => frames.push(frame.clone()),
+                    Ok(false) => break,
+                    Err(d) => diagnostics.push(d),
+                }
+            }
+            diagnostics.extend(reader.finish(&mut sources));
+            (names, diagnostics)
+        }
+    };
+    Read {
+        names,
+        frames,
+        diagnostics,
+        sources,
+    }
+}
+
+fn visible(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes)
+        .replace('\u{feff}', "<BOM>")
+        .replace('\t', "→")
+        .replace('\r', "␍")
+}
+
+fn snapshot(name: &str) -> Read {
+    let result = read(name);
+    let input = visible(&std::fs::read(format!("{DIR}{name}")).unwrap());
+    let mut out = format!("{input}\n---\nmarkers: {:?}\n", result.names);
+    for f in &result.frames {
+        let cells: Vec<String> = f
+            .positions
+            .iter()
+            .map(|p| p.map_or("-".into(), |p| format!("({}, {}, {})", p.x, p.y, p.z)))
+            .collect();
+        out.push_str(&format!(
+            "line {}: frame {} at {} s: {}\n",
+            f.line,
+            f.number,
+            f.time,
+            cells.join(" ")
+        ));
+    }
+    out.push_str("---\n");
+    for d in &result.diagnostics {
+        out.push_str(&render::human(d, &result.sources, false));
+    }
+    insta::assert_snapshot!(name.trim_end_matches(".trc"), out);
+    result
+}
+
+fn codes(result: &Read) -> Vec<&'static str> {
+    result.diagnostics.iter().map(|d| d.code.id).collect()
+}
+
+#[test]
+fn names_with_spaces_and_subject_prefixes_are_opaque() {
+    let r = snapshot("subject_prefixes.trc");
+    assert_eq!(r.names, ["Subject01:LASI", "Subject01:RASI", "Left Knee"]);
+    assert_eq!(r.frames.len(), 2);
+    assert_eq!(
+        r.frames[1].positions[2],
+        Some(glam::DVec3::new(-7.1, -8.1, -9.1))
+    );
+    assert!(codes(&r).is_empty());
+}
+
+#[test]
+fn an_over_long_row_is_an_error_on_its_line_and_the_others_still_read() {
+    let r = snapshot("over_long_row.trc");
+    assert_eq!(codes(&r), ["E0306"]);
+    assert_eq!(
+        r.frames.iter().map(|f| f.number).collect::<Vec<_>>(),
+        [1, 3]
+    );
+}
+
+#[test]
+fn cr_cr_lf_line_ends_are_stripped() {
+    let r = snapshot("cr_cr_lf.trc");
+    assert!(codes(&r).is_empty());
+    assert_eq!(
+        r.frames[1].positions[1],
+        Some(glam::DVec3::new(4.0, 5.0, 6.0))
+    );
+}
+
+#[test]
+fn a_truncated_last_row_leaves_its_markers_missing() {
+    let r = snapshot("truncated_last_row.trc");
+    assert!(codes(&r).is_empty());
+    assert_eq!(r.frames.len(), 3);
+    assert_eq!(r.frames[2].positions, [None, None]);
+}
+
+#[test]
+fn an_empty_file_is_not_a_capture() {
+    let r = snapshot("empty.trc");
+    assert_eq!(codes(&r), ["E0301"]);
+}
+
+#[test]
+fn a_header_without_rows_is_an_empty_capture() {
+    let r = snapshot("header_only.trc");
+    assert_eq!(codes(&r), ["E0308"]);
+}
+
+#[test]
+fn duplicate_marker_names_are_an_error() {
+    let r = snapshot("duplicate_marker.trc");
+    assert_eq!(codes(&r), ["E0305"]);
+}
+
+#[test]
+fn unknown_units_are_an_error_on_the_units() {
+    let r = snapshot("unknown_units.trc");
+    assert_eq!(codes(&r), ["E0304"]);
+}
+
+#[test]
+fn a_cell_that_is_not_a_number_is_an_error_on_the_cell() {
+    let r = snapshot("bad_value.trc");
+    assert_eq!(codes(&r), ["E0307"]);
+}
+
+#[test]
+fn data_after_an_empty_line_and_frames_going_back_are_read_and_warned() {
+    let r = snapshot("odd_layout.trc");
+    assert_eq!(codes(&r), ["W0302", "W0302", "W0302"]);
+    assert_eq!(r.frames.len(), 4);
+}
+
+#[test]
+fn mixed_line_ends_padding_nan_zeros_and_short_rows() {
+    let r = snapshot("mixed_line_ends.trc");
+    assert!(codes(&r).is_empty());
+    // Exact zeros are kept as positions (the evaluation lints them).
+    assert_eq!(
+        r.frames[0].positions,
+        [
+            Some(glam::DVec3::ZERO),
+            None,
+            Some(glam::DVec3::new(7.0, 8.0, 9.0))
+        ]
+    );
+    assert_eq!(r.frames[2].positions, [Some(glam::DVec3::ZERO), None, None]);
+}
+
+#[test]
+fn header_counts_that_disagree_are_warnings_and_the_rows_win() {
+    let r = snapshot("header_mismatch.trc");
+    assert_eq!(codes(&r), ["W0301", "W0301"]);
+    assert_eq!(r.names.len(), 2);
+}
+
+#[test]
+fn a_file_that_does_not_start_with_path_file_type_is_not_a_capture() {
+    let r = snapshot("not_a_trc.trc");
+    assert_eq!(codes(&r), ["E0301"]);
+}
+
+#[test]
+fn a_missing_required_key_is_a_header_error() {
+    let r = snapshot("missing_key.trc");
+    assert_eq!(codes(&r), ["E0303"]);
+}
+
+#[test]
+fn a_bad_row_far_down_renders_with_its_real_line_number() {
+    let mut text = String::from(
+        "PathFileType\t4\t(X/Y/Z)\tbig.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t100000\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n\n",
+    );
+    for i in 1..=80_000 {
+        text.push_str(&format!("{i}\t0\t1\t2\t3\n"));
+    }
+    text.push_str("80001\t0\t1\t2\toops\n");
+    let mut sources = SourceMap::new();
+    let (mut reader, _) = TrcReader::open("big.trc", text.as_bytes(), &mut sources).unwrap();
+    let mut frame = Frame::default();
+    let error = loop {
+        match reader.next_frame(&mut frame, &mut sources) {
+            Ok(true) => {}
+            Ok(false) => panic!("the bad row was not reported"),
+            Err(d) => break d,
+        }
+    };
+    let rendered = render::human(&error, &sources, false);
+    assert!(rendered.contains("big.trc:80007:13"), "{rendered}");
+    // Only the header and the bad row are kept, never the rows between.
+    let kept: usize = (0..sources.len())
+        .map(|i| sources.text(skelc::source::FileId(i as u32)).len())
+        .sum();
+    assert!(kept < 400, "{kept} bytes kept");
+}
