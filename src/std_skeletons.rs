@@ -4,13 +4,22 @@
 /// Every std file: its name after `std/`, and its text.
 pub static FILES: &[(&str, &str)] = &[
     ("human", include_str!("../std-skeletons/human.skel")),
-    ("markersets", include_str!("../std-skeletons/markersets.skel")),
-    ("opensim_gait", include_str!("../std-skeletons/opensim_gait.skel")),
+    (
+        "markersets",
+        include_str!("../std-skeletons/markersets.skel"),
+    ),
+    (
+        "opensim_gait",
+        include_str!("../std-skeletons/opensim_gait.skel"),
+    ),
     ("pose2sim", include_str!("../std-skeletons/pose2sim.skel")),
     ("rajagopal", include_str!("../std-skeletons/rajagopal.skel")),
 ];
 
 /// The text of `std/NAME`, if skelc ships it.
 pub fn get(name: &str) -> Option<&'static str> {
-    FILES.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+    FILES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
 }

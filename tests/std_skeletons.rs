@@ -134,7 +134,11 @@ fn readme_builds(example: &Example) -> Vec<Vec<String>> {
         .filter_map(|line| line.trim().strip_prefix("skelc "))
         .map(|args| args.split_whitespace().map(str::to_string).collect())
         .collect();
-    assert!(!builds.is_empty(), "{}: README has no skelc command", example.dir);
+    assert!(
+        !builds.is_empty(),
+        "{}: README has no skelc command",
+        example.dir
+    );
     builds
 }
 
@@ -169,7 +173,12 @@ fn run_for<'a>(example: &'a Example, mel: &str) -> &'a Run {
         .runs
         .iter()
         .find(|r| r.mel == mel)
-        .unwrap_or_else(|| panic!("{}: README writes `{mel}`, which the test does not know", example.dir))
+        .unwrap_or_else(|| {
+            panic!(
+                "{}: README writes `{mel}`, which the test does not know",
+                example.dir
+            )
+        })
 }
 
 /// The warnings of a `--format short` run, without their locations.
@@ -186,7 +195,12 @@ fn every_std_file_checks_clean_with_deny_warnings() {
         let file = format!("std-skeletons/{name}.skel");
         let out = skelc(
             Path::new(ROOT),
-            &["check".into(), file.clone(), "--deny".into(), "warnings".into()],
+            &[
+                "check".into(),
+                file.clone(),
+                "--deny".into(),
+                "warnings".into(),
+            ],
         );
         assert_eq!(
             (out.status.code(), text(&out.stdout), text(&out.stderr)),
@@ -211,7 +225,10 @@ fn every_std_file_is_embedded() {
         .map(|(name, _)| name.to_string())
         .collect();
     embedded.sort();
-    assert_eq!(on_disk, embedded, "src/std_skeletons.rs must list every std-skeletons/*.skel");
+    assert_eq!(
+        on_disk, embedded,
+        "src/std_skeletons.rs must list every std-skeletons/*.skel"
+    );
     for (name, text) in skelc::std_skeletons::FILES {
         assert_eq!(skelc::std_skeletons::get(name), Some(*text));
     }
@@ -228,10 +245,23 @@ fn example_captures_are_the_real_files_byte_for_byte() {
                 .join(example.capture),
         )
         .expect("the real capture exists");
-        assert!(copy == real, "{}: {} differs from the real file", example.dir, example.capture);
+        assert!(
+            copy == real,
+            "{}: {} differs from the real file",
+            example.dir,
+            example.capture
+        );
         let sources = std::fs::read_to_string(dir.join("SOURCES.md")).expect("SOURCES.md");
-        assert!(sources.contains(example.capture), "{}: SOURCES.md names the capture", example.dir);
-        assert!(sources.contains("commit:"), "{}: SOURCES.md gives the commit", example.dir);
+        assert!(
+            sources.contains(example.capture),
+            "{}: SOURCES.md names the capture",
+            example.dir
+        );
+        assert!(
+            sources.contains("commit:"),
+            "{}: SOURCES.md gives the commit",
+            example.dir
+        );
     }
 }
 
@@ -242,15 +272,29 @@ fn examples_build_with_only_the_captures_warnings_and_their_mel_is_current() {
     for example in EXAMPLES {
         let dir = example_dir(example);
         let builds = readme_builds(example);
-        assert_eq!(builds.len(), example.runs.len(), "{}: one README command per run", example.dir);
+        assert_eq!(
+            builds.len(),
+            example.runs.len(),
+            "{}: one README command per run",
+            example.dir
+        );
         for args in &builds {
             assert_eq!(args.first().map(String::as_str), Some("build"));
             let mel = output_of(args);
             let run = run_for(example, mel);
             let out = skelc(&dir, &without_output(args, &["--format", "short"]));
             let stderr = text(&out.stderr);
-            assert_eq!(out.status.code(), Some(0), "{}/{mel}: build failed:\n{stderr}", example.dir);
-            assert!(!stderr.contains("error"), "{}/{mel}: errors:\n{stderr}", example.dir);
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{}/{mel}: build failed:\n{stderr}",
+                example.dir
+            );
+            assert!(
+                !stderr.contains("error"),
+                "{}/{mel}: errors:\n{stderr}",
+                example.dir
+            );
             assert_eq!(
                 warnings(&stderr),
                 run.warnings,
@@ -302,9 +346,19 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 fn pose_of(example: &Example, args: &[String]) -> Pose {
-    let out = skelc(&example_dir(example), &without_output(args, &["--emit", "json"]));
-    assert_eq!(out.status.code(), Some(0), "{}: {}", example.dir, text(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("--emit json writes JSON");
+    let out = skelc(
+        &example_dir(example),
+        &without_output(args, &["--emit", "json"]),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}: {}",
+        example.dir,
+        text(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("--emit json writes JSON");
     let up = match json["up"].as_str() {
         Some("y") => 1,
         Some("z") => 2,
@@ -344,13 +398,19 @@ fn anatomy_failures(pose: &Pose) -> Vec<String> {
     let root = pose.at("root").expect("a root joint");
     if let Some(head) = height("head") {
         if head <= root[up] {
-            failures.push(format!("head ({head:.1}) is not above root ({:.1})", root[up]));
+            failures.push(format!(
+                "head ({head:.1}) is not above root ({:.1})",
+                root[up]
+            ));
         }
     }
     for ankle in ["left_ankle", "right_ankle"] {
         if let Some(h) = height(ankle) {
             if h >= root[up] {
-                failures.push(format!("{ankle} ({h:.1}) is not below root ({:.1})", root[up]));
+                failures.push(format!(
+                    "{ankle} ({h:.1}) is not below root ({:.1})",
+                    root[up]
+                ));
             }
         }
     }
@@ -366,7 +426,11 @@ fn anatomy_failures(pose: &Pose) -> Vec<String> {
     lateral[up] = 0.0;
     let length = distance(lateral, [0.0; 3]);
     assert!(length > 0.0, "the hips are on one vertical line");
-    let side = |p: [f64; 3]| (0..3).map(|i| (p[i] - root[i]) * lateral[i] / length).sum::<f64>();
+    let side = |p: [f64; 3]| {
+        (0..3)
+            .map(|i| (p[i] - root[i]) * lateral[i] / length)
+            .sum::<f64>()
+    };
     for (name, _) in &pose.order {
         let (expected, word) = if name.starts_with("left_") {
             (1.0, "left")
@@ -377,7 +441,9 @@ fn anatomy_failures(pose: &Pose) -> Vec<String> {
         };
         let s = side(pose.at(name).expect("a listed joint")) * pose.cm;
         if s * expected <= 0.0 {
-            failures.push(format!("{name} is {s:.1} cm from the midline, not on the {word}"));
+            failures.push(format!(
+                "{name} is {s:.1} cm from the midline, not on the {word}"
+            ));
         }
     }
 
@@ -425,7 +491,11 @@ fn every_std_skeleton_poses_an_anatomically_sane_human() {
                 .filter(|(name, _)| run.base != "one_arm" || !is_left_arm(name))
                 .map(|(n, p)| (n.to_string(), p.map(str::to_string)))
                 .collect();
-            assert_eq!(pose.order, expected, "{}/{mel}: not the tree of the human", example.dir);
+            assert_eq!(
+                pose.order, expected,
+                "{}/{mel}: not the tree of the human",
+                example.dir
+            );
         }
     }
     assert!(failures.is_empty(), "anatomy:\n{}", failures.join("\n"));
@@ -447,7 +517,8 @@ fn the_sanity_checks_catch_a_broken_pose() {
     };
     let mut add = |name: &str, parent: Option<&str>, p: [f64; 3]| {
         pose.order.push((name.into(), parent.map(str::to_string)));
-        pose.joints.insert(name.into(), (p, parent.map(str::to_string)));
+        pose.joints
+            .insert(name.into(), (p, parent.map(str::to_string)));
     };
     add("root", None, [0.0, 100.0, 0.0]);
     add("head", Some("root"), [0.0, 90.0, 0.0]);
