@@ -1,11 +1,23 @@
 //! `skelc build`: compile a skeleton and a capture to MEL (or JSON).
 
-use std::path::PathBuf;
+use std::fs::File;
+use std::io::{BufReader, Write};
+use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
+use miette::{miette, IntoDiagnostic, WrapErr};
 
+use super::compile::compile_file;
+use super::output::{refuse_overwriting_inputs, write_atomically};
 use super::{LintArgs, Outcome};
+use crate::capture::TrcReader;
 use crate::diagnostics::render::Format;
+use crate::diagnostics::{codes, Diagnostic, LintLevels};
+use crate::emit;
+use crate::eval::{self, PoseChoice};
+use crate::resolve::ir;
+use crate::source::SourceMap;
+use crate::syntax::ast::Unit;
 
 #[derive(Debug, Args)]
 pub struct BuildArgs {
@@ -78,7 +90,199 @@ pub enum Orient {
     Xyz,
 }
 
+impl SceneUnit {
+    fn unit(self) -> Unit {
+        match self {
+            SceneUnit::Mm => Unit::Mm,
+            SceneUnit::Cm => Unit::Cm,
+            SceneUnit::M => Unit::M,
+        }
+    }
+}
+
+/// Parses `--mean A..B`. The error is a usage message.
+fn parse_mean(text: &str) -> miette::Result<PoseChoice> {
+    let parsed = text
+        .split_once("..")
+        .and_then(|(a, b)| Some((a.trim().parse::<i64>().ok()?, b.trim().parse::<i64>().ok()?)));
+    match parsed {
+        Some((first, last)) => Ok(PoseChoice::Mean { first, last }),
+        None => Err(miette!(
+            help = "write the range as two Frame#s, e.g. `--mean 1..100`",
+            "`--mean {}` is not a frame range",
+            text.escape_debug()
+        )),
+    }
+}
+
+/// Picks the skeleton to build: the only one, or `--skeleton NAME`.
+fn choose_skeleton<'p>(
+    program: &'p ir::Program,
+    wanted: Option<&str>,
+    file: &str,
+) -> Result<&'p ir::Skeleton, Diagnostic> {
+    let names: Vec<String> = program
+        .skeletons
+        .iter()
+        .map(|s| format!("`{}`", s.name))
+        .collect();
+    let listed = if names.is_empty() {
+        format!("`{file}` defines no skeleton without errors")
+    } else {
+        format!("`{file}` defines {}", names.join(", "))
+    };
+    match wanted {
+        Some(name) => program
+            .skeletons
+            .iter()
+            .find(|s| s.name == name)
+            .ok_or_else(|| {
+                Diagnostic::new(
+                    &codes::SKELETON_CHOICE,
+                    format!("there is no skeleton `{name}` in `{file}`"),
+                )
+                .with_note(listed)
+                .with_help("pass one of those names to `--skeleton`")
+            }),
+        None => match program.skeletons.as_slice() {
+            [only] => Ok(only),
+            _ => Err(Diagnostic::new(
+                &codes::SKELETON_CHOICE,
+                if program.skeletons.is_empty() {
+                    format!("`{file}` has no skeleton to build")
+                } else {
+                    format!(
+                        "`{file}` has {} skeletons: which one to build is unclear",
+                        program.skeletons.len()
+                    )
+                },
+            )
+            .with_note(listed)
+            .with_help("pass `--skeleton NAME`")),
+        },
+    }
+}
+
 pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
-    let _ = args;
-    Err(miette::miette!("`skelc build` is not available yet"))
+    let pose = match (args.frame, args.time, args.mean.as_deref()) {
+        (Some(n), _, _) => PoseChoice::Frame(n),
+        (_, Some(t), _) => {
+            if !t.is_finite() {
+                return Err(miette!("`--time {t}` is not a time in seconds"));
+            }
+            PoseChoice::Time(t)
+        }
+        (_, _, Some(range)) => parse_mean(range)?,
+        _ => PoseChoice::FirstComplete,
+    };
+    let prefix = args.prefix.clone().unwrap_or_default();
+    crate::emit::names::check_prefix(&prefix)
+        .map_err(|reason| miette!(help = "e.g. `--prefix hero_`", "{reason}"))?;
+    if let Some(output) = &args.output {
+        refuse_overwriting_inputs(output, &[&args.file, &args.trc])?;
+    }
+    let levels = args.lints.levels();
+    let compiled = compile_file(&args.file, args.rules.as_deref())?;
+    let mut sources = compiled.sources;
+    let mut diagnostics = compiled.diagnostics;
+    let file_name = args.file.display().to_string();
+    let skeleton = if diagnostics.iter().any(Diagnostic::is_error) {
+        None
+    } else {
+        match choose_skeleton(&compiled.program, args.skeleton.as_deref(), &file_name) {
+            Ok(s) => Some(s),
+            Err(d) => {
+                diagnostics.push(d);
+                None
+            }
+        }
+    };
+    let Some(skeleton) = skeleton else {
+        return finish(&levels, diagnostics, &sources, None);
+    };
+
+    let trc_name = args.trc.display().to_string();
+    let trc = File::open(&args.trc)
+        .into_diagnostic()
+        .wrap_err_with(|| format!("cannot read `{trc_name}`"))?;
+    let reader = match TrcReader::open(
+        &trc_name,
+        BufReader::with_capacity(1 << 18, trc),
+        &mut sources,
+    ) {
+        Ok((reader, warnings)) => {
+            diagnostics.extend(warnings);
+            reader
+        }
+        Err(errors) => {
+            diagnostics.extend(errors);
+            return finish(&levels, diagnostics, &sources, None);
+        }
+    };
+    let options = eval::Options {
+        pose,
+        scene_unit: args.scene_unit.unit(),
+        maya_up: match args.maya_up {
+            MayaUp::Y => eval::MayaUp::Y,
+            MayaUp::Z => eval::MayaUp::Z,
+        },
+    };
+    let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, &mut sources, &options);
+    diagnostics.extend(eval_diagnostics);
+    let Some(mut posed) = posed else {
+        return finish(&levels, diagnostics, &sources, None);
+    };
+    posed.file_docs = compiled.program.file_docs.clone();
+    if let eval::Pose::Frame {
+        chosen: eval::Chosen::FirstComplete | eval::Chosen::FirstPresent,
+        ..
+    } = posed.pose
+    {
+        eprintln!("skelc: using {}", posed.pose.explain());
+    }
+    let text = match args.emit {
+        Emit::Mel => emit::mel::mel(
+            &posed,
+            &emit::mel::MelOptions {
+                prefix,
+                orient_xyz: args.orient == Some(Orient::Xyz),
+            },
+        ),
+        Emit::Json => emit::json::json(&posed, &prefix),
+    }
+    .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+    finish(
+        &levels,
+        diagnostics,
+        &sources,
+        Some((text, args.output.as_deref())),
+    )
+}
+
+/// Applies the lint levels, reports, and writes the output when nothing
+/// failed.
+fn finish(
+    levels: &LintLevels,
+    diagnostics: Vec<Diagnostic>,
+    sources: &SourceMap,
+    output: Option<(String, Option<&Path>)>,
+) -> miette::Result<Outcome> {
+    let diagnostics = levels.apply(diagnostics);
+    let tally = super::report(&diagnostics, sources);
+    if tally.errors > 0 {
+        return Ok(Outcome::ProblemsFound);
+    }
+    match output {
+        Some((text, Some(path))) => write_atomically(path, text.as_bytes())?,
+        Some((text, None)) => {
+            let mut stdout = std::io::stdout().lock();
+            stdout
+                .write_all(text.as_bytes())
+                .and_then(|()| stdout.flush())
+                .into_diagnostic()
+                .wrap_err("cannot write to stdout")?;
+        }
+        None => return Ok(Outcome::ProblemsFound),
+    }
+    Ok(Outcome::Success)
 }

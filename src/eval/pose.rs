@@ -23,6 +23,12 @@ pub struct Gaps {
     pub last: i64,
 }
 
+/// Present for "the nearest frames where it is present": not a gap, and
+/// not (0, 0, 0) either.
+fn is_present(cell: &Option<DVec3>) -> bool {
+    cell.is_some_and(|p| p != DVec3::ZERO)
+}
+
 /// The streaming pass and what it learned about the frames read.
 pub struct Scan<R: BufRead> {
     reader: Option<TrcReader<R>>,
@@ -73,7 +79,7 @@ impl<R: BufRead> Scan<R> {
     pub fn next(&mut self, sources: &mut SourceMap) -> Result<bool, Diagnostic> {
         if self.frames_read > 0 {
             for (slot, cell) in self.cells.iter().enumerate() {
-                if cell.is_some() {
+                if is_present(cell) {
                     if let Some(p) = self.last_present.get_mut(slot) {
                         *p = Some(self.frame.number);
                     }
@@ -138,7 +144,7 @@ impl<R: BufRead> Scan<R> {
     /// Fills in `picked.after` for the current row (read after the pick).
     fn note_after(&self, picked: &mut Picked) {
         for (slot, cell) in self.cells.iter().enumerate() {
-            if let (Some(_), Some(a @ None)) = (cell, picked.after.get_mut(slot)) {
+            if let (true, Some(a @ None)) = (is_present(cell), picked.after.get_mut(slot)) {
                 *a = Some(self.frame.number);
             }
         }

@@ -1,0 +1,205 @@
+//! Hand-built skeletons and captures for the eval and emit tests, so that
+//! they exercise the stage without the front end.
+#![allow(dead_code)]
+
+use skelc::capture::TrcReader;
+use skelc::diagnostics::Diagnostic;
+use skelc::eval::{self, Options, PosedSkeleton};
+use skelc::resolve::ir::{Height, Joint, JointId, Length, Point, Skeleton};
+use skelc::source::{FileId, SourceMap, Span};
+use skelc::syntax::ast::Axis;
+
+pub struct Fixture {
+    pub sources: SourceMap,
+    pub file: FileId,
+}
+
+impl Fixture {
+    pub fn new() -> Fixture {
+        let mut sources = SourceMap::new();
+        let file = sources.add("test.skel", "skeleton test { }\n");
+        Fixture { sources, file }
+    }
+
+    pub fn span(&self) -> Span {
+        Span::new(self.file, 9..13)
+    }
+
+    pub fn m(&self, name: &str) -> Point {
+        Point::Marker {
+            name: name.into(),
+            span: self.span(),
+        }
+    }
+
+    pub fn j(&self, index: u32) -> Point {
+        Point::Joint {
+            joint: JointId(index),
+            span: self.span(),
+        }
+    }
+
+    pub fn mm(&self, millimetres: f64) -> Length {
+        Length::Literal {
+            millimetres,
+            span: self.span(),
+        }
+    }
+
+    pub fn component(&self, point: Point, axis: Axis) -> Length {
+        Length::Component {
+            point: Box::new(point),
+            axis,
+            span: self.span(),
+        }
+    }
+
+    pub fn avg(&self, points: Vec<Point>) -> Point {
+        Point::Avg {
+            points,
+            span: self.span(),
+        }
+    }
+
+    pub fn collinear(&self, a: Point, b: Point, at: Height) -> Point {
+        Point::Collinear {
+            a: Box::new(a),
+            b: Box::new(b),
+            at,
+            span: self.span(),
+        }
+    }
+
+    pub fn lerp(&self, a: Point, b: Point, t: f64) -> Point {
+        Point::Lerp {
+            a: Box::new(a),
+            b: Box::new(b),
+            t,
+            span: self.span(),
+        }
+    }
+
+    pub fn or_else(&self, first: Point, fallback: Point) -> Point {
+        Point::Else {
+            first: Box::new(first),
+            fallback: Box::new(fallback),
+            span: self.span(),
+        }
+    }
+
+    /// A skeleton from (name, parent, rule) in depth-first order; the
+    /// evaluation order puts every joint after the joints its rule uses.
+    pub fn skeleton(&self, up: Axis, joints: Vec<(&str, Option<u32>, Point)>) -> Skeleton {
+        let mut built: Vec<Joint> = joints
+            .into_iter()
+            .map(|(name, parent, rule)| Joint {
+                name: name.into(),
+                name_span: self.span(),
+                parent: parent.map(JointId),
+                children: Vec::new(),
+                rule,
+                docs: Vec::new(),
+            })
+            .collect();
+        for i in 0..built.len() {
+            if let Some(p) = built[i].parent {
+                built[p.index()].children.push(JointId(i as u32));
+            }
+        }
+        let mut order = Vec::new();
+        fn visit(i: usize, joints: &[Joint], order: &mut Vec<JointId>) {
+            if order.contains(&JointId(i as u32)) {
+                return;
+            }
+            let mut deps = Vec::new();
+            joints[i].rule.visit_joints(&mut |j, _| deps.push(j));
+            for d in deps {
+                visit(d.index(), joints, order);
+            }
+            order.push(JointId(i as u32));
+        }
+        for i in 0..built.len() {
+            visit(i, &built, &mut order);
+        }
+        Skeleton {
+            name: "test".into(),
+            name_span: self.span(),
+            docs: Vec::new(),
+            up,
+            markerset: None,
+            joints: built,
+            eval_order: order,
+            allowed_lints: Vec::new(),
+        }
+    }
+
+    /// Evaluates `skeleton` on the TRC text.
+    pub fn run(
+        &mut self,
+        skeleton: &Skeleton,
+        trc_name: &str,
+        trc: &str,
+        options: &Options,
+    ) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
+        let (reader, warnings) = TrcReader::open(trc_name, trc.as_bytes(), &mut self.sources)
+            .unwrap_or_else(|d| panic!("the test capture does not open: {d:?}"));
+        assert!(warnings.is_empty(), "{warnings:?}");
+        eval::evaluate(skeleton, reader, &mut self.sources, options)
+    }
+
+    pub fn render(&self, diagnostics: &[Diagnostic]) -> String {
+        diagnostics
+            .iter()
+            .map(|d| skelc::diagnostics::render::human(d, &self.sources, false))
+            .collect()
+    }
+}
+
+/// A TRC capture: `rows` are (frame, time, cells), a cell `None` is empty.
+pub fn trc(units: &str, markers: &[&str], rows: &[(i64, f64, Vec<Option<[f64; 3]>>)]) -> String {
+    let mut out = String::new();
+    out.push_str("PathFileType\t4\t(X/Y/Z)\ttest.trc\n");
+    out.push_str("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n");
+    out.push_str(&format!(
+        "100\t100\t{}\t{}\t{units}\t100\t1\t{}\n",
+        rows.len(),
+        markers.len(),
+        rows.len()
+    ));
+    out.push_str("Frame#\tTime");
+    for m in markers {
+        out.push_str(&format!("\t{m}\t\t"));
+    }
+    out.push_str("\n\t");
+    for i in 1..=markers.len() {
+        out.push_str(&format!("\tX{i}\tY{i}\tZ{i}"));
+    }
+    out.push_str("\n\n");
+    for (frame, time, cells) in rows {
+        out.push_str(&format!("{frame}\t{time}"));
+        for cell in cells {
+            match cell {
+                Some([x, y, z]) => out.push_str(&format!("\t{x}\t{y}\t{z}")),
+                None => out.push_str("\t\t\t"),
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The position of the joint named `name`.
+pub fn position(posed: &PosedSkeleton, name: &str) -> [f64; 3] {
+    let joint = posed
+        .joints
+        .iter()
+        .find(|j| j.name == name)
+        .unwrap_or_else(|| panic!("no joint `{name}`"));
+    joint.position.to_array()
+}
+
+pub fn assert_close(actual: [f64; 3], expected: [f64; 3]) {
+    for (a, e) in actual.iter().zip(expected) {
+        assert!((a - e).abs() < 1e-9, "{actual:?} != {expected:?}");
+    }
+}
