@@ -593,11 +593,14 @@ fn gap_lints(
         if let Some(m) = header.markers.get(*column) {
             d = d.with_secondary(m.span, "this marker of the capture");
         }
-        d = d.with_note(format!("the gaps lie between {range}"));
+        d = d.with_note(format!("the gaps lie in {range}"));
         if g.at_origin > 0 {
+            let (count, verb) = match g.at_origin {
+                1 => ("one of these cells".to_string(), "is"),
+                n => (format!("{n} of these cells"), "are"),
+            };
             d = d.with_note(format!(
-                "{} of them are written as (0, 0, 0), which skelc reads as a gap",
-                g.at_origin
+                "{count} {verb} (0, 0, 0), which skelc reads as a gap"
             ));
         }
         out.push(d.with_help("fill the gaps in the capture, or add an `else` fallback"));
