@@ -1,10 +1,11 @@
-//! `skelc tree`: the resolved joint tree.
+//! `skelc tree`: the resolved joint tree, one joint a line with its rule.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
 use super::Outcome;
+use crate::resolve::{ir, print};
 
 #[derive(Debug, Args)]
 pub struct TreeArgs {
@@ -16,6 +17,78 @@ pub struct TreeArgs {
 }
 
 pub fn run(args: TreeArgs) -> miette::Result<Outcome> {
-    let _ = args;
-    Err(miette::miette!("`skelc tree` is not available yet"))
+    let compiled = super::compile::compile_file(&args.file, None)?;
+    let tally = super::report(&compiled.diagnostics, &compiled.sources);
+    if tally.errors > 0 {
+        return Ok(Outcome::ProblemsFound);
+    }
+    let chosen: Vec<&ir::Skeleton> = match &args.skeleton {
+        None => compiled.program.skeletons.iter().collect(),
+        Some(name) => compiled
+            .program
+            .skeletons
+            .iter()
+            .filter(|s| &s.name == name)
+            .collect(),
+    };
+    if chosen.is_empty() {
+        let names: Vec<&str> = compiled
+            .program
+            .skeletons
+            .iter()
+            .map(|s| s.name.as_str())
+            .collect();
+        let help = if names.is_empty() {
+            "the file defines no skeleton".to_string()
+        } else {
+            format!(
+                "the skeletons are {}",
+                crate::resolve::suggest::list(&names)
+            )
+        };
+        return Err(match &args.skeleton {
+            Some(name) => miette::miette!(help = help, "the file has no skeleton named `{name}`"),
+            None => miette::miette!(help = help, "there is no skeleton to show"),
+        });
+    }
+    let text: Vec<String> = chosen.iter().map(|s| render(s)).collect();
+    print!("{}", text.join("\n"));
+    Ok(Outcome::Success)
+}
+
+/// The tree of one skeleton: a header line, then every joint with its
+/// rule, drawn with box-drawing characters.
+pub fn render(skeleton: &ir::Skeleton) -> String {
+    let mut out = format!("skeleton {}", skeleton.name);
+    if let Some(set) = &skeleton.markerset {
+        out.push_str(&format!(" : {set}"));
+    }
+    out.push_str(&format!(
+        " (up = {}, {} joints)\n",
+        skeleton.up.letter(),
+        skeleton.joints.len()
+    ));
+    // (joint, prefix of its children's lines, whether it is a last child)
+    let mut stack: Vec<(ir::JointId, String, Option<bool>)> =
+        vec![(skeleton.root(), String::new(), None)];
+    while let Some((id, prefix, last)) = stack.pop() {
+        let Some(joint) = skeleton.joints.get(id.index()) else {
+            continue;
+        };
+        let (branch, child_prefix) = match last {
+            None => ("", prefix.clone()),
+            Some(true) => ("└── ", format!("{prefix}    ")),
+            Some(false) => ("├── ", format!("{prefix}│   ")),
+        };
+        out.push_str(&format!(
+            "{prefix}{branch}{} = {}\n",
+            joint.name,
+            print::rule(skeleton, &joint.rule)
+        ));
+        let count = joint.children.len();
+        for (i, child) in joint.children.iter().enumerate().rev() {
+            stack.push((*child, child_prefix.clone(), Some(i + 1 == count)));
+        }
+    }
+    out
 }

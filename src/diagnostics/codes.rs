@@ -190,6 +190,10 @@ registry! {
         "skeletons extend each other in a cycle",
         "A skeleton extends itself through a chain of `extends`.\n\nFix: break the chain.";
 
+    UNDER_IN_BLOCK = "E0229" "under_in_block" error,
+        "`under` on a joint that is inside another joint's block",
+        "`joint NAME = RULE under PARENT` attaches a top-level joint of a derived skeleton below an inherited joint. A joint written inside a block already has that block's joint as its parent, so `under` there contradicts the nesting.\n\nExample:\n\n    joint left_hand = LWRA under left_wrist {\n        joint left_thumb = LFIN under left_hand\n    }\n\nFix: remove `under ...` from the nested joint, or move it out of the block.";
+
     // ---- E03xx: capture (TRC) ---------------------------------------------
     NOT_A_TRC = "E0301" "not_a_trc" error,
         "the file is not a TRC capture",
@@ -296,7 +300,12 @@ mod tests {
     #[test]
     fn registry_is_sorted_and_unique() {
         for pair in ALL.windows(2) {
-            assert!(pair[0].id < pair[1].id, "{} before {}", pair[0].id, pair[1].id);
+            assert!(
+                pair[0].id < pair[1].id,
+                "{} before {}",
+                pair[0].id,
+                pair[1].id
+            );
         }
         let mut names: Vec<_> = ALL.iter().map(|c| c.name).collect();
         names.sort();

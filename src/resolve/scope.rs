@@ -1,0 +1,95 @@
+//! The names visible to a file: its marker sets and skeletons and those of
+//! every file it imports.
+
+use std::collections::HashMap;
+
+use super::MarkerSetInfo;
+use crate::diagnostics::{codes, Diagnostic};
+use crate::syntax::ast;
+
+/// Marker sets and skeletons by name, plus their names in file order (for
+/// deterministic suggestions).
+pub struct Scope<'a> {
+    pub sets: HashMap<&'a str, MarkerSetInfo<'a>>,
+    pub skeletons: HashMap<&'a str, &'a ast::Skeleton>,
+    pub set_names: Vec<&'a str>,
+    pub skeleton_names: Vec<&'a str>,
+}
+
+impl<'a> Scope<'a> {
+    /// Collects the items of `files` (the root file first), reporting
+    /// repeated names (E0222) and markers listed twice in a set (E0226).
+    pub fn collect(files: &[&'a ast::File], diagnostics: &mut Vec<Diagnostic>) -> Scope<'a> {
+        let mut scope = Scope {
+            sets: HashMap::new(),
+            skeletons: HashMap::new(),
+            set_names: Vec::new(),
+            skeleton_names: Vec::new(),
+        };
+        for file in files {
+            for item in &file.items {
+                match item {
+                    ast::Item::Use(_) => {}
+                    ast::Item::MarkerSet(set) => {
+                        if let Some(first) = scope.sets.get(set.name.text.as_str()) {
+                            diagnostics.push(duplicate("marker set", &set.name, first.name));
+                            continue;
+                        }
+                        let info = marker_set(set, diagnostics);
+                        scope.set_names.push(&set.name.text);
+                        scope.sets.insert(&set.name.text, info);
+                    }
+                    ast::Item::Skeleton(skeleton) => {
+                        if let Some(first) = scope.skeletons.get(skeleton.name.text.as_str()) {
+                            diagnostics.push(duplicate("skeleton", &skeleton.name, &first.name));
+                            continue;
+                        }
+                        scope.skeleton_names.push(&skeleton.name.text);
+                        scope.skeletons.insert(&skeleton.name.text, skeleton);
+                    }
+                }
+            }
+        }
+        scope
+    }
+}
+
+fn marker_set<'a>(set: &'a ast::MarkerSet, diagnostics: &mut Vec<Diagnostic>) -> MarkerSetInfo<'a> {
+    let mut markers: HashMap<&'a str, &'a ast::Name> = HashMap::new();
+    let mut order = Vec::new();
+    for entry in &set.markers {
+        if let Some(first) = markers.get(entry.name.text.as_str()) {
+            diagnostics.push(
+                Diagnostic::new(
+                    &codes::DUPLICATE_MARKER,
+                    format!(
+                        "the marker `{}` is listed twice in the set `{}`",
+                        entry.name.text, set.name.text
+                    ),
+                )
+                .with_primary(entry.name.span, "listed again here")
+                .with_secondary(first.span, "first listed here")
+                .with_help("remove one of them"),
+            );
+            continue;
+        }
+        markers.insert(&entry.name.text, &entry.name);
+        order.push(&entry.name);
+    }
+    MarkerSetInfo {
+        name: &set.name,
+        markers,
+        order,
+    }
+}
+
+fn duplicate(what: &str, again: &ast::Name, first: &ast::Name) -> Diagnostic {
+    Diagnostic::new(
+        &codes::DUPLICATE_ITEM,
+        format!("the {what} `{}` is defined twice", again.text),
+    )
+    .with_primary(again.span, "defined again here")
+    .with_secondary(first.span, "first defined here")
+    .with_note("skeletons and marker sets of a file and its imports share one namespace per kind")
+    .with_help(format!("rename one of the two {what}s"))
+}

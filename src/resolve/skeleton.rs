@@ -1,0 +1,663 @@
+//! One skeleton: settings, inheritance (`extends`, `remove`, `remap`,
+//! `under`), the joint tree, its rules, their evaluation order, and the
+//! lints; and the IR when all of that is free of errors.
+
+use std::collections::HashMap;
+
+use super::ir;
+use super::rules::{Checker, Names};
+use super::scope::Scope;
+use super::{lints, order, suggest};
+use crate::diagnostics::{codes, Diagnostic, Severity};
+use crate::source::Span;
+use crate::syntax::ast::{self, Axis};
+
+/// Names every Maya scene already has.
+const RESERVED_MAYA_NAMES: [&str; 8] = [
+    "persp",
+    "top",
+    "front",
+    "side",
+    "perspShape",
+    "topShape",
+    "frontShape",
+    "sideShape",
+];
+
+/// A joint before its rule is checked: where it was written, and where it
+/// sits in the tree.
+#[derive(Clone)]
+struct DraftJoint<'a> {
+    name: &'a ast::Name,
+    rule: &'a ast::Expr,
+    docs: &'a [String],
+    parent: Option<usize>,
+    children: Vec<usize>,
+    removed: bool,
+    /// Placed at the top only because its `under` failed; not a root.
+    detached: bool,
+}
+
+/// A resolved skeleton, kept so that skeletons extending it can start from
+/// its joints.
+pub struct Built<'a> {
+    /// Live joints in depth-first pre-order.
+    joints: Vec<DraftJoint<'a>>,
+    up: Axis,
+    set: Option<&'a str>,
+    allows: Vec<String>,
+    /// It, or a skeleton it extends, has errors.
+    pub failed: bool,
+    /// It could not be resolved at all (an `extends` cycle).
+    pub broken: bool,
+    pub ir: Option<ir::Skeleton>,
+}
+
+impl Built<'_> {
+    /// A skeleton that could not be resolved at all (its `extends` chain
+    /// is a cycle).
+    pub fn broken() -> Self {
+        Built {
+            joints: Vec::new(),
+            up: Axis::Y,
+            set: None,
+            allows: Vec::new(),
+            failed: true,
+            broken: true,
+            ir: None,
+        }
+    }
+}
+
+/// Resolves `skeleton`. `base` is the resolved skeleton it extends (None
+/// when it extends nothing or its base is unknown). `lint` says whether to
+/// report warnings (only for the file being checked, not for imports).
+pub fn resolve<'a>(
+    skeleton: &'a ast::Skeleton,
+    base: Option<&Built<'a>>,
+    scope: &Scope<'a>,
+    lint: bool,
+    out: &mut Vec<Diagnostic>,
+) -> Built<'a> {
+    let mut errors: Vec<Diagnostic> = Vec::new();
+    let mut warnings: Vec<Diagnostic> = Vec::new();
+    let name = skeleton.name.text.as_str();
+    let extends = skeleton.extends.is_some();
+
+    // Settings.
+    let mut up: Option<(Axis, Span)> = None;
+    let mut allows: Vec<String> = base.map(|b| b.allows.clone()).unwrap_or_default();
+    for statement in &skeleton.body {
+        match statement {
+            ast::Statement::Up { axis, span, .. } => match up {
+                Some((_, first)) => errors.push(
+                    Diagnostic::new(
+                        &codes::DUPLICATE_SETTING,
+                        format!("the skeleton `{name}` sets `up` twice"),
+                    )
+                    .with_primary(*span, "set again here")
+                    .with_secondary(first, "first set here")
+                    .with_help("remove one of them"),
+                ),
+                None => up = Some((*axis, *span)),
+            },
+            ast::Statement::Allow { lint, .. } => match codes::lint_named(&lint.text) {
+                Some(_) => allows.push(lint.text.clone()),
+                None => errors.push(unknown_lint(lint)),
+            },
+            _ => {}
+        }
+    }
+    let up = up
+        .map(|(axis, _)| axis)
+        .or(base.map(|b| b.up))
+        .unwrap_or(Axis::Y);
+    let set_name: Option<&'a str> = match &skeleton.markerset {
+        Some(set) => {
+            if scope.sets.contains_key(set.text.as_str()) {
+                Some(set.text.as_str())
+            } else {
+                errors.push(unknown_set(set, scope));
+                None
+            }
+        }
+        None => base.and_then(|b| b.set),
+    };
+    let set = set_name.and_then(|s| scope.sets.get(s));
+
+    // The tree: inherited joints, then the edits, then the new joints.
+    let mut tree = Tree {
+        joints: base.map(|b| b.joints.clone()).unwrap_or_default(),
+        names: HashMap::new(),
+        removed: HashMap::new(),
+        errors: Vec::new(),
+    };
+    for (i, joint) in tree.joints.iter().enumerate() {
+        tree.names.entry(joint.name.text.as_str()).or_insert(i);
+    }
+    let edits_apply = base.is_some();
+    for statement in &skeleton.body {
+        if let ast::Statement::Remove {
+            name: target, span, ..
+        } = statement
+        {
+            if !extends {
+                tree.errors
+                    .push(edit_without_base("remove", *span, skeleton));
+            } else if edits_apply {
+                tree.remove(target);
+            }
+        }
+    }
+    for statement in &skeleton.body {
+        if let ast::Statement::Remap {
+            name: target,
+            rule,
+            span,
+            ..
+        } = statement
+        {
+            if !extends {
+                tree.errors
+                    .push(edit_without_base("remap", *span, skeleton));
+            } else if edits_apply {
+                if let Some(joint) = tree.find(target, "remap") {
+                    if let Some(j) = tree.joints.get_mut(joint) {
+                        j.rule = rule;
+                    }
+                }
+            }
+        }
+    }
+    for statement in &skeleton.body {
+        let ast::Statement::Joint(joint) = statement else {
+            continue;
+        };
+        let parent = match &joint.under {
+            None => Ok(None),
+            Some(under) if !extends => {
+                tree.errors
+                    .push(edit_without_base("under", under.span, skeleton));
+                Err(())
+            }
+            Some(_) if !edits_apply => Err(()),
+            Some(under) => tree.find(under, "under").map(Some).ok_or(()),
+        };
+        let (parent, detached) = match parent {
+            Ok(parent) => (parent, false),
+            Err(()) => (None, true),
+        };
+        tree.add_subtree(joint, parent, detached);
+    }
+    errors.append(&mut tree.errors);
+    let Tree {
+        joints, removed, ..
+    } = tree;
+    let joints = in_pre_order(joints);
+    let mut names: HashMap<&'a str, usize> = HashMap::with_capacity(joints.len());
+    for (i, joint) in joints.iter().enumerate() {
+        names.entry(joint.name.text.as_str()).or_insert(i);
+    }
+
+    check_roots(skeleton, &joints, &mut errors);
+    if let Some(set) = set {
+        for joint in &joints {
+            if let Some(marker) = set.markers.get(joint.name.text.as_str()) {
+                errors.push(
+                    Diagnostic::new(
+                        &codes::AMBIGUOUS_NAME,
+                        format!(
+                            "`{}` is both a joint and a marker of the set `{}`",
+                            joint.name.text, set.name.text
+                        ),
+                    )
+                    .with_primary(joint.name.span, "this joint")
+                    .with_secondary(marker.span, "has the name of this marker")
+                    .with_help(format!(
+                        "rename the joint, e.g. `{}_joint`, so that rules can tell them apart",
+                        joint.name.text
+                    )),
+                );
+            }
+        }
+    }
+
+    // Rules and their order.
+    let mut checker = Checker::new(
+        Names {
+            joints: &names,
+            removed: &removed,
+            set,
+            up,
+        },
+        &mut errors,
+        &mut warnings,
+    );
+    let mut rules: Vec<Option<ir::Point>> = Vec::with_capacity(joints.len());
+    let mut uses: Vec<Vec<(usize, Span)>> = Vec::with_capacity(joints.len());
+    for joint in &joints {
+        let (rule, used) = checker.rule(joint.rule);
+        rules.push(rule);
+        uses.push(used);
+    }
+    let markers_used = std::mem::take(&mut checker.markers_used);
+    drop(checker);
+    let eval_order = match order::evaluation_order(&uses) {
+        Ok(order) => order,
+        Err(cycles) => {
+            for cycle in cycles {
+                errors.push(rule_cycle(&cycle, &joints));
+            }
+            Vec::new()
+        }
+    };
+
+    // Lints, for the file being checked.
+    if lint {
+        if let Some(set) = set {
+            let used_at = skeleton
+                .markerset
+                .as_ref()
+                .map_or(skeleton.name.span, |s| s.span);
+            warnings.extend(lints::unused_markers(set, &markers_used, name, used_at));
+        }
+        warnings.extend(lints::unpaired_joints(
+            joints.iter().map(|j| (j.name.text.as_str(), j.name.span)),
+        ));
+        warnings.retain(|w| {
+            w.code
+                .lint
+                .is_none_or(|l| !allows.iter().any(|a| a == l.name))
+        });
+    } else {
+        warnings.clear();
+    }
+
+    let failed = base.is_some_and(|b| b.failed)
+        || (extends && base.is_none())
+        || errors.iter().any(|e| e.severity == Severity::Error);
+    let ir = if failed {
+        None
+    } else {
+        build_ir(skeleton, &joints, rules, eval_order, up, set_name, &allows)
+    };
+    out.append(&mut errors);
+    out.append(&mut warnings);
+    Built {
+        joints,
+        up,
+        set: set_name,
+        allows,
+        failed,
+        broken: false,
+        ir,
+    }
+}
+
+/// The joint tree while a skeleton's statements are applied.
+struct Tree<'a> {
+    joints: Vec<DraftJoint<'a>>,
+    /// Live joints by name (the first, if a name is repeated).
+    names: HashMap<&'a str, usize>,
+    /// Removed joints, with the `remove` that dropped them.
+    removed: HashMap<&'a str, Span>,
+    errors: Vec<Diagnostic>,
+}
+
+impl<'a> Tree<'a> {
+    /// The live joint an edit names, or an E0219 diagnostic.
+    fn find(&mut self, target: &ast::Name, edit: &str) -> Option<usize> {
+        if let Some(&joint) = self.names.get(target.text.as_str()) {
+            return Some(joint);
+        }
+        let mut d = Diagnostic::new(
+            &codes::UNKNOWN_EDIT_TARGET,
+            format!(
+                "`{edit} {}` names no joint of the base skeleton",
+                target.text
+            ),
+        );
+        if let Some(&removed_at) = self.removed.get(target.text.as_str()) {
+            d = d
+                .with_primary(target.span, format!("`{}` is removed", target.text))
+                .with_secondary(removed_at, "removed here");
+        } else {
+            d = d.with_primary(target.span, "no joint of this name");
+            let mut candidates: Vec<&str> = self.names.keys().copied().collect();
+            candidates.sort_unstable();
+            if let Some(help) = suggest::did_you_mean(&suggest::suggest(&target.text, candidates)) {
+                d = d.with_help(help);
+            }
+        }
+        self.errors.push(d);
+        None
+    }
+
+    /// `remove NAME`: drops the joint and its whole subtree.
+    fn remove(&mut self, target: &'a ast::Name) {
+        let Some(top) = self.find(target, "remove") else {
+            return;
+        };
+        let mut stack = vec![top];
+        while let Some(joint) = stack.pop() {
+            let Some(j) = self.joints.get_mut(joint) else {
+                continue;
+            };
+            j.removed = true;
+            let name = j.name.text.as_str();
+            stack.extend(j.children.iter().copied());
+            if self.names.get(name) == Some(&joint) {
+                self.names.remove(name);
+            }
+            self.removed.entry(name).or_insert(target.span);
+        }
+    }
+
+    /// Adds `joint` and its children below `parent`.
+    fn add_subtree(&mut self, joint: &'a ast::Joint, parent: Option<usize>, detached: bool) {
+        let mut stack: Vec<(&'a ast::Joint, Option<usize>, bool)> = vec![(joint, parent, detached)];
+        while let Some((joint, parent, detached)) = stack.pop() {
+            let index = self.joints.len();
+            self.check_name(joint);
+            match self.names.get(joint.name.text.as_str()) {
+                Some(&first) => {
+                    let first_span = self
+                        .joints
+                        .get(first)
+                        .map_or(joint.name.span, |j| j.name.span);
+                    self.errors.push(
+                        Diagnostic::new(
+                            &codes::DUPLICATE_JOINT,
+                            format!("the joint `{}` is defined twice", joint.name.text),
+                        )
+                        .with_primary(joint.name.span, "defined again here")
+                        .with_secondary(first_span, "first defined here")
+                        .with_help("rename one of them; joint names are unique in a skeleton, inherited joints included"),
+                    );
+                }
+                None => {
+                    self.names.insert(&joint.name.text, index);
+                }
+            }
+            self.joints.push(DraftJoint {
+                name: &joint.name,
+                rule: &joint.rule,
+                docs: &joint.docs,
+                parent,
+                children: Vec::new(),
+                removed: false,
+                detached,
+            });
+            if let Some(p) = parent.and_then(|p| self.joints.get_mut(p)) {
+                p.children.push(index);
+            }
+            for child in joint.children.iter().rev() {
+                if let Some(under) = &child.under {
+                    self.errors.push(
+                        Diagnostic::new(
+                            &codes::UNDER_IN_BLOCK,
+                            format!(
+                                "`under` on the joint `{}`, which is inside a block",
+                                child.name.text
+                            ),
+                        )
+                        .with_primary(under.span, "`under` is only for top-level joints")
+                        .with_secondary(
+                            joint.name.span,
+                            format!("`{}` is already the parent", joint.name.text),
+                        )
+                        .with_help("remove `under ...`, or move the joint out of the block"),
+                    );
+                }
+                stack.push((child, Some(index), false));
+            }
+        }
+    }
+
+    /// Joint names must be valid Maya node names that no scene already has.
+    fn check_name(&mut self, joint: &ast::Joint) {
+        let name = &joint.name;
+        let mut chars = name.text.chars();
+        let valid = chars
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !valid {
+            self.errors.push(
+                Diagnostic::new(
+                    &codes::INVALID_MAYA_NAME,
+                    format!("`{}` is not a valid Maya node name", name.text),
+                )
+                .with_primary(name.span, "not a valid joint name")
+                .with_note("Maya node names start with a letter or `_` and hold only letters, digits and `_`")
+                .with_help(format!("rename the joint, e.g. `{}`", maya_safe(&name.text))),
+            );
+        } else if RESERVED_MAYA_NAMES.contains(&name.text.as_str()) {
+            self.errors.push(
+                Diagnostic::new(
+                    &codes::RESERVED_MAYA_NAME,
+                    format!("the joint name `{}` clashes with a node every Maya scene has", name.text),
+                )
+                .with_primary(name.span, "Maya would rename this joint")
+                .with_note("every Maya scene has the cameras `persp`, `top`, `front` and `side`, and their shapes")
+                .with_help(format!("rename the joint, e.g. `{}_joint`", name.text)),
+            );
+        }
+    }
+}
+
+/// A name made valid for Maya, for the help line.
+fn maya_safe(name: &str) -> String {
+    let mut out: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if !out.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        out.insert(0, '_');
+    }
+    out
+}
+
+/// Drops removed joints and renumbers the rest in depth-first pre-order.
+fn in_pre_order(joints: Vec<DraftJoint<'_>>) -> Vec<DraftJoint<'_>> {
+    let mut new_index: Vec<Option<usize>> = vec![None; joints.len()];
+    let mut visit: Vec<usize> = Vec::with_capacity(joints.len());
+    let mut stack: Vec<usize> = joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.parent.is_none() && !j.removed)
+        .map(|(i, _)| i)
+        .rev()
+        .collect();
+    while let Some(joint) = stack.pop() {
+        let Some(j) = joints.get(joint) else { continue };
+        if j.removed {
+            continue;
+        }
+        if let Some(slot) = new_index.get_mut(joint) {
+            *slot = Some(visit.len());
+        }
+        visit.push(joint);
+        stack.extend(j.children.iter().rev().copied());
+    }
+    let mut out: Vec<DraftJoint<'_>> = Vec::with_capacity(visit.len());
+    for &old in &visit {
+        let Some(j) = joints.get(old) else { continue };
+        let mut j = j.clone();
+        j.parent = j.parent.and_then(|p| new_index.get(p).copied().flatten());
+        j.children = j
+            .children
+            .iter()
+            .filter_map(|c| new_index.get(*c).copied().flatten())
+            .collect();
+        out.push(j);
+    }
+    out
+}
+
+fn check_roots(skeleton: &ast::Skeleton, joints: &[DraftJoint<'_>], errors: &mut Vec<Diagnostic>) {
+    let roots: Vec<&DraftJoint<'_>> = joints
+        .iter()
+        .filter(|j| j.parent.is_none() && !j.detached)
+        .collect();
+    let name = &skeleton.name.text;
+    match roots.as_slice() {
+        [] if joints.iter().any(|j| j.detached) => {}
+        [] => errors.push(
+            Diagnostic::new(
+                &codes::NO_ROOT,
+                format!("the skeleton `{name}` has no joints"),
+            )
+            .with_primary(skeleton.name.span, "no root joint")
+            .with_help("add a root joint: `joint root = avg(LASI, RASI, LPSI, RPSI) { ... }`"),
+        ),
+        [_] => {}
+        [first, rest @ ..] => {
+            let mut d = Diagnostic::new(
+                &codes::MULTIPLE_ROOTS,
+                format!("the skeleton `{name}` has {} root joints", roots.len()),
+            );
+            for (i, extra) in rest.iter().enumerate() {
+                d = if i == 0 {
+                    d.with_primary(extra.name.span, "another top-level joint")
+                } else {
+                    d.with_secondary(extra.name.span, "another top-level joint")
+                };
+            }
+            errors.push(
+                d.with_secondary(first.name.span, "the root joint")
+                    .with_note("Maya builds one joint tree per skeleton")
+                    .with_help(format!(
+                        "nest the other top-level joints inside the block of `{}`",
+                        first.name.text
+                    )),
+            );
+        }
+    }
+}
+
+fn rule_cycle(cycle: &[order::Link], joints: &[DraftJoint<'_>]) -> Diagnostic {
+    let name = |i: usize| joints.get(i).map_or("?", |j| j.name.text.as_str());
+    let mut chain: Vec<&str> = cycle.iter().map(|&(j, _)| name(j)).collect();
+    if let Some(&(first, _)) = cycle.first() {
+        chain.push(name(first));
+    }
+    let mut d = Diagnostic::new(
+        &codes::RULE_CYCLE,
+        format!(
+            "joint rules depend on each other in a cycle: {}",
+            chain.join(" -> ")
+        ),
+    );
+    for (i, &(joint, span)) in cycle.iter().enumerate() {
+        let next = cycle
+            .get(i + 1)
+            .or(cycle.first())
+            .map_or("?", |&(n, _)| name(n));
+        let message = format!("the rule of `{}` uses `{next}`", name(joint));
+        d = if i == 0 {
+            d.with_primary(span, message)
+        } else {
+            d.with_secondary(span, message)
+        };
+    }
+    d.with_note("no order exists in which these joints could be evaluated")
+        .with_help("base one of these joints on markers only")
+}
+
+fn edit_without_base(edit: &str, span: Span, skeleton: &ast::Skeleton) -> Diagnostic {
+    Diagnostic::new(
+        &codes::EDIT_WITHOUT_BASE,
+        format!(
+            "`{edit}` in the skeleton `{}`, which extends no skeleton",
+            skeleton.name.text
+        ),
+    )
+    .with_primary(span, format!("`{edit}` edits an inherited joint"))
+    .with_secondary(skeleton.name.span, "this skeleton has no `extends`")
+    .with_help(format!(
+        "add `extends BASE` after `skeleton {}`, or write the joint directly",
+        skeleton.name.text
+    ))
+}
+
+fn unknown_lint(lint: &ast::Name) -> Diagnostic {
+    let names: Vec<&str> = codes::ALL
+        .iter()
+        .filter_map(|c| c.lint.map(|l| l.name))
+        .collect();
+    let mut d = Diagnostic::new(
+        &codes::UNKNOWN_LINT,
+        format!("there is no lint named `{}`", lint.text),
+    )
+    .with_primary(lint.span, "unknown lint");
+    let help = suggest::did_you_mean(&suggest::suggest(&lint.text, names.iter().copied()))
+        .unwrap_or_else(|| format!("the lints are {}", suggest::list(&names)));
+    d = d.with_help(help);
+    d
+}
+
+fn unknown_set(set: &ast::Name, scope: &Scope<'_>) -> Diagnostic {
+    let mut d = Diagnostic::new(
+        &codes::UNKNOWN_MARKERSET,
+        format!("there is no marker set named `{}`", set.text),
+    )
+    .with_primary(set.span, "unknown marker set");
+    if scope.skeletons.contains_key(set.text.as_str()) {
+        d = d.with_note(format!(
+            "`{}` is a skeleton; `extends {}` inherits from it",
+            set.text, set.text
+        ));
+    }
+    let help = suggest::did_you_mean(&suggest::suggest(&set.text, scope.set_names.iter().copied()))
+        .unwrap_or_else(|| {
+            "define it with `markerset NAME { ... }`, or import a file that does (`use \"std/markersets\"`)".into()
+        });
+    d.with_help(help)
+}
+
+/// The skeleton's IR; None if some rule failed (which has been reported).
+fn build_ir(
+    skeleton: &ast::Skeleton,
+    joints: &[DraftJoint<'_>],
+    rules: Vec<Option<ir::Point>>,
+    eval_order: Vec<usize>,
+    up: Axis,
+    set: Option<&str>,
+    allows: &[String],
+) -> Option<ir::Skeleton> {
+    let mut ir_joints = Vec::with_capacity(joints.len());
+    for (joint, rule) in joints.iter().zip(rules) {
+        ir_joints.push(ir::Joint {
+            name: joint.name.text.clone(),
+            name_span: joint.name.span,
+            parent: joint.parent.map(|p| ir::JointId(p as u32)),
+            children: joint
+                .children
+                .iter()
+                .map(|&c| ir::JointId(c as u32))
+                .collect(),
+            rule: rule?,
+            docs: joint.docs.to_vec(),
+        });
+    }
+    let mut allowed_lints: Vec<String> = Vec::new();
+    for allow in allows {
+        if !allowed_lints.contains(allow) {
+            allowed_lints.push(allow.clone());
+        }
+    }
+    Some(ir::Skeleton {
+        name: skeleton.name.text.clone(),
+        name_span: skeleton.name.span,
+        docs: skeleton.docs.clone(),
+        up,
+        markerset: set.map(String::from),
+        joints: ir_joints,
+        eval_order: eval_order
+            .into_iter()
+            .map(|j| ir::JointId(j as u32))
+            .collect(),
+        allowed_lints,
+    })
+}
