@@ -40,7 +40,12 @@ pub fn compile_file(path: &Path, rules: Option<&str>) -> miette::Result<Compiled
     })
 }
 
-type FrontEnd = (Option<FileId>, Option<ast::File>, ir::Program, Vec<Diagnostic>);
+type FrontEnd = (
+    Option<FileId>,
+    Option<ast::File>,
+    ir::Program,
+    Vec<Diagnostic>,
+);
 
 fn compile_into(
     path: &Path,

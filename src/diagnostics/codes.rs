@@ -296,7 +296,12 @@ mod tests {
     #[test]
     fn registry_is_sorted_and_unique() {
         for pair in ALL.windows(2) {
-            assert!(pair[0].id < pair[1].id, "{} before {}", pair[0].id, pair[1].id);
+            assert!(
+                pair[0].id < pair[1].id,
+                "{} before {}",
+                pair[0].id,
+                pair[1].id
+            );
         }
         let mut names: Vec<_> = ALL.iter().map(|c| c.name).collect();
         names.sort();

@@ -1,0 +1,426 @@
+//! pest's errors in a rigger's words: what was expected (from one table of
+//! grammar rules to words), what was found (the whole token), and a help
+//! line where the fix is known.
+
+use super::grammar::Rule;
+use super::lexer::{self, Token, TokenKind};
+use super::{Parser, STATEMENT_WORDS};
+use crate::diagnostics::{codes, Diagnostic};
+use crate::source::Span;
+
+/// What the parser was reading when the error happened.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Context<'a> {
+    /// Between items, at the top of a file.
+    Item,
+    /// In the body of the skeleton of this name.
+    Skeleton(&'a str),
+    /// In the block of the joint of this name.
+    Joint(&'a str),
+    /// A lone rule (an XML attribute).
+    Rule,
+}
+
+/// The one table from grammar rules to words. Every rule is listed, so a
+/// new rule cannot reach a user as a rule name.
+fn words(rule: Rule) -> &'static str {
+    match rule {
+        Rule::file | Rule::item_head => "an item (`use`, `markerset` or `skeleton`)",
+        Rule::use_item => "`use`",
+        Rule::markerset_item => "`markerset`",
+        Rule::skeleton_item | Rule::skeleton_head => "`skeleton`",
+        Rule::statement | Rule::statement_tree => {
+            "a statement (`joint`, `up`, `allow`, `remove` or `remap`)"
+        }
+        Rule::joint_tree | Rule::joint_head => "a joint",
+        Rule::up_stmt => "`up`",
+        Rule::allow_stmt => "`allow`",
+        Rule::remove_stmt => "`remove`",
+        Rule::remap_stmt => "`remap`",
+        Rule::expr_only
+        | Rule::expr
+        | Rule::alternative
+        | Rule::arg
+        | Rule::call
+        | Rule::primary => "a rule",
+        Rule::component => "a coordinate (`x`, `y`, `z` or `up`)",
+        Rule::axis => "an axis (`x`, `y` or `z`)",
+        Rule::name | Rule::ident | Rule::ident_char | Rule::keyword => "a name",
+        Rule::string | Rule::string_inner | Rule::string_char | Rule::escape => "a string",
+        Rule::number_lit | Rule::number => "a number",
+        Rule::unit_suffix => "a unit (`mm`, `cm` or `m`)",
+        Rule::kw_use => "`use`",
+        Rule::kw_skeleton => "`skeleton`",
+        Rule::kw_markerset => "`markerset`",
+        Rule::kw_joint => "`joint`",
+        Rule::kw_extends => "`extends`",
+        Rule::kw_remove => "`remove`",
+        Rule::kw_remap => "`remap`",
+        Rule::kw_under => "`under`",
+        Rule::kw_up => "`up`",
+        Rule::kw_allow => "`allow`",
+        Rule::kw_else => "`else`",
+        Rule::eq => "`=`",
+        Rule::colon => "`:`",
+        Rule::comma => "`,`",
+        Rule::dot => "`.`",
+        Rule::lbrace => "`{`",
+        Rule::rbrace => "`}`",
+        Rule::lparen => "`(`",
+        Rule::rparen => "`)`",
+        Rule::line_comment
+        | Rule::block_comment
+        | Rule::trivia
+        | Rule::COMMENT
+        | Rule::WHITESPACE => "a comment",
+        Rule::EOI => "the end of the rule",
+    }
+}
+
+const KEYWORDS: &[&str] = &[
+    "use",
+    "skeleton",
+    "markerset",
+    "joint",
+    "extends",
+    "remove",
+    "remap",
+    "under",
+    "up",
+    "allow",
+    "else",
+];
+
+/// `a`, `a or b`, `a, b or c`.
+fn one_of(items: &[&str]) -> String {
+    match items {
+        [] => "something else".to_string(),
+        [one] => one.to_string(),
+        [rest @ .., last] => format!("{} or {last}", rest.join(", ")),
+    }
+}
+
+/// A token as the user wrote it, shortened when long.
+fn quoted(text: &str) -> String {
+    const LONG: usize = 40;
+    match text.char_indices().nth(LONG) {
+        Some((cut, _)) => format!("`{}…`", &text[..cut]),
+        None => format!("`{text}`"),
+    }
+}
+
+impl Parser<'_> {
+    /// A block whose `}` never came: at the end of the file, or at a line
+    /// that starts the next item.
+    pub(super) fn unclosed_block(&self, context: Context<'_>, open: Span) -> Diagnostic {
+        let what = match context {
+            Context::Joint(name) => format!("the joint block of `{name}`"),
+            Context::Skeleton(name) => format!("skeleton `{name}`"),
+            Context::Item | Context::Rule => "the block".to_string(),
+        };
+        let token = lexer::Tokens::new(self.text, self.pos).next();
+        let (found, range) = match &token {
+            Some(t) => (self.describe(t), t.range.clone()),
+            None => (
+                "the end of the file".to_string(),
+                self.text.len()..self.text.len(),
+            ),
+        };
+        Diagnostic::new(
+            &codes::SYNTAX_ERROR,
+            format!("expected `}}` to close {what}, found {found}"),
+        )
+        .with_primary(self.span(range), "expected `}`")
+        .with_secondary(open, format!("{what} opens here"))
+        .with_help("add the missing `}`")
+    }
+
+    /// Turns a pest error of a piece that started at `start` into a
+    /// diagnostic.
+    pub(super) fn syntax_error(
+        &self,
+        error: pest::error::Error<Rule>,
+        start: usize,
+        context: Context<'_>,
+    ) -> Diagnostic {
+        let relative = match error.location {
+            pest::error::InputLocation::Pos(p) => p,
+            pest::error::InputLocation::Span((s, _)) => s,
+        };
+        let pos = (start + relative).min(self.text.len());
+        let positives = match &error.variant {
+            pest::error::ErrorVariant::ParsingError { positives, .. } => positives.clone(),
+            pest::error::ErrorVariant::CustomError { .. } => Vec::new(),
+        };
+        let token = lexer::token_at(self.text, start, pos);
+        if let Some(special) = token.as_ref().and_then(|t| self.bad_token(t)) {
+            return special;
+        }
+        let (found, found_range) = match &token {
+            Some(t) => (self.describe(t), t.range.clone()),
+            None => (
+                "the end of the file".to_string(),
+                self.text.len()..self.text.len(),
+            ),
+        };
+        let found_text = token
+            .as_ref()
+            .map(|t| &self.text[t.range.clone()])
+            .unwrap_or("");
+        let mut expected: Vec<&str> = Vec::new();
+        for rule in positives {
+            let word = words(rule);
+            if word == "a comment" {
+                continue;
+            }
+            if !expected.contains(&word) {
+                expected.push(word);
+            }
+        }
+        let at_statement_start = token.as_ref().is_some_and(|t| t.range.start == start);
+        if at_statement_start && matches!(context, Context::Skeleton(_) | Context::Joint(_)) {
+            expected.push("`}`");
+        }
+        if at_statement_start {
+            if let Context::Joint(_) = context {
+                expected.retain(|w| *w != "a joint" && *w != "`joint`");
+                expected.insert(0, "`joint`");
+            }
+        }
+        // Inside a call's arguments the other continuations (`=` of a
+        // named argument, `(` of a call) are noise next to `,` and `)`.
+        if expected.contains(&"`,`") && expected.contains(&"`)`") {
+            expected.retain(|w| *w == "`,`" || *w == "`)`");
+        }
+        let previous = lexer::Tokens::new(self.text, start)
+            .take_while(|t| t.range.end <= pos)
+            .filter(|t| {
+                !matches!(
+                    t.kind,
+                    TokenKind::LineComment | TokenKind::BlockComment { .. }
+                )
+            })
+            .last();
+        let after = match &previous {
+            Some(p) if !at_statement_start => {
+                format!(" after {}", quoted(&self.text[p.range.clone()]))
+            }
+            _ => String::new(),
+        };
+        let expected_words = one_of(&expected);
+        let mut diagnostic = Diagnostic::new(
+            &codes::SYNTAX_ERROR,
+            format!("expected {expected_words}{after}, found {found}"),
+        )
+        .with_primary(
+            self.span(found_range.clone()),
+            format!("expected {expected_words}"),
+        );
+        let previous_text = previous.as_ref().map(|p| &self.text[p.range.clone()]);
+        let next_is_digit = self
+            .text
+            .get(found_range.end..)
+            .is_some_and(|rest| rest.starts_with(|c: char| c.is_ascii_digit()));
+        if let Some(help) = self.help(
+            context,
+            &expected,
+            found_text,
+            previous_text,
+            at_statement_start,
+            next_is_digit,
+        ) {
+            diagnostic = diagnostic.with_help(help);
+        }
+        diagnostic
+    }
+
+    /// How the found token reads in a message.
+    fn describe(&self, token: &Token) -> String {
+        let text = &self.text[token.range.clone()];
+        match token.kind {
+            TokenKind::Word if KEYWORDS.contains(&text) => format!("the keyword `{text}`"),
+            TokenKind::String { .. } => format!("the string {}", quoted(text)),
+            TokenKind::LineComment | TokenKind::BlockComment { .. } => "a comment".to_string(),
+            _ => quoted(text),
+        }
+    }
+
+    /// Tokens that are broken in themselves, whatever was expected:
+    /// unterminated strings and comments, unknown escapes.
+    fn bad_token(&self, token: &Token) -> Option<Diagnostic> {
+        let text = &self.text[token.range.clone()];
+        match token.kind {
+            TokenKind::String { terminated: false } => Some(
+                Diagnostic::new(&codes::SYNTAX_ERROR, "unterminated string")
+                    .with_primary(
+                        self.span(token.range.clone()),
+                        "this string has no closing `\"`",
+                    )
+                    .with_help(
+                        "close the string with `\"` on the same line; strings cannot span lines",
+                    ),
+            ),
+            TokenKind::BlockComment { terminated: false } => {
+                self.swallowed_to_end.set(true);
+                let open = token.range.start..token.range.start + 2;
+                Some(
+                    Diagnostic::new(&codes::SYNTAX_ERROR, "unterminated comment")
+                        .with_primary(self.span(open), "this comment is never closed")
+                        .with_help("close the comment with `*/`"),
+                )
+            }
+            TokenKind::String { terminated: true } => {
+                let (at, escape) = first_bad_escape(text)?;
+                let range = token.range.start + at..token.range.start + at + escape.len();
+                Some(
+                    Diagnostic::new(
+                        &codes::SYNTAX_ERROR,
+                        format!("unknown escape `{escape}` in a string"),
+                    )
+                    .with_primary(self.span(range), "unknown escape")
+                    .with_help("the escapes are `\\\"`, `\\\\`, `\\n`, `\\t` and `\\u{...}`; write `\\\\` for a backslash"),
+                )
+            }
+            _ => None,
+        }
+    }
+
+    /// A help line, where the fix is known.
+    fn help(
+        &self,
+        context: Context<'_>,
+        expected: &[&str],
+        found: &str,
+        previous: Option<&str>,
+        at_statement_start: bool,
+        next_is_digit: bool,
+    ) -> Option<String> {
+        let expects = |w: &str| expected.contains(&w);
+        if found == ";" {
+            return Some("statements need no `;`: remove it".into());
+        }
+        if at_statement_start {
+            match context {
+                Context::Joint(_) if ["up", "allow", "remove", "remap"].contains(&found) => {
+                    return Some(format!(
+                        "`{found}` belongs in the skeleton body, not in a joint block"
+                    ))
+                }
+                Context::Item if STATEMENT_WORDS.contains(&found) => {
+                    return Some(format!(
+                        "`{found}` belongs in the body of a skeleton: `skeleton NAME {{ ... }}`"
+                    ))
+                }
+                Context::Skeleton(_) | Context::Joint(_) if !KEYWORDS.contains(&found) => {
+                    if let Some(c) = found.chars().next() {
+                        if c.is_ascii_alphabetic() || c == '_' {
+                            return Some(format!("a joint is written `joint {found} = RULE`"));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        if expects("a name") && KEYWORDS.contains(&found) {
+            return Some(format!(
+                "`{found}` is a keyword; to use it as a marker name, write it as a string: `\"{found}\"`"
+            ));
+        }
+        if expects("a rule") && previous == Some("=") && (found == "}" || found.is_empty()) {
+            return Some(
+                "write the joint's rule, e.g. a marker such as `LKNE` or `avg(LASI, RASI)`".into(),
+            );
+        }
+        if expects("a coordinate (`x`, `y`, `z` or `up`)") && previous == Some(".") {
+            return Some(
+                "a marker name with dots is written as a string, such as `\"R.ASIS\"`; after a point `.` a coordinate follows, such as `LASI.y`".into(),
+            );
+        }
+        if expected == ["`,`", "`)`"]
+            && found.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '"')
+        {
+            return Some("separate the arguments with `,`".into());
+        }
+        if found.starts_with(|c: char| !c.is_ascii()) {
+            return Some(
+                "names hold only ASCII letters, digits and `_`; write a marker name with other characters as a string, such as `\"Hüfte\"`".into(),
+            );
+        }
+        if found == "." && next_is_digit {
+            return Some("write a digit before the point, such as `0.5`".into());
+        }
+        if (found.contains('.') || found.contains(':') || found.contains('-'))
+            && (expects("a name") || expects("a rule"))
+        {
+            return Some(
+                "a marker name with dots, colons or dashes is written as a string, such as `\"R.ASIS\"`".into(),
+            );
+        }
+        None
+    }
+}
+
+/// The first escape in a string token (quotes included) that is not one
+/// of `\"`, `\\`, `\n`, `\t`, `\u{HEX}`: its byte offset and text.
+fn first_bad_escape(token: &str) -> Option<(usize, String)> {
+    let bytes = token.as_bytes();
+    let mut i = 1;
+    while i + 1 < bytes.len() {
+        if bytes[i] != b'\\' {
+            i += 1;
+            continue;
+        }
+        let rest = &token[i + 1..];
+        let len = match rest.chars().next() {
+            Some('"' | '\\' | 'n' | 't') => {
+                i += 2;
+                continue;
+            }
+            Some('u') => {
+                let digits = rest
+                    .strip_prefix("u{")
+                    .and_then(|r| r.find('}').map(|end| &r[..end]));
+                match digits {
+                    Some(d)
+                        if (1..=6).contains(&d.len())
+                            && d.chars().all(|c| c.is_ascii_hexdigit()) =>
+                    {
+                        i += 3 + d.len() + 1;
+                        continue;
+                    }
+                    _ => 2,
+                }
+            }
+            Some(c) => 1 + c.len_utf8(),
+            None => 1,
+        };
+        return Some((i, token.get(i..i + len).unwrap_or("\\").to_string()));
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_escapes_are_found_and_good_ones_pass() {
+        assert_eq!(first_bad_escape(r#""a\qb""#), Some((2, r"\q".to_string())));
+        assert_eq!(first_bad_escape(r#""\u{e9}\n\t\"\\""#), None);
+        assert_eq!(
+            first_bad_escape(r#""\u{zz}""#),
+            Some((1, r"\u".to_string()))
+        );
+    }
+
+    #[test]
+    fn lists_read_as_sentences() {
+        assert_eq!(one_of(&["`=`"]), "`=`");
+        assert_eq!(one_of(&["a", "b", "c"]), "a, b or c");
+    }
+
+    #[test]
+    fn long_tokens_are_shortened() {
+        assert_eq!(quoted(&"a".repeat(50)), format!("`{}…`", "a".repeat(40)));
+    }
+}

@@ -1,0 +1,391 @@
+//! The `.skel` parser: the examples of the language reference parse to the
+//! expected tree, and every syntax error reads in plain words.
+
+use skelc::diagnostics::render;
+use skelc::source::SourceMap;
+use skelc::syntax::{self, ast};
+
+fn parse(name: &str, text: &str) -> (ast::File, Vec<skelc::diagnostics::Diagnostic>, SourceMap) {
+    let mut sources = SourceMap::new();
+    let id = sources.add(name, text);
+    let (file, diagnostics) = syntax::parse(id, text);
+    (file, diagnostics, sources)
+}
+
+fn fixture(name: &str) -> String {
+    let path = format!(
+        "{}/tests/fixtures/syntax/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"))
+}
+
+fn skeletons(file: &ast::File) -> Vec<&ast::Skeleton> {
+    file.items
+        .iter()
+        .filter_map(|i| match i {
+            ast::Item::Skeleton(s) => Some(s),
+            _ => None,
+        })
+        .collect()
+}
+
+fn joints(skeleton: &ast::Skeleton) -> Vec<&ast::Joint> {
+    fn walk<'a>(joint: &'a ast::Joint, out: &mut Vec<&'a ast::Joint>) {
+        out.push(joint);
+        for child in &joint.children {
+            walk(child, out);
+        }
+    }
+    let mut out = Vec::new();
+    for statement in &skeleton.body {
+        if let ast::Statement::Joint(j) = statement {
+            walk(j, &mut out);
+        }
+    }
+    out
+}
+
+/// Renders every diagnostic after the input, for snapshots.
+fn rendered(text: &str) -> String {
+    let (_, diagnostics, sources) = parse("bad.skel", text);
+    let mut out = format!("{text}\n---\n");
+    for d in &diagnostics {
+        out.push_str(&render::human(d, &sources, false));
+    }
+    out
+}
+
+#[test]
+fn the_example_of_the_language_reference_parses_to_its_tree() {
+    let text = fixture("human_and_one_arm.skel");
+    let (file, diagnostics, sources) = parse("human_and_one_arm.skel", &text);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    assert_eq!(
+        file.docs,
+        vec!["The simple human of the paper, on the Vicon Plug-in Gait marker set."]
+    );
+    let ast::Item::Use(use_item) = &file.items[0] else {
+        panic!("the first item is not a use: {:?}", file.items[0]);
+    };
+    assert_eq!(use_item.path, "std/markersets");
+    assert_eq!(sources.slice(use_item.path_span), "\"std/markersets\"");
+
+    let all = skeletons(&file);
+    let [human, one_arm] = all.as_slice() else {
+        panic!("expected two skeletons, got {}", all.len());
+    };
+    assert_eq!(human.name.text, "human");
+    assert_eq!(
+        human.markerset.as_ref().map(|m| m.text.as_str()),
+        Some("plug_in_gait")
+    );
+    assert!(matches!(
+        human.body[0],
+        ast::Statement::Up {
+            axis: ast::Axis::Y,
+            ..
+        }
+    ));
+    let names: Vec<&str> = joints(human).iter().map(|j| j.name.text.as_str()).collect();
+    assert_eq!(names.len(), 19);
+    assert_eq!(&names[..4], &["root", "back1", "back2", "throat"]);
+    assert_eq!(names.last(), Some(&"right_toe"));
+
+    let back1 = joints(human)[1];
+    assert_eq!(
+        sources.slice(back1.rule.span),
+        "collinear(root, throat, at = T10)"
+    );
+    let ast::ExprKind::Call { function, args } = &back1.rule.kind else {
+        panic!("back1's rule is not a call: {:?}", back1.rule);
+    };
+    assert_eq!(function.text, "collinear");
+    assert_eq!(args.len(), 3);
+    assert_eq!(args[2].name.as_ref().map(|n| n.text.as_str()), Some("at"));
+    assert!(matches!(&args[2].value.kind, ast::ExprKind::Name(n) if n.text == "T10"));
+
+    let crotch = joints(human)
+        .into_iter()
+        .find(|j| j.name.text == "left_crotch")
+        .unwrap();
+    let ast::ExprKind::Call { args, .. } = &crotch.rule.kind else {
+        panic!("left_crotch's rule is not a call");
+    };
+    assert!(
+        matches!(&args[2].value.kind, ast::ExprKind::Number { value, text } if *value == 0.15 && text == "0.15")
+    );
+    let head = joints(human)
+        .into_iter()
+        .find(|j| j.name.text == "head")
+        .unwrap();
+    assert!(!head.has_block && head.children.is_empty());
+    assert_eq!(
+        sources.slice(head.span),
+        "joint head = avg(LFHD, RFHD, LBHD, RBHD)"
+    );
+
+    assert_eq!(
+        one_arm.extends.as_ref().map(|b| b.text.as_str()),
+        Some("human")
+    );
+    assert_eq!(
+        one_arm.docs,
+        vec!["The one-armed character of the paper's figure 7: a variant, not a copy."]
+    );
+    assert!(
+        matches!(&one_arm.body[0], ast::Statement::Allow { lint, .. } if lint.text == "unpaired_joint")
+    );
+    assert!(
+        matches!(&one_arm.body[1], ast::Statement::Remove { name, .. } if name.text == "left_shoulder")
+    );
+}
+
+#[test]
+fn every_construct_parses_to_its_tree() {
+    let text = fixture("every_construct.skel");
+    let (file, diagnostics, sources) = parse("every_construct.skel", &text);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    assert_eq!(file.docs.len(), 2);
+    let ast::Item::Use(local) = &file.items[1] else {
+        panic!("no second use")
+    };
+    assert_eq!(local.path, "shared/sets.skel");
+
+    let ast::Item::MarkerSet(lab) = &file.items[2] else {
+        panic!("no marker set")
+    };
+    assert_eq!(
+        lab.docs,
+        vec!["Markers of a capture whose names are not identifiers."]
+    );
+    // The trailing comment of the `use` line comes before the marker set.
+    assert_eq!(lab.comments[0].text, "// a local import");
+    assert!(lab.comments[0].trailing);
+    let markers: Vec<&str> = lab.markers.iter().map(|m| m.name.text.as_str()).collect();
+    assert_eq!(
+        markers,
+        [
+            "R.ASIS",
+            "L.ASIS",
+            "Subject01:LKNE",
+            "r-knee",
+            "tab\there \"quoted\" é",
+            "LFHD",
+            "RFHD"
+        ]
+    );
+    assert!(lab.markers[0].name.quoted && !lab.markers[5].name.quoted);
+    assert_eq!(lab.markers[2].comments[0].text, "// hips");
+    assert!(lab.markers[2].comments[0].trailing);
+    assert_eq!(lab.markers[5].comments[0].text, "/* the head */");
+    assert!(!lab.markers[5].comments[0].trailing);
+    assert_eq!(lab.closing_comments[0].text, "// end of the set");
+
+    let all = skeletons(&file);
+    let human = all[0];
+    assert_eq!(
+        human.comments[0].text,
+        "/* A block comment\n   over two lines. */"
+    );
+    assert_eq!(human.docs, vec!["A skeleton with every rule form."]);
+    assert!(matches!(
+        human.body[0],
+        ast::Statement::Up {
+            axis: ast::Axis::Z,
+            ..
+        }
+    ));
+    assert_eq!(
+        human.closing_comments[0].text,
+        "// before the closing brace"
+    );
+
+    let joints = joints(human);
+    let root = joints[0];
+    assert_eq!(root.docs.len(), 1);
+    // `a else b else c` is `a else (b else c)`.
+    let ast::ExprKind::Else { first, fallback } = &root.rule.kind else {
+        panic!("root's rule is not an else: {:?}", root.rule);
+    };
+    assert_eq!(sources.slice(first.span), "avg(\"R.ASIS\", \"L.ASIS\")");
+    assert_eq!(
+        sources.slice(fallback.span),
+        "SACR else point(x = 0mm, y = 0mm, z = 1m)"
+    );
+    assert!(matches!(&fallback.kind, ast::ExprKind::Else { .. }));
+
+    let head = joints.iter().find(|j| j.name.text == "head").unwrap();
+    let ast::ExprKind::Call { args, .. } = &head.rule.kind else {
+        panic!()
+    };
+    assert!(matches!(
+        &args[1].value.kind,
+        ast::ExprKind::Length { value, text, unit: ast::Unit::Mm } if *value == -20.0 && text == "-20"
+    ));
+    let spine = joints.iter().find(|j| j.name.text == "spine").unwrap();
+    // A comment at the end of the last child's line stays before the `}`.
+    assert_eq!(spine.closing_comments[0].text, "// trailing comment");
+    assert!(spine.closing_comments[0].trailing);
+    assert_eq!(
+        sources.slice(head.span),
+        "joint head = offset(LFHD, x = -20mm, z = 2m)"
+    );
+
+    let knee = joints.iter().find(|j| j.name.text == "knee").unwrap();
+    let ast::ExprKind::Call { args, .. } = &knee.rule.kind else {
+        panic!()
+    };
+    assert!(matches!(&args[2].value.kind, ast::ExprKind::Number { value, .. } if *value == 1e-3));
+
+    let level = joints.iter().find(|j| j.name.text == "level").unwrap();
+    assert!(level.has_block && level.children.is_empty());
+    let ast::ExprKind::Call { args, .. } = &level.rule.kind else {
+        panic!()
+    };
+    assert!(matches!(
+        &args[1].value.kind,
+        ast::ExprKind::Component { component: ast::Component::Up, point, .. }
+            if matches!(&point.kind, ast::ExprKind::Name(n) if n.text == "head")
+    ));
+
+    let variant = all[1];
+    assert!(matches!(&variant.body[1], ast::Statement::Remap { name, .. } if name.text == "mid"));
+    let ast::Statement::Joint(tail) = &variant.body[2] else {
+        panic!()
+    };
+    assert_eq!(tail.under.as_ref().map(|u| u.text.as_str()), Some("root"));
+    assert_eq!(tail.children[0].name.text, "tip");
+    assert_eq!(file.trailing_comments[0].text, "// after the last item");
+}
+
+#[test]
+fn a_byte_order_mark_and_crlf_line_ends_are_accepted() {
+    let text = fixture("human_and_one_arm.skel");
+    let windows = format!("\u{feff}{}", text.replace('\n', "\r\n"));
+    let (file, diagnostics, _) = parse("windows.skel", &windows);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    assert_eq!(joints(skeletons(&file)[0]).len(), 19);
+    assert_eq!(
+        file.docs[0],
+        "The simple human of the paper, on the Vicon Plug-in Gait marker set."
+    );
+}
+
+#[test]
+fn function_names_are_not_keywords() {
+    let (file, diagnostics, _) = parse(
+        "names.skel",
+        "skeleton s { joint avg = point(x = 1mm, y = 2mm, z = 3mm) joint lerp = avg }",
+    );
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let names: Vec<&str> = joints(skeletons(&file)[0])
+        .iter()
+        .map(|j| j.name.text.as_str())
+        .collect();
+    assert_eq!(names, ["avg", "lerp"]);
+}
+
+#[test]
+fn a_rule_in_an_xml_attribute_has_spans_into_the_xml_file() {
+    let xml = r#"<joint name="knee" rule="lerp(LKNE, LANK, 0.5)"/>"#;
+    let offset = xml.find("lerp").unwrap();
+    let rule = &xml[offset..offset + "lerp(LKNE, LANK, 0.5)".len()];
+    let mut sources = SourceMap::new();
+    let id = sources.add("h.xml", xml);
+    let expr = syntax::parse_expr(id, rule, offset).expect("the rule parses");
+    assert_eq!(sources.slice(expr.span), "lerp(LKNE, LANK, 0.5)");
+    let ast::ExprKind::Call { args, .. } = &expr.kind else {
+        panic!()
+    };
+    assert_eq!(sources.slice(args[1].value.span), "LANK");
+
+    let bad = "avg(LKNE,";
+    let errors = syntax::parse_expr(id, bad, offset).expect_err("the rule is broken");
+    assert_eq!(errors.len(), 1);
+    let label = errors[0].primary().unwrap();
+    assert_eq!(label.span.start as usize, offset + bad.len());
+}
+
+#[test]
+fn three_independent_errors_are_three_diagnostics_and_the_rest_parses() {
+    let text = "\
+skeleton s {
+    joint root = avg(LASI, RASI) {
+        joint knee = {
+        }
+        joint ankle = LANK
+        joint toe = LTOE,
+    }
+    up = w
+    allow unused_marker
+}
+";
+    let (file, diagnostics, _) = parse("three.skel", text);
+    assert_eq!(diagnostics.len(), 3, "{diagnostics:#?}");
+    let names: Vec<&str> = joints(skeletons(&file)[0])
+        .iter()
+        .map(|j| j.name.text.as_str())
+        .collect();
+    assert_eq!(names, ["root", "ankle", "toe"]);
+    assert!(matches!(
+        skeletons(&file)[0].body.last(),
+        Some(ast::Statement::Allow { .. })
+    ));
+}
+
+#[test]
+fn errors_in_several_items_are_each_reported() {
+    let text = "\
+markerset a { LASI RASI
+skeleton b : a { joint root = }
+skeleton c { joint root = LASI }
+";
+    let (file, diagnostics, _) = parse("items.skel", text);
+    assert_eq!(diagnostics.len(), 2, "{diagnostics:#?}");
+    let names: Vec<&str> = skeletons(&file)
+        .iter()
+        .map(|s| s.name.text.as_str())
+        .collect();
+    assert_eq!(names, ["b", "c"]);
+}
+
+macro_rules! syntax_snapshots {
+    ($($name:ident: $input:expr;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                insta::assert_snapshot!(stringify!($name), rendered($input));
+            }
+        )*
+    };
+}
+
+syntax_snapshots! {
+    missing_rule_after_eq: "skeleton s {\n    joint knee = }\n";
+    unclosed_joint_block: "skeleton s {\n    joint root = LASI {\n        joint knee = LKNE {\n";
+    unclosed_skeleton_before_next_item: "skeleton a {\n    joint root = LASI\n\nskeleton b {\n    joint root = LASI\n}\n";
+    unterminated_string: "skeleton s {\n    joint root = \"R.ASIS\n}\n";
+    unterminated_comment: "skeleton s {\n    joint root = LASI /* left hip\n}\n";
+    unknown_escape: "markerset m { \"R\\qASIS\" }\n";
+    keyword_as_name: "markerset m { LASI up }\n";
+    semicolon: "skeleton s {\n    joint root = LASI;\n}\n";
+    statement_in_joint_block: "skeleton s extends base {\n    joint root = LASI {\n        remove knee\n    }\n}\n";
+    joint_outside_skeleton: "joint root = LASI\n";
+    missing_joint_keyword: "skeleton s {\n    root = LASI\n}\n";
+    bad_axis: "skeleton s {\n    up = w\n}\n";
+    missing_comma: "skeleton s {\n    joint root = avg(LASI RASI)\n}\n";
+    unclosed_call: "skeleton s {\n    joint root = avg(LASI, RASI\n}\n";
+    bad_component: "skeleton s {\n    joint root = point(x = LASI.w, y = 0mm, z = 0mm)\n}\n";
+    dotted_marker_without_quotes: "skeleton s {\n    joint root = R.ASIS\n}\n";
+    missing_name_after_skeleton: "skeleton {\n}\n";
+    missing_marker_set_name: "skeleton s : {\n}\n";
+    missing_use_path: "use std/markersets\n";
+    missing_else_fallback: "skeleton s {\n    joint root = LASI else\n}\n";
+    leading_point_number: "skeleton s {\n    joint root = lerp(LASI, RASI, .5)\n}\n";
+    stray_closing_brace: "skeleton s {\n    joint root = LASI\n}\n}\n";
+    bad_unicode_escape: "markerset m { \"\\u{110000}\" }\n";
+    non_ascii_character: "skeleton s {\n    joint rôot = LASI\n}\n";
+    number_too_large: "skeleton s {\n    joint root = lerp(LASI, RASI, 1e999)\n}\n";
+    unknown_unit: "skeleton s {\n    joint root = offset(LASI, x = 3km, y = 2MM)\n}\n";
+}
