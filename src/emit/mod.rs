@@ -8,4 +8,3 @@
 pub mod json;
 pub mod mel;
 pub mod names;
-pub mod rule;

@@ -22,7 +22,7 @@ pub use space::{MayaUp, SceneSpace};
 
 use crate::capture::{TrcHeader, TrcReader};
 use crate::diagnostics::{codes, Diagnostic};
-use crate::resolve::ir;
+use crate::resolve::{ir, suggest};
 use crate::source::{SourceMap, Span};
 use crate::syntax::ast::Unit;
 use rules::{Compiler, Evaluator, Failure, MissingUse, Rule};
@@ -232,32 +232,12 @@ pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnos
                     header.file_name,
                     header.markers.len()
                 ));
-            let close = close_names(&name, header.markers.iter().map(|m| m.name.as_str()));
-            match close.as_slice() {
-                [] => d.with_help(
-                    "correct the marker name, add an `else` fallback, or use a capture of the right protocol",
-                ),
-                [one] => d.with_help(format!("did you mean `{one}`?")),
-                [one, two, ..] => d.with_help(format!("did you mean `{one}` or `{two}`?")),
-            }
+            let close = suggest::suggest(&name, header.markers.iter().map(|m| m.name.as_str()));
+            d.with_help(suggest::did_you_mean(&close).unwrap_or_else(|| {
+                "correct the marker name, add an `else` fallback, or use a capture of the right protocol".to_string()
+            }))
         })
         .collect()
-}
-
-/// Up to two names close to `name`: a case-insensitive exact match first,
-/// then by normalized Damerau-Levenshtein similarity.
-fn close_names<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
-    let candidates: Vec<&str> = candidates.collect();
-    if let Some(exact) = candidates.iter().find(|c| c.eq_ignore_ascii_case(name)) {
-        return vec![exact];
-    }
-    let mut scored: Vec<(f64, &str)> = candidates
-        .iter()
-        .map(|c| (strsim::normalized_damerau_levenshtein(name, c), *c))
-        .filter(|(score, _)| *score >= 0.7)
-        .collect();
-    scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(b.1)));
-    scored.into_iter().take(2).map(|(_, c)| c).collect()
 }
 
 /// Evaluates `skeleton` on the capture behind `reader`: chooses the pose,
@@ -402,7 +382,7 @@ pub fn evaluate<R: BufRead>(
             parent: joint.parent.map(|p| p.index()),
             position: scene,
             docs: joint.docs.clone(),
-            rule: crate::emit::rule::rule_text(&joint.rule, skeleton),
+            rule: crate::resolve::print::rule(skeleton, &joint.rule),
         });
     }
     if diagnostics.iter().any(Diagnostic::is_error) {
@@ -441,12 +421,12 @@ pub fn evaluate<R: BufRead>(
 }
 
 fn marker_list(names: &[&str]) -> String {
-    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
-    match quoted.as_slice() {
-        [] => String::new(),
-        [one] => format!("marker {one}"),
-        [rest @ .., last] => format!("markers {} and {last}", rest.join(", ")),
-    }
+    let word = if names.len() == 1 {
+        "marker"
+    } else {
+        "markers"
+    };
+    format!("{word} {}", suggest::list(names))
 }
 
 fn failure_diagnostic(
