@@ -230,3 +230,45 @@ fn a_bad_row_far_down_renders_with_its_real_line_number() {
         .sum();
     assert!(kept < 400, "{kept} bytes kept");
 }
+
+/// A deterministic byte mutator: no input may make the reader panic.
+#[test]
+fn mangled_captures_never_panic() {
+    let seeds: Vec<Vec<u8>> = [
+        "mixed_line_ends.trc",
+        "subject_prefixes.trc",
+        "odd_layout.trc",
+    ]
+    .iter()
+    .map(|f| std::fs::read(format!("{DIR}{f}")).unwrap())
+    .collect();
+    let alphabet = b"\t\r\n ,.-+eE0123456789nNaA:#\xEF\xBB\xBF\xFF";
+    let mut state = 0x1234_5678_u64;
+    let mut next = move |n: usize| {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 33) as usize) % n.max(1)
+    };
+    for round in 0..3000 {
+        let mut bytes = seeds[round % seeds.len()].clone();
+        for _ in 0..1 + next(8) {
+            let at = next(bytes.len() + 1);
+            match next(3) {
+                0 if at < bytes.len() => {
+                    bytes.remove(at);
+                }
+                1 if at < bytes.len() => bytes[at] = alphabet[next(alphabet.len())],
+                _ => bytes.insert(at, alphabet[next(alphabet.len())]),
+            }
+        }
+        let mut sources = SourceMap::new();
+        if let Ok((mut reader, _)) = TrcReader::open("m.trc", &bytes[..], &mut sources) {
+            let mut frame = Frame::default();
+            while let Ok(true) | Err(_) = reader.next_frame(&mut frame, &mut sources) {}
+            for d in reader.finish(&mut sources) {
+                render::human(&d, &sources, false);
+            }
+        }
+    }
+}

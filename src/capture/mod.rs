@@ -272,7 +272,7 @@ impl<R: BufRead> TrcReader<R> {
     /// Adds the current line to `sources` as a one-line snippet, so that a
     /// label on it shows the real line number without keeping the file.
     fn row_snippet(&self, line_index: usize, sources: &mut SourceMap) -> FileId {
-        let text = String::from_utf8_lossy(&self.line).into_owned();
+        let text = line_text(&self.line);
         sources.add_snippet(self.header.file_name.clone(), text, line_index)
     }
 
@@ -356,7 +356,7 @@ impl<R: BufRead> TrcReader<R> {
         let history = &mut self.history;
         if let Some(blank) = history.blank_after_data.filter(|_| !history.reported_blank) {
             history.reported_blank = true;
-            let text = String::from_utf8_lossy(&self.line).into_owned();
+            let text = line_text(&self.line);
             let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
             self.warnings.push(
                 Diagnostic::new(
@@ -381,7 +381,7 @@ impl<R: BufRead> TrcReader<R> {
                     "the frame number {} {what} after frame {}",
                     frame.number, history.last_number
                 );
-                let text = String::from_utf8_lossy(&self.line).into_owned();
+                let text = line_text(&self.line);
                 let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
                 self.warnings.push(
                     Diagnostic::new(&codes::TRC_ODD_LAYOUT, message)
@@ -402,7 +402,7 @@ impl<R: BufRead> TrcReader<R> {
                     "the time goes back from {} to {} at frame {}",
                     history.last_time, frame.time, frame.number
                 );
-                let text = String::from_utf8_lossy(&self.line).into_owned();
+                let text = line_text(&self.line);
                 let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
                 let start = first_field_len(&self.line) + 1;
                 let end = start + first_field_len(self.line.get(start..).unwrap_or(b""));
@@ -509,6 +509,19 @@ impl<R: BufRead> TrcReader<R> {
         }
         diagnostics.extend(finished);
         (summary, diagnostics)
+    }
+}
+
+/// The text of a row for a snippet. Byte offsets must stay those of the
+/// line, so a line that is not UTF-8 gets `?` for each non-ASCII byte
+/// rather than the 3-byte replacement character.
+fn line_text(line: &[u8]) -> String {
+    match std::str::from_utf8(line) {
+        Ok(text) => text.to_string(),
+        Err(_) => line
+            .iter()
+            .map(|&b| if b.is_ascii() { b as char } else { '?' })
+            .collect(),
     }
 }
 
