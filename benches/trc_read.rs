@@ -158,8 +158,8 @@ fn best_of_3(mut run: impl FnMut() -> f64) -> f64 {
 }
 
 /// Runs `skelc markers FILE --format json` and returns (seconds, peak RSS
-/// in MB) of that child alone: RUSAGE_CHILDREN is the maximum over the
-/// children waited for so far, so this is called before any other child.
+/// in MB): RUSAGE_CHILDREN is the maximum over the children waited for so
+/// far, so this is called before any other kind of child (pandas).
 fn skelc_markers(path: &Path) -> (f64, f64) {
     let start = Instant::now();
     let status = Command::new(env!("CARGO_BIN_EXE_skelc"))
@@ -220,7 +220,13 @@ fn main() {
     read_minimal(&big, parse_fast);
 
     let (_, peak_small) = skelc_markers(&small);
-    let (cli_seconds, peak_big) = skelc_markers(&big);
+    let mut cli_seconds = f64::INFINITY;
+    let mut peak_big = 0.0;
+    for _ in 0..3 {
+        let (seconds, peak) = skelc_markers(&big);
+        cli_seconds = cli_seconds.min(seconds);
+        peak_big = peak;
+    }
     let reader = best_of_3(|| read_with_reader(&big));
     let limit = best_of_3(|| read_minimal(&big, parse_fast));
     let limit_std = best_of_3(|| read_minimal(&big, parse_std));
