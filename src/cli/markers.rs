@@ -9,7 +9,6 @@ use miette::{miette, IntoDiagnostic, WrapErr};
 use super::inputs::plain_io_error;
 use super::Outcome;
 use crate::capture::{CaptureSummary, TrcHeader, TrcReader};
-use crate::diagnostics::Tally;
 use crate::source::SourceMap;
 
 #[derive(Debug, Args)]
@@ -63,7 +62,7 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
         return Ok(Outcome::ProblemsFound);
     }
     let text = match args.format {
-        MarkersFormat::Human => human(&header, &summary, tally),
+        MarkersFormat::Human => human(&header, &summary),
         MarkersFormat::Json => json(&header, &summary),
     };
     let mut stdout = std::io::stdout().lock();
@@ -105,7 +104,7 @@ fn json(header: &TrcHeader, summary: &CaptureSummary) -> String {
 }
 
 /// A table for people: the capture's facts, then one line per marker.
-fn human(header: &TrcHeader, summary: &CaptureSummary, tally: Tally) -> String {
+fn human(header: &TrcHeader, summary: &CaptureSummary) -> String {
     let mut out = String::new();
     let range = match (summary.first_frame, summary.last_frame) {
         (Some(first), Some(last)) => format!(" (Frame# {first} to {last})"),
@@ -145,10 +144,6 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, tally: Tally) -> String {
                 marker.name
             ));
         }
-    }
-    if tally.warnings > 0 {
-        let s = if tally.warnings == 1 { "" } else { "s" };
-        out.push_str(&format!("\n{} warning{s} (see above)\n", tally.warnings));
     }
     out
 }
