@@ -254,7 +254,10 @@ pub fn resolve<'a>(
 
     // Lints, for the file being checked.
     if lint {
-        if let Some(set) = set {
+        // Only a set written beside the skeleton is its author's to trim: an
+        // imported protocol set (`use "std/markersets"`) legitimately lists
+        // markers that a given skeleton does not use.
+        if let Some(set) = set.filter(|s| s.name.span.file == skeleton.name.span.file) {
             let used_at = skeleton
                 .markerset
                 .as_ref()
