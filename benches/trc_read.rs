@@ -17,71 +17,18 @@
 //! Run: `cargo bench --bench trc_read`.
 
 use std::fs::File;
-use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
+mod common;
+
+use common::{generate, FRAMES, MARKERS};
 use skelc::capture::{Frame, TrcReader};
 use skelc::source::SourceMap;
 
-const MARKERS: usize = 60;
-const FRAMES: usize = 100_000;
 const READ_BUFFER_BYTES: usize = 256 * 1024;
-
-/// A deterministic generator (64-bit LCG): the file is the same on every
-/// machine and run.
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-fn generate(path: &Path, frames: usize) -> std::io::Result<()> {
-    if path.exists() {
-        return Ok(());
-    }
-    let partial = path.with_extension("partial");
-    let mut out = BufWriter::with_capacity(1 << 20, File::create(&partial)?);
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("bench.trc");
-    writeln!(out, "PathFileType\t4\t(X/Y/Z)\t{name}")?;
-    writeln!(out, "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames")?;
-    writeln!(
-        out,
-        "120.00\t120.00\t{frames}\t{MARKERS}\tmm\t120.00\t1\t{frames}"
-    )?;
-    write!(out, "Frame#\tTime")?;
-    for m in 0..MARKERS {
-        write!(out, "\tM{m:02}\t\t")?;
-    }
-    writeln!(out)?;
-    write!(out, "\t")?;
-    for m in 1..=MARKERS {
-        write!(out, "\tX{m}\tY{m}\tZ{m}")?;
-    }
-    writeln!(out, "\n")?;
-    let mut random = Lcg(0x5EED);
-    for frame in 0..frames {
-        write!(out, "{}\t{:.6}", frame + 1, frame as f64 / 120.0)?;
-        for _ in 0..MARKERS * 3 {
-            let value = (random.next() - 0.5) * 3000.0;
-            write!(out, "\t{value:.5}")?;
-        }
-        writeln!(out)?;
-    }
-    out.flush()?;
-    drop(out);
-    std::fs::rename(partial, path)
-}
 
 /// The reader end to end; returns a checksum so nothing is optimised away.
 fn read_with_reader(path: &Path) -> f64 {

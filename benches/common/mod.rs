@@ -1,0 +1,65 @@
+//! The generated capture shared by the benchmarks: 100,000 frames x 60
+//! markers (about 190 MB), deterministic, written once into the target
+//! directory. Markers are named `M00` to `M59`.
+#![allow(dead_code)]
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+pub const MARKERS: usize = 60;
+pub const FRAMES: usize = 100_000;
+
+/// A deterministic generator (64-bit LCG): the file is the same on every
+/// machine and run.
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+pub fn generate(path: &Path, frames: usize) -> std::io::Result<()> {
+    if path.exists() {
+        return Ok(());
+    }
+    let partial = path.with_extension("partial");
+    let mut out = BufWriter::with_capacity(1 << 20, File::create(&partial)?);
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("bench.trc");
+    writeln!(out, "PathFileType\t4\t(X/Y/Z)\t{name}")?;
+    writeln!(out, "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames")?;
+    writeln!(
+        out,
+        "120.00\t120.00\t{frames}\t{MARKERS}\tmm\t120.00\t1\t{frames}"
+    )?;
+    write!(out, "Frame#\tTime")?;
+    for m in 0..MARKERS {
+        write!(out, "\tM{m:02}\t\t")?;
+    }
+    writeln!(out)?;
+    write!(out, "\t")?;
+    for m in 1..=MARKERS {
+        write!(out, "\tX{m}\tY{m}\tZ{m}")?;
+    }
+    writeln!(out, "\n")?;
+    let mut random = Lcg(0x5EED);
+    for frame in 0..frames {
+        write!(out, "{}\t{:.6}", frame + 1, frame as f64 / 120.0)?;
+        for _ in 0..MARKERS * 3 {
+            let value = (random.next() - 0.5) * 3000.0;
+            write!(out, "\t{value:.5}")?;
+        }
+        writeln!(out)?;
+    }
+    out.flush()?;
+    drop(out);
+    std::fs::rename(partial, path)
+}
