@@ -24,8 +24,8 @@ pub struct Names<'n> {
     /// Live joints of the skeleton, by name.
     pub joints: &'n HashMap<&'n str, usize>,
     /// Joints removed by `remove`, with the span of the `remove` that
-    /// dropped them.
-    pub removed: &'n HashMap<&'n str, Span>,
+    /// dropped them and the joint it names.
+    pub removed: &'n HashMap<&'n str, (Span, &'n str)>,
     /// The skeleton's marker set, if it declares one.
     pub set: Option<&'n MarkerSetInfo<'n>>,
     pub up: Axis,
@@ -186,7 +186,7 @@ impl<'n, 'd> Checker<'n, 'd> {
             .names
             .set
             .is_none_or(|set| set.markers.contains_key(text));
-        if let (Some(&removed_at), false) = (
+        if let (Some(&(removed_at, removed_with)), false) = (
             self.names.removed.get(text),
             self.names
                 .set
@@ -198,7 +198,14 @@ impl<'n, 'd> Checker<'n, 'd> {
                     format!("the removed joint `{text}` is still used by a rule"),
                 )
                 .with_primary(name.span, format!("`{text}` is used here"))
-                .with_secondary(removed_at, format!("`{text}` is removed here"))
+                .with_secondary(
+                    removed_at,
+                    if removed_with == text {
+                        format!("`{text}` is removed here")
+                    } else {
+                        format!("`{text}` is removed here, with `{removed_with}`")
+                    },
+                )
                 .with_help(format!(
                     "`remap` this joint to a rule without `{text}`, or do not remove `{text}`"
                 )),

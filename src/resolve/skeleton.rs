@@ -34,7 +34,8 @@ struct DraftJoint<'a> {
     parent: Option<usize>,
     children: Vec<usize>,
     removed: bool,
-    /// Placed at the top only because its `under` failed; not a root.
+    /// Not counted as a root even at the top: its `under` failed, or it
+    /// repeats a joint's name (one diagnostic per root cause).
     detached: bool,
 }
 
@@ -300,7 +301,7 @@ struct Tree<'a> {
     /// Live joints by name (the first, if a name is repeated).
     names: HashMap<&'a str, usize>,
     /// Removed joints, with the `remove` that dropped them.
-    removed: HashMap<&'a str, Span>,
+    removed: HashMap<&'a str, (Span, &'a str)>,
     errors: Vec<Diagnostic>,
 }
 
@@ -317,7 +318,7 @@ impl<'a> Tree<'a> {
                 target.text
             ),
         );
-        if let Some(&removed_at) = self.removed.get(target.text.as_str()) {
+        if let Some(&(removed_at, _)) = self.removed.get(target.text.as_str()) {
             d = d
                 .with_primary(target.span, format!("`{}` is removed", target.text))
                 .with_secondary(removed_at, "removed here");
@@ -349,7 +350,9 @@ impl<'a> Tree<'a> {
             if self.names.get(name) == Some(&joint) {
                 self.names.remove(name);
             }
-            self.removed.entry(name).or_insert(target.span);
+            self.removed
+                .entry(name)
+                .or_insert((target.span, &target.text));
         }
     }
 
@@ -359,6 +362,7 @@ impl<'a> Tree<'a> {
         while let Some((joint, parent, detached)) = stack.pop() {
             let index = self.joints.len();
             self.check_name(joint);
+            let mut detached = detached;
             match self.names.get(joint.name.text.as_str()) {
                 Some(&first) => {
                     let first_span = self
@@ -374,6 +378,7 @@ impl<'a> Tree<'a> {
                         .with_secondary(first_span, "first defined here")
                         .with_help("rename one of them; joint names are unique in a skeleton, inherited joints included"),
                     );
+                    detached = true;
                 }
                 None => {
                     self.names.insert(&joint.name.text, index);
