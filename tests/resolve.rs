@@ -227,10 +227,6 @@ impl<'t> Text<'t> {
         })
     }
 
-    fn statement<F: FnOnce(&mut Self) -> Statement>(&mut self, f: F) -> Statement {
-        f(self)
-    }
-
     fn remove(&mut self, name: &str) -> Statement {
         let keyword = self.find("remove");
         let name = self.name(name);
