@@ -546,3 +546,35 @@ fn the_sanity_checks_catch_a_broken_pose() {
     assert!(all.contains("the bone to right_ankle"), "{all}");
     assert!(all.contains("the knee limbs differ"), "{all}");
 }
+
+#[test]
+fn unused_marker_applies_to_sets_beside_the_skeleton_not_to_imported_ones() {
+    // An imported protocol set lists markers a given skeleton need not use;
+    // a set written beside the skeleton is its author's to trim.
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let imported = "use \"std/markersets\"\n\
+                    skeleton hips : plug_in_gait {\n    joint root = avg(LASI, RASI)\n}\n";
+    let beside = "markerset lab { LASI RASI LKNE }\n\
+                  skeleton hips : lab {\n    joint root = avg(LASI, RASI)\n}\n";
+    std::fs::write(dir.path().join("imported.skel"), imported).expect("write");
+    std::fs::write(dir.path().join("beside.skel"), beside).expect("write");
+    let check = |file: &str| {
+        let out = skelc(
+            dir.path(),
+            &[
+                "check".into(),
+                file.into(),
+                "--format".into(),
+                "short".into(),
+            ],
+        );
+        (out.status.code(), text(&out.stderr))
+    };
+    assert_eq!(check("imported.skel"), (Some(0), String::new()));
+    let (code, stderr) = check("beside.skel");
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(
+        stderr.contains("W0001") && stderr.contains("`LKNE`"),
+        "{stderr}"
+    );
+}

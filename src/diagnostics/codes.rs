@@ -265,7 +265,7 @@ registry! {
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
         "a marker of the set is used by no joint",
-        "The skeleton's marker set lists a marker that no rule uses. Often a typo in a rule, or a set copied from another protocol. Only sets defined in the same file as the skeleton are checked: an imported protocol set (`use \"std/markersets\"`) may list markers a skeleton does not need.\n\nExample:\n\n    markerset lab { LASI RASI LKNE }\n    skeleton s : lab { joint root = avg(LASI, RASI) }\n\nFix: use the marker, remove it from the set, or `allow unused_marker`.";
+        "The skeleton's marker set lists a marker that no rule uses. Often a typo in a rule, or a set copied from another protocol.\n\nExample:\n\n    markerset lab { LASI RASI LKNE }\n    skeleton s : lab { joint root = avg(LASI, RASI) }\n\nFix: use the marker, remove it from the set, or `allow unused_marker`.";
     UNPAIRED_JOINT = "W0002" "unpaired_joint" lint,
         "a left or right joint has no mirror partner",
         "A joint named `left_*`, `l_*` or `L*` (or `right_*`, `r_*`, `R*`) has no partner on the other side. Usually a forgotten or misspelled joint; for deliberately asymmetric characters, `allow unpaired_joint`.\n\nFix: add the partner, or `allow unpaired_joint`.";
