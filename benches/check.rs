@@ -22,6 +22,9 @@ use skelc::source::{FileId, SourceMap, Span};
 use skelc::syntax::ast::*;
 
 const RUNS: usize = 7;
+
+/// Writes one call argument.
+type ArgWriter = Box<dyn FnOnce(&mut Writer) -> Arg>;
 const MARKERS: usize = 200;
 
 /// Writes `.skel` text and the matching syntax tree at once.
@@ -53,7 +56,7 @@ impl Writer {
         }
     }
 
-    fn call(&mut self, function: &str, args: Vec<Box<dyn FnOnce(&mut Writer) -> Arg>>) -> Expr {
+    fn call(&mut self, function: &str, args: Vec<ArgWriter>) -> Expr {
         let function = self.name(function);
         self.token("(");
         let mut out = Vec::new();
@@ -74,7 +77,7 @@ impl Writer {
     }
 }
 
-fn pos(f: impl FnOnce(&mut Writer) -> Expr + 'static) -> Box<dyn FnOnce(&mut Writer) -> Arg> {
+fn pos(f: impl FnOnce(&mut Writer) -> Expr + 'static) -> ArgWriter {
     Box::new(move |w| {
         let value = f(w);
         Arg {
@@ -85,10 +88,7 @@ fn pos(f: impl FnOnce(&mut Writer) -> Expr + 'static) -> Box<dyn FnOnce(&mut Wri
     })
 }
 
-fn named(
-    name: &'static str,
-    f: impl FnOnce(&mut Writer) -> Expr + 'static,
-) -> Box<dyn FnOnce(&mut Writer) -> Arg> {
+fn named(name: &'static str, f: impl FnOnce(&mut Writer) -> Expr + 'static) -> ArgWriter {
     Box::new(move |w| {
         let n = w.name(name);
         w.token(" = ");
