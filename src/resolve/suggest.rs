@@ -78,9 +78,10 @@ mod tests {
             suggest("throt", ["head", "throat", "thorax"]),
             vec!["throat"]
         );
+        assert_eq!(suggest("LKNEE", ["LKNE", "RKNE", "LANK"]), vec!["LKNE"]);
         assert_eq!(
-            suggest("LKNEE", ["LKNE", "RKNE", "LANK"]),
-            vec!["LKNE", "RKNE"]
+            suggest("LKNX", ["LANK", "LKNE", "LKNA"]),
+            vec!["LKNA", "LKNE"]
         );
     }
 
