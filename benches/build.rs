@@ -163,6 +163,8 @@ fn best_of_3(mut run: impl FnMut() -> f64) -> f64 {
 
 /// Runs this benchmark binary as a child doing one task, and returns that
 /// child's own peak RSS in MB (`wait4` reports each child's usage alone).
+// The child is reaped by `wait4` below, which clippy cannot see.
+#[allow(clippy::zombie_processes)]
 fn child_peak_mb(task: &str, path: &Path, frames: usize) -> f64 {
     let child = Command::new(std::env::current_exe().expect("bench binary"))
         .args(["--child", task])

@@ -17,9 +17,12 @@ use skelc::syntax::ast::{Axis, Unit};
 /// blank lines, `select -cl;`, `select -r "NAME";`, `joint -n "NAME" -p X
 /// Y Z;` and the orient step. Anything else is an error: that is the
 /// injection check. Returns (name, parent, position) per joint.
-fn read_mel(text: &str) -> Result<Vec<(String, Option<String>, [f64; 3])>, String> {
+/// A joint as read back: name, parent, position.
+type ReadJoint = (String, Option<String>, [f64; 3]);
+
+fn read_mel(text: &str) -> Result<Vec<ReadJoint>, String> {
     let mut selected: Option<String> = None;
-    let mut joints: Vec<(String, Option<String>, [f64; 3])> = Vec::new();
+    let mut joints: Vec<ReadJoint> = Vec::new();
     let quoted = |s: &str| -> Result<String, String> {
         let inner = s
             .strip_prefix('"')
@@ -66,7 +69,7 @@ fn read_mel(text: &str) -> Result<Vec<(String, Option<String>, [f64; 3])>, Strin
     Ok(joints)
 }
 
-fn from_json(text: &str) -> Vec<(String, Option<String>, [f64; 3])> {
+fn from_json(text: &str) -> Vec<ReadJoint> {
     let value: serde_json::Value = serde_json::from_str(text).expect("valid JSON");
     value["joints"]
         .as_array()

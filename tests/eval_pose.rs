@@ -19,7 +19,7 @@ fn options(pose: PoseChoice) -> Options {
 /// `M` is empty in frame 1, at (0, 0, 0) in frame 2 (a gap written as
 /// zeros), present from frame 3 on.
 fn capture() -> String {
-    let rows: Vec<(i64, f64, Vec<Option<[f64; 3]>>)> = (1..=6)
+    let rows: Vec<eval_support::Row> = (1..=6)
         .map(|f| {
             let m = match f {
                 1 => None,

@@ -569,7 +569,13 @@ fn gap_lints(
                 g.frames
             ),
         )
-        .with_primary(*span, format!("missing in {} frames", g.frames));
+        .with_primary(
+            *span,
+            match g.frames {
+                1 => "missing in 1 frame".to_string(),
+                n => format!("missing in {n} frames"),
+            },
+        );
         if let Some(m) = header.markers.get(*column) {
             d = d.with_secondary(m.span, "this marker of the capture");
         }

@@ -204,8 +204,8 @@ impl Evaluator<'_> {
                     return Err(Failure::Upstream);
                 };
                 let rise = b[self.up] - a[self.up];
-                // Written so that NaN also counts as degenerate.
-                if !(rise.abs() > DEGENERATE_RATIO * (b - a).length()) {
+                let level = rise.abs() <= DEGENERATE_RATIO * (b - a).length();
+                if level || rise.is_nan() {
                     return Err(Failure::Degenerate { span: *span, a, b });
                 }
                 let s = (h - a[self.up]) / rise;

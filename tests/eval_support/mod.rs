@@ -155,8 +155,11 @@ impl Fixture {
     }
 }
 
+/// One data row: Frame#, Time, cells (`None`: empty).
+pub type Row = (i64, f64, Vec<Option<[f64; 3]>>);
+
 /// A TRC capture: `rows` are (frame, time, cells), a cell `None` is empty.
-pub fn trc(units: &str, markers: &[&str], rows: &[(i64, f64, Vec<Option<[f64; 3]>>)]) -> String {
+pub fn trc(units: &str, markers: &[&str], rows: &[Row]) -> String {
     let mut out = String::new();
     out.push_str("PathFileType\t4\t(X/Y/Z)\ttest.trc\n");
     out.push_str("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n");
