@@ -4,10 +4,16 @@
 /// Every std file: its name after `std/`, and its text.
 pub static FILES: &[(&str, &str)] = &[
     ("human", include_str!("../std-skeletons/human.skel")),
-    ("markersets", include_str!("../std-skeletons/markersets.skel")),
+    (
+        "markersets",
+        include_str!("../std-skeletons/markersets.skel"),
+    ),
 ];
 
 /// The text of `std/NAME`, if skelc ships it.
 pub fn get(name: &str) -> Option<&'static str> {
-    FILES.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+    FILES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
 }

@@ -40,14 +40,18 @@ pub fn compile_file(path: &Path, rules: Option<&str>) -> miette::Result<Compiled
     })
 }
 
-type FrontEnd = (Option<FileId>, Option<ast::File>, ir::Program, Vec<Diagnostic>);
+type FrontEnd = (
+    Option<FileId>,
+    Option<ast::File>,
+    ir::Program,
+    Vec<Diagnostic>,
+);
 
 fn compile_into(
     path: &Path,
     rules: Option<&str>,
     sources: &mut SourceMap,
 ) -> miette::Result<FrontEnd> {
-    let _ = rules;
     let file = match super::inputs::read_source(path, sources)? {
         Ok(file) => file,
         Err(diagnostic) => {
@@ -55,7 +59,14 @@ fn compile_into(
         }
     };
     let text = sources.text(file).to_string();
-    let (ast, mut diagnostics) = crate::syntax::parse(file, &text);
+    let (ast, mut diagnostics) = if is_xml(path) {
+        let (table, mut table_diagnostics) = super::import::load_rule_table(rules, sources)?;
+        let (ast, xml_diagnostics) = crate::xml::parse(file, &text, Some(&table));
+        table_diagnostics.extend(xml_diagnostics);
+        (ast, table_diagnostics)
+    } else {
+        crate::syntax::parse(file, &text)
+    };
     let (program, resolve_diagnostics) =
         crate::resolve::resolve(&ast, sources, &mut super::inputs::FsLoader);
     diagnostics.extend(resolve_diagnostics);

@@ -16,7 +16,10 @@ pub fn run(args: ExplainArgs) -> miette::Result<Outcome> {
     let Some(query) = args.code else {
         let mut out = String::new();
         for code in codes::ALL {
-            out.push_str(&format!("{}  {:<24} {}\n", code.id, code.name, code.summary));
+            out.push_str(&format!(
+                "{}  {:<24} {}\n",
+                code.id, code.name, code.summary
+            ));
         }
         print!("{out}");
         return Ok(Outcome::Success);

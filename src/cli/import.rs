@@ -1,10 +1,16 @@
-//! `skelc import`: translate an XML skeleton into .skel.
+//! `skelc import`: translate an XML skeleton into .skel, and the loading of
+//! `--rules FILE.skel[:SKELETON]` rule tables that every command reading
+//! XML shares.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
+use miette::miette;
 
 use super::Outcome;
+use crate::diagnostics::{Diagnostic, Tally};
+use crate::source::SourceMap;
+use crate::xml::RuleTable;
 
 #[derive(Debug, Args)]
 pub struct ImportArgs {
@@ -19,6 +25,109 @@ pub struct ImportArgs {
 }
 
 pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
-    let _ = args;
-    Err(miette::miette!("`skelc import` is not available yet"))
+    if !super::compile::is_xml(&args.file) {
+        return Err(miette!(
+            help = "`skelc import` translates .xml skeletons; a .skel file needs no import",
+            "`{}` is not an .xml file",
+            args.file.display()
+        ));
+    }
+    if let Some(output) = &args.output {
+        super::output::refuse_overwriting_inputs(output, &[args.file.as_path()])?;
+    }
+    let compiled = super::compile::compile_file(&args.file, args.rules.as_deref())?;
+    let tally = super::report(&compiled.diagnostics, &compiled.sources);
+    let Some(ast) = compiled.ast.as_ref().filter(|_| tally.errors == 0) else {
+        eprintln!("{}", refused(tally));
+        return Ok(Outcome::ProblemsFound);
+    };
+    let skel = format_skel(ast)?;
+    match &args.output {
+        Some(output) => super::output::write_atomically(output, skel.as_bytes())?,
+        None => print!("{skel}"),
+    }
+    Ok(Outcome::Success)
+}
+
+/// The canonical `.skel` text of the imported tree. The formatter is being
+/// written on another branch; until it is merged, import cannot print.
+fn format_skel(ast: &crate::syntax::ast::File) -> miette::Result<String> {
+    let _ = ast;
+    Err(miette!(
+        "`skelc import` needs the `.skel` formatter, which this build does not have yet"
+    ))
+}
+
+fn refused(tally: Tally) -> String {
+    let plural = if tally.errors == 1 { "" } else { "s" };
+    format!(
+        "error: nothing written: the XML has {} error{plural}",
+        tally.errors
+    )
+}
+
+/// Loads the rule table for an XML skeleton: the `--rules` argument
+/// `FILE.skel[:SKELETON]` when given, else the paper's `std/human`. The
+/// table file is added to `sources` (its rules are copied into the XML's
+/// tree with their spans) and its syntax errors are returned.
+pub fn load_rule_table(
+    spec: Option<&str>,
+    sources: &mut SourceMap,
+) -> miette::Result<(RuleTable, Vec<Diagnostic>)> {
+    let Some(spec) = spec else {
+        return Ok(RuleTable::paper_human(sources));
+    };
+    let (path, skeleton) = split_rules_argument(spec);
+    let file = match super::inputs::read_source(Path::new(path), sources)? {
+        Ok(file) => file,
+        Err(diagnostic) => {
+            return Err(miette!(
+                help = "pass a .skel file as `--rules FILE.skel[:SKELETON]`",
+                "cannot use `{path}` as a rule table: {}",
+                diagnostic.message
+            ))
+        }
+    };
+    let text = sources.text(file).to_string();
+    let (ast, diagnostics) = crate::syntax::parse(file, &text);
+    let table = RuleTable::new(&ast, path, skeleton).map_err(|reason| {
+        miette!(
+            help = "`--rules FILE.skel:SKELETON` names the skeleton whose joints supply the rules",
+            "bad `--rules`: {reason}"
+        )
+    })?;
+    Ok((table, diagnostics))
+}
+
+/// Splits `FILE.skel:SKELETON` at its last `:` when what follows is a
+/// skeleton name (so that `C:\rules.skel` stays a path).
+fn split_rules_argument(spec: &str) -> (&str, Option<&str>) {
+    match spec.rsplit_once(':') {
+        Some((path, name)) if !path.is_empty() && crate::xml::is_identifier(name) => {
+            (path, Some(name))
+        }
+        _ => (spec, None),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::split_rules_argument;
+
+    #[test]
+    fn rules_argument_names_a_skeleton_after_the_last_colon() {
+        assert_eq!(
+            split_rules_argument("lab/rules.skel:human"),
+            ("lab/rules.skel", Some("human"))
+        );
+        assert_eq!(split_rules_argument("rules.skel"), ("rules.skel", None));
+        assert_eq!(
+            split_rules_argument(r"C:\lab\rules.skel"),
+            (r"C:\lab\rules.skel", None)
+        );
+        assert_eq!(
+            split_rules_argument(r"C:\lab\rules.skel:one_arm"),
+            (r"C:\lab\rules.skel", Some("one_arm"))
+        );
+    }
 }

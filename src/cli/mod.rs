@@ -131,7 +131,9 @@ pub fn report(diagnostics: &[Diagnostic], sources: &SourceMap) -> Tally {
     let color = stderr_is_terminal() && std::env::var_os("NO_COLOR").is_none();
     let mut text = String::new();
     for diagnostic in diagnostics {
-        text.push_str(&crate::diagnostics::render::human(diagnostic, sources, color));
+        text.push_str(&crate::diagnostics::render::human(
+            diagnostic, sources, color,
+        ));
     }
     eprint!("{text}");
     Tally::of(diagnostics)

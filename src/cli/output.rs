@@ -33,8 +33,12 @@ pub fn write_atomically_with(
         .and_then(|()| temp.as_file_mut().sync_all())
         .into_diagnostic()
         .wrap_err_with(|| format!("cannot write `{name}`"))?;
-    temp.persist(path)
-        .map_err(|e| miette!("cannot write `{name}`: {}", super::inputs::plain_io_error(&e.error)))?;
+    temp.persist(path).map_err(|e| {
+        miette!(
+            "cannot write `{name}`: {}",
+            super::inputs::plain_io_error(&e.error)
+        )
+    })?;
     Ok(())
 }
 

@@ -239,19 +239,28 @@ registry! {
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,
         "the XML is not well-formed",
-        "The XML parser stopped at this place.\n\nFix: repair the XML.";
+        "The XML parser stopped at this place: a tag is not closed, a closing tag does not match, an attribute is given twice, a `&` does not start an entity, and so on. The message says what was expected.\n\nExample:\n\n    <root><back1></root>\n\nFix: repair the XML (here close `<back1>` with `</back1>` or write `<back1/>`).";
     UNKNOWN_XML_ELEMENT = "E0502" "unknown_xml_element" error,
         "an XML element is not part of a skeleton file",
-        "Form B skeleton files hold `<skeleton>`, `<use>` and `<joint>` elements.\n\nFix: remove or rename the element.";
+        "A Form B skeleton file (`<skeleton>` root) holds `<use>` and `<joint>` elements, and nothing else; text between elements is not part of a skeleton either. (In Form A every element is a joint, so this error does not arise there except for stray text.) The elements inside an unknown element are still read.\n\nExample:\n\n    <skeleton name=\"human\"><bone name=\"root\" marker=\"SACR\"/></skeleton>\n\nFix: rename the element (`<joint>`) or remove it.";
     UNKNOWN_XML_ATTRIBUTE = "E0503" "unknown_xml_attribute" error,
         "an XML attribute is not one skelc knows",
-        "Joint elements take `name`, `marker`, `avg`, `collinear`, `at` and `rule`.\n\nFix: remove or rename the attribute.";
+        "Joint elements take `marker`, `avg`, `collinear` (with `at`) and `rule`, and in Form B also `name`; `<skeleton>` takes `name`, `markerset` and `up`; `<use>` takes `href`. `at` only makes sense next to `collinear`.\n\nExample:\n\n    <left_knee marke=\"LKNE\"/>\n\nFix: correct the attribute name (skelc suggests a close one) or remove it.";
     JOINT_WITHOUT_RULE = "E0504" "joint_without_rule" error,
         "a joint has no rule",
-        "A joint needs a rule, from its attributes or from a rule table (`--rules FILE.skel[:SKELETON]`).\n\nFix: add `marker=\"...\"`, `avg=\"...\"`, `collinear=\"A B\" at=\"H\"` or `rule=\"...\"`.";
+        "Every joint needs a rule that places it. In XML it comes from the joint's attributes or, for a joint without any, from the same-named joint of a rule table (`--rules FILE.skel[:SKELETON]`; by default the paper's `human` skeleton of `std/human`, whose joint names are the paper's).\n\nExample:\n\n    <root><tail/></root>\n\nFix: add `marker=\"...\"`, `avg=\"...\"`, `collinear=\"A B\" at=\"H\"` or `rule=\"...\"` to the element, or pass a rule table that has the joint.";
     XML_DTD_REFUSED = "E0505" "xml_dtd_refused" error,
         "the XML has a document type declaration",
-        "skelc does not process DTDs or entities, so that no file can expand entities without bound or reach outside itself.\n\nFix: remove the `<!DOCTYPE ...>`.";
+        "skelc does not process DTDs or entities, so that no file can expand entities without bound (\"billion laughs\") or make skelc read other files or URLs (external entities). Any `<!DOCTYPE` is refused, even an empty one.\n\nFix: remove the `<!DOCTYPE ...>`; skeleton files need none.";
+    MISSING_XML_ATTRIBUTE = "E0506" "missing_xml_attribute" error,
+        "an XML element lacks an attribute it needs",
+        "In Form B, `<skeleton>` and `<joint>` need `name`, and `<use>` needs `href`.\n\nExample:\n\n    <joint marker=\"LKNE\"/>\n\nFix: add the attribute, e.g. `<joint name=\"left_knee\" marker=\"LKNE\"/>`.";
+    CONFLICTING_XML_RULES = "E0507" "conflicting_xml_rules" error,
+        "a joint element has more than one rule attribute",
+        "`marker`, `avg`, `collinear` and `rule` each give the joint its whole rule, so a joint takes only one of them. skelc uses the first and reports the others.\n\nExample:\n\n    <throat marker=\"CLAV\" avg=\"LSHO RSHO\"/>\n\nFix: keep one; for a fallback write `rule=\"avg(LSHO, RSHO) else CLAV\"`.";
+    INVALID_XML_ATTRIBUTE_VALUE = "E0508" "invalid_xml_attribute_value" error,
+        "an XML attribute value is not valid",
+        "A name attribute (`name`, `marker`, `markerset`) must not be empty, and `up` takes `x`, `y` or `z`.\n\nExample:\n\n    <skeleton name=\"human\" up=\"vertical\">\n\nFix: write a valid value, e.g. `up=\"y\"`.";
 
     // ---- E06xx: output ------------------------------------------------------
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
@@ -296,7 +305,12 @@ mod tests {
     #[test]
     fn registry_is_sorted_and_unique() {
         for pair in ALL.windows(2) {
-            assert!(pair[0].id < pair[1].id, "{} before {}", pair[0].id, pair[1].id);
+            assert!(
+                pair[0].id < pair[1].id,
+                "{} before {}",
+                pair[0].id,
+                pair[1].id
+            );
         }
         let mut names: Vec<_> = ALL.iter().map(|c| c.name).collect();
         names.sort();

@@ -67,7 +67,12 @@ pub fn human(diagnostic: &Diagnostic, sources: &SourceMap, color: bool) -> Strin
     if result.is_err() {
         // A label outside its file is a bug in a stage, but the user must
         // still see the message.
-        return format!("{}[{}]: {}\n", severity_word(diagnostic.severity), code, diagnostic.message);
+        return format!(
+            "{}[{}]: {}\n",
+            severity_word(diagnostic.severity),
+            code,
+            diagnostic.message
+        );
     }
     String::from_utf8_lossy(&out).into_owned()
 }

@@ -112,7 +112,10 @@ pub enum Point {
         span: Span,
     },
     /// `point(x = L, y = L, z = L)`.
-    Build { coordinates: [Length; 3], span: Span },
+    Build {
+        coordinates: [Length; 3],
+        span: Span,
+    },
     /// `RULE else RULE`.
     Else {
         first: Box<Point>,
