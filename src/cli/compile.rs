@@ -40,13 +40,9 @@ pub fn compile_file(path: &Path, rules: Option<&str>) -> miette::Result<Compiled
     })
 }
 
-<<<<<<< HEAD
-type FrontEnd = (
-=======
 /// What [`compile_into`] returns: the input file and its syntax tree (when
 /// it could be read as text), the program and every diagnostic.
 pub type FrontEnd = (
->>>>>>> h/diag
     Option<FileId>,
     Option<ast::File>,
     ir::Program,
