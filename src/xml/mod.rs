@@ -610,10 +610,16 @@ impl<'t> Reader<'t> {
         };
         let mut rule_attribute: Option<roxmltree::Attribute> = None;
         let mut at = None;
+        // A misspelt attribute or text inside the element is most likely
+        // the intended rule: that is the one problem to report.
+        let mut likely_meant_a_rule = node
+            .children()
+            .any(|c| c.is_text() && c.text().is_some_and(|t| !t.trim().is_empty()));
         for attribute in node.attributes() {
             let attribute_name = attribute.name();
             if !known.contains(&attribute_name) || attribute.namespace().is_some() {
                 self.unknown_attribute(&attribute, attribute_name, known);
+                likely_meant_a_rule = true;
                 continue;
             }
             if attribute_name == "at" {
@@ -651,6 +657,9 @@ impl<'t> Reader<'t> {
         }
         if let Some(rule) = self.rules.and_then(|t| t.rule(&name.text)) {
             return rule.clone();
+        }
+        if likely_meant_a_rule {
+            return placeholder_rule(name.span);
         }
         let mut diagnostic = Diagnostic::new(
             &codes::JOINT_WITHOUT_RULE,
@@ -902,7 +911,7 @@ impl<'t> Reader<'t> {
             (Some(close), _) => diagnostic.with_help(format!("did you mean `<{close}>`?")),
             (None, true) => diagnostic.with_help("this element takes no elements inside it"),
             (None, false) => diagnostic.with_note(format!(
-                "a `<skeleton>` file holds {}; elements inside this one are still read",
+                "only {} can stand here; the elements inside this one are still read",
                 known
                     .iter()
                     .map(|k| format!("`<{k}>`"))
@@ -980,6 +989,20 @@ impl<'t> Reader<'t> {
         let malformed = |message: String, offset: usize, label: &str| {
             Diagnostic::new(&codes::MALFORMED_XML, message).with_primary(here(offset), label)
         };
+        // A label over `width` bytes from `offset`, when the text there is
+        // what the error names.
+        let over = |message: String, offset: usize, expected: &str, label: &str| {
+            let span = if self
+                .text
+                .get(offset..)
+                .is_some_and(|t| t.starts_with(expected))
+            {
+                self.span(offset..offset + expected.len())
+            } else {
+                here(offset)
+            };
+            Diagnostic::new(&codes::MALFORMED_XML, message).with_primary(span, label)
+        };
         match error {
             E::DtdDetected => {
                 let start = self.text.find("<!DOCTYPE").unwrap_or(0);
@@ -1022,15 +1045,17 @@ impl<'t> Reader<'t> {
                 "the file ends here",
             )
             .with_help("complete the tag, e.g. with `>` or `/>`"),
-            E::UnexpectedCloseTag(expected, actual, pos) => malformed(
+            E::UnexpectedCloseTag(expected, actual, pos) => over(
                 format!("closing tag `</{actual}>` does not match the open element `<{expected}>`"),
                 at(*pos),
+                &format!("</{actual}"),
                 &format!("expected `</{expected}>`"),
             )
             .with_help(format!("close `<{expected}>` before closing `<{actual}>`")),
-            E::DuplicatedAttribute(name, pos) => malformed(
+            E::DuplicatedAttribute(name, pos) => over(
                 format!("attribute `{name}` is given twice"),
                 at(*pos),
+                name,
                 "given again here",
             )
             .with_help("remove one of them"),
