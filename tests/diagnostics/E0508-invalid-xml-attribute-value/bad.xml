@@ -1,0 +1,3 @@
+<skeleton name="legs" up="vertical">
+  <joint name="pelvis" avg="LASI RASI"/>
+</skeleton>
