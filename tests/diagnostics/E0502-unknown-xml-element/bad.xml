@@ -1,5 +1,5 @@
 <skeleton name="legs" up="y">
   <joint name="pelvis" avg="LASI RASI">
-    <jiont name="left_knee" marker="LKNE"/>
+    <jiont name="knee" marker="LKNE"/>
   </joint>
 </skeleton>

@@ -1,5 +1,5 @@
 <skeleton name="legs" up="y">
   <joint name="pelvis" avg="LASI RASI">
-    <joint name="left_knee" marke="LKNE"/>
+    <joint name="knee" marke="LKNE"/>
   </joint>
 </skeleton>

@@ -1,5 +1,5 @@
 <skeleton name="legs" up="y">
   <joint name="pelvis" marker="SACR" avg="LASI RASI">
-    <joint name="left_knee" marker="LKNE"/>
+    <joint name="knee" marker="LKNE"/>
   </joint>
 </skeleton>
