@@ -1,301 +1,303 @@
-<j0 marker="M">
-<j1 marker="M">
-<j2 marker="M">
-<j3 marker="M">
-<j4 marker="M">
-<j5 marker="M">
-<j6 marker="M">
-<j7 marker="M">
-<j8 marker="M">
-<j9 marker="M">
-<j10 marker="M">
-<j11 marker="M">
-<j12 marker="M">
-<j13 marker="M">
-<j14 marker="M">
-<j15 marker="M">
-<j16 marker="M">
-<j17 marker="M">
-<j18 marker="M">
-<j19 marker="M">
-<j20 marker="M">
-<j21 marker="M">
-<j22 marker="M">
-<j23 marker="M">
-<j24 marker="M">
-<j25 marker="M">
-<j26 marker="M">
-<j27 marker="M">
-<j28 marker="M">
-<j29 marker="M">
-<j30 marker="M">
-<j31 marker="M">
-<j32 marker="M">
-<j33 marker="M">
-<j34 marker="M">
-<j35 marker="M">
-<j36 marker="M">
-<j37 marker="M">
-<j38 marker="M">
-<j39 marker="M">
-<j40 marker="M">
-<j41 marker="M">
-<j42 marker="M">
-<j43 marker="M">
-<j44 marker="M">
-<j45 marker="M">
-<j46 marker="M">
-<j47 marker="M">
-<j48 marker="M">
-<j49 marker="M">
-<j50 marker="M">
-<j51 marker="M">
-<j52 marker="M">
-<j53 marker="M">
-<j54 marker="M">
-<j55 marker="M">
-<j56 marker="M">
-<j57 marker="M">
-<j58 marker="M">
-<j59 marker="M">
-<j60 marker="M">
-<j61 marker="M">
-<j62 marker="M">
-<j63 marker="M">
-<j64 marker="M">
-<j65 marker="M">
-<j66 marker="M">
-<j67 marker="M">
-<j68 marker="M">
-<j69 marker="M">
-<j70 marker="M">
-<j71 marker="M">
-<j72 marker="M">
-<j73 marker="M">
-<j74 marker="M">
-<j75 marker="M">
-<j76 marker="M">
-<j77 marker="M">
-<j78 marker="M">
-<j79 marker="M">
-<j80 marker="M">
-<j81 marker="M">
-<j82 marker="M">
-<j83 marker="M">
-<j84 marker="M">
-<j85 marker="M">
-<j86 marker="M">
-<j87 marker="M">
-<j88 marker="M">
-<j89 marker="M">
-<j90 marker="M">
-<j91 marker="M">
-<j92 marker="M">
-<j93 marker="M">
-<j94 marker="M">
-<j95 marker="M">
-<j96 marker="M">
-<j97 marker="M">
-<j98 marker="M">
-<j99 marker="M">
-<j100 marker="M">
-<j101 marker="M">
-<j102 marker="M">
-<j103 marker="M">
-<j104 marker="M">
-<j105 marker="M">
-<j106 marker="M">
-<j107 marker="M">
-<j108 marker="M">
-<j109 marker="M">
-<j110 marker="M">
-<j111 marker="M">
-<j112 marker="M">
-<j113 marker="M">
-<j114 marker="M">
-<j115 marker="M">
-<j116 marker="M">
-<j117 marker="M">
-<j118 marker="M">
-<j119 marker="M">
-<j120 marker="M">
-<j121 marker="M">
-<j122 marker="M">
-<j123 marker="M">
-<j124 marker="M">
-<j125 marker="M">
-<j126 marker="M">
-<j127 marker="M">
-<j128 marker="M">
-<j129 marker="M">
-<j130 marker="M">
-<j131 marker="M">
-<j132 marker="M">
-<j133 marker="M">
-<j134 marker="M">
-<j135 marker="M">
-<j136 marker="M">
-<j137 marker="M">
-<j138 marker="M">
-<j139 marker="M">
-<j140 marker="M">
-<j141 marker="M">
-<j142 marker="M">
-<j143 marker="M">
-<j144 marker="M">
-<j145 marker="M">
-<j146 marker="M">
-<j147 marker="M">
-<j148 marker="M">
-<j149 marker="M">
-<j150 marker="M">
-<j151 marker="M">
-<j152 marker="M">
-<j153 marker="M">
-<j154 marker="M">
-<j155 marker="M">
-<j156 marker="M">
-<j157 marker="M">
-<j158 marker="M">
-<j159 marker="M">
-<j160 marker="M">
-<j161 marker="M">
-<j162 marker="M">
-<j163 marker="M">
-<j164 marker="M">
-<j165 marker="M">
-<j166 marker="M">
-<j167 marker="M">
-<j168 marker="M">
-<j169 marker="M">
-<j170 marker="M">
-<j171 marker="M">
-<j172 marker="M">
-<j173 marker="M">
-<j174 marker="M">
-<j175 marker="M">
-<j176 marker="M">
-<j177 marker="M">
-<j178 marker="M">
-<j179 marker="M">
-<j180 marker="M">
-<j181 marker="M">
-<j182 marker="M">
-<j183 marker="M">
-<j184 marker="M">
-<j185 marker="M">
-<j186 marker="M">
-<j187 marker="M">
-<j188 marker="M">
-<j189 marker="M">
-<j190 marker="M">
-<j191 marker="M">
-<j192 marker="M">
-<j193 marker="M">
-<j194 marker="M">
-<j195 marker="M">
-<j196 marker="M">
-<j197 marker="M">
-<j198 marker="M">
-<j199 marker="M">
-<j200 marker="M">
-<j201 marker="M">
-<j202 marker="M">
-<j203 marker="M">
-<j204 marker="M">
-<j205 marker="M">
-<j206 marker="M">
-<j207 marker="M">
-<j208 marker="M">
-<j209 marker="M">
-<j210 marker="M">
-<j211 marker="M">
-<j212 marker="M">
-<j213 marker="M">
-<j214 marker="M">
-<j215 marker="M">
-<j216 marker="M">
-<j217 marker="M">
-<j218 marker="M">
-<j219 marker="M">
-<j220 marker="M">
-<j221 marker="M">
-<j222 marker="M">
-<j223 marker="M">
-<j224 marker="M">
-<j225 marker="M">
-<j226 marker="M">
-<j227 marker="M">
-<j228 marker="M">
-<j229 marker="M">
-<j230 marker="M">
-<j231 marker="M">
-<j232 marker="M">
-<j233 marker="M">
-<j234 marker="M">
-<j235 marker="M">
-<j236 marker="M">
-<j237 marker="M">
-<j238 marker="M">
-<j239 marker="M">
-<j240 marker="M">
-<j241 marker="M">
-<j242 marker="M">
-<j243 marker="M">
-<j244 marker="M">
-<j245 marker="M">
-<j246 marker="M">
-<j247 marker="M">
-<j248 marker="M">
-<j249 marker="M">
-<j250 marker="M">
-<j251 marker="M">
-<j252 marker="M">
-<j253 marker="M">
-<j254 marker="M">
-<j255 marker="M">
-<j256 marker="M">
-<j257 marker="M">
-<j258 marker="M">
-<j259 marker="M">
-<j260 marker="M">
-<j261 marker="M">
-<j262 marker="M">
-<j263 marker="M">
-<j264 marker="M">
-<j265 marker="M">
-<j266 marker="M">
-<j267 marker="M">
-<j268 marker="M">
-<j269 marker="M">
-<j270 marker="M">
-<j271 marker="M">
-<j272 marker="M">
-<j273 marker="M">
-<j274 marker="M">
-<j275 marker="M">
-<j276 marker="M">
-<j277 marker="M">
-<j278 marker="M">
-<j279 marker="M">
-<j280 marker="M">
-<j281 marker="M">
-<j282 marker="M">
-<j283 marker="M">
-<j284 marker="M">
-<j285 marker="M">
-<j286 marker="M">
-<j287 marker="M">
-<j288 marker="M">
-<j289 marker="M">
-<j290 marker="M">
-<j291 marker="M">
-<j292 marker="M">
-<j293 marker="M">
-<j294 marker="M">
-<j295 marker="M">
-<j296 marker="M">
-<j297 marker="M">
-<j298 marker="M">
-<j299 marker="M">
-</j299></j298></j297></j296></j295></j294></j293></j292></j291></j290></j289></j288></j287></j286></j285></j284></j283></j282></j281></j280></j279></j278></j277></j276></j275></j274></j273></j272></j271></j270></j269></j268></j267></j266></j265></j264></j263></j262></j261></j260></j259></j258></j257></j256></j255></j254></j253></j252></j251></j250></j249></j248></j247></j246></j245></j244></j243></j242></j241></j240></j239></j238></j237></j236></j235></j234></j233></j232></j231></j230></j229></j228></j227></j226></j225></j224></j223></j222></j221></j220></j219></j218></j217></j216></j215></j214></j213></j212></j211></j210></j209></j208></j207></j206></j205></j204></j203></j202></j201></j200></j199></j198></j197></j196></j195></j194></j193></j192></j191></j190></j189></j188></j187></j186></j185></j184></j183></j182></j181></j180></j179></j178></j177></j176></j175></j174></j173></j172></j171></j170></j169></j168></j167></j166></j165></j164></j163></j162></j161></j160></j159></j158></j157></j156></j155></j154></j153></j152></j151></j150></j149></j148></j147></j146></j145></j144></j143></j142></j141></j140></j139></j138></j137></j136></j135></j134></j133></j132></j131></j130></j129></j128></j127></j126></j125></j124></j123></j122></j121></j120></j119></j118></j117></j116></j115></j114></j113></j112></j111></j110></j109></j108></j107></j106></j105></j104></j103></j102></j101></j100></j99></j98></j97></j96></j95></j94></j93></j92></j91></j90></j89></j88></j87></j86></j85></j84></j83></j82></j81></j80></j79></j78></j77></j76></j75></j74></j73></j72></j71></j70></j69></j68></j67></j66></j65></j64></j63></j62></j61></j60></j59></j58></j57></j56></j55></j54></j53></j52></j51></j50></j49></j48></j47></j46></j45></j44></j43></j42></j41></j40></j39></j38></j37></j36></j35></j34></j33></j32></j31></j30></j29></j28></j27></j26></j25></j24></j23></j22></j21></j20></j19></j18></j17></j16></j15></j14></j13></j12></j11></j10></j9></j8></j7></j6></j5></j4></j3></j2></j1></j0>
+<skeleton name="deep">
+<joint name="j0" marker="M">
+<joint name="j1" marker="M">
+<joint name="j2" marker="M">
+<joint name="j3" marker="M">
+<joint name="j4" marker="M">
+<joint name="j5" marker="M">
+<joint name="j6" marker="M">
+<joint name="j7" marker="M">
+<joint name="j8" marker="M">
+<joint name="j9" marker="M">
+<joint name="j10" marker="M">
+<joint name="j11" marker="M">
+<joint name="j12" marker="M">
+<joint name="j13" marker="M">
+<joint name="j14" marker="M">
+<joint name="j15" marker="M">
+<joint name="j16" marker="M">
+<joint name="j17" marker="M">
+<joint name="j18" marker="M">
+<joint name="j19" marker="M">
+<joint name="j20" marker="M">
+<joint name="j21" marker="M">
+<joint name="j22" marker="M">
+<joint name="j23" marker="M">
+<joint name="j24" marker="M">
+<joint name="j25" marker="M">
+<joint name="j26" marker="M">
+<joint name="j27" marker="M">
+<joint name="j28" marker="M">
+<joint name="j29" marker="M">
+<joint name="j30" marker="M">
+<joint name="j31" marker="M">
+<joint name="j32" marker="M">
+<joint name="j33" marker="M">
+<joint name="j34" marker="M">
+<joint name="j35" marker="M">
+<joint name="j36" marker="M">
+<joint name="j37" marker="M">
+<joint name="j38" marker="M">
+<joint name="j39" marker="M">
+<joint name="j40" marker="M">
+<joint name="j41" marker="M">
+<joint name="j42" marker="M">
+<joint name="j43" marker="M">
+<joint name="j44" marker="M">
+<joint name="j45" marker="M">
+<joint name="j46" marker="M">
+<joint name="j47" marker="M">
+<joint name="j48" marker="M">
+<joint name="j49" marker="M">
+<joint name="j50" marker="M">
+<joint name="j51" marker="M">
+<joint name="j52" marker="M">
+<joint name="j53" marker="M">
+<joint name="j54" marker="M">
+<joint name="j55" marker="M">
+<joint name="j56" marker="M">
+<joint name="j57" marker="M">
+<joint name="j58" marker="M">
+<joint name="j59" marker="M">
+<joint name="j60" marker="M">
+<joint name="j61" marker="M">
+<joint name="j62" marker="M">
+<joint name="j63" marker="M">
+<joint name="j64" marker="M">
+<joint name="j65" marker="M">
+<joint name="j66" marker="M">
+<joint name="j67" marker="M">
+<joint name="j68" marker="M">
+<joint name="j69" marker="M">
+<joint name="j70" marker="M">
+<joint name="j71" marker="M">
+<joint name="j72" marker="M">
+<joint name="j73" marker="M">
+<joint name="j74" marker="M">
+<joint name="j75" marker="M">
+<joint name="j76" marker="M">
+<joint name="j77" marker="M">
+<joint name="j78" marker="M">
+<joint name="j79" marker="M">
+<joint name="j80" marker="M">
+<joint name="j81" marker="M">
+<joint name="j82" marker="M">
+<joint name="j83" marker="M">
+<joint name="j84" marker="M">
+<joint name="j85" marker="M">
+<joint name="j86" marker="M">
+<joint name="j87" marker="M">
+<joint name="j88" marker="M">
+<joint name="j89" marker="M">
+<joint name="j90" marker="M">
+<joint name="j91" marker="M">
+<joint name="j92" marker="M">
+<joint name="j93" marker="M">
+<joint name="j94" marker="M">
+<joint name="j95" marker="M">
+<joint name="j96" marker="M">
+<joint name="j97" marker="M">
+<joint name="j98" marker="M">
+<joint name="j99" marker="M">
+<joint name="j100" marker="M">
+<joint name="j101" marker="M">
+<joint name="j102" marker="M">
+<joint name="j103" marker="M">
+<joint name="j104" marker="M">
+<joint name="j105" marker="M">
+<joint name="j106" marker="M">
+<joint name="j107" marker="M">
+<joint name="j108" marker="M">
+<joint name="j109" marker="M">
+<joint name="j110" marker="M">
+<joint name="j111" marker="M">
+<joint name="j112" marker="M">
+<joint name="j113" marker="M">
+<joint name="j114" marker="M">
+<joint name="j115" marker="M">
+<joint name="j116" marker="M">
+<joint name="j117" marker="M">
+<joint name="j118" marker="M">
+<joint name="j119" marker="M">
+<joint name="j120" marker="M">
+<joint name="j121" marker="M">
+<joint name="j122" marker="M">
+<joint name="j123" marker="M">
+<joint name="j124" marker="M">
+<joint name="j125" marker="M">
+<joint name="j126" marker="M">
+<joint name="j127" marker="M">
+<joint name="j128" marker="M">
+<joint name="j129" marker="M">
+<joint name="j130" marker="M">
+<joint name="j131" marker="M">
+<joint name="j132" marker="M">
+<joint name="j133" marker="M">
+<joint name="j134" marker="M">
+<joint name="j135" marker="M">
+<joint name="j136" marker="M">
+<joint name="j137" marker="M">
+<joint name="j138" marker="M">
+<joint name="j139" marker="M">
+<joint name="j140" marker="M">
+<joint name="j141" marker="M">
+<joint name="j142" marker="M">
+<joint name="j143" marker="M">
+<joint name="j144" marker="M">
+<joint name="j145" marker="M">
+<joint name="j146" marker="M">
+<joint name="j147" marker="M">
+<joint name="j148" marker="M">
+<joint name="j149" marker="M">
+<joint name="j150" marker="M">
+<joint name="j151" marker="M">
+<joint name="j152" marker="M">
+<joint name="j153" marker="M">
+<joint name="j154" marker="M">
+<joint name="j155" marker="M">
+<joint name="j156" marker="M">
+<joint name="j157" marker="M">
+<joint name="j158" marker="M">
+<joint name="j159" marker="M">
+<joint name="j160" marker="M">
+<joint name="j161" marker="M">
+<joint name="j162" marker="M">
+<joint name="j163" marker="M">
+<joint name="j164" marker="M">
+<joint name="j165" marker="M">
+<joint name="j166" marker="M">
+<joint name="j167" marker="M">
+<joint name="j168" marker="M">
+<joint name="j169" marker="M">
+<joint name="j170" marker="M">
+<joint name="j171" marker="M">
+<joint name="j172" marker="M">
+<joint name="j173" marker="M">
+<joint name="j174" marker="M">
+<joint name="j175" marker="M">
+<joint name="j176" marker="M">
+<joint name="j177" marker="M">
+<joint name="j178" marker="M">
+<joint name="j179" marker="M">
+<joint name="j180" marker="M">
+<joint name="j181" marker="M">
+<joint name="j182" marker="M">
+<joint name="j183" marker="M">
+<joint name="j184" marker="M">
+<joint name="j185" marker="M">
+<joint name="j186" marker="M">
+<joint name="j187" marker="M">
+<joint name="j188" marker="M">
+<joint name="j189" marker="M">
+<joint name="j190" marker="M">
+<joint name="j191" marker="M">
+<joint name="j192" marker="M">
+<joint name="j193" marker="M">
+<joint name="j194" marker="M">
+<joint name="j195" marker="M">
+<joint name="j196" marker="M">
+<joint name="j197" marker="M">
+<joint name="j198" marker="M">
+<joint name="j199" marker="M">
+<joint name="j200" marker="M">
+<joint name="j201" marker="M">
+<joint name="j202" marker="M">
+<joint name="j203" marker="M">
+<joint name="j204" marker="M">
+<joint name="j205" marker="M">
+<joint name="j206" marker="M">
+<joint name="j207" marker="M">
+<joint name="j208" marker="M">
+<joint name="j209" marker="M">
+<joint name="j210" marker="M">
+<joint name="j211" marker="M">
+<joint name="j212" marker="M">
+<joint name="j213" marker="M">
+<joint name="j214" marker="M">
+<joint name="j215" marker="M">
+<joint name="j216" marker="M">
+<joint name="j217" marker="M">
+<joint name="j218" marker="M">
+<joint name="j219" marker="M">
+<joint name="j220" marker="M">
+<joint name="j221" marker="M">
+<joint name="j222" marker="M">
+<joint name="j223" marker="M">
+<joint name="j224" marker="M">
+<joint name="j225" marker="M">
+<joint name="j226" marker="M">
+<joint name="j227" marker="M">
+<joint name="j228" marker="M">
+<joint name="j229" marker="M">
+<joint name="j230" marker="M">
+<joint name="j231" marker="M">
+<joint name="j232" marker="M">
+<joint name="j233" marker="M">
+<joint name="j234" marker="M">
+<joint name="j235" marker="M">
+<joint name="j236" marker="M">
+<joint name="j237" marker="M">
+<joint name="j238" marker="M">
+<joint name="j239" marker="M">
+<joint name="j240" marker="M">
+<joint name="j241" marker="M">
+<joint name="j242" marker="M">
+<joint name="j243" marker="M">
+<joint name="j244" marker="M">
+<joint name="j245" marker="M">
+<joint name="j246" marker="M">
+<joint name="j247" marker="M">
+<joint name="j248" marker="M">
+<joint name="j249" marker="M">
+<joint name="j250" marker="M">
+<joint name="j251" marker="M">
+<joint name="j252" marker="M">
+<joint name="j253" marker="M">
+<joint name="j254" marker="M">
+<joint name="j255" marker="M">
+<joint name="j256" marker="M">
+<joint name="j257" marker="M">
+<joint name="j258" marker="M">
+<joint name="j259" marker="M">
+<joint name="j260" marker="M">
+<joint name="j261" marker="M">
+<joint name="j262" marker="M">
+<joint name="j263" marker="M">
+<joint name="j264" marker="M">
+<joint name="j265" marker="M">
+<joint name="j266" marker="M">
+<joint name="j267" marker="M">
+<joint name="j268" marker="M">
+<joint name="j269" marker="M">
+<joint name="j270" marker="M">
+<joint name="j271" marker="M">
+<joint name="j272" marker="M">
+<joint name="j273" marker="M">
+<joint name="j274" marker="M">
+<joint name="j275" marker="M">
+<joint name="j276" marker="M">
+<joint name="j277" marker="M">
+<joint name="j278" marker="M">
+<joint name="j279" marker="M">
+<joint name="j280" marker="M">
+<joint name="j281" marker="M">
+<joint name="j282" marker="M">
+<joint name="j283" marker="M">
+<joint name="j284" marker="M">
+<joint name="j285" marker="M">
+<joint name="j286" marker="M">
+<joint name="j287" marker="M">
+<joint name="j288" marker="M">
+<joint name="j289" marker="M">
+<joint name="j290" marker="M">
+<joint name="j291" marker="M">
+<joint name="j292" marker="M">
+<joint name="j293" marker="M">
+<joint name="j294" marker="M">
+<joint name="j295" marker="M">
+<joint name="j296" marker="M">
+<joint name="j297" marker="M">
+<joint name="j298" marker="M">
+<joint name="j299" marker="M">
+</joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint></joint>
+</skeleton>
