@@ -389,7 +389,7 @@ fn name_too_long() {
 #[test]
 fn syntax_error_inside_a_rule_attribute_is_underlined_in_the_xml() {
     insta::assert_snapshot!(diagnose(
-        "<skeleton name=\"s\">\n  <joint name=\"root\" rule=\"avg(&quot;R.ASIS&quot;, LASI,)\"/>\n</skeleton>\n",
+        "<skeleton name=\"s\">\n  <joint name=\"root\" rule=\"avg(&quot;R.ASIS&quot; LASI)\"/>\n</skeleton>\n",
         Table::None
     ));
 }
