@@ -79,3 +79,18 @@ fn building_the_xml_and_its_import_give_the_same_mel() {
         assert_eq!(from_xml, from_skel, "MEL differs for {name}");
     }
 }
+
+#[test]
+fn the_papers_tree_builds_the_same_in_form_a_and_form_b() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/xml");
+    let build = |file: &str| {
+        without_input_name(&skelc(
+            &["build", file, "--trc", CAPTURE, "--frame", "60"],
+            &dir,
+        ))
+    };
+    // Form A takes every rule from std/human; Form B writes them out.
+    let form_a = build("paper_form_a.xml");
+    assert!(form_a.contains("joint -n \"left_toe\""), "{form_a}");
+    assert_eq!(form_a, build("paper_form_b.xml"));
+}

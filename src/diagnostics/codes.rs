@@ -246,10 +246,10 @@ registry! {
         "The XML parser stopped at this place: a tag is not closed, a closing tag does not match, an attribute is given twice, a `&` does not start an entity, and so on. The message says what was expected.\n\nExample:\n\n    <root><back1></root>\n\nFix: repair the XML (here close `<back1>` with `</back1>` or write `<back1/>`).";
     UNKNOWN_XML_ELEMENT = "E0502" "unknown_xml_element" error,
         "an XML element is not part of a skeleton file",
-        "A Form B skeleton file (`<skeleton>` root) holds `<use>` and `<joint>` elements, and nothing else; text between elements is not part of a skeleton either. (In Form A every element is a joint, so this error does not arise there except for stray text.) The elements inside an unknown element are still read.\n\nExample:\n\n    <skeleton name=\"human\"><bone name=\"root\" marker=\"SACR\"/></skeleton>\n\nFix: rename the element (`<joint>`) or remove it.";
+        "A Form B skeleton file (`<skeleton>` root) holds `<use>`, `<allow>` and `<joint>` elements, and nothing else; text between elements is not part of a skeleton either. (In Form A every element is a joint, so this error does not arise there except for stray text.) The elements inside an unknown element are still read.\n\nExample:\n\n    <skeleton name=\"human\"><bone name=\"root\" marker=\"SACR\"/></skeleton>\n\nFix: rename the element (`<joint>`) or remove it.";
     UNKNOWN_XML_ATTRIBUTE = "E0503" "unknown_xml_attribute" error,
         "an XML attribute is not one skelc knows",
-        "Joint elements take `marker`, `avg`, `collinear` (with `at`) and `rule`, and in Form B also `name`; `<skeleton>` takes `name`, `markerset` and `up`; `<use>` takes `href`. `at` only makes sense next to `collinear`.\n\nExample:\n\n    <left_knee marke=\"LKNE\"/>\n\nFix: correct the attribute name (skelc suggests a close one) or remove it.";
+        "Joint elements take `marker`, `avg`, `collinear` (with `at`) and `rule`, and in Form B also `name`; `<skeleton>` takes `name`, `markerset` and `up`; `<use>` takes `href`; `<allow>` takes `lint`. `at` only makes sense next to `collinear`.\n\nExample:\n\n    <left_knee marke=\"LKNE\"/>\n\nFix: correct the attribute name (skelc suggests a close one) or remove it.";
     JOINT_WITHOUT_RULE = "E0504" "joint_without_rule" error,
         "a joint has no rule",
         "Every joint needs a rule that places it. In XML it comes from the joint's attributes or, for a joint without any, from the same-named joint of a rule table (`--rules FILE.skel[:SKELETON]`; by default the paper's `human` skeleton of `std/human`, whose joint names are the paper's).\n\nExample:\n\n    <root><tail/></root>\n\nFix: add `marker=\"...\"`, `avg=\"...\"`, `collinear=\"A B\" at=\"H\"` or `rule=\"...\"` to the element, or pass a rule table that has the joint.";
@@ -258,7 +258,7 @@ registry! {
         "skelc does not process DTDs or entities, so that no file can expand entities without bound (\"billion laughs\") or make skelc read other files or URLs (external entities). Any `<!DOCTYPE` is refused, even an empty one.\n\nFix: remove the `<!DOCTYPE ...>`; skeleton files need none.";
     MISSING_XML_ATTRIBUTE = "E0506" "missing_xml_attribute" error,
         "an XML element lacks an attribute it needs",
-        "In Form B, `<skeleton>` and `<joint>` need `name`, and `<use>` needs `href`.\n\nExample:\n\n    <joint marker=\"LKNE\"/>\n\nFix: add the attribute, e.g. `<joint name=\"left_knee\" marker=\"LKNE\"/>`.";
+        "In Form B, `<skeleton>` and `<joint>` need `name`, `<use>` needs `href` and `<allow>` needs `lint`.\n\nExample:\n\n    <joint marker=\"LKNE\"/>\n\nFix: add the attribute, e.g. `<joint name=\"left_knee\" marker=\"LKNE\"/>`.";
     CONFLICTING_XML_RULES = "E0507" "conflicting_xml_rules" error,
         "a joint element has more than one rule attribute",
         "`marker`, `avg`, `collinear` and `rule` each give the joint its whole rule, so a joint takes only one of them. skelc uses the first and reports the others.\n\nExample:\n\n    <throat marker=\"CLAV\" avg=\"LSHO RSHO\"/>\n\nFix: keep one; for a fallback write `rule=\"avg(LSHO, RSHO) else CLAV\"`.";

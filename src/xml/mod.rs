@@ -459,10 +459,65 @@ impl<'t> Reader<'t> {
                         uses.push(item);
                     }
                 }
+                "allow" => {
+                    if let Some(mut statement) = self.allow(node) {
+                        if let ast::Statement::Allow { comments, .. } = &mut statement {
+                            *comments = std::mem::take(pending);
+                        }
+                        body.push(statement);
+                    }
+                }
                 other => {
-                    self.unknown_element(node, other, &["joint", "use"]);
+                    self.unknown_element(node, other, &["joint", "use", "allow"]);
                     self.form_b_children(node, depth + 1, pending, uses, body);
                 }
+            }
+        }
+    }
+
+    /// `<allow lint="NAME"/>`: `allow NAME`.
+    fn allow(&mut self, node: Node) -> Option<ast::Statement> {
+        let mut lint = None;
+        for attribute in node.attributes() {
+            match attribute.name() {
+                "lint" => {
+                    let value = self.attribute_value(&attribute);
+                    lint = self.whole_name(&attribute, &value, "lint");
+                }
+                other => self.unknown_attribute(&attribute, other, &["lint"]),
+            }
+        }
+        self.no_content(node);
+        let tag = self.span(self.tag_name_range(node));
+        match lint {
+            Some(lint) => Some(ast::Statement::Allow {
+                comments: Vec::new(),
+                lint,
+                span: self.span(node.range()),
+            }),
+            None => {
+                if !node.attributes().any(|a| a.name() == "lint") {
+                    self.diagnostics.push(
+                        Diagnostic::new(
+                            &codes::MISSING_XML_ATTRIBUTE,
+                            "`<allow>` has no `lint` attribute",
+                        )
+                        .with_primary(tag, "this `<allow>` names no lint")
+                        .with_help("add the lint to allow, e.g. `<allow lint=\"unused_marker\"/>`"),
+                    );
+                }
+                None
+            }
+        }
+    }
+
+    /// Reports elements and text inside an element that takes none.
+    fn no_content(&mut self, node: Node) {
+        for child in node.children() {
+            if child.is_element() {
+                self.unknown_element(child, child.tag_name().name(), &[]);
+            } else if child.is_text() {
+                self.stray_text(child);
             }
         }
     }
@@ -483,13 +538,7 @@ impl<'t> Reader<'t> {
                 other => self.unknown_attribute(&attribute, other, &["href"]),
             }
         }
-        for child in node.children() {
-            if child.is_element() {
-                self.unknown_element(child, child.tag_name().name(), &[]);
-            } else if child.is_text() {
-                self.stray_text(child);
-            }
-        }
+        self.no_content(node);
         if item.is_none() {
             self.diagnostics.push(
                 Diagnostic::new(
