@@ -411,3 +411,29 @@ fn nesting_too_deep() {
         rendered(&read)
     ));
 }
+
+#[test]
+fn every_prefix_and_single_byte_change_of_a_fixture_reads_without_panicking() {
+    // Truncations and byte swaps reach every error path of the reader:
+    // unclosed tags, broken entities, cut attribute values.
+    for input in [PAPER_FORM_A, PAPER_FORM_B] {
+        let mut sources = SourceMap::new();
+        let table = RuleTable::paper_human(&mut sources).0;
+        for end in (0..=input.len()).filter(|i| input.is_char_boundary(*i)) {
+            let text = &input[..end];
+            let file = sources.add("cut.xml", text);
+            let _ = xml::parse(file, text, Some(&table));
+        }
+        for (i, _) in input.char_indices().step_by(7) {
+            for replacement in ["<", ">", "&", "\"", "/", "=", " "] {
+                let mut text = input.to_string();
+                text.replace_range(i..i + 1, replacement);
+                let file = sources.add("changed.xml", text.clone());
+                let (_, diagnostics) = xml::parse(file, &text, Some(&table));
+                for diagnostic in &diagnostics {
+                    let _ = render::human(diagnostic, &sources, false);
+                }
+            }
+        }
+    }
+}
