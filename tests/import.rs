@@ -68,16 +68,13 @@ fn import_writes_the_output_file() {
 #[test]
 fn import_refuses_to_write_when_the_xml_has_errors() {
     let dir = tempfile::tempdir().expect("a temporary folder");
-    std::fs::write(
-        dir.path().join("bad.xml"),
-        "<root marker=\"SACR\"><tail/></root>\n",
-    )
-    .expect("write");
+    let input = "<root avg=\"LPSI RPSI\"><tail/></root>\n";
+    std::fs::write(dir.path().join("bad.xml"), input).expect("write");
     let output = skelc(&["import", "bad.xml", "-o", "bad.skel"], dir.path());
     assert_eq!(output.status.code(), Some(1));
     assert!(!dir.path().join("bad.skel").exists());
     let stderr = String::from_utf8_lossy(&output.stderr);
-    insta::assert_snapshot!(stderr);
+    insta::assert_snapshot!(format!("{input}\n---\n{stderr}"));
 }
 
 #[test]
@@ -117,6 +114,17 @@ fn rules_name_a_skeleton_of_a_skel_file() {
         String::from_utf8_lossy(&output.stderr)
     );
     insta::assert_snapshot!(String::from_utf8_lossy(&output.stdout));
+}
+
+#[test]
+fn rules_from_a_file_with_several_skeletons_need_its_name() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(
+        dir.path().join("lab.skel"),
+        "skeleton one { joint root = SACR }\nskeleton two { joint root = SACR }\n",
+    )
+    .expect("write");
+    std::fs::write(dir.path().join("legs.xml"), "<root/>\n").expect("write");
     // Without the skeleton's name the table is ambiguous: a bad argument.
     let output = skelc(&["import", "legs.xml", "--rules", "lab.skel"], dir.path());
     assert_eq!(output.status.code(), Some(2));
