@@ -1,20 +1,9 @@
-//! `skelc import`, run as the real binary on every XML fixture: the `.skel`
-//! it writes (snapshotted with its input), and its refusal to write when
-//! the XML has errors.
+//! `skelc import`, run as the real binary: its refusals (XML with errors,
+//! a `.skel` input, an ambiguous `--rules`). What it writes is tested in
+//! `tests/needs_formatter/import_format.rs` once the formatter is merged.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn fixtures() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/xml");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("tests/fixtures/xml exists")
-        .map(|entry| entry.expect("readable directory entry").path())
-        .filter(|path| path.extension().is_some_and(|e| e == "xml"))
-        .collect();
-    files.sort();
-    files
-}
 
 fn skelc(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_skelc"))
@@ -23,46 +12,6 @@ fn skelc(args: &[&str], dir: &Path) -> Output {
         .env("NO_COLOR", "1")
         .output()
         .expect("skelc runs")
-}
-
-#[test]
-fn every_fixture_imports_to_its_snapshot() {
-    let fixtures = fixtures();
-    assert!(fixtures.len() >= 4, "the XML fixtures are missing");
-    for path in fixtures {
-        let name = path.file_stem().and_then(|s| s.to_str()).expect("a name");
-        let dir = path.parent().expect("a folder");
-        let file = path.file_name().and_then(|s| s.to_str()).expect("a name");
-        let output = skelc(&["import", file], dir);
-        let stderr = String::from_utf8_lossy(&output.stderr);
-        assert!(
-            output.status.success(),
-            "`skelc import {file}` failed:\n{stderr}"
-        );
-        let input = std::fs::read_to_string(&path).expect("fixture readable");
-        let skel = String::from_utf8_lossy(&output.stdout);
-        insta::assert_snapshot!(format!("import_{name}"), format!("{input}\n---\n{skel}"));
-    }
-}
-
-#[test]
-fn import_writes_the_output_file() {
-    let dir = tempfile::tempdir().expect("a temporary folder");
-    let xml = dir.path().join("legs.xml");
-    std::fs::copy(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/xml/form_b_legs.xml"),
-        &xml,
-    )
-    .expect("copy");
-    let output = skelc(&["import", "legs.xml", "-o", "legs.skel"], dir.path());
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    assert!(output.stdout.is_empty());
-    let written = std::fs::read_to_string(dir.path().join("legs.skel")).expect("written");
-    assert!(written.contains("skeleton legs"), "{written}");
 }
 
 #[test]
@@ -89,31 +38,6 @@ fn import_refuses_a_skel_file() {
     assert_eq!(output.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("is not an .xml file"), "{stderr}");
-}
-
-#[test]
-fn rules_name_a_skeleton_of_a_skel_file() {
-    let dir = tempfile::tempdir().expect("a temporary folder");
-    std::fs::write(
-        dir.path().join("lab.skel"),
-        "skeleton other { joint root = SACR }\n\nskeleton legs {\n    up = y\n    joint pelvis = avg(LASI, RASI) {\n        joint knee = LKNE\n    }\n}\n",
-    )
-    .expect("write");
-    std::fs::write(
-        dir.path().join("legs.xml"),
-        "<pelvis>\n  <knee/>\n</pelvis>\n",
-    )
-    .expect("write");
-    let output = skelc(
-        &["import", "legs.xml", "--rules", "lab.skel:legs"],
-        dir.path(),
-    );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    insta::assert_snapshot!(String::from_utf8_lossy(&output.stdout));
 }
 
 #[test]
