@@ -389,3 +389,55 @@ syntax_snapshots! {
     number_too_large: "skeleton s {\n    joint root = lerp(LASI, RASI, 1e999)\n}\n";
     unknown_unit: "skeleton s {\n    joint root = offset(LASI, x = 3km, y = 2MM)\n}\n";
 }
+
+fn codes_of(text: &str) -> Vec<&'static str> {
+    let (_, diagnostics, _) = parse("limits.skel", text);
+    diagnostics.iter().map(|d| d.code.id).collect()
+}
+
+#[test]
+fn nesting_deeper_than_the_limit_is_refused_before_parsing() {
+    let deep_blocks = format!("skeleton s {{\n{}", "joint a = b {\n".repeat(100_000));
+    assert_eq!(codes_of(&deep_blocks), ["E0003"]);
+    let deep_calls = format!("skeleton s {{ joint a = {} }}", "avg(".repeat(100_000));
+    assert_eq!(codes_of(&deep_calls), ["E0003"]);
+    // The label is on the first brace over the limit.
+    let (_, diagnostics, sources) = parse("deep.skel", &deep_blocks);
+    let label = diagnostics[0].primary().unwrap();
+    assert_eq!(sources.slice(label.span), "{");
+    assert_eq!(
+        sources
+            .get(label.span.file)
+            .line_column(label.span.start as usize)
+            .0,
+        257
+    );
+}
+
+#[test]
+fn nesting_at_the_limit_parses() {
+    let depth = skelc::syntax::MAX_NESTING;
+    let calls = format!(
+        "skeleton s {{ joint a = {}b{} }}",
+        "avg(".repeat(depth - 1),
+        ")".repeat(depth - 1)
+    );
+    assert_eq!(codes_of(&calls), Vec::<&str>::new());
+}
+
+#[test]
+fn long_else_and_component_chains_are_refused_without_recursion() {
+    let elses = format!("skeleton s {{ joint a = {}b }}", "b else ".repeat(10_000));
+    assert_eq!(codes_of(&elses), ["E0003"]);
+    let components = format!("skeleton s {{ joint a = b{} }}", ".x".repeat(10_000));
+    assert_eq!(codes_of(&components), ["E0003"]);
+}
+
+#[test]
+fn a_fifty_megabyte_line_gives_a_diagnostic() {
+    let name = "a".repeat(50 * 1024 * 1024);
+    let long_name = format!("skeleton s {{ joint root = {name} }}");
+    assert_eq!(codes_of(&long_name), ["E0004"]);
+    let comment = format!("skeleton s {{ joint root = LASI }} // {name}");
+    assert_eq!(codes_of(&comment), Vec::<&str>::new());
+}

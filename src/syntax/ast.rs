@@ -263,3 +263,140 @@ pub enum Component {
     /// `.up`: the skeleton's `up` axis.
     Up,
 }
+
+impl File {
+    /// The tree without its layout: every span set to the empty span at
+    /// the start of the file, and names quoted exactly where the formatter
+    /// quotes them. Two files that differ only in layout (whitespace,
+    /// quoting, line ends) give equal results; the formatter's tests compare
+    /// trees this way.
+    pub fn without_layout(&self) -> File {
+        let mut file = self.clone();
+        let zero = Span {
+            file: self.file,
+            start: 0,
+            end: 0,
+        };
+        let name = |n: &mut Name| {
+            n.span = zero;
+            n.quoted = !crate::format::is_plain_name(&n.text);
+        };
+        let comments = |cs: &mut Vec<Comment>| cs.iter_mut().for_each(|c| c.span = zero);
+        fn expr(e: &mut Expr, zero: Span) {
+            e.span = zero;
+            let name = |n: &mut Name| {
+                n.span = zero;
+                n.quoted = !crate::format::is_plain_name(&n.text);
+            };
+            match &mut e.kind {
+                ExprKind::Name(n) => name(n),
+                ExprKind::Number { .. } | ExprKind::Length { .. } => {}
+                ExprKind::Call { function, args } => {
+                    name(function);
+                    for arg in args {
+                        arg.span = zero;
+                        if let Some(n) = &mut arg.name {
+                            name(n);
+                        }
+                        expr(&mut arg.value, zero);
+                    }
+                }
+                ExprKind::Component {
+                    point,
+                    component_span,
+                    ..
+                } => {
+                    *component_span = zero;
+                    expr(point, zero);
+                }
+                ExprKind::Else { first, fallback } => {
+                    expr(first, zero);
+                    expr(fallback, zero);
+                }
+            }
+        }
+        fn joint(j: &mut Joint, zero: Span) {
+            j.span = zero;
+            j.comments.iter_mut().for_each(|c| c.span = zero);
+            j.closing_comments.iter_mut().for_each(|c| c.span = zero);
+            for n in std::iter::once(&mut j.name).chain(j.under.as_mut()) {
+                n.span = zero;
+                n.quoted = !crate::format::is_plain_name(&n.text);
+            }
+            expr(&mut j.rule, zero);
+            // Printing a block without children as `{}` keeps `has_block`.
+            for child in &mut j.children {
+                joint(child, zero);
+            }
+        }
+        comments(&mut file.trailing_comments);
+        for item in &mut file.items {
+            match item {
+                Item::Use(u) => {
+                    comments(&mut u.comments);
+                    u.path_span = zero;
+                    u.span = zero;
+                }
+                Item::MarkerSet(m) => {
+                    comments(&mut m.comments);
+                    comments(&mut m.closing_comments);
+                    name(&mut m.name);
+                    m.span = zero;
+                    for marker in &mut m.markers {
+                        comments(&mut marker.comments);
+                        name(&mut marker.name);
+                    }
+                }
+                Item::Skeleton(s) => {
+                    comments(&mut s.comments);
+                    comments(&mut s.closing_comments);
+                    name(&mut s.name);
+                    s.markerset.iter_mut().for_each(name);
+                    s.extends.iter_mut().for_each(name);
+                    s.span = zero;
+                    for statement in &mut s.body {
+                        match statement {
+                            Statement::Up {
+                                comments: cs,
+                                axis_span,
+                                span,
+                                ..
+                            } => {
+                                comments(cs);
+                                *axis_span = zero;
+                                *span = zero;
+                            }
+                            Statement::Allow {
+                                comments: cs,
+                                lint,
+                                span,
+                            }
+                            | Statement::Remove {
+                                comments: cs,
+                                name: lint,
+                                span,
+                            } => {
+                                comments(cs);
+                                name(lint);
+                                *span = zero;
+                            }
+                            Statement::Remap {
+                                comments: cs,
+                                name: n,
+                                rule,
+                                span,
+                            } => {
+                                comments(cs);
+                                name(n);
+                                expr(rule, zero);
+                                *span = zero;
+                            }
+                            Statement::Joint(j) => joint(j, zero),
+                        }
+                    }
+                }
+            }
+        }
+        file
+    }
+}

@@ -14,11 +14,36 @@ pub const MAX_NESTING: usize = 256;
 pub const MAX_NAME_BYTES: usize = 1024;
 
 /// Refuses text whose braces and parentheses nest deeper than
-/// [`MAX_NESTING`], with the label on the first brace over the limit.
+/// [`MAX_NESTING`] (label on the first brace over the limit), or that holds
+/// a name longer than [`MAX_NAME_BYTES`]: such a file is broken or
+/// hostile, and refusing it before pest runs keeps a 50 MB line fast.
 /// `base` is added to spans (for rules inside an XML attribute).
 pub fn check_nesting(file: FileId, text: &str, base: usize) -> Result<(), Diagnostic> {
     let mut depth = 0usize;
     for token in Tokens::new(text, 0) {
+        let long = match token.kind {
+            TokenKind::Word => token.range.len() > MAX_NAME_BYTES,
+            TokenKind::String { .. } => token.range.len() > MAX_NAME_BYTES + 2,
+            _ => false,
+        };
+        if long {
+            let start = base + token.range.start;
+            // The label covers the start of the name; the rest would not
+            // fit on any screen.
+            let shown = text[token.range.start..]
+                .char_indices()
+                .nth(16)
+                .map_or(token.range.len(), |(i, _)| i);
+            return Err(Diagnostic::new(
+                &codes::NAME_TOO_LONG,
+                format!(
+                    "a name of {} bytes is longer than the {MAX_NAME_BYTES} bytes skelc accepts",
+                    token.range.len()
+                ),
+            )
+            .with_primary(Span::new(file, start..start + shown), "this name")
+            .with_help("use a shorter name"));
+        }
         match token.kind {
             TokenKind::Punct('{' | '(') => {
                 depth += 1;

@@ -149,27 +149,43 @@ impl<'t> Parser<'t> {
         }
     }
 
-    /// Reads the whitespace and comments at the current position.
+    /// Reads the whitespace and comments at the current position. (The
+    /// splitter finds the same comments as the grammar's `trivia` rule,
+    /// and much faster than pest in a debug build on a 50 MB comment.)
     fn trivia(&mut self) -> Vec<ast::Comment> {
-        let start = self.pos;
         let text: &'t str = self.text;
-        let Ok(mut pairs) = SkelParser::parse(Rule::trivia, &text[start..]) else {
-            return Vec::new();
-        };
-        let Some(trivia) = pairs.next() else {
-            return Vec::new();
-        };
-        self.pos = start + trivia.as_span().end();
-        trivia
-            .into_inner()
-            .map(|comment| {
-                let range = start + comment.as_span().start()..start + comment.as_span().end();
-                let trailing = self
-                    .code_end
-                    .is_some_and(|end| !text[end..range.start].contains(['\n', '\r']));
-                lower::comment(comment.as_str(), self.span(range), trailing)
-            })
-            .collect()
+        let mut comments = Vec::new();
+        let mut tokens = Tokens::new(text, self.pos);
+        loop {
+            match tokens.next() {
+                Some(token)
+                    if matches!(
+                        token.kind,
+                        TokenKind::LineComment | TokenKind::BlockComment { terminated: true }
+                    ) =>
+                {
+                    let range = token.range;
+                    let trailing = self
+                        .code_end
+                        .is_some_and(|end| !text[end..range.start].contains(['\n', '\r']));
+                    comments.push(lower::comment(
+                        &text[range.clone()],
+                        self.span(range.clone()),
+                        trailing,
+                    ));
+                    self.pos = range.end;
+                }
+                Some(token) => {
+                    self.pos = token.range.start;
+                    break;
+                }
+                None => {
+                    self.pos = text.len();
+                    break;
+                }
+            }
+        }
+        comments
     }
 
     /// The whole file, item by item.
@@ -502,8 +518,16 @@ impl<'t> Parser<'t> {
         let mut depth = 0usize;
         let mut resume_at_comment: Option<usize> = None;
         let mut first = true;
+        let mut previous_end: Option<usize> = None;
         for token in Tokens::new(text, from) {
-            let line_start = lexer::starts_line(text, token.range.start);
+            // Whether the token starts its line, from the gap before it
+            // (scanning back to the line start for every token would be
+            // quadratic on a long line).
+            let line_start = match previous_end {
+                Some(end) => text[end..token.range.start].contains(['\n', '\r']),
+                None => lexer::starts_line(text, token.range.start),
+            };
+            previous_end = Some(token.range.end);
             if matches!(
                 token.kind,
                 TokenKind::LineComment | TokenKind::BlockComment { .. }
@@ -543,5 +567,25 @@ impl<'t> Parser<'t> {
             self.code_end = Some(token.range.end);
         }
         self.pos = text.len();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The grammar's `file` rule is the whole language; the driver above
+    /// must accept exactly what it accepts, at least on the fixtures.
+    #[test]
+    fn the_whole_file_rule_accepts_the_fixtures() {
+        for text in [
+            include_str!("../../tests/fixtures/syntax/human_and_one_arm.skel"),
+            include_str!("../../tests/fixtures/syntax/every_construct.skel"),
+            include_str!("../../std-skeletons/markersets.skel"),
+        ] {
+            assert!(SkelParser::parse(Rule::file, text).is_ok());
+            assert!(parse(FileId(0), text).1.is_empty());
+        }
+        assert!(SkelParser::parse(Rule::file, "skeleton s { joint a = }").is_err());
     }
 }
