@@ -41,21 +41,12 @@ pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
         eprintln!("{}", refused(tally));
         return Ok(Outcome::ProblemsFound);
     };
-    let skel = format_skel(ast)?;
+    let skel = crate::format::format_file(ast);
     match &args.output {
         Some(output) => super::output::write_atomically(output, skel.as_bytes())?,
         None => print!("{skel}"),
     }
     Ok(Outcome::Success)
-}
-
-/// The canonical `.skel` text of the imported tree. The formatter is being
-/// written on another branch; until it is merged, import cannot print.
-fn format_skel(ast: &crate::syntax::ast::File) -> miette::Result<String> {
-    let _ = ast;
-    Err(miette!(
-        "`skelc import` needs the `.skel` formatter, which this build does not have yet"
-    ))
 }
 
 fn refused(tally: Tally) -> String {

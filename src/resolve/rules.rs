@@ -490,7 +490,9 @@ impl<'n, 'd> Checker<'n, 'd> {
     fn fraction(&mut self, expr: &ast::Expr, depth: usize) -> Option<f64> {
         match self.value(expr, depth)? {
             Value::Number(t) => {
-                if !(0.0..=1.0).contains(&t) {
+                // A literal that overflowed was already reported by the
+                // parser (E0102); one diagnostic per root cause.
+                if t.is_finite() && !(0.0..=1.0).contains(&t) {
                     self.lints.push(
                         Diagnostic::new(
                             &codes::LERP_FRACTION,

@@ -1,8 +1,4 @@
-//! Tests of `skelc import` that need the `.skel` formatter
-//! (`crate::format::format_file`, written on branch h/syntax). They are kept
-//! out of `tests/` until it is merged; then move this file to
-//! `tests/import_format.rs` and replace `format_skel` in
-//! `src/cli/import.rs` with `crate::format::format_file`.
+//! Tests of `skelc import`, which writes through the `.skel` formatter.
 //!
 //! They check: the `.skel` imported from every XML fixture (snapshots), `-o`,
 //! `--rules FILE.skel:SKELETON`, and the round trip (building the XML and its
