@@ -97,7 +97,10 @@ fn every_skel_file_of_the_repository_keeps_its_tree() {
     }
     let mut checked = 0;
     for path in &files {
-        let text = std::fs::read_to_string(path).unwrap();
+        let Ok(text) = std::fs::read_to_string(path) else {
+            // Files that are not UTF-8 on purpose (diagnostic cases).
+            continue;
+        };
         if parse(&text).1 > 0 {
             // Files with syntax errors on purpose (diagnostic cases).
             continue;
