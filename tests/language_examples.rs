@@ -1,0 +1,73 @@
+//! Every complete example of the language reference (`language.md` of the
+//! design, copied into `tests/fixtures/syntax/`) parses and checks clean,
+//! warnings denied.
+
+use std::path::Path;
+use std::process::Command;
+
+const FIXTURE: &str = "tests/fixtures/syntax/human_and_one_arm.skel";
+
+/// The ```skel blocks of a Markdown text.
+fn skel_blocks(markdown: &str) -> Vec<String> {
+    let mut blocks = Vec::new();
+    let mut current: Option<String> = None;
+    for line in markdown.lines() {
+        match (&mut current, line.trim_end()) {
+            (None, "```skel") => current = Some(String::new()),
+            (Some(block), "```") => {
+                blocks.push(std::mem::take(block));
+                current = None;
+            }
+            (Some(block), text) => {
+                block.push_str(text);
+                block.push('\n');
+            }
+            (None, _) => {}
+        }
+    }
+    blocks
+}
+
+#[test]
+fn the_copy_is_the_example_of_the_language_reference() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let design = root.join("../shared/design/language.md");
+    let markdown =
+        std::fs::read_to_string(&design).expect("the design's language.md is beside the project");
+    let blocks = skel_blocks(&markdown);
+    assert_eq!(blocks.len(), 1, "language.md has one complete example");
+    let copy = std::fs::read_to_string(root.join(FIXTURE)).expect("the copy exists");
+    assert_eq!(blocks[0], copy);
+}
+
+#[test]
+fn the_example_checks_clean_with_warnings_denied() {
+    let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(["check", FIXTURE, "--deny", "warnings"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("skelc runs");
+    assert_eq!(
+        String::from_utf8_lossy(&output.stderr),
+        "",
+        "no diagnostics expected"
+    );
+    assert_eq!(output.status.code(), Some(0));
+}
+
+#[test]
+fn the_example_builds_its_tree() {
+    let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(["tree", FIXTURE, "--skeleton", "one_arm"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("skelc runs");
+    assert_eq!(output.status.code(), Some(0));
+    let tree = String::from_utf8_lossy(&output.stdout);
+    // The one-armed variant keeps the right arm and loses the left one.
+    assert!(tree.contains("right_wrist"), "{tree}");
+    assert!(!tree.contains("left_shoulder"), "{tree}");
+    assert!(!tree.contains("left_wrist"), "{tree}");
+}
