@@ -293,6 +293,7 @@ fn generate(joints: usize, file: FileId) -> (String, File) {
         entries.push(MarkerEntry {
             comments: vec![],
             name: w.name(&format!("M{m}")),
+            starts_line: false,
         });
     }
     w.token(" }\n\n");

@@ -111,6 +111,62 @@ fn every_skel_file_of_the_repository_keeps_its_tree() {
     assert!(checked >= 4, "only {checked} files were checked");
 }
 
+#[test]
+fn every_skel_file_of_std_skeletons_and_examples_is_already_formatted() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["std-skeletons", "examples"] {
+        skel_files(&root.join(dir), &mut files);
+    }
+    assert!(files.len() >= 5, "only {} files were found", files.len());
+    let unformatted: Vec<String> = files
+        .iter()
+        .filter(|path| {
+            let text = std::fs::read_to_string(path).unwrap();
+            check_properties(&path.display().to_string(), &text) != text
+        })
+        .map(|path| path.display().to_string())
+        .collect();
+    assert!(
+        unformatted.is_empty(),
+        "not formatted (run `skelc fmt` on them): {unformatted:?}"
+    );
+}
+
+#[test]
+fn one_blank_line_separates_the_file_docs_from_the_first_item() {
+    for text in [
+        "//! The file.\nuse \"a\"\n",
+        "//! The file.\n\n\n\nuse \"a\"\n",
+    ] {
+        assert_eq!(
+            check_properties("the file", text),
+            "//! The file.\n\nuse \"a\"\n"
+        );
+    }
+    // A comment before the first item follows the blank line.
+    assert_eq!(
+        check_properties("the file", "//! The file.\n// About s.\nskeleton s {}\n"),
+        "//! The file.\n\n// About s.\nskeleton s {}\n"
+    );
+    // Docs alone stay alone.
+    assert_eq!(
+        check_properties("the file", "//! The file.\n"),
+        "//! The file.\n"
+    );
+}
+
+#[test]
+fn marker_sets_keep_the_authors_lines_and_wrap_only_long_ones() {
+    let long: Vec<String> = (0..30).map(|i| format!("M{i}")).collect();
+    let text = format!(
+        "markerset s {{ LSHO LUPA LELB\n  RSHO   RUPA RELB // right arm\n\n\"Sternum\" \"R.ASIS\"\n// Long:\n{}\n}}",
+        long.join(" ")
+    );
+    let formatted = check_properties("the marker set", &text);
+    insta::assert_snapshot!("markerset_lines", format!("{text}\n---\n{formatted}"));
+}
+
 /// A small deterministic generator (a linear congruential generator), so
 /// that the generated files are the same on every run.
 struct Random(u64);

@@ -204,6 +204,7 @@ impl<'t> Text<'t> {
             .map(|m| MarkerEntry {
                 comments: vec![],
                 name: self.name(m),
+                starts_line: false,
             })
             .collect();
         Item::MarkerSet(MarkerSet {

@@ -2,9 +2,10 @@
 //! `skelc fmt`, and the output of `skelc import`.
 //!
 //! The layout: 4-space indents, one statement per line, a joint's children
-//! in a `{ }` block, marker sets filled to [`WIDTH`] columns, one blank line
-//! between items (consecutive `use` lines stay together) and before the
-//! first joint that follows settings. Comments stay where they were: a
+//! in a `{ }` block, a marker set's markers on the lines the author gave
+//! them (a line longer than [`WIDTH`] columns is wrapped), one blank line
+//! after the file's docs and between items (consecutive `use` lines stay
+//! together) and before the first joint that follows settings. Comments stay where they were: a
 //! comment that trailed code on its line still does. Names are quoted only
 //! when they are not identifiers; numbers are printed as written.
 //!
@@ -13,7 +14,7 @@
 
 use crate::syntax::ast;
 
-/// The column marker sets are filled to.
+/// The column past which a line of markers is wrapped.
 pub const WIDTH: usize = 80;
 
 const INDENT: &str = "    ";
@@ -30,7 +31,11 @@ pub fn format_file(file: &ast::File) -> String {
             (previous, item),
             (Some(ast::Item::Use(_)), ast::Item::Use(_))
         );
-        let blank = previous.is_some() && !together;
+        // The file's docs stand apart from the first item, like items do.
+        let blank = match previous {
+            Some(_) => !together,
+            None => !file.docs.is_empty(),
+        };
         match item {
             ast::Item::Use(u) => {
                 printer.comments(&u.comments, 0, blank);
@@ -44,7 +49,8 @@ pub fn format_file(file: &ast::File) -> String {
     printer.comments(
         &file.trailing_comments,
         0,
-        !file.items.is_empty() && file.trailing_comments.iter().any(|c| !c.trailing),
+        !(file.items.is_empty() && file.docs.is_empty())
+            && file.trailing_comments.iter().any(|c| !c.trailing),
     );
     printer.out
 }
@@ -122,11 +128,12 @@ impl Printer {
             return;
         }
         self.line(0, &format!("{head} {{"));
-        // The line being filled, without its indent.
+        // The line being filled, without its indent. The author's lines
+        // are kept (they group markers by body part or side); only a line
+        // longer than [`WIDTH`] is wrapped.
         let mut current = String::new();
         for marker in &set.markers {
-            let trailing = marker.comments.iter().take_while(|c| c.trailing).count();
-            if trailing > 0 || marker.comments.len() > trailing {
+            if marker.starts_line || !marker.comments.is_empty() {
                 if !current.is_empty() {
                     self.line(1, &std::mem::take(&mut current));
                 }

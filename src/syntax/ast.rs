@@ -82,6 +82,10 @@ pub struct MarkerSet {
 pub struct MarkerEntry {
     pub comments: Vec<Comment>,
     pub name: Name,
+    /// Whether a line break comes before the marker in the source. Authors
+    /// group markers by line (one body part or side a line); the formatter
+    /// keeps those lines. False in trees not read from `.skel` text.
+    pub starts_line: bool,
 }
 
 /// `skeleton NAME [: MARKERSET] [extends BASE] { BODY }`.
@@ -345,6 +349,7 @@ impl File {
                     for marker in &mut m.markers {
                         comments(&mut marker.comments);
                         name(&mut marker.name);
+                        marker.starts_line = false;
                     }
                 }
                 Item::Skeleton(s) => {

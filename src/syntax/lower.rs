@@ -242,6 +242,9 @@ impl<'t> Parser<'t> {
         let mut pending = Vec::new();
         let mut opened = false;
         let mut previous_end = offset + pair.as_span().start();
+        // The end of the last token, comments included: a marker starts a
+        // line when a line break separates it from whatever came before.
+        let mut token_end = previous_end;
         for part in pair.into_inner() {
             let part_span = self.pair_span(offset, &part);
             let start = offset + part.as_span().start();
@@ -267,6 +270,7 @@ impl<'t> Parser<'t> {
                     markers.push(ast::MarkerEntry {
                         comments: std::mem::take(&mut pending),
                         name: marker,
+                        starts_line: text[token_end..start].contains(['\n', '\r']),
                     });
                 }
                 _ => {}
@@ -274,6 +278,7 @@ impl<'t> Parser<'t> {
             if !is_comment(rule) {
                 previous_end = end;
             }
+            token_end = end;
         }
         ast::MarkerSet {
             comments,
