@@ -21,13 +21,7 @@ fn fixture(name: &str) -> String {
 }
 
 fn skeletons(file: &ast::File) -> Vec<&ast::Skeleton> {
-    file.items
-        .iter()
-        .filter_map(|i| match i {
-            ast::Item::Skeleton(s) => Some(s),
-            _ => None,
-        })
-        .collect()
+    file.skeletons().collect()
 }
 
 fn joints(skeleton: &ast::Skeleton) -> Vec<&ast::Joint> {

@@ -52,13 +52,7 @@ fn diagnose(input: &str, table: Table) -> String {
 }
 
 fn skeleton(file: &ast::File) -> &ast::Skeleton {
-    file.items
-        .iter()
-        .find_map(|item| match item {
-            ast::Item::Skeleton(s) => Some(s),
-            _ => None,
-        })
-        .expect("a skeleton")
+    file.skeletons().next().expect("a skeleton")
 }
 
 fn root_joint(file: &ast::File) -> &ast::Joint {

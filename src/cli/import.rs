@@ -94,7 +94,7 @@ pub fn load_rule_table(
 /// skeleton name (so that `C:\rules.skel` stays a path).
 fn split_rules_argument(spec: &str) -> (&str, Option<&str>) {
     match spec.rsplit_once(':') {
-        Some((path, name)) if !path.is_empty() && crate::xml::is_identifier(name) => {
+        Some((path, name)) if !path.is_empty() && crate::syntax::is_plain_name(name) => {
             (path, Some(name))
         }
         _ => (spec, None),

@@ -12,7 +12,7 @@
 //! Formatting is idempotent, and parsing the output gives the tree that was
 //! printed, layout aside ([`ast::File::without_layout`]).
 
-use crate::syntax::ast;
+use crate::syntax::{ast, is_plain_name};
 
 /// The column past which a line of markers is wrapped.
 pub const WIDTH: usize = 80;
@@ -264,31 +264,6 @@ pub fn expr(expr: &ast::Expr) -> String {
             format!("{} else {}", self::expr(first), self::expr(fallback))
         }
     }
-}
-
-const KEYWORDS: &[&str] = &[
-    "use",
-    "skeleton",
-    "markerset",
-    "joint",
-    "extends",
-    "remove",
-    "remap",
-    "under",
-    "up",
-    "allow",
-    "else",
-];
-
-/// Whether a name can be written without quotes: an identifier that is
-/// not a keyword.
-pub fn is_plain_name(text: &str) -> bool {
-    let mut chars = text.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !KEYWORDS.contains(&text)
 }
 
 /// A name, quoted only when it must be.

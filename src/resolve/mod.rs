@@ -84,14 +84,7 @@ pub fn resolve(
     let files: Vec<&ast::File> = std::iter::once(root).chain(imported.iter()).collect();
     let scope = scope::Scope::collect(&files, &mut diagnostics);
 
-    let root_skeletons: Vec<&ast::Skeleton> = root
-        .items
-        .iter()
-        .filter_map(|item| match item {
-            ast::Item::Skeleton(s) => Some(s),
-            _ => None,
-        })
-        .collect();
+    let root_skeletons: Vec<&ast::Skeleton> = root.skeletons().collect();
 
     let mut built: HashMap<&str, skeleton::Built<'_>> = HashMap::new();
     let in_root: HashSet<*const ast::Skeleton> = root_skeletons

@@ -269,6 +269,14 @@ pub enum Component {
 }
 
 impl File {
+    /// The skeletons of the file, in order.
+    pub fn skeletons(&self) -> impl Iterator<Item = &Skeleton> {
+        self.items.iter().filter_map(|item| match item {
+            Item::Skeleton(s) => Some(s),
+            _ => None,
+        })
+    }
+
     /// The tree without its layout: every span set to the empty span at
     /// the start of the file, and names quoted exactly where the formatter
     /// quotes them. Two files that differ only in layout (whitespace,
@@ -283,14 +291,14 @@ impl File {
         };
         let name = |n: &mut Name| {
             n.span = zero;
-            n.quoted = !crate::format::is_plain_name(&n.text);
+            n.quoted = !super::is_plain_name(&n.text);
         };
         let comments = |cs: &mut Vec<Comment>| cs.iter_mut().for_each(|c| c.span = zero);
         fn expr(e: &mut Expr, zero: Span) {
             e.span = zero;
             let name = |n: &mut Name| {
                 n.span = zero;
-                n.quoted = !crate::format::is_plain_name(&n.text);
+                n.quoted = !super::is_plain_name(&n.text);
             };
             match &mut e.kind {
                 ExprKind::Name(n) => name(n),
@@ -325,7 +333,7 @@ impl File {
             j.closing_comments.iter_mut().for_each(|c| c.span = zero);
             for n in std::iter::once(&mut j.name).chain(j.under.as_mut()) {
                 n.span = zero;
-                n.quoted = !crate::format::is_plain_name(&n.text);
+                n.quoted = !super::is_plain_name(&n.text);
             }
             expr(&mut j.rule, zero);
             // Printing a block without children as `{}` keeps `has_block`.

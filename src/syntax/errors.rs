@@ -4,7 +4,7 @@
 
 use super::grammar::Rule;
 use super::lexer::{self, Token, TokenKind};
-use super::{Parser, STATEMENT_WORDS};
+use super::{Parser, KEYWORDS, STATEMENT_WORDS};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::Span;
 
@@ -76,20 +76,6 @@ fn words(rule: Rule) -> &'static str {
         Rule::EOI => "the end of the rule",
     }
 }
-
-const KEYWORDS: &[&str] = &[
-    "use",
-    "skeleton",
-    "markerset",
-    "joint",
-    "extends",
-    "remove",
-    "remap",
-    "under",
-    "up",
-    "allow",
-    "else",
-];
 
 /// `a`, `a or b`, `a, b or c`.
 fn one_of(items: &[&str]) -> String {

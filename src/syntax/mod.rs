@@ -27,6 +27,33 @@ use lexer::{TokenKind, Tokens};
 
 pub use limits::{MAX_NAME_BYTES, MAX_NESTING};
 
+/// The `.skel` keywords: names that cannot be written bare (the grammar's
+/// `keyword` rule; a test keeps the two equal).
+pub const KEYWORDS: &[&str] = &[
+    "use",
+    "skeleton",
+    "markerset",
+    "joint",
+    "extends",
+    "remove",
+    "remap",
+    "under",
+    "up",
+    "allow",
+    "else",
+];
+
+/// Whether a name can be written without quotes: an identifier that is
+/// not a keyword. Anything else is written as a string (`"R.ASIS"`).
+pub fn is_plain_name(text: &str) -> bool {
+    let mut chars = text.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !KEYWORDS.contains(&text)
+}
+
 /// Parses one `.skel` file. Never panics, whatever the text.
 ///
 /// A file nested deeper than [`MAX_NESTING`] is refused before the grammar
@@ -587,5 +614,33 @@ mod tests {
             assert!(parse(FileId(0), text).1.is_empty());
         }
         assert!(SkelParser::parse(Rule::file, "skeleton s { joint a = }").is_err());
+    }
+
+    /// [`KEYWORDS`] is the grammar's `keyword` rule, word for word: each
+    /// listed word is a keyword, and a word the grammar refuses as a name
+    /// is listed.
+    #[test]
+    fn the_keyword_list_is_the_grammars() {
+        for keyword in KEYWORDS {
+            assert!(
+                SkelParser::parse(Rule::keyword, keyword).is_ok(),
+                "{keyword}"
+            );
+            assert!(
+                SkelParser::parse(Rule::ident, keyword).is_err(),
+                "{keyword}"
+            );
+            assert!(!is_plain_name(keyword));
+        }
+        let grammar = include_str!("../../grammar/skel.pest");
+        let rule = grammar
+            .split("keyword    = @{")
+            .nth(1)
+            .and_then(|rest| rest.split("~ !ident_char").next())
+            .unwrap_or_default();
+        let words: Vec<&str> = rule.split('"').skip(1).step_by(2).collect();
+        assert_eq!(words, KEYWORDS);
+        assert!(is_plain_name("LASI") && is_plain_name("_x1") && is_plain_name("upper"));
+        assert!(!is_plain_name("R.ASIS") && !is_plain_name("1a") && !is_plain_name(""));
     }
 }

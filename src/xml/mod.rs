@@ -28,7 +28,7 @@ use std::ops::Range;
 
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::{FileId, SourceMap, Span};
-use crate::syntax::ast;
+use crate::syntax::{self, ast};
 use values::AttributeText;
 
 /// How deeply elements may nest (the root element is depth 1).
@@ -79,14 +79,7 @@ impl RuleTable {
         source_name: &str,
         skeleton: Option<&str>,
     ) -> Result<RuleTable, String> {
-        let skeletons: Vec<&ast::Skeleton> = file
-            .items
-            .iter()
-            .filter_map(|item| match item {
-                ast::Item::Skeleton(s) => Some(s),
-                _ => None,
-            })
-            .collect();
+        let skeletons: Vec<&ast::Skeleton> = file.skeletons().collect();
         let listed = || {
             skeletons
                 .iter()
@@ -565,7 +558,7 @@ impl<'t> Reader<'t> {
                 let span = self.span(tag_range.clone());
                 self.check_name_length(&text, span, "joint");
                 ast::Name {
-                    quoted: !is_identifier(&text),
+                    quoted: !syntax::is_plain_name(&text),
                     text,
                     span,
                 }
@@ -790,7 +783,7 @@ impl<'t> Reader<'t> {
             let name = ast::Name {
                 text: word.to_string(),
                 span,
-                quoted: !is_identifier(word),
+                quoted: !syntax::is_plain_name(word),
             };
             args.push(ast::Arg {
                 name: None,
@@ -873,7 +866,7 @@ impl<'t> Reader<'t> {
         Some(ast::Name {
             text: trimmed.to_string(),
             span,
-            quoted: !is_identifier(trimmed),
+            quoted: !syntax::is_plain_name(trimmed),
         })
     }
 
@@ -1279,31 +1272,6 @@ fn map_expr_spans(expr: &mut ast::Expr, map: &dyn Fn(Span) -> Span) {
             map_expr_spans(fallback, map);
         }
     }
-}
-
-/// The `.skel` keywords, which cannot be written as bare names.
-const KEYWORDS: [&str; 11] = [
-    "use",
-    "skeleton",
-    "markerset",
-    "joint",
-    "extends",
-    "remove",
-    "remap",
-    "under",
-    "up",
-    "allow",
-    "else",
-];
-
-/// Whether `.skel` can write `text` as a bare identifier.
-pub fn is_identifier(text: &str) -> bool {
-    let mut chars = text.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !KEYWORDS.contains(&text)
 }
 
 /// The closest known name, for "did you mean".
