@@ -1,8 +1,10 @@
 //! Tests of `skelc import`, which writes through the `.skel` formatter.
 //!
 //! They check: the `.skel` imported from every XML fixture (snapshots), `-o`,
-//! `--rules FILE.skel:SKELETON`, and the round trip (building the XML and its
-//! import give byte-identical MEL apart from the header line naming the input).
+//! `--rules FILE.skel:SKELETON`, and the round trip for every fixture (the
+//! import parses clean, in the canonical layout, back to the XML's tree, and
+//! building the XML and its import give byte-identical MEL apart from the
+//! header line naming the input).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -146,6 +148,30 @@ fn building_the_xml_and_its_import_give_the_same_mel() {
                 dir.path(),
             )
         };
+        let imported = std::fs::read_to_string(&skel).expect("the import is written");
+        let mut sources = skelc::source::SourceMap::new();
+        let skel_id = sources.add(skel_arg, &imported);
+        let (skel_tree, skel_errors) = skelc::syntax::parse(skel_id, &imported);
+        assert!(
+            skel_errors.is_empty(),
+            "the import of {name} does not parse clean:\n{imported}"
+        );
+        assert_eq!(
+            skelc::format::format_file(&skel_tree),
+            imported,
+            "the import of {name} is not in the canonical layout"
+        );
+        let xml_text = std::fs::read_to_string(&xml).expect("fixture readable");
+        let xml_id = sources.add(xml_arg, &xml_text);
+        let (table, _) = skelc::xml::RuleTable::paper_human(&mut sources);
+        let (mut xml_tree, _) = skelc::xml::parse(xml_id, &xml_text, Some(&table));
+        // Spans are layout: the two trees are compared as one file's.
+        xml_tree.file = skel_id;
+        assert_eq!(
+            skel_tree.without_layout(),
+            xml_tree.without_layout(),
+            "the import of {name} reads back as another tree"
+        );
         let from_xml = without_input_name(&build(xml_arg));
         let from_skel = without_input_name(&build(skel_arg));
         assert!(
