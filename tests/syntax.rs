@@ -329,6 +329,18 @@ skeleton s {
 }
 
 #[test]
+fn a_broken_skeleton_head_drops_the_skeleton_but_not_the_next_one() {
+    let text = "skeleton 3d {\n    joint root = LASI\n}\nskeleton b { joint root = LASI }\n";
+    let (file, diagnostics, _) = parse("head.skel", text);
+    assert_eq!(diagnostics.len(), 1, "{diagnostics:#?}");
+    let names: Vec<&str> = skeletons(&file)
+        .iter()
+        .map(|s| s.name.text.as_str())
+        .collect();
+    assert_eq!(names, ["b"]);
+}
+
+#[test]
 fn errors_in_several_items_are_each_reported() {
     let text = "\
 markerset a { LASI RASI
@@ -382,6 +394,9 @@ syntax_snapshots! {
     non_ascii_character: "skeleton s {\n    joint rôot = LASI\n}\n";
     number_too_large: "skeleton s {\n    joint root = lerp(LASI, RASI, 1e999)\n}\n";
     unknown_unit: "skeleton s {\n    joint root = offset(LASI, x = 3km, y = 2MM)\n}\n";
+    broken_skeleton_head_still_reads_the_body: "skeleton 3d : {\n    joint root = LASI {\n        joint knee = \n    }\n    up = w\n    allow unused_marker\n}\n\nskeleton ok {\n    joint a = LASI,\n}\n";
+    skeleton_head_without_brace_reads_the_body: "skeleton s : m\n    joint root = LASI {\n        joint knee = \n    }\n}\n\nskeleton t { joint x = }\n";
+    nameless_unclosed_skeleton: "skeleton {\n    joint root = LASI {\n        joint knee = LKNE\n    }\n";
 }
 
 fn codes_of(text: &str) -> Vec<&'static str> {

@@ -101,6 +101,8 @@ impl Parser<'_> {
     pub(super) fn unclosed_block(&self, context: Context<'_>, open: Span) -> Diagnostic {
         let what = match context {
             Context::Joint(name) => format!("the joint block of `{name}`"),
+            // A head so broken that it has no name.
+            Context::Skeleton("") => "the skeleton".to_string(),
             Context::Skeleton(name) => format!("skeleton `{name}`"),
             Context::Item | Context::Rule => "the block".to_string(),
         };

@@ -250,12 +250,63 @@ impl<'t> Parser<'t> {
                 Err(error) => {
                     let diagnostic = self.syntax_error(error, start, errors::Context::Item);
                     self.diagnostics.push(diagnostic);
-                    self.skip(start, Level::Item);
+                    if !self.broken_skeleton_body(start) {
+                        self.skip(start, Level::Item);
+                    }
                 }
             }
             pending = self.trivia();
         }
         (file, self.diagnostics)
+    }
+
+    /// After a skeleton head that does not parse (say `skeleton 3d {`),
+    /// reads the body anyway, so that the mistakes in its statements are
+    /// reported in the same run; the skeleton itself is dropped. The body
+    /// starts after the head's `{`, or, when the `{` is missing, at the
+    /// first line that starts a statement. Returns false, having consumed
+    /// nothing, when `start` is no skeleton head or no body follows.
+    fn broken_skeleton_body(&mut self, start: usize) -> bool {
+        let text = self.text;
+        let mut tokens = Tokens::new(text, start).filter(|t| {
+            !matches!(
+                t.kind,
+                TokenKind::LineComment | TokenKind::BlockComment { .. }
+            )
+        });
+        let Some(keyword) = tokens.next() else {
+            return false;
+        };
+        if keyword.kind != TokenKind::Word || &text[keyword.range.clone()] != "skeleton" {
+            return false;
+        }
+        let mut name = None;
+        let mut previous_end = keyword.range.end;
+        let (open, body_start) = loop {
+            let Some(token) = tokens.next() else {
+                return false;
+            };
+            let word = &text[token.range.clone()];
+            let line_start = text[previous_end..token.range.start].contains(['\n', '\r']);
+            previous_end = token.range.end;
+            match token.kind {
+                TokenKind::Punct('{') => break (token.range.clone(), token.range.end),
+                TokenKind::Punct('}') => return false,
+                TokenKind::Word if line_start && ITEM_WORDS.contains(&word) => return false,
+                TokenKind::Word if line_start && STATEMENT_WORDS.contains(&word) => {
+                    break (keyword.range.clone(), token.range.start)
+                }
+                TokenKind::Word if name.is_none() => name = Some(word),
+                _ => {}
+            }
+        };
+        self.pos = body_start;
+        self.code_end = Some(body_start);
+        let open = self.span(open);
+        // The body is read for its errors only: a skeleton whose head is
+        // broken would give later stages nothing sound to check.
+        let _ = self.skeleton_body(name.unwrap_or_default(), open);
+        true
     }
 
     /// One item, from its parsed head (a whole `use` or `markerset`, or a
