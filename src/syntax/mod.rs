@@ -9,6 +9,8 @@
 //! a statement does not parse, the error is reported and parsing resumes at
 //! the next line that starts a statement (or at the `}` that closes the
 //! block), so every broken statement of a file is reported in one run.
+//! A skeleton whose head does not parse still has its body read for
+//! errors.
 
 pub mod ast;
 mod errors;
