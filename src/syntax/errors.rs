@@ -4,7 +4,7 @@
 
 use super::grammar::Rule;
 use super::lexer::{self, Token, TokenKind};
-use super::{Parser, STATEMENT_WORDS};
+use super::{Parser, KEYWORDS, STATEMENT_WORDS};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::Span;
 
@@ -77,20 +77,6 @@ fn words(rule: Rule) -> &'static str {
     }
 }
 
-const KEYWORDS: &[&str] = &[
-    "use",
-    "skeleton",
-    "markerset",
-    "joint",
-    "extends",
-    "remove",
-    "remap",
-    "under",
-    "up",
-    "allow",
-    "else",
-];
-
 /// `a`, `a or b`, `a, b or c`.
 fn one_of(items: &[&str]) -> String {
     match items {
@@ -115,6 +101,8 @@ impl Parser<'_> {
     pub(super) fn unclosed_block(&self, context: Context<'_>, open: Span) -> Diagnostic {
         let what = match context {
             Context::Joint(name) => format!("the joint block of `{name}`"),
+            // A head so broken that it has no name.
+            Context::Skeleton("") => "the skeleton".to_string(),
             Context::Skeleton(name) => format!("skeleton `{name}`"),
             Context::Item | Context::Rule => "the block".to_string(),
         };

@@ -9,6 +9,8 @@
 //! a statement does not parse, the error is reported and parsing resumes at
 //! the next line that starts a statement (or at the `}` that closes the
 //! block), so every broken statement of a file is reported in one run.
+//! A skeleton whose head does not parse still has its body read for
+//! errors.
 
 pub mod ast;
 mod errors;
@@ -26,6 +28,33 @@ use grammar::{Rule, SkelParser};
 use lexer::{TokenKind, Tokens};
 
 pub use limits::{MAX_NAME_BYTES, MAX_NESTING};
+
+/// The `.skel` keywords: names that cannot be written bare (the grammar's
+/// `keyword` rule; a test keeps the two equal).
+pub const KEYWORDS: &[&str] = &[
+    "use",
+    "skeleton",
+    "markerset",
+    "joint",
+    "extends",
+    "remove",
+    "remap",
+    "under",
+    "up",
+    "allow",
+    "else",
+];
+
+/// Whether a name can be written without quotes: an identifier that is
+/// not a keyword. Anything else is written as a string (`"R.ASIS"`).
+pub fn is_plain_name(text: &str) -> bool {
+    let mut chars = text.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !KEYWORDS.contains(&text)
+}
 
 /// Parses one `.skel` file. Never panics, whatever the text.
 ///
@@ -223,12 +252,63 @@ impl<'t> Parser<'t> {
                 Err(error) => {
                     let diagnostic = self.syntax_error(error, start, errors::Context::Item);
                     self.diagnostics.push(diagnostic);
-                    self.skip(start, Level::Item);
+                    if !self.broken_skeleton_body(start) {
+                        self.skip(start, Level::Item);
+                    }
                 }
             }
             pending = self.trivia();
         }
         (file, self.diagnostics)
+    }
+
+    /// After a skeleton head that does not parse (say `skeleton 3d {`),
+    /// reads the body anyway, so that the mistakes in its statements are
+    /// reported in the same run; the skeleton itself is dropped. The body
+    /// starts after the head's `{`, or, when the `{` is missing, at the
+    /// first line that starts a statement. Returns false, having consumed
+    /// nothing, when `start` is no skeleton head or no body follows.
+    fn broken_skeleton_body(&mut self, start: usize) -> bool {
+        let text = self.text;
+        let mut tokens = Tokens::new(text, start).filter(|t| {
+            !matches!(
+                t.kind,
+                TokenKind::LineComment | TokenKind::BlockComment { .. }
+            )
+        });
+        let Some(keyword) = tokens.next() else {
+            return false;
+        };
+        if keyword.kind != TokenKind::Word || &text[keyword.range.clone()] != "skeleton" {
+            return false;
+        }
+        let mut name = None;
+        let mut previous_end = keyword.range.end;
+        let (open, body_start) = loop {
+            let Some(token) = tokens.next() else {
+                return false;
+            };
+            let word = &text[token.range.clone()];
+            let line_start = text[previous_end..token.range.start].contains(['\n', '\r']);
+            previous_end = token.range.end;
+            match token.kind {
+                TokenKind::Punct('{') => break (token.range.clone(), token.range.end),
+                TokenKind::Punct('}') => return false,
+                TokenKind::Word if line_start && ITEM_WORDS.contains(&word) => return false,
+                TokenKind::Word if line_start && STATEMENT_WORDS.contains(&word) => {
+                    break (keyword.range.clone(), token.range.start)
+                }
+                TokenKind::Word if name.is_none() => name = Some(word),
+                _ => {}
+            }
+        };
+        self.pos = body_start;
+        self.code_end = Some(body_start);
+        let open = self.span(open);
+        // The body is read for its errors only: a skeleton whose head is
+        // broken would give later stages nothing sound to check.
+        let _ = self.skeleton_body(name.unwrap_or_default(), open);
+        true
     }
 
     /// One item, from its parsed head (a whole `use` or `markerset`, or a
@@ -587,5 +667,33 @@ mod tests {
             assert!(parse(FileId(0), text).1.is_empty());
         }
         assert!(SkelParser::parse(Rule::file, "skeleton s { joint a = }").is_err());
+    }
+
+    /// [`KEYWORDS`] is the grammar's `keyword` rule, word for word: each
+    /// listed word is a keyword, and a word the grammar refuses as a name
+    /// is listed.
+    #[test]
+    fn the_keyword_list_is_the_grammars() {
+        for keyword in KEYWORDS {
+            assert!(
+                SkelParser::parse(Rule::keyword, keyword).is_ok(),
+                "{keyword}"
+            );
+            assert!(
+                SkelParser::parse(Rule::ident, keyword).is_err(),
+                "{keyword}"
+            );
+            assert!(!is_plain_name(keyword));
+        }
+        let grammar = include_str!("../../grammar/skel.pest");
+        let rule = grammar
+            .split("keyword    = @{")
+            .nth(1)
+            .and_then(|rest| rest.split("~ !ident_char").next())
+            .unwrap_or_default();
+        let words: Vec<&str> = rule.split('"').skip(1).step_by(2).collect();
+        assert_eq!(words, KEYWORDS);
+        assert!(is_plain_name("LASI") && is_plain_name("_x1") && is_plain_name("upper"));
+        assert!(!is_plain_name("R.ASIS") && !is_plain_name("1a") && !is_plain_name(""));
     }
 }
