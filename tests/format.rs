@@ -134,16 +134,22 @@ fn every_skel_file_of_std_skeletons_and_examples_is_already_formatted() {
 }
 
 #[test]
-fn one_blank_line_separates_the_file_docs_from_the_first_item() {
+fn the_file_docs_stand_apart_from_the_first_item_but_use_lines() {
+    // `use` lines read as part of the file's header, as in the language
+    // reference's example.
     for text in [
         "//! The file.\nuse \"a\"\n",
         "//! The file.\n\n\n\nuse \"a\"\n",
     ] {
         assert_eq!(
             check_properties("the file", text),
-            "//! The file.\n\nuse \"a\"\n"
+            "//! The file.\nuse \"a\"\n"
         );
     }
+    assert_eq!(
+        check_properties("the file", "//! The file.\nmarkerset m { A }\n"),
+        "//! The file.\n\nmarkerset m {\n    A\n}\n"
+    );
     // A comment before the first item follows the blank line.
     assert_eq!(
         check_properties("the file", "//! The file.\n// About s.\nskeleton s {}\n"),

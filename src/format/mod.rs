@@ -4,9 +4,9 @@
 //! The layout: 4-space indents, one statement per line, a joint's children
 //! in a `{ }` block, a marker set's markers on the lines the author gave
 //! them (a line longer than [`WIDTH`] columns is wrapped), one blank line
-//! after the file's docs and between items (consecutive `use` lines stay
-//! together) and before the first joint that follows settings. Comments stay where they were: a
-//! comment that trailed code on its line still does. Names are quoted only
+//! after the file's docs (unless `use` lines follow them) and between
+//! items (consecutive `use` lines stay together) and before the first joint
+//! that follows settings. Comments stay where they were: a comment that trailed code on its line still does. Names are quoted only
 //! when they are not identifiers; numbers are printed as written.
 //!
 //! Formatting is idempotent, and parsing the output gives the tree that was
@@ -31,10 +31,12 @@ pub fn format_file(file: &ast::File) -> String {
             (previous, item),
             (Some(ast::Item::Use(_)), ast::Item::Use(_))
         );
-        // The file's docs stand apart from the first item, like items do.
+        // The file's docs stand apart from the first item, like items do,
+        // except the `use` lines of the header, which read as part of it
+        // (as in the language reference's example).
         let blank = match previous {
             Some(_) => !together,
-            None => !file.docs.is_empty(),
+            None => !file.docs.is_empty() && !matches!(item, ast::Item::Use(_)),
         };
         match item {
             ast::Item::Use(u) => {
