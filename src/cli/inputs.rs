@@ -117,8 +117,15 @@ impl Loader for FsLoader {
         if full.extension().is_none() {
             full.set_extension("skel");
         }
-        let key = std::fs::canonicalize(&full)
-            .map_err(|e| format!("cannot open `{}`: {}", full.display(), plain_io_error(&e)))?;
+        // The resolver's message already names `path`; name the file looked
+        // for only when it differs (another folder, `.skel` added).
+        let key = std::fs::canonicalize(&full).map_err(|e| {
+            if full == Path::new(path) {
+                plain_io_error(&e)
+            } else {
+                format!("looked for `{}`: {}", full.display(), plain_io_error(&e))
+            }
+        })?;
         let metadata = std::fs::metadata(&key).map_err(|e| plain_io_error(&e))?;
         if metadata.len() > MAX_SOURCE_BYTES {
             return Err(format!(

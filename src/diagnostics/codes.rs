@@ -189,10 +189,12 @@ registry! {
     INHERITANCE_CYCLE = "E0228" "inheritance_cycle" error,
         "skeletons extend each other in a cycle",
         "A skeleton extends itself through a chain of `extends`.\n\nFix: break the chain.";
-
     UNDER_IN_BLOCK = "E0229" "under_in_block" error,
         "`under` on a joint that is inside another joint's block",
         "`joint NAME = RULE under PARENT` attaches a top-level joint of a derived skeleton below an inherited joint. A joint written inside a block already has that block's joint as its parent, so `under` there contradicts the nesting.\n\nExample:\n\n    joint left_hand = LWRA under left_wrist {\n        joint left_thumb = LFIN under left_hand\n    }\n\nFix: remove `under ...` from the nested joint, or move it out of the block.";
+    DUPLICATE_REMAP = "E0230" "duplicate_remap" error,
+        "a joint is remapped twice",
+        "A skeleton that extends another gives an inherited joint a new rule with `remap NAME = RULE`, once. Two `remap`s of the same joint leave the reader guessing which rule the joint gets, so skelc refuses them rather than letting one silently win.\n\nExample:\n\n    skeleton mine extends human {\n        remap head = avg(LFHD, RFHD)\n        remap head = avg(LBHD, RBHD)\n    }\n\nFix: keep one `remap` for the joint; for a rule to use when a marker is missing, write `remap head = avg(LFHD, RFHD) else avg(LBHD, RBHD)`.";
 
     // ---- E03xx: capture (TRC) ---------------------------------------------
     NOT_A_TRC = "E0301" "not_a_trc" error,
@@ -274,7 +276,7 @@ registry! {
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
         "a marker of the set is used by no joint",
-        "The skeleton's marker set lists a marker that no rule uses. Often a typo in a rule, or a set copied from another protocol.\n\nExample:\n\n    markerset lab { LASI RASI LKNE }\n    skeleton s : lab { joint root = avg(LASI, RASI) }\n\nFix: use the marker, remove it from the set, or `allow unused_marker`.";
+        "The skeleton's marker set lists a marker that no rule uses. Often a typo in a rule, or a set copied from another protocol. Only a marker set defined in the same file as the skeleton is checked: an imported set, such as `plug_in_gait` from `use \"std/markersets\"`, describes a whole capture protocol, and a skeleton may rightly use only part of it.\n\nExample:\n\n    markerset lab { LASI RASI LKNE }\n    skeleton s : lab { joint root = avg(LASI, RASI) }\n\nFix: use the marker, remove it from the set, or `allow unused_marker`.";
     UNPAIRED_JOINT = "W0002" "unpaired_joint" lint,
         "a left or right joint has no mirror partner",
         "A joint named `left_*`, `l_*` or `L*` (or `right_*`, `r_*`, `R*`) has no partner on the other side. Usually a forgotten or misspelled joint; for deliberately asymmetric characters, `allow unpaired_joint`.\n\nFix: add the partner, or `allow unpaired_joint`.";

@@ -4,6 +4,18 @@
 //! goes through the [`Loader`]. Each file is loaded and parsed once however
 //! many files import it; a file that imports itself through a chain is an
 //! import cycle, drawn as that chain.
+//!
+//! # What an import makes visible
+//!
+//! Imports are transitive: a file sees the marker sets and skeletons of
+//! every file it imports, of every file those import, and so on. So
+//! `use "std/human"` alone makes both the skeleton `human` and the set
+//! `plug_in_gait` (which `std/human` imports from `std/markersets`)
+//! available. Rigging files are few and small, and a skeleton that extends
+//! an imported one needs that file's marker set anyway; one namespace per
+//! kind over the whole import graph keeps "which `human` is this?" simple,
+//! and a name defined twice anywhere in it is an error (E0222), never a
+//! silent shadowing.
 
 use std::collections::HashMap;
 

@@ -292,6 +292,9 @@ impl<'n, 'd> Checker<'n, 'd> {
             (_, Type::Point) if expected.contains("Length") => {
                 Some("take one coordinate of the point, e.g. `P.up` or `P.y`".to_string())
             }
+            (_, Type::Point) if expected == "a Number" => {
+                Some("a fraction is a plain number such as `0.5`".to_string())
+            }
             (_, Type::Number) if expected == "a Point" => {
                 Some("a Point is a marker, a joint or a rule function such as `avg(...)`".to_string())
             }
@@ -387,11 +390,13 @@ impl<'n, 'd> Checker<'n, 'd> {
                     .and_then(|e| e.first().copied())
                     .and_then(|e| self.point(e, depth));
                 if named.iter().all(Option::is_none) {
-                    self.missing(
-                        span,
-                        function,
-                        &["x", "y", "z"],
-                        "at least one of `x = ...`, `y = ...`, `z = ...`",
+                    self.errors.push(
+                        Diagnostic::new(
+                            &codes::MISSING_ARGUMENT,
+                            "`offset` needs at least one of the arguments `x`, `y` and `z`",
+                        )
+                        .with_primary(span, "moves the point along no axis")
+                        .with_help("add the distance to move by, e.g. `y = -20mm`"),
                     );
                     return None;
                 }

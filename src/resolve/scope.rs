@@ -1,5 +1,6 @@
 //! The names visible to a file: its marker sets and skeletons and those of
-//! every file it imports.
+//! every file it imports, directly or through other imports (see
+//! [`imports`](super::imports) for why imports are transitive).
 
 use std::collections::HashMap;
 

@@ -150,6 +150,9 @@ pub fn resolve<'a>(
             }
         }
     }
+    // Each joint is remapped at most once: with two rules for one joint,
+    // neither "first wins" nor "last wins" is what every reader expects.
+    let mut remapped: HashMap<&'a str, &'a ast::Name> = HashMap::new();
     for statement in &skeleton.body {
         if let ast::Statement::Remap {
             name: target,
@@ -158,6 +161,11 @@ pub fn resolve<'a>(
             ..
         } = statement
         {
+            if let Some(first) = remapped.get(target.text.as_str()) {
+                tree.errors.push(duplicate_remap(target, first));
+                continue;
+            }
+            remapped.insert(&target.text, target);
             if !extends {
                 tree.errors
                     .push(edit_without_base("remap", *span, skeleton));
@@ -200,7 +208,11 @@ pub fn resolve<'a>(
         names.entry(joint.name.text.as_str()).or_insert(i);
     }
 
-    check_roots(skeleton, &joints, &mut errors);
+    // A skeleton whose base is unknown (E0204) has lost its inherited
+    // joints; "no root" would be a second report of that one mistake.
+    if !(extends && base.is_none()) {
+        check_roots(skeleton, &joints, &mut errors);
+    }
     if let Some(set) = set {
         for joint in &joints {
             if let Some(marker) = set.markers.get(joint.name.text.as_str()) {
@@ -571,6 +583,16 @@ fn rule_cycle(cycle: &[order::Link], joints: &[DraftJoint<'_>]) -> Diagnostic {
     }
     d.with_note("no order exists in which these joints could be evaluated")
         .with_help("base one of these joints on markers only")
+}
+
+fn duplicate_remap(again: &ast::Name, first: &ast::Name) -> Diagnostic {
+    Diagnostic::new(
+        &codes::DUPLICATE_REMAP,
+        format!("the joint `{}` is remapped twice", again.text),
+    )
+    .with_primary(again.span, "remapped again here")
+    .with_secondary(first.span, "first remapped here")
+    .with_help("keep one `remap` per joint; `else` gives a rule a fallback")
 }
 
 fn edit_without_base(edit: &str, span: Span, skeleton: &ast::Skeleton) -> Diagnostic {
