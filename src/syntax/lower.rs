@@ -19,11 +19,13 @@ pub(super) fn code_end(pair: &Pair<'_, Rule>) -> usize {
     if matches!(pair.as_rule(), Rule::string | Rule::number_lit) {
         return pair.as_span().end();
     }
+    // From the back: `last()` would walk every child, and this runs for
+    // the span of every node (see docs/performance.md).
     match pair
         .clone()
         .into_inner()
-        .filter(|p| !is_comment(p.as_rule()))
-        .last()
+        .rev()
+        .find(|p| !is_comment(p.as_rule()))
     {
         Some(last) => code_end(&last),
         None => pair.as_span().end(),

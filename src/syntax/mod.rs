@@ -151,6 +151,27 @@ impl<'t> Parser<'t> {
 
     /// Reads the whitespace and comments at the current position.
     fn trivia(&mut self) -> Vec<ast::Comment> {
+        // Plain whitespace (mostly indentation) is skipped here rather than
+        // by the grammar, which matches it one character at a time through
+        // pest's generic machinery: on a deeply indented file that was most
+        // of the parse time (see docs/performance.md). The grammar still
+        // reads comments and the whitespace between them.
+        let blank = self
+            .text
+            .as_bytes()
+            .get(self.pos..)
+            .unwrap_or_default()
+            .iter()
+            .take_while(|b| matches!(b, b' ' | b'\t' | b'\n' | b'\r'))
+            .count();
+        self.pos += blank;
+        if !self
+            .text
+            .get(self.pos..)
+            .is_some_and(|rest| rest.starts_with('/'))
+        {
+            return Vec::new();
+        }
         let start = self.pos;
         let text: &'t str = self.text;
         let Ok(mut pairs) = SkelParser::parse(Rule::trivia, &text[start..]) else {
