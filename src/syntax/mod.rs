@@ -182,6 +182,25 @@ impl<'t> Parser<'t> {
     /// splitter finds the same comments as the grammar's `trivia` rule,
     /// and much faster than pest in a debug build on a 50 MB comment.)
     fn trivia(&mut self) -> Vec<ast::Comment> {
+        // Plain whitespace (mostly indentation) is skipped before the
+        // token splitter runs: on a deeply indented file that was most of
+        // the parse time (see docs/performance.md).
+        let blank = self
+            .text
+            .as_bytes()
+            .get(self.pos..)
+            .unwrap_or_default()
+            .iter()
+            .take_while(|b| matches!(b, b' ' | b'\t' | b'\n' | b'\r'))
+            .count();
+        self.pos += blank;
+        if !self
+            .text
+            .get(self.pos..)
+            .is_some_and(|rest| rest.starts_with('/'))
+        {
+            return Vec::new();
+        }
         let text: &'t str = self.text;
         let mut comments = Vec::new();
         let mut tokens = Tokens::new(text, self.pos);
