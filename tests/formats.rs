@@ -158,9 +158,9 @@ fn check_sarif_structure(log: &Value) {
     let run = &runs[0];
     let driver = &run["tool"]["driver"];
     assert_eq!(driver["name"], "skelc");
-    assert!(driver["informationUri"]
-        .as_str()
-        .is_some_and(|u| u.starts_with("https://")));
+    assert_eq!(driver["version"], env!("CARGO_PKG_VERSION"));
+    // Optional in SARIF 2.1.0, and skelc has no published address to give.
+    assert!(driver.get("informationUri").is_none());
     let rules = driver["rules"].as_array().expect("rules is an array");
     for rule in rules {
         let id = rule["id"].as_str().expect("rule id is a string");

@@ -17,10 +17,6 @@ use crate::source::SourceMap;
 pub const SCHEMA: &str =
     "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json";
 
-/// Where people learn about skelc, for `tool.driver.informationUri`.
-// The crate has no published home yet; the lead sets the real address here.
-pub const INFORMATION_URI: &str = "https://github.com/skelc/skelc";
-
 // The SARIF objects skelc writes, with the property names of the standard
 // (section numbers of SARIF 2.1.0 in the comments).
 
@@ -53,7 +49,8 @@ struct Tool {
 #[serde(rename_all = "camelCase")]
 struct Driver {
     name: &'static str,
-    information_uri: &'static str,
+    // No `informationUri`: it is optional in SARIF 2.1.0 and skelc
+    // has no published home to point to.
     version: &'static str,
     rules: Vec<Rule>,
 }
@@ -149,7 +146,6 @@ pub fn sarif(diagnostics: &[Diagnostic], sources: &SourceMap) -> String {
             tool: Tool {
                 driver: Driver {
                     name: "skelc",
-                    information_uri: INFORMATION_URI,
                     version: env!("CARGO_PKG_VERSION"),
                     rules: rules.iter().map(|code| rule(code)).collect(),
                 },
