@@ -70,13 +70,7 @@ fn check_capture(
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
     let name = path.display().to_string();
-    if path.is_dir() {
-        return Err(miette!(
-            help = "pass a .trc file",
-            "`{name}` is a directory, not a capture"
-        ));
-    }
-    let file = std::fs::File::open(path).map_err(|e| super::inputs::cannot_read(&name, &e))?;
+    let file = super::inputs::open_capture(path)?;
     let input = std::io::BufReader::new(file);
     let (mut reader, mut diagnostics) = match TrcReader::open(&name, input, sources) {
         Ok(opened) => opened,
@@ -106,24 +100,17 @@ fn check_capture(
             }
         }
     }
-    diagnostics.extend(capture_checks(&header, programs, sources));
+    diagnostics.extend(capture_checks(&header, programs));
     Ok(diagnostics)
 }
 
-// ---- capture checks ----------------------------------------------------------
-//
-// The checks of skeletons against a capture (every marker a rule needs is in
-// the capture, gaps in needed markers, ...) plug in here; they belong to the
-// eval stage, which provides them as a library function over the header and
-// the resolved programs. Until then `check --trc` reports the capture's own
-// problems only.
-
-/// The problems of `programs` against the capture described by `header`.
-fn capture_checks(
-    header: &crate::capture::TrcHeader,
-    programs: &[ir::Program],
-    sources: &mut SourceMap,
-) -> Vec<Diagnostic> {
-    let _ = (header, programs, sources);
-    Vec::new()
+/// The problems of every resolved skeleton of `programs` against the
+/// capture described by `header` (the same checks `skelc build` makes
+/// before evaluating: every marker a rule needs is in the capture).
+fn capture_checks(header: &crate::capture::TrcHeader, programs: &[ir::Program]) -> Vec<Diagnostic> {
+    programs
+        .iter()
+        .flat_map(|program| &program.skeletons)
+        .flat_map(|skeleton| crate::eval::check_capture(skeleton, header))
+        .collect()
 }
