@@ -32,6 +32,10 @@ fn fixtures() -> tempfile::TempDir {
         b"skeleton s {\n    joint \xe9paule = LSHO\n}\n",
     );
     write("nul.skel", b"skeleton s {\0}\n");
+    write(
+        "typo.skel",
+        b"skeleton s {\n    joint root = avg(LASI, RASII)\n}\n",
+    );
     dir
 }
 
@@ -221,6 +225,133 @@ fn a_missing_or_folder_capture_exits_2() {
     let folder = skelc(dir.path(), &["check", "clean.skel", "--trc", "."]);
     assert_eq!(folder.status.code(), Some(2));
     assert!(stderr(&folder).contains("is a directory, not a capture"));
+}
+
+#[test]
+fn build_cannot_run_without_its_capture_whatever_the_skeleton_holds() {
+    let dir = fixtures();
+    for skeleton in ["clean.skel", "latin1.skel"] {
+        let missing = skelc(dir.path(), &["build", skeleton, "--trc", "none.trc"]);
+        assert_eq!(missing.status.code(), Some(2), "{skeleton}");
+        let err = stderr(&missing);
+        assert!(
+            err.contains("cannot read `none.trc`: no such file"),
+            "{err}"
+        );
+        assert_no_rust_internals(&missing);
+    }
+    let folder = skelc(dir.path(), &["build", "clean.skel", "--trc", "."]);
+    assert_eq!(folder.status.code(), Some(2));
+    assert!(stderr(&folder).contains("`.` is a directory, not a capture"));
+    let unknown = skelc(
+        dir.path(),
+        &["build", "clean.skel", "--trc", "cap.trc", "--allow", "nope"],
+    );
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(stderr(&unknown).contains("there is no lint named `nope`"));
+}
+
+/// `build --emit json --format json` in a pipeline: the skeleton's JSON on
+/// stdout (or in `-o`), the diagnostics' JSON on stderr and nothing else.
+#[test]
+fn build_prints_diagnostics_in_every_format_on_stderr_apart_from_its_output() {
+    let dir = fixtures();
+    let built = skelc(
+        dir.path(),
+        &[
+            "build",
+            "clean.skel",
+            "--trc",
+            "cap.trc",
+            "--emit",
+            "json",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+    let output: serde_json::Value =
+        serde_json::from_str(&stdout(&built)).expect("stdout is the skeleton's JSON");
+    assert_eq!(output["skeleton"], "s");
+    let report: serde_json::Value =
+        serde_json::from_str(&stderr(&built)).expect("stderr is the diagnostics' JSON alone");
+    assert_eq!(report["errors"], 0);
+
+    let failed = skelc(
+        dir.path(),
+        &[
+            "build",
+            "typo.skel",
+            "--trc",
+            "cap.trc",
+            "--emit",
+            "json",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(failed.status.code(), Some(1));
+    assert_eq!(stdout(&failed), "");
+    let report: serde_json::Value =
+        serde_json::from_str(&stderr(&failed)).expect("stderr is the diagnostics' JSON alone");
+    assert_eq!(report["errors"], 1);
+    assert_eq!(report["diagnostics"][0]["code"], "E0401");
+    assert_eq!(report["diagnostics"][0]["labels"][0]["file"], "typo.skel");
+    assert_eq!(report["diagnostics"][0]["labels"][1]["file"], "cap.trc");
+
+    let written = skelc(
+        dir.path(),
+        &[
+            "build",
+            "clean.skel",
+            "--trc",
+            "cap.trc",
+            "-o",
+            "s.mel",
+            "--format",
+            "sarif",
+        ],
+    );
+    assert_eq!(written.status.code(), Some(0), "{}", stderr(&written));
+    assert_eq!(stdout(&written), "");
+    let sarif: serde_json::Value =
+        serde_json::from_str(&stderr(&written)).expect("stderr is the SARIF log alone");
+    assert_eq!(sarif["version"], "2.1.0");
+    let mel = std::fs::read_to_string(dir.path().join("s.mel")).expect("the MEL was written");
+    assert!(mel.contains("joint"), "{mel}");
+
+    let short = skelc(
+        dir.path(),
+        &[
+            "build",
+            "typo.skel",
+            "--trc",
+            "cap.trc",
+            "--format",
+            "short",
+        ],
+    );
+    assert_eq!(short.status.code(), Some(1));
+    assert_eq!(
+        stderr(&short),
+        "typo.skel:2:28: error[E0401]: marker `RASII` is not in the capture `cap.trc`\n"
+    );
+    let github = skelc(
+        dir.path(),
+        &[
+            "build",
+            "typo.skel",
+            "--trc",
+            "cap.trc",
+            "--format",
+            "github",
+        ],
+    );
+    assert!(
+        stderr(&github).starts_with("::error title=skelc (E0401),file=typo.skel,line=2,col=28,"),
+        "{}",
+        stderr(&github)
+    );
 }
 
 #[test]

@@ -1,6 +1,5 @@
 //! `skelc build`: compile a skeleton and a capture to MEL (or JSON).
 
-use std::fs::File;
 use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 
@@ -181,7 +180,10 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     if let Some(output) = &args.output {
         refuse_overwriting_inputs(output, &[&args.file, &args.trc])?;
     }
-    let levels = args.lints.levels();
+    let levels = args.lints.checked_levels()?;
+    // Opened first: a missing capture cannot run (exit 2) whatever the
+    // skeleton holds.
+    let trc = super::inputs::open_capture(&args.trc)?;
     let compiled = compile_file(&args.file, args.rules.as_deref())?;
     let mut sources = compiled.sources;
     let mut diagnostics = compiled.diagnostics;
@@ -198,13 +200,10 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         }
     };
     let Some(skeleton) = skeleton else {
-        return finish(&levels, diagnostics, &sources, None);
+        return finish(&levels, args.format, diagnostics, &sources, None);
     };
 
     let trc_name = args.trc.display().to_string();
-    let trc = File::open(&args.trc)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("cannot read `{trc_name}`"))?;
     let reader = match TrcReader::open(
         &trc_name,
         BufReader::with_capacity(1 << 18, trc),
@@ -216,7 +215,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         }
         Err(errors) => {
             diagnostics.extend(errors);
-            return finish(&levels, diagnostics, &sources, None);
+            return finish(&levels, args.format, diagnostics, &sources, None);
         }
     };
     let options = eval::Options {
@@ -230,7 +229,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, &mut sources, &options);
     diagnostics.extend(eval_diagnostics);
     let Some(mut posed) = posed else {
-        return finish(&levels, diagnostics, &sources, None);
+        return finish(&levels, args.format, diagnostics, &sources, None);
     };
     posed.file_docs = compiled.program.file_docs.clone();
     if let eval::Pose::Frame {
@@ -238,7 +237,11 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         ..
     } = posed.pose
     {
-        eprintln!("skelc: using {}", posed.pose.explain());
+        // Only for people: a program reading a machine format on stderr
+        // must find nothing else there (the pose is in the output too).
+        if !args.format.is_machine_readable() {
+            eprintln!("skelc: using {}", posed.pose.explain());
+        }
     }
     let text = match args.emit {
         Emit::Mel => emit::mel::mel(
@@ -253,22 +256,24 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     .map_err(|reason| miette!("cannot write the output: {reason}"))?;
     finish(
         &levels,
+        args.format,
         diagnostics,
         &sources,
         Some((text, args.output.as_deref())),
     )
 }
 
-/// Applies the lint levels, reports, and writes the output when nothing
-/// failed.
+/// Applies the lint levels, reports in `format` on stderr (stdout carries
+/// the MEL or JSON output), and writes the output when nothing failed.
 fn finish(
     levels: &LintLevels,
+    format: Format,
     diagnostics: Vec<Diagnostic>,
     sources: &SourceMap,
     output: Option<(String, Option<&Path>)>,
 ) -> miette::Result<Outcome> {
     let diagnostics = levels.apply(diagnostics);
-    let tally = super::report(&diagnostics, sources);
+    let tally = super::print_diagnostics_on(super::Stream::Stderr, format, &diagnostics, sources);
     if tally.errors > 0 {
         return Ok(Outcome::ProblemsFound);
     }

@@ -93,6 +93,19 @@ pub fn add_text(
     }
 }
 
+/// Opens a TRC capture for reading. `Err` (a failure to run) when it is
+/// missing, unreadable or a directory, in plain words.
+pub fn open_capture(path: &Path) -> miette::Result<std::fs::File> {
+    let name = path.display().to_string();
+    if path.is_dir() {
+        return Err(miette!(
+            help = "pass a .trc file",
+            "`{name}` is a directory, not a capture"
+        ));
+    }
+    std::fs::File::open(path).map_err(|e| cannot_read(&name, &e))
+}
+
 /// The failure to run when an input cannot be read: the reason in plain
 /// words and what to check.
 pub fn cannot_read(name: &str, err: &std::io::Error) -> miette::Report {

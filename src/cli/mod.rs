@@ -166,22 +166,43 @@ pub fn colour_allowed() -> bool {
     std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
 }
 
+/// Where a command prints its diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stream {
+    Stdout,
+    Stderr,
+}
+
 /// Prints diagnostics in `format` and returns their tally: the machine
 /// formats (json, github, sarif) on stdout, where a pipeline reads them,
 /// human and short on stderr, beside every other message to people.
 /// Colour only on a terminal and when `NO_COLOR` is unset.
 pub fn print_diagnostics(format: Format, diagnostics: &[Diagnostic], sources: &SourceMap) -> Tally {
-    let machine = format.is_machine_readable();
-    let terminal = if machine {
-        stdout_is_terminal()
+    let stream = if format.is_machine_readable() {
+        Stream::Stdout
     } else {
-        stderr_is_terminal()
+        Stream::Stderr
+    };
+    print_diagnostics_on(stream, format, diagnostics, sources)
+}
+
+/// Prints diagnostics in `format` on `stream`, for the commands whose
+/// stdout carries their output (`build` writes the MEL there, so all its
+/// diagnostics go to stderr, in every format), and returns their tally.
+pub fn print_diagnostics_on(
+    stream: Stream,
+    format: Format,
+    diagnostics: &[Diagnostic],
+    sources: &SourceMap,
+) -> Tally {
+    let terminal = match stream {
+        Stream::Stdout => stdout_is_terminal(),
+        Stream::Stderr => stderr_is_terminal(),
     };
     let text = render(format, diagnostics, sources, terminal && colour_allowed());
-    if machine {
-        print!("{text}");
-    } else {
-        eprint!("{text}");
+    match stream {
+        Stream::Stdout => print!("{text}"),
+        Stream::Stderr => eprint!("{text}"),
     }
     Tally::of(diagnostics)
 }
