@@ -265,6 +265,10 @@ pub fn evaluate<R: BufRead>(
         &rules,
         header.data_rate,
         file,
+        pose::DeclaredFrames {
+            count: header.declared_frames,
+            span: header.declared_frames_span,
+        },
         skeleton.name_span,
         sources,
     );

@@ -188,6 +188,41 @@ impl<R: BufRead> Scan<R> {
     }
 }
 
+/// Where the capture's frames are, for the label of an out-of-range
+/// `--frame`, `--time` or `--mean`: the header's `NumFrames` value (the
+/// rows themselves are not kept once read).
+#[derive(Debug, Clone, Copy)]
+pub struct DeclaredFrames {
+    pub count: Option<u64>,
+    pub span: Option<Span>,
+}
+
+/// E0403: the requested pose lies outside the capture (read to its end, so
+/// that the note names the frames it really holds).
+fn out_of_range<R: BufRead>(
+    scan: &Scan<R>,
+    declared: DeclaredFrames,
+    file: &str,
+    message: String,
+    help: impl Into<String>,
+) -> Diagnostic {
+    let mut d = Diagnostic::new(&codes::FRAME_OUT_OF_RANGE, message);
+    if let Some(span) = declared.span {
+        let label = match declared.count {
+            Some(count) if count == scan.frames_read => {
+                format!("the capture declares {count} frames here")
+            }
+            Some(count) => format!(
+                "the capture declares {count} frames here (it holds {} rows)",
+                scan.frames_read
+            ),
+            None => "the capture's frame count".to_string(),
+        };
+        d = d.with_primary(span, label);
+    }
+    d.with_note(scan.range_note(file)).with_help(help)
+}
+
 /// Runs the pass for `choice`. `Err` carries the diagnostics that end
 /// the evaluation (out of range, no complete frame, unreadable rows).
 pub fn choose<R: BufRead>(
@@ -196,6 +231,7 @@ pub fn choose<R: BufRead>(
     rules: &[Rule],
     data_rate: f64,
     file: &str,
+    declared: DeclaredFrames,
     skeleton_span: Span,
     sources: &mut SourceMap,
 ) -> Result<Picked, Vec<Diagnostic>> {
@@ -207,12 +243,11 @@ pub fn choose<R: BufRead>(
                     return Ok(scan.pick(Chosen::Requested));
                 }
             }
-            Err(vec![Diagnostic::new(
-                &codes::FRAME_OUT_OF_RANGE,
+            Err(vec![out_of_range(
+                scan,
+                declared,
+                file,
                 format!("frame {n} is not in the capture `{file}`"),
-            )
-            .with_note(scan.range_note(file))
-            .with_help(
                 "pass a Frame# as written in the capture's first column to `--frame`",
             )])
         }
@@ -250,16 +285,17 @@ pub fn choose<R: BufRead>(
                 Some((_, picked)) if inside => Ok(picked),
                 _ => {
                     scan.drain(sources).map_err(one)?;
-                    Err(vec![Diagnostic::new(
-                        &codes::FRAME_OUT_OF_RANGE,
+                    Err(vec![out_of_range(
+                        scan,
+                        declared,
+                        file,
                         format!("time {t} s is outside the capture `{file}`"),
-                    )
-                    .with_note(scan.range_note(file))
-                    .with_help("pass a time within that range to `--time`")])
+                        "pass a time within that range to `--time`",
+                    )])
                 }
             }
         }
-        PoseChoice::Mean { first, last } => mean(scan, first, last, file, sources),
+        PoseChoice::Mean { first, last } => mean(scan, first, last, file, declared, sources),
         PoseChoice::FirstComplete => {
             let mut present_only: Option<Picked> = None;
             while scan.next(sources).map_err(one)? {
@@ -286,19 +322,34 @@ fn mean<R: BufRead>(
     first: i64,
     last: i64,
     file: &str,
+    declared: DeclaredFrames,
     sources: &mut SourceMap,
 ) -> Result<Picked, Vec<Diagnostic>> {
     let one = |d: Diagnostic| vec![d];
-    let out_of_range = |scan: &Scan<R>, what: String| {
-        vec![Diagnostic::new(&codes::FRAME_OUT_OF_RANGE, what)
-            .with_note(scan.range_note(file))
-            .with_help("pass `--mean A..B` with A and B Frame#s of the capture, A not after B")]
+    let outside = |scan: &Scan<R>, what: String| {
+        vec![out_of_range(
+            scan,
+            declared,
+            file,
+            what,
+            "pass `--mean A..B` with A and B Frame#s of the capture, A not after B",
+        )]
     };
     if first > last {
-        return Err(out_of_range(
+        // The capture is not at fault, so no label in it; read on anyway,
+        // so that the note names the frames to choose from.
+        scan.drain(sources).map_err(one)?;
+        let no_label = DeclaredFrames {
+            count: None,
+            span: None,
+        };
+        return Err(vec![out_of_range(
             scan,
+            no_label,
+            file,
             format!("the frame range {first}..{last} is empty: it starts after it ends"),
-        ));
+            format!("pass `--mean A..B` with A not after B, e.g. `--mean {last}..{first}`"),
+        )]);
     }
     let n = scan.cells.len();
     let mut sums = vec![DVec3::ZERO; n];
@@ -330,7 +381,7 @@ fn mean<R: BufRead>(
         if scan.finish.is_none() {
             scan.drain(sources).map_err(one)?;
         }
-        return Err(out_of_range(
+        return Err(outside(
             scan,
             format!("the frame range {first}..{last} is not within the capture `{file}`"),
         ));
