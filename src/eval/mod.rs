@@ -263,12 +263,7 @@ pub fn evaluate<R: BufRead>(
         &mut scan,
         &options.pose,
         &rules,
-        header.data_rate,
-        file,
-        pose::DeclaredFrames {
-            count: header.declared_frames,
-            span: header.declared_frames_span,
-        },
+        &header,
         skeleton.name_span,
         sources,
     );

@@ -8,7 +8,7 @@ use glam::DVec3;
 
 use super::rules::{usable, Rule, Usable};
 use super::{Chosen, Pose, PoseChoice};
-use crate::capture::{Frame, TrcReader};
+use crate::capture::{Frame, TrcHeader, TrcReader};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::{SourceMap, Span};
 
@@ -192,9 +192,9 @@ impl<R: BufRead> Scan<R> {
 /// `--frame`, `--time` or `--mean`: the header's `NumFrames` value (the
 /// rows themselves are not kept once read).
 #[derive(Debug, Clone, Copy)]
-pub struct DeclaredFrames {
-    pub count: Option<u64>,
-    pub span: Option<Span>,
+struct DeclaredFrames {
+    count: Option<u64>,
+    span: Option<Span>,
 }
 
 /// E0403: the requested pose lies outside the capture (read to its end, so
@@ -229,13 +229,17 @@ pub fn choose<R: BufRead>(
     scan: &mut Scan<R>,
     choice: &PoseChoice,
     rules: &[Rule],
-    data_rate: f64,
-    file: &str,
-    declared: DeclaredFrames,
+    header: &TrcHeader,
     skeleton_span: Span,
     sources: &mut SourceMap,
 ) -> Result<Picked, Vec<Diagnostic>> {
     let one = |d: Diagnostic| vec![d];
+    let file = header.file_name.as_str();
+    let data_rate = header.data_rate;
+    let declared = DeclaredFrames {
+        count: header.declared_frames,
+        span: header.declared_frames_span,
+    };
     match *choice {
         PoseChoice::Frame(n) => {
             while scan.next(sources).map_err(one)? {
