@@ -355,6 +355,30 @@ fn build_prints_diagnostics_in_every_format_on_stderr_apart_from_its_output() {
 }
 
 #[test]
+fn build_refuses_to_write_over_its_inputs_and_leaves_them_untouched() {
+    let dir = fixtures();
+    let before = |name: &str| std::fs::read(dir.path().join(name)).expect("readable input");
+    let (skeleton, capture) = (before("clean.skel"), before("cap.trc"));
+    for output in ["clean.skel", "./cap.trc"] {
+        let refused = skelc(
+            dir.path(),
+            &["build", "clean.skel", "--trc", "cap.trc", "-o", output],
+        );
+        assert_eq!(refused.status.code(), Some(2), "{output}");
+        let err = stderr(&refused);
+        assert!(err.contains("writing it would destroy the input"), "{err}");
+        assert!(
+            err.contains("help: choose another output path with -o"),
+            "{err}"
+        );
+        assert_eq!(stdout(&refused), "");
+        assert_no_rust_internals(&refused);
+    }
+    assert_eq!(before("clean.skel"), skeleton);
+    assert_eq!(before("cap.trc"), capture);
+}
+
+#[test]
 fn bad_arguments_exit_2() {
     let dir = fixtures();
     for args in [
