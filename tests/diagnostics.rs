@@ -8,6 +8,7 @@
 //! the command, every input file, the exit code, stdout and stderr.
 
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -201,7 +202,15 @@ fn every_case_is_named_after_a_registered_code() {
     }
     let missing = codes_without_cases();
     if !missing.is_empty() {
-        println!("codes without a case directory: {}", missing.join(", "));
+        // Written to the stderr handle rather than with `eprintln!`, which
+        // the test harness captures: the list shows in every `cargo test`
+        // run until each code has a case.
+        let _ = writeln!(
+            std::io::stderr(),
+            "note: {} codes have no case directory in tests/diagnostics yet: {}",
+            missing.len(),
+            missing.join(", ")
+        );
     }
     assert!(
         !EVERY_CODE_NEEDS_A_CASE || missing.is_empty(),
