@@ -48,10 +48,10 @@ const EXAMPLES: &[Example] = &[
                 base: "human",
                 warnings: &[
                     // The capture labels its time column `Times`.
-                    "warning[W0302(trc_odd_layout)]: the capture's time column is labelled `Times` instead of `Time`",
+                    "warning[W0302]: the capture's time column is labelled `Times` instead of `Time`",
                     // LWRA is written as 0, 0, 0 in frames 1 to 29; frame 60
                     // is clean, and `else LWRB` covers empty cells.
-                    "warning[W0402(marker_gap)]: marker `LWRA` has gaps in 29 of the 60 frames of `nimble_WeirdFormatTests_markers.trc` read",
+                    "warning[W0402]: marker `LWRA` has gaps in 29 of the 60 frames of `nimble_WeirdFormatTests_markers.trc` read",
                 ],
             },
             Run {
@@ -60,7 +60,7 @@ const EXAMPLES: &[Example] = &[
                 // Without the left arm, LWRA is not needed.
                 warnings: &[
                     // The capture labels its time column `Times`.
-                    "warning[W0302(trc_odd_layout)]: the capture's time column is labelled `Times` instead of `Time`",
+                    "warning[W0302]: the capture's time column is labelled `Times` instead of `Time`",
                 ],
             },
         ],

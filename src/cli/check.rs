@@ -100,17 +100,44 @@ fn check_capture(
             }
         }
     }
-    diagnostics.extend(capture_checks(&header, programs));
+    diagnostics.extend(capture_checks(&header, programs, sources));
     Ok(diagnostics)
 }
 
 /// The problems of every resolved skeleton of `programs` against the
 /// capture described by `header` (the same checks `skelc build` makes
 /// before evaluating: every marker a rule needs is in the capture).
-fn capture_checks(header: &crate::capture::TrcHeader, programs: &[ir::Program]) -> Vec<Diagnostic> {
-    programs
-        .iter()
-        .flat_map(|program| &program.skeletons)
-        .flat_map(|skeleton| crate::eval::check_capture(skeleton, header))
-        .collect()
+///
+/// Skeletons that inherit a rule (`hero extends arms`, `arms` checked too)
+/// would report the same problem at the same place once each: it is
+/// reported once. "The same place" is compared by file name, since a file
+/// checked and also loaded by another's `use` is in the map twice.
+fn capture_checks(
+    header: &crate::capture::TrcHeader,
+    programs: &[ir::Program],
+    sources: &SourceMap,
+) -> Vec<Diagnostic> {
+    let place = |d: &Diagnostic| {
+        let labels: Vec<(&str, u32, u32, String)> = d
+            .labels
+            .iter()
+            .map(|l| {
+                let name = sources.name(l.span.file);
+                (name, l.span.start, l.span.end, l.message.clone())
+            })
+            .collect();
+        (d.code.id, d.message.clone(), labels)
+    };
+    let mut seen = Vec::new();
+    let mut found = Vec::new();
+    for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
+        for diagnostic in crate::eval::check_capture(skeleton, header) {
+            let key = place(&diagnostic);
+            if !seen.contains(&key) {
+                seen.push(key);
+                found.push(diagnostic);
+            }
+        }
+    }
+    found
 }
