@@ -70,13 +70,7 @@ fn check_capture(
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
     let name = path.display().to_string();
-    if path.is_dir() {
-        return Err(miette!(
-            help = "pass a .trc file",
-            "`{name}` is a directory, not a capture"
-        ));
-    }
-    let file = std::fs::File::open(path).map_err(|e| super::inputs::cannot_read(&name, &e))?;
+    let file = super::inputs::open_capture(path)?;
     let input = std::io::BufReader::new(file);
     let (mut reader, mut diagnostics) = match TrcReader::open(&name, input, sources) {
         Ok(opened) => opened,
@@ -110,20 +104,40 @@ fn check_capture(
     Ok(diagnostics)
 }
 
-// ---- capture checks ----------------------------------------------------------
-//
-// The checks of skeletons against a capture (every marker a rule needs is in
-// the capture, gaps in needed markers, ...) plug in here; they belong to the
-// eval stage, which provides them as a library function over the header and
-// the resolved programs. Until then `check --trc` reports the capture's own
-// problems only.
-
-/// The problems of `programs` against the capture described by `header`.
+/// The problems of every resolved skeleton of `programs` against the
+/// capture described by `header` (the same checks `skelc build` makes
+/// before evaluating: every marker a rule needs is in the capture).
+///
+/// Skeletons that inherit a rule (`hero extends arms`, `arms` checked too)
+/// would report the same problem at the same place once each: it is
+/// reported once. "The same place" is compared by file name, since a file
+/// checked and also loaded by another's `use` is in the map twice.
 fn capture_checks(
     header: &crate::capture::TrcHeader,
     programs: &[ir::Program],
-    sources: &mut SourceMap,
+    sources: &SourceMap,
 ) -> Vec<Diagnostic> {
-    let _ = (header, programs, sources);
-    Vec::new()
+    let place = |d: &Diagnostic| {
+        let labels: Vec<(&str, u32, u32, String)> = d
+            .labels
+            .iter()
+            .map(|l| {
+                let name = sources.name(l.span.file);
+                (name, l.span.start, l.span.end, l.message.clone())
+            })
+            .collect();
+        (d.code.id, d.message.clone(), labels)
+    };
+    let mut seen = Vec::new();
+    let mut found = Vec::new();
+    for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
+        for diagnostic in crate::eval::check_capture(skeleton, header) {
+            let key = place(&diagnostic);
+            if !seen.contains(&key) {
+                seen.push(key);
+                found.push(diagnostic);
+            }
+        }
+    }
+    found
 }

@@ -263,8 +263,7 @@ pub fn evaluate<R: BufRead>(
         &mut scan,
         &options.pose,
         &rules,
-        header.data_rate,
-        file,
+        &header,
         skeleton.name_span,
         sources,
     );
