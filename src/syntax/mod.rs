@@ -14,6 +14,7 @@
 
 pub mod ast;
 mod errors;
+mod fast;
 mod grammar;
 mod lexer;
 pub mod limits;
@@ -61,6 +62,11 @@ pub fn is_plain_name(text: &str) -> bool {
 /// A file nested deeper than [`MAX_NESTING`] is refused before the grammar
 /// runs: the tree is empty and the one diagnostic says why.
 pub fn parse(file: FileId, text: &str) -> (ast::File, Vec<Diagnostic>) {
+    parse_with(file, text, true)
+}
+
+/// [`parse`], with the fast path for joint heads on or off.
+fn parse_with(file: FileId, text: &str, fast: bool) -> (ast::File, Vec<Diagnostic>) {
     if let Err(diagnostic) = limits::check_nesting(file, text, 0) {
         return (
             ast::File {
@@ -72,7 +78,9 @@ pub fn parse(file: FileId, text: &str) -> (ast::File, Vec<Diagnostic>) {
             vec![diagnostic],
         );
     }
-    Parser::new(file, text, 0).file()
+    let mut parser = Parser::new(file, text, 0);
+    parser.fast = fast;
+    parser.file()
 }
 
 /// Parses a lone rule expression, as found in an XML `rule="..."`
@@ -122,6 +130,9 @@ struct Parser<'t> {
     /// Set once an unterminated `/*` has been reported: it ate the rest of
     /// the file, so the blocks it left open are not reported again.
     swallowed_to_end: std::cell::Cell<bool>,
+    /// Whether plain joint heads are read by [`fast`] before the grammar
+    /// runs (off only in the tests that compare the two paths).
+    fast: bool,
 }
 
 impl<'t> Parser<'t> {
@@ -134,7 +145,21 @@ impl<'t> Parser<'t> {
             code_end: None,
             diagnostics: Vec::new(),
             swallowed_to_end: std::cell::Cell::new(false),
+            fast: true,
         }
+    }
+
+    /// Reads a plain joint head at the current position on the fast path
+    /// and moves past it; `None`, having moved nowhere, when the grammar
+    /// must read it.
+    fn fast_joint_head(&mut self) -> Option<fast::JointHead> {
+        if !self.fast {
+            return None;
+        }
+        let head = fast::joint_head(self.file, self.text, self.base, self.pos)?;
+        self.pos = head.end;
+        self.code_end = Some(head.end);
+        Some(head)
     }
 
     fn span(&self, range: std::ops::Range<usize>) -> Span {
@@ -414,6 +439,17 @@ impl<'t> Parser<'t> {
                 return (body, pending, end);
             }
             let start = self.pos;
+            if let Some(head) = self.fast_joint_head() {
+                let joint = self.joint_from_parts(
+                    start..head.end,
+                    head.name,
+                    head.under,
+                    Some(Ok(head.rule)),
+                    lower::split_docs(pending),
+                );
+                body.extend(joint.map(ast::Statement::Joint));
+                continue;
+            }
             match self.run(Rule::statement) {
                 Ok((offset, statement)) => {
                     if let Some(statement) = self.statement(offset, statement, pending) {
@@ -545,8 +581,27 @@ impl<'t> Parser<'t> {
                 _ => {}
             }
         }
-        let name = name?;
-        let mut end = head_range.end;
+        self.joint_from_parts(
+            head_range.start..head_range.end,
+            name?,
+            under,
+            rule,
+            (comments, docs),
+        )
+    }
+
+    /// A joint from the parts of its head (read by the grammar or on the
+    /// fast path), its comments and docs, with its block if one follows.
+    /// `head` runs from `joint` to the head's last token.
+    fn joint_from_parts(
+        &mut self,
+        head: std::ops::Range<usize>,
+        name: ast::Name,
+        under: Option<ast::Name>,
+        rule: Option<Result<ast::Expr, ()>>,
+        (mut comments, docs): (Vec<ast::Comment>, Vec<String>),
+    ) -> Option<ast::Joint> {
+        let (start, mut end) = (head.start, head.end);
         let mut children = Vec::new();
         let mut closing_comments = Vec::new();
         let mut has_block = false;
@@ -576,7 +631,7 @@ impl<'t> Parser<'t> {
             children,
             closing_comments,
             has_block,
-            span: self.span(head_range.start..end),
+            span: self.span(start..end),
         })
     }
 
@@ -592,6 +647,17 @@ impl<'t> Parser<'t> {
                 return (children, pending, end);
             }
             let start = self.pos;
+            if let Some(head) = self.fast_joint_head() {
+                let joint = self.joint_from_parts(
+                    start..head.end,
+                    head.name,
+                    head.under,
+                    Some(Ok(head.rule)),
+                    lower::split_docs(pending),
+                );
+                children.extend(joint);
+                continue;
+            }
             match self.run(Rule::joint_head) {
                 Ok((offset, head)) => {
                     if let Some(joint) = self.joint(offset, head, pending) {
