@@ -224,7 +224,9 @@ impl<'t> Reader<'t> {
     /// `expr = { alternative ~ (kw_else ~ alternative)* ~ !kw_else }`,
     /// folded from the right as the lowering does.
     fn expr(&mut self) -> Option<ast::Expr> {
-        let mut alternatives = vec![self.alternative()?];
+        let first = self.alternative()?;
+        // Most rules have one alternative: no list for them.
+        let mut alternatives = Vec::new();
         loop {
             let (at, comment) = self.next_code()?;
             if self.word(at) != "else" {
@@ -237,6 +239,10 @@ impl<'t> Reader<'t> {
             self.advance()?;
             alternatives.push(self.alternative()?);
         }
+        if alternatives.is_empty() {
+            return Some(first);
+        }
+        alternatives.insert(0, first);
         let mut rest = alternatives.into_iter().rev();
         let mut expr = rest.next()?;
         for first in rest {
