@@ -18,7 +18,7 @@
 
 use std::ops::Range;
 
-use super::ast;
+use super::{ast, lexer};
 use super::{KEYWORDS, MAX_NAME_BYTES};
 use crate::source::{FileId, Span};
 
@@ -105,7 +105,11 @@ impl<'t> Reader<'t> {
         let mut comment = false;
         loop {
             match (self.byte(i), self.byte(i + 1)) {
-                (Some(b' ' | b'\t' | b'\n' | b'\r'), _) => i += 1,
+                (Some(b' ' | b'\t' | b'\n' | b'\r'), _) => {
+                    i = lexer::blank_end(self.bytes, i, |b| {
+                        matches!(b, b' ' | b'\t' | b'\n' | b'\r')
+                    });
+                }
                 (Some(b'/'), Some(b'/')) => {
                     comment = true;
                     i += self.bytes[i..]

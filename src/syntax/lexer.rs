@@ -52,9 +52,7 @@ impl Iterator for Tokens<'_> {
 
     fn next(&mut self) -> Option<Token> {
         let bytes = self.text.as_bytes();
-        while bytes.get(self.pos).is_some_and(|b| b.is_ascii_whitespace()) {
-            self.pos += 1;
-        }
+        self.pos = blank_end(bytes, self.pos, |b| b.is_ascii_whitespace());
         // A byte-order mark counts as whitespace.
         if self.text.get(self.pos..)?.starts_with('\u{feff}') {
             self.pos += '\u{feff}'.len_utf8();
@@ -124,6 +122,23 @@ impl Iterator for Tokens<'_> {
             kind,
             range: start..end,
         })
+    }
+}
+
+/// Where the run of `blank` bytes at `from` ends. Most of a formatted
+/// file is indentation, and it is scanned before and during parsing, so
+/// runs of eight spaces are skipped eight at a time (see
+/// docs/performance.md). `blank` must accept a space.
+pub fn blank_end(bytes: &[u8], from: usize, blank: impl Fn(u8) -> bool) -> usize {
+    let mut i = from;
+    loop {
+        if bytes.get(i..i + 8) == Some(b"        ") {
+            i += 8;
+        } else if bytes.get(i).is_some_and(|&b| blank(b)) {
+            i += 1;
+        } else {
+            return i;
+        }
     }
 }
 

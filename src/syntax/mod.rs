@@ -210,15 +210,9 @@ impl<'t> Parser<'t> {
         // Plain whitespace (mostly indentation) is skipped before the
         // token splitter runs: on a deeply indented file that was most of
         // the parse time (see docs/performance.md).
-        let blank = self
-            .text
-            .as_bytes()
-            .get(self.pos..)
-            .unwrap_or_default()
-            .iter()
-            .take_while(|b| matches!(b, b' ' | b'\t' | b'\n' | b'\r'))
-            .count();
-        self.pos += blank;
+        self.pos = lexer::blank_end(self.text.as_bytes(), self.pos, |b| {
+            matches!(b, b' ' | b'\t' | b'\n' | b'\r')
+        });
         if !self
             .text
             .get(self.pos..)
