@@ -14,9 +14,10 @@ use std::process::Command;
 
 use skelc::diagnostics::codes;
 
-/// When every stage has landed, the lead sets this to `true`: then every
-/// registered code must have at least one case directory.
-const EVERY_CODE_NEEDS_A_CASE: bool = false;
+/// Every registered code must have at least one case directory, or, when
+/// its input is too large to keep in the repository, a snapshot of a
+/// generated input in `tests/limits.rs` (`tests/snapshots/limits__<CODE>-*`).
+const EVERY_CODE_NEEDS_A_CASE: bool = true;
 
 /// The most bytes of a binary (or not UTF-8) input shown in a snapshot.
 const BINARY_EXCERPT_BYTES: usize = 512;
@@ -178,10 +179,29 @@ fn every_case_matches_its_snapshot() {
 /// The registered codes that no case directory shows yet.
 fn codes_without_cases() -> Vec<&'static str> {
     let cases = cases();
+    let generated = generated_snapshots();
     codes::ALL
         .iter()
         .map(|code| code.id)
         .filter(|id| !cases.iter().any(|(name, _)| case_code(name) == Some(id)))
+        .filter(|id| !generated.iter().any(|name| case_code(name) == Some(id)))
+        .collect()
+}
+
+/// The names (`E0002-file-too-large`) of the snapshots `tests/limits.rs`
+/// takes of generated inputs.
+fn generated_snapshots() -> Vec<String> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    std::fs::read_dir(dir)
+        .expect("tests/snapshots exists")
+        .filter_map(|entry| entry.ok()?.file_name().into_string().ok())
+        .filter_map(|name| {
+            Some(
+                name.strip_prefix("limits__")?
+                    .strip_suffix(".snap")?
+                    .to_string(),
+            )
+        })
         .collect()
 }
 
