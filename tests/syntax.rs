@@ -397,6 +397,8 @@ syntax_snapshots! {
     broken_skeleton_head_still_reads_the_body: "skeleton 3d : {\n    joint root = LASI {\n        joint knee = \n    }\n    up = w\n    allow unused_marker\n}\n\nskeleton ok {\n    joint a = LASI,\n}\n";
     skeleton_head_without_brace_reads_the_body: "skeleton s : m\n    joint root = LASI {\n        joint knee = \n    }\n}\n\nskeleton t { joint x = }\n";
     nameless_unclosed_skeleton: "skeleton {\n    joint root = LASI {\n        joint knee = LKNE\n    }\n";
+    broken_joint_head_still_reads_the_block: "skeleton s {\n    joint root = avg(LASI RASI) {\n        joint spine = LASI {\n            joint head =\n        }\n        up = w\n    }\n    joint other = LASI\n}\n";
+    broken_joint_head_without_brace_skips_to_the_sibling: "skeleton s {\n    joint root = LASI {\n        joint knee = avg(LKNE RKNE)\n        joint ankle =\n    }\n}\n";
 }
 
 fn codes_of(text: &str) -> Vec<&'static str> {

@@ -113,6 +113,18 @@ enum Level {
     Statement,
 }
 
+/// Where the block of a head that does not parse begins (see
+/// [`Parser::broken_head`]).
+struct BrokenHead<'t> {
+    /// The first word after the keyword, or empty.
+    name: &'t str,
+    /// What an unclosed-block diagnostic points at: the `{`, or the
+    /// keyword when the `{` is missing.
+    open: std::ops::Range<usize>,
+    /// Where the statements of the block begin.
+    body_start: usize,
+}
+
 const ITEM_WORDS: &[&str] = &["use", "markerset", "skeleton"];
 const STATEMENT_WORDS: &[&str] = &["joint", "up", "allow", "remove", "remap"];
 
@@ -307,6 +319,44 @@ impl<'t> Parser<'t> {
     /// first line that starts a statement. Returns false, having consumed
     /// nothing, when `start` is no skeleton head or no body follows.
     fn broken_skeleton_body(&mut self, start: usize) -> bool {
+        let Some(head) = self.broken_head(start, "skeleton") else {
+            return false;
+        };
+        self.pos = head.body_start;
+        self.code_end = Some(head.body_start);
+        let open = self.span(head.open);
+        // The body is read for its errors only: a skeleton whose head is
+        // broken would give later stages nothing sound to check.
+        let _ = self.skeleton_body(head.name, open);
+        true
+    }
+
+    /// After a joint head that does not parse (say `joint root =
+    /// avg(LASI RASI) {`), reads its block anyway, so that the mistakes of
+    /// its children are reported in the same run; the joint and its
+    /// children are dropped. Returns false, having consumed nothing, when
+    /// `start` is no joint head or its line has no `{`: without a `{` the
+    /// next joint is a sibling, not a child.
+    fn broken_joint_block(&mut self, start: usize) -> bool {
+        let Some(head) = self.broken_head(start, "joint") else {
+            return false;
+        };
+        if head.body_start != head.open.end {
+            return false;
+        }
+        self.pos = head.body_start;
+        self.code_end = Some(head.body_start);
+        let open = self.span(head.open);
+        let _ = self.joint_block(head.name, open);
+        true
+    }
+
+    /// Finds the block of a broken head that starts at `start` with
+    /// `keyword`: the head's `{`, or, when it is missing, the first line
+    /// that starts a statement (the block then "opens" at the keyword).
+    /// `None` when `start` is no such head, or an item or a `}` comes
+    /// first.
+    fn broken_head(&self, start: usize, keyword: &str) -> Option<BrokenHead<'t>> {
         let text = self.text;
         let mut tokens = Tokens::new(text, start).filter(|t| {
             !matches!(
@@ -314,39 +364,36 @@ impl<'t> Parser<'t> {
                 TokenKind::LineComment | TokenKind::BlockComment { .. }
             )
         });
-        let Some(keyword) = tokens.next() else {
-            return false;
-        };
-        if keyword.kind != TokenKind::Word || &text[keyword.range.clone()] != "skeleton" {
-            return false;
+        let first = tokens.next()?;
+        if first.kind != TokenKind::Word || text[first.range.clone()] != *keyword {
+            return None;
         }
         let mut name = None;
-        let mut previous_end = keyword.range.end;
-        let (open, body_start) = loop {
-            let Some(token) = tokens.next() else {
-                return false;
-            };
+        let mut previous_end = first.range.end;
+        loop {
+            let token = tokens.next()?;
             let word = &text[token.range.clone()];
             let line_start = text[previous_end..token.range.start].contains(['\n', '\r']);
             previous_end = token.range.end;
-            match token.kind {
-                TokenKind::Punct('{') => break (token.range.clone(), token.range.end),
-                TokenKind::Punct('}') => return false,
-                TokenKind::Word if line_start && ITEM_WORDS.contains(&word) => return false,
+            let (open, body_start) = match token.kind {
+                TokenKind::Punct('{') => (token.range.clone(), token.range.end),
+                TokenKind::Punct('}') => return None,
+                TokenKind::Word if line_start && ITEM_WORDS.contains(&word) => return None,
                 TokenKind::Word if line_start && STATEMENT_WORDS.contains(&word) => {
-                    break (keyword.range.clone(), token.range.start)
+                    (first.range.clone(), token.range.start)
                 }
-                TokenKind::Word if name.is_none() => name = Some(word),
-                _ => {}
-            }
-        };
-        self.pos = body_start;
-        self.code_end = Some(body_start);
-        let open = self.span(open);
-        // The body is read for its errors only: a skeleton whose head is
-        // broken would give later stages nothing sound to check.
-        let _ = self.skeleton_body(name.unwrap_or_default(), open);
-        true
+                TokenKind::Word if name.is_none() => {
+                    name = Some(word);
+                    continue;
+                }
+                _ => continue,
+            };
+            return Some(BrokenHead {
+                name: name.unwrap_or_default(),
+                open,
+                body_start,
+            });
+        }
     }
 
     /// One item, from its parsed head (a whole `use` or `markerset`, or a
@@ -426,11 +473,48 @@ impl<'t> Parser<'t> {
         name: &str,
         open: Span,
     ) -> (Vec<ast::Statement>, Vec<ast::Comment>, usize) {
-        let mut body = Vec::new();
+        self.block(
+            errors::Context::Skeleton(name),
+            open,
+            Rule::statement,
+            Parser::statement,
+            ast::Statement::Joint,
+        )
+    }
+
+    /// The children of a joint up to the `}` that closes its block; returns
+    /// them, the comments before the `}`, and where the block ends.
+    fn joint_block(
+        &mut self,
+        name: &str,
+        open: Span,
+    ) -> (Vec<ast::Joint>, Vec<ast::Comment>, usize) {
+        self.block(
+            errors::Context::Joint(name),
+            open,
+            Rule::joint_head,
+            Parser::joint,
+            |joint| joint,
+        )
+    }
+
+    /// The entries of a block up to its `}`: each one read by the fast
+    /// path for plain joint heads, or else by the grammar's `rule` and
+    /// lowered by `lower`. A broken entry is reported and skipped; a broken
+    /// joint head still has its own block read for errors.
+    fn block<T>(
+        &mut self,
+        context: errors::Context<'_>,
+        open: Span,
+        rule: Rule,
+        lower: fn(&mut Self, usize, Pair<'t, Rule>, Vec<ast::Comment>) -> Option<T>,
+        from_joint: fn(ast::Joint) -> T,
+    ) -> (Vec<T>, Vec<ast::Comment>, usize) {
+        let mut entries = Vec::new();
         loop {
             let pending = self.trivia();
-            if let Some(end) = self.block_end(errors::Context::Skeleton(name), open) {
-                return (body, pending, end);
+            if let Some(end) = self.block_end(context, open) {
+                return (entries, pending, end);
             }
             let start = self.pos;
             if let Some(head) = self.fast_joint_head() {
@@ -441,20 +525,17 @@ impl<'t> Parser<'t> {
                     Some(Ok(head.rule)),
                     lower::split_docs(pending),
                 );
-                body.extend(joint.map(ast::Statement::Joint));
+                entries.extend(joint.map(from_joint));
                 continue;
             }
-            match self.run(Rule::statement) {
-                Ok((offset, statement)) => {
-                    if let Some(statement) = self.statement(offset, statement, pending) {
-                        body.push(statement);
-                    }
-                }
+            match self.run(rule) {
+                Ok((offset, pair)) => entries.extend(lower(self, offset, pair, pending)),
                 Err(error) => {
-                    let diagnostic =
-                        self.syntax_error(error, start, errors::Context::Skeleton(name));
+                    let diagnostic = self.syntax_error(error, start, context);
                     self.diagnostics.push(diagnostic);
-                    self.skip(start, Level::Statement);
+                    if !self.broken_joint_block(start) {
+                        self.skip(start, Level::Statement);
+                    }
                 }
             }
         }
@@ -627,44 +708,6 @@ impl<'t> Parser<'t> {
             has_block,
             span: self.span(start..end),
         })
-    }
-
-    fn joint_block(
-        &mut self,
-        name: &str,
-        open: Span,
-    ) -> (Vec<ast::Joint>, Vec<ast::Comment>, usize) {
-        let mut children = Vec::new();
-        loop {
-            let pending = self.trivia();
-            if let Some(end) = self.block_end(errors::Context::Joint(name), open) {
-                return (children, pending, end);
-            }
-            let start = self.pos;
-            if let Some(head) = self.fast_joint_head() {
-                let joint = self.joint_from_parts(
-                    start..head.end,
-                    head.name,
-                    head.under,
-                    Some(Ok(head.rule)),
-                    lower::split_docs(pending),
-                );
-                children.extend(joint);
-                continue;
-            }
-            match self.run(Rule::joint_head) {
-                Ok((offset, head)) => {
-                    if let Some(joint) = self.joint(offset, head, pending) {
-                        children.push(joint);
-                    }
-                }
-                Err(error) => {
-                    let diagnostic = self.syntax_error(error, start, errors::Context::Joint(name));
-                    self.diagnostics.push(diagnostic);
-                    self.skip(start, Level::Statement);
-                }
-            }
-        }
     }
 
     /// Skips a broken item or statement that starts at `from`: up to the
