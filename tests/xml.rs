@@ -431,3 +431,17 @@ fn every_prefix_and_single_byte_change_of_a_fixture_reads_without_panicking() {
         }
     }
 }
+
+#[test]
+fn comments_before_a_use_keep_their_place_in_the_order_written() {
+    // At the top of the skeleton they introduce it; further down they stay
+    // for the next statement. Either way they stay below the file's own
+    // leading comments, as written.
+    let input = "<!-- the lab's skeleton -->\n<skeleton name=\"human\">\n  <!-- with the lab's marker sets -->\n  <use href=\"std/markersets\"/>\n  <joint name=\"root\" rule=\"avg(LASI, RASI)\"/>\n  <!-- the pelvis markers -->\n  <use href=\"lab/pelvis\"/>\n  <joint name=\"knee\" marker=\"LKNE\"/>\n</skeleton>\n";
+    let read = read("skeleton.xml", input, Table::None);
+    assert!(read.diagnostics.is_empty());
+    assert_eq!(
+        skelc::format::format_file(&read.ast),
+        "use \"std/markersets\"\nuse \"lab/pelvis\"\n\n// the lab's skeleton\n// with the lab's marker sets\nskeleton human {\n    joint root = avg(LASI, RASI)\n    // the pelvis markers\n    joint knee = LKNE\n}\n"
+    );
+}

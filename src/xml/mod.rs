@@ -34,6 +34,19 @@ use values::AttributeText;
 /// How deeply elements may nest (the root element is depth 1).
 pub const MAX_DEPTH: usize = 256;
 
+/// What the children of a Form B `<skeleton>` add up to.
+struct FormBParts {
+    /// How many statements the root's attributes made (`up`): a
+    /// statement beyond them means the skeleton's children have begun.
+    settings: usize,
+    /// The comments above `skeleton`.
+    leading: Vec<ast::Comment>,
+    /// Comments waiting for the next statement.
+    pending: Vec<ast::Comment>,
+    uses: Vec<ast::Use>,
+    body: Vec<ast::Statement>,
+}
+
 /// How many XML nodes (elements, texts, comments) a file may hold.
 pub const MAX_NODES: u32 = 1_000_000;
 
@@ -401,35 +414,33 @@ impl<'t> Reader<'t> {
                 quoted: false,
             }
         });
-        let mut pending = Vec::new();
-        let mut uses = Vec::new();
-        self.form_b_children(root, 1, &mut pending, &mut uses, &mut body);
-        ast.items.extend(uses.into_iter().map(ast::Item::Use));
+        let mut parts = FormBParts {
+            settings: body.len(),
+            leading,
+            pending: Vec::new(),
+            uses: Vec::new(),
+            body,
+        };
+        self.form_b_children(root, 1, &mut parts);
+        ast.items.extend(parts.uses.into_iter().map(ast::Item::Use));
         ast.items.push(ast::Item::Skeleton(ast::Skeleton {
-            comments: leading,
+            comments: parts.leading,
             docs: Vec::new(),
             name,
             markerset,
             extends: None,
-            body,
-            closing_comments: pending,
+            body: parts.body,
+            closing_comments: parts.pending,
             span: self.span(root.range()),
         }));
     }
 
     /// The children of `<skeleton>` (and of unknown elements inside it,
     /// which are reported and then looked through).
-    fn form_b_children(
-        &mut self,
-        parent: Node,
-        depth: usize,
-        pending: &mut Vec<ast::Comment>,
-        uses: &mut Vec<ast::Use>,
-        body: &mut Vec<ast::Statement>,
-    ) {
+    fn form_b_children(&mut self, parent: Node, depth: usize, parts: &mut FormBParts) {
         for node in parent.children() {
             if node.is_comment() {
-                pending.extend(self.comments(node));
+                parts.pending.extend(self.comments(node));
                 continue;
             }
             if node.is_text() {
@@ -442,27 +453,31 @@ impl<'t> Reader<'t> {
             match node.tag_name().name() {
                 "joint" => {
                     if let Some(mut joint) = self.joint(node, depth + 1, Form::B) {
-                        joint.comments = std::mem::take(pending);
-                        body.push(ast::Statement::Joint(joint));
+                        joint.comments = std::mem::take(&mut parts.pending);
+                        parts.body.push(ast::Statement::Joint(joint));
                     }
                 }
+                // A `use` moves above the skeleton, and its comments must
+                // not move above the file's own leading comments: at the
+                // top of the skeleton they introduce the skeleton, further
+                // down they stay for the next statement.
                 "use" => {
-                    if let Some(mut item) = self.use_item(node) {
-                        item.comments = std::mem::take(pending);
-                        uses.push(item);
+                    if parts.body.len() == parts.settings {
+                        parts.leading.append(&mut parts.pending);
                     }
+                    parts.uses.extend(self.use_item(node));
                 }
                 "allow" => {
                     if let Some(mut statement) = self.allow(node) {
                         if let ast::Statement::Allow { comments, .. } = &mut statement {
-                            *comments = std::mem::take(pending);
+                            *comments = std::mem::take(&mut parts.pending);
                         }
-                        body.push(statement);
+                        parts.body.push(statement);
                     }
                 }
                 other => {
                     self.unknown_element(node, other, &["joint", "use", "allow"]);
-                    self.form_b_children(node, depth + 1, pending, uses, body);
+                    self.form_b_children(node, depth + 1, parts);
                 }
             }
         }
