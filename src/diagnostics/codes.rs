@@ -82,13 +82,13 @@ registry! {
         "skelc refuses `.skel` and `.xml` files above a fixed size limit so that a wrong or hostile input cannot exhaust memory. Captures (`.trc`) are streamed and have no such limit.\n\nFix: check that the right file was passed; skeleton definitions are small.";
     NESTING_TOO_DEEP = "E0003" "nesting_too_deep" error,
         "joint blocks or XML elements are nested too deeply",
-        "skelc limits how deeply joint blocks (in `.skel`) or elements (in XML) may nest. Real skeletons are a few dozen levels deep at most; a much deeper file is almost certainly generated wrongly or hostile, and walking it could overflow the stack.\n\nFix: flatten the hierarchy, or check the generator that wrote the file.";
+        "skelc limits how deeply joint blocks (in `.skel`), elements (in XML) and calls inside one rule may nest. Real skeletons are a few dozen levels deep at most; a much deeper file is almost certainly generated wrongly or hostile, and walking it could overflow the stack.\n\nExample: a generator that opened a block per frame instead of per joint:\n\n    joint a = LASI { joint a = LASI { joint a = LASI { ...\n\nFix: flatten the hierarchy, split a deeply nested rule over several joints, or check the generator that wrote the file.";
     NAME_TOO_LONG = "E0004" "name_too_long" error,
         "a name is longer than skelc accepts",
         "Joint, marker and skeleton names are limited in length. Maya itself handles long names badly, and a name of many kilobytes is a sign of a broken file.\n\nFix: use a shorter name.";
     TOO_MANY_ITEMS = "E0005" "too_many_items" error,
         "the file declares more joints, markers or items than skelc accepts",
-        "skelc limits the number of joints, markers and items per file so that a hostile input cannot exhaust memory. The limits are far above any real skeleton.\n\nFix: check that the right file was passed.";
+        "skelc limits the number of nodes in an XML file and of markers a capture header names, so that a hostile input cannot exhaust memory. The limits are far above any real skeleton or capture; the message gives the limit.\n\nExample: a `.trc` whose marker line repeats the same names over and over after a broken export.\n\nFix: check that the right file was passed, and re-export it from the tool that wrote it.";
     NUL_BYTE = "E0006" "nul_byte" error,
         "the file contains a NUL byte",
         "A NUL byte (0x00) never belongs in a text file; it usually means the file is binary, UTF-16 encoded, or corrupted.\n\nFix: re-save the file as UTF-8 text.";
@@ -107,34 +107,34 @@ registry! {
     // ---- E02xx: resolution and checking -----------------------------------
     UNRESOLVED_IMPORT = "E0201" "unresolved_import" error,
         "a `use` names a file that does not exist",
-        "`use \"std/NAME\"` loads a skeleton file shipped inside skelc; any other path is relative to the importing file. The named file could not be found.\n\nFix: correct the path, or run `skelc explain E0201` to see the std files.";
+        "`use \"std/NAME\"` loads a skeleton file shipped inside skelc (`std/human`, `std/markersets`, `std/opensim_gait`, `std/pose2sim`, `std/rajagopal`); any other path is relative to the importing file. The named file could not be found or read, and what it would define is missing for the rest of the file.\n\nExample:\n\n    use \"std/marker_sets\"\n\nFix: correct the path (here `std/markersets`; skelc suggests close std names), or create the file beside the importing one.";
     IMPORT_CYCLE = "E0202" "import_cycle" error,
         "files import each other in a cycle",
-        "A file imports itself through a chain of `use` items. Imports must form a tree.\n\nFix: move the shared definitions into a third file that both import.";
+        "A file imports itself through a chain of `use` items (`a.skel -> b.skel -> a.skel`); the chain is drawn in the message, with a label on every `use` in it. Imports must form a tree, so that each file's definitions come from one place.\n\nExample: `a.skel` has `use \"b.skel\"` and `b.skel` has `use \"a.skel\"`.\n\nFix: move the shared definitions into a third file that both import.";
     UNKNOWN_MARKERSET = "E0203" "unknown_markerset" error,
         "a skeleton names a marker set that is not defined",
-        "`skeleton NAME : SET` requires a `markerset SET` in this file or an imported one.\n\nFix: define the set, import the file that defines it, or correct the name.";
+        "`skeleton NAME : SET` requires a `markerset SET` in this file or in a file it imports (imports are transitive). Without the set, the skeleton's rules cannot be checked against the capture protocol.\n\nExample:\n\n    skeleton s : vicon { joint root = avg(LASI, RASI) }\n\nFix: define `markerset vicon { ... }`, import the file that defines it (`use \"std/markersets\"` for `plug_in_gait`), or correct the name.";
     UNKNOWN_BASE = "E0204" "unknown_base_skeleton" error,
         "a skeleton extends a skeleton that is not defined",
-        "`skeleton NAME extends BASE` requires a skeleton BASE in this file or an imported one.\n\nFix: define or import BASE, or correct the name.";
+        "`skeleton NAME extends BASE` requires a skeleton BASE in this file or in a file it imports (imports are transitive). Nothing can be inherited from a skeleton that does not exist.\n\nExample:\n\n    skeleton mine extends humn { remove left_hand }\n\nFix: define or import BASE (`use \"std/human\"` for `human`), or correct the name.";
     DUPLICATE_JOINT = "E0205" "duplicate_joint" error,
         "two joints have the same name",
-        "Joint names must be unique within a skeleton, inherited joints included, because Maya addresses joints by name.\n\nFix: rename one of them.";
+        "Joint names must be unique within a skeleton, inherited joints included, because rules and Maya address joints by name. The labels show where the name was first defined and where it was defined again.\n\nExample:\n\n    joint knee = LKNE\n    joint knee = RKNE\n\nFix: rename one of them (`left_knee`, `right_knee`); to change an inherited joint's rule, use `remap`.";
     UNKNOWN_NAME = "E0206" "unknown_name" error,
         "a rule names something that is neither a joint nor a marker",
-        "In a skeleton with a marker set, every name in a rule must be a joint of the skeleton or a marker of the set.\n\nFix: correct the spelling (skelc suggests close names), or add the marker to the set.";
+        "In a skeleton with a marker set, every name in a rule must be a joint of the skeleton or a marker of the set; anything else cannot be placed.\n\nExample:\n\n    skeleton s : plug_in_gait { joint root = avg(LASI, RAIS) }\n\nFix: correct the spelling (skelc suggests close names, here `RASI`), or add the marker to the set.";
     AMBIGUOUS_NAME = "E0207" "ambiguous_name" error,
         "a name is both a joint and a marker",
-        "A rule cannot tell whether the name means the joint or the marker.\n\nFix: rename the joint.";
+        "A rule names something that is both a joint of the skeleton and a marker of its set, so it cannot tell whether it means the joint's position or the marker's.\n\nExample:\n\n    markerset m { LKNE }\n    skeleton s : m { joint LKNE = LKNE }\n\nFix: rename the joint (joints are usually named in words, `left_knee`).";
     RULE_CYCLE = "E0208" "rule_cycle" error,
         "joint rules depend on each other in a cycle",
-        "A joint's rule uses another joint's position, which uses ... the first joint again; no order of evaluation exists. The cycle is listed as a chain.\n\nFix: base one of the joints on markers only.";
+        "A joint's rule uses another joint's position, which uses ... the first joint again; no order of evaluation exists. The cycle is drawn as a chain (`back1 -> throat -> back1`).\n\nExample:\n\n    joint back1 = lerp(root, throat, 0.5)\n    joint throat = lerp(back1, C7, 0.5)\n\nFix: base one of the joints on markers only.";
     WRONG_ARITY = "E0209" "wrong_arity" error,
         "a rule function has the wrong number of arguments",
         "Each rule function takes a fixed number of arguments: `avg` two or more points, `collinear(A, B, at = H)`, `lerp(A, B, T)`, `offset(P, x = L, y = L, z = L)`, `point(x = L, y = L, z = L)`.\n\nFix: pass the arguments the function takes.";
     TYPE_MISMATCH = "E0210" "type_mismatch" error,
         "an argument has the wrong type",
-        "Rules have three types: Point (markers, joints, rule functions), Length (`-20mm`, `P.y`) and Number (`0.15`). The message says which was expected and which was found.\n\nFix: pass a value of the expected type, e.g. add a unit to a Number where a Length is needed.";
+        "Rules have three types: Point (markers, joints, rule functions), Length (`-20mm`, `P.y`) and Number (`0.15`). The message says which was expected and which was found.\n\nExample:\n\n    joint hip = offset(LASI, x = 20)\n\nFix: pass a value of the expected type, e.g. add a unit to a Number where a Length is needed (`x = 20mm`).";
     UNKNOWN_ARGUMENT = "E0211" "unknown_argument" error,
         "a named argument is not one the function takes",
         "Named arguments: `collinear` takes `at`, `offset` and `point` take `x`, `y`, `z`.\n\nFix: correct the argument name.";
@@ -161,7 +161,7 @@ registry! {
         "Every Maya scene has the cameras `persp`, `top`, `front`, `side` and their shapes; a joint of that name would be renamed by Maya.\n\nFix: rename the joint.";
     UNKNOWN_EDIT_TARGET = "E0219" "unknown_edit_target" error,
         "`remove`, `remap` or `under` names a joint that does not exist",
-        "In a skeleton that extends another, `remove`, `remap` and `under` must name a joint the base has.\n\nFix: correct the name.";
+        "In a skeleton that extends another, `remove`, `remap` and `under` must name a joint the base has.\n\nExample:\n\n    skeleton mine extends human { remove left_hnad }\n\nFix: correct the name (skelc suggests close joint names of the base).";
     REMOVED_JOINT_USED = "E0220" "removed_joint_used" error,
         "a removed joint is still used by a rule",
         "`remove NAME` drops the joint and its subtree, but a remaining joint's rule still refers to one of the removed joints.\n\nFix: `remap` the remaining joint to a rule that does not use it, or do not remove it.";
@@ -170,13 +170,13 @@ registry! {
         "A skeleton declared with `: MARKERSET` may use only that set's markers.\n\nFix: add the marker to the set, or correct the name.";
     DUPLICATE_ITEM = "E0222" "duplicate_item" error,
         "two skeletons or marker sets have the same name",
-        "Skeleton and marker set names must be unique across a file and its imports.\n\nFix: rename one of them.";
+        "Skeleton and marker set names must be unique across a file and everything it imports, transitively: there is one namespace per kind, so a name defined twice is refused rather than one definition silently shadowing the other.\n\nExample: a file defines `skeleton human` and also has `use \"std/human\"`.\n\nFix: rename one of them (`skeleton my_human extends human`).";
     SKELETON_CHOICE = "E0223" "skeleton_choice" error,
         "the skeleton to build is unclear",
         "`skelc build` builds one skeleton: a file with several needs `--skeleton NAME`, and the name must exist.\n\nFix: pass `--skeleton` with one of the listed names.";
     EDIT_WITHOUT_BASE = "E0224" "edit_without_base" error,
         "`remove`, `remap` or `under` in a skeleton that extends nothing",
-        "These edit an inherited skeleton and only make sense after `extends BASE`.\n\nFix: add `extends BASE`, or write the joint directly.";
+        "`remove`, `remap` and `under` edit an inherited skeleton and only make sense after `extends BASE`.\n\nExample:\n\n    skeleton s : plug_in_gait {\n        joint root = avg(LASI, RASI)\n        remove root\n    }\n\nFix: add `extends BASE`, or write the joint directly.";
     UNKNOWN_LINT = "E0225" "unknown_lint" error,
         "`allow` names a lint that does not exist",
         "`allow NAME` and `--allow NAME` take a lint name such as `unused_marker`.\n\nFix: use one of the names listed by `skelc explain`.";
@@ -185,10 +185,10 @@ registry! {
         "Each marker appears once in a set.\n\nFix: remove the repeated name.";
     DUPLICATE_SETTING = "E0227" "duplicate_setting" error,
         "a skeleton sets `up` twice",
-        "`up` may be given once per skeleton.\n\nFix: remove one of them.";
+        "`up` may be given once per skeleton; with two, one would silently win.\n\nExample:\n\n    up = y\n    up = z\n\nFix: remove one of them.";
     INHERITANCE_CYCLE = "E0228" "inheritance_cycle" error,
         "skeletons extend each other in a cycle",
-        "A skeleton extends itself through a chain of `extends`.\n\nFix: break the chain.";
+        "A skeleton extends itself through a chain of `extends` (`a extends b`, `b extends a`), so there is no base to start from. The chain is drawn in the message.\n\nFix: break the chain: one of the skeletons must define its joints itself.";
     UNDER_IN_BLOCK = "E0229" "under_in_block" error,
         "`under` on a joint that is inside another joint's block",
         "`joint NAME = RULE under PARENT` attaches a top-level joint of a derived skeleton below an inherited joint. A joint written inside a block already has that block's joint as its parent, so `under` there contradicts the nesting.\n\nExample:\n\n    joint left_hand = LWRA under left_wrist {\n        joint left_thumb = LFIN under left_hand\n    }\n\nFix: remove `under ...` from the nested joint, or move it out of the block.";
@@ -271,7 +271,7 @@ registry! {
     // ---- E06xx: output ------------------------------------------------------
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
         "the output file is one of the input files",
-        "Writing the output over an input would destroy it.\n\nFix: choose another output path.";
+        "The output path names one of the command's input files. Writing the output there would destroy the input, so skelc refuses and writes nothing.\n\nExample:\n\n    skelc import lab.xml -o lab.xml\n\nFix: choose another output path.";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
@@ -322,6 +322,19 @@ mod tests {
         names.sort();
         names.dedup();
         assert_eq!(names.len(), ALL.len());
+    }
+
+    /// Every explanation ends in a fix, and the one for E0201 lists the
+    /// std files skelc really ships.
+    #[test]
+    fn explanations_say_the_fix_and_name_the_std_files() {
+        for code in ALL {
+            assert!(code.explanation.contains("Fix:"), "{}", code.id);
+        }
+        for (name, _) in crate::std_skeletons::FILES {
+            let listed = format!("`std/{name}`");
+            assert!(UNRESOLVED_IMPORT.explanation.contains(&listed), "{listed}");
+        }
     }
 
     #[test]
