@@ -135,9 +135,11 @@ pub fn resolve(
             };
             built.insert(name, resolved);
         }
+        // Derived skeletons start from a base's draft joints, never from
+        // its IR, and each root skeleton is wanted once: the IR can move.
         if let Some(ir) = built
-            .get(wanted.name.text.as_str())
-            .and_then(|b| b.ir.clone())
+            .get_mut(wanted.name.text.as_str())
+            .and_then(|b| b.ir.take())
         {
             skeletons.push(ir);
         }
