@@ -93,8 +93,7 @@ pub fn load_all(
         }
 
         let id = sources.add(loaded.name.clone(), loaded.text);
-        let text = sources.text(id).to_string();
-        let (tree, parse_diagnostics) = crate::syntax::parse(id, &text);
+        let (tree, parse_diagnostics) = crate::syntax::parse(id, sources.text(id));
         diagnostics.extend(parse_diagnostics);
         let index = names.len();
         names.push(loaded.name.clone());
