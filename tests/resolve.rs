@@ -373,6 +373,18 @@ fn e0207_a_joint_named_like_a_marker() {
     );
 }
 
+/// The ambiguous name used in rules is reported once, at the joint: not
+/// again as a cycle through the joint, nor as an unused marker.
+#[test]
+fn e0207_a_joint_named_like_a_marker_and_used_is_one_report() {
+    let checked = case(
+        "E0207_ambiguous_name_used",
+        "markerset m { LASI RASI LKNE }\n\nskeleton s : m {\n    joint root = avg(LASI, RASI) {\n        joint LKNE = LKNE {\n            joint shin = lerp(LKNE, root, 0.5)\n        }\n    }\n}\n",
+        &["E0207"],
+    );
+    assert_eq!(checked.rendered().matches("error[").count(), 1);
+}
+
 #[test]
 fn e0227_up_set_twice() {
     case(

@@ -176,6 +176,18 @@ impl<'n, 'd> Checker<'n, 'd> {
     fn name(&mut self, name: &ast::Name) -> Option<Point> {
         let text = name.text.as_str();
         if let Some(&joint) = self.names.joints.get(text) {
+            // A joint named like a marker of the set is E0207, reported
+            // at the joint: what the name means here is unknown, so it
+            // makes neither a dependency (a cycle through it would be a
+            // second report) nor leaves the marker unused.
+            if self
+                .names
+                .set
+                .is_some_and(|set| set.markers.contains_key(text))
+            {
+                self.markers_used.insert(name.text.clone());
+                return None;
+            }
             self.refs.push((joint, name.span));
             return Some(Point::Joint {
                 joint: JointId(joint as u32),
