@@ -255,3 +255,13 @@ fn json_mean_and_orient_z_up() {
     }
     assert_eq!(by_name["tip"], [100.0, -100.0, 300.0]);
 }
+
+#[test]
+fn both_emitters_refuse_a_non_finite_position_with_the_same_reason() {
+    let (_, mut posed) = hostile();
+    posed.joints[1].position = glam::DVec3::new(1.0, f64::NAN, 0.0);
+    let from_mel = mel(&posed, &MelOptions::default()).expect_err("refused");
+    let from_json = json(&posed, "").expect_err("refused");
+    assert_eq!(from_mel, "the position of joint `spine` is not finite");
+    assert_eq!(from_mel, from_json);
+}

@@ -42,18 +42,11 @@ struct JointEntry {
 /// The JSON document for `posed`, joint names with `prefix`. `Err` as for
 /// [`super::mel::mel`].
 pub fn json(posed: &PosedSkeleton, prefix: &str) -> Result<String, String> {
-    names::check_prefix(prefix)?;
-    let name_of = |i: usize| posed.joints.get(i).map(|j| format!("{prefix}{}", j.name));
+    let names = names::joint_names(posed, prefix)?;
     let mut joints = Vec::with_capacity(posed.joints.len());
-    for joint in &posed.joints {
-        let name = format!("{prefix}{}", joint.name);
-        if !names::is_maya_name(&name) {
-            return Err(format!(
-                "`{}` is not a valid Maya name",
-                name.escape_debug()
-            ));
-        }
+    for (joint, name) in posed.joints.iter().zip(&names) {
         let p = joint.position;
+        // Read back from the MEL's text, so that both give the same numbers.
         let mut position = [0.0; 3];
         for (out, v) in position.iter_mut().zip([p.x, p.y, p.z]) {
             *out = coordinate(v)
@@ -63,8 +56,8 @@ pub fn json(posed: &PosedSkeleton, prefix: &str) -> Result<String, String> {
                 .ok_or_else(|| format!("the position of joint `{name}` is not finite"))?;
         }
         joints.push(JointEntry {
-            name,
-            parent: joint.parent.and_then(name_of),
+            name: name.clone(),
+            parent: joint.parent.and_then(|p| names.get(p).cloned()),
             position,
         });
     }

@@ -47,7 +47,7 @@ pub fn coordinate(value: f64) -> String {
 /// not be a valid Maya name or a position is not finite; the eval stage
 /// and the resolver rule both out, so this is a last guard.
 pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String> {
-    names::check_prefix(&options.prefix)?;
+    let names_out = names::joint_names(posed, &options.prefix)?;
     let mut out = String::new();
     let space = &posed.space;
     let line = |out: &mut String, text: &str| {
@@ -92,21 +92,7 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
     }
     out.push_str("\nselect -cl;\n");
 
-    let mut names_out = Vec::with_capacity(posed.joints.len());
-    for joint in &posed.joints {
-        let name = format!("{}{}", options.prefix, joint.name);
-        if !names::is_maya_name(&name) {
-            return Err(format!(
-                "`{}` is not a valid Maya name",
-                name.escape_debug()
-            ));
-        }
-        names_out.push(name);
-    }
     for (joint, name) in posed.joints.iter().zip(&names_out) {
-        if !joint.position.is_finite() {
-            return Err(format!("the position of joint `{name}` is not finite"));
-        }
         out.push('\n');
         line(&mut out, &format!("joint {} = {}", joint.name, joint.rule));
         for doc in &joint.docs {

@@ -1,5 +1,7 @@
 //! Making text from input files safe in MEL: names, comments, strings.
 
+use crate::eval::PosedSkeleton;
+
 /// Whether `name` is a valid Maya node name: a letter or `_`, then
 /// letters, digits and `_` (ASCII only).
 pub fn is_maya_name(name: &str) -> bool {
@@ -21,6 +23,30 @@ pub fn check_prefix(prefix: &str) -> Result<(), String> {
             prefix.escape_debug()
         ))
     }
+}
+
+/// The output names of `posed`'s joints (`prefix` + name), in joint
+/// order, after the last guard both emitters share: the prefix, every
+/// name and every position are checked. `Err` is a plain reason.
+pub fn joint_names(posed: &PosedSkeleton, prefix: &str) -> Result<Vec<String>, String> {
+    check_prefix(prefix)?;
+    posed
+        .joints
+        .iter()
+        .map(|joint| {
+            let name = format!("{prefix}{}", joint.name);
+            if !is_maya_name(&name) {
+                Err(format!(
+                    "`{}` is not a valid Maya name",
+                    name.escape_debug()
+                ))
+            } else if !joint.position.is_finite() {
+                Err(format!("the position of joint `{name}` is not finite"))
+            } else {
+                Ok(name)
+            }
+        })
+        .collect()
 }
 
 /// Text from an input made safe inside a `//` comment: line breaks and
