@@ -1,8 +1,12 @@
 //! The examples build, through the real binary, into exactly the MEL and
 //! JSON committed beside them; the MEL rebuilds the JSON tree.
 
+mod mel_reader;
+
 use std::path::Path;
 use std::process::Command;
+
+use mel_reader::{read_json, read_mel};
 
 fn build(args: &[&str]) -> (String, String, i32) {
     let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
@@ -61,7 +65,7 @@ fn human_json_is_current() {
     insta::assert_snapshot!("human_json", json);
 }
 
-/// The MEL read back (a reader of the `select`/`joint` subset) is exactly
+/// The MEL read back (the reader of `tests/mel_reader`) is exactly
 /// the JSON tree: names, parents, positions to the bit.
 #[test]
 fn human_mel_reads_back_to_the_json_tree() {
@@ -77,47 +81,8 @@ fn human_mel_reads_back_to_the_json_tree() {
         assert_eq!(code, 0, "{stderr}");
         args.extend(["--emit", "json"]);
         let (json, _, _) = build(&args);
-        let value: serde_json::Value = serde_json::from_str(&json).expect("json");
-        let expected: Vec<(String, Option<String>, Vec<f64>)> = value["joints"]
-            .as_array()
-            .expect("joints")
-            .iter()
-            .map(|j| {
-                (
-                    j["name"].as_str().expect("name").to_string(),
-                    j["parent"].as_str().map(str::to_string),
-                    j["position"]
-                        .as_array()
-                        .expect("position")
-                        .iter()
-                        .map(|v| v.as_f64().expect("number"))
-                        .collect(),
-                )
-            })
-            .collect();
-        let mut selected: Option<String> = None;
-        let mut read = Vec::new();
-        for line in mel.lines() {
-            if line.is_empty() || line.starts_with("// ") {
-                continue;
-            }
-            let words: Vec<&str> = line.split(' ').collect();
-            match words.as_slice() {
-                ["select", "-cl;"] => selected = None,
-                ["select", "-r", name] => {
-                    selected = Some(name.trim_end_matches(';').trim_matches('"').to_string())
-                }
-                ["joint", "-n", name, "-p", x, y, z] => {
-                    let name = name.trim_matches('"').to_string();
-                    let p =
-                        [x, y, &z.trim_end_matches(';')].map(|v| v.parse::<f64>().expect("number"));
-                    read.push((name.clone(), selected.clone(), p.to_vec()));
-                    selected = Some(name);
-                }
-                ["joint", "-e", "-oj", "xyz", "-sao", "yup" | "zup", "-ch", "-zso;"] => {}
-                _ => panic!("unexpected MEL line {line:?}"),
-            }
-        }
+        let expected = read_json(&json);
+        let read = read_mel(&mel, &[]).unwrap_or_else(|e| panic!("{e}\n{mel}"));
         assert_eq!(read, expected, "{extra:?}");
     }
 }

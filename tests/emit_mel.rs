@@ -3,88 +3,17 @@
 //! output is deterministic.
 
 mod eval_support;
+mod mel_reader;
 
 use std::collections::HashMap;
 
 use eval_support::{trc, Fixture};
+use mel_reader::{read_json, read_mel};
 use skelc::emit::json::json;
 use skelc::emit::mel::{mel, MelOptions};
 use skelc::eval::{MayaUp, Options, PoseChoice, PosedSkeleton};
 use skelc::resolve::ir::Height;
 use skelc::syntax::ast::{Axis, Unit};
-
-/// A small reader of the MEL subset skelc writes: `//` comment lines,
-/// blank lines, `select -cl;`, `select -r "NAME";`, `joint -n "NAME" -p X
-/// Y Z;` and the orient step. Anything else is an error: that is the
-/// injection check. Returns (name, parent, position) per joint.
-/// A joint as read back: name, parent, position.
-type ReadJoint = (String, Option<String>, [f64; 3]);
-
-fn read_mel(text: &str) -> Result<Vec<ReadJoint>, String> {
-    let mut selected: Option<String> = None;
-    let mut joints: Vec<ReadJoint> = Vec::new();
-    let quoted = |s: &str| -> Result<String, String> {
-        let inner = s
-            .strip_prefix('"')
-            .and_then(|s| s.strip_suffix('"'))
-            .ok_or(format!("not a string: {s}"))?;
-        if inner.contains(['"', '\\', ';']) {
-            return Err(format!("unexpected character in {s}"));
-        }
-        Ok(inner.to_string())
-    };
-    for line in text.lines() {
-        if line.is_empty() || line.starts_with("// ") {
-            if line.contains('\r') {
-                return Err("carriage return in a comment".into());
-            }
-            continue;
-        }
-        let words: Vec<&str> = line.split(' ').collect();
-        match words.as_slice() {
-            ["select", "-cl;"] => selected = None,
-            ["select", "-r", name] => {
-                let name = quoted(name.strip_suffix(';').ok_or("no `;`")?)?;
-                if !joints.iter().any(|j| j.0 == name) {
-                    return Err(format!("selects unknown `{name}`"));
-                }
-                selected = Some(name);
-            }
-            ["joint", "-n", name, "-p", x, y, z] => {
-                let name = quoted(name)?;
-                let z = z.strip_suffix(';').ok_or("no `;`")?;
-                let parse = |v: &str| v.parse::<f64>().map_err(|e| format!("{v}: {e}"));
-                joints.push((
-                    name.clone(),
-                    selected.clone(),
-                    [parse(x)?, parse(y)?, parse(z)?],
-                ));
-                // Maya selects the joint it just made.
-                selected = Some(name);
-            }
-            ["joint", "-e", "-oj", "xyz", "-sao", "yup" | "zup", "-ch", "-zso;"] => {}
-            _ => return Err(format!("not a command skelc writes: {line:?}")),
-        }
-    }
-    Ok(joints)
-}
-
-fn from_json(text: &str) -> Vec<ReadJoint> {
-    let value: serde_json::Value = serde_json::from_str(text).expect("valid JSON");
-    value["joints"]
-        .as_array()
-        .expect("joints")
-        .iter()
-        .map(|j| {
-            let p = j["position"].as_array().expect("position");
-            (
-                j["name"].as_str().expect("name").to_string(),
-                j["parent"].as_str().map(str::to_string),
-                [0, 1, 2].map(|i| p[i].as_f64().expect("number")),
-            )
-        })
-        .collect()
-}
 
 /// A skeleton with every hostile input the MEL could meet.
 fn hostile() -> (Fixture, PosedSkeleton) {
@@ -140,7 +69,7 @@ fn hostile_inputs_cannot_inject_mel() {
         },
     ] {
         let text = mel(&posed, &options).expect("mel");
-        let joints = read_mel(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        let joints = read_mel(&text, &[]).unwrap_or_else(|e| panic!("{e}\n{text}"));
         let names: Vec<&str> = joints.iter().map(|j| j.0.as_str()).collect();
         let p = options.prefix.as_str();
         assert_eq!(
@@ -180,8 +109,8 @@ fn mel_rebuilds_exactly_the_json_tree() {
             prefix: prefix.into(),
             orient_xyz: false,
         };
-        let from_mel = read_mel(&mel(&posed, &options).expect("mel")).expect("readable");
-        let from_json = from_json(&json(&posed, prefix).expect("json"));
+        let from_mel = read_mel(&mel(&posed, &options).expect("mel"), &[]).expect("readable");
+        let from_json = read_json(&json(&posed, prefix).expect("json"));
         assert_eq!(from_mel, from_json);
     }
 }
@@ -193,12 +122,12 @@ fn output_is_deterministic_and_has_no_negative_zero() {
     let first = mel(&posed, &MelOptions::default()).expect("mel");
     assert_eq!(first, mel(&posed, &MelOptions::default()).expect("mel"));
     assert!(
-        first.contains("joint -n \"root\" -p 0.000000 0.000000 1.000000;"),
+        first.contains("string $root = `joint -n \"root\" -p 0.000000 0.000000 1.000000`;"),
         "{first}"
     );
     assert!(!first.contains("-0.000000"));
     let json_text = json(&posed, "").expect("json");
-    let from_json = from_json(&json_text);
+    let from_json = read_json(&json_text);
     assert_eq!(from_json[0].2, [0.0, 0.0, 1.0]);
     assert!(from_json[0].2[0].is_sign_positive());
     insta::assert_snapshot!("hostile_json", json_text);
@@ -246,11 +175,11 @@ fn json_mean_and_orient_z_up() {
     )
     .expect("mel");
     assert!(
-        text.contains("select -r \"root\";\njoint -e -oj xyz -sao zup -ch -zso;"),
+        text.contains("    select -r $root;\n    joint -e -oj xyz -sao zup -ch -zso;"),
         "{text}"
     );
     let mut by_name: HashMap<String, [f64; 3]> = HashMap::new();
-    for (name, _, p) in read_mel(&text).expect("readable") {
+    for (name, _, p) in read_mel(&text, &[]).expect("readable") {
         by_name.insert(name, p);
     }
     assert_eq!(by_name["tip"], [100.0, -100.0, 300.0]);
@@ -264,4 +193,25 @@ fn both_emitters_refuse_a_non_finite_position_with_the_same_reason() {
     let from_json = json(&posed, "").expect_err("refused");
     assert_eq!(from_mel, "the position of joint `spine` is not finite");
     assert_eq!(from_mel, from_json);
+}
+
+#[test]
+fn a_scene_that_already_has_the_names_still_gets_the_right_tree() {
+    let (_, posed) = hostile();
+    let text = mel(&posed, &MelOptions::default()).expect("mel");
+    // Maya calls the new joints `root1` and `spine1`; each child must be
+    // parented to the new joint, not to the scene's old `root` or `spine`.
+    let joints = read_mel(&text, &["root", "spine"]).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let tree: Vec<(&str, Option<&str>)> = joints
+        .iter()
+        .map(|(name, parent, _)| (name.as_str(), parent.as_deref()))
+        .collect();
+    assert_eq!(
+        tree,
+        [
+            ("root1", None),
+            ("spine1", Some("root1")),
+            ("tip", Some("spine1"))
+        ]
+    );
 }

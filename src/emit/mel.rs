@@ -2,12 +2,16 @@
 //! independent of the scene's selection.
 //!
 //! Shape: a header comment block (generator, inputs, skeleton, pose, units,
-//! axes), `select -cl;`, then per joint in depth-first order a comment with
-//! its rule and doc lines, the selection of its parent (`select -r PARENT;`,
-//! or `select -cl;` for the root) and `joint -n "NAME" -p X Y Z;` with the
-//! absolute world position. Joint names are checked Maya names; everything
-//! else from the inputs reaches the output only inside comments, through
-//! [`names::comment_text`].
+//! axes), then a `{ }` block holding, per joint in depth-first order, a
+//! comment with its rule and doc lines, the selection of its parent
+//! (`select -r $PARENT;`, or `select -cl;` for the root) and
+//! ``string $NAME = `joint -n "NAME" -p X Y Z`;`` with the absolute world
+//! position. Each parent is selected through the name Maya returned when it
+//! made the joint, never by the name asked for: in a scene that already has
+//! a node `root`, Maya calls the new joint `root1`, and `select -r "root"`
+//! would parent to the old node. Joint names are checked Maya names (and so
+//! valid MEL variable names); everything else from the inputs reaches the
+//! output only inside comments, through [`names::comment_text`].
 
 use std::fmt::Write as _;
 
@@ -28,6 +32,9 @@ pub struct MelOptions {
 /// far below capture noise, and the same text always reads back as the
 /// same number.
 pub const DECIMALS: usize = 6;
+
+/// The indentation of the commands inside the script's block.
+const INDENT: &str = "    ";
 
 /// A coordinate as MEL and JSON print it: fixed precision, no `-0`.
 pub fn coordinate(value: f64) -> String {
@@ -90,28 +97,35 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
     for doc in posed.file_docs.iter().chain(&posed.docs) {
         line(&mut out, doc);
     }
-    out.push_str("\nselect -cl;\n");
-
-    for (joint, name) in posed.joints.iter().zip(&names_out) {
-        out.push('\n');
-        line(&mut out, &format!("joint {} = {}", joint.name, joint.rule));
+    // A block, so that the variables holding the joints are local to this
+    // script and cannot clash with the session's own.
+    out.push_str("\n{\n");
+    let step = |out: &mut String, text: &str| {
+        let _ = writeln!(out, "{INDENT}{text}");
+    };
+    let note = |out: &mut String, text: &str| step(out, &format!("// {}", comment_text(text)));
+    for (index, (joint, name)) in posed.joints.iter().zip(&names_out).enumerate() {
+        if index > 0 {
+            out.push('\n');
+        }
+        note(&mut out, &format!("joint {} = {}", joint.name, joint.rule));
         for doc in &joint.docs {
-            line(&mut out, doc);
+            note(&mut out, doc);
         }
         match joint.parent.and_then(|p| names_out.get(p)) {
-            Some(parent) => {
-                let _ = writeln!(out, "select -r {};", mel_string(parent));
-            }
-            None => out.push_str("select -cl;\n"),
+            Some(parent) => step(&mut out, &format!("select -r ${parent};")),
+            None => step(&mut out, "select -cl;"),
         }
         let p = joint.position;
-        let _ = writeln!(
-            out,
-            "joint -n {} -p {} {} {};",
-            mel_string(name),
-            coordinate(p.x),
-            coordinate(p.y),
-            coordinate(p.z)
+        step(
+            &mut out,
+            &format!(
+                "string ${name} = `joint -n {} -p {} {} {}`;",
+                mel_string(name),
+                coordinate(p.x),
+                coordinate(p.y),
+                coordinate(p.z)
+            ),
         );
     }
     if options.orient_xyz {
@@ -121,11 +135,13 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
                 MayaUp::Z => "zup",
             };
             out.push('\n');
-            line(&mut out, "orient every joint: X down the bone, Y (or Z) up");
-            let _ = writeln!(out, "select -r {};", mel_string(root));
-            let _ = writeln!(out, "joint -e -oj xyz -sao {up} -ch -zso;");
+            note(&mut out, "orient every joint: X down the bone, Y (or Z) up");
+            step(&mut out, &format!("select -r ${root};"));
+            step(&mut out, &format!("joint -e -oj xyz -sao {up} -ch -zso;"));
         }
     }
-    out.push_str("\nselect -cl;\n");
+    out.push('\n');
+    step(&mut out, "select -cl;");
+    out.push_str("}\n");
     Ok(out)
 }
