@@ -110,3 +110,39 @@ fn an_unreadable_file_exits_2() {
         "{stderr}"
     );
 }
+
+/// The keys of the object `key` in pretty-printed JSON, in the order
+/// written (a `serde_json::Value` would not keep it).
+fn keys_in_order(pretty: &str, key: &str) -> Vec<String> {
+    let open = format!("  \"{key}\": {{");
+    pretty
+        .lines()
+        .skip_while(|line| *line != open)
+        .skip(1)
+        .take_while(|line| line.starts_with("    "))
+        .filter_map(|line| {
+            let name = line.trim().strip_prefix('"')?;
+            Some(name[..name.find('"')?].to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn json_counts_per_marker_are_in_the_captures_column_order() {
+    let (code, stdout, stderr) = markers(
+        REAL,
+        &["hsorby_test_file_06_2tab_one_space.trc", "--format", "json"],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let value: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let markers: Vec<String> = value["markers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap().to_string())
+        .collect();
+    // The capture's own order is not alphabetical, so sorting would show.
+    assert_eq!(&markers[..3], ["gu", "centelbow", "EpL"]);
+    assert_eq!(keys_in_order(&stdout, "missing"), markers);
+    assert_eq!(keys_in_order(&stdout, "zeros"), markers);
+}

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use miette::{miette, IntoDiagnostic, WrapErr};
+use serde::Serialize;
 
 use super::inputs::plain_io_error;
 use super::Outcome;
@@ -75,32 +76,52 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
 }
 
 /// The JSON form: `{"file", "markers", "frames", "first_frame",
-/// "last_frame", "rate", "units", "missing", "zeros"}`, plus the time range.
+/// "last_frame", "rate", "units", "missing", "zeros", "first_time",
+/// "last_time"}`, keys in that order; `missing` and `zeros` are keyed by
+/// marker name in the capture's column order, like `markers`.
 fn json(header: &TrcHeader, summary: &CaptureSummary) -> String {
-    let per_marker = |counts: &[u64]| -> serde_json::Map<String, serde_json::Value> {
-        header
-            .markers
-            .iter()
-            .zip(counts)
-            .map(|(m, n)| (m.name.clone(), serde_json::Value::from(*n)))
-            .collect()
+    let document = Document {
+        file: &header.file_name,
+        markers: header.markers.iter().map(|m| m.name.as_str()).collect(),
+        frames: summary.frames,
+        first_frame: summary.first_frame,
+        last_frame: summary.last_frame,
+        rate: header.data_rate,
+        units: header.units.suffix(),
+        missing: PerMarker(header, &summary.missing),
+        zeros: PerMarker(header, &summary.zeros),
+        first_time: summary.first_time,
+        last_time: summary.last_time,
     };
-    let value = serde_json::json!({
-        "file": header.file_name,
-        "markers": header.markers.iter().map(|m| m.name.as_str()).collect::<Vec<_>>(),
-        "frames": summary.frames,
-        "first_frame": summary.first_frame,
-        "last_frame": summary.last_frame,
-        "rate": header.data_rate,
-        "units": header.units.suffix(),
-        "missing": per_marker(&summary.missing),
-        "zeros": per_marker(&summary.zeros),
-        "first_time": summary.first_time,
-        "last_time": summary.last_time,
-    });
-    let mut text = serde_json::to_string_pretty(&value).unwrap_or_default();
+    let mut text = serde_json::to_string_pretty(&document).unwrap_or_default();
     text.push('\n');
     text
+}
+
+/// What `--format json` prints, in the order written.
+#[derive(Serialize)]
+struct Document<'a> {
+    file: &'a str,
+    markers: Vec<&'a str>,
+    frames: u64,
+    first_frame: Option<i64>,
+    last_frame: Option<i64>,
+    rate: f64,
+    units: &'static str,
+    missing: PerMarker<'a>,
+    zeros: PerMarker<'a>,
+    first_time: Option<f64>,
+    last_time: Option<f64>,
+}
+
+/// A count per marker, serialized as an object in the capture's column
+/// order (a `serde_json::Map` would sort it by name).
+struct PerMarker<'a>(&'a TrcHeader, &'a [u64]);
+
+impl Serialize for PerMarker<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_map(self.0.markers.iter().map(|m| m.name.as_str()).zip(self.1))
+    }
 }
 
 /// A table for people: the capture's facts, then one line per marker.
