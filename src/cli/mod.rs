@@ -220,8 +220,21 @@ pub fn default_format() -> Format {
 
 /// Renders a failure to run (a miette report: unreadable file, bad
 /// argument) in plain words with its help, and never a backtrace: miette's
-/// graphical handler, drawn like the human diagnostics.
+/// graphical handler, drawn like the human diagnostics. A report that
+/// carries a registered code (E0601) is drawn as the diagnostic of that
+/// code, `error[E0601]: ...` with its help, as every other coded problem
+/// is; miette would print the bare code on a line of its own above it.
 pub fn render_report(report: &miette::Report, color: bool) -> String {
+    let registered = report
+        .code()
+        .and_then(|code| crate::diagnostics::codes::lookup(&code.to_string()));
+    if let Some(code) = registered {
+        let mut diagnostic = Diagnostic::new(code, report.to_string());
+        if let Some(help) = report.help() {
+            diagnostic = diagnostic.with_help(help.to_string());
+        }
+        return crate::diagnostics::render::human(&diagnostic, &SourceMap::new(), color);
+    }
     let theme = if color {
         miette::GraphicalTheme::unicode()
     } else {
@@ -250,4 +263,37 @@ pub fn install_panic_hook() {
         );
         std::process::exit(101);
     }));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::render_report;
+
+    #[test]
+    fn a_coded_failure_to_run_reads_like_a_diagnostic_of_its_code() {
+        let report = miette::miette!(
+            code = "E0601",
+            help = "choose another output path with -o",
+            "the output `a.skel` is the input `a.skel`: writing it would destroy the input"
+        );
+        assert_eq!(
+            render_report(&report, false),
+            "error[E0601]: the output `a.skel` is the input `a.skel`: writing it would destroy the input\n \
+             = help: choose another output path with -o\n\n"
+        );
+    }
+
+    #[test]
+    fn an_uncoded_failure_to_run_keeps_its_message_and_help() {
+        let report = miette::miette!(
+            help = "pass a .trc file",
+            "`x` is a directory, not a capture"
+        );
+        let text = render_report(&report, false);
+        assert!(
+            text.contains("× `x` is a directory, not a capture"),
+            "{text}"
+        );
+        assert!(text.contains("help: pass a .trc file"), "{text}");
+    }
 }
