@@ -443,3 +443,82 @@ fn explain_without_a_code_lists_every_registered_code() {
         assert!(listed.contains(code.id), "{} missing", code.id);
     }
 }
+
+/// Writes `files` (name, text) into a fresh folder.
+fn folder_with(files: &[(&str, &str)]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).expect("write");
+    }
+    dir
+}
+
+/// Runs `args`, expecting E0601 (exit 2) and `victim` left as `text`.
+fn assert_refused_to_overwrite(dir: &Path, args: &[&str], victim: &str, text: &str) {
+    let output = skelc(dir, args);
+    let stderr = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(
+        stderr.starts_with(&format!(
+            "error[E0601]: the output `{victim}` is the input `"
+        )),
+        "{args:?}: {stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join(victim)).expect("read"),
+        text,
+        "{args:?}"
+    );
+}
+
+#[test]
+fn build_refuses_to_write_over_a_file_reached_through_use() {
+    let lab = "markerset lab { LASI RASI }\n";
+    let dir = folder_with(&[
+        ("lab.skel", lab),
+        (
+            "rig.skel",
+            "use \"lab\"\n\nskeleton s : lab {\n    joint root = avg(LASI, RASI)\n}\n",
+        ),
+        ("cap.trc", CAPTURE_WITH_A_WARNING),
+    ]);
+    let args = ["build", "rig.skel", "--trc", "cap.trc", "-o", "lab.skel"];
+    assert_refused_to_overwrite(dir.path(), &args, "lab.skel", lab);
+    // Another output is written.
+    let output = skelc(
+        dir.path(),
+        &["build", "rig.skel", "--trc", "cap.trc", "-o", "rig.mel"],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    assert!(dir.path().join("rig.mel").exists());
+}
+
+#[test]
+fn import_and_build_refuse_to_write_over_the_rules_table() {
+    let rules = "skeleton legs {\n    joint pelvis = avg(LASI, RASI)\n}\n";
+    let dir = folder_with(&[
+        ("rules.skel", rules),
+        ("legs.xml", "<pelvis/>\n"),
+        ("cap.trc", CAPTURE_WITH_A_WARNING),
+    ]);
+    let import = [
+        "import",
+        "legs.xml",
+        "--rules",
+        "rules.skel:legs",
+        "-o",
+        "rules.skel",
+    ];
+    assert_refused_to_overwrite(dir.path(), &import, "rules.skel", rules);
+    let build = [
+        "build",
+        "legs.xml",
+        "--trc",
+        "cap.trc",
+        "--rules",
+        "rules.skel",
+        "-o",
+        "rules.skel",
+    ];
+    assert_refused_to_overwrite(dir.path(), &build, "rules.skel", rules);
+}

@@ -177,14 +177,15 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let prefix = args.prefix.clone().unwrap_or_default();
     crate::emit::names::check_prefix(&prefix)
         .map_err(|reason| miette!(help = "e.g. `--prefix hero_`", "{reason}"))?;
-    if let Some(output) = &args.output {
-        refuse_overwriting_inputs(output, &[&args.file, &args.trc])?;
-    }
     let levels = args.lints.checked_levels()?;
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds.
     let trc = super::inputs::open_capture(&args.trc)?;
     let compiled = compile_file(&args.file, args.rules.as_deref())?;
+    if let Some(output) = &args.output {
+        let inputs = [&args.file, &args.trc].into_iter().chain(&compiled.inputs);
+        refuse_overwriting_inputs(output, inputs)?;
+    }
     let mut sources = compiled.sources;
     let mut diagnostics = compiled.diagnostics;
     let file_name = args.file.display().to_string();

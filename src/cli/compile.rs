@@ -1,7 +1,7 @@
 //! The front half of every command that reads a skeleton: read the file,
 //! parse it (`.skel` or `.xml`), resolve and check it.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::diagnostics::Diagnostic;
 use crate::resolve::ir;
@@ -18,6 +18,9 @@ pub struct Compiled {
     pub program: ir::Program,
     /// Every problem found, all stages together, in report order.
     pub diagnostics: Vec<Diagnostic>,
+    /// The other files read: the `--rules` table of an XML skeleton and
+    /// every file reached through `use` (an output must not replace them).
+    pub inputs: Vec<PathBuf>,
 }
 
 /// Whether a path names an XML skeleton (by its extension).
@@ -31,12 +34,14 @@ pub fn is_xml(path: &Path) -> bool {
 /// `Err` only when the file cannot be read at all.
 pub fn compile_file(path: &Path, rules: Option<&str>) -> miette::Result<Compiled> {
     let mut sources = SourceMap::new();
-    compile_into(path, rules, &mut sources).map(|(root, ast, program, diagnostics)| Compiled {
+    let ((root, ast, program, diagnostics), inputs) = front_end(path, rules, &mut sources)?;
+    Ok(Compiled {
         sources,
         root,
         ast,
         program,
         diagnostics,
+        inputs,
     })
 }
 
@@ -57,23 +62,38 @@ pub fn compile_into(
     rules: Option<&str>,
     sources: &mut SourceMap,
 ) -> miette::Result<FrontEnd> {
+    front_end(path, rules, sources).map(|(front_end, _)| front_end)
+}
+
+/// [`compile_into`], with the other files read (see [`Compiled::inputs`]).
+fn front_end(
+    path: &Path,
+    rules: Option<&str>,
+    sources: &mut SourceMap,
+) -> miette::Result<(FrontEnd, Vec<PathBuf>)> {
     let file = match super::inputs::read_source(path, sources)? {
         Ok(file) => file,
         Err(diagnostic) => {
-            return Ok((None, None, ir::Program::default(), vec![diagnostic]));
+            let nothing = (None, None, ir::Program::default(), vec![diagnostic]);
+            return Ok((nothing, Vec::new()));
         }
     };
+    let mut inputs = Vec::new();
     let text = sources.text(file).to_string();
     let (ast, mut diagnostics) = if is_xml(path) {
         let (table, mut table_diagnostics) = super::import::load_rule_table(rules, sources)?;
+        if let Some(spec) = rules {
+            inputs.push(PathBuf::from(super::import::split_rules_argument(spec).0));
+        }
         let (ast, xml_diagnostics) = crate::xml::parse(file, &text, Some(&table));
         table_diagnostics.extend(xml_diagnostics);
         (ast, table_diagnostics)
     } else {
         crate::syntax::parse(file, &text)
     };
-    let (program, resolve_diagnostics) =
-        crate::resolve::resolve(&ast, sources, &mut super::inputs::FsLoader);
+    let mut loader = super::inputs::FsLoader::default();
+    let (program, resolve_diagnostics) = crate::resolve::resolve(&ast, sources, &mut loader);
     diagnostics.extend(resolve_diagnostics);
-    Ok((Some(file), Some(ast), program, diagnostics))
+    inputs.extend(loader.files_read());
+    Ok(((Some(file), Some(ast), program, diagnostics), inputs))
 }

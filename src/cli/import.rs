@@ -32,10 +32,11 @@ pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
             args.file.display()
         ));
     }
-    if let Some(output) = &args.output {
-        super::output::refuse_overwriting_inputs(output, &[args.file.as_path()])?;
-    }
     let compiled = super::compile::compile_file(&args.file, args.rules.as_deref())?;
+    if let Some(output) = &args.output {
+        let inputs = std::iter::once(&args.file).chain(&compiled.inputs);
+        super::output::refuse_overwriting_inputs(output, inputs)?;
+    }
     let tally = super::report(&compiled.diagnostics, &compiled.sources);
     let Some(ast) = compiled.ast.as_ref().filter(|_| tally.errors == 0) else {
         eprintln!("{}", refused(tally));
@@ -92,7 +93,7 @@ pub fn load_rule_table(
 
 /// Splits `FILE.skel:SKELETON` at its last `:` when what follows is a
 /// skeleton name (so that `C:\rules.skel` stays a path).
-fn split_rules_argument(spec: &str) -> (&str, Option<&str>) {
+pub(super) fn split_rules_argument(spec: &str) -> (&str, Option<&str>) {
     match spec.rsplit_once(':') {
         Some((path, name)) if !path.is_empty() && crate::syntax::is_plain_name(name) => {
             (path, Some(name))

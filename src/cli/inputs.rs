@@ -119,9 +119,19 @@ pub fn cannot_read(name: &str, err: &std::io::Error) -> miette::Report {
     miette!(help = help, "cannot read `{name}`: {}", plain_io_error(err))
 }
 
-/// Loads `use "PATH"` files relative to the importing file.
+/// Loads `use "PATH"` files relative to the importing file, and remembers
+/// which files it read (the outputs must not overwrite them).
 #[derive(Debug, Default)]
-pub struct FsLoader;
+pub struct FsLoader {
+    read: Vec<PathBuf>,
+}
+
+impl FsLoader {
+    /// Every file loaded so far, as the paths it was looked for at.
+    pub fn files_read(self) -> Vec<PathBuf> {
+        self.read
+    }
+}
 
 impl Loader for FsLoader {
     fn load(&mut self, from: &str, path: &str) -> Result<Loaded, String> {
@@ -155,8 +165,10 @@ impl Loader for FsLoader {
                 e.utf8_error().valid_up_to()
             )
         })?;
+        let name = full.display().to_string();
+        self.read.push(full);
         Ok(Loaded {
-            name: full.display().to_string(),
+            name,
             key: key.display().to_string(),
             text,
         })

@@ -54,12 +54,16 @@ fn cannot_write(name: &dyn std::fmt::Display, err: &std::io::Error) -> miette::R
 }
 
 /// Refuses an output path that names one of the inputs.
-pub fn refuse_overwriting_inputs(output: &Path, inputs: &[&Path]) -> miette::Result<()> {
+pub fn refuse_overwriting_inputs<P: AsRef<Path>>(
+    output: &Path,
+    inputs: impl IntoIterator<Item = P>,
+) -> miette::Result<()> {
     let Ok(out) = std::fs::canonicalize(output) else {
         // The output does not exist yet, so it cannot be an input.
         return Ok(());
     };
     for input in inputs {
+        let input = input.as_ref();
         if std::fs::canonicalize(input).is_ok_and(|i| i == out) {
             return Err(miette!(
                 code = "E0601",
