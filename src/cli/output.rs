@@ -88,7 +88,7 @@ mod tests {
         std::fs::write(&input, "skeleton s {}\n").expect("write");
         // The same file named another way is still the input.
         let output = dir.path().join(".").join("human.skel");
-        let refused = refuse_overwriting_inputs(&output, &[&input]).expect_err("refused");
+        let refused = refuse_overwriting_inputs(&output, [&input]).expect_err("refused");
         assert_eq!(
             refused.code().map(|c| c.to_string()).as_deref(),
             Some("E0601")
@@ -108,8 +108,8 @@ mod tests {
         std::fs::write(&input, "skeleton s {}\n").expect("write");
         let existing = dir.path().join("old.mel");
         std::fs::write(&existing, "// old\n").expect("write");
-        assert!(refuse_overwriting_inputs(&existing, &[&input]).is_ok());
-        assert!(refuse_overwriting_inputs(&dir.path().join("new.mel"), &[&input]).is_ok());
+        assert!(refuse_overwriting_inputs(&existing, [&input]).is_ok());
+        assert!(refuse_overwriting_inputs(&dir.path().join("new.mel"), [&input]).is_ok());
     }
 
     #[test]
