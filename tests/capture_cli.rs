@@ -109,6 +109,18 @@ fn an_unreadable_file_exits_2() {
         stderr.contains("cannot read `no_such_capture.trc`: no such file"),
         "{stderr}"
     );
+    // The same words as `skelc build --trc` for the same mistakes.
+    assert!(
+        stderr.contains("help: check the path; a relative path starts at the current directory"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = markers(FIXTURES, &["."]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("`.` is a directory, not a capture"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("help: pass a .trc file"), "{stderr}");
 }
 
 /// The keys of the object `key` in pretty-printed JSON, in the order

@@ -207,7 +207,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let trc_name = args.trc.display().to_string();
     let reader = match TrcReader::open(
         &trc_name,
-        BufReader::with_capacity(1 << 18, trc),
+        BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, trc),
         &mut sources,
     ) {
         Ok((reader, warnings)) => {

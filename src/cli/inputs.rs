@@ -93,6 +93,10 @@ pub fn add_text(
     }
 }
 
+/// The read buffer of a capture: large enough that a 190 MB capture is
+/// read in few system calls, small enough to keep memory flat.
+pub const CAPTURE_BUFFER_BYTES: usize = 256 * 1024;
+
 /// Opens a TRC capture for reading. `Err` (a failure to run) when it is
 /// missing, unreadable or a directory, in plain words.
 pub fn open_capture(path: &Path) -> miette::Result<std::fs::File> {

@@ -4,10 +4,9 @@ use std::io::{BufReader, Write};
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use miette::{miette, IntoDiagnostic, WrapErr};
+use miette::{IntoDiagnostic, WrapErr};
 use serde::Serialize;
 
-use super::inputs::plain_io_error;
 use super::Outcome;
 use crate::capture::{CaptureSummary, TrcHeader, TrcReader};
 use crate::source::SourceMap;
@@ -27,26 +26,10 @@ pub enum MarkersFormat {
     Json,
 }
 
-/// The read buffer: large enough that a 190 MB capture is read in few
-/// system calls, small enough to keep memory flat.
-const READ_BUFFER_BYTES: usize = 256 * 1024;
-
 pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
     let name = args.capture.display().to_string();
-    if args.capture.is_dir() {
-        return Err(miette!(
-            help = "pass a .trc capture file",
-            "`{name}` is a directory, not a file"
-        ));
-    }
-    let file = std::fs::File::open(&args.capture).map_err(|e| {
-        miette!(
-            help = "check the path of the capture",
-            "cannot read `{name}`: {}",
-            plain_io_error(&e)
-        )
-    })?;
-    let input = BufReader::with_capacity(READ_BUFFER_BYTES, file);
+    let file = super::inputs::open_capture(&args.capture)?;
+    let input = BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, file);
     let mut sources = SourceMap::new();
     let (reader, mut diagnostics) = match TrcReader::open(&name, input, &mut sources) {
         Ok(opened) => opened,
