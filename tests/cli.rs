@@ -522,3 +522,23 @@ fn import_and_build_refuse_to_write_over_the_rules_table() {
     ];
     assert_refused_to_overwrite(dir.path(), &build, "rules.skel", rules);
 }
+
+#[test]
+fn a_time_that_is_not_a_number_cannot_run_and_says_what_to_give() {
+    let dir = fixtures();
+    let output = skelc(
+        dir.path(),
+        &["build", "clean.skel", "--trc", "cap.trc", "--time", "nan"],
+    );
+    let err = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`--time NaN` is not a time in seconds"),
+        "{err}"
+    );
+    assert!(
+        err.contains("help: give the time of a row in seconds"),
+        "{err}"
+    );
+    assert_no_rust_internals(&output);
+}

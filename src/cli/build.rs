@@ -167,7 +167,10 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         (Some(n), _, _) => PoseChoice::Frame(n),
         (_, Some(t), _) => {
             if !t.is_finite() {
-                return Err(miette!("`--time {t}` is not a time in seconds"));
+                return Err(miette!(
+                    help = "give the time of a row in seconds, e.g. `--time 1.5`",
+                    "`--time {t}` is not a time in seconds"
+                ));
             }
             PoseChoice::Time(t)
         }
