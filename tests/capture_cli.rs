@@ -109,4 +109,52 @@ fn an_unreadable_file_exits_2() {
         stderr.contains("cannot read `no_such_capture.trc`: no such file"),
         "{stderr}"
     );
+    // The same words as `skelc build --trc` for the same mistakes.
+    assert!(
+        stderr.contains("help: check the path; a relative path starts at the current directory"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = markers(FIXTURES, &["."]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("`.` is a directory, not a capture"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("help: pass a .trc file"), "{stderr}");
+}
+
+/// The keys of the object `key` in pretty-printed JSON, in the order
+/// written (a `serde_json::Value` would not keep it).
+fn keys_in_order(pretty: &str, key: &str) -> Vec<String> {
+    let open = format!("  \"{key}\": {{");
+    pretty
+        .lines()
+        .skip_while(|line| *line != open)
+        .skip(1)
+        .take_while(|line| line.starts_with("    "))
+        .filter_map(|line| {
+            let name = line.trim().strip_prefix('"')?;
+            Some(name[..name.find('"')?].to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn json_counts_per_marker_are_in_the_captures_column_order() {
+    let (code, stdout, stderr) = markers(
+        REAL,
+        &["hsorby_test_file_06_2tab_one_space.trc", "--format", "json"],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let value: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let markers: Vec<String> = value["markers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap().to_string())
+        .collect();
+    // The capture's own order is not alphabetical, so sorting would show.
+    assert_eq!(&markers[..3], ["gu", "centelbow", "EpL"]);
+    assert_eq!(keys_in_order(&stdout, "missing"), markers);
+    assert_eq!(keys_in_order(&stdout, "zeros"), markers);
 }

@@ -167,7 +167,10 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         (Some(n), _, _) => PoseChoice::Frame(n),
         (_, Some(t), _) => {
             if !t.is_finite() {
-                return Err(miette!("`--time {t}` is not a time in seconds"));
+                return Err(miette!(
+                    help = "give the time of a row in seconds, e.g. `--time 1.5`",
+                    "`--time {t}` is not a time in seconds"
+                ));
             }
             PoseChoice::Time(t)
         }
@@ -177,14 +180,15 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let prefix = args.prefix.clone().unwrap_or_default();
     crate::emit::names::check_prefix(&prefix)
         .map_err(|reason| miette!(help = "e.g. `--prefix hero_`", "{reason}"))?;
-    if let Some(output) = &args.output {
-        refuse_overwriting_inputs(output, &[&args.file, &args.trc])?;
-    }
     let levels = args.lints.checked_levels()?;
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds.
     let trc = super::inputs::open_capture(&args.trc)?;
     let compiled = compile_file(&args.file, args.rules.as_deref())?;
+    if let Some(output) = &args.output {
+        let inputs = [&args.file, &args.trc].into_iter().chain(&compiled.inputs);
+        refuse_overwriting_inputs(output, inputs)?;
+    }
     let mut sources = compiled.sources;
     let mut diagnostics = compiled.diagnostics;
     let file_name = args.file.display().to_string();
@@ -206,7 +210,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let trc_name = args.trc.display().to_string();
     let reader = match TrcReader::open(
         &trc_name,
-        BufReader::with_capacity(1 << 18, trc),
+        BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, trc),
         &mut sources,
     ) {
         Ok((reader, warnings)) => {

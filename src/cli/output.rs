@@ -54,12 +54,16 @@ fn cannot_write(name: &dyn std::fmt::Display, err: &std::io::Error) -> miette::R
 }
 
 /// Refuses an output path that names one of the inputs.
-pub fn refuse_overwriting_inputs(output: &Path, inputs: &[&Path]) -> miette::Result<()> {
+pub fn refuse_overwriting_inputs<P: AsRef<Path>>(
+    output: &Path,
+    inputs: impl IntoIterator<Item = P>,
+) -> miette::Result<()> {
     let Ok(out) = std::fs::canonicalize(output) else {
         // The output does not exist yet, so it cannot be an input.
         return Ok(());
     };
     for input in inputs {
+        let input = input.as_ref();
         if std::fs::canonicalize(input).is_ok_and(|i| i == out) {
             return Err(miette!(
                 code = "E0601",
@@ -84,7 +88,7 @@ mod tests {
         std::fs::write(&input, "skeleton s {}\n").expect("write");
         // The same file named another way is still the input.
         let output = dir.path().join(".").join("human.skel");
-        let refused = refuse_overwriting_inputs(&output, &[&input]).expect_err("refused");
+        let refused = refuse_overwriting_inputs(&output, [&input]).expect_err("refused");
         assert_eq!(
             refused.code().map(|c| c.to_string()).as_deref(),
             Some("E0601")
@@ -104,8 +108,8 @@ mod tests {
         std::fs::write(&input, "skeleton s {}\n").expect("write");
         let existing = dir.path().join("old.mel");
         std::fs::write(&existing, "// old\n").expect("write");
-        assert!(refuse_overwriting_inputs(&existing, &[&input]).is_ok());
-        assert!(refuse_overwriting_inputs(&dir.path().join("new.mel"), &[&input]).is_ok());
+        assert!(refuse_overwriting_inputs(&existing, [&input]).is_ok());
+        assert!(refuse_overwriting_inputs(&dir.path().join("new.mel"), [&input]).is_ok());
     }
 
     #[test]
