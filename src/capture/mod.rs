@@ -130,20 +130,90 @@ pub struct TrcReader<R: BufRead> {
     warnings: Vec<Diagnostic>,
 }
 
+/// The longest line the reader keeps, in bytes. A row of the most markers
+/// a capture may name ([`MAX_MARKERS`], three cells of about twenty
+/// characters each) is about 6 MB; a longer line is a broken or hostile
+/// file, and keeping it would let one line take memory without bound.
+pub const MAX_LINE_BYTES: usize = 16 * 1024 * 1024;
+
+/// What [`read_line`] found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LineRead {
+    /// A line is in the buffer.
+    Line,
+    /// The input has ended.
+    End,
+    /// The line was longer than [`MAX_LINE_BYTES`]: it was read to its end
+    /// but only its first [`MAX_LINE_BYTES`] bytes are in the buffer.
+    TooLong { bytes: u64 },
+}
+
 /// Reads one line into `buffer` (cleared first) without its `\n` and every
-/// `\r` before it. `Ok(false)` at the end of the input.
-fn read_line<R: BufRead>(input: &mut R, buffer: &mut Vec<u8>) -> std::io::Result<bool> {
+/// `\r` before it, keeping at most [`MAX_LINE_BYTES`] bytes of it.
+fn read_line<R: BufRead>(input: &mut R, buffer: &mut Vec<u8>) -> std::io::Result<LineRead> {
     buffer.clear();
-    if input.read_until(b'\n', buffer)? == 0 {
-        return Ok(false);
+    let mut bytes: u64 = 0;
+    let mut found_end = false;
+    loop {
+        let available = match input.fill_buf() {
+            Ok(available) => available,
+            Err(err) if err.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(err) => return Err(err),
+        };
+        if available.is_empty() {
+            break;
+        }
+        let (part, used) = match memchr::memchr(b'\n', available) {
+            Some(i) => {
+                found_end = true;
+                (&available[..i], i + 1)
+            }
+            None => (available, available.len()),
+        };
+        let room = MAX_LINE_BYTES.saturating_sub(buffer.len());
+        buffer.extend_from_slice(&part[..part.len().min(room)]);
+        bytes += part.len() as u64;
+        input.consume(used);
+        if found_end {
+            break;
+        }
     }
-    if buffer.last() == Some(&b'\n') {
-        buffer.pop();
+    if bytes == 0 && !found_end {
+        return Ok(LineRead::End);
+    }
+    if bytes > MAX_LINE_BYTES as u64 {
+        return Ok(LineRead::TooLong { bytes });
     }
     while buffer.last() == Some(&b'\r') {
         buffer.pop();
     }
-    Ok(true)
+    Ok(LineRead::Line)
+}
+
+/// The error for a line above [`MAX_LINE_BYTES`]; `span` covers the start
+/// of the line.
+fn line_too_long(file_name: &str, line_number: usize, bytes: u64, span: Span) -> Diagnostic {
+    Diagnostic::new(
+        &codes::LINE_TOO_LONG,
+        format!(
+            "line {line_number} of `{file_name}` is {bytes} bytes long, more than the {MAX_LINE_BYTES} bytes skelc reads in one line"
+        ),
+    )
+    .with_primary(span, "this line is too long")
+    .with_note("the rest of the capture is not read")
+    .with_help("check that this is a TRC capture with one frame per line")
+}
+
+/// The first bytes of an over-long line, cut at a character boundary, for
+/// a snippet that shows where it starts without keeping all of it.
+fn line_start(line: &[u8]) -> String {
+    const SHOWN: usize = 80;
+    let mut text = String::from_utf8_lossy(line.get(..SHOWN).unwrap_or(line)).into_owned();
+    // A multi-byte character cut at the end became U+FFFD; drop it.
+    if line.len() > SHOWN && text.ends_with('\u{fffd}') {
+        text.pop();
+    }
+    text
 }
 
 fn io_diagnostic(file_name: &str, err: &std::io::Error, span: Span) -> Diagnostic {
@@ -168,16 +238,21 @@ impl<R: BufRead> TrcReader<R> {
         let mut text = header::HeaderText::new();
         let mut line = Vec::new();
         let mut read_error = None;
+        let mut too_long = None;
         for index in 0..5 {
             match read_line(&mut input, &mut line) {
-                Ok(true) => {
+                Ok(LineRead::TooLong { bytes }) => {
+                    too_long = Some((index, bytes));
+                    break;
+                }
+                Ok(LineRead::Line) => {
                     let mut bytes: &[u8] = &line;
                     if index == 0 {
                         bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
                     }
                     text.push(&String::from_utf8_lossy(bytes));
                 }
-                Ok(false) => break,
+                Ok(LineRead::End) => break,
                 Err(err) => {
                     read_error = Some(err);
                     break;
@@ -192,6 +267,16 @@ impl<R: BufRead> TrcReader<R> {
                 file_name,
                 &err,
                 Span::new(file, end..end),
+            )]);
+        }
+        if let Some((index, bytes)) = too_long {
+            let start = line_start(&line);
+            let snippet = sources.add_snippet(file_name, start.clone(), index);
+            return Err(vec![line_too_long(
+                file_name,
+                index + 1,
+                bytes,
+                Span::new(snippet, 0..start.len()),
             )]);
         }
         let parsed = header::parse(file_name, file, &text)?;
@@ -235,10 +320,29 @@ impl<R: BufRead> TrcReader<R> {
                     return Ok(false);
                 }
                 match read_line(&mut self.input, &mut self.line) {
-                    Ok(true) => {}
-                    Ok(false) => {
+                    Ok(LineRead::Line) => {}
+                    Ok(LineRead::End) => {
                         self.at_end = true;
                         return Ok(false);
+                    }
+                    Ok(LineRead::TooLong { bytes }) => {
+                        // Later rows cannot be trusted after a line that is
+                        // not one row, so reading stops here.
+                        self.at_end = true;
+                        let line_index = self.next_line;
+                        self.next_line += 1;
+                        let start = line_start(&self.line);
+                        let snippet = sources.add_snippet(
+                            self.header.file_name.clone(),
+                            start.clone(),
+                            line_index,
+                        );
+                        return Err(line_too_long(
+                            &self.header.file_name,
+                            line_index + 1,
+                            bytes,
+                            Span::new(snippet, 0..start.len()),
+                        ));
                     }
                     Err(err) => {
                         self.at_end = true;

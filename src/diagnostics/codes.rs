@@ -92,6 +92,9 @@ registry! {
     NUL_BYTE = "E0006" "nul_byte" error,
         "the file contains a NUL byte",
         "A NUL byte (0x00) never belongs in a text file; it usually means the file is binary, UTF-16 encoded, or corrupted.\n\nFix: re-save the file as UTF-8 text.";
+    LINE_TOO_LONG = "E0007" "line_too_long" error,
+        "a line is longer than skelc reads",
+        "skelc reads captures line by line and keeps at most 16 MiB of one line (a row of the most markers a capture may name is about 6 MB). A longer line is a file that is not a TRC (a binary file, a capture whose line ends were lost) or a hostile one, and keeping it would let one line take memory without bound.\n\nExample: a 1 GB file with no line end.\n\nFix: check that the file is a TRC capture with one frame per line; re-export it if its line ends were lost.";
 
     // ---- E01xx: syntax -----------------------------------------------------
     SYNTAX_ERROR = "E0101" "syntax_error" error,
