@@ -384,11 +384,15 @@ impl<R: BufRead> TrcReader<R> {
     ) -> Diagnostic {
         let markers = self.header.markers.len();
         let snippet = self.row_snippet(line_index, sources);
+        let text = sources.text(snippet);
         let span = |r: std::ops::Range<usize>| {
-            // The snippet is the lossy text of the line; clamp in case a
-            // non-UTF-8 byte changed its length.
-            let len = sources_len(sources, snippet);
-            Span::new(snippet, r.start.min(len)..r.end.min(len))
+            // The snippet is the lossy text of the line, where each invalid
+            // byte became a three-byte U+FFFD: byte offsets into the line
+            // are moved to the same place in the text.
+            Span::new(
+                snippet,
+                text_offset(&self.line, text, r.start)..text_offset(&self.line, text, r.end),
+            )
         };
         let marker_row = self.header.marker_row_span;
         match problem {
@@ -612,8 +616,15 @@ impl<R: BufRead> TrcReader<R> {
     }
 }
 
-fn sources_len(sources: &SourceMap, file: FileId) -> usize {
-    sources.text(file).len()
+/// The offset in `text` (the lossy UTF-8 text of `line`) of byte `byte` of
+/// `line`, on a character boundary.
+fn text_offset(line: &[u8], text: &str, byte: usize) -> usize {
+    let prefix = line.get(..byte).unwrap_or(line);
+    let mut offset = String::from_utf8_lossy(prefix).len().min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    offset
 }
 
 fn first_field_len(line: &[u8]) -> usize {
