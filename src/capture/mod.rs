@@ -100,6 +100,9 @@ pub struct Frame {
 #[derive(Debug, Default)]
 struct RowHistory {
     rows: u64,
+    /// Rows that were reported as errors (they still count as rows of the
+    /// file when comparing with `NumFrames`).
+    failed_rows: u64,
     first_number: Option<i64>,
     last_number: i64,
     last_time: f64,
@@ -362,6 +365,7 @@ impl<R: BufRead> TrcReader<R> {
             let markers = self.header.markers.len();
             frame.line = line_index + 1;
             if let Err(problem) = row::parse_row(&self.line, markers, frame) {
+                self.history.failed_rows += 1;
                 return Err(self.row_diagnostic(problem, line_index, sources));
             }
             self.check_order(frame, line_index, sources);
@@ -372,7 +376,7 @@ impl<R: BufRead> TrcReader<R> {
     /// Adds the current line to `sources` as a one-line snippet, so that a
     /// label on it shows the real line number without keeping the file.
     fn row_snippet(&self, line_index: usize, sources: &mut SourceMap) -> FileId {
-        let text = String::from_utf8_lossy(&self.line).into_owned();
+        let text = line_text(&self.line);
         sources.add_snippet(self.header.file_name.clone(), text, line_index)
     }
 
@@ -384,15 +388,11 @@ impl<R: BufRead> TrcReader<R> {
     ) -> Diagnostic {
         let markers = self.header.markers.len();
         let snippet = self.row_snippet(line_index, sources);
-        let text = sources.text(snippet);
         let span = |r: std::ops::Range<usize>| {
-            // The snippet is the lossy text of the line, where each invalid
-            // byte became a three-byte U+FFFD: byte offsets into the line
-            // are moved to the same place in the text.
-            Span::new(
-                snippet,
-                text_offset(&self.line, text, r.start)..text_offset(&self.line, text, r.end),
-            )
+            // The snippet is the lossy text of the line; clamp in case a
+            // non-UTF-8 byte changed its length.
+            let len = sources_len(sources, snippet);
+            Span::new(snippet, r.start.min(len)..r.end.min(len))
         };
         let marker_row = self.header.marker_row_span;
         match problem {
@@ -460,7 +460,7 @@ impl<R: BufRead> TrcReader<R> {
         let history = &mut self.history;
         if let Some(blank) = history.blank_after_data.filter(|_| !history.reported_blank) {
             history.reported_blank = true;
-            let text = String::from_utf8_lossy(&self.line).into_owned();
+            let text = line_text(&self.line);
             let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
             self.warnings.push(
                 Diagnostic::new(
@@ -485,7 +485,7 @@ impl<R: BufRead> TrcReader<R> {
                     "the frame number {} {what} after frame {}",
                     frame.number, history.last_number
                 );
-                let text = String::from_utf8_lossy(&self.line).into_owned();
+                let text = line_text(&self.line);
                 let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
                 self.warnings.push(
                     Diagnostic::new(&codes::TRC_ODD_LAYOUT, message)
@@ -506,7 +506,7 @@ impl<R: BufRead> TrcReader<R> {
                     "the time goes back from {} to {} at frame {}",
                     history.last_time, frame.time, frame.number
                 );
-                let text = String::from_utf8_lossy(&self.line).into_owned();
+                let text = line_text(&self.line);
                 let snippet = sources.add_snippet(self.header.file_name.clone(), text, line_index);
                 let start = first_field_len(&self.line) + 1;
                 let end = start + first_field_len(self.line.get(start..).unwrap_or(b""));
@@ -536,7 +536,7 @@ impl<R: BufRead> TrcReader<R> {
         if !self.at_end {
             return diagnostics;
         }
-        let rows = self.history.rows;
+        let rows = self.history.rows + self.history.failed_rows;
         if rows == 0 {
             diagnostics.push(
                 Diagnostic::new(
@@ -616,15 +616,21 @@ impl<R: BufRead> TrcReader<R> {
     }
 }
 
-/// The offset in `text` (the lossy UTF-8 text of `line`) of byte `byte` of
-/// `line`, on a character boundary.
-fn text_offset(line: &[u8], text: &str, byte: usize) -> usize {
-    let prefix = line.get(..byte).unwrap_or(line);
-    let mut offset = String::from_utf8_lossy(prefix).len().min(text.len());
-    while !text.is_char_boundary(offset) {
-        offset -= 1;
+/// The text of a row for a snippet. Byte offsets must stay those of the
+/// line, so a line that is not UTF-8 gets `?` for each non-ASCII byte
+/// rather than the 3-byte replacement character.
+fn line_text(line: &[u8]) -> String {
+    match std::str::from_utf8(line) {
+        Ok(text) => text.to_string(),
+        Err(_) => line
+            .iter()
+            .map(|&b| if b.is_ascii() { b as char } else { '?' })
+            .collect(),
     }
-    offset
+}
+
+fn sources_len(sources: &SourceMap, file: FileId) -> usize {
+    sources.text(file).len()
 }
 
 fn first_field_len(line: &[u8]) -> usize {
