@@ -57,7 +57,6 @@ pub fn compile_into(
     rules: Option<&str>,
     sources: &mut SourceMap,
 ) -> miette::Result<FrontEnd> {
-    let _ = rules;
     let file = match super::inputs::read_source(path, sources)? {
         Ok(file) => file,
         Err(diagnostic) => {
@@ -65,7 +64,14 @@ pub fn compile_into(
         }
     };
     let text = sources.text(file).to_string();
-    let (ast, mut diagnostics) = crate::syntax::parse(file, &text);
+    let (ast, mut diagnostics) = if is_xml(path) {
+        let (table, mut table_diagnostics) = super::import::load_rule_table(rules, sources)?;
+        let (ast, xml_diagnostics) = crate::xml::parse(file, &text, Some(&table));
+        table_diagnostics.extend(xml_diagnostics);
+        (ast, table_diagnostics)
+    } else {
+        crate::syntax::parse(file, &text)
+    };
     let (program, resolve_diagnostics) =
         crate::resolve::resolve(&ast, sources, &mut super::inputs::FsLoader);
     diagnostics.extend(resolve_diagnostics);
