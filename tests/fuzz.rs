@@ -448,3 +448,402 @@ fn a_panic_in_a_case_is_a_finding() {
     assert!(finding.detail.starts_with("boom at "), "{}", finding.detail);
     assert!(harness::run_case(panics, b"ok").is_ok());
 }
+
+// ---- xml -------------------------------------------------------------------------
+
+/// The XML front end: no panic, labels inside the XML, and DTDs refused.
+fn check_xml(input: &[u8]) -> Result<(), Finding> {
+    let mut sources = SourceMap::new();
+    let file = match skelc::cli::inputs::add_text("fuzz.xml".into(), input.to_vec(), &mut sources) {
+        Ok(file) => file,
+        Err(diagnostic) => return check_diagnostics(&[diagnostic], &sources),
+    };
+    let text = sources.text(file).to_string();
+    let (ast, mut diagnostics) = skelc::xml::parse(file, &text, None);
+    if text.contains("<!DOCTYPE") && !diagnostics.iter().any(|d| d.is_error()) {
+        return Err(Finding::new(
+            "dtd",
+            "an XML file with a DOCTYPE was accepted",
+        ));
+    }
+    let (_, resolved) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
+    diagnostics.extend(resolved);
+    check_diagnostics(&diagnostics, &sources)
+}
+
+const XML_TOKENS: &[&str] = &[
+    "<skeleton>",
+    "</skeleton>",
+    "<joint name=\"j\" rule=\"LASI\">",
+    "</joint>",
+    "<joint/>",
+    "<allow lint=\"unused_marker\"/>",
+    "&amp;",
+    "&lt;",
+    "&#0;",
+    "&#xFFFFFFFF;",
+    "&lol;",
+    "<!DOCTYPE s [<!ENTITY lol \"lol\">]>",
+    "<!ENTITY x SYSTEM \"file:///etc/passwd\">",
+    "<?xml version=\"1.0\"?>",
+    "<![CDATA[",
+    "]]>",
+    "<!--",
+    "-->",
+    "=\"",
+    "\"",
+    "'",
+    " name=",
+    " rule=",
+    " up=\"y\"",
+    "avg(LASI, RASI)",
+    "lerp(A, B, 1e308)",
+];
+
+/// An XML skeleton: a deep or wide `<joint>` tree (Form B), hostile
+/// attribute values, entities and DTDs.
+fn generate_xml(rng: &mut Rng) -> Vec<u8> {
+    let mut out = String::new();
+    if rng.chance(4) {
+        let dtd = *rng.pick(&[
+            "<!DOCTYPE lolz [<!ENTITY lol \"lol\"><!ENTITY lol2 \"&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;\">]>\n",
+            "<!DOCTYPE s [<!ENTITY xxe SYSTEM \"file:///etc/passwd\">]>\n",
+            "<!DOCTYPE s SYSTEM \"http://localhost/s.dtd\">\n",
+        ]);
+        out.push_str(dtd);
+    }
+    out.push_str("<skeleton name=\"s\">\n");
+    let depth = if rng.chance(8) {
+        rng.below(5000)
+    } else {
+        rng.below(6)
+    };
+    for i in 0..depth {
+        let rule = match rng.below(4) {
+            0 => "LASI".to_string(),
+            1 => format!("lerp(LASI, RASI, {})", rng.pick(harness::HOSTILE_NUMBERS)),
+            2 => rng
+                .pick(harness::MEL_BREAKERS)
+                .replace('"', "&quot;")
+                .replace('<', "&lt;"),
+            _ => "avg(LASI, RASI)".to_string(),
+        };
+        out.push_str(&format!("<joint name=\"j{i}\" rule=\"{rule}\">\n"));
+    }
+    for _ in 0..depth {
+        out.push_str("</joint>\n");
+    }
+    out.push_str("</skeleton>\n");
+    out.into_bytes()
+}
+
+fn xml_target() -> Target {
+    let mut seeds = Vec::new();
+    for dir in ["tests/fixtures/xml", "tests/fuzz/corpus/xml"] {
+        for path in harness::files_in(&harness::manifest_dir().join(dir)) {
+            seeds.push(std::fs::read(&path).unwrap_or_default());
+        }
+    }
+    Target {
+        name: "xml",
+        seeds,
+        generate: generate_xml,
+        tokens: XML_TOKENS,
+        check: check_xml,
+    }
+}
+
+#[test]
+fn xml() {
+    harness::run(&xml_target());
+}
+
+#[test]
+fn xml_regressions() {
+    harness::replay("xml", check_xml);
+}
+
+// ---- build -------------------------------------------------------------------------
+
+/// Separates the skeleton from the capture in one build input.
+const BUILD_SEPARATOR: &[u8] = b"\n#--- capture ---#\n";
+
+/// Runs the whole pipeline in-process: parse, resolve, evaluate every
+/// skeleton on the capture, emit MEL. Returns every MEL text and the
+/// diagnostics with their sources.
+fn build_once(input: &[u8]) -> Result<(Vec<String>, Vec<Diagnostic>, SourceMap), Finding> {
+    let split = memchr::memmem::find(input, BUILD_SEPARATOR);
+    let (skel, trc) = match split {
+        Some(at) => (&input[..at], &input[at + BUILD_SEPARATOR.len()..]),
+        None => (input, &b""[..]),
+    };
+    let mut sources = SourceMap::new();
+    let file = match skelc::cli::inputs::add_text("fuzz.skel".into(), skel.to_vec(), &mut sources) {
+        Ok(file) => file,
+        Err(diagnostic) => return Ok((Vec::new(), vec![diagnostic], sources)),
+    };
+    let text = sources.text(file).to_string();
+    let (ast, mut diagnostics) = skelc::syntax::parse(file, &text);
+    let (program, resolved) =
+        skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
+    diagnostics.extend(resolved);
+    let mut mels = Vec::new();
+    for skeleton in &program.skeletons {
+        let reader = match TrcReader::open("fuzz.trc", trc, &mut sources) {
+            Ok((reader, warnings)) => {
+                diagnostics.extend(warnings);
+                reader
+            }
+            Err(errors) => {
+                diagnostics.extend(errors);
+                break;
+            }
+        };
+        let options = skelc::eval::Options::default();
+        let (posed, found) = skelc::eval::evaluate(skeleton, reader, &mut sources, &options);
+        diagnostics.extend(found);
+        let Some(mut posed) = posed else { continue };
+        posed.file_docs = program.file_docs.clone();
+        for orient_xyz in [false, true] {
+            let options = skelc::emit::mel::MelOptions {
+                prefix: "p_".into(),
+                orient_xyz,
+            };
+            match skelc::emit::mel::mel(&posed, &options) {
+                Ok(mel) => mels.push(mel),
+                Err(reason) => diagnostics_free_failure(&reason)?,
+            }
+        }
+        if let Err(reason) = skelc::emit::json::json(&posed, "") {
+            diagnostics_free_failure(&reason)?;
+        }
+    }
+    Ok((mels, diagnostics, sources))
+}
+
+/// An emitter refusing a posed skeleton that eval accepted is a bug: eval
+/// must have reported the problem as a diagnostic.
+fn diagnostics_free_failure(reason: &str) -> Result<(), Finding> {
+    Err(Finding::new(
+        "emit",
+        format!("the emitter refused an evaluated skeleton: {reason}"),
+    ))
+}
+
+/// Where a MEL text is, character by character: code, inside a string, or
+/// inside a comment. Returns the first problem: a non-finite number in
+/// code, a `system` call outside strings and comments (an injection that
+/// broke out), or a string or comment left open at the end.
+fn check_mel(mel: &str) -> Result<(), Finding> {
+    #[derive(PartialEq)]
+    enum At {
+        Code,
+        Str,
+        Line,
+        Block,
+    }
+    let mut at = At::Code;
+    let mut code = String::new();
+    let chars: Vec<char> = mel.chars().collect();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let next = chars.get(i + 1).copied();
+        match at {
+            At::Code => match (c, next) {
+                ('"', _) => {
+                    at = At::Str;
+                    code.push(' ');
+                }
+                ('/', Some('/')) => at = At::Line,
+                ('/', Some('*')) => at = At::Block,
+                _ => code.push(c),
+            },
+            At::Str => match c {
+                '\\' => i += 1,
+                '"' => at = At::Code,
+                '\n' | '\r' => return Err(Finding::new("mel", "a line end inside a MEL string")),
+                _ => {}
+            },
+            At::Line => {
+                if c == '\n' {
+                    at = At::Code;
+                    code.push('\n');
+                } else if c == '\r' || c == '\u{2028}' || c == '\u{2029}' || c == '\u{85}' {
+                    return Err(Finding::new(
+                        "mel",
+                        "a line end other than LF inside a MEL comment",
+                    ));
+                }
+            }
+            At::Block => {
+                if c == '*' && next == Some('/') {
+                    at = At::Code;
+                    i += 1;
+                }
+            }
+        }
+        i += 1;
+    }
+    if at == At::Str || at == At::Block {
+        return Err(Finding::new(
+            "mel",
+            "a MEL string or block comment left open",
+        ));
+    }
+    for word in code.split(|c: char| !(c.is_alphanumeric() || c == '_' || c == '.')) {
+        let lower = word.to_ascii_lowercase();
+        if lower == "nan" || lower == "inf" || lower == "infinity" || lower.ends_with("e+308") {
+            return Err(Finding::new("nan", format!("`{word}` in the MEL code")));
+        }
+        if lower == "system" || lower == "eval" || lower == "python" {
+            return Err(Finding::new(
+                "mel",
+                format!("`{word}` outside a string in the MEL"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The whole `build` pipeline: no panic, labels inside their files, MEL
+/// identical when built twice, and MEL that is safe and finite.
+fn check_build(input: &[u8]) -> Result<(), Finding> {
+    let (mels, diagnostics, sources) = build_once(input)?;
+    check_diagnostics(&diagnostics, &sources)?;
+    for mel in &mels {
+        check_mel(mel)?;
+    }
+    let (again, _, _) = build_once(input)?;
+    if again != mels {
+        return Err(Finding::new(
+            "determinism",
+            "two builds of the same input gave different MEL",
+        ));
+    }
+    Ok(())
+}
+
+/// A skeleton and a capture that fit each other (same marker names), so
+/// that most cases reach eval and emit.
+fn generate_build(rng: &mut Rng) -> Vec<u8> {
+    let names = ["LASI", "RASI", "LKNE", "RKNE"];
+    let breaker = rng.pick(harness::MEL_BREAKERS).replace('\n', " ");
+    let marker = |rng: &mut Rng| {
+        if rng.chance(4) {
+            format!("\"{}\"", breaker.replace('\\', "\\\\").replace('"', "\\\""))
+        } else {
+            rng.pick(&names).to_string()
+        }
+    };
+    let number = *rng.pick(harness::HOSTILE_NUMBERS);
+    let mut skel = format!("//! {breaker}\n/// {breaker}\nskeleton s {{\n");
+    let a = marker(rng);
+    let b = marker(rng);
+    skel.push_str(&format!("    joint root = avg({a}, {b}) {{\n"));
+    skel.push_str(&format!("        /// {breaker} */ {breaker}\n"));
+    skel.push_str(&format!(
+        "        joint knee = lerp({}, {}, {number}) {{\n",
+        marker(rng),
+        marker(rng)
+    ));
+    skel.push_str(&format!(
+        "            joint toe = offset({}, y = {number}mm)\n",
+        marker(rng)
+    ));
+    skel.push_str("        }\n        joint mid = collinear(root, knee, at = RKNE)\n    }\n}\n");
+    let mut trc = String::from(
+        "PathFileType\t4\t(X/Y/Z)\tfuzz.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n",
+    );
+    let all: Vec<String> = names
+        .iter()
+        .map(|n| n.to_string())
+        .chain([breaker.replace('\t', " ")])
+        .collect();
+    trc.push_str(&format!(
+        "100\t100\t2\t{}\tmm\t100\t1\t2\nFrame#\tTime",
+        all.len()
+    ));
+    for name in &all {
+        trc.push_str(&format!("\t{name}\t\t"));
+    }
+    trc.push_str("\n\t\n");
+    for frame in 1..=2 {
+        trc.push_str(&format!("{frame}\t0.0{frame}"));
+        for _ in 0..3 * all.len() {
+            let cell = if rng.chance(6) {
+                rng.pick(harness::HOSTILE_NUMBERS).to_string()
+            } else {
+                format!("{}", (rng.next() % 2000) as f64 - 1000.0)
+            };
+            trc.push('\t');
+            trc.push_str(&cell);
+        }
+        trc.push('\n');
+    }
+    let mut out = skel.into_bytes();
+    out.extend_from_slice(BUILD_SEPARATOR);
+    out.extend_from_slice(trc.as_bytes());
+    out
+}
+
+fn build_target() -> Target {
+    let mut rng = Rng::new(7);
+    let mut seeds: Vec<Vec<u8>> = (0..8).map(|_| generate_build(&mut rng)).collect();
+    for path in harness::files_in(&harness::manifest_dir().join("tests/fuzz/corpus/build")) {
+        seeds.push(std::fs::read(&path).unwrap_or_default());
+    }
+    Target {
+        name: "build",
+        seeds,
+        generate: generate_build,
+        tokens: SKEL_TOKENS,
+        check: check_build,
+    }
+}
+
+#[test]
+fn build() {
+    harness::run(&build_target());
+}
+
+#[test]
+fn build_regressions() {
+    harness::replay("build", check_build);
+}
+
+/// The MEL checker itself finds a breakout, a NaN and an open string.
+#[test]
+fn the_mel_check_finds_breakouts_and_non_finite_numbers() {
+    assert!(check_mel("// a comment \"system(\"\njoint -p 1 2 3 -n \"a;system(x)\";\n").is_ok());
+    assert_eq!(
+        check_mel("joint -n \"a\";system(\"id\");\n").map_err(|f| f.kind),
+        Err("mel".into())
+    );
+    assert_eq!(
+        check_mel("joint -p nan 0 0;\n").map_err(|f| f.kind),
+        Err("nan".into())
+    );
+    assert_eq!(
+        check_mel("joint -n \"open;\n").map_err(|f| f.kind),
+        Err("mel".into())
+    );
+    assert_eq!(
+        check_mel("// x\rsystem(\"id\")\n").map_err(|f| f.kind),
+        Err("mel".into())
+    );
+}
+
+/// The build generator reaches the emitter, so the MEL properties are
+/// checked on real MEL and not only on inputs that fail early.
+#[test]
+fn generated_build_inputs_reach_the_mel() {
+    let mut rng = Rng::new(1);
+    let reached = (0..32)
+        .filter(|_| {
+            let input = generate_build(&mut rng);
+            build_once(&input).is_ok_and(|(mels, _, _)| !mels.is_empty())
+        })
+        .count();
+    assert!(reached > 0, "no generated input reached the MEL");
+}
