@@ -16,6 +16,11 @@ use super::{MarkerColumn, TrcHeader};
 /// make each row allocate without bound.
 pub const MAX_MARKERS: usize = 100_000;
 
+/// The most duplicate-marker errors reported for one header. Each one
+/// shows the marker row, so a header naming one marker thousands of times
+/// would otherwise print that row thousands of times.
+const MAX_DUPLICATE_REPORTS: usize = 10;
+
 /// The header lines read so far, as one text with `\n` line ends.
 pub(crate) struct HeaderText {
     pub text: String,
@@ -392,6 +397,10 @@ pub(crate) fn parse(
         }
     }
     let mut markers: Vec<MarkerColumn> = Vec::new();
+    // Looked up by name: a linear search per marker would make a header of
+    // 100,000 names take minutes.
+    let mut first_named: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    let mut duplicates = 0usize;
     for field in labels {
         if markers.len() == MAX_MARKERS {
             errors.push(
@@ -404,7 +413,16 @@ pub(crate) fn parse(
             );
             break;
         }
-        if let Some(first) = markers.iter().find(|m| m.name == field.text) {
+        if let Some(&first) = first_named.get(field.text) {
+            duplicates += 1;
+            if duplicates > MAX_DUPLICATE_REPORTS {
+                markers.push(MarkerColumn {
+                    name: field.text.to_string(),
+                    span: field.span(file),
+                });
+                continue;
+            }
+            let first = &markers[first];
             errors.push(
                 Diagnostic::new(
                     &codes::DUPLICATE_TRC_MARKER,
@@ -416,10 +434,23 @@ pub(crate) fn parse(
                 .with_help("rename one of the markers in the capture"),
             );
         }
+        first_named.entry(field.text).or_insert(markers.len());
         markers.push(MarkerColumn {
             name: field.text.to_string(),
             span: field.span(file),
         });
+    }
+    if duplicates > MAX_DUPLICATE_REPORTS {
+        if let Some(last) = errors
+            .iter_mut()
+            .rev()
+            .find(|d| d.code == &codes::DUPLICATE_TRC_MARKER)
+        {
+            last.notes.push(format!(
+                "{} more markers are named twice; only the first {MAX_DUPLICATE_REPORTS} are shown",
+                duplicates - MAX_DUPLICATE_REPORTS
+            ));
+        }
     }
     if errors.is_empty() && declared_markers != markers.len() as u64 {
         warnings.push(
