@@ -141,16 +141,18 @@ pub fn token_at(text: &str, from: usize, pos: usize) -> Option<Token> {
 }
 
 /// Whether only spaces and tabs stand between the start of the line and
-/// `pos`.
+/// `pos` (a byte-order mark may open the line).
+///
+/// Scans back only over that indentation: looking for the line start first
+/// made every call cost the length of the line, and recovery calls this
+/// for each token, so a long line of junk took quadratic time.
 pub fn starts_line(text: &str, pos: usize) -> bool {
     let Some(before) = text.get(..pos) else {
         return false;
     };
-    let line_start = before.rfind(['\n', '\r']).map_or(0, |i| i + 1);
-    before[line_start..]
-        .trim_start_matches('\u{feff}')
-        .chars()
-        .all(|c| c == ' ' || c == '\t')
+    let indent = before.trim_end_matches([' ', '\t']);
+    let rest = indent.trim_end_matches('\u{feff}');
+    rest.is_empty() || rest.ends_with(['\n', '\r'])
 }
 
 #[cfg(test)]
