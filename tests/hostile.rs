@@ -104,3 +104,723 @@ fn a_header_line_longer_than_the_line_limit_is_refused_with_e0007() {
     assert_eq!(codes(&diagnostics), ["E0007"]);
     assert!(diagnostics[0].message.starts_with("line 1 of"));
 }
+
+// ---- the table -------------------------------------------------------------------
+
+/// Which front end a row goes through.
+#[derive(Debug, Clone, Copy)]
+enum Via {
+    /// `syntax::parse` + `resolve::resolve`, in-process.
+    Skel,
+    /// `xml::parse` + `resolve::resolve`, in-process.
+    Xml,
+    /// The TRC reader over all frames, in-process.
+    Trc,
+    /// The real binary: `skelc check FILE` (text checks of the CLI).
+    CheckFile(&'static str),
+    /// The real binary: `skelc build rig.skel --trc cap.trc` on this
+    /// skeleton and the capture [`capture_for_build`].
+    Build,
+}
+
+/// One hostile input and the diagnostic code it must produce.
+struct Row {
+    what: &'static str,
+    via: Via,
+    input: fn() -> Vec<u8>,
+    code: &'static str,
+}
+
+fn text(s: &str) -> Vec<u8> {
+    s.as_bytes().to_vec()
+}
+
+fn skel_joints(rules: &str) -> Vec<u8> {
+    text(&format!("skeleton s {{\n    joint root = {rules}\n}}\n"))
+}
+
+fn deep_skel_blocks() -> Vec<u8> {
+    let depth = 100_000;
+    let mut s = String::from("skeleton s {\n");
+    for i in 0..depth {
+        s.push_str(&format!("joint j{i} = LASI {{\n"));
+    }
+    s.push_str(&"}\n".repeat(depth + 1));
+    s.into_bytes()
+}
+
+fn deep_skel_calls() -> Vec<u8> {
+    let depth = 100_000;
+    skel_joints(&format!(
+        "{}LASI{}",
+        "avg(".repeat(depth),
+        ")".repeat(depth)
+    ))
+}
+
+fn many_joints() -> Vec<u8> {
+    let mut s = String::from("skeleton s {\n    joint root = LASI {\n");
+    for i in 0..50_000 {
+        s.push_str(&format!("        joint j{i} = LASI\n"));
+    }
+    s.push_str("    }\n    joint j7 = RASI\n}\n");
+    s.into_bytes()
+}
+
+fn trc_rows(markers: &[&str], rows: &[&str]) -> Vec<u8> {
+    let mut t = String::from(
+        "PathFileType\t4\t(X/Y/Z)\tcap.trc\n\
+         DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n",
+    );
+    t.push_str(&format!(
+        "100\t100\t{}\t{}\tmm\t100\t1\t{}\nFrame#\tTime",
+        rows.len(),
+        markers.len(),
+        rows.len()
+    ));
+    for m in markers {
+        t.push_str(&format!("\t{m}\t\t"));
+    }
+    t.push_str("\n\t");
+    for i in 1..=markers.len() {
+        t.push_str(&format!("\tX{i}\tY{i}\tZ{i}"));
+    }
+    t.push_str("\n\n");
+    for row in rows {
+        t.push_str(row);
+        t.push('\n');
+    }
+    t.into_bytes()
+}
+
+fn one_cell(cell: &str) -> Vec<u8> {
+    trc_rows(&["LASI"], &[&format!("1\t0.0\t1\t2\t{cell}")])
+}
+
+fn xml_depth(depth: usize) -> Vec<u8> {
+    let mut s = String::from("<skeleton name=\"s\">\n");
+    for i in 0..depth {
+        s.push_str(&format!("<joint name=\"j{i}\" rule=\"LASI\">"));
+    }
+    s.push_str(&"</joint>".repeat(depth));
+    s.push_str("\n</skeleton>\n");
+    s.into_bytes()
+}
+
+const BILLION_LAUGHS: &str = "<?xml version=\"1.0\"?>\n<!DOCTYPE lolz [\n <!ENTITY lol \"lol\">\n \
+    <!ENTITY lol2 \"&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;\">\n \
+    <!ENTITY lol3 \"&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;\">\n]>\n\
+    <skeleton name=\"s\"><joint name=\"root\" rule=\"&lol3;\"/></skeleton>\n";
+
+const INJECTION: &str = "\\\";system(\\\"touch /tmp/skelc-pwned\\\");//";
+
+/// The capture every build row runs against: the markers the build
+/// skeletons use, two hostile names among them.
+fn capture_for_build() -> Vec<u8> {
+    trc_rows(
+        &[
+            "LASI",
+            "RASI",
+            "x\";system(\"touch /tmp/skelc-pwned\");//",
+            "BIG",
+        ],
+        &[
+            "1\t0.0\t1\t2\t3\t4\t5\t6\t7\t8\t9\t1e308\t1e308\t1e308",
+            "2\t0.01\t-0\t-0.0\t4.9e-324\t4\t5\t6\t7\t8\t9\t1e308\t1e308\t1e308",
+        ],
+    )
+}
+
+const ROWS: &[Row] = &[
+    // .skel: text and line ends
+    Row {
+        what: "invalid UTF-8 in a .skel",
+        via: Via::CheckFile("rig.skel"),
+        input: || b"skeleton s {\n    joint \xe9 = LASI\n}\n".to_vec(),
+        code: "E0001",
+    },
+    Row {
+        what: "a NUL byte in a .skel",
+        via: Via::CheckFile("rig.skel"),
+        input: || b"skeleton s {\0}\n".to_vec(),
+        code: "E0006",
+    },
+    Row {
+        what: "UTF-16 text (NUL bytes) in a .skel",
+        via: Via::CheckFile("rig.skel"),
+        input: || b"\xff\xfes\0k\0e\0".to_vec(),
+        code: "E0001",
+    },
+    Row {
+        what: "a BOM in the middle of a .skel",
+        via: Via::Skel,
+        input: || text("skeleton s {\n\u{feff}joint root = LASI\n}\n"),
+        code: "E0101",
+    },
+    Row {
+        what: "a syntax error after CRLF line ends",
+        via: Via::Skel,
+        input: || text("skeleton s {\r\n    joint root = \r\n}\r\n"),
+        code: "E0101",
+    },
+    Row {
+        what: "a syntax error after CR-only line ends",
+        via: Via::Skel,
+        input: || text("skeleton s {\r    joint root = ;\r}\r"),
+        code: "E0101",
+    },
+    Row {
+        what: "mixed line ends and an unterminated string",
+        via: Via::Skel,
+        input: || text("skeleton s {\r\n joint root = \"LASI\n}\r"),
+        code: "E0101",
+    },
+    Row {
+        what: "an unterminated block comment",
+        via: Via::Skel,
+        input: || text("skeleton s { /* joint root = LASI }\n"),
+        code: "E0101",
+    },
+    Row {
+        what: "a very long line of junk",
+        via: Via::Skel,
+        input: || {
+            text(&format!(
+                "skeleton s {{ joint root = LASI {} }}\n",
+                "+".repeat(1_000_000)
+            ))
+        },
+        code: "E0101",
+    },
+    // .skel: limits
+    Row {
+        what: "100,000 nested joint blocks",
+        via: Via::Skel,
+        input: deep_skel_blocks,
+        code: "E0003",
+    },
+    Row {
+        what: "100,000 nested calls",
+        via: Via::Skel,
+        input: deep_skel_calls,
+        code: "E0003",
+    },
+    Row {
+        what: "a 2,000-character joint name",
+        via: Via::Skel,
+        input: || {
+            text(&format!(
+                "skeleton s {{\n    joint {} = LASI\n}}\n",
+                "j".repeat(2000)
+            ))
+        },
+        code: "E0004",
+    },
+    Row {
+        what: "a 100,000-character marker string",
+        via: Via::Skel,
+        input: || skel_joints(&format!("\"{}\"", "m".repeat(100_000))),
+        code: "E0004",
+    },
+    Row {
+        what: "50,000 joints and a duplicate among them",
+        via: Via::Skel,
+        input: many_joints,
+        code: "E0205",
+    },
+    // .skel: numbers
+    Row {
+        what: "a number too large for a double",
+        via: Via::Skel,
+        input: || skel_joints("lerp(LASI, RASI, 1e400)"),
+        code: "E0102",
+    },
+    Row {
+        what: "NaN as a lerp fraction",
+        via: Via::Skel,
+        input: || skel_joints("lerp(LASI, RASI, NaN)"),
+        code: "E0210",
+    },
+    Row {
+        what: "inf as a lerp fraction",
+        via: Via::Skel,
+        input: || skel_joints("lerp(LASI, RASI, inf)"),
+        code: "E0210",
+    },
+    Row {
+        what: "a 1e308 length that overflows in eval",
+        via: Via::Build,
+        input: || {
+            text("skeleton s {\n    joint root = offset(LASI, y = 1e308m) {\n        joint tip = offset(root, y = 1e308m)\n    }\n}\n")
+        },
+        code: "E0406",
+    },
+    // .skel -> MEL: injection through names, comments, numbers
+    Row {
+        what: "a marker name that tries to end the MEL string",
+        via: Via::Build,
+        input: || {
+            text(&format!("/// {INJECTION}\nskeleton s {{\n    joint root = avg(LASI, \"x{INJECTION}\")\n}}\n"))
+        },
+        code: "",
+    },
+    Row {
+        what: "doc comments with */, CR and U+2028",
+        via: Via::Build,
+        input: || {
+            text("//! a */ system(\"id\"); /*\n/// \u{2028}system(\"id\");\nskeleton s {\n    /// \u{85}system(\"id\")\n    joint root = LASI\n}\n")
+        },
+        code: "",
+    },
+    Row {
+        what: "a CR inside a doc comment ends it",
+        via: Via::Skel,
+        input: || text("/// doc\rsystem(\"id\")\nskeleton s {\n    joint root = LASI\n}\n"),
+        code: "E0101",
+    },
+    Row {
+        what: "-0 and denormal coordinates",
+        via: Via::Build,
+        input: || {
+            text("skeleton s {\n    joint root = LASI {\n        joint next = lerp(LASI, RASI, -0)\n    }\n}\n")
+        },
+        code: "",
+    },
+    Row {
+        what: "an avg of 1e308 markers that overflows",
+        via: Via::Build,
+        input: || {
+            text("skeleton s {\n    joint root = LASI {\n        joint big = avg(BIG, BIG, BIG)\n    }\n}\n")
+        },
+        code: "E0406",
+    },
+    // .trc
+    Row {
+        what: "a comma-separated TRC",
+        via: Via::Trc,
+        input: || {
+            std::fs::read(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../shared/data/real/trc/pyomeca_markers_commas.trc"
+            ))
+            .unwrap_or_default()
+        },
+        code: "E0302",
+    },
+    Row {
+        what: "a row with more values than markers",
+        via: Via::Trc,
+        input: || trc_rows(&["LASI"], &["1\t0.0\t1\t2\t3\t4\t5"]),
+        code: "E0306",
+    },
+    Row {
+        what: "a marker named twice",
+        via: Via::Trc,
+        input: || trc_rows(&["LASI", "LASI"], &["1\t0.0\t1\t2\t3\t4\t5\t6"]),
+        code: "E0305",
+    },
+    Row {
+        what: "an infinite cell",
+        via: Via::Trc,
+        input: || one_cell("inf"),
+        code: "E0307",
+    },
+    Row {
+        what: "a -Infinity cell",
+        via: Via::Trc,
+        input: || one_cell("-Infinity"),
+        code: "E0307",
+    },
+    Row {
+        what: "a cell of 1e309",
+        via: Via::Trc,
+        input: || one_cell("1e309"),
+        code: "E0307",
+    },
+    Row {
+        what: "a decimal comma in a cell",
+        via: Via::Trc,
+        input: || one_cell("1,5"),
+        code: "E0307",
+    },
+    Row {
+        what: "a NUL byte in a cell",
+        via: Via::Trc,
+        input: || one_cell("1\u{0}"),
+        code: "E0307",
+    },
+    Row {
+        what: "an invalid UTF-8 byte in a cell",
+        via: Via::Trc,
+        input: || {
+            let mut t = one_cell("9");
+            let n = t.len();
+            t[n - 2] = 0xff;
+            t
+        },
+        code: "E0307",
+    },
+    Row {
+        what: "a frame number that is not a number",
+        via: Via::Trc,
+        input: || trc_rows(&["LASI"], &["one\t0.0\t1\t2\t3"]),
+        code: "E0307",
+    },
+    Row {
+        what: "a time of NaN",
+        via: Via::Trc,
+        input: || trc_rows(&["LASI"], &["1\tNaN\t1\t2\t3"]),
+        code: "E0307",
+    },
+    Row {
+        what: "unknown units",
+        via: Via::Trc,
+        input: || {
+            let t = String::from_utf8(one_cell("3")).unwrap_or_default();
+            t.replacen("\tmm\t", "\tfurlongs\t", 1).into_bytes()
+        },
+        code: "E0304",
+    },
+    Row {
+        what: "a header and no rows",
+        via: Via::Trc,
+        input: || trc_rows(&["LASI"], &[]),
+        code: "E0308",
+    },
+    Row {
+        what: "a binary file",
+        via: Via::Trc,
+        input: || (0..=255u8).cycle().take(4096).collect(),
+        code: "E0301",
+    },
+    Row {
+        what: "100,001 markers",
+        via: Via::Trc,
+        input: || {
+            let names: Vec<String> = (0..100_001).map(|i| format!("M{i}")).collect();
+            let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+            trc_rows(&refs, &[])
+        },
+        code: "E0005",
+    },
+    Row {
+        what: "a 17 MB row",
+        via: Via::Trc,
+        input: || {
+            trc_rows(
+                &["LASI"],
+                &[&format!("1\t0.0\t{}", "1".repeat(MAX_LINE_BYTES + 1))],
+            )
+        },
+        code: "E0007",
+    },
+    Row {
+        what: "a TRC with CR-only line ends",
+        via: Via::Trc,
+        input: || {
+            String::from_utf8(one_cell("3"))
+                .unwrap_or_default()
+                .replace('\n', "\r")
+                .into_bytes()
+        },
+        code: "E0303",
+    },
+    Row {
+        what: "declared frames that do not match the rows",
+        via: Via::Trc,
+        input: || {
+            trc_rows(&["LASI"], &["1\t0.0\t1\t2\t3"])
+                .into_iter()
+                .collect::<Vec<u8>>()
+                .iter()
+                .copied()
+                .collect::<Vec<u8>>()
+                .replacen_bytes(b"100\t100\t1\t", b"100\t100\t9\t")
+        },
+        code: "W0301",
+    },
+    // .xml
+    Row {
+        what: "billion laughs",
+        via: Via::Xml,
+        input: || text(BILLION_LAUGHS),
+        code: "E0505",
+    },
+    Row {
+        what: "an external entity",
+        via: Via::Xml,
+        input: || {
+            text("<!DOCTYPE s [<!ENTITY xxe SYSTEM \"file:///etc/passwd\">]>\n<skeleton name=\"s\"><joint name=\"root\" rule=\"&xxe;\"/></skeleton>\n")
+        },
+        code: "E0505",
+    },
+    Row {
+        what: "an external DTD",
+        via: Via::Xml,
+        input: || {
+            text("<!DOCTYPE skeleton SYSTEM \"http://127.0.0.1/s.dtd\">\n<skeleton name=\"s\"/>\n")
+        },
+        code: "E0505",
+    },
+    Row {
+        what: "100,000 nested XML elements",
+        via: Via::Xml,
+        input: || xml_depth(100_000),
+        code: "E0003",
+    },
+    Row {
+        what: "300 nested XML joints",
+        via: Via::Xml,
+        input: || xml_depth(300),
+        code: "E0003",
+    },
+    Row {
+        what: "a 10,000-character XML joint name",
+        via: Via::Xml,
+        input: || {
+            text(&format!(
+                "<skeleton name=\"s\"><joint name=\"{}\" rule=\"LASI\"/></skeleton>\n",
+                "j".repeat(10_000)
+            ))
+        },
+        code: "E0004",
+    },
+    Row {
+        what: "an unclosed XML element",
+        via: Via::Xml,
+        input: || text("<skeleton name=\"s\"><joint name=\"root\" rule=\"LASI\">\n"),
+        code: "E0501",
+    },
+    Row {
+        what: "a character reference to NUL",
+        via: Via::Xml,
+        input: || {
+            text("<skeleton name=\"s\"><joint name=\"root&#0;\" rule=\"LASI\"/></skeleton>\n")
+        },
+        code: "E0501",
+    },
+    Row {
+        what: "an unknown XML element",
+        via: Via::Xml,
+        input: || text("<skeleton name=\"s\"><script>system(\"id\")</script></skeleton>\n"),
+        code: "E0502",
+    },
+    Row {
+        what: "invalid UTF-8 in an XML",
+        via: Via::CheckFile("rig.xml"),
+        input: || b"<skeleton name=\"\xe9\"/>\n".to_vec(),
+        code: "E0001",
+    },
+    Row {
+        what: "a NUL byte in an XML",
+        via: Via::CheckFile("rig.xml"),
+        input: || b"<skeleton name=\"s\"/>\0\n".to_vec(),
+        code: "E0006",
+    },
+];
+
+trait ReplaceBytes {
+    fn replacen_bytes(self, from: &[u8], to: &[u8]) -> Vec<u8>;
+}
+
+impl ReplaceBytes for Vec<u8> {
+    fn replacen_bytes(self, from: &[u8], to: &[u8]) -> Vec<u8> {
+        match self.windows(from.len()).position(|w| w == from) {
+            Some(at) => [&self[..at], to, &self[at + from.len()..]].concat(),
+            None => self,
+        }
+    }
+}
+
+fn skelc_in(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("skelc runs")
+}
+
+/// The codes a row produced, after checking that every label lies in its
+/// file; for build rows, the MEL is checked to be safe and finite.
+fn run_row(row: &Row) -> Vec<String> {
+    let input = (row.input)();
+    let in_process = |diagnostics: Vec<Diagnostic>, sources: &SourceMap| {
+        for d in &diagnostics {
+            for label in &d.labels {
+                let text = sources.text(label.span.file);
+                assert!(
+                    label.span.end as usize <= text.len(),
+                    "{}: label outside its file",
+                    row.what
+                );
+                assert!(
+                    text.is_char_boundary(label.span.start as usize)
+                        && text.is_char_boundary(label.span.end as usize)
+                );
+            }
+        }
+        diagnostics
+            .iter()
+            .map(|d| d.code.id.to_string())
+            .collect::<Vec<_>>()
+    };
+    match row.via {
+        Via::Trc => {
+            let (diagnostics, sources) = read_trc(&input[..]);
+            in_process(diagnostics, &sources)
+        }
+        Via::Skel | Via::Xml => {
+            let mut sources = SourceMap::new();
+            let file = match skelc::cli::inputs::add_text("rig".into(), input, &mut sources) {
+                Ok(file) => file,
+                Err(d) => return in_process(vec![d], &sources),
+            };
+            let text = sources.text(file).to_string();
+            let (ast, mut diagnostics) = match row.via {
+                Via::Skel => skelc::syntax::parse(file, &text),
+                _ => skelc::xml::parse(file, &text, None),
+            };
+            let (_, more) =
+                skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
+            diagnostics.extend(more);
+            in_process(diagnostics, &sources)
+        }
+        Via::CheckFile(name) => {
+            let dir = tempfile::tempdir().expect("a temporary directory");
+            std::fs::write(dir.path().join(name), &input).expect("write");
+            let out = skelc_in(dir.path(), &["check", name, "--format", "short"]);
+            codes_in(&String::from_utf8_lossy(&out.stderr))
+        }
+        Via::Build => {
+            let dir = tempfile::tempdir().expect("a temporary directory");
+            std::fs::write(dir.path().join("rig.skel"), &input).expect("write");
+            std::fs::write(dir.path().join("cap.trc"), capture_for_build()).expect("write");
+            let out = skelc_in(
+                dir.path(),
+                &[
+                    "build", "rig.skel", "--trc", "cap.trc", "-o", "out.mel", "--format", "short",
+                ],
+            );
+            let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+            let found = codes_in(&stderr);
+            if let Ok(mel) = std::fs::read_to_string(dir.path().join("out.mel")) {
+                assert_mel_is_safe(&mel, row.what);
+            } else {
+                assert!(
+                    !found.is_empty(),
+                    "{}: no MEL and no diagnostic: {stderr}",
+                    row.what
+                );
+            }
+            found
+        }
+    }
+}
+
+/// `error[E0101]` and `warning[W0301]` codes in short-format output.
+fn codes_in(output: &str) -> Vec<String> {
+    output
+        .match_indices('[')
+        .filter_map(|(i, _)| output.get(i + 1..i + 6))
+        .filter(|c| {
+            c.len() == 5
+                && (c.starts_with('E') || c.starts_with('W'))
+                && c[1..].bytes().all(|b| b.is_ascii_digit())
+        })
+        .map(str::to_string)
+        .collect()
+}
+
+/// No NaN or infinity, and nothing outside a MEL string or comment that
+/// an input put there: every line is a comment or begins with a command
+/// skelc writes, and quotes inside strings are escaped.
+fn assert_mel_is_safe(mel: &str, what: &str) {
+    for line in mel.lines() {
+        let lower = line.to_ascii_lowercase();
+        if line.starts_with("//") {
+            assert!(!line.contains('\r'), "{what}: CR in a comment line");
+            continue;
+        }
+        for word in lower.split(|c: char| !c.is_ascii_alphanumeric()) {
+            assert!(
+                word != "nan" && word != "inf",
+                "{what}: `{word}` in `{line}`"
+            );
+        }
+        // Outside strings, no call skelc does not write.
+        let mut outside = String::new();
+        let mut in_string = false;
+        let mut escaped = false;
+        for c in line.chars() {
+            if in_string {
+                if escaped {
+                    escaped = false;
+                } else if c == '\\' {
+                    escaped = true;
+                } else if c == '"' {
+                    in_string = false;
+                }
+            } else if c == '"' {
+                in_string = true;
+            } else {
+                outside.push(c);
+            }
+        }
+        assert!(!in_string, "{what}: a string left open in `{line}`");
+        assert!(
+            !outside.contains("system") && !outside.contains("//"),
+            "{what}: broke out of a string: `{line}`"
+        );
+    }
+    assert!(
+        !mel.contains('\u{2028}') && !mel.contains('\u{85}'),
+        "{what}: a Unicode line end in the MEL"
+    );
+}
+
+#[test]
+fn every_hostile_input_gets_its_diagnostic() {
+    assert!(ROWS.len() >= 40);
+    let mut failures = Vec::new();
+    for row in ROWS {
+        let found = run_row(row);
+        let ok = if row.code.is_empty() {
+            !found.iter().any(|c| c.starts_with('E'))
+        } else {
+            found.iter().any(|c| c == row.code)
+        };
+        if !ok {
+            failures.push(format!(
+                "{}: expected {:?}, got {:?}",
+                row.what, row.code, found
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} rows failed:\n{}",
+        failures.len(),
+        ROWS.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn a_marker_named_thousands_of_times_gets_ten_errors_and_a_count() {
+    let names = vec!["M0"; 5000];
+    let (diagnostics, _) = read_trc(&trc_rows(&names, &["1\t0.0"])[..]);
+    let duplicates: Vec<&Diagnostic> = diagnostics
+        .iter()
+        .filter(|d| d.code.id == "E0305")
+        .collect();
+    assert_eq!(duplicates.len(), 10);
+    let last = duplicates.last().expect("ten");
+    assert!(
+        last.notes
+            .iter()
+            .any(|n| n == "4989 more markers are named twice; only the first 10 are shown"),
+        "{:?}",
+        last.notes
+    );
+}
