@@ -530,11 +530,6 @@ const ROWS: &[Row] = &[
         via: Via::Trc,
         input: || {
             trc_rows(&["LASI"], &["1\t0.0\t1\t2\t3"])
-                .into_iter()
-                .collect::<Vec<u8>>()
-                .iter()
-                .copied()
-                .collect::<Vec<u8>>()
                 .replacen_bytes(b"100\t100\t1\t", b"100\t100\t9\t")
         },
         code: "W0301",

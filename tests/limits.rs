@@ -58,3 +58,29 @@ fn e0005_an_xml_file_with_over_a_million_nodes_is_refused() {
         )
     );
 }
+
+#[test]
+fn e0007_a_capture_line_over_16_mib_is_refused() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let mut trc = String::from(
+        "PathFileType\t4\t(X/Y/Z)\tlong.trc\n\
+         DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n\
+         100\t100\t1\t1\tmm\t100\t1\t1\n\
+         Frame#\tTime\tLASI\t\t\n\
+         \t\tX1\tY1\tZ1\n\
+         \n\
+         1\t0.0\t1\t2\t",
+    );
+    // The third cell of the row never ends.
+    trc.push_str(&"3".repeat(skelc::capture::MAX_LINE_BYTES + 1));
+    trc.push('\n');
+    std::fs::write(dir.path().join("long.trc"), &trc).expect("write");
+    let shown = run(dir.path(), &["markers", "long.trc"]);
+    insta::assert_snapshot!(
+        "E0007-line-too-long",
+        format!(
+            "input: long.trc, a one-marker capture whose first row goes on for {} more digits\n{shown}",
+            skelc::capture::MAX_LINE_BYTES + 1
+        )
+    );
+}
