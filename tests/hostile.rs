@@ -733,7 +733,7 @@ fn codes_in(output: &str) -> Vec<String> {
 fn assert_mel_is_safe(mel: &str, what: &str) {
     for line in mel.lines() {
         let lower = line.to_ascii_lowercase();
-        if line.starts_with("//") {
+        if line.trim_start().starts_with("//") {
             assert!(!line.contains('\r'), "{what}: CR in a comment line");
             continue;
         }
