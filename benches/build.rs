@@ -15,9 +15,8 @@ use std::fs::File;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::Instant;
 
-use common::{generate, FRAMES, MARKERS};
+use common::{best_of_3, generate, FRAMES, MARKERS};
 use skelc::capture::{Frame, TrcReader};
 use skelc::eval::{self, MayaUp, Options, PoseChoice};
 use skelc::resolve::ir::{Height, Joint, JointId, Length, Point, Skeleton};
@@ -147,18 +146,6 @@ fn read_only(path: &Path) -> f64 {
         sum += frame.time;
     }
     sum
-}
-
-fn best_of_3(mut run: impl FnMut() -> f64) -> f64 {
-    let mut best = f64::INFINITY;
-    let mut check = 0.0;
-    for _ in 0..3 {
-        let start = Instant::now();
-        check += run();
-        best = best.min(start.elapsed().as_secs_f64());
-    }
-    std::hint::black_box(check);
-    best
 }
 
 /// Runs this benchmark binary as a child doing one task, and returns that

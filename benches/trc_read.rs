@@ -24,7 +24,7 @@ use std::time::Instant;
 
 mod common;
 
-use common::{generate, FRAMES, MARKERS};
+use common::{best_of_3, generate, FRAMES, MARKERS};
 use skelc::capture::{Frame, TrcReader};
 use skelc::source::SourceMap;
 
@@ -89,19 +89,6 @@ fn parse_std(cell: &[u8]) -> f64 {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(0.0)
-}
-
-/// Best of three wall-clock runs, in seconds.
-fn best_of_3(mut run: impl FnMut() -> f64) -> f64 {
-    let mut best = f64::INFINITY;
-    let mut check = 0.0;
-    for _ in 0..3 {
-        let start = Instant::now();
-        check += run();
-        best = best.min(start.elapsed().as_secs_f64());
-    }
-    std::hint::black_box(check);
-    best
 }
 
 /// Runs `skelc markers FILE --format json` and returns (seconds, peak RSS

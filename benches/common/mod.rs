@@ -63,3 +63,17 @@ pub fn generate(path: &Path, frames: usize) -> std::io::Result<()> {
     drop(out);
     std::fs::rename(partial, path)
 }
+
+/// Best of three wall-clock runs of `run`, in seconds. `run` returns a
+/// value derived from its work, so that the work cannot be optimised away.
+pub fn best_of_3(mut run: impl FnMut() -> f64) -> f64 {
+    let mut best = f64::INFINITY;
+    let mut check = 0.0;
+    for _ in 0..3 {
+        let start = std::time::Instant::now();
+        check += run();
+        best = best.min(start.elapsed().as_secs_f64());
+    }
+    std::hint::black_box(check);
+    best
+}

@@ -252,6 +252,25 @@ pub enum ExprKind {
     },
 }
 
+impl Expr {
+    /// `A else B else C` from its alternatives in order (right-associative:
+    /// `A else (B else C)`); `None` for no alternatives.
+    pub fn else_chain(alternatives: Vec<Expr>) -> Option<Expr> {
+        let mut rest = alternatives.into_iter().rev();
+        let mut expr = rest.next()?;
+        for first in rest {
+            expr = Expr {
+                span: first.span.to(expr.span),
+                kind: ExprKind::Else {
+                    first: Box::new(first),
+                    fallback: Box::new(expr),
+                },
+            };
+        }
+        Some(expr)
+    }
+}
+
 /// A call argument, positional or named.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Arg {

@@ -247,18 +247,7 @@ impl<'t> Reader<'t> {
             return Some(first);
         }
         alternatives.insert(0, first);
-        let mut rest = alternatives.into_iter().rev();
-        let mut expr = rest.next()?;
-        for first in rest {
-            expr = ast::Expr {
-                span: first.span.to(expr.span),
-                kind: ast::ExprKind::Else {
-                    first: Box::new(first),
-                    fallback: Box::new(expr),
-                },
-            };
-        }
-        Some(expr)
+        ast::Expr::else_chain(alternatives)
     }
 
     /// `alternative = { primary ~ (dot ~ component)* ~ !dot }`.

@@ -335,18 +335,7 @@ impl<'t> Parser<'t> {
         for alternative in alternatives {
             lowered.push(self.alternative(offset, alternative, depth)?);
         }
-        let mut rest = lowered.into_iter().rev();
-        let mut expr = rest.next().ok_or(())?;
-        for first in rest {
-            expr = ast::Expr {
-                span: first.span.to(expr.span),
-                kind: ast::ExprKind::Else {
-                    first: Box::new(first),
-                    fallback: Box::new(expr),
-                },
-            };
-        }
-        Ok(expr)
+        ast::Expr::else_chain(lowered).ok_or(())
     }
 
     /// A primary followed by `.x` components, folded from the left.
