@@ -37,12 +37,7 @@ const CAPTURE: &str = concat!(
 );
 
 fn skelc_ok(args: &[&str], dir: &Path) -> Vec<u8> {
-    let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
-        .args(args)
-        .current_dir(dir)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("skelc runs");
+    let output = skelc(args, dir);
     assert!(
         output.status.success(),
         "`skelc {}` failed:\n{}",

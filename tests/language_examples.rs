@@ -40,14 +40,18 @@ fn the_copy_is_the_example_of_the_language_reference() {
     assert_eq!(blocks[0], copy);
 }
 
-#[test]
-fn the_example_checks_clean_with_warnings_denied() {
-    let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
-        .args(["check", FIXTURE, "--deny", "warnings"])
+fn skelc(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("NO_COLOR", "1")
         .output()
-        .expect("skelc runs");
+        .expect("skelc runs")
+}
+
+#[test]
+fn the_example_checks_clean_with_warnings_denied() {
+    let output = skelc(&["check", FIXTURE, "--deny", "warnings"]);
     assert_eq!(
         String::from_utf8_lossy(&output.stderr),
         "",
@@ -58,12 +62,7 @@ fn the_example_checks_clean_with_warnings_denied() {
 
 #[test]
 fn the_example_builds_its_tree() {
-    let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
-        .args(["tree", FIXTURE, "--skeleton", "one_arm"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("skelc runs");
+    let output = skelc(&["tree", FIXTURE, "--skeleton", "one_arm"]);
     assert_eq!(output.status.code(), Some(0));
     let tree = String::from_utf8_lossy(&output.stdout);
     // The one-armed variant keeps the right arm and loses the left one.
