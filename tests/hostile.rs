@@ -819,3 +819,43 @@ fn a_marker_named_thousands_of_times_gets_ten_errors_and_a_count() {
         last.notes
     );
 }
+
+/// Lines 2-5 ending in CR only are one line split by stray CRs; each CR
+/// used to be an unknown key of its own, a warning showing the whole line
+/// each time (1,029 warnings, 1.7 s). A CR is now a blank between keys.
+#[test]
+fn a_header_with_cr_only_line_ends_gets_no_warning_per_cr() {
+    let input = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fuzz/regressions/trc/header-lines-ending-in-cr-only.trc"
+    ))
+    .expect("the regression input");
+    let (diagnostics, _) = read_trc(&input[..]);
+    assert!(
+        !diagnostics.iter().any(|d| d.code.id == "W0302"),
+        "{:?}",
+        codes(&diagnostics)
+    );
+}
+
+#[test]
+fn thousands_of_unknown_header_keys_get_ten_warnings_and_a_count() {
+    let keys: String = (0..3000).map(|i| format!("\tK{i}")).collect();
+    let input = String::from_utf8(trc_rows(&["LASI"], &["1\t0.0\t1\t2\t3"]))
+        .unwrap_or_default()
+        .replacen("OrigNumFrames\n", &format!("OrigNumFrames{keys}\n"), 1);
+    let (diagnostics, _) = read_trc(input.as_bytes());
+    let unknown: Vec<&Diagnostic> = diagnostics
+        .iter()
+        .filter(|d| d.message.contains("unknown key"))
+        .collect();
+    assert_eq!(unknown.len(), 10, "{:?}", codes(&diagnostics));
+    let last = unknown.last().expect("ten");
+    assert!(
+        last.notes
+            .iter()
+            .any(|n| n == "2990 more unknown keys; only the first 10 are shown"),
+        "{:?}",
+        last.notes
+    );
+}

@@ -21,6 +21,10 @@ pub const MAX_MARKERS: usize = 100_000;
 /// would otherwise print that row thousands of times.
 const MAX_DUPLICATE_REPORTS: usize = 10;
 
+/// The most unknown-key warnings reported for one header, for the same
+/// reason: each shows line 2, and a hostile line 2 can hold thousands.
+const MAX_UNKNOWN_KEY_REPORTS: usize = 10;
+
 /// The header lines read so far, as one text with `\n` line ends.
 pub(crate) struct HeaderText {
     pub text: String,
@@ -63,12 +67,15 @@ impl Token<'_> {
     }
 }
 
-/// Splits on runs of spaces and TABs, dropping empty tokens (lines 1-3).
+/// Splits on runs of spaces, TABs and stray CRs, dropping empty tokens
+/// (lines 1-3). A CR inside a line is what is left of CR-only line ends
+/// (lines are split on `\n`): read as a blank, it separates fields instead
+/// of becoming a key of its own, one warning per CR.
 fn whitespace_tokens(line: &str, offset: usize) -> Vec<Token<'_>> {
     let mut tokens = Vec::new();
     let mut start = None;
     for (i, c) in line.char_indices() {
-        let blank = c == ' ' || c == '\t';
+        let blank = c == ' ' || c == '\t' || c == '\r';
         match (blank, start) {
             (true, Some(s)) => {
                 tokens.push(Token {
@@ -231,21 +238,30 @@ pub(crate) fn parse(
             .position(|k| k.text == key)
             .and_then(|i| values.get(i))
     };
-    for key in &keys {
-        if !KNOWN_KEYS.contains(&key.text) {
-            warnings.push(
-                Diagnostic::new(
-                    &codes::TRC_ODD_LAYOUT,
-                    format!("the capture's header has an unknown key `{}`", key.text),
-                )
-                .with_primary(key.span(file), "not a TRC key skelc knows")
-                .with_note(format!(
-                    "the usual keys are {}",
-                    KNOWN_KEYS.map(|k| format!("`{k}`")).join(" ")
-                ))
-                .with_help("none needed: skelc ignores this key"),
-            );
+    let unknown_keys = keys.iter().filter(|k| !KNOWN_KEYS.contains(&k.text));
+    let unknown_count = unknown_keys.clone().count();
+    for (shown, key) in unknown_keys.enumerate() {
+        if shown == MAX_UNKNOWN_KEY_REPORTS {
+            if let Some(last) = warnings.last_mut() {
+                last.notes.push(format!(
+                    "{} more unknown keys; only the first {MAX_UNKNOWN_KEY_REPORTS} are shown",
+                    unknown_count - MAX_UNKNOWN_KEY_REPORTS
+                ));
+            }
+            break;
         }
+        warnings.push(
+            Diagnostic::new(
+                &codes::TRC_ODD_LAYOUT,
+                format!("the capture's header has an unknown key `{}`", key.text),
+            )
+            .with_primary(key.span(file), "not a TRC key skelc knows")
+            .with_note(format!(
+                "the usual keys are {}",
+                KNOWN_KEYS.map(|k| format!("`{k}`")).join(" ")
+            ))
+            .with_help("none needed: skelc ignores this key"),
+        );
     }
     let missing_key = |key: &str| {
         Diagnostic::new(
