@@ -859,3 +859,31 @@ fn thousands_of_unknown_header_keys_get_ten_warnings_and_a_count() {
         last.notes
     );
 }
+
+/// A marker set naming one marker over a thousand times (a `skel` fuzz
+/// slow case) used to give one E0226 per repeat: now ten and a count.
+#[test]
+fn a_marker_listed_thousands_of_times_in_a_set_gets_ten_errors_and_a_count() {
+    let input = format!(
+        "markerset p {{\n    LASI {}\n}}\n",
+        vec!["SCLAV"; 3001].join(" ")
+    );
+    let mut sources = SourceMap::new();
+    let file = sources.add("p.skel", input.clone());
+    let (ast, mut diagnostics) = skelc::syntax::parse(file, &input);
+    let (_, resolved) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
+    diagnostics.extend(resolved);
+    let duplicates: Vec<&Diagnostic> = diagnostics
+        .iter()
+        .filter(|d| d.code.id == "E0226")
+        .collect();
+    assert_eq!(duplicates.len(), 10, "{:?}", codes(&diagnostics));
+    let last = duplicates.last().expect("ten");
+    assert!(
+        last.notes
+            .iter()
+            .any(|n| n == "2990 more markers are listed twice in `p`; only the first 10 are shown"),
+        "{:?}",
+        last.notes
+    );
+}

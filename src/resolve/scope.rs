@@ -55,11 +55,21 @@ impl<'a> Scope<'a> {
     }
 }
 
+/// The most duplicate-marker errors (E0226) reported for one marker set:
+/// each shows two places of the file, so a set naming one marker a
+/// thousand times would otherwise print a thousand errors.
+const MAX_DUPLICATE_REPORTS: usize = 10;
+
 fn marker_set<'a>(set: &'a ast::MarkerSet, diagnostics: &mut Vec<Diagnostic>) -> MarkerSetInfo<'a> {
     let mut markers: HashMap<&'a str, &'a ast::Name> = HashMap::new();
     let mut order = Vec::new();
+    let mut duplicates = 0;
     for entry in &set.markers {
         if let Some(first) = markers.get(entry.name.text.as_str()) {
+            duplicates += 1;
+            if duplicates > MAX_DUPLICATE_REPORTS {
+                continue;
+            }
             diagnostics.push(
                 Diagnostic::new(
                     &codes::DUPLICATE_MARKER,
@@ -76,6 +86,19 @@ fn marker_set<'a>(set: &'a ast::MarkerSet, diagnostics: &mut Vec<Diagnostic>) ->
         }
         markers.insert(&entry.name.text, &entry.name);
         order.push(&entry.name);
+    }
+    if duplicates > MAX_DUPLICATE_REPORTS {
+        if let Some(last) = diagnostics
+            .iter_mut()
+            .rev()
+            .find(|d| d.code == &codes::DUPLICATE_MARKER)
+        {
+            last.notes.push(format!(
+                "{} more markers are listed twice in `{}`; only the first {MAX_DUPLICATE_REPORTS} are shown",
+                duplicates - MAX_DUPLICATE_REPORTS,
+                set.name.text
+            ));
+        }
     }
     MarkerSetInfo {
         name: &set.name,
