@@ -263,7 +263,8 @@ fn trc_regressions() {
 // ---- skel ------------------------------------------------------------------------
 
 /// The `.skel` parser and checker: no panic, every label inside its file,
-/// on every file the resolver loaded too.
+/// on every file the resolver loaded too; and for a file without syntax
+/// errors, the formatter's two properties.
 fn check_skel(input: &[u8]) -> Result<(), Finding> {
     let mut sources = SourceMap::new();
     let file = match skelc::cli::inputs::add_text("fuzz.skel".into(), input.to_vec(), &mut sources)
@@ -273,9 +274,38 @@ fn check_skel(input: &[u8]) -> Result<(), Finding> {
     };
     let text = sources.text(file).to_string();
     let (ast, mut diagnostics) = skelc::syntax::parse(file, &text);
+    if diagnostics.is_empty() {
+        check_format(&ast)?;
+    }
     let (_, resolved) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
     diagnostics.extend(resolved);
     check_diagnostics(&diagnostics, &sources)
+}
+
+/// `skelc fmt` on a file that parsed cleanly: the formatted text parses
+/// without errors to the same tree (layout aside), and formatting it again
+/// changes nothing.
+fn check_format(ast: &skelc::syntax::ast::File) -> Result<(), Finding> {
+    let once = skelc::format::format_file(ast);
+    let mut sources = SourceMap::new();
+    let id = sources.add("formatted.skel", once.clone());
+    let (again, errors) = skelc::syntax::parse(id, &once);
+    if let Some(error) = errors.first() {
+        return Err(Finding::new(
+            "fmt",
+            format!(
+                "the formatted file does not parse: {}: {}",
+                error.code.id, error.message
+            ),
+        ));
+    }
+    if again.without_layout() != ast.without_layout() {
+        return Err(Finding::new("fmt", "formatting changed the tree"));
+    }
+    if skelc::format::format_file(&again) != once {
+        return Err(Finding::new("fmt", "formatting is not idempotent"));
+    }
+    Ok(())
 }
 
 const SKEL_TOKENS: &[&str] = &[
@@ -846,4 +876,21 @@ fn generated_build_inputs_reach_the_mel() {
         })
         .count();
     assert!(reached > 0, "no generated input reached the MEL");
+}
+
+/// The skel generator makes files without syntax errors often enough that
+/// the formatter's properties are checked on them, not only on the seeds.
+#[test]
+fn generated_skel_inputs_reach_the_formatter() {
+    let mut rng = Rng::new(1);
+    let clean = (0..64)
+        .filter(|_| {
+            let input = generate_skel(&mut rng);
+            let text = String::from_utf8_lossy(&input).into_owned();
+            let mut sources = SourceMap::new();
+            let id = sources.add("fuzz.skel", text.clone());
+            skelc::syntax::parse(id, &text).1.is_empty()
+        })
+        .count();
+    assert!(clean > 0, "no generated skeleton parsed cleanly");
 }
