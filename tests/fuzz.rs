@@ -57,7 +57,13 @@ fn check_diagnostics(diagnostics: &[Diagnostic], sources: &SourceMap) -> Result<
             }
         }
         for debug in ["Some(", "None", "Err(", "Ok(", "\\n", "Rule::"] {
-            if d.message.contains(debug) {
+            // A message may quote the input, and the input may hold anything.
+            let quoted = (0..sources.len()).any(|i| {
+                sources
+                    .text(skelc::source::FileId(i as u32))
+                    .contains(debug)
+            });
+            if d.message.contains(debug) && !quoted {
                 return Err(Finding::new(
                     "message",
                     format!("{}: debug text in `{}`", d.code.id, d.message),
