@@ -887,3 +887,29 @@ fn a_marker_listed_thousands_of_times_in_a_set_gets_ten_errors_and_a_count() {
         last.notes
     );
 }
+
+/// A `///` inside a joint's rule moves above the joint with the other
+/// comments found there, where it reads as a doc line: the tree keeps it
+/// as one, so that `skelc fmt` keeps the tree (a `skel` fuzz finding).
+#[test]
+fn a_doc_comment_inside_a_rule_is_a_doc_line_of_the_joint() {
+    let input = "skeleton s {\n    /// first\n    joint j = avg(LASI, // plain\n    /// second\n    RASI)\n}\n";
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input);
+    let (ast, diagnostics) = skelc::syntax::parse(file, input);
+    assert!(diagnostics.is_empty(), "{:?}", codes(&diagnostics));
+    let Some(skelc::syntax::ast::Item::Skeleton(skeleton)) = ast.items.first() else {
+        panic!("no skeleton in {ast:?}");
+    };
+    let Some(skelc::syntax::ast::Statement::Joint(joint)) = skeleton.body.first() else {
+        panic!("no joint in {skeleton:?}");
+    };
+    assert_eq!(joint.docs, ["first", "second"]);
+    let comments: Vec<&str> = joint.comments.iter().map(|c| c.text.as_str()).collect();
+    assert_eq!(comments, ["// plain"]);
+    let formatted = skelc::format::format_file(&ast);
+    // A map of its own, so that both trees name file 0.
+    let again_file = SourceMap::new().add("formatted.skel", formatted.clone());
+    let (again, _) = skelc::syntax::parse(again_file, &formatted);
+    assert_eq!(again.without_layout(), ast.without_layout(), "{formatted}");
+}

@@ -81,6 +81,25 @@ pub(super) fn split_docs(mut comments: Vec<ast::Comment>) -> (Vec<ast::Comment>,
     (comments, docs)
 }
 
+/// Adds the comments found inside a joint's or skeleton's head (see
+/// [`Parser::comments_within`]) to the ones before it. They move before the
+/// head, right above it, so a `///` among them reads as a doc line there:
+/// it is kept as one now, after the docs already found, so that the
+/// formatted file parses to the same tree.
+pub(super) fn hoist_within(
+    comments: &mut Vec<ast::Comment>,
+    docs: &mut Vec<String>,
+    within: Vec<ast::Comment>,
+) {
+    for comment in within {
+        if is_doc(&comment.text) {
+            docs.push(doc_text(&comment.text, "///"));
+        } else {
+            comments.push(comment);
+        }
+    }
+}
+
 /// Resolves the escapes of a string's inside (the grammar has checked
 /// them); a `\u{...}` that is not a character is reported.
 fn unescape(raw: &str) -> Result<String, String> {

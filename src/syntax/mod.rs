@@ -423,8 +423,9 @@ impl<'t> Parser<'t> {
         head: Pair<'t, Rule>,
         comments: Vec<ast::Comment>,
     ) -> ast::Skeleton {
-        let (mut comments, docs) = lower::split_docs(comments);
-        comments.extend(self.comments_within(offset, &head));
+        let (mut comments, mut docs) = lower::split_docs(comments);
+        let within = self.comments_within(offset, &head);
+        lower::hoist_within(&mut comments, &mut docs, within);
         let head_start = offset + head.as_span().start();
         let mut names = Vec::new();
         let mut open = head_start..head_start;
@@ -642,8 +643,9 @@ impl<'t> Parser<'t> {
         head: Pair<'t, Rule>,
         comments: Vec<ast::Comment>,
     ) -> Option<ast::Joint> {
-        let (mut comments, docs) = lower::split_docs(comments);
-        comments.extend(self.comments_within(offset, &head));
+        let (mut comments, mut docs) = lower::split_docs(comments);
+        let within = self.comments_within(offset, &head);
+        lower::hoist_within(&mut comments, &mut docs, within);
         let head_range = offset + head.as_span().start()..offset + lower::code_end(&head);
         let mut name = None;
         let mut under = None;
