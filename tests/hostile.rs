@@ -913,3 +913,19 @@ fn a_doc_comment_inside_a_rule_is_a_doc_line_of_the_joint() {
     let (again, _) = skelc::syntax::parse(again_file, &formatted);
     assert_eq!(again.without_layout(), ast.without_layout(), "{formatted}");
 }
+
+/// A `//!` inside the first item's head moves to the top of the file,
+/// where it reads as a file doc line: the tree keeps it as one.
+#[test]
+fn a_file_doc_inside_the_first_head_is_a_file_doc_line() {
+    let input = "//! first\nskeleton //! second\n s {\n    joint root = LASI\n}\n";
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input);
+    let (ast, diagnostics) = skelc::syntax::parse(file, input);
+    assert!(diagnostics.is_empty(), "{:?}", codes(&diagnostics));
+    assert_eq!(ast.docs, ["first", "second"]);
+    let formatted = skelc::format::format_file(&ast);
+    let again_file = SourceMap::new().add("formatted.skel", formatted.clone());
+    let (again, _) = skelc::syntax::parse(again_file, &formatted);
+    assert_eq!(again.without_layout(), ast.without_layout(), "{formatted}");
+}

@@ -147,6 +147,28 @@ struct Parser<'t> {
     fast: bool,
 }
 
+/// The `//!` lines that lead the first item's comments: only comments
+/// found inside its head can be there (the leading ones are the file's
+/// docs already), and they move above the head, to the top of the file,
+/// where they read as the file's docs. Kept as such, so that the
+/// formatted file parses to the same tree.
+fn hoisted_file_docs(item: &mut ast::Item, docs: &mut Vec<String>) {
+    let comments = match item {
+        ast::Item::Use(u) => &mut u.comments,
+        ast::Item::MarkerSet(set) => &mut set.comments,
+        ast::Item::Skeleton(skeleton) => &mut skeleton.comments,
+    };
+    let leading = comments
+        .iter()
+        .take_while(|c| !c.trailing && lower::is_file_doc(&c.text))
+        .count();
+    docs.extend(
+        comments
+            .drain(..leading)
+            .map(|c| lower::doc_text(&c.text, "//!")),
+    );
+}
+
 impl<'t> Parser<'t> {
     fn new(file: FileId, text: &'t str, base: usize) -> Parser<'t> {
         Parser {
@@ -295,7 +317,10 @@ impl<'t> Parser<'t> {
             let start = self.pos;
             match self.run(Rule::item_head) {
                 Ok((offset, head)) => {
-                    if let Some(item) = self.item(offset, head, pending) {
+                    if let Some(mut item) = self.item(offset, head, pending) {
+                        if file.items.is_empty() {
+                            hoisted_file_docs(&mut item, &mut file.docs);
+                        }
                         file.items.push(item);
                     }
                 }
