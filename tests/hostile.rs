@@ -893,7 +893,7 @@ fn a_marker_listed_thousands_of_times_in_a_set_gets_ten_errors_and_a_count() {
 /// as one, so that `skelc fmt` keeps the tree (a `skel` fuzz finding).
 #[test]
 fn a_doc_comment_inside_a_rule_is_a_doc_line_of_the_joint() {
-    let input = "skeleton s {\n    /// first\n    joint j = avg(LASI, // plain\n    /// second\n    RASI)\n}\n";
+    let input = "skeleton s {\n    /// first\n    joint j = avg(LASI, // plain\n    /// second\n    RASI) /// third\n    {}\n}\n";
     let mut sources = SourceMap::new();
     let file = sources.add("s.skel", input);
     let (ast, diagnostics) = skelc::syntax::parse(file, input);
@@ -904,7 +904,7 @@ fn a_doc_comment_inside_a_rule_is_a_doc_line_of_the_joint() {
     let Some(skelc::syntax::ast::Statement::Joint(joint)) = skeleton.body.first() else {
         panic!("no joint in {skeleton:?}");
     };
-    assert_eq!(joint.docs, ["first", "second"]);
+    assert_eq!(joint.docs, ["first", "second", "third"]);
     let comments: Vec<&str> = joint.comments.iter().map(|c| c.text.as_str()).collect();
     assert_eq!(comments, ["// plain"]);
     let formatted = skelc::format::format_file(&ast);

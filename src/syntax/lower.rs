@@ -82,8 +82,8 @@ pub(super) fn split_docs(mut comments: Vec<ast::Comment>) -> (Vec<ast::Comment>,
 }
 
 /// Adds the comments found inside a joint's or skeleton's head (see
-/// [`Parser::comments_within`]) to the ones before it. They move before the
-/// head, right above it, so a `///` among them reads as a doc line there:
+/// [`Parser::comments_within`]), or between a joint's rule and its `{`, to
+/// the ones before it. They move before the head, right above it, so a `///` among them reads as a doc line there:
 /// it is kept as one now, after the docs already found, so that the
 /// formatted file parses to the same tree.
 pub(super) fn hoist_within(

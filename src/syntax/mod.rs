@@ -701,7 +701,7 @@ impl<'t> Parser<'t> {
         name: ast::Name,
         under: Option<ast::Name>,
         rule: Option<Result<ast::Expr, ()>>,
-        (mut comments, docs): (Vec<ast::Comment>, Vec<String>),
+        (mut comments, mut docs): (Vec<ast::Comment>, Vec<String>),
     ) -> Option<ast::Joint> {
         let (start, mut end) = (head.start, head.end);
         let mut children = Vec::new();
@@ -714,10 +714,11 @@ impl<'t> Parser<'t> {
             self.pos += 1;
             self.code_end = Some(self.pos);
             // Comments between the rule and `{` move before the joint.
-            comments.extend(between.into_iter().map(|c| ast::Comment {
+            let between = between.into_iter().map(|c| ast::Comment {
                 trailing: false,
                 ..c
-            }));
+            });
+            lower::hoist_within(&mut comments, &mut docs, between.collect());
             has_block = true;
             (children, closing_comments, end) = self.joint_block(&name.text, open);
         } else {
