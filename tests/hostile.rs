@@ -929,3 +929,32 @@ fn a_file_doc_inside_the_first_head_is_a_file_doc_line() {
     let (again, _) = skelc::syntax::parse(again_file, &formatted);
     assert_eq!(again.without_layout(), ast.without_layout(), "{formatted}");
 }
+
+/// Thousands of one syntax mistake on one long line (a `skel` fuzz slow
+/// case: 3,507 `E0103`, each showing a 24 KB line, 2.6 s) get ten errors
+/// and a count.
+#[test]
+fn thousands_of_one_syntax_error_get_ten_errors_and_a_count() {
+    let points: Vec<String> = (0..3000)
+        .map(|i| format!("offset(LASI, y = {i}hroat)"))
+        .collect();
+    let input = format!(
+        "skeleton s {{\n    joint root = avg({})\n}}\n",
+        points.join(", ")
+    );
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input.clone());
+    let (_, diagnostics) = skelc::syntax::parse(file, &input);
+    let units: Vec<&Diagnostic> = diagnostics
+        .iter()
+        .filter(|d| d.code.id == "E0103")
+        .collect();
+    assert_eq!(units.len(), 10, "{:?}", codes(&diagnostics));
+    let last = units.last().expect("ten");
+    assert!(
+        last.notes.iter().any(|n| n
+            == "2990 more `E0103` problems like this one are not shown; only the first 10 are"),
+        "{:?}",
+        last.notes
+    );
+}

@@ -96,6 +96,30 @@ impl Diagnostic {
     }
 }
 
+/// Keeps the first `max` diagnostics of each code and drops the rest,
+/// noting the count on the last one kept. Each diagnostic shows its source
+/// line, so thousands of one mistake on one long line (a mangled file)
+/// would print that line thousands of times; ten show the problem.
+pub fn limit_repeats(diagnostics: &mut Vec<Diagnostic>, max: usize) {
+    let mut seen: std::collections::HashMap<&'static str, usize> = std::collections::HashMap::new();
+    diagnostics.retain(|d| {
+        let count = seen.entry(d.code.id).or_insert(0);
+        *count += 1;
+        *count <= max
+    });
+    for (code, count) in seen {
+        if count <= max {
+            continue;
+        }
+        if let Some(last) = diagnostics.iter_mut().rev().find(|d| d.code.id == code) {
+            last.notes.push(format!(
+                "{} more `{code}` problems like this one are not shown; only the first {max} are",
+                count - max
+            ));
+        }
+    }
+}
+
 /// Which warnings are silenced or promoted, from `allow` in a skeleton and
 /// `--allow NAME` / `--deny warnings` on the command line.
 #[derive(Debug, Clone, Default)]

@@ -106,6 +106,9 @@ pub fn parse_expr(file: FileId, text: &str, offset: usize) -> Result<ast::Expr, 
     }
 }
 
+/// The most diagnostics of one code reported for one file.
+const MAX_REPEATS: usize = 10;
+
 /// Where a skipped, broken piece of text may end.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Level {
@@ -334,6 +337,7 @@ impl<'t> Parser<'t> {
             }
             pending = self.trivia();
         }
+        crate::diagnostics::limit_repeats(&mut self.diagnostics, MAX_REPEATS);
         (file, self.diagnostics)
     }
 
