@@ -496,7 +496,7 @@ fn check_xml(input: &[u8]) -> Result<(), Finding> {
     };
     let text = sources.text(file).to_string();
     let (ast, mut diagnostics) = skelc::xml::parse(file, &text, None);
-    if text.contains("<!DOCTYPE") && !diagnostics.iter().any(|d| d.is_error()) {
+    if declares_doctype(&text) && !diagnostics.iter().any(|d| d.is_error()) {
         return Err(Finding::new(
             "dtd",
             "an XML file with a DOCTYPE was accepted",
@@ -505,6 +505,29 @@ fn check_xml(input: &[u8]) -> Result<(), Finding> {
     let (_, resolved) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
     diagnostics.extend(resolved);
     check_diagnostics(&diagnostics, &sources)
+}
+
+/// Whether `<!DOCTYPE` appears as markup: not inside a comment, a CDATA
+/// section or a processing instruction, where it is only text.
+fn declares_doctype(text: &str) -> bool {
+    let mut rest = text;
+    loop {
+        let Some(at) = rest.find('<') else {
+            return false;
+        };
+        rest = &rest[at..];
+        let skipped = [("<!--", "-->"), ("<![CDATA[", "]]>"), ("<?", "?>")]
+            .iter()
+            .find(|(open, _)| rest.starts_with(open));
+        match skipped {
+            Some((open, close)) => match rest[open.len()..].find(close) {
+                Some(end) => rest = &rest[open.len() + end + close.len()..],
+                None => return false,
+            },
+            None if rest.starts_with("<!DOCTYPE") => return true,
+            None => rest = &rest[1..],
+        }
+    }
 }
 
 const XML_TOKENS: &[&str] = &[
@@ -846,6 +869,18 @@ fn build() {
 #[test]
 fn build_regressions() {
     harness::replay("build", check_build);
+}
+
+/// The DTD property looks at markup only, not at comments that mention one.
+#[test]
+fn a_doctype_in_a_comment_is_not_a_declaration() {
+    assert!(declares_doctype("<!DOCTYPE s []><skeleton/>"));
+    assert!(declares_doctype("<!-- x --><!DOCTYPE s []><skeleton/>"));
+    assert!(!declares_doctype("<skeleton><!--<!DOCTYPE--></skeleton>"));
+    assert!(!declares_doctype(
+        "<skeleton><![CDATA[<!DOCTYPE]]></skeleton>"
+    ));
+    assert!(!declares_doctype("<?pi <!DOCTYPE ?><skeleton/>"));
 }
 
 /// The MEL checker itself finds a breakout, a NaN and an open string.

@@ -1,0 +1,1 @@
+<skeleton name="s"><!--<!DOCTYPE--><joint name="s" avg=""><joint name="e" rule="t()"><joint name="l" marker="K"/></joint><joint name="e" rule="t()"><joint name="e" marker="R"/></joint><joint name="p" collinear="" at="m"/></joint></skeleton>
