@@ -958,3 +958,37 @@ fn thousands_of_one_syntax_error_get_ten_errors_and_a_count() {
         last.notes
     );
 }
+
+/// A rule using one absent marker 1,550 times (a `build` fuzz slow case:
+/// one `E0401` with a label per use, 3 s to render) labels ten uses and
+/// counts the rest.
+#[test]
+fn an_absent_marker_used_thousands_of_times_labels_ten_uses() {
+    let input = format!(
+        "skeleton s {{\n    joint root = avg(LASI, {})\n}}\n",
+        vec!["E"; 1550].join(", ")
+    );
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input.clone());
+    let (ast, _) = skelc::syntax::parse(file, &input);
+    let (program, _) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
+    let capture = trc_rows(&["LASI"], &["1\t0.0\t1\t2\t3"]);
+    let (reader, _) = TrcReader::open("cap.trc", &capture[..], &mut sources)
+        .unwrap_or_else(|d| panic!("{:?}", codes(&d)));
+    let skeleton = program.skeletons.first().expect("a skeleton");
+    let found = skelc::eval::check_capture(skeleton, reader.header());
+    let [absent] = &found[..] else {
+        panic!("{:?}", codes(&found));
+    };
+    assert_eq!(absent.code.id, "E0401");
+    // Ten uses and the capture's marker row.
+    assert_eq!(absent.labels.len(), 11);
+    assert!(
+        absent
+            .notes
+            .iter()
+            .any(|n| n == "`E` is used 1540 more times; only the first 10 uses are shown"),
+        "{:?}",
+        absent.notes
+    );
+}

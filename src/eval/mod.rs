@@ -192,19 +192,32 @@ impl<'a> Needed<'a> {
     }
 }
 
+/// The most uses of an absent marker labelled in its `E0401`: the
+/// renderer's cost grows with the labels on a line, and a rule using one
+/// marker thousands of times would take seconds to show.
+const MAX_USES_LABELLED: usize = 10;
+
 /// The checks that need only the capture's header: every marker the
 /// skeleton needs (outside an `else` alternative that covers it) is in the
 /// capture. Used by `skelc build` and `skelc check --trc`.
 pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
     let needed = Needed::new(skeleton, header);
     let rules = needed.compile(skeleton, header.units);
-    // One diagnostic per absent marker, labelled at every use.
+    // One diagnostic per absent marker, labelled at its first uses.
     let mut absent: Vec<(String, Vec<Span>)> = Vec::new();
+    let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for rule in &rules {
         for MissingUse { name, span, .. } in rules::absent_markers(rule) {
-            match absent.iter_mut().find(|(n, _)| *n == name) {
-                Some((_, spans)) => spans.push(span),
-                None => absent.push((name, vec![span])),
+            match index.get(&name) {
+                Some(&i) => {
+                    if let Some((_, spans)) = absent.get_mut(i) {
+                        spans.push(span);
+                    }
+                }
+                None => {
+                    index.insert(name.clone(), absent.len());
+                    absent.push((name, vec![span]));
+                }
             }
         }
     }
@@ -218,12 +231,18 @@ pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnos
                     header.file_name
                 ),
             );
-            for (i, span) in spans.iter().enumerate() {
+            for (i, span) in spans.iter().take(MAX_USES_LABELLED).enumerate() {
                 d = if i == 0 {
                     d.with_primary(*span, "not a marker of the capture")
                 } else {
                     d.with_secondary(*span, "also used here")
                 };
+            }
+            if spans.len() > MAX_USES_LABELLED {
+                d = d.with_note(format!(
+                    "`{name}` is used {} more times; only the first {MAX_USES_LABELLED} uses are shown",
+                    spans.len() - MAX_USES_LABELLED
+                ));
             }
             d = d
                 .with_secondary(header.marker_row_span, "the capture's markers")
