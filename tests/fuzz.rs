@@ -57,7 +57,13 @@ fn check_diagnostics(diagnostics: &[Diagnostic], sources: &SourceMap) -> Result<
             }
         }
         for debug in ["Some(", "None", "Err(", "Ok(", "\\n", "Rule::"] {
-            if d.message.contains(debug) {
+            // A message may quote the input, and the input may hold anything.
+            let quoted = (0..sources.len()).any(|i| {
+                sources
+                    .text(skelc::source::FileId(i as u32))
+                    .contains(debug)
+            });
+            if d.message.contains(debug) && !quoted {
                 return Err(Finding::new(
                     "message",
                     format!("{}: debug text in `{}`", d.code.id, d.message),
@@ -263,7 +269,8 @@ fn trc_regressions() {
 // ---- skel ------------------------------------------------------------------------
 
 /// The `.skel` parser and checker: no panic, every label inside its file,
-/// on every file the resolver loaded too.
+/// on every file the resolver loaded too; and for a file without syntax
+/// errors, the formatter's two properties.
 fn check_skel(input: &[u8]) -> Result<(), Finding> {
     let mut sources = SourceMap::new();
     let file = match skelc::cli::inputs::add_text("fuzz.skel".into(), input.to_vec(), &mut sources)
@@ -273,9 +280,38 @@ fn check_skel(input: &[u8]) -> Result<(), Finding> {
     };
     let text = sources.text(file).to_string();
     let (ast, mut diagnostics) = skelc::syntax::parse(file, &text);
+    if diagnostics.is_empty() {
+        check_format(&ast)?;
+    }
     let (_, resolved) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
     diagnostics.extend(resolved);
     check_diagnostics(&diagnostics, &sources)
+}
+
+/// `skelc fmt` on a file that parsed cleanly: the formatted text parses
+/// without errors to the same tree (layout aside), and formatting it again
+/// changes nothing.
+fn check_format(ast: &skelc::syntax::ast::File) -> Result<(), Finding> {
+    let once = skelc::format::format_file(ast);
+    let mut sources = SourceMap::new();
+    let id = sources.add("formatted.skel", once.clone());
+    let (again, errors) = skelc::syntax::parse(id, &once);
+    if let Some(error) = errors.first() {
+        return Err(Finding::new(
+            "fmt",
+            format!(
+                "the formatted file does not parse: {}: {}",
+                error.code.id, error.message
+            ),
+        ));
+    }
+    if again.without_layout() != ast.without_layout() {
+        return Err(Finding::new("fmt", "formatting changed the tree"));
+    }
+    if skelc::format::format_file(&again) != once {
+        return Err(Finding::new("fmt", "formatting is not idempotent"));
+    }
+    Ok(())
 }
 
 const SKEL_TOKENS: &[&str] = &[
@@ -460,7 +496,7 @@ fn check_xml(input: &[u8]) -> Result<(), Finding> {
     };
     let text = sources.text(file).to_string();
     let (ast, mut diagnostics) = skelc::xml::parse(file, &text, None);
-    if text.contains("<!DOCTYPE") && !diagnostics.iter().any(|d| d.is_error()) {
+    if declares_doctype(&text) && !diagnostics.iter().any(|d| d.is_error()) {
         return Err(Finding::new(
             "dtd",
             "an XML file with a DOCTYPE was accepted",
@@ -469,6 +505,29 @@ fn check_xml(input: &[u8]) -> Result<(), Finding> {
     let (_, resolved) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
     diagnostics.extend(resolved);
     check_diagnostics(&diagnostics, &sources)
+}
+
+/// Whether `<!DOCTYPE` appears as markup: not inside a comment, a CDATA
+/// section or a processing instruction, where it is only text.
+fn declares_doctype(text: &str) -> bool {
+    let mut rest = text;
+    loop {
+        let Some(at) = rest.find('<') else {
+            return false;
+        };
+        rest = &rest[at..];
+        let skipped = [("<!--", "-->"), ("<![CDATA[", "]]>"), ("<?", "?>")]
+            .iter()
+            .find(|(open, _)| rest.starts_with(open));
+        match skipped {
+            Some((open, close)) => match rest[open.len()..].find(close) {
+                Some(end) => rest = &rest[open.len() + end + close.len()..],
+                None => return false,
+            },
+            None if rest.starts_with("<!DOCTYPE") => return true,
+            None => rest = &rest[1..],
+        }
+    }
 }
 
 const XML_TOKENS: &[&str] = &[
@@ -812,6 +871,18 @@ fn build_regressions() {
     harness::replay("build", check_build);
 }
 
+/// The DTD property looks at markup only, not at comments that mention one.
+#[test]
+fn a_doctype_in_a_comment_is_not_a_declaration() {
+    assert!(declares_doctype("<!DOCTYPE s []><skeleton/>"));
+    assert!(declares_doctype("<!-- x --><!DOCTYPE s []><skeleton/>"));
+    assert!(!declares_doctype("<skeleton><!--<!DOCTYPE--></skeleton>"));
+    assert!(!declares_doctype(
+        "<skeleton><![CDATA[<!DOCTYPE]]></skeleton>"
+    ));
+    assert!(!declares_doctype("<?pi <!DOCTYPE ?><skeleton/>"));
+}
+
 /// The MEL checker itself finds a breakout, a NaN and an open string.
 #[test]
 fn the_mel_check_finds_breakouts_and_non_finite_numbers() {
@@ -846,4 +917,21 @@ fn generated_build_inputs_reach_the_mel() {
         })
         .count();
     assert!(reached > 0, "no generated input reached the MEL");
+}
+
+/// The skel generator makes files without syntax errors often enough that
+/// the formatter's properties are checked on them, not only on the seeds.
+#[test]
+fn generated_skel_inputs_reach_the_formatter() {
+    let mut rng = Rng::new(1);
+    let clean = (0..64)
+        .filter(|_| {
+            let input = generate_skel(&mut rng);
+            let text = String::from_utf8_lossy(&input).into_owned();
+            let mut sources = SourceMap::new();
+            let id = sources.add("fuzz.skel", text.clone());
+            skelc::syntax::parse(id, &text).1.is_empty()
+        })
+        .count();
+    assert!(clean > 0, "no generated skeleton parsed cleanly");
 }

@@ -819,3 +819,176 @@ fn a_marker_named_thousands_of_times_gets_ten_errors_and_a_count() {
         last.notes
     );
 }
+
+/// Lines 2-5 ending in CR only are one line split by stray CRs; each CR
+/// used to be an unknown key of its own, a warning showing the whole line
+/// each time (1,029 warnings, 1.7 s). A CR is now a blank between keys.
+#[test]
+fn a_header_with_cr_only_line_ends_gets_no_warning_per_cr() {
+    let input = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fuzz/regressions/trc/header-lines-ending-in-cr-only.trc"
+    ))
+    .expect("the regression input");
+    let (diagnostics, _) = read_trc(&input[..]);
+    assert!(
+        !diagnostics.iter().any(|d| d.code.id == "W0302"),
+        "{:?}",
+        codes(&diagnostics)
+    );
+}
+
+#[test]
+fn thousands_of_unknown_header_keys_get_ten_warnings_and_a_count() {
+    let keys: String = (0..3000).map(|i| format!("\tK{i}")).collect();
+    let input = String::from_utf8(trc_rows(&["LASI"], &["1\t0.0\t1\t2\t3"]))
+        .unwrap_or_default()
+        .replacen("OrigNumFrames\n", &format!("OrigNumFrames{keys}\n"), 1);
+    let (diagnostics, _) = read_trc(input.as_bytes());
+    let unknown: Vec<&Diagnostic> = diagnostics
+        .iter()
+        .filter(|d| d.message.contains("unknown key"))
+        .collect();
+    assert_eq!(unknown.len(), 10, "{:?}", codes(&diagnostics));
+    let last = unknown.last().expect("ten");
+    assert!(
+        last.notes
+            .iter()
+            .any(|n| n == "2990 more unknown keys; only the first 10 are shown"),
+        "{:?}",
+        last.notes
+    );
+}
+
+/// A marker set naming one marker over a thousand times (a `skel` fuzz
+/// slow case) used to give one E0226 per repeat: now ten and a count.
+#[test]
+fn a_marker_listed_thousands_of_times_in_a_set_gets_ten_errors_and_a_count() {
+    let input = format!(
+        "markerset p {{\n    LASI {}\n}}\n",
+        vec!["SCLAV"; 3001].join(" ")
+    );
+    let mut sources = SourceMap::new();
+    let file = sources.add("p.skel", input.clone());
+    let (ast, mut diagnostics) = skelc::syntax::parse(file, &input);
+    let (_, resolved) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
+    diagnostics.extend(resolved);
+    let duplicates: Vec<&Diagnostic> = diagnostics
+        .iter()
+        .filter(|d| d.code.id == "E0226")
+        .collect();
+    assert_eq!(duplicates.len(), 10, "{:?}", codes(&diagnostics));
+    let last = duplicates.last().expect("ten");
+    assert!(
+        last.notes
+            .iter()
+            .any(|n| n == "2990 more markers are listed twice in `p`; only the first 10 are shown"),
+        "{:?}",
+        last.notes
+    );
+}
+
+/// A `///` inside a joint's rule moves above the joint with the other
+/// comments found there, where it reads as a doc line: the tree keeps it
+/// as one, so that `skelc fmt` keeps the tree (a `skel` fuzz finding).
+#[test]
+fn a_doc_comment_inside_a_rule_is_a_doc_line_of_the_joint() {
+    let input = "skeleton s {\n    /// first\n    joint j = avg(LASI, // plain\n    /// second\n    RASI) /// third\n    {}\n}\n";
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input);
+    let (ast, diagnostics) = skelc::syntax::parse(file, input);
+    assert!(diagnostics.is_empty(), "{:?}", codes(&diagnostics));
+    let Some(skelc::syntax::ast::Item::Skeleton(skeleton)) = ast.items.first() else {
+        panic!("no skeleton in {ast:?}");
+    };
+    let Some(skelc::syntax::ast::Statement::Joint(joint)) = skeleton.body.first() else {
+        panic!("no joint in {skeleton:?}");
+    };
+    assert_eq!(joint.docs, ["first", "second", "third"]);
+    let comments: Vec<&str> = joint.comments.iter().map(|c| c.text.as_str()).collect();
+    assert_eq!(comments, ["// plain"]);
+    let formatted = skelc::format::format_file(&ast);
+    // A map of its own, so that both trees name file 0.
+    let again_file = SourceMap::new().add("formatted.skel", formatted.clone());
+    let (again, _) = skelc::syntax::parse(again_file, &formatted);
+    assert_eq!(again.without_layout(), ast.without_layout(), "{formatted}");
+}
+
+/// A `//!` inside the first item's head moves to the top of the file,
+/// where it reads as a file doc line: the tree keeps it as one.
+#[test]
+fn a_file_doc_inside_the_first_head_is_a_file_doc_line() {
+    let input = "//! first\nskeleton //! second\n s {\n    joint root = LASI\n}\n";
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input);
+    let (ast, diagnostics) = skelc::syntax::parse(file, input);
+    assert!(diagnostics.is_empty(), "{:?}", codes(&diagnostics));
+    assert_eq!(ast.docs, ["first", "second"]);
+    let formatted = skelc::format::format_file(&ast);
+    let again_file = SourceMap::new().add("formatted.skel", formatted.clone());
+    let (again, _) = skelc::syntax::parse(again_file, &formatted);
+    assert_eq!(again.without_layout(), ast.without_layout(), "{formatted}");
+}
+
+/// Thousands of one syntax mistake on one long line (a `skel` fuzz slow
+/// case: 3,507 `E0103`, each showing a 24 KB line, 2.6 s) get ten errors
+/// and a count.
+#[test]
+fn thousands_of_one_syntax_error_get_ten_errors_and_a_count() {
+    let points: Vec<String> = (0..3000)
+        .map(|i| format!("offset(LASI, y = {i}hroat)"))
+        .collect();
+    let input = format!(
+        "skeleton s {{\n    joint root = avg({})\n}}\n",
+        points.join(", ")
+    );
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input.clone());
+    let (_, diagnostics) = skelc::syntax::parse(file, &input);
+    let units: Vec<&Diagnostic> = diagnostics
+        .iter()
+        .filter(|d| d.code.id == "E0103")
+        .collect();
+    assert_eq!(units.len(), 10, "{:?}", codes(&diagnostics));
+    let last = units.last().expect("ten");
+    assert!(
+        last.notes.iter().any(|n| n
+            == "2990 more `E0103` problems like this one are not shown; only the first 10 are"),
+        "{:?}",
+        last.notes
+    );
+}
+
+/// A rule using one absent marker 1,550 times (a `build` fuzz slow case:
+/// one `E0401` with a label per use, 3 s to render) labels ten uses and
+/// counts the rest.
+#[test]
+fn an_absent_marker_used_thousands_of_times_labels_ten_uses() {
+    let input = format!(
+        "skeleton s {{\n    joint root = avg(LASI, {})\n}}\n",
+        vec!["E"; 1550].join(", ")
+    );
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input.clone());
+    let (ast, _) = skelc::syntax::parse(file, &input);
+    let (program, _) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
+    let capture = trc_rows(&["LASI"], &["1\t0.0\t1\t2\t3"]);
+    let (reader, _) = TrcReader::open("cap.trc", &capture[..], &mut sources)
+        .unwrap_or_else(|d| panic!("{:?}", codes(&d)));
+    let skeleton = program.skeletons.first().expect("a skeleton");
+    let found = skelc::eval::check_capture(skeleton, reader.header());
+    let [absent] = &found[..] else {
+        panic!("{:?}", codes(&found));
+    };
+    assert_eq!(absent.code.id, "E0401");
+    // Ten uses and the capture's marker row.
+    assert_eq!(absent.labels.len(), 11);
+    assert!(
+        absent
+            .notes
+            .iter()
+            .any(|n| n == "`E` is used 1540 more times; only the first 10 uses are shown"),
+        "{:?}",
+        absent.notes
+    );
+}

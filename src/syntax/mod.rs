@@ -106,6 +106,9 @@ pub fn parse_expr(file: FileId, text: &str, offset: usize) -> Result<ast::Expr, 
     }
 }
 
+/// The most diagnostics of one code reported for one file.
+const MAX_REPEATS: usize = 10;
+
 /// Where a skipped, broken piece of text may end.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Level {
@@ -145,6 +148,28 @@ struct Parser<'t> {
     /// Whether plain joint heads are read by [`fast`] before the grammar
     /// runs (off only in the tests that compare the two paths).
     fast: bool,
+}
+
+/// The `//!` lines that lead the first item's comments: only comments
+/// found inside its head can be there (the leading ones are the file's
+/// docs already), and they move above the head, to the top of the file,
+/// where they read as the file's docs. Kept as such, so that the
+/// formatted file parses to the same tree.
+fn hoisted_file_docs(item: &mut ast::Item, docs: &mut Vec<String>) {
+    let comments = match item {
+        ast::Item::Use(u) => &mut u.comments,
+        ast::Item::MarkerSet(set) => &mut set.comments,
+        ast::Item::Skeleton(skeleton) => &mut skeleton.comments,
+    };
+    let leading = comments
+        .iter()
+        .take_while(|c| !c.trailing && lower::is_file_doc(&c.text))
+        .count();
+    docs.extend(
+        comments
+            .drain(..leading)
+            .map(|c| lower::doc_text(&c.text, "//!")),
+    );
 }
 
 impl<'t> Parser<'t> {
@@ -295,7 +320,10 @@ impl<'t> Parser<'t> {
             let start = self.pos;
             match self.run(Rule::item_head) {
                 Ok((offset, head)) => {
-                    if let Some(item) = self.item(offset, head, pending) {
+                    if let Some(mut item) = self.item(offset, head, pending) {
+                        if file.items.is_empty() {
+                            hoisted_file_docs(&mut item, &mut file.docs);
+                        }
                         file.items.push(item);
                     }
                 }
@@ -309,6 +337,7 @@ impl<'t> Parser<'t> {
             }
             pending = self.trivia();
         }
+        crate::diagnostics::limit_repeats(&mut self.diagnostics, MAX_REPEATS);
         (file, self.diagnostics)
     }
 
@@ -423,8 +452,9 @@ impl<'t> Parser<'t> {
         head: Pair<'t, Rule>,
         comments: Vec<ast::Comment>,
     ) -> ast::Skeleton {
-        let (mut comments, docs) = lower::split_docs(comments);
-        comments.extend(self.comments_within(offset, &head));
+        let (mut comments, mut docs) = lower::split_docs(comments);
+        let within = self.comments_within(offset, &head);
+        lower::hoist_within(&mut comments, &mut docs, within);
         let head_start = offset + head.as_span().start();
         let mut names = Vec::new();
         let mut open = head_start..head_start;
@@ -642,8 +672,9 @@ impl<'t> Parser<'t> {
         head: Pair<'t, Rule>,
         comments: Vec<ast::Comment>,
     ) -> Option<ast::Joint> {
-        let (mut comments, docs) = lower::split_docs(comments);
-        comments.extend(self.comments_within(offset, &head));
+        let (mut comments, mut docs) = lower::split_docs(comments);
+        let within = self.comments_within(offset, &head);
+        lower::hoist_within(&mut comments, &mut docs, within);
         let head_range = offset + head.as_span().start()..offset + lower::code_end(&head);
         let mut name = None;
         let mut under = None;
@@ -674,7 +705,7 @@ impl<'t> Parser<'t> {
         name: ast::Name,
         under: Option<ast::Name>,
         rule: Option<Result<ast::Expr, ()>>,
-        (mut comments, docs): (Vec<ast::Comment>, Vec<String>),
+        (mut comments, mut docs): (Vec<ast::Comment>, Vec<String>),
     ) -> Option<ast::Joint> {
         let (start, mut end) = (head.start, head.end);
         let mut children = Vec::new();
@@ -687,10 +718,11 @@ impl<'t> Parser<'t> {
             self.pos += 1;
             self.code_end = Some(self.pos);
             // Comments between the rule and `{` move before the joint.
-            comments.extend(between.into_iter().map(|c| ast::Comment {
+            let between = between.into_iter().map(|c| ast::Comment {
                 trailing: false,
                 ..c
-            }));
+            });
+            lower::hoist_within(&mut comments, &mut docs, between.collect());
             has_block = true;
             (children, closing_comments, end) = self.joint_block(&name.text, open);
         } else {
