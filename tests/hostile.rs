@@ -992,3 +992,20 @@ fn an_absent_marker_used_thousands_of_times_labels_ten_uses() {
         absent.notes
     );
 }
+
+/// A call giving one named argument thousands of times (a `build` fuzz
+/// slow case: 2,751 `E0212`, each showing a 22 KB line, 2.2 s) gets one
+/// `E0212` for that name.
+#[test]
+fn an_argument_given_thousands_of_times_gets_one_error() {
+    let input = format!(
+        "skeleton s {{\n    joint root = offset(LASI, {})\n}}\n",
+        vec!["y = 1mm"; 3000].join(", ")
+    );
+    let mut sources = SourceMap::new();
+    let file = sources.add("s.skel", input.clone());
+    let (ast, _) = skelc::syntax::parse(file, &input);
+    let (_, found) = skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
+    let repeats = found.iter().filter(|d| d.code.id == "E0212").count();
+    assert_eq!(repeats, 1, "{:?}", codes(&found));
+}

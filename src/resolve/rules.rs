@@ -542,6 +542,9 @@ impl<'n, 'd> Checker<'n, 'd> {
         let mut positional = Vec::new();
         let mut named: Vec<Option<&'e ast::Expr>> = vec![None; allowed.len()];
         let mut first_span: Vec<Option<Span>> = vec![None; allowed.len()];
+        // One E0212 per argument name and call: a name given thousands of
+        // times would otherwise show the call's line thousands of times.
+        let mut repeated = vec![false; allowed.len()];
         for arg in args {
             let Some(name) = &arg.name else {
                 positional.push(&arg.value);
@@ -568,6 +571,12 @@ impl<'n, 'd> Checker<'n, 'd> {
                 continue;
             };
             if let Some(first) = first_span.get(slot).copied().flatten() {
+                if repeated.get(slot).copied().unwrap_or(true) {
+                    continue;
+                }
+                if let Some(r) = repeated.get_mut(slot) {
+                    *r = true;
+                }
                 self.errors.push(
                     Diagnostic::new(
                         &codes::DUPLICATE_ARGUMENT,
