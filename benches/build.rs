@@ -16,7 +16,7 @@ use std::io::BufReader;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{best_of_3, generate, FRAMES, MARKERS};
+use common::{best_of_3, FRAMES, MARKERS};
 use skelc::capture::{Frame, TrcReader};
 use skelc::eval::{self, MayaUp, Options, PoseChoice};
 use skelc::resolve::ir::{Height, Joint, JointId, Length, Point, Skeleton};
@@ -183,16 +183,7 @@ fn main() {
             return;
         }
     }
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
-    let big = dir.join(format!("trc_bench_{FRAMES}x{MARKERS}.trc"));
-    let small = dir.join(format!("trc_bench_{}x{MARKERS}.trc", FRAMES / 10));
-    generate(&big, FRAMES).expect("generate the bench capture");
-    generate(&small, FRAMES / 10).expect("generate the short bench capture");
-    let megabytes = std::fs::metadata(&big).expect("bench file").len() as f64 / 1e6;
-    println!(
-        "capture: {} ({megabytes:.1} MB, {FRAMES} frames x {MARKERS} markers)",
-        big.display()
-    );
+    let (big, small, _) = common::prepare_captures();
 
     // Warm the page cache.
     read_only(&big);

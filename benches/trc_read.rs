@@ -18,13 +18,13 @@
 
 use std::fs::File;
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
 mod common;
 
-use common::{best_of_3, generate, FRAMES, MARKERS};
+use common::{best_of_3, FRAMES};
 use skelc::capture::{Frame, TrcReader};
 use skelc::source::SourceMap;
 
@@ -139,16 +139,7 @@ fn pandas_seconds(path: &Path) -> Option<f64> {
 }
 
 fn main() {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
-    let big = dir.join(format!("trc_bench_{FRAMES}x{MARKERS}.trc"));
-    let small = dir.join(format!("trc_bench_{}x{MARKERS}.trc", FRAMES / 10));
-    generate(&big, FRAMES).expect("generate the bench capture");
-    generate(&small, FRAMES / 10).expect("generate the short bench capture");
-    let megabytes = std::fs::metadata(&big).expect("bench file").len() as f64 / 1e6;
-    println!(
-        "capture: {} ({megabytes:.1} MB, {FRAMES} frames x {MARKERS} markers)",
-        big.display()
-    );
+    let (big, small, megabytes) = common::prepare_captures();
 
     // Warm the page cache so every contender reads from memory.
     read_minimal(&big, parse_fast);

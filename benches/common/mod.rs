@@ -77,3 +77,20 @@ pub fn best_of_3(mut run: impl FnMut() -> f64) -> f64 {
     std::hint::black_box(check);
     best
 }
+
+/// Generates (once) the full bench capture and one a tenth as long in the
+/// target's temporary folder, prints what the full one is, and returns
+/// both paths (full, short) and the full one's size in MB.
+pub fn prepare_captures() -> (std::path::PathBuf, std::path::PathBuf, f64) {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let big = dir.join(format!("trc_bench_{FRAMES}x{MARKERS}.trc"));
+    let small = dir.join(format!("trc_bench_{}x{MARKERS}.trc", FRAMES / 10));
+    generate(&big, FRAMES).expect("generate the bench capture");
+    generate(&small, FRAMES / 10).expect("generate the short bench capture");
+    let megabytes = std::fs::metadata(&big).expect("bench file").len() as f64 / 1e6;
+    println!(
+        "capture: {} ({megabytes:.1} MB, {FRAMES} frames x {MARKERS} markers)",
+        big.display()
+    );
+    (big, small, megabytes)
+}
