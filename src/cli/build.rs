@@ -136,12 +136,18 @@ fn choose_skeleton<'p>(
             .iter()
             .find(|s| s.name == name)
             .ok_or_else(|| {
+                let close = crate::resolve::suggest::suggest(
+                    name,
+                    program.skeletons.iter().map(|s| s.name.as_str()),
+                );
+                let help = crate::resolve::suggest::did_you_mean(&close)
+                    .unwrap_or_else(|| "pass one of those names to `--skeleton`".to_string());
                 Diagnostic::new(
                     &codes::SKELETON_CHOICE,
                     format!("there is no skeleton `{name}` in `{file}`"),
                 )
                 .with_note(listed)
-                .with_help("pass one of those names to `--skeleton`")
+                .with_help(help)
             }),
         None => match program.skeletons.as_slice() {
             [only] => Ok(only),

@@ -269,7 +269,11 @@ registry! {
         "`marker`, `avg`, `collinear` and `rule` each give the joint its whole rule, so a joint takes only one of them. skelc uses the first and reports the others.\n\nExample:\n\n    <throat marker=\"CLAV\" avg=\"LSHO RSHO\"/>\n\nFix: keep one; for a fallback write `rule=\"avg(LSHO, RSHO) else CLAV\"`.";
     INVALID_XML_ATTRIBUTE_VALUE = "E0508" "invalid_xml_attribute_value" error,
         "an XML attribute value is not valid",
-        "A name attribute (`name`, `marker`, `markerset`) must not be empty, and `up` takes `x`, `y` or `z`.\n\nExample:\n\n    <skeleton name=\"human\" up=\"vertical\">\n\nFix: write a valid value, e.g. `up=\"y\"`.";
+        "A name attribute (`name`, `marker`, `markerset`) must not be empty, `up` takes `x`, `y` or `z`, and the names of `avg` and `collinear` are separated by spaces (`avg=\"C7 CLAV\"`), not commas.\n\nExample:\n\n    <skeleton name=\"human\" up=\"vertical\">\n\nFix: write a valid value, e.g. `up=\"y\"`.";
+
+    RULE_TABLE_MISMATCH = "E0509" "rule_table_mismatch" error,
+        "no element of a Form A file is a joint of the rule table",
+        "In Form A every element is a joint, and an element without a rule attribute takes the rule of the same-named joint of the rule table (`--rules FILE.skel[:SKELETON]`; by default the paper's `human` skeleton of `std/human`). When not one element names a joint of the table, the file was written for another table: skelc reports that once instead of one E0504 per element.\n\nExample: `skelc check lab.xml` on a file whose elements are `<pelvis>`, `<femur_l>`, ... without `--rules`.\n\nFix: pass the `.skel` file whose skeleton has these joint names (`--rules lab_rules.skel:lab`), or give the elements rule attributes.";
 
     // ---- E06xx: output ------------------------------------------------------
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,

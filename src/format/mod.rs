@@ -265,6 +265,9 @@ pub fn expr(expr: &ast::Expr) -> String {
         ast::ExprKind::Else { first, fallback } => {
             format!("{} else {}", self::expr(first), self::expr(fallback))
         }
+        // Never printed: a file with syntax errors is not formatted. Kept
+        // total with a comment that says what stood there.
+        ast::ExprKind::Error { .. } => "/* a rule with syntax errors */".to_string(),
     }
 }
 

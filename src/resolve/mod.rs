@@ -124,7 +124,11 @@ pub fn resolve(
                     }
                 }
                 Some(base) => {
-                    diagnostics.push(unknown_base(base, &scope));
+                    // A base missing because a `use` failed is that
+                    // failure's follow-up (E0201 is the report).
+                    if !scope.import_failed {
+                        diagnostics.push(unknown_base(base, &scope));
+                    }
                     let lint = in_root.contains(&(ast_skeleton as *const _));
                     skeleton::resolve(ast_skeleton, None, &scope, lint, &mut diagnostics)
                 }

@@ -77,6 +77,9 @@ pub struct Checker<'n, 'd> {
     suggestion_budget: usize,
     /// The joints the rule being checked uses.
     refs: Vec<(usize, Span)>,
+    /// The joint whose rule is being checked: never suggested inside its
+    /// own rule (the fix would be a rule cycle).
+    own: String,
 }
 
 impl<'n, 'd> Checker<'n, 'd> {
@@ -92,13 +95,15 @@ impl<'n, 'd> Checker<'n, 'd> {
             markers_used: Default::default(),
             suggestion_budget: 200,
             refs: Vec::new(),
+            own: String::new(),
         }
     }
 
     /// Checks one joint's rule; returns the rule (None when it has
     /// errors) and the joints it uses, each with the span of the use.
-    pub fn rule(&mut self, rule: &ast::Expr) -> (Option<Point>, Vec<(usize, Span)>) {
+    pub fn rule(&mut self, own: &str, rule: &ast::Expr) -> (Option<Point>, Vec<(usize, Span)>) {
         self.refs.clear();
+        own.clone_into(&mut self.own);
         let point = self.point(rule, 0);
         (point, std::mem::take(&mut self.refs))
     }
@@ -169,6 +174,21 @@ impl<'n, 'd> Checker<'n, 'd> {
             ExprKind::Call { function, args } => self
                 .call(expr.span, function, args, depth)
                 .map(Value::Point),
+            ExprKind::Error { names } => {
+                // Reported by the parser; nothing more is said about it.
+                // The markers it mentions count as used.
+                for name in names {
+                    let text = name.text.as_str();
+                    let marker = match self.names.set {
+                        Some(set) => set.markers.contains_key(text),
+                        None => !self.names.joints.contains_key(text),
+                    };
+                    if marker {
+                        self.markers_used.insert(name.text.clone());
+                    }
+                }
+                None
+            }
         }
     }
 
@@ -269,7 +289,8 @@ impl<'n, 'd> Checker<'n, 'd> {
             return Vec::new();
         }
         self.suggestion_budget -= 1;
-        let joints = self.names.joints.keys().copied();
+        let own = self.own.as_str();
+        let joints = self.names.joints.keys().copied().filter(|j| *j != own);
         let markers = self
             .names
             .set
@@ -292,11 +313,31 @@ impl<'n, 'd> Checker<'n, 'd> {
         )
         .with_primary(expr.span, format!("this is {}", found.with_article()));
         let help = match (&expr.kind, found) {
+            // A fraction with a unit: without it, the number must still be
+            // a fraction, or the fix would only trade this error for the
+            // `lerp_fraction` warning.
+            (ExprKind::Length { text, value, .. }, Type::Length) if expected == "a Number" => {
+                Some(if (0.0..=1.0).contains(value) {
+                    format!("a fraction has no unit: `{text}`")
+                } else {
+                    "the third argument of `lerp` is a fraction of the way from the first point to the second (0 is the first, 1 the second, `0.5` halfway), not a distance; to move a point by a distance, use `offset(P, y = ...)`".to_string()
+                })
+            }
+            // `collinear`'s height given as a bare number: a rigger who
+            // writes `at = 0.5` most likely means halfway (which is
+            // `lerp`), or a height in metres; a larger number is most
+            // likely millimetres.
+            (ExprKind::Number { text, value }, Type::Number) if expected == "a Point or a Length" => {
+                Some(if (0.0..=1.0).contains(value) {
+                    format!("`at` is a height, not a fraction: write a length such as `{text}m`; for the point {text} of the way from the first point to the second, write `lerp(A, B, {text})`")
+                } else if value.abs() < 3.0 {
+                    format!("add a unit: `{text}m`")
+                } else {
+                    format!("add a unit: `{text}mm`")
+                })
+            }
             (ExprKind::Number { text, .. }, Type::Number) if expected.contains("Length") => {
                 Some(format!("add a unit: `{text}mm`"))
-            }
-            (ExprKind::Length { text, .. }, Type::Length) if expected == "a Number" => {
-                Some(format!("a fraction has no unit: `{text}`"))
             }
             (_, Type::Length) if expected == "a Point" => Some(
                 "a Length is one coordinate; build a point with `point(x = ..., y = ..., z = ...)` or move one with `offset(...)`".to_string(),

@@ -15,6 +15,10 @@ pub struct Scope<'a> {
     pub skeletons: HashMap<&'a str, &'a ast::Skeleton>,
     pub set_names: Vec<&'a str>,
     pub skeleton_names: Vec<&'a str>,
+    /// Whether a `use` of these files could not be loaded (E0201): a
+    /// name missing from the scope may be defined there, so it is not
+    /// reported again.
+    pub import_failed: bool,
 }
 
 impl<'a> Scope<'a> {
@@ -26,6 +30,9 @@ impl<'a> Scope<'a> {
             skeletons: HashMap::new(),
             set_names: Vec::new(),
             skeleton_names: Vec::new(),
+            import_failed: diagnostics
+                .iter()
+                .any(|d| d.code.id == codes::UNRESOLVED_IMPORT.id),
         };
         for file in files {
             for item in &file.items {

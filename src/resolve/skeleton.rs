@@ -84,6 +84,9 @@ pub fn resolve<'a>(
     let mut warnings: Vec<Diagnostic> = Vec::new();
     let name = skeleton.name.text.as_str();
     let extends = skeleton.extends.is_some();
+    // Set when a name the skeleton needs is missing because a `use`
+    // failed: not reported again, but the skeleton cannot be built.
+    let mut import_poisoned = false;
 
     // Settings.
     let mut up: Option<(Axis, Span)> = None;
@@ -117,6 +120,11 @@ pub fn resolve<'a>(
         Some(set) => {
             if scope.sets.contains_key(set.text.as_str()) {
                 Some(set.text.as_str())
+            } else if scope.import_failed {
+                // The set is most likely in the file that could not be
+                // imported (E0201 says so): one diagnostic per root cause.
+                import_poisoned = true;
+                None
             } else {
                 errors.push(unknown_set(set, scope));
                 None
@@ -214,7 +222,7 @@ pub fn resolve<'a>(
         check_roots(skeleton, &joints, &mut errors);
     }
     if let Some(set) = set {
-        for joint in &joints {
+        for joint in joints.iter().filter(|j| !j.rule.kind.is_error()) {
             if let Some(marker) = set.markers.get(joint.name.text.as_str()) {
                 errors.push(
                     Diagnostic::new(
@@ -249,7 +257,7 @@ pub fn resolve<'a>(
     let mut rules: Vec<Option<ir::Point>> = Vec::with_capacity(joints.len());
     let mut uses: Vec<Vec<(usize, Span)>> = Vec::with_capacity(joints.len());
     for joint in &joints {
-        let (rule, used) = checker.rule(joint.rule);
+        let (rule, used) = checker.rule(&joint.name.text, joint.rule);
         rules.push(rule);
         uses.push(used);
     }
@@ -277,9 +285,18 @@ pub fn resolve<'a>(
                 .map_or(skeleton.name.span, |s| s.span);
             warnings.extend(lints::unused_markers(set, &markers_used, name, used_at));
         }
-        warnings.extend(lints::unpaired_joints(
-            joints.iter().map(|j| (j.name.text.as_str(), j.name.span)),
-        ));
+        // A joint whose rule is broken still pairs its partner, but is
+        // not reported itself (its name may be the mistake).
+        let broken: Vec<Span> = joints
+            .iter()
+            .filter(|j| j.rule.kind.is_error())
+            .map(|j| j.name.span)
+            .collect();
+        warnings.extend(
+            lints::unpaired_joints(joints.iter().map(|j| (j.name.text.as_str(), j.name.span)))
+                .into_iter()
+                .filter(|w| !w.labels.iter().any(|l| l.primary && broken.contains(&l.span))),
+        );
         warnings.retain(|w| {
             w.code
                 .lint
@@ -290,6 +307,7 @@ pub fn resolve<'a>(
     }
 
     let failed = base.is_some_and(|b| b.failed)
+        || import_poisoned
         || (extends && base.is_none())
         || errors.iter().any(|e| e.severity == Severity::Error);
     let ir = if failed {
@@ -376,7 +394,12 @@ impl<'a> Tree<'a> {
         let mut stack: Vec<(&'a ast::Joint, Option<usize>, bool)> = vec![(joint, parent, detached)];
         while let Some((joint, parent, detached)) = stack.pop() {
             let index = self.joints.len();
-            self.check_name(joint);
+            // A joint whose head did not parse keeps its place for its
+            // children; its name is not checked further (one diagnostic
+            // per root cause).
+            if !joint.rule.kind.is_error() {
+                self.check_name(joint);
+            }
             let mut detached = detached;
             match self.names.get(joint.name.text.as_str()) {
                 Some(&first) => {

@@ -250,6 +250,19 @@ pub enum ExprKind {
         first: Box<Expr>,
         fallback: Box<Expr>,
     },
+    /// A rule that did not parse; the syntax error is reported. The joint
+    /// keeps its place in the tree so that its children are still
+    /// checked, and no later stage reports anything about this rule (its
+    /// skeleton never reaches the IR). `names` are the names the broken
+    /// text mentions, so that the markers it uses do not read as unused.
+    Error { names: Vec<Name> },
+}
+
+impl ExprKind {
+    /// Whether this is a rule that did not parse ([`ExprKind::Error`]).
+    pub fn is_error(&self) -> bool {
+        matches!(self, ExprKind::Error { .. })
+    }
 }
 
 impl Expr {
@@ -344,6 +357,7 @@ impl File {
                     expr(first, zero);
                     expr(fallback, zero);
                 }
+                ExprKind::Error { names } => names.iter_mut().for_each(name),
             }
         }
         fn joint(j: &mut Joint, zero: Span) {

@@ -209,7 +209,12 @@ impl Parser<'_> {
             .text
             .get(found_range.end..)
             .is_some_and(|rest| rest.starts_with(|c: char| c.is_ascii_digit()));
-        if let Some(help) = self.help(
+        let specific = previous.as_ref().and_then(|p| {
+            self.specific_help(start, p, token.as_ref(), &expected)
+        });
+        if let Some(help) = specific {
+            diagnostic = diagnostic.with_help(help);
+        } else if let Some(help) = self.help(
             context,
             &expected,
             found_text,
@@ -271,6 +276,119 @@ impl Parser<'_> {
             }
             _ => None,
         }
+    }
+
+    /// Help lines for mistakes whose fix is exact, so that the fix,
+    /// applied, parses: an unquoted `use` path, an axis in capitals, a
+    /// joint name that is not an identifier, a space before a unit.
+    /// `previous` is the last token before the error, `found` the token
+    /// at it.
+    fn specific_help(
+        &self,
+        start: usize,
+        previous: &Token,
+        found: Option<&Token>,
+        expected: &[&str],
+    ) -> Option<String> {
+        let text = self.text;
+        let previous_text = &text[previous.range.clone()];
+        let found_token = found?;
+        let found_text = &text[found_token.range.clone()];
+        let glued = found_token.range.start == previous.range.end;
+        if previous_text == "use" && expected.contains(&"a string") {
+            let path = self.unquoted_path(start)?;
+            return Some(format!(
+                "write the path as a string: `use \"{}\"`",
+                &text[path]
+            ));
+        }
+        if previous_text == "="
+            && expected.contains(&"an axis (`x`, `y` or `z`)")
+            && ["X", "Y", "Z"].contains(&found_text)
+        {
+            return Some(format!(
+                "axes are written in lowercase: `up = {}`",
+                found_text.to_ascii_lowercase()
+            ));
+        }
+        let in_joint_head = text[start..].starts_with("joint");
+        let name_start = if previous_text == "joint" {
+            Some(found_token.range.start)
+        } else if in_joint_head && glued && expected == ["`=`"] {
+            Some(previous.range.start)
+        } else {
+            None
+        };
+        if let Some(name_start) = name_start.filter(|_| in_joint_head) {
+            let written = &text[name_start..self.glued_end(name_start)];
+            if let Some(fixed) = identifier_for(written) {
+                let rule = if written.starts_with(|c: char| c.is_ascii_digit()) {
+                    "joint names start with a letter or `_`"
+                } else {
+                    "joint names hold only letters, digits and `_`"
+                };
+                return Some(format!("{rule}: write `joint {fixed}`"));
+            }
+        }
+        if found_text == "(" && expected.contains(&"a rule") {
+            if let Some(inside) = self.parenthesised(found_token) {
+                return Some(format!(
+                    "rules are not grouped with parentheses (`A else B` already tries `A` first): write `{inside}`"
+                ));
+            }
+        }
+        if previous.kind == TokenKind::Number
+            && !glued
+            && ["mm", "cm", "m"].contains(&found_text)
+            && previous_text.bytes().all(|b| b.is_ascii_digit() || b"-.eE+".contains(&b))
+        {
+            return Some(format!(
+                "write the unit right after the number, with no space: `{previous_text}{found_text}`"
+            ));
+        }
+        None
+    }
+
+    /// The text between a `(` and its `)` on the same line, when the
+    /// parentheses group a rule (the `(` follows no function name).
+    fn parenthesised(&self, open: &Token) -> Option<&str> {
+        let mut depth = 0usize;
+        for token in lexer::Tokens::new(self.text, open.range.start) {
+            match token.kind {
+                TokenKind::Punct('(') => depth += 1,
+                TokenKind::Punct(')') => {
+                    depth -= 1;
+                    if depth == 0 {
+                        let inside = self.text[open.range.end..token.range.start].trim();
+                        return (!inside.is_empty() && !inside.contains(['\n', '\r']))
+                            .then_some(inside);
+                    }
+                }
+                TokenKind::Punct('{' | '}') => return None,
+                _ => {}
+            }
+        }
+        None
+    }
+
+    /// Where the run of tokens glued together (no space between) from
+    /// `from` ends, on one line.
+    fn glued_end(&self, from: usize) -> usize {
+        let mut end = from;
+        for token in lexer::Tokens::new(self.text, from) {
+            let stop = token.range.start != end && end != from
+                || matches!(
+                    token.kind,
+                    TokenKind::Punct('=' | '{' | '}' | '(' | ')' | ',')
+                        | TokenKind::LineComment
+                        | TokenKind::BlockComment { .. }
+                );
+            if stop {
+                break;
+            }
+            end = token.range.end;
+        }
+        end
     }
 
     /// A help line, where the fix is known.
@@ -348,6 +466,28 @@ impl Parser<'_> {
     }
 }
 
+/// A name written for a joint, made an identifier: `left-knee` ->
+/// `left_knee`, `2knee` -> `knee2`. `None` when it already is one, or
+/// when nothing of it is a letter.
+fn identifier_for(written: &str) -> Option<String> {
+    if super::is_plain_name(written) || !written.chars().any(|c| c.is_ascii_alphabetic()) {
+        return None;
+    }
+    let mut out: String = written
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    // Leading digits move to the end, as riggers number joints
+    // (`2knee` -> `knee2`).
+    let digits = out.len() - out.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+    if digits > 0 {
+        let (number, rest) = out.split_at(digits);
+        out = format!("{}{number}", rest.trim_start_matches('_'));
+    }
+    let out = out.trim_matches('_').to_string();
+    (super::is_plain_name(&out)).then_some(out)
+}
+
 /// The first escape in a string token (quotes included) that is not one
 /// of `\"`, `\\`, `\n`, `\t`, `\u{HEX}`: its byte offset and text.
 fn first_bad_escape(token: &str) -> Option<(usize, String)> {
@@ -399,6 +539,15 @@ mod tests {
             first_bad_escape(r#""\u{zz}""#),
             Some((1, r"\u".to_string()))
         );
+    }
+
+    #[test]
+    fn joint_names_are_made_identifiers() {
+        assert_eq!(identifier_for("left-knee").as_deref(), Some("left_knee"));
+        assert_eq!(identifier_for("2knee").as_deref(), Some("knee2"));
+        assert_eq!(identifier_for("R.ASIS").as_deref(), Some("R_ASIS"));
+        assert_eq!(identifier_for("knee"), None);
+        assert_eq!(identifier_for("2"), None);
     }
 
     #[test]

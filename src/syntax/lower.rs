@@ -102,7 +102,7 @@ pub(super) fn hoist_within(
 
 /// Resolves the escapes of a string's inside (the grammar has checked
 /// them); a `\u{...}` that is not a character is reported.
-fn unescape(raw: &str) -> Result<String, String> {
+pub(super) fn unescape(raw: &str) -> Result<String, String> {
     let mut out = String::with_capacity(raw.len());
     let mut chars = raw.chars();
     while let Some(c) = chars.next() {

@@ -19,6 +19,7 @@ mod grammar;
 mod lexer;
 pub mod limits;
 mod lower;
+mod recover;
 
 use pest::iterators::Pair;
 use pest::Parser as _;
@@ -104,6 +105,12 @@ pub fn parse_expr(file: FileId, text: &str, offset: usize) -> Result<ast::Expr, 
         Some(expr) if parser.diagnostics.is_empty() => Ok(expr),
         _ => Err(parser.diagnostics),
     }
+}
+
+/// A span's range relative to the parsed text.
+fn span_range(span: Span, base: usize) -> std::ops::Range<usize> {
+    let range = span.range();
+    range.start.saturating_sub(base)..range.end.saturating_sub(base)
 }
 
 /// The most diagnostics of one code reported for one file.
@@ -330,7 +337,9 @@ impl<'t> Parser<'t> {
                 Err(error) => {
                     let diagnostic = self.syntax_error(error, start, errors::Context::Item);
                     self.diagnostics.push(diagnostic);
-                    if !self.broken_skeleton_body(start) {
+                    if let Some(item) = self.broken_use(start, std::mem::take(&mut pending)) {
+                        file.items.push(ast::Item::Use(item));
+                    } else if !self.broken_skeleton_body(start) {
                         self.skip(start, Level::Item);
                     }
                 }
@@ -563,7 +572,9 @@ impl<'t> Parser<'t> {
                 Err(error) => {
                     let diagnostic = self.syntax_error(error, start, context);
                     self.diagnostics.push(diagnostic);
-                    if !self.broken_joint_block(start) {
+                    if let Some(joint) = self.broken_joint(start, pending) {
+                        entries.push(from_joint(joint));
+                    } else if !self.broken_joint_block(start) {
                         self.skip(start, Level::Statement);
                     }
                 }
@@ -651,7 +662,9 @@ impl<'t> Parser<'t> {
             Rule::remap_stmt => {
                 let name = self.name(offset, parts.next()?);
                 let expr = parts.find(|p| p.as_rule() == Rule::expr)?;
-                let rule = self.expr(offset, expr, 0).ok()?;
+                let rule = self
+                    .expr(offset, expr, 0)
+                    .unwrap_or_else(|()| self.poisoned_rule_in(span_range(span, self.base), false));
                 Some(ast::Statement::Remap {
                     comments,
                     name,
@@ -729,10 +742,16 @@ impl<'t> Parser<'t> {
             // No block: the comments belong to whatever comes next.
             (self.pos, self.code_end) = (saved_pos, saved_code_end);
         }
+        let rule = match rule? {
+            Ok(rule) => rule,
+            // The rule's own mistake (an unknown unit, say) is reported;
+            // the joint keeps its place for its children.
+            Err(()) => self.poisoned_rule_in(head.clone(), under.is_some()),
+        };
         Some(ast::Joint {
             comments,
             docs,
-            rule: rule?.ok()?,
+            rule,
             name,
             under,
             children,

@@ -27,6 +27,7 @@ use std::collections::HashMap;
 use std::ops::Range;
 
 use crate::diagnostics::{codes, Diagnostic};
+use crate::resolve::suggest;
 use crate::source::{FileId, SourceMap, Span};
 use crate::syntax::{self, ast};
 use values::AttributeText;
@@ -255,6 +256,8 @@ pub fn parse(file: FileId, text: &str, rules: Option<&RuleTable>) -> (ast::File,
         rules,
         diagnostics: Vec::new(),
         too_deep_reported: false,
+        table_mismatch_reported: false,
+        element_names: Default::default(),
     };
     let ast = reader.read();
     (ast, reader.diagnostics)
@@ -266,6 +269,12 @@ struct Reader<'t> {
     rules: Option<&'t RuleTable>,
     diagnostics: Vec<Diagnostic>,
     too_deep_reported: bool,
+    /// Set when no element (or almost none) of a Form A file names a
+    /// joint of the rule table (reported once, E0509): the joints without
+    /// a rule are then not reported one by one (E0504).
+    table_mismatch_reported: bool,
+    /// The element names of a Form A file (for suggestions).
+    element_names: std::collections::HashSet<String>,
 }
 
 type Node<'a, 'input> = roxmltree::Node<'a, 'input>;
@@ -341,6 +350,9 @@ impl<'t> Reader<'t> {
             }
             None => root.tag_name().name().to_string(),
         };
+        if let Some(table) = self.rules {
+            self.check_table_matches(root, table);
+        }
         if let Some(joint) = self.joint(root, 1, Form::A) {
             body.push(ast::Statement::Joint(joint));
         }
@@ -358,6 +370,87 @@ impl<'t> Reader<'t> {
             closing_comments: Vec::new(),
             span: self.span(root.range()),
         }));
+    }
+
+    /// One cause, one message: when no element of a Form A file (or
+    /// almost none) names a joint of the rule table and several elements
+    /// need a rule from it,
+    /// the table is the wrong one (or `--rules` was forgotten). That is
+    /// one E0509, not one E0504 per element.
+    fn check_table_matches(&mut self, root: Node, table: &RuleTable) {
+        let elements = || {
+            root.descendants()
+                .filter(|n| n.is_element())
+                .take(MAX_NODES as usize)
+        };
+        self.element_names = elements()
+            .map(|n| n.tag_name().name().to_string())
+            .collect();
+        let matching = elements()
+            .filter(|n| table.rules.contains_key(n.tag_name().name()))
+            .count();
+        let needing: Vec<Node> = elements()
+            .filter(|n| !table.rules.contains_key(n.tag_name().name()))
+            .filter(|n| {
+                !n.attributes()
+                    .any(|a| RULE_ATTRIBUTES.contains(&a.name()) && a.namespace().is_none())
+                    && !n
+                        .children()
+                        .any(|c| c.is_text() && c.text().is_some_and(|t| !t.trim().is_empty()))
+            })
+            .collect();
+        // None, or almost none (a `<root>` that the table happens to
+        // have): the file was written for another table.
+        if needing.len() < 2 || matching * 4 > needing.len() {
+            return;
+        }
+        self.table_mismatch_reported = true;
+        let shown: Vec<String> = needing
+            .iter()
+            .take(3)
+            .map(|n| format!("`{}`", n.tag_name().name()))
+            .collect();
+        let more = match needing.len() - shown.len() {
+            0 => String::new(),
+            1 => " and 1 other".to_string(),
+            n => format!(" and {n} others"),
+        };
+        let mut diagnostic = Diagnostic::new(
+            &codes::RULE_TABLE_MISMATCH,
+            match matching {
+                0 => format!(
+                    "no element of this file is a joint of the rule table, skeleton `{}` of `{}`",
+                    table.skeleton_name, table.source_name
+                ),
+                n => format!(
+                    "only {n} element{} of this file {} a joint of the rule table, skeleton `{}` of `{}`",
+                    if n == 1 { "" } else { "s" },
+                    if n == 1 { "is" } else { "are" },
+                    table.skeleton_name, table.source_name
+                ),
+            },
+        )
+        .with_primary(
+            self.span(self.tag_name_range(needing[0])),
+            "no joint of this name in the rule table",
+        );
+        for node in needing.iter().skip(1).take(2) {
+            diagnostic = diagnostic.with_secondary(
+                self.span(self.tag_name_range(*node)),
+                "nor of this one",
+            );
+        }
+        self.diagnostics.push(
+            diagnostic
+                .with_note(format!(
+                    "{} elements have no rule attribute and take their rules from the table: {}{more}",
+                    needing.len(),
+                    shown.join(", ")
+                ))
+                .with_help(
+                    "pass the `.skel` file whose skeleton has these joint names: `--rules FILE.skel[:SKELETON]`",
+                ),
+        );
     }
 
     /// `<skeleton name= markerset= up=>` with `<use>` and `<joint>` inside.
@@ -715,21 +808,39 @@ impl<'t> Reader<'t> {
         if let Some(rule) = self.rules.and_then(|t| t.rule(&name.text)) {
             return rule.clone();
         }
-        if likely_meant_a_rule {
+        if likely_meant_a_rule || self.table_mismatch_reported {
             return placeholder_rule(name.span);
         }
         let mut diagnostic = Diagnostic::new(
             &codes::JOINT_WITHOUT_RULE,
             format!("joint `{}` has no rule", name.text),
         )
-        .with_primary(name.span, "no rule for this joint")
-        .with_help(RULE_HELP);
+        .with_primary(name.span, "no rule for this joint");
+        let mut help = RULE_HELP.to_string();
         if let Some(table) = self.rules {
             diagnostic = diagnostic.with_note(format!(
                 "the rule table, skeleton `{}` of `{}`, has no joint `{}`",
                 table.skeleton_name, table.source_name, name.text
             ));
+            // A Form A element is named like the table's joint it takes
+            // its rule from: a misspelt name is the likely mistake.
+            if form == Form::A {
+                // Not a name the file already has: the fix would be a
+                // duplicate joint.
+                let mut joints: Vec<&str> = table
+                    .rules
+                    .keys()
+                    .map(String::as_str)
+                    .filter(|j| !self.element_names.contains(*j))
+                    .collect();
+                joints.sort_unstable();
+                let close = suggest::suggest(&name.text, joints);
+                if let Some(did_you_mean) = suggest::did_you_mean(&close) {
+                    help = did_you_mean;
+                }
+            }
         }
+        diagnostic = diagnostic.with_help(help);
         self.diagnostics.push(diagnostic);
         placeholder_rule(name.span)
     }
@@ -757,12 +868,12 @@ impl<'t> Reader<'t> {
             "avg" => ast::Expr {
                 kind: ast::ExprKind::Call {
                     function: function(self, "avg"),
-                    args: self.name_args(value),
+                    args: self.name_args("avg", value),
                 },
                 span: value_span,
             },
             "collinear" => {
-                let mut args = self.name_args(value);
+                let mut args = self.name_args("collinear", value);
                 if let Some(at) = at {
                     let at_value = self.attribute_value(&at);
                     let point = self.expression(&at, &at_value);
@@ -790,9 +901,42 @@ impl<'t> Reader<'t> {
 
     /// The whitespace-separated names of an `avg` or `collinear` value, as
     /// positional arguments spanned at their places in the attribute.
-    fn name_args(&mut self, value: &AttributeText) -> Vec<ast::Arg> {
+    ///
+    /// Names separated by commas (`avg="C7, CLAV"`, as in `.skel`) are
+    /// reported once and read as if separated by spaces, so that the
+    /// names themselves are not reported as unknown.
+    fn name_args(&mut self, attribute: &str, value: &AttributeText) -> Vec<ast::Arg> {
+        if let Some(comma) = value.text.find(',') {
+            let fixed: Vec<&str> = value
+                .text
+                .split(|c: char| c == ',' || c.is_whitespace())
+                .filter(|w| !w.is_empty())
+                .collect();
+            self.diagnostics.push(
+                Diagnostic::new(
+                    &codes::INVALID_XML_ATTRIBUTE_VALUE,
+                    format!("the names in `{attribute}` are separated by spaces, not commas"),
+                )
+                .with_primary(
+                    self.span(value.file_range(comma..comma + 1)),
+                    "a comma between names",
+                )
+                .with_help(format!("write `{attribute}=\"{}\"`", fixed.join(" "))),
+            );
+        }
         let mut args = Vec::new();
-        for (word, range) in value.words() {
+        let pieces = value.words().into_iter().flat_map(|(word, range)| {
+            let mut at = range.start;
+            word.split(',')
+                .map(move |piece| {
+                    let piece_range = at..at + piece.len();
+                    at += piece.len() + 1;
+                    (piece, piece_range)
+                })
+                .filter(|(piece, _)| !piece.is_empty())
+                .collect::<Vec<_>>()
+        });
+        for (word, range) in pieces {
             let span = self.span(value.file_range(range));
             self.check_name_length(word, span, "marker");
             let name = ast::Name {
@@ -1225,35 +1369,12 @@ enum Form {
     B,
 }
 
-/// The rule given to a joint whose own rule could not be read: a fixed
-/// point, which type-checks and names nothing, so that the reported error
-/// is the only one.
+/// The rule given to a joint whose own rule could not be read (which is
+/// reported): a rule marked broken, which no later stage reports again,
+/// while the joint keeps its place (rules naming it still resolve).
 fn placeholder_rule(span: Span) -> ast::Expr {
-    let zero = |axis: &str| ast::Arg {
-        name: Some(ast::Name {
-            text: axis.into(),
-            span,
-            quoted: false,
-        }),
-        value: ast::Expr {
-            kind: ast::ExprKind::Length {
-                value: 0.0,
-                text: "0".into(),
-                unit: ast::Unit::Mm,
-            },
-            span,
-        },
-        span,
-    };
     ast::Expr {
-        kind: ast::ExprKind::Call {
-            function: ast::Name {
-                text: "point".into(),
-                span,
-                quoted: false,
-            },
-            args: vec![zero("x"), zero("y"), zero("z")],
-        },
+        kind: ast::ExprKind::Error { names: Vec::new() },
         span,
     }
 }
@@ -1285,6 +1406,11 @@ fn map_expr_spans(expr: &mut ast::Expr, map: &dyn Fn(Span) -> Span) {
         ast::ExprKind::Else { first, fallback } => {
             map_expr_spans(first, map);
             map_expr_spans(fallback, map);
+        }
+        ast::ExprKind::Error { names } => {
+            for name in names {
+                name.span = map(name.span);
+            }
         }
     }
 }
