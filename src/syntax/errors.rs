@@ -4,7 +4,7 @@
 
 use super::grammar::Rule;
 use super::lexer::{self, Token, TokenKind};
-use super::{Parser, KEYWORDS, STATEMENT_WORDS};
+use super::{braces, Parser, KEYWORDS, STATEMENT_WORDS};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::Span;
 
@@ -118,9 +118,89 @@ impl Parser<'_> {
             &codes::SYNTAX_ERROR,
             format!("expected `}}` to close {what}, found {found}"),
         )
-        .with_primary(self.span(range), "expected `}`")
+        .with_primary(self.span(range.clone()), "expected `}`")
         .with_secondary(open, format!("{what} opens here"))
-        .with_help("add the missing `}`")
+        .with_help(if range.start >= self.text.len() {
+            format!("add `}}` at the end of the file to close {what}")
+        } else {
+            format!("add `}}` before this line to close {what}")
+        })
+    }
+
+    /// A brace the indentation shows missing (see [`braces`]), labelled
+    /// where it is missing, at the block's opening line and where the
+    /// parser noticed.
+    pub(super) fn missing_brace(&self, missing: &braces::Missing, noticed: Span) -> Diagnostic {
+        let text = self.text;
+        let line_of = |pos: usize| text[..pos].matches('\n').count() + 1;
+        let here = |at: usize| self.span(at..at);
+        match missing {
+            braces::Missing::Close { at, open, line } => {
+                let what = self.block_name(open.start);
+                let d = Diagnostic::new(
+                    &codes::SYNTAX_ERROR,
+                    format!("{what} is not closed: its `}}` is missing"),
+                )
+                .with_primary(here(*at), format!("expected `}}` here, to close {what}"))
+                .with_secondary(self.span(open.clone()), format!("{what} opens here"))
+                .with_secondary(
+                    self.span(line.clone()),
+                    format!("this line is indented as if {what} had ended"),
+                );
+                let d = if noticed.start as usize >= text.len() {
+                    d.with_secondary(noticed, "so the last block is still open at the end of the file")
+                } else {
+                    d.with_secondary(noticed, "the parser noticed only here")
+                };
+                d.with_help(format!(
+                    "add `}}` after line {}, indented like line {}",
+                    line_of(*at),
+                    line_of(open.start)
+                ))
+            }
+            braces::Missing::Open {
+                at,
+                head,
+                child,
+                close,
+            } => {
+                let name = lexer::Tokens::new(text, head.end)
+                    .next()
+                    .map_or("", |t| &text[t.range]);
+                let head_text = text[head.start..*at].trim();
+                Diagnostic::new(
+                    &codes::SYNTAX_ERROR,
+                    format!("the joint `{name}` has children but no `{{` to open its block"),
+                )
+                .with_primary(here(*at), "expected `{` here")
+                .with_secondary(
+                    self.span(child.clone()),
+                    format!("this line is indented as a child of `{name}`"),
+                )
+                .with_secondary(
+                    self.span(close.clone()),
+                    format!("this `}}` is indented to close the block of `{name}`"),
+                )
+                .with_secondary(noticed, "so this `}` closes no block")
+                .with_help(format!("add `{{` at the end of line {}: `{head_text} {{`", line_of(*at)))
+            }
+        }
+    }
+
+    /// How the block whose `{` is at `brace` reads in a message: from the
+    /// words that open its line.
+    fn block_name(&self, brace: usize) -> String {
+        let text = self.text;
+        let line_start = text[..brace].rfind(['\n', '\r']).map_or(0, |i| i + 1);
+        let mut words = lexer::Tokens::new(text, line_start)
+            .take_while(|t| t.range.end <= brace)
+            .map(|t| &text[t.range]);
+        match (words.next(), words.next()) {
+            (Some("joint"), Some(name)) => format!("the joint block of `{name}`"),
+            (Some("skeleton"), Some(name)) => format!("skeleton `{name}`"),
+            (Some("markerset"), Some(name)) => format!("marker set `{name}`"),
+            _ => "the block".to_string(),
+        }
     }
 
     /// Turns a pest error of a piece that started at `start` into a

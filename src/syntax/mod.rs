@@ -13,6 +13,7 @@
 //! errors.
 
 pub mod ast;
+mod braces;
 mod errors;
 mod fast;
 mod grammar;
@@ -81,7 +82,65 @@ fn parse_with(file: FileId, text: &str, fast: bool) -> (ast::File, Vec<Diagnosti
     }
     let mut parser = Parser::new(file, text, 0);
     parser.fast = fast;
-    parser.file()
+    let (tree, diagnostics, brace_noticed) = parser.file();
+    match brace_noticed {
+        Some(noticed) => with_missing_brace(file, text, fast, tree, diagnostics, noticed),
+        None => (tree, diagnostics),
+    }
+}
+
+/// After the parser noticed a brace problem at `noticed` (a block still
+/// open at the end of the file or at the next item, or a `}` that closes
+/// nothing): when the indentation shows where a brace is missing, that
+/// diagnostic is replaced by one that points there, and the file is
+/// parsed again with the brace written in, so that the tree is the one
+/// the author meant and its checks raise no follow-ups. The second parse
+/// is kept only when it has fewer errors.
+fn with_missing_brace(
+    file: FileId,
+    text: &str,
+    fast: bool,
+    tree: ast::File,
+    mut diagnostics: Vec<Diagnostic>,
+    noticed: Span,
+) -> (ast::File, Vec<Diagnostic>) {
+    let Some(missing) = braces::locate(text) else {
+        return (tree, diagnostics);
+    };
+    let located = Parser::new(file, text, 0).missing_brace(&missing, noticed);
+    let is_noticed = |d: &Diagnostic| {
+        d.code.id == crate::diagnostics::codes::SYNTAX_ERROR.id
+            && d.labels.iter().any(|l| l.primary && l.span == noticed)
+    };
+    if let Some(patched) = braces::patched(text, &missing) {
+        let mut parser = Parser::new(file, &patched, 0);
+        parser.fast = fast;
+        let (patched_tree, mut patched_diagnostics, _) = parser.file();
+        let errors = |ds: &[Diagnostic]| ds.iter().filter(|d| d.is_error()).count();
+        if errors(&patched_diagnostics) < errors(&diagnostics) {
+            let at = patched_diagnostics
+                .iter()
+                .position(|d| primary_span(d).is_some_and(|s| s.start > located_start(&located)))
+                .unwrap_or(patched_diagnostics.len());
+            patched_diagnostics.insert(at, located);
+            return (patched_tree, patched_diagnostics);
+        }
+    }
+    match diagnostics.iter().position(is_noticed) {
+        Some(i) => diagnostics[i] = located,
+        None => diagnostics.push(located),
+    }
+    (tree, diagnostics)
+}
+
+/// The span of a diagnostic's primary label.
+fn primary_span(diagnostic: &Diagnostic) -> Option<Span> {
+    diagnostic.labels.iter().find(|l| l.primary).map(|l| l.span)
+}
+
+/// Where a diagnostic's primary label starts (0 when it has none).
+fn located_start(diagnostic: &Diagnostic) -> u32 {
+    primary_span(&diagnostic).map_or(0, |s| s.start)
 }
 
 /// Parses a lone rule expression, as found in an XML `rule="..."`
@@ -155,6 +214,8 @@ struct Parser<'t> {
     /// Whether plain joint heads are read by [`fast`] before the grammar
     /// runs (off only in the tests that compare the two paths).
     fast: bool,
+    /// Where the first brace problem was noticed (see [`braces`]).
+    brace_noticed: Option<Span>,
 }
 
 /// The `//!` lines that lead the first item's comments: only comments
@@ -190,6 +251,7 @@ impl<'t> Parser<'t> {
             diagnostics: Vec::new(),
             swallowed_to_end: std::cell::Cell::new(false),
             fast: true,
+            brace_noticed: None,
         }
     }
 
@@ -299,8 +361,9 @@ impl<'t> Parser<'t> {
         comments
     }
 
-    /// The whole file, item by item.
-    fn file(mut self) -> (ast::File, Vec<Diagnostic>) {
+    /// The whole file, item by item; with the place where the parser
+    /// first noticed a brace problem, if it did.
+    fn file(mut self) -> (ast::File, Vec<Diagnostic>, Option<Span>) {
         if self.text.starts_with('\u{feff}') {
             self.pos = '\u{feff}'.len_utf8();
         }
@@ -336,6 +399,9 @@ impl<'t> Parser<'t> {
                 }
                 Err(error) => {
                     let diagnostic = self.syntax_error(error, start, errors::Context::Item);
+                    if self.at_char('}') && self.brace_noticed.is_none() {
+                        self.brace_noticed = primary_span(&diagnostic);
+                    }
                     self.diagnostics.push(diagnostic);
                     if let Some(item) = self.broken_use(start, std::mem::take(&mut pending)) {
                         file.items.push(ast::Item::Use(item));
@@ -347,7 +413,7 @@ impl<'t> Parser<'t> {
             pending = self.trivia();
         }
         crate::diagnostics::limit_repeats(&mut self.diagnostics, MAX_REPEATS);
-        (file, self.diagnostics)
+        (file, self.diagnostics, self.brace_noticed)
     }
 
     /// After a skeleton head that does not parse (say `skeleton 3d {`),
@@ -602,6 +668,9 @@ impl<'t> Parser<'t> {
         }
         if self.at_end() || next_item.is_some() {
             let diagnostic = self.unclosed_block(context, open);
+            if self.brace_noticed.is_none() {
+                self.brace_noticed = primary_span(&diagnostic);
+            }
             self.diagnostics.push(diagnostic);
             return Some(self.code_end.unwrap_or(self.pos));
         }
