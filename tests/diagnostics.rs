@@ -176,6 +176,59 @@ fn every_case_matches_its_snapshot() {
     }
 }
 
+/// Copies the files of `from` into `to`, leaving out the folder `fixed`.
+fn copy_case(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("a scratch folder can be made");
+    for entry in std::fs::read_dir(from).expect("readable case directory") {
+        let path = entry.expect("readable directory entry").path();
+        let target = to.join(path.file_name().expect("a file name"));
+        if path.is_dir() {
+            if path.file_name() != Some("fixed".as_ref()) {
+                copy_case(&path, &target);
+            }
+        } else {
+            std::fs::copy(&path, &target).expect("a case file can be copied");
+        }
+    }
+}
+
+/// Help that compiles: a case whose help proposes an exact fix has a
+/// folder `fixed/` with the inputs as they are once the help is applied
+/// (and a `fixed/cmd` when the fix is in the command line). With those
+/// files in place of the case's, the command must report nothing at all:
+/// no error and no warning, so that following a help never leads to a
+/// new problem.
+#[test]
+fn every_fixed_case_is_clean() {
+    let mut checked = 0;
+    for (name, dir) in cases() {
+        let fixed = dir.join("fixed");
+        if !fixed.is_dir() {
+            continue;
+        }
+        let work = std::env::temp_dir().join(format!("skelc-fixed-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&work);
+        copy_case(&dir, &work);
+        copy_case(&fixed, &work);
+        let cmd = std::fs::read_to_string(work.join("cmd")).expect("the case has a `cmd`");
+        let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
+            .args(split_arguments(&cmd))
+            .current_dir(&work)
+            .env("NO_COLOR", "1")
+            .output()
+            .expect("the skelc binary runs");
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        let _ = std::fs::remove_dir_all(&work);
+        assert!(
+            output.status.success() && !stderr.contains("error") && !stderr.contains("warning"),
+            "{name}: the fixed input is not clean (exit {:?}):\n{stderr}",
+            output.status.code()
+        );
+        checked += 1;
+    }
+    assert!(checked > 0, "no case has a `fixed/` folder");
+}
+
 /// The registered codes that no case directory shows yet.
 fn codes_without_cases() -> Vec<&'static str> {
     let cases = cases();

@@ -321,7 +321,14 @@ skeleton s {
         .iter()
         .map(|j| j.name.text.as_str())
         .collect();
-    assert_eq!(names, ["root", "ankle", "toe"]);
+    // `knee`, whose rule is missing, keeps its place with a rule marked
+    // broken, so that nothing later reports it again.
+    assert_eq!(names, ["root", "knee", "ankle", "toe"]);
+    let broken: Vec<bool> = joints(skeletons(&file)[0])
+        .iter()
+        .map(|j| j.rule.kind.is_error())
+        .collect();
+    assert_eq!(broken, [false, true, false, false]);
     assert!(matches!(
         skeletons(&file)[0].body.last(),
         Some(ast::Statement::Allow { .. })

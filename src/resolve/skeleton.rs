@@ -285,17 +285,10 @@ pub fn resolve<'a>(
                 .map_or(skeleton.name.span, |s| s.span);
             warnings.extend(lints::unused_markers(set, &markers_used, name, used_at));
         }
-        // A joint whose rule is broken still pairs its partner, but is
-        // not reported itself (its name may be the mistake).
-        let broken: Vec<Span> = joints
-            .iter()
-            .filter(|j| j.rule.kind.is_error())
-            .map(|j| j.name.span)
-            .collect();
         warnings.extend(
             lints::unpaired_joints(joints.iter().map(|j| (j.name.text.as_str(), j.name.span)))
                 .into_iter()
-                .filter(|w| !w.labels.iter().any(|l| l.primary && broken.contains(&l.span))),
+                .filter(|w| !follows_broken_joint(w, &joints)),
         );
         warnings.retain(|w| {
             w.code
@@ -487,6 +480,32 @@ impl<'a> Tree<'a> {
             );
         }
     }
+}
+
+/// Whether an `unpaired_joint` warning follows from a joint whose head or
+/// rule did not parse (reported already): it is about that joint (whose
+/// name may be the mistake), or the missing partner is close to that
+/// joint's name (`right_ankle` beside a misspelt `left_ankel`).
+fn follows_broken_joint(warning: &Diagnostic, joints: &[DraftJoint<'_>]) -> bool {
+    let broken: Vec<&str> = joints
+        .iter()
+        .filter(|j| j.rule.kind.is_error())
+        .map(|j| j.name.text.as_str())
+        .collect();
+    if broken.is_empty() {
+        return false;
+    }
+    let Some(about) = warning
+        .labels
+        .iter()
+        .find(|l| l.primary)
+        .and_then(|l| joints.iter().find(|j| j.name.span == l.span))
+    else {
+        return false;
+    };
+    about.rule.kind.is_error()
+        || lints::partner(&about.name.text)
+            .is_some_and(|partner| !suggest::suggest(&partner, broken.iter().copied()).is_empty())
 }
 
 /// A name made valid for Maya, for the help line.

@@ -148,7 +148,12 @@ impl Parser<'_> {
                     format!("this line is indented as if {what} had ended"),
                 );
                 let d = if noticed.start as usize >= text.len() {
-                    d.with_secondary(noticed, "so the last block is still open at the end of the file")
+                    d.with_secondary(
+                        noticed,
+                        "so the last block is still open at the end of the file",
+                    )
+                } else if noticed == self.span(line.clone()) {
+                    d
                 } else {
                     d.with_secondary(noticed, "the parser noticed only here")
                 };
@@ -404,6 +409,8 @@ impl Parser<'_> {
             if let Some(fixed) = identifier_for(written) {
                 let rule = if written.starts_with(|c: char| c.is_ascii_digit()) {
                     "joint names start with a letter or `_`"
+                } else if !written.is_ascii() {
+                    "joint names hold only ASCII letters, digits and `_`, as Maya node names do"
                 } else {
                     "joint names hold only letters, digits and `_`"
                 };
