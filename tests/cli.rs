@@ -158,6 +158,16 @@ fn allowing_an_unknown_lint_cannot_run_and_suggests_the_name() {
 }
 
 #[test]
+fn tree_of_a_misspelt_skeleton_cannot_run_and_suggests_the_name() {
+    let dir = fixtures();
+    let output = skelc(dir.path(), &["tree", "clean.skel", "--skeleton", "S"]);
+    assert_eq!(output.status.code(), Some(2));
+    let err = stderr(&output);
+    assert!(err.contains("the file has no skeleton named `S`"), "{err}");
+    assert!(err.contains("help: did you mean `s`?"), "{err}");
+}
+
+#[test]
 fn machine_formats_go_to_stdout_and_human_ones_to_stderr() {
     let dir = fixtures();
     for format in ["json", "github", "sarif"] {

@@ -38,8 +38,14 @@ pub fn run(args: TreeArgs) -> miette::Result<Outcome> {
             .iter()
             .map(|s| s.name.as_str())
             .collect();
+        let close = match &args.skeleton {
+            Some(name) => crate::resolve::suggest::suggest(name, names.iter().copied()),
+            None => Vec::new(),
+        };
         let help = if names.is_empty() {
             "the file defines no skeleton".to_string()
+        } else if let Some(did_you_mean) = crate::resolve::suggest::did_you_mean(&close) {
+            did_you_mean
         } else {
             format!(
                 "the skeletons are {}",

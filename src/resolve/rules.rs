@@ -270,6 +270,13 @@ impl<'n, 'd> Checker<'n, 'd> {
                 )),
             );
         } else {
+            // The suggested markers are most likely the ones meant: they
+            // are not reported unused as well (one cause, one message).
+            for marker in &close {
+                if set.markers.contains_key(marker.as_str()) {
+                    self.markers_used.insert(marker.clone());
+                }
+            }
             let mut d = Diagnostic::new(&codes::UNKNOWN_NAME, format!("unknown name `{text}`"))
                 .with_primary(
                     name.span,

@@ -77,13 +77,26 @@ fn code_tokens(text: &str) -> Vec<(Token, bool)> {
         .collect()
 }
 
+/// The largest file whose indentation is read: skeleton files are a few
+/// kilobytes, and the walk keeps every token of the file in memory (a
+/// hostile 16 MiB file of braces would take hundreds of megabytes).
+const MAX_BYTES: usize = 1 << 20;
+
 /// The first missing brace the indentation shows, if it shows one.
 pub(super) fn locate(text: &str) -> Option<Missing> {
+    if text.len() > MAX_BYTES {
+        return None;
+    }
     let tokens = code_tokens(text);
     let mut stack: Vec<Open> = Vec::new();
+    // The indentation of the line being walked: measured once, at its
+    // first token (measuring at every `{` of a long line would be
+    // quadratic).
+    let mut line_indent = 0;
     for (i, (token, line_start)) in tokens.iter().enumerate() {
         let indent = if *line_start {
-            Some(indent_of(text, token.range.start))
+            line_indent = indent_of(text, token.range.start);
+            Some(line_indent)
         } else {
             None
         };
@@ -115,7 +128,7 @@ pub(super) fn locate(text: &str) -> Option<Missing> {
         match token.kind {
             TokenKind::Punct('{') => stack.push(Open {
                 brace: token.range.clone(),
-                indent: indent_of(text, token.range.start),
+                indent: line_indent,
                 indented: None,
             }),
             TokenKind::Punct('}') => {
@@ -138,15 +151,24 @@ fn missing_open(
     indent: usize,
 ) -> Option<Missing> {
     let close_range = tokens.get(close)?.0.range.clone();
+    // The block's line starts, walked back from the `}` to the `{` only,
+    // so that every block is walked once.
     let line_starts: Vec<usize> = (0..close)
-        .filter(|&j| tokens[j].1 && tokens[j].0.range.start > open.brace.end)
+        .rev()
+        .take_while(|&j| tokens[j].0.range.start > open.brace.end)
+        .filter(|&j| tokens[j].1)
         .collect();
-    for (k, &j) in line_starts.iter().enumerate().rev() {
+    for (k, &j) in line_starts.iter().enumerate() {
         let (token, _) = &tokens[j];
         if &text[token.range.clone()] != "joint" || indent_of(text, token.range.start) != indent {
             continue;
         }
-        let next_line = *line_starts.get(k + 1)?;
+        // The line after the joint's: the one before it in this reversed
+        // list, or else the `}` itself.
+        let next_line = match k.checked_sub(1) {
+            Some(previous) => line_starts[previous],
+            None => close,
+        };
         let child = &tokens[next_line].0;
         if indent_of(text, child.range.start) <= indent {
             return None;
