@@ -244,7 +244,13 @@ mod tests {
 
     #[test]
     fn well_formed_and_flat_files_show_nothing() {
-        assert_eq!(locate("skeleton s {\n    joint a = B {\n        joint c = D\n    }\n}\n"), None);
-        assert_eq!(locate("skeleton s {\njoint a = B {\njoint c = D\n}\n"), None);
+        assert_eq!(
+            locate("skeleton s {\n    joint a = B {\n        joint c = D\n    }\n}\n"),
+            None
+        );
+        assert_eq!(
+            locate("skeleton s {\njoint a = B {\njoint c = D\n}\n"),
+            None
+        );
     }
 }

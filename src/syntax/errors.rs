@@ -187,7 +187,10 @@ impl Parser<'_> {
                     format!("this `}}` is indented to close the block of `{name}`"),
                 )
                 .with_secondary(noticed, "so this `}` closes no block")
-                .with_help(format!("add `{{` at the end of line {}: `{head_text} {{`", line_of(*at)))
+                .with_help(format!(
+                    "add `{{` at the end of line {}: `{head_text} {{`",
+                    line_of(*at)
+                ))
             }
         }
     }
@@ -294,9 +297,9 @@ impl Parser<'_> {
             .text
             .get(found_range.end..)
             .is_some_and(|rest| rest.starts_with(|c: char| c.is_ascii_digit()));
-        let specific = previous.as_ref().and_then(|p| {
-            self.specific_help(start, p, token.as_ref(), &expected)
-        });
+        let specific = previous
+            .as_ref()
+            .and_then(|p| self.specific_help(start, p, token.as_ref(), &expected));
         if let Some(help) = specific {
             diagnostic = diagnostic.with_help(help);
         } else if let Some(help) = self.help(
@@ -427,7 +430,9 @@ impl Parser<'_> {
         if previous.kind == TokenKind::Number
             && !glued
             && ["mm", "cm", "m"].contains(&found_text)
-            && previous_text.bytes().all(|b| b.is_ascii_digit() || b"-.eE+".contains(&b))
+            && previous_text
+                .bytes()
+                .all(|b| b.is_ascii_digit() || b"-.eE+".contains(&b))
         {
             return Some(format!(
                 "write the unit right after the number, with no space: `{previous_text}{found_text}`"

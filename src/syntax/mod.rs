@@ -140,7 +140,7 @@ fn primary_span(diagnostic: &Diagnostic) -> Option<Span> {
 
 /// Where a diagnostic's primary label starts (0 when it has none).
 fn located_start(diagnostic: &Diagnostic) -> u32 {
-    primary_span(&diagnostic).map_or(0, |s| s.start)
+    primary_span(diagnostic).map_or(0, |s| s.start)
 }
 
 /// Parses a lone rule expression, as found in an XML `rule="..."`

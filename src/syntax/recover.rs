@@ -225,7 +225,11 @@ impl<'t> Parser<'t> {
     /// reported): the path as written, glued up to the first space, so
     /// that what it defines is still found. `None`, having consumed
     /// nothing, when `start` is no such `use`.
-    pub(super) fn broken_use(&mut self, start: usize, comments: Vec<ast::Comment>) -> Option<ast::Use> {
+    pub(super) fn broken_use(
+        &mut self,
+        start: usize,
+        comments: Vec<ast::Comment>,
+    ) -> Option<ast::Use> {
         let path = self.unquoted_path(start)?;
         let text = self.text;
         self.pos = path.end;

@@ -435,10 +435,8 @@ impl<'t> Reader<'t> {
             "no joint of this name in the rule table",
         );
         for node in needing.iter().skip(1).take(2) {
-            diagnostic = diagnostic.with_secondary(
-                self.span(self.tag_name_range(*node)),
-                "nor of this one",
-            );
+            diagnostic =
+                diagnostic.with_secondary(self.span(self.tag_name_range(*node)), "nor of this one");
         }
         self.diagnostics.push(
             diagnostic
