@@ -232,6 +232,24 @@ fn capture_for_build() -> Vec<u8> {
 }
 
 const ROWS: &[Row] = &[
+    // .skel: recovery. pest once measured each broken head's error line
+    // from the end of the rest of the file: 40,000 broken heads took a
+    // minute.
+    Row {
+        what: "40,000 broken joint heads, each with a block",
+        via: Via::Skel,
+        input: || {
+            let mut text = String::from("skeleton s {\n    joint root = LASI {\n");
+            for i in 0..20_000 {
+                text.push_str(&format!(
+                    "        joint a{i} = avg(A B) {{\n            joint b{i} = (C else D)\n        }}\n"
+                ));
+            }
+            text.push_str("    }\n}\n");
+            text.into_bytes()
+        },
+        code: "E0101",
+    },
     // .skel: text and line ends
     Row {
         what: "invalid UTF-8 in a .skel",

@@ -132,7 +132,13 @@ impl Parser<'_> {
     /// parser noticed.
     pub(super) fn missing_brace(&self, missing: &braces::Missing, noticed: Span) -> Diagnostic {
         let text = self.text;
-        let line_of = |pos: usize| text[..pos].matches('\n').count() + 1;
+        // Lines end with `\n`, `\r\n` or a lone `\r`.
+        let line_of = |pos: usize| {
+            let before = &text[..pos];
+            before.matches('\n').count() + before.matches('\r').count()
+                - before.matches("\r\n").count()
+                + 1
+        };
         let here = |at: usize| self.span(at..at);
         match missing {
             braces::Missing::Close { at, open, line } => {
@@ -445,15 +451,21 @@ impl Parser<'_> {
     /// parentheses group a rule (the `(` follows no function name).
     fn parenthesised(&self, open: &Token) -> Option<&str> {
         let mut depth = 0usize;
+        let mut previous_end = open.range.start;
         for token in lexer::Tokens::new(self.text, open.range.start) {
+            // One line only, so that an error per line never reads the
+            // rest of the file.
+            if self.text[previous_end..token.range.start].contains(['\n', '\r']) {
+                return None;
+            }
+            previous_end = token.range.end;
             match token.kind {
                 TokenKind::Punct('(') => depth += 1,
                 TokenKind::Punct(')') => {
-                    depth -= 1;
+                    depth = depth.saturating_sub(1);
                     if depth == 0 {
                         let inside = self.text[open.range.end..token.range.start].trim();
-                        return (!inside.is_empty() && !inside.contains(['\n', '\r']))
-                            .then_some(inside);
+                        return (!inside.is_empty()).then_some(inside);
                     }
                 }
                 TokenKind::Punct('{' | '}') => return None,

@@ -287,7 +287,8 @@ impl<'t> Parser<'t> {
     fn run(&mut self, rule: Rule) -> Result<(usize, Pair<'t, Rule>), pest::error::Error<Rule>> {
         let start = self.pos;
         let text: &'t str = self.text;
-        let mut pairs = SkelParser::parse(rule, &text[start..])?;
+        let end = self.statement_window_end(start);
+        let mut pairs = SkelParser::parse(rule, &text[start..end])?;
         match pairs.next() {
             Some(pair) => {
                 // pest skips trivia before an optional part even when the
@@ -307,6 +308,30 @@ impl<'t> Parser<'t> {
                 pest::Position::from_start(&text[start..]),
             )),
         }
+    }
+
+    /// Where the text given to pest for the statement or item head at
+    /// `start` ends: before the next line that starts an item or a
+    /// statement, which no head reaches into. pest looks at that line
+    /// only to see that it is no `else`, `.`, `(` or `under`, which the end
+    /// of the text answers alike; but when a head fails, pest measures
+    /// its error's line by walking back from the end of the text it was
+    /// given, so handing it the rest of the file made every broken
+    /// statement cost the length of the file.
+    fn statement_window_end(&self, start: usize) -> usize {
+        let text = self.text;
+        let mut previous_end = start;
+        for token in Tokens::new(text, start).skip(1) {
+            let line_start = text[previous_end..token.range.start].contains(['\n', '\r']);
+            previous_end = token.range.end;
+            if line_start && token.kind == TokenKind::Word {
+                let word = &text[token.range.clone()];
+                if ITEM_WORDS.contains(&word) || STATEMENT_WORDS.contains(&word) {
+                    return token.range.start;
+                }
+            }
+        }
+        text.len()
     }
 
     /// Reads the whitespace and comments at the current position. (The
