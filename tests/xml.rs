@@ -233,6 +233,32 @@ fn a_hundred_thousand_nested_elements_give_one_diagnostic() {
     assert!(codes.iter().all(|c| *c == "E0003" || *c == "E0504"));
 }
 
+#[test]
+fn a_file_for_another_rule_table_is_one_error_and_a_typo_is_one_per_element() {
+    let codes = |input: &str| -> Vec<&'static str> {
+        read("a.xml", input, Table::PaperHuman)
+            .diagnostics
+            .iter()
+            .map(|d| d.code.id)
+            .collect()
+    };
+    // Not one element names a joint of `std/human`: one E0509, no E0504.
+    let foreign = "<pelvis><femur_l><tibia_l/></femur_l><femur_r/></pelvis>";
+    assert_eq!(codes(foreign), ["E0509"]);
+    let read_foreign = read("a.xml", foreign, Table::PaperHuman);
+    assert!(read_foreign.diagnostics[0]
+        .message
+        .starts_with("no element of this file is a joint of the rule table"));
+    // The paper's names with one typo: that element's own E0504.
+    let typo = "<root><left_crotch><left_knee><left_ankel/></left_knee></left_crotch></root>";
+    assert_eq!(codes(typo), ["E0504"]);
+    // Elements with rule attributes need no table.
+    assert_eq!(
+        codes("<pelvis avg=\"LASI RASI\"><hip marker=\"LKNE\"/></pelvis>"),
+        Vec::<&str>::new()
+    );
+}
+
 // ---- diagnostics ----------------------------------------------------------
 
 #[test]

@@ -405,15 +405,22 @@ impl<'t> Reader<'t> {
             return;
         }
         self.table_mismatch_reported = true;
-        let shown: Vec<String> = needing
+        // Each name once, at its first element.
+        let mut seen = std::collections::HashSet::new();
+        let first_of_each: Vec<Node> = needing
+            .iter()
+            .copied()
+            .filter(|n| seen.insert(n.tag_name().name()))
+            .collect();
+        let shown: Vec<String> = first_of_each
             .iter()
             .take(3)
             .map(|n| format!("`{}`", n.tag_name().name()))
             .collect();
-        let more = match needing.len() - shown.len() {
+        let more = match first_of_each.len() - shown.len() {
             0 => String::new(),
-            1 => " and 1 other".to_string(),
-            n => format!(" and {n} others"),
+            1 => " and 1 more".to_string(),
+            n => format!(" and {n} more"),
         };
         let mut diagnostic = Diagnostic::new(
             &codes::RULE_TABLE_MISMATCH,
@@ -429,19 +436,19 @@ impl<'t> Reader<'t> {
                     table.skeleton_name, table.source_name
                 ),
             },
-        )
-        .with_primary(
-            self.span(self.tag_name_range(needing[0])),
-            "no joint of this name in the rule table",
         );
-        for node in needing.iter().skip(1).take(2) {
-            diagnostic =
-                diagnostic.with_secondary(self.span(self.tag_name_range(*node)), "nor of this one");
+        for (i, node) in first_of_each.iter().take(3).enumerate() {
+            let span = self.span(self.tag_name_range(*node));
+            diagnostic = if i == 0 {
+                diagnostic.with_primary(span, "no joint of this name in the rule table")
+            } else {
+                diagnostic.with_secondary(span, "nor of this one")
+            };
         }
         self.diagnostics.push(
             diagnostic
                 .with_note(format!(
-                    "{} elements have no rule attribute and take their rules from the table: {}{more}",
+                    "{} elements have no rule attribute and take their rules from the table, which has none of their names: {}{more}",
                     needing.len(),
                     shown.join(", ")
                 ))
