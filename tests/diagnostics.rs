@@ -6,6 +6,11 @@
 //! command with the case directory as its working directory and `NO_COLOR`
 //! set, and one insta snapshot per case (named after the directory) holds
 //! the command, every input file, the exit code, stdout and stderr.
+//!
+//! A case whose help proposes an exact fix also holds a folder `fixed/`:
+//! the inputs (and, for a fix on the command line, the `cmd`) with the
+//! help applied. They are shown in the snapshot too, and
+//! `every_fixed_case_is_clean` checks that they give no diagnostic at all.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
