@@ -433,6 +433,44 @@ impl Parser<'_> {
                 ));
             }
         }
+        // `joint knee LKNE`: the `=` is missing.
+        if expected == ["`=`"] && in_joint_head && !glued {
+            let head_start = text[start..].find("joint").map_or(start, |i| start + i);
+            let line_end = text[found_token.range.start..]
+                .find(['\n', '\r'])
+                .map_or(text.len(), |i| found_token.range.start + i);
+            let name = text[head_start + "joint".len()..previous.range.end].trim();
+            let rule = text[found_token.range.start..line_end].trim();
+            if !name.is_empty() && !rule.is_empty() && !rule.starts_with(['=', '{', '}']) {
+                return Some(format!(
+                    "write `=` between the joint's name and its rule: `joint {name} = {rule}`"
+                ));
+            }
+        }
+        // A call whose `)` never came: the next line was reached.
+        if expected.contains(&"`)`")
+            && text[previous.range.end..found_token.range.start].contains(['\n', '\r'])
+        {
+            let line = text[..previous.range.end].matches('\n').count() + 1;
+            let open: usize = lexer::Tokens::new(text, start)
+                .take_while(|t| t.range.end <= previous.range.end)
+                .fold(0isize, |depth, t| match t.kind {
+                    TokenKind::Punct('(') => depth + 1,
+                    TokenKind::Punct(')') => depth - 1,
+                    _ => depth,
+                })
+                .max(1)
+                .unsigned_abs();
+            let (what, parens) = if open == 1 {
+                ("the call", ")".to_string())
+            } else {
+                ("the calls", ")".repeat(open))
+            };
+            return Some(format!(
+                "close {what} with `{parens}` at the end of line {line}, after {}",
+                quoted(previous_text)
+            ));
+        }
         if previous.kind == TokenKind::Number
             && !glued
             && ["mm", "cm", "m"].contains(&found_text)
@@ -508,6 +546,9 @@ impl Parser<'_> {
         let expects = |w: &str| expected.contains(&w);
         if found == ";" {
             return Some("statements need no `;`: remove it".into());
+        }
+        if found == "," && at_statement_start {
+            return Some("statements are not separated by `,`: remove it".into());
         }
         if at_statement_start {
             match context {
