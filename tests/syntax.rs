@@ -459,3 +459,107 @@ fn a_fifty_megabyte_line_gives_a_diagnostic() {
     let comment = format!("skeleton s {{ joint root = LASI }} // {name}");
     assert_eq!(codes_of(&comment), Vec::<&str>::new());
 }
+
+// ---- recovery that keeps the tree -----------------------------------------
+
+/// The parent of each joint, by name, in tree order.
+fn parents(skeleton: &ast::Skeleton) -> Vec<(String, Option<String>)> {
+    fn walk(joint: &ast::Joint, parent: Option<&str>, out: &mut Vec<(String, Option<String>)>) {
+        out.push((joint.name.text.clone(), parent.map(String::from)));
+        for child in &joint.children {
+            walk(child, Some(&joint.name.text), out);
+        }
+    }
+    let mut out = Vec::new();
+    for statement in &skeleton.body {
+        if let ast::Statement::Joint(joint) = statement {
+            walk(joint, None, &mut out);
+        }
+    }
+    out
+}
+
+fn pairs(list: &[(&str, Option<&str>)]) -> Vec<(String, Option<String>)> {
+    list.iter()
+        .map(|(a, b)| (a.to_string(), b.map(String::from)))
+        .collect()
+}
+
+#[test]
+fn a_joint_whose_head_does_not_parse_keeps_its_name_place_and_children() {
+    let text = "\
+skeleton s {
+    joint root = avg(LASI RASI) {
+        joint left-knee = LKNE {
+            joint ankle = LANK
+        }
+    }
+}
+";
+    let (file, diagnostics, _) = parse("broken.skel", text);
+    assert_eq!(diagnostics.len(), 2, "{diagnostics:#?}");
+    let skeleton = skeletons(&file)[0];
+    assert_eq!(
+        parents(skeleton),
+        pairs(&[
+            ("root", None),
+            ("left-knee", Some("root")),
+            ("ankle", Some("left-knee")),
+        ])
+    );
+    let all = joints(skeleton);
+    // The broken rule keeps the names it mentions, for the unused-marker lint.
+    match &all[0].rule.kind {
+        ast::ExprKind::Error { names } => {
+            let names: Vec<&str> = names.iter().map(|n| n.text.as_str()).collect();
+            assert_eq!(names, ["LASI", "RASI"]);
+        }
+        other => panic!("expected a broken rule, found {other:?}"),
+    }
+    assert!(all[1].rule.kind.is_error());
+    assert!(!all[2].rule.kind.is_error());
+}
+
+#[test]
+fn an_unquoted_use_path_is_kept() {
+    let (file, diagnostics, _) = parse("use.skel", "use std/markersets\n");
+    assert_eq!(diagnostics.len(), 1);
+    match file.items.as_slice() {
+        [ast::Item::Use(u)] => assert_eq!(u.path, "std/markersets"),
+        other => panic!("expected one `use`, found {other:?}"),
+    }
+}
+
+#[test]
+fn a_missing_brace_found_by_indentation_gives_the_tree_the_author_meant() {
+    let missing_open = "\
+skeleton s {
+    joint root = LASI {
+        joint knee = LKNE
+            joint ankle = LANK
+        }
+        joint hip = RASI
+    }
+}
+";
+    let missing_close = "\
+skeleton s {
+    joint root = LASI {
+        joint knee = LKNE {
+            joint ankle = LANK
+        joint hip = RASI
+    }
+}
+";
+    let meant = pairs(&[
+        ("root", None),
+        ("knee", Some("root")),
+        ("ankle", Some("knee")),
+        ("hip", Some("root")),
+    ]);
+    for text in [missing_open, missing_close] {
+        let (file, diagnostics, _) = parse("braces.skel", text);
+        assert_eq!(diagnostics.len(), 1, "{diagnostics:#?}");
+        assert_eq!(parents(skeletons(&file)[0]), meant, "{text}");
+    }
+}
