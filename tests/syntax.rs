@@ -563,3 +563,10 @@ skeleton s {
         assert_eq!(parents(skeletons(&file)[0]), meant, "{text}");
     }
 }
+
+#[test]
+fn a_head_continued_on_the_next_line_still_parses() {
+    let text = "skeleton s {\n    joint a = offset(LASI,\n        y = LASI.\n        up)\n    joint b = avg(LASI,\n        RASI)\n        under a\n}\n";
+    let (_, diagnostics, _) = parse("lines.skel", text);
+    assert!(diagnostics.is_empty(), "{diagnostics:#?}");
+}

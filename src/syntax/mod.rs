@@ -321,15 +321,19 @@ impl<'t> Parser<'t> {
     fn statement_window_end(&self, start: usize) -> usize {
         let text = self.text;
         let mut previous_end = start;
+        let mut after_dot = false;
         for token in Tokens::new(text, start).skip(1) {
             let line_start = text[previous_end..token.range.start].contains(['\n', '\r']);
             previous_end = token.range.end;
             if line_start && token.kind == TokenKind::Word {
                 let word = &text[token.range.clone()];
-                if ITEM_WORDS.contains(&word) || STATEMENT_WORDS.contains(&word) {
+                // `P.` then `up` on the next line is the component `.up`.
+                let component = after_dot && word == "up";
+                if !component && (ITEM_WORDS.contains(&word) || STATEMENT_WORDS.contains(&word)) {
                     return token.range.start;
                 }
             }
+            after_dot = token.kind == TokenKind::Punct('.');
         }
         text.len()
     }
