@@ -2,7 +2,10 @@
 //!
 //! TRC text in (any [`std::io::BufRead`]; the CLI opens the file), a
 //! [`TrcHeader`] and a stream of [`Frame`]s out. Positions are
-//! `glam::DVec3` in the capture's own units; a missing cell is `None`.
+//! `glam::DVec3` in the capture's own units; a missing marker is `None`,
+//! and [`Frame::gaps`] says how its gap was written (empty cells, NaN, or
+//! an exact (0, 0, 0) triple, unless [`TrcReader::keep_zeros`] reads those
+//! as data).
 //! Picking one frame reads only up to it, and a pass over all frames holds
 //! one row at a time. See `../shared/design/trc.md` for the variations of
 //! the format this reader accepts, and `docs/trc.md` for what it does with
@@ -21,7 +24,7 @@ use crate::source::{FileId, SourceMap, Span};
 use crate::syntax::ast::Unit;
 
 pub use header::MAX_MARKERS;
-pub use summary::CaptureSummary;
+pub use summary::{CaptureSummary, MarkerGaps};
 
 /// One marker of the capture: its name and where the name is written.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,6 +84,29 @@ impl TrcHeader {
     }
 }
 
+/// How a gap (a marker missing in a row) is written in the capture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum GapKind {
+    /// An empty or blank cell, or a row cut short before the marker.
+    Empty,
+    /// `NaN` in any case.
+    NaN,
+    /// Exactly (0, 0, 0), the way several writers mark a gap.
+    Zeros,
+}
+
+impl GapKind {
+    /// The encoding in words, for diagnostics: "empty cells", "NaN",
+    /// "0, 0, 0".
+    pub fn describe(self) -> &'static str {
+        match self {
+            GapKind::Empty => "empty cells",
+            GapKind::NaN => "NaN",
+            GapKind::Zeros => "0, 0, 0",
+        }
+    }
+}
+
 /// One data row.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Frame {
@@ -91,8 +117,13 @@ pub struct Frame {
     /// The 1-based line of the row in the TRC.
     pub line: usize,
     /// One entry per marker of the header, in header order; `None` where
-    /// any of the three cells is empty or NaN.
+    /// any of the three cells is empty or NaN, or all three are exactly 0
+    /// (unless the reader keeps zeros).
     pub positions: Vec<Option<DVec3>>,
+    /// Beside `positions`: how each missing marker is written (`None`
+    /// where the marker is present). Only this row's; the reader keeps no
+    /// history of cells.
+    pub gaps: Vec<Option<GapKind>>,
 }
 
 /// What the reader remembers about the rows it has read, for the checks
@@ -129,6 +160,8 @@ pub struct TrcReader<R: BufRead> {
     /// Line 5 was a data row and sits in `line`, not yet returned.
     pending_row: bool,
     at_end: bool,
+    /// Read exact (0, 0, 0) triples as data (`--keep-zeros`).
+    keep_zeros: bool,
     history: RowHistory,
     warnings: Vec<Diagnostic>,
 }
@@ -290,6 +323,7 @@ impl<R: BufRead> TrcReader<R> {
             next_line: lines_read,
             pending_row: parsed.line5_is_data,
             at_end: false,
+            keep_zeros: false,
             history: RowHistory::default(),
             warnings: Vec::new(),
         };
@@ -298,6 +332,19 @@ impl<R: BufRead> TrcReader<R> {
 
     pub fn header(&self) -> &TrcHeader {
         &self.header
+    }
+
+    /// Whether an exact (0, 0, 0) triple is read as a position (`true`,
+    /// `--keep-zeros`) or as a gap written as zeros (`false`, the default:
+    /// the captures that hold such triples use them for gaps).
+    pub fn keep_zeros(mut self, keep: bool) -> TrcReader<R> {
+        self.keep_zeros = keep;
+        self
+    }
+
+    /// Whether exact (0, 0, 0) triples are read as data.
+    pub fn keeps_zeros(&self) -> bool {
+        self.keep_zeros
     }
 
     /// How many data rows have been returned so far.
@@ -364,7 +411,7 @@ impl<R: BufRead> TrcReader<R> {
             }
             let markers = self.header.markers.len();
             frame.line = line_index + 1;
-            if let Err(problem) = row::parse_row(&self.line, markers, frame) {
+            if let Err(problem) = row::parse_row(&self.line, markers, self.keep_zeros, frame) {
                 self.history.failed_rows += 1;
                 return Err(self.row_diagnostic(problem, line_index, sources));
             }

@@ -11,7 +11,7 @@ use std::ops::Range;
 
 use glam::DVec3;
 
-use super::Frame;
+use super::{Frame, GapKind};
 
 /// Why a row could not be read. Byte ranges are into the line.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,8 +25,10 @@ pub(crate) enum RowProblem {
 /// What one cell holds.
 enum Cell {
     Value(f64),
-    /// Empty, blank or `NaN` in any case.
+    /// Empty or blank.
     Missing(Range<usize>),
+    /// `NaN` in any case.
+    NaN(Range<usize>),
     /// The row ended before this cell: missing too.
     Absent,
     Bad(Range<usize>),
@@ -117,7 +119,7 @@ fn classify(value: f64, range: Range<usize>) -> Cell {
     if value.is_finite() {
         Cell::Value(value)
     } else if value.is_nan() {
-        Cell::Missing(range)
+        Cell::NaN(range)
     } else {
         Cell::Bad(range)
     }
@@ -134,8 +136,14 @@ fn parse_frame_number(text: &[u8]) -> Option<i64> {
     })
 }
 
-/// Parses `line` (line end removed) into `frame`, reusing its buffer.
-pub(crate) fn parse_row(line: &[u8], markers: usize, frame: &mut Frame) -> Result<(), RowProblem> {
+/// Parses `line` (line end removed) into `frame`, reusing its buffers.
+/// An exact (0, 0, 0) triple is a gap unless `keep_zeros` is set.
+pub(crate) fn parse_row(
+    line: &[u8],
+    markers: usize,
+    keep_zeros: bool,
+    frame: &mut Frame,
+) -> Result<(), RowProblem> {
     let mut cursor = Cursor {
         line,
         pos: 0,
@@ -152,7 +160,7 @@ pub(crate) fn parse_row(line: &[u8], markers: usize, frame: &mut Frame) -> Resul
         })?;
     frame.time = match cursor.next_value() {
         Cell::Value(time) => time,
-        Cell::Missing(range) | Cell::Bad(range) => {
+        Cell::Missing(range) | Cell::NaN(range) | Cell::Bad(range) => {
             return Err(RowProblem::BadCell { column: 1, range })
         }
         Cell::Absent => {
@@ -164,13 +172,20 @@ pub(crate) fn parse_row(line: &[u8], markers: usize, frame: &mut Frame) -> Resul
     };
     frame.positions.clear();
     frame.positions.reserve(markers);
+    frame.gaps.clear();
+    frame.gaps.reserve(markers);
     for marker in 0..markers {
         let mut xyz = [0.0; 3];
-        let mut present = true;
+        // The encoding of a gap: an empty cell wins over NaN, since a row
+        // cut short or a blank cell is the stronger sign of no data.
+        let mut gap = None;
         for (axis, slot) in xyz.iter_mut().enumerate() {
             match cursor.next_value() {
                 Cell::Value(v) => *slot = v,
-                Cell::Missing(_) | Cell::Absent => present = false,
+                Cell::Missing(_) | Cell::Absent => gap = Some(GapKind::Empty),
+                Cell::NaN(_) => {
+                    gap.get_or_insert(GapKind::NaN);
+                }
                 Cell::Bad(range) => {
                     return Err(RowProblem::BadCell {
                         column: 2 + 3 * marker + axis,
@@ -179,9 +194,13 @@ pub(crate) fn parse_row(line: &[u8], markers: usize, frame: &mut Frame) -> Resul
                 }
             }
         }
+        if gap.is_none() && !keep_zeros && xyz == [0.0; 3] {
+            gap = Some(GapKind::Zeros);
+        }
         frame
             .positions
-            .push(present.then(|| DVec3::from_array(xyz)));
+            .push(gap.is_none().then(|| DVec3::from_array(xyz)));
+        frame.gaps.push(gap);
     }
     if cursor.done {
         return Ok(());
@@ -210,7 +229,7 @@ mod tests {
 
     fn row(line: &str, markers: usize) -> Result<Frame, RowProblem> {
         let mut frame = Frame::default();
-        parse_row(line.as_bytes(), markers, &mut frame).map(|()| frame)
+        parse_row(line.as_bytes(), markers, false, &mut frame).map(|()| frame)
     }
 
     #[test]

@@ -40,6 +40,9 @@ pub struct BuildArgs {
     /// Pose from each marker's mean over frames A..B (inclusive).
     #[arg(long, value_name = "A..B", conflicts_with_all = ["frame", "time"])]
     pub mean: Option<String>,
+    /// Read an exact (0, 0, 0) marker as a position, not as a gap.
+    #[arg(long = "keep-zeros")]
+    pub keep_zeros: bool,
     /// What to write.
     #[arg(long, value_enum, default_value = "mel")]
     pub emit: Emit,
@@ -214,8 +217,13 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         &mut sources,
     ) {
         Ok((reader, warnings)) => {
-            diagnostics.extend(warnings);
-            reader
+            // The capture's lints obey the skeleton's `allow`.
+            diagnostics.extend(
+                warnings
+                    .into_iter()
+                    .filter(|d| !eval::allowed_by(skeleton, d)),
+            );
+            reader.keep_zeros(args.keep_zeros)
         }
         Err(errors) => {
             diagnostics.extend(errors);

@@ -27,6 +27,9 @@ pub struct CheckArgs {
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
     pub format: Format,
+    /// With --trc: read an exact (0, 0, 0) marker as a position, not as a gap.
+    #[arg(long = "keep-zeros")]
+    pub keep_zeros: bool,
     /// A rule table for XML joints without rules: FILE.skel[:SKELETON].
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
@@ -46,7 +49,7 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
         programs.push(program);
     }
     if let Some(trc) = &args.trc {
-        diagnostics.extend(check_capture(trc, &programs, &mut sources)?);
+        diagnostics.extend(check_capture(trc, args.keep_zeros, &programs, &mut sources)?);
     }
     let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics(args.format, &diagnostics, &sources);
@@ -63,16 +66,18 @@ fn outcome(tally: Tally) -> Outcome {
 }
 
 /// Reads the whole capture (one row at a time) and returns its problems
-/// and those of the skeletons against it.
+/// and those of the skeletons against it: everything `skelc build` would
+/// report that does not depend on a chosen frame.
 fn check_capture(
     path: &Path,
+    keep_zeros: bool,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
     let name = path.display().to_string();
     let file = super::inputs::open_capture(path)?;
-    let input = std::io::BufReader::new(file);
-    let (mut reader, mut diagnostics) = match TrcReader::open(&name, input, sources) {
+    let input = std::io::BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, file);
+    let (reader, mut diagnostics) = match TrcReader::open(&name, input, sources) {
         Ok(opened) => opened,
         Err(problems) if problems.is_empty() => {
             // The reader always explains why it could not read a header;
@@ -85,28 +90,22 @@ fn check_capture(
         Err(problems) => return Ok(problems),
     };
     let header = reader.header().clone();
-    let mut frame = crate::capture::Frame::default();
-    loop {
-        match reader.next_frame(&mut frame, sources) {
-            Ok(true) => {}
-            Ok(false) => {
-                diagnostics.extend(reader.finish(sources));
-                break;
-            }
-            Err(problem) => {
-                // Later rows cannot be trusted to line up after a broken one.
-                diagnostics.push(problem);
-                break;
-            }
-        }
+    let (summary, rows) = reader.keep_zeros(keep_zeros).summarize(sources);
+    diagnostics.extend(rows);
+    // The capture's own lints (W0301, W0302) are reported once, for every
+    // skeleton checked against it: silenced when each of them allows it.
+    let skeletons: Vec<&ir::Skeleton> = programs.iter().flat_map(|p| &p.skeletons).collect();
+    if !skeletons.is_empty() {
+        diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
-    diagnostics.extend(capture_checks(&header, programs, sources));
+    diagnostics.extend(capture_checks(&header, &summary, programs, sources));
     Ok(diagnostics)
 }
 
 /// The problems of every resolved skeleton of `programs` against the
-/// capture described by `header` (the same checks `skelc build` makes
-/// before evaluating: every marker a rule needs is in the capture).
+/// capture described by `header` and `summary` (the checks `skelc build`
+/// makes before evaluating, and the gaps of every needed marker over the
+/// whole capture).
 ///
 /// Skeletons that inherit a rule (`hero extends arms`, `arms` checked too)
 /// would report the same problem at the same place once each: it is
@@ -114,6 +113,7 @@ fn check_capture(
 /// checked and also loaded by another's `use` is in the map twice.
 fn capture_checks(
     header: &crate::capture::TrcHeader,
+    summary: &crate::capture::CaptureSummary,
     programs: &[ir::Program],
     sources: &SourceMap,
 ) -> Vec<Diagnostic> {
@@ -131,7 +131,16 @@ fn capture_checks(
     let mut seen = Vec::new();
     let mut found = Vec::new();
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
-        for diagnostic in crate::eval::check_capture(skeleton, header) {
+        let mut found_here = crate::eval::check_capture(skeleton, header);
+        // Against a capture of another protocol (E0407), the gaps of the
+        // few markers it shares are noise beside the one cause.
+        let foreign = found_here
+            .iter()
+            .any(|d| d.code == &crate::diagnostics::codes::FOREIGN_CAPTURE);
+        if !foreign {
+            found_here.extend(crate::eval::check_gaps(skeleton, header, summary));
+        }
+        for diagnostic in found_here {
             let key = place(&diagnostic);
             if !seen.contains(&key) {
                 seen.push(key);

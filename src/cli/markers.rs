@@ -18,6 +18,9 @@ pub struct MarkersArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "human")]
     pub format: MarkersFormat,
+    /// Read an exact (0, 0, 0) marker as a position, not as a gap.
+    #[arg(long = "keep-zeros")]
+    pub keep_zeros: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -39,6 +42,7 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
         }
     };
     let header = reader.header().clone();
+    let reader = reader.keep_zeros(args.keep_zeros);
     let (summary, scan_diagnostics) = reader.summarize(&mut sources);
     diagnostics.extend(scan_diagnostics);
     let tally = super::report(&diagnostics, &sources);
@@ -46,8 +50,8 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
         return Ok(Outcome::ProblemsFound);
     }
     let text = match args.format {
-        MarkersFormat::Human => human(&header, &summary),
-        MarkersFormat::Json => json(&header, &summary),
+        MarkersFormat::Human => human(&header, &summary, args.keep_zeros),
+        MarkersFormat::Json => json(&header, &summary, args.keep_zeros),
     };
     let mut stdout = std::io::stdout().lock();
     stdout
@@ -60,9 +64,13 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
 
 /// The JSON form: `{"file", "markers", "frames", "first_frame",
 /// "last_frame", "rate", "units", "missing", "zeros", "first_time",
-/// "last_time"}`, keys in that order; `missing` and `zeros` are keyed by
-/// marker name in the capture's column order, like `markers`.
-fn json(header: &TrcHeader, summary: &CaptureSummary) -> String {
+/// "last_time", "empty", "nan", "keep_zeros"}`, keys in that order;
+/// `missing` (gaps of every encoding), `zeros` (exact (0, 0, 0) triples),
+/// `empty` and `nan` (gaps written so) are keyed by marker name in the
+/// capture's column order, like `markers`.
+fn json(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> String {
+    let empty: Vec<u64> = summary.gaps.iter().map(|g| g.empty).collect();
+    let nan: Vec<u64> = summary.gaps.iter().map(|g| g.nan).collect();
     let document = Document {
         file: &header.file_name,
         markers: header.markers.iter().map(|m| m.name.as_str()).collect(),
@@ -75,6 +83,9 @@ fn json(header: &TrcHeader, summary: &CaptureSummary) -> String {
         zeros: PerMarker(header, &summary.zeros),
         first_time: summary.first_time,
         last_time: summary.last_time,
+        empty: PerMarker(header, &empty),
+        nan: PerMarker(header, &nan),
+        keep_zeros,
     };
     let mut text = serde_json::to_string_pretty(&document).unwrap_or_default();
     text.push('\n');
@@ -95,6 +106,9 @@ struct Document<'a> {
     zeros: PerMarker<'a>,
     first_time: Option<f64>,
     last_time: Option<f64>,
+    empty: PerMarker<'a>,
+    nan: PerMarker<'a>,
+    keep_zeros: bool,
 }
 
 /// A count per marker, serialized as an object in the capture's column
@@ -107,8 +121,10 @@ impl Serialize for PerMarker<'_> {
     }
 }
 
-/// A table for people: the capture's facts, then one line per marker.
-fn human(header: &TrcHeader, summary: &CaptureSummary) -> String {
+/// A table for people: the capture's facts, then one line per marker
+/// with its gaps (all encodings), and how many are written as empty
+/// cells, NaN and (0, 0, 0).
+fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> String {
     let mut out = String::new();
     let range = match (summary.first_frame, summary.last_frame) {
         (Some(first), Some(last)) => format!(" (Frame# {first} to {last})"),
@@ -134,20 +150,27 @@ fn human(header: &TrcHeader, summary: &CaptureSummary) -> String {
             .max("marker".len());
         out.push('\n');
         out.push_str(&format!(
-            "{:<width$}  {:>7}  {:>7}\n",
-            "marker", "missing", "zeros"
+            "{:<width$}  {:>7}  {:>7}  {:>7}  {:>7}\n",
+            "marker", "missing", "empty", "NaN", "zeros"
         ));
-        for ((marker, missing), zeros) in header
+        let rows = header
             .markers
             .iter()
             .zip(&summary.missing)
             .zip(&summary.zeros)
-        {
+            .zip(&summary.gaps);
+        for (((marker, missing), zeros), gaps) in rows {
             out.push_str(&format!(
-                "{:<width$}  {missing:>7}  {zeros:>7}\n",
-                marker.name
+                "{:<width$}  {missing:>7}  {:>7}  {:>7}  {zeros:>7}\n",
+                marker.name, gaps.empty, gaps.nan
             ));
         }
+        out.push('\n');
+        out.push_str(if keep_zeros {
+            "missing counts empty and NaN cells; zeros (exact 0, 0, 0) are read as positions (--keep-zeros)\n"
+        } else {
+            "missing counts every gap: empty cells, NaN and zeros (exact 0, 0, 0)\n"
+        });
     }
     out
 }

@@ -231,7 +231,7 @@ registry! {
         "Every marker a rule uses (outside an `else` fallback that covers it) must be in the capture's marker list.\n\nFix: correct the marker name, use `else` to fall back, or use a capture of the right protocol.";
     MARKER_MISSING_IN_FRAME = "E0402" "marker_missing_in_frame" error,
         "a needed marker is missing in the chosen frame",
-        "The cell is empty or NaN in the chosen frame, and no `else` alternative applies.\n\nFix: choose a frame where it is present (the message lists the nearest), add an `else` fallback, or use `--mean`.";
+        "The marker is missing in the chosen frame (its cells are empty or NaN, or all three are exactly 0, which skelc reads as a gap unless `--keep-zeros` is given), and no `else` alternative of the rule has all its markers there. The label says how the gap is written.\n\nExample: `joint back1 = collinear(root, throat, at = T10)` at `--frame 270` of a capture whose T10 is `0 0 0` there.\n\nFix: choose a frame where it is present (the message lists the nearest), add an `else` fallback (or end the rule's `else` chain with one that does not need the marker), or use `--mean`.";
     FRAME_OUT_OF_RANGE = "E0403" "frame_out_of_range" error,
         "the chosen frame or time is not in the capture",
         "`--frame N` takes a Frame# as written in the file; `--time T` and `--mean A..B` must lie within the capture.\n\nFix: choose a value within the range the message names.";
@@ -244,6 +244,9 @@ registry! {
     NON_FINITE_RESULT = "E0406" "non_finite_result" error,
         "a joint position is not a finite number",
         "Evaluating a rule produced NaN or infinity (from extreme values in the capture), which must never reach Maya.\n\nFix: check the capture values in that frame.";
+    FOREIGN_CAPTURE = "E0407" "foreign_capture" error,
+        "the capture has none, or almost none, of the skeleton's markers",
+        "The skeleton's rules use markers of which the capture has fewer than a quarter (and at least two needed markers are absent): the capture is of another marker protocol, or the skeleton is the wrong one for it. This one error replaces the E0401 each absent marker would get. When the capture's names match a std marker set (`use \"std/markersets\"`) better, the message names the set and a std skeleton built on it.\n\nExample: `std/human` (Plug-in Gait) on an OpenSim gait2354 capture.\n\nFix: use a capture of the skeleton's marker protocol, or a skeleton for the capture's (such as the std skeleton the message names).";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,
@@ -301,10 +304,13 @@ registry! {
         "The joint's position equals its parent's in the chosen frame, so the bone between them has no length and Maya cannot orient it.\n\nFix: change one of the rules.";
     MARKER_GAP = "W0402" "marker_gap" lint,
         "a needed marker has gaps in the capture",
-        "A marker a rule needs is missing in some frames. The chosen frame is fine, but other frames would fail.\n\nFix: fill the gaps in the capture, or add an `else` fallback.";
+        "A marker a rule needs is missing in some frames. The chosen frame is fine, but other frames would fail. Every encoding of a gap counts: empty cells, NaN, and an exact (0, 0, 0) triple (which several writers use for gaps; `--keep-zeros` reads it as data instead). The notes list the frames (runs of consecutive rows) and how the gaps are written, so one warning covers every gap of a marker whatever its encoding. `skelc build` reports the gaps in the frames it read to reach the pose; `skelc check --trc` reads the whole capture and reports them all.\n\nFix: fill the gaps in the capture, or add an `else` fallback (for a rule that has one, end its `else` chain with an alternative that does not need the marker).";
     MARKER_AT_ORIGIN = "W0403" "marker_at_origin" lint,
         "a marker is exactly at the origin",
-        "A marker at exactly (0, 0, 0) is almost always a gap written as zeros by the exporting tool.\n\nFix: treat it as missing in the capture, or choose another frame.";
+        "With `--keep-zeros`, an exact (0, 0, 0) triple is read as a position, and a marker the chosen frame uses sits there. Without `--keep-zeros` such a triple is a gap (reported with W0402, `marker_gap`), so this warning only appears when zeros are kept: a marker at exactly the origin is almost always a gap written as zeros by the exporting tool.\n\nFix: build without `--keep-zeros` if the capture writes its gaps as zeros, or choose another frame.";
+    JOINT_SHADOWS_MARKER = "W0404" "joint_shadows_marker" lint,
+        "a joint has the name of a capture marker",
+        "In a skeleton without a marker set, a name in a rule means the joint when a joint has that name, and the capture's marker otherwise. A joint named like a marker of the capture therefore hides that marker from every rule, silently. (With a marker set, a name that is both is error E0207.)\n\nExample:\n\n    skeleton s { joint LKNE = avg(LASI, RASI) { joint shin = LKNE } }\n\nbuilt on a capture with a marker `LKNE`: `shin` is placed on the joint, not on the marker.\n\nFix: rename the joint (joints are usually named in words, `left_knee`), or give the skeleton a marker set (`skeleton s : plug_in_gait`) so that names are checked; or `allow joint_shadows_marker`.";
 }
 
 #[cfg(test)]

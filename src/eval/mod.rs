@@ -10,6 +10,7 @@
 //! unit and up axis ([`SceneSpace`]).
 
 mod pose;
+mod protocols;
 pub mod rules;
 mod space;
 
@@ -20,7 +21,7 @@ use glam::DVec3;
 
 pub use space::{MayaUp, SceneSpace};
 
-use crate::capture::{TrcHeader, TrcReader};
+use crate::capture::{CaptureSummary, GapKind, MarkerGaps, TrcHeader, TrcReader};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::resolve::{ir, suggest};
 use crate::source::{SourceMap, Span};
@@ -157,12 +158,51 @@ pub struct PosedJoint {
 struct Needed<'a> {
     /// Per slot: the marker name, its capture column and its first use.
     markers: Vec<(&'a str, usize, Span)>,
+    /// Per slot: where the first use sits with respect to `else`.
+    contexts: Vec<ElseContext>,
     slots: HashMap<String, usize>,
+}
+
+/// Where a marker use sits in its joint's rule, for the help of a gap
+/// warning (which must not suggest an `else` to a rule that has one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ElseContext {
+    /// The rule has no `else`.
+    NoElse,
+    /// The use is in an alternative that an `else` fallback follows: the
+    /// fallback already takes over where the marker is missing.
+    Covered,
+    /// The rule has an `else`, but none covers this use (it is in the last
+    /// alternative, or outside the `else`).
+    Uncovered,
+}
+
+/// The [`ElseContext`] of the marker use at `target` in `rule`: covered
+/// when the use lies inside the first alternative of an `else` (an
+/// alternative's text contains its uses, and never its fallback's).
+fn else_context(rule: &ir::Point, target: Span) -> ElseContext {
+    let mut has_else = false;
+    let mut covered = false;
+    rule.visit(&mut |p| {
+        if let ir::Point::Else { first, .. } = p {
+            has_else = true;
+            let alternative = first.span();
+            covered |= alternative.file == target.file
+                && alternative.start <= target.start
+                && target.end <= alternative.end;
+        }
+    });
+    match (has_else, covered) {
+        (false, _) => ElseContext::NoElse,
+        (true, true) => ElseContext::Covered,
+        (true, false) => ElseContext::Uncovered,
+    }
 }
 
 impl<'a> Needed<'a> {
     fn new(skeleton: &'a ir::Skeleton, header: &TrcHeader) -> Needed<'a> {
         let mut markers: Vec<(&str, usize, Span)> = Vec::new();
+        let mut contexts = Vec::new();
         let mut slots = HashMap::new();
         for joint in &skeleton.joints {
             joint.rule.visit_markers(&mut |name, span| {
@@ -172,10 +212,15 @@ impl<'a> Needed<'a> {
                 if let Some(column) = header.marker_index(name) {
                     slots.insert(name.to_string(), markers.len());
                     markers.push((name, column, span));
+                    contexts.push(else_context(&joint.rule, span));
                 }
             });
         }
-        Needed { markers, slots }
+        Needed {
+            markers,
+            contexts,
+            slots,
+        }
     }
 
     fn compile(&self, skeleton: &ir::Skeleton, unit: Unit) -> Vec<Rule> {
@@ -197,9 +242,27 @@ impl<'a> Needed<'a> {
 /// marker thousands of times would take seconds to show.
 const MAX_USES_LABELLED: usize = 10;
 
+/// Whether `skeleton` allows the lint of `diagnostic` (`allow NAME` in the
+/// skeleton or its bases). Errors are never allowed.
+pub fn allowed_by(skeleton: &ir::Skeleton, diagnostic: &Diagnostic) -> bool {
+    !diagnostic.is_error()
+        && diagnostic
+            .code
+            .lint
+            .is_some_and(|l| skeleton.allowed_lints.iter().any(|a| a == l.name))
+}
+
+/// Below this share of the skeleton's markers in the capture, the capture
+/// is taken to be of another protocol: one E0407 instead of one E0401 per
+/// absent marker (the cause is the capture, not each rule).
+const FOREIGN_SHARE: f64 = 0.25;
+
 /// The checks that need only the capture's header: every marker the
 /// skeleton needs (outside an `else` alternative that covers it) is in the
-/// capture. Used by `skelc build` and `skelc check --trc`.
+/// capture, the capture is of the skeleton's protocol at all, and no joint
+/// of a skeleton without a marker set shadows a marker of the capture.
+/// Used by `skelc build` and `skelc check --trc`; lints the skeleton allows
+/// are left out.
 pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
     let needed = Needed::new(skeleton, header);
     let rules = needed.compile(skeleton, header.units);
@@ -221,42 +284,187 @@ pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnos
             }
         }
     }
-    absent
-        .into_iter()
-        .map(|(name, spans)| {
-            let mut d = Diagnostic::new(
-                &codes::MARKER_NOT_IN_CAPTURE,
-                format!(
-                    "marker `{name}` is not in the capture `{}`",
-                    header.file_name
+    let mut out = match foreign_capture(skeleton, header, absent.len()) {
+        Some(d) => vec![d],
+        None => absent
+            .into_iter()
+            .map(|(name, spans)| marker_not_in_capture(&name, &spans, header))
+            .collect(),
+    };
+    out.extend(shadowed_markers(skeleton, header));
+    out.retain(|d| !allowed_by(skeleton, d));
+    out
+}
+
+fn marker_not_in_capture(name: &str, spans: &[Span], header: &TrcHeader) -> Diagnostic {
+    let mut d = Diagnostic::new(
+        &codes::MARKER_NOT_IN_CAPTURE,
+        format!(
+            "marker `{name}` is not in the capture `{}`",
+            header.file_name
+        ),
+    );
+    for (i, span) in spans.iter().take(MAX_USES_LABELLED).enumerate() {
+        d = if i == 0 {
+            d.with_primary(*span, "not a marker of the capture")
+        } else {
+            d.with_secondary(*span, "also used here")
+        };
+    }
+    if spans.len() > MAX_USES_LABELLED {
+        d = d.with_note(format!(
+            "`{name}` is used {} more times; only the first {MAX_USES_LABELLED} uses are shown",
+            spans.len() - MAX_USES_LABELLED
+        ));
+    }
+    d = d
+        .with_secondary(header.marker_row_span, "the capture's markers")
+        .with_note(format!(
+            "`{}` has {} markers",
+            header.file_name,
+            header.markers.len()
+        ));
+    let close = suggest::suggest(name, header.markers.iter().map(|m| m.name.as_str()));
+    d.with_help(suggest::did_you_mean(&close).unwrap_or_else(|| {
+        "correct the marker name, add an `else` fallback, or use a capture of the right protocol"
+            .to_string()
+    }))
+}
+
+/// E0407: the capture shares none, or almost none, of the skeleton's
+/// markers (under [`FOREIGN_SHARE`]), and at least two needed markers are
+/// absent: one error for the one cause.
+fn foreign_capture(
+    skeleton: &ir::Skeleton,
+    header: &TrcHeader,
+    absent_needed: usize,
+) -> Option<Diagnostic> {
+    let used = skeleton.markers_used();
+    let shared: Vec<&str> = used
+        .iter()
+        .copied()
+        .filter(|m| header.marker_index(m).is_some())
+        .collect();
+    if absent_needed < 2 || shared.len() as f64 >= FOREIGN_SHARE * used.len() as f64 {
+        return None;
+    }
+    let file = &header.file_name;
+    let total = used.len();
+    let message = match shared.len() {
+        0 => format!(
+            "the capture `{file}` has none of the {total} markers skeleton `{}` uses",
+            skeleton.name
+        ),
+        n => format!(
+            "the capture `{file}` has only {n} of the {total} markers skeleton `{}` uses",
+            skeleton.name
+        ),
+    };
+    let mut d = Diagnostic::new(&codes::FOREIGN_CAPTURE, message)
+        .with_primary(
+            skeleton.name_span,
+            "this skeleton's rules need markers the capture does not have",
+        )
+        .with_secondary(header.marker_row_span, "the capture's markers");
+    let absent: Vec<&str> = used
+        .iter()
+        .copied()
+        .filter(|m| header.marker_index(m).is_none())
+        .collect();
+    const LISTED: usize = 8;
+    let listed: Vec<&str> = absent.iter().copied().take(LISTED).collect();
+    let more = absent.len().saturating_sub(LISTED);
+    let lacks = if more > 0 {
+        let quoted: Vec<String> = listed.iter().map(|m| format!("`{m}`")).collect();
+        format!("{} and {more} more", quoted.join(", "))
+    } else {
+        suggest::list(&listed)
+    };
+    d = d.with_note(format!("the capture lacks {lacks}"));
+    if let Some(set) = &skeleton.markerset {
+        d = d.with_note(format!("the skeleton's markers are those of the set `{set}`"));
+    }
+    let protocol = protocols::best_match(header.markers.iter().map(|m| m.name.as_str()))
+        .filter(|p| skeleton.markerset.as_deref() != Some(p.set) && p.shared > shared.len());
+    match protocol {
+        Some(p) => {
+            d = d.with_note(format!(
+                "the capture's names are those of the std marker set `{}` (`use \"std/markersets\"`): it has {} of its {} markers",
+                p.set, p.shared, p.size
+            ));
+            let help = match p.skeleton {
+                Some((file, name)) => format!(
+                    "use a capture of the skeleton's marker protocol, or a skeleton for `{}`, such as `{name}` of `use \"std/{file}\"`",
+                    p.set
                 ),
-            );
-            for (i, span) in spans.iter().take(MAX_USES_LABELLED).enumerate() {
-                d = if i == 0 {
-                    d.with_primary(*span, "not a marker of the capture")
-                } else {
-                    d.with_secondary(*span, "also used here")
-                };
-            }
-            if spans.len() > MAX_USES_LABELLED {
-                d = d.with_note(format!(
-                    "`{name}` is used {} more times; only the first {MAX_USES_LABELLED} uses are shown",
-                    spans.len() - MAX_USES_LABELLED
-                ));
-            }
-            d = d
-                .with_secondary(header.marker_row_span, "the capture's markers")
-                .with_note(format!(
-                    "`{}` has {} markers",
-                    header.file_name,
-                    header.markers.len()
-                ));
-            let close = suggest::suggest(&name, header.markers.iter().map(|m| m.name.as_str()));
-            d.with_help(suggest::did_you_mean(&close).unwrap_or_else(|| {
-                "correct the marker name, add an `else` fallback, or use a capture of the right protocol".to_string()
-            }))
-        })
-        .collect()
+                None => format!(
+                    "use a capture of the skeleton's marker protocol, or a skeleton on the marker set `{}`",
+                    p.set
+                ),
+            };
+            Some(d.with_help(help))
+        }
+        None => Some(d.with_help(
+            "use a capture of the skeleton's marker protocol, or rename the markers in the rules to the capture's",
+        )),
+    }
+}
+
+/// W0404: in a skeleton without a marker set, a name in a rule means the
+/// joint when a joint has it, so a joint named like a capture marker hides
+/// that marker from every rule.
+fn shadowed_markers(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
+    if skeleton.markerset.is_some() {
+        // With a set, a name that is both is E0207 already.
+        return Vec::new();
+    }
+    let mut out = Vec::new();
+    for joint in &skeleton.joints {
+        let Some(column) = header.marker_index(&joint.name) else {
+            continue;
+        };
+        let mut d = Diagnostic::new(
+            &codes::JOINT_SHADOWS_MARKER,
+            format!(
+                "joint `{}` has the name of a marker of the capture `{}`",
+                joint.name, header.file_name
+            ),
+        )
+        .with_primary(joint.name_span, "this joint's name is also a marker's");
+        if let Some(marker) = header.markers.get(column) {
+            d = d.with_secondary(marker.span, "the capture's marker of that name");
+        }
+        out.push(
+            d.with_note(format!(
+                "the skeleton has no marker set, so `{}` in a rule means the joint, never the marker",
+                joint.name
+            ))
+            .with_help(
+                "rename the joint (joints are usually named in words, e.g. `left_knee`), or give the skeleton a marker set (`skeleton NAME : SET`)",
+            ),
+        );
+    }
+    out
+}
+
+/// The gap warnings (W0402) of `skeleton`'s needed markers over a whole
+/// capture, from a [`CaptureSummary`] of every frame: what `skelc check
+/// --trc` reports without choosing a frame. Lints the skeleton allows are
+/// left out.
+pub fn check_gaps(
+    skeleton: &ir::Skeleton,
+    header: &TrcHeader,
+    summary: &CaptureSummary,
+) -> Vec<Diagnostic> {
+    let needed = Needed::new(skeleton, header);
+    let gaps: Vec<MarkerGaps> = needed
+        .markers
+        .iter()
+        .map(|m| summary.gaps.get(m.1).cloned().unwrap_or_default())
+        .collect();
+    let mut out = gap_lints(&needed, &gaps, summary.frames, header, "");
+    out.retain(|d| !allowed_by(skeleton, d));
+    out
 }
 
 /// Evaluates `skeleton` on the capture behind `reader`: chooses the pose,
@@ -276,7 +484,6 @@ pub fn evaluate<R: BufRead>(
     }
     let needed = Needed::new(skeleton, &header);
     let rules = needed.compile(skeleton, header.units);
-    let file = header.file_name.as_str();
     let mut scan = pose::Scan::new(reader, needed.markers.iter().map(|m| m.1).collect());
     let picked = pose::choose(
         &mut scan,
@@ -412,18 +619,16 @@ pub fn evaluate<R: BufRead>(
         &scan.gaps,
         scan.frames_read,
         &header,
-        file,
+        " read",
     ));
     lints.extend(origin_lints(&rules, &needed, &picked));
-    lints.retain(|d| {
-        d.code
-            .lint
-            .is_none_or(|l| !skeleton.allowed_lints.iter().any(|a| a == l.name))
-    });
-    diagnostics.extend(lints);
     if let Some(finish) = scan.finish.take() {
-        diagnostics.extend(finish);
+        // The capture's own lints (W0301, W0302) obey the skeleton's
+        // `allow` too: they are reported for this build of it.
+        lints.extend(finish);
     }
+    lints.retain(|d| !allowed_by(skeleton, d));
+    diagnostics.extend(lints);
 
     let posed = PosedSkeleton {
         name: skeleton.name.clone(),
@@ -479,12 +684,22 @@ fn failure_diagnostic(
                     marker_list(&names)
                 ),
             );
+            let mut zeros = false;
             for (i, u) in uses.iter().enumerate() {
-                d = if i == 0 {
-                    d.with_primary(u.span, where_missing.clone())
-                } else {
-                    d.with_secondary(u.span, where_missing.clone())
+                let gap = u.slot.and_then(|s| picked.gaps.get(s).copied().flatten());
+                zeros |= gap == Some(GapKind::Zeros);
+                let label = match gap {
+                    Some(kind) => format!("{where_missing} (written as {})", kind.describe()),
+                    None => where_missing.clone(),
                 };
+                d = if i == 0 {
+                    d.with_primary(u.span, label)
+                } else {
+                    d.with_secondary(u.span, label)
+                };
+            }
+            if zeros {
+                d = d.with_note(ZEROS_NOTE);
             }
             let mut seen: Vec<&str> = Vec::new();
             for u in &uses {
@@ -520,7 +735,15 @@ fn failure_diagnostic(
                     d = d.with_note(note);
                 }
             }
-            d.with_help("choose a frame where the markers are present (`--frame N`), add an `else` fallback, or pose from `--mean A..B`")
+            let mut has_else = false;
+            joint
+                .rule
+                .visit(&mut |p| has_else |= matches!(p, ir::Point::Else { .. }));
+            d.with_help(if has_else {
+                "choose a frame where the markers are present (`--frame N`), end the rule's `else` chain with an alternative that does not need them, or pose from `--mean A..B`"
+            } else {
+                "choose a frame where the markers are present (`--frame N`), add an `else` fallback, or pose from `--mean A..B`"
+            })
         }
         Failure::Degenerate { span, a, b } => {
             let up = skeleton.up.letter();
@@ -547,49 +770,53 @@ fn failure_diagnostic(
     }
 }
 
-fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[pose::Gaps], frames_read: u64) {
-    let mut worst: Vec<(u64, &str)> = needed
+/// What a note on a gap written as zeros says.
+const ZEROS_NOTE: &str =
+    "skelc reads an exact (0, 0, 0) as a gap (`--keep-zeros` reads it as a position)";
+
+fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[MarkerGaps], frames_read: u64) {
+    let mut worst: Vec<(u64, &str, &MarkerGaps)> = needed
         .markers
         .iter()
         .zip(gaps)
-        .filter(|(_, g)| g.frames > g.at_origin)
-        .map(|((name, _, _), g)| (g.frames - g.at_origin, *name))
+        .filter(|(_, g)| g.frames() > 0)
+        .map(|((name, _, _), g)| (g.frames(), *name, g))
         .collect();
     worst.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(b.1)));
-    for (frames, name) in worst.into_iter().take(3) {
+    for (frames, name, g) in worst.into_iter().take(3) {
         d.notes.push(format!(
-            "`{name}` is missing in {frames} of the {frames_read} frames"
+            "`{name}` is missing in {frames} of the {frames_read} frames (written as {})",
+            g.describe_encodings()
         ));
     }
 }
 
+/// W0402 for every needed marker with gaps in `frames` frames; `read` is
+/// `" read"` when only the frames up to the pose were read.
 fn gap_lints(
     needed: &Needed,
-    gaps: &[pose::Gaps],
-    frames_read: u64,
+    gaps: &[MarkerGaps],
+    frames: u64,
     header: &TrcHeader,
-    file: &str,
+    read: &str,
 ) -> Vec<Diagnostic> {
+    let file = header.file_name.as_str();
     let mut out = Vec::new();
-    for ((name, column, span), g) in needed.markers.iter().zip(gaps) {
-        if g.frames == 0 {
+    for (((name, column, span), g), context) in
+        needed.markers.iter().zip(gaps).zip(&needed.contexts)
+    {
+        let count = g.frames();
+        if count == 0 {
             continue;
         }
-        let range = if g.first == g.last {
-            format!("frame {}", g.first)
-        } else {
-            format!("frames {} to {}", g.first, g.last)
-        };
+        let frames_word = if frames == 1 { "frame" } else { "frames" };
         let mut d = Diagnostic::new(
             &codes::MARKER_GAP,
-            format!(
-                "marker `{name}` has gaps in {} of the {frames_read} frames of `{file}` read",
-                g.frames
-            ),
+            format!("marker `{name}` has gaps in {count} of the {frames} {frames_word} of `{file}`{read}"),
         )
         .with_primary(
             *span,
-            match g.frames {
+            match count {
                 1 => "missing in 1 frame".to_string(),
                 n => format!("missing in {n} frames"),
             },
@@ -597,24 +824,35 @@ fn gap_lints(
         if let Some(m) = header.markers.get(*column) {
             d = d.with_secondary(m.span, "this marker of the capture");
         }
-        d = d.with_note(format!("the gaps lie in {range}"));
-        if g.at_origin > 0 {
-            let (count, verb) = match g.at_origin {
-                1 => ("one of these cells".to_string(), "is"),
-                n => (format!("{n} of these cells"), "are"),
-            };
-            d = d.with_note(format!(
-                "{count} {verb} (0, 0, 0), which skelc reads as a gap"
+        let zeros = if g.zeros > 0 {
+            format!("; {ZEROS_NOTE}")
+        } else {
+            String::new()
+        };
+        d = d
+            .with_note(format!("the gaps lie in {}", g.describe_runs()))
+            .with_note(format!(
+                "they are written as {}{zeros}",
+                g.describe_encodings()
             ));
-        }
-        out.push(d.with_help("fill the gaps in the capture, or add an `else` fallback"));
+        let help = match context {
+            ElseContext::NoElse => "fill the gaps in the capture, or add an `else` fallback",
+            ElseContext::Covered => {
+                "none needed if the rule's `else` fallback is right in those frames; otherwise fill the gaps in the capture"
+            }
+            ElseContext::Uncovered => {
+                "fill the gaps in the capture, or end the rule's `else` chain with an alternative that does not need this marker"
+            }
+        };
+        out.push(d.with_help(help));
     }
     out
 }
 
+/// W0403: with `--keep-zeros` (otherwise such cells are gaps), a needed
+/// marker used at exactly (0, 0, 0) in the chosen frame.
 fn origin_lints(rules: &[Rule], needed: &Needed, picked: &pose::Picked) -> Vec<Diagnostic> {
     let Pose::Frame { .. } = picked.pose else {
-        // The mean skips cells at the origin (see `--mean`).
         return Vec::new();
     };
     let mut reported: Vec<usize> = Vec::new();
@@ -636,9 +874,9 @@ fn origin_lints(rules: &[Rule], needed: &Needed, picked: &pose::Picked) -> Vec<D
                         picked.pose.describe()
                     ),
                 )
-                .with_primary(span, "used here at the origin")
-                .with_note("many capture tools write a gap as 0, 0, 0")
-                .with_help("choose another frame, or mark the gap as empty cells in the capture"),
+                .with_primary(span, "used here as a position at the origin")
+                .with_note("`--keep-zeros` reads an exact (0, 0, 0) as a position, not as a gap")
+                .with_help("if the capture writes its gaps as zeros, build without `--keep-zeros`, or choose another frame"),
             );
         });
     }

@@ -8,25 +8,14 @@ use glam::DVec3;
 
 use super::rules::{usable, Rule, Usable};
 use super::{Chosen, Pose, PoseChoice};
-use crate::capture::{Frame, TrcHeader, TrcReader};
+use crate::capture::{Frame, GapKind, MarkerGaps, TrcHeader, TrcReader};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::{SourceMap, Span};
 
-/// Gaps of one needed marker in the frames read: cells that are empty,
-/// NaN or exactly (0, 0, 0), which several writers use for gaps.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Gaps {
-    pub frames: u64,
-    /// Of those, how many are written as (0, 0, 0).
-    pub at_origin: u64,
-    pub first: i64,
-    pub last: i64,
-}
-
-/// Present for "the nearest frames where it is present": not a gap, and
-/// not (0, 0, 0) either.
+/// Present for "the nearest frames where it is present": not a gap (a gap
+/// written as zeros is already `None`, unless zeros are kept as data).
 fn is_present(cell: &Option<DVec3>) -> bool {
-    cell.is_some_and(|p| p != DVec3::ZERO)
+    cell.is_some()
 }
 
 /// The streaming pass and what it learned about the frames read.
@@ -37,10 +26,13 @@ pub struct Scan<R: BufRead> {
     columns: Vec<usize>,
     /// The current row's cells, by slot.
     pub cells: Vec<Option<DVec3>>,
+    /// How the current row's missing cells are written, by slot.
+    pub cell_gaps: Vec<Option<GapKind>>,
     pub frames_read: u64,
     pub first: Option<(i64, f64)>,
     pub last: Option<(i64, f64)>,
-    pub gaps: Vec<Gaps>,
+    /// Per slot: the gaps in the frames read, by encoding and run.
+    pub gaps: Vec<MarkerGaps>,
     /// Per slot, the last frame before the current row where the marker
     /// is present.
     last_present: Vec<Option<i64>>,
@@ -52,6 +44,9 @@ pub struct Scan<R: BufRead> {
 pub struct Picked {
     pub pose: Pose,
     pub cells: Vec<Option<DVec3>>,
+    /// Per slot: how a missing cell is written in the chosen frame (all
+    /// `None` for a mean).
+    pub gaps: Vec<Option<GapKind>>,
     /// Per slot: the nearest frames before and after where the marker is
     /// present (for `--frame`, `--time` and the default).
     pub before: Vec<Option<i64>>,
@@ -66,10 +61,11 @@ impl<R: BufRead> Scan<R> {
             frame: Frame::default(),
             columns,
             cells: vec![None; n],
+            cell_gaps: vec![None; n],
             frames_read: 0,
             first: None,
             last: None,
-            gaps: vec![Gaps::default(); n],
+            gaps: vec![MarkerGaps::default(); n],
             last_present: vec![None; n],
             finish: None,
         }
@@ -101,20 +97,21 @@ impl<R: BufRead> Scan<R> {
         self.last = Some(here);
         for (slot, &column) in self.columns.iter().enumerate() {
             let cell = self.frame.positions.get(column).copied().flatten();
+            let mut gap = self.frame.gaps.get(column).copied().flatten();
+            // The reader never yields a non-finite position; should one
+            // appear, it is a gap, not data.
             let cell = cell.filter(|p| p.is_finite());
+            if cell.is_none() {
+                gap.get_or_insert(GapKind::Empty);
+            }
             if let Some(c) = self.cells.get_mut(slot) {
                 *c = cell;
             }
-            let at_origin = cell == Some(DVec3::ZERO);
-            if cell.is_none() || at_origin {
-                if let Some(g) = self.gaps.get_mut(slot) {
-                    if g.frames == 0 {
-                        g.first = here.0;
-                    }
-                    g.frames += 1;
-                    g.at_origin += u64::from(at_origin);
-                    g.last = here.0;
-                }
+            if let Some(g) = self.cell_gaps.get_mut(slot) {
+                *g = gap;
+            }
+            if let Some(g) = self.gaps.get_mut(slot) {
+                g.add(here.0, gap);
             }
         }
         Ok(true)
@@ -136,6 +133,7 @@ impl<R: BufRead> Scan<R> {
                 chosen,
             },
             cells: self.cells.clone(),
+            gaps: self.cell_gaps.clone(),
             before: self.last_present.clone(),
             after: vec![None; self.cells.len()],
         }
@@ -369,9 +367,9 @@ fn mean<R: BufRead>(
         }
         frames += 1;
         for (slot, cell) in scan.cells.iter().enumerate() {
-            // Cells at exactly (0, 0, 0) are gaps written as zeros; averaging
-            // them in would pull the marker towards the origin.
-            if let Some(p) = cell.filter(|p| *p != DVec3::ZERO) {
+            // Gaps (zeros included, unless kept as data) are `None`:
+            // averaging zeros in would pull the marker towards the origin.
+            if let Some(p) = *cell {
                 if let (Some(s), Some(c)) = (sums.get_mut(slot), counts.get_mut(slot)) {
                     *s += p;
                     *c += 1;
@@ -402,6 +400,7 @@ fn mean<R: BufRead>(
             frames,
         },
         cells,
+        gaps: vec![None; n],
         before: vec![None; n],
         after: vec![None; n],
     })
