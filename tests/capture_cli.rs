@@ -47,12 +47,27 @@ fn json_output_has_the_documented_keys() {
     assert_eq!(value["last_frame"], 3);
     assert_eq!(value["rate"], 100.0);
     assert_eq!(value["units"], "mm");
+    // `missing` counts every gap, whatever its encoding; `zeros`, `empty`
+    // and `nan` say how they are written.
     assert_eq!(
         value["missing"],
-        serde_json::json!({"A": 0, "B": 3, "C": 1})
+        serde_json::json!({"A": 2, "B": 3, "C": 1})
     );
     assert_eq!(value["zeros"], serde_json::json!({"A": 2, "B": 0, "C": 0}));
+    assert_eq!(value["empty"], serde_json::json!({"A": 0, "B": 2, "C": 1}));
+    assert_eq!(value["nan"], serde_json::json!({"A": 0, "B": 1, "C": 0}));
+    assert_eq!(value["keep_zeros"], false);
     insta::assert_snapshot!("markers_json", stdout);
+    // `--keep-zeros` reads the zeros of `A` as positions.
+    let (code, stdout, _) = markers(
+        FIXTURES,
+        &["mixed_line_ends.trc", "--format", "json", "--keep-zeros"],
+    );
+    assert_eq!(code, 0);
+    let value: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(value["missing"]["A"], 0);
+    assert_eq!(value["zeros"]["A"], 2);
+    assert_eq!(value["keep_zeros"], true);
 }
 
 #[test]
@@ -66,9 +81,9 @@ fn json_on_a_real_capture_counts_its_gaps_and_zeros() {
     assert_eq!(value["frames"], 1091);
     assert_eq!(value["first_frame"], 0);
     assert_eq!(value["last_frame"], 1090);
-    // Marker `ij` is written as 0 0 0 in every frame.
+    // Marker `ij` is written as 0 0 0 in every frame: a gap in each.
     assert_eq!(value["zeros"]["ij"], 1091);
-    assert_eq!(value["missing"]["ij"], 0);
+    assert_eq!(value["missing"]["ij"], 1091);
     let (_, stdout, _) = markers(
         REAL,
         &[

@@ -6,7 +6,7 @@
 
 use std::io::BufReader;
 
-use skelc::capture::{Frame, TrcReader};
+use skelc::capture::{GapKind, Frame, TrcReader};
 use skelc::diagnostics::{render, Diagnostic};
 use skelc::source::SourceMap;
 
@@ -172,16 +172,38 @@ fn data_after_an_empty_line_and_frames_going_back_are_read_and_warned() {
 fn mixed_line_ends_padding_nan_zeros_and_short_rows() {
     let r = snapshot("mixed_line_ends.trc");
     assert!(codes(&r).is_empty());
-    // Exact zeros are kept as positions (the evaluation lints them).
+    // Exact zeros are gaps, and each gap says how it is written.
     assert_eq!(
         r.frames[0].positions,
+        [None, None, Some(glam::DVec3::new(7.0, 8.0, 9.0))]
+    );
+    assert_eq!(
+        r.frames[0].gaps,
+        [Some(GapKind::Zeros), Some(GapKind::NaN), None]
+    );
+    assert_eq!(r.frames[1].gaps, [None, Some(GapKind::Empty), None]);
+    assert_eq!(r.frames[2].positions, [None, None, None]);
+    assert_eq!(
+        r.frames[2].gaps,
         [
-            Some(glam::DVec3::ZERO),
-            None,
-            Some(glam::DVec3::new(7.0, 8.0, 9.0))
+            Some(GapKind::Zeros),
+            Some(GapKind::Empty),
+            Some(GapKind::Empty)
         ]
     );
-    assert_eq!(r.frames[2].positions, [Some(glam::DVec3::ZERO), None, None]);
+}
+
+#[test]
+fn keep_zeros_reads_exact_zeros_as_positions() {
+    let bytes = std::fs::read(format!("{DIR}mixed_line_ends.trc")).unwrap();
+    let mut sources = SourceMap::new();
+    let (reader, _) = TrcReader::open("m.trc", BufReader::new(&bytes[..]), &mut sources).unwrap();
+    let mut reader = reader.keep_zeros(true);
+    assert!(reader.keeps_zeros());
+    let mut frame = Frame::default();
+    assert!(reader.next_frame(&mut frame, &mut sources).unwrap());
+    assert_eq!(frame.positions[0], Some(glam::DVec3::ZERO));
+    assert_eq!(frame.gaps, [None, Some(GapKind::NaN), None]);
 }
 
 #[test]

@@ -68,7 +68,7 @@ fn default_is_the_first_frame_with_every_marker_not_at_the_origin() {
 }
 
 #[test]
-fn default_falls_back_to_presence_when_every_frame_has_zeros() {
+fn zeros_are_gaps_unless_kept_and_only_then_the_default_falls_back_to_presence() {
     let mut fx = Fixture::new();
     let skeleton = fx.skeleton(
         Axis::Y,
@@ -82,18 +82,35 @@ fn default_falls_back_to_presence_when_every_frame_has_zeros() {
             (2, 0.01, vec![Some([1.0, 2.0, 3.0]), Some([0.0, 0.0, 0.0])]),
         ],
     );
+    // Zeros are a gap: no frame has `M`, and the note says how it is written.
     let (posed, diagnostics) = fx.run(
         &skeleton,
         "cap.trc",
         &text,
         &options(PoseChoice::FirstComplete),
     );
+    assert!(posed.is_none());
+    let codes: Vec<&str> = diagnostics.iter().map(|d| d.code.id).collect();
+    assert_eq!(codes, ["E0405"]);
+    let gaps = fx.render(&diagnostics);
+    assert!(
+        gaps.contains("`M` is missing in 2 of the 2 frames (written as empty cells (1 frame) and 0, 0, 0 (1 frame))"),
+        "{gaps}"
+    );
+    // `--keep-zeros`: frame 2 is usable, with the origin warning.
+    let (posed, diagnostics) = fx.run_with(
+        &skeleton,
+        "cap.trc",
+        &text,
+        &options(PoseChoice::FirstComplete),
+        true,
+    );
     assert_eq!(frame_of(&posed.expect("posed")), (2, Chosen::FirstPresent));
     let codes: Vec<&str> = diagnostics.iter().map(|d| d.code.id).collect();
     assert_eq!(codes, ["W0402", "W0403"]);
     insta::assert_snapshot!(
         "marker_at_origin",
-        format!("{text}\n---\n{}", fx.render(&diagnostics))
+        format!("{text}\n---\n{gaps}\n---\n{}", fx.render(&diagnostics))
     );
 }
 
@@ -146,9 +163,16 @@ fn missing_in_the_chosen_frame_names_the_nearest_frames() {
     assert!(posed.is_none());
     let rendered = fx.render(&diagnostics);
     assert!(rendered.contains("present first in frame 3"), "{rendered}");
-    let (at_origin, _, origin_diagnostics) = run(PoseChoice::Frame(2));
+    // Frame 2 has `M` at (0, 0, 0): a gap, and the label says so.
+    let (at_origin, posed, origin_diagnostics) = run(PoseChoice::Frame(2));
+    assert!(posed.is_none());
     let origin_rendered = at_origin.render(&origin_diagnostics);
-    assert!(origin_rendered.contains("W0403"), "{origin_rendered}");
+    assert!(origin_rendered.contains("E0402"), "{origin_rendered}");
+    assert!(
+        origin_rendered.contains("missing in frame 2 (time 0.01 s), written as 0, 0, 0"),
+        "{origin_rendered}"
+    );
+    assert!(!origin_rendered.contains("W0403"), "{origin_rendered}");
     insta::assert_snapshot!(
         "missing_in_frame",
         format!("{}\n---\n{rendered}", capture())

@@ -103,7 +103,7 @@ impl MarkerGaps {
     }
 
     /// How the gaps are written, in words: `empty cells`, `NaN`, `0, 0, 0`,
-    /// or a breakdown `3 as empty cells, 40 as 0, 0, 0`.
+    /// or a breakdown `empty cells (3 frames) and 0, 0, 0 (40 frames)`.
     pub fn describe_encodings(&self) -> String {
         let kinds = [
             (self.empty, GapKind::Empty),
@@ -113,11 +113,21 @@ impl MarkerGaps {
         let used: Vec<&(u64, GapKind)> = kinds.iter().filter(|(n, _)| *n > 0).collect();
         match used.as_slice() {
             [(_, kind)] => kind.describe().to_string(),
-            many => many
-                .iter()
-                .map(|(n, kind)| format!("{n} as {}", kind.describe()))
-                .collect::<Vec<_>>()
-                .join(", "),
+            many => {
+                let parts: Vec<String> = many
+                    .iter()
+                    .map(|(n, kind)| {
+                        let frames = if *n == 1 { "frame" } else { "frames" };
+                        format!("{} ({n} {frames})", kind.describe())
+                    })
+                    .collect();
+                match parts.split_last() {
+                    Some((last, rest)) if !rest.is_empty() => {
+                        format!("{} and {last}", rest.join(", "))
+                    }
+                    _ => parts.join(""),
+                }
+            }
         }
     }
 }
@@ -200,7 +210,7 @@ mod tests {
         assert_eq!(g.runs, vec![(1, 2), (5, 5)]);
         assert_eq!(g.frames(), 3);
         assert_eq!(g.describe_runs(), "frames 1-2 and 5");
-        assert_eq!(g.describe_encodings(), "1 as NaN, 2 as 0, 0, 0");
+        assert_eq!(g.describe_encodings(), "NaN (1 frame) and 0, 0, 0 (2 frames)");
         assert_eq!(gaps(&[(7, Some(Empty))]).describe_runs(), "frame 7");
         let one = gaps(&[(4, Some(Empty)), (9, Some(Empty))]);
         assert_eq!(one.describe_runs(), "frames 4 to 9");

@@ -689,7 +689,7 @@ fn failure_diagnostic(
                 let gap = u.slot.and_then(|s| picked.gaps.get(s).copied().flatten());
                 zeros |= gap == Some(GapKind::Zeros);
                 let label = match gap {
-                    Some(kind) => format!("{where_missing} (written as {})", kind.describe()),
+                    Some(kind) => format!("{where_missing}, written as {}", kind.describe()),
                     None => where_missing.clone(),
                 };
                 d = if i == 0 {

@@ -141,9 +141,23 @@ impl Fixture {
         trc: &str,
         options: &Options,
     ) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
+        self.run_with(skeleton, trc_name, trc, options, false)
+    }
+
+    /// [`Fixture::run`], reading exact (0, 0, 0) triples as data when
+    /// `keep_zeros` is set (`--keep-zeros`).
+    pub fn run_with(
+        &mut self,
+        skeleton: &Skeleton,
+        trc_name: &str,
+        trc: &str,
+        options: &Options,
+        keep_zeros: bool,
+    ) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
         let (reader, warnings) = TrcReader::open(trc_name, trc.as_bytes(), &mut self.sources)
             .unwrap_or_else(|d| panic!("the test capture does not open: {d:?}"));
         assert!(warnings.is_empty(), "{warnings:?}");
+        let reader = reader.keep_zeros(keep_zeros);
         eval::evaluate(skeleton, reader, &mut self.sources, options)
     }
 
