@@ -158,23 +158,26 @@ pub struct PosedJoint {
 struct Needed<'a> {
     /// Per slot: the marker name, its capture column and its first use.
     markers: Vec<(&'a str, usize, Span)>,
-    /// Per slot: where the first use sits with respect to `else`.
-    contexts: Vec<ElseContext>,
+    /// Per slot: the use a gap warning labels, and where it sits with
+    /// respect to `else`: the first use of the most exposed kind (a rule
+    /// without `else` before one whose `else` does not cover it, before a
+    /// covered one), since that is where a gap breaks a frame.
+    contexts: Vec<(ElseContext, Span)>,
     slots: HashMap<String, usize>,
 }
 
 /// Where a marker use sits in its joint's rule, for the help of a gap
 /// warning (which must not suggest an `else` to a rule that has one).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum ElseContext {
-    /// The rule has no `else`.
-    NoElse,
     /// The use is in an alternative that an `else` fallback follows: the
     /// fallback already takes over where the marker is missing.
     Covered,
     /// The rule has an `else`, but none covers this use (it is in the last
     /// alternative, or outside the `else`).
     Uncovered,
+    /// The rule has no `else`.
+    NoElse,
 }
 
 /// The [`ElseContext`] of the marker use at `target` in `rule`: covered
@@ -202,17 +205,23 @@ fn else_context(rule: &ir::Point, target: Span) -> ElseContext {
 impl<'a> Needed<'a> {
     fn new(skeleton: &'a ir::Skeleton, header: &TrcHeader) -> Needed<'a> {
         let mut markers: Vec<(&str, usize, Span)> = Vec::new();
-        let mut contexts = Vec::new();
-        let mut slots = HashMap::new();
+        let mut contexts: Vec<(ElseContext, Span)> = Vec::new();
+        let mut slots: HashMap<String, usize> = HashMap::new();
         for joint in &skeleton.joints {
             joint.rule.visit_markers(&mut |name, span| {
-                if slots.contains_key(name) {
+                if let Some(&slot) = slots.get(name) {
+                    let here = else_context(&joint.rule, span);
+                    if let Some(kept) = contexts.get_mut(slot) {
+                        if here > kept.0 {
+                            *kept = (here, span);
+                        }
+                    }
                     return;
                 }
                 if let Some(column) = header.marker_index(name) {
                     slots.insert(name.to_string(), markers.len());
                     markers.push((name, column, span));
-                    contexts.push(else_context(&joint.rule, span));
+                    contexts.push((else_context(&joint.rule, span), span));
                 }
             });
         }
@@ -389,7 +398,7 @@ fn foreign_capture(
     match protocol {
         Some(p) => {
             d = d.with_note(format!(
-                "the capture's names are those of the std marker set `{}` (`use \"std/markersets\"`): it has {} of its {} markers",
+                "the capture's names look like those of the std marker set `{}` (`use \"std/markersets\"`): it has {} of its {} markers",
                 p.set, p.shared, p.size
             ));
             let help = match p.skeleton {
@@ -802,7 +811,7 @@ fn gap_lints(
 ) -> Vec<Diagnostic> {
     let file = header.file_name.as_str();
     let mut out = Vec::new();
-    for (((name, column, span), g), context) in
+    for (((name, column, _), g), (context, span)) in
         needed.markers.iter().zip(gaps).zip(&needed.contexts)
     {
         let count = g.frames();

@@ -63,10 +63,13 @@ fn protocols() -> &'static [Protocol] {
     })
 }
 
-/// The std marker set that shares the most markers with `capture` (at
-/// least two, and at least half of the set), if any.
+/// The std marker set that shares the most markers with `capture`, if one
+/// shares at least three and they are half of the set or half of the
+/// capture's markers (a capture may hold part of a protocol, or a protocol
+/// and many markers of its own).
 pub fn best_match<'a>(capture: impl IntoIterator<Item = &'a str>) -> Option<Match> {
     let names: std::collections::HashSet<&str> = capture.into_iter().collect();
+    let capture_size = names.len();
     protocols()
         .iter()
         .map(|p| {
@@ -77,7 +80,9 @@ pub fn best_match<'a>(capture: impl IntoIterator<Item = &'a str>) -> Option<Matc
                 .count();
             (shared, p)
         })
-        .filter(|(shared, p)| *shared >= 2 && 2 * shared >= p.markers.len())
+        .filter(|(shared, p)| {
+            *shared >= 3 && (2 * shared >= p.markers.len() || 2 * shared >= capture_size)
+        })
         .max_by_key(|(shared, _)| *shared)
         .map(|(shared, p)| Match {
             set: p.set.as_str(),
@@ -106,11 +111,15 @@ mod tests {
     fn a_plug_in_gait_capture_matches_plug_in_gait() {
         let names = ["LASI", "RASI", "LPSI", "RPSI", "LKNE", "RKNE", "LANK", "RANK"];
         let found = best_match(names.iter().copied());
-        assert_eq!(found.map(|m| m.set), None, "8 of 39 is not a match");
+        assert_eq!(found.map(|m| m.set), Some("plug_in_gait"), "all 8 are Plug-in Gait's");
+        let mut many: Vec<String> = (0..20).map(|i| format!("extra{i}")).collect();
+        many.extend(names.iter().map(|n| n.to_string()));
+        let found = best_match(many.iter().map(String::as_str));
+        assert_eq!(found, None, "8 of 39, in a capture of 28, is no match");
         let pig = protocols().iter().find(|p| p.set == "plug_in_gait").unwrap();
         let found = best_match(pig.markers.iter().map(String::as_str)).unwrap();
         assert_eq!(found.set, "plug_in_gait");
         assert_eq!(found.shared, found.size);
-        assert_eq!(best_match(["x", "y"]), None);
+        assert_eq!(best_match(["LASI", "RASI"]), None, "two names are too few");
     }
 }
