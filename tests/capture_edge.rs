@@ -6,7 +6,7 @@
 
 use std::io::BufReader;
 
-use skelc::capture::{GapKind, Frame, TrcReader};
+use skelc::capture::{Frame, GapKind, TrcReader};
 use skelc::diagnostics::{render, Diagnostic};
 use skelc::source::SourceMap;
 

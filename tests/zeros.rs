@@ -39,7 +39,16 @@ fn skelc(args: &[&str]) -> Run {
 
 /// Builds and returns the joints' positions (scene cm) by name.
 fn build(file: &str, skeleton: &str, trc: &str, pose: &[&str]) -> HashMap<String, V> {
-    let mut args = vec!["build", file, "--skeleton", skeleton, "--trc", trc, "--emit", "json"];
+    let mut args = vec![
+        "build",
+        file,
+        "--skeleton",
+        skeleton,
+        "--trc",
+        trc,
+        "--emit",
+        "json",
+    ];
     args.extend_from_slice(pose);
     let run = skelc(&args);
     assert_eq!(run.code, 0, "{}", run.stderr);
@@ -145,11 +154,22 @@ fn frame_270_back1_falls_back_instead_of_landing_on_the_floor() {
     // Without the fallback it is the missing-marker error, saying how the
     // gap is written.
     let run = skelc(&[
-        "build", "tests/data/human_variants.skel", "--skeleton", "strict", "--trc", NIMBLE,
-        "--frame", "270",
+        "build",
+        "tests/data/human_variants.skel",
+        "--skeleton",
+        "strict",
+        "--trc",
+        NIMBLE,
+        "--frame",
+        "270",
     ]);
     assert_eq!(run.code, 1, "{}", run.stderr);
-    assert!(run.stderr.contains("error[E0402]: joint `back1` needs marker `T10`"), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("error[E0402]: joint `back1` needs marker `T10`"),
+        "{}",
+        run.stderr
+    );
     assert!(run.stderr.contains("written as 0, 0, 0"), "{}", run.stderr);
     assert_eq!(run.stdout, "");
 }
@@ -204,17 +224,49 @@ fn every_rule_form_and_else_chain_skips_zero_gaps() {
 
 #[test]
 fn without_fallbacks_every_form_is_e0402_unless_zeros_are_kept() {
-    let run = skelc(&["build", FORMS, "--skeleton", "strict", "--trc", NIMBLE, "--frame", "281"]);
+    let run = skelc(&[
+        "build",
+        FORMS,
+        "--skeleton",
+        "strict",
+        "--trc",
+        NIMBLE,
+        "--frame",
+        "281",
+    ]);
     assert_eq!(run.code, 1);
-    assert_eq!(run.stderr.matches("error[E0402]").count(), 7, "{}", run.stderr);
-    assert!(run.stderr.matches("written as 0, 0, 0").count() >= 7, "{}", run.stderr);
+    assert_eq!(
+        run.stderr.matches("error[E0402]").count(),
+        7,
+        "{}",
+        run.stderr
+    );
+    assert!(
+        run.stderr.matches("written as 0, 0, 0").count() >= 7,
+        "{}",
+        run.stderr
+    );
     // `--keep-zeros` reads them as positions (the old behaviour), warned.
     let run = skelc(&[
-        "build", FORMS, "--skeleton", "strict", "--trc", NIMBLE, "--frame", "281", "--keep-zeros",
-        "--emit", "json",
+        "build",
+        FORMS,
+        "--skeleton",
+        "strict",
+        "--trc",
+        NIMBLE,
+        "--frame",
+        "281",
+        "--keep-zeros",
+        "--emit",
+        "json",
     ]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    assert!(run.stderr.contains("warning[W0403(marker_at_origin)]: marker `LPSI`"), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("warning[W0403(marker_at_origin)]: marker `LPSI`"),
+        "{}",
+        run.stderr
+    );
 }
 
 #[test]
@@ -222,7 +274,10 @@ fn the_mean_skips_zero_gaps() {
     let raw = Raw::read(NIMBLE);
     let frames: Vec<i64> = (270..=281).filter(|&f| !raw.is_zero(f, "LPSI")).collect();
     assert!(!frames.is_empty() && frames.len() < 12);
-    let want = avg(&frames.iter().map(|&f| raw.cm(f, "LPSI")).collect::<Vec<_>>());
+    let want = avg(&frames
+        .iter()
+        .map(|&f| raw.cm(f, "LPSI"))
+        .collect::<Vec<_>>());
     let j = build(FORMS, "forms", NIMBLE, &["--mean", "270..281"]);
     close(j["direct"], want);
 }
@@ -254,15 +309,33 @@ fn hsorby_ij_is_a_gap_in_every_frame() {
     // mm to cm: `gu` alone, not the mean with the origin.
     let raw = Raw::read(HSORBY);
     let first = raw.rows[0].0;
-    close(arm["shoulder"], raw.at(first, "gu").unwrap().map(|c| c / 10.0));
+    close(
+        arm["shoulder"],
+        raw.at(first, "gu").unwrap().map(|c| c / 10.0),
+    );
     let run = skelc(&[
-        "build", "tests/data/hsorby_zero_marker.skel", "--skeleton", "needs_ij", "--trc", HSORBY,
+        "build",
+        "tests/data/hsorby_zero_marker.skel",
+        "--skeleton",
+        "needs_ij",
+        "--trc",
+        HSORBY,
     ]);
     assert_eq!(run.code, 1);
     assert!(run.stderr.contains("error[E0405]"), "{}", run.stderr);
-    assert!(run.stderr.contains("`ij` is missing in 1091 of the 1091 frames (written as 0, 0, 0)"), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("`ij` is missing in 1091 of the 1091 frames (written as 0, 0, 0)"),
+        "{}",
+        run.stderr
+    );
     let run = skelc(&[
-        "build", "tests/data/hsorby_zero_marker.skel", "--skeleton", "needs_ij", "--trc", HSORBY,
+        "build",
+        "tests/data/hsorby_zero_marker.skel",
+        "--skeleton",
+        "needs_ij",
+        "--trc",
+        HSORBY,
         "--keep-zeros",
     ]);
     assert_eq!(run.code, 0, "{}", run.stderr);
@@ -279,21 +352,50 @@ fn cali_zero_gaps_fall_back_and_check_reports_them_all() {
         .find(|&n| raw.is_zero(n, "right_foot_index") && !raw.is_zero(n, "right_heel"))
         .expect("a frame with right_foot_index written as zeros");
     let f = frame.to_string();
-    let j = build("tests/data/cali_holistic.skel", "holistic", CALI, &["--frame", &f]);
+    let j = build(
+        "tests/data/cali_holistic.skel",
+        "holistic",
+        CALI,
+        &["--frame", &f],
+    );
     close(j["foot_r"], j["heel_r"]);
     // Where both are zeros, the chain goes on to the ankle.
     if let Some(both) = raw.rows.iter().map(|(n, _)| *n).find(|&n| {
-        raw.is_zero(n, "right_foot_index") && raw.is_zero(n, "right_heel") && !raw.is_zero(n, "right_ankle")
+        raw.is_zero(n, "right_foot_index")
+            && raw.is_zero(n, "right_heel")
+            && !raw.is_zero(n, "right_ankle")
     }) {
         let f = both.to_string();
-        let j = build("tests/data/cali_holistic.skel", "holistic", CALI, &["--frame", &f]);
+        let j = build(
+            "tests/data/cali_holistic.skel",
+            "holistic",
+            CALI,
+            &["--frame", &f],
+        );
         close(j["foot_r"], j["ankle_r"]);
     }
     let run = skelc(&["check", "tests/data/cali_holistic.skel", "--trc", CALI]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    assert!(run.stderr.contains("warning[W0404(joint_shadows_marker)]: joint `nose`"), "{}", run.stderr);
-    assert!(run.stderr.contains("marker `right_foot_index` has gaps in 13 of the 133 frames"), "{}", run.stderr);
-    let denied = skelc(&["check", "tests/data/cali_holistic.skel", "--trc", CALI, "--deny", "warnings"]);
+    assert!(
+        run.stderr
+            .contains("warning[W0404(joint_shadows_marker)]: joint `nose`"),
+        "{}",
+        run.stderr
+    );
+    assert!(
+        run.stderr
+            .contains("marker `right_foot_index` has gaps in 13 of the 133 frames"),
+        "{}",
+        run.stderr
+    );
+    let denied = skelc(&[
+        "check",
+        "tests/data/cali_holistic.skel",
+        "--trc",
+        CALI,
+        "--deny",
+        "warnings",
+    ]);
     assert_eq!(denied.code, 1);
 }
 
@@ -323,9 +425,26 @@ fn check_trc_reports_every_needed_marker_with_gaps_over_the_whole_capture() {
 fn check_deny_warnings_fails_whenever_build_warns_for_a_reason_not_about_the_frame() {
     // The warnings that depend on the chosen frame.
     let frame_dependent = ["W0401", "W0403"];
-    let checked = skelc(&["check", HUMAN, "--trc", NIMBLE, "--deny", "warnings", "--format", "short"]);
-    for pose in [&["--frame", "1"][..], &["--frame", "60"], &["--frame", "270"], &["--frame", "281"], &[]] {
-        let mut args = vec!["build", HUMAN, "--skeleton", "human", "--trc", NIMBLE, "--format", "short"];
+    let checked = skelc(&[
+        "check", HUMAN, "--trc", NIMBLE, "--deny", "warnings", "--format", "short",
+    ]);
+    for pose in [
+        &["--frame", "1"][..],
+        &["--frame", "60"],
+        &["--frame", "270"],
+        &["--frame", "281"],
+        &[],
+    ] {
+        let mut args = vec![
+            "build",
+            HUMAN,
+            "--skeleton",
+            "human",
+            "--trc",
+            NIMBLE,
+            "--format",
+            "short",
+        ];
         args.extend_from_slice(pose);
         let built = skelc(&args);
         let codes: Vec<&str> = built
@@ -336,9 +455,17 @@ fn check_deny_warnings_fails_whenever_build_warns_for_a_reason_not_about_the_fra
             .filter(|c| !frame_dependent.contains(c))
             .collect();
         if !codes.is_empty() {
-            assert_eq!(checked.code, 1, "build {pose:?} warns {codes:?}; check: {}", checked.stderr);
+            assert_eq!(
+                checked.code, 1,
+                "build {pose:?} warns {codes:?}; check: {}",
+                checked.stderr
+            );
             for code in codes {
-                assert!(checked.stderr.contains(code), "{code} in check: {}", checked.stderr);
+                assert!(
+                    checked.stderr.contains(code),
+                    "{code} in check: {}",
+                    checked.stderr
+                );
             }
         }
     }
@@ -347,12 +474,31 @@ fn check_deny_warnings_fails_whenever_build_warns_for_a_reason_not_about_the_fra
 #[test]
 fn a_skeletons_allow_silences_the_capture_lints() {
     let built = skelc(&[
-        "build", "tests/data/human_variants.skel", "--skeleton", "quiet", "--trc", NIMBLE,
-        "--frame", "60", "--emit", "json",
+        "build",
+        "tests/data/human_variants.skel",
+        "--skeleton",
+        "quiet",
+        "--trc",
+        NIMBLE,
+        "--frame",
+        "60",
+        "--emit",
+        "json",
     ]);
     assert_eq!(built.code, 0, "{}", built.stderr);
     assert!(!built.stderr.contains("W0302"), "{}", built.stderr);
-    let loud = skelc(&["build", HUMAN, "--skeleton", "human", "--trc", NIMBLE, "--frame", "60", "--emit", "json"]);
+    let loud = skelc(&[
+        "build",
+        HUMAN,
+        "--skeleton",
+        "human",
+        "--trc",
+        NIMBLE,
+        "--frame",
+        "60",
+        "--emit",
+        "json",
+    ]);
     assert!(loud.stderr.contains("W0302"), "{}", loud.stderr);
     // In `check`, a capture lint is dropped when every skeleton checked
     // against the capture allows it: `strict` does not.

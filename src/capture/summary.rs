@@ -95,7 +95,9 @@ impl MarkerGaps {
                     let word = if more == 1 { "run" } else { "runs" };
                     format!("frames {} and {more} more {word}", shown.join(", "))
                 } else {
-                    let (last, rest) = shown.split_last().map_or(("", &[][..]), |(l, r)| (l.as_str(), r));
+                    let (last, rest) = shown
+                        .split_last()
+                        .map_or(("", &[][..]), |(l, r)| (l.as_str(), r));
                     format!("frames {} and {last}", rest.join(", "))
                 }
             }
@@ -206,11 +208,19 @@ mod tests {
     #[test]
     fn runs_follow_consecutive_rows_and_are_described() {
         use GapKind::*;
-        let g = gaps(&[(1, Some(Zeros)), (2, Some(Zeros)), (3, None), (5, Some(NaN))]);
+        let g = gaps(&[
+            (1, Some(Zeros)),
+            (2, Some(Zeros)),
+            (3, None),
+            (5, Some(NaN)),
+        ]);
         assert_eq!(g.runs, vec![(1, 2), (5, 5)]);
         assert_eq!(g.frames(), 3);
         assert_eq!(g.describe_runs(), "frames 1-2 and 5");
-        assert_eq!(g.describe_encodings(), "NaN (1 frame) and 0, 0, 0 (2 frames)");
+        assert_eq!(
+            g.describe_encodings(),
+            "NaN (1 frame) and 0, 0, 0 (2 frames)"
+        );
         assert_eq!(gaps(&[(7, Some(Empty))]).describe_runs(), "frame 7");
         let one = gaps(&[(4, Some(Empty)), (9, Some(Empty))]);
         assert_eq!(one.describe_runs(), "frames 4 to 9");

@@ -49,7 +49,12 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
         programs.push(program);
     }
     if let Some(trc) = &args.trc {
-        diagnostics.extend(check_capture(trc, args.keep_zeros, &programs, &mut sources)?);
+        diagnostics.extend(check_capture(
+            trc,
+            args.keep_zeros,
+            &programs,
+            &mut sources,
+        )?);
     }
     let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics(args.format, &diagnostics, &sources);

@@ -391,7 +391,9 @@ fn foreign_capture(
     };
     d = d.with_note(format!("the capture lacks {lacks}"));
     if let Some(set) = &skeleton.markerset {
-        d = d.with_note(format!("the skeleton's markers are those of the set `{set}`"));
+        d = d.with_note(format!(
+            "the skeleton's markers are those of the set `{set}`"
+        ));
     }
     let protocol = protocols::best_match(header.markers.iter().map(|m| m.name.as_str()))
         .filter(|p| skeleton.markerset.as_deref() != Some(p.set) && p.shared > shared.len());

@@ -45,7 +45,9 @@ fn protocols() -> &'static [Protocol] {
                 let skeleton = files.iter().find_map(|(std_name, f)| {
                     f.items.iter().find_map(|i| match i {
                         ast::Item::Skeleton(s)
-                            if s.markerset.as_ref().is_some_and(|m| m.text == set.name.text) =>
+                            if s.markerset
+                                .as_ref()
+                                .is_some_and(|m| m.text == set.name.text) =>
                         {
                             Some((std_name.to_string(), s.name.text.clone()))
                         }
@@ -88,10 +90,7 @@ pub fn best_match<'a>(capture: impl IntoIterator<Item = &'a str>) -> Option<Matc
             set: p.set.as_str(),
             shared,
             size: p.markers.len(),
-            skeleton: p
-                .skeleton
-                .as_ref()
-                .map(|(f, s)| (f.as_str(), s.as_str())),
+            skeleton: p.skeleton.as_ref().map(|(f, s)| (f.as_str(), s.as_str())),
         })
 }
 
@@ -103,20 +102,35 @@ mod tests {
     fn every_std_marker_set_is_known_with_a_skeleton() {
         let sets: Vec<&str> = protocols().iter().map(|p| p.set.as_str()).collect();
         assert!(sets.contains(&"plug_in_gait"), "{sets:?}");
-        let pig = protocols().iter().find(|p| p.set == "plug_in_gait").unwrap();
-        assert_eq!(pig.skeleton, Some(("human".to_string(), "human".to_string())));
+        let pig = protocols()
+            .iter()
+            .find(|p| p.set == "plug_in_gait")
+            .unwrap();
+        assert_eq!(
+            pig.skeleton,
+            Some(("human".to_string(), "human".to_string()))
+        );
     }
 
     #[test]
     fn a_plug_in_gait_capture_matches_plug_in_gait() {
-        let names = ["LASI", "RASI", "LPSI", "RPSI", "LKNE", "RKNE", "LANK", "RANK"];
+        let names = [
+            "LASI", "RASI", "LPSI", "RPSI", "LKNE", "RKNE", "LANK", "RANK",
+        ];
         let found = best_match(names.iter().copied());
-        assert_eq!(found.map(|m| m.set), Some("plug_in_gait"), "all 8 are Plug-in Gait's");
+        assert_eq!(
+            found.map(|m| m.set),
+            Some("plug_in_gait"),
+            "all 8 are Plug-in Gait's"
+        );
         let mut many: Vec<String> = (0..20).map(|i| format!("extra{i}")).collect();
         many.extend(names.iter().map(|n| n.to_string()));
         let found = best_match(many.iter().map(String::as_str));
         assert_eq!(found, None, "8 of 39, in a capture of 28, is no match");
-        let pig = protocols().iter().find(|p| p.set == "plug_in_gait").unwrap();
+        let pig = protocols()
+            .iter()
+            .find(|p| p.set == "plug_in_gait")
+            .unwrap();
         let found = best_match(pig.markers.iter().map(String::as_str)).unwrap();
         assert_eq!(found.set, "plug_in_gait");
         assert_eq!(found.shared, found.size);
