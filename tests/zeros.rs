@@ -340,6 +340,30 @@ fn hsorby_ij_is_a_gap_in_every_frame() {
     ]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(run.stderr.contains("W0403"), "{}", run.stderr);
+    // `check --trc` reports `ij`'s gaps for both skeletons, and none with
+    // `--keep-zeros`.
+    let check = |extra: &[&str]| {
+        let mut args = vec![
+            "check",
+            "tests/data/hsorby_zero_marker.skel",
+            "--trc",
+            HSORBY,
+        ];
+        args.extend_from_slice(extra);
+        skelc(&args)
+    };
+    let run = check(&[]);
+    assert_eq!(
+        run.stderr
+            .matches("warning[W0402(marker_gap)]: marker `ij` has gaps in 1091 of the 1091 frames")
+            .count(),
+        2,
+        "{}",
+        run.stderr
+    );
+    let run = check(&["--keep-zeros", "--deny", "warnings"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(!run.stderr.contains("W0402"), "{}", run.stderr);
 }
 
 #[test]

@@ -244,6 +244,30 @@ mod tests {
     }
 
     #[test]
+    fn each_gap_says_how_it_is_written_and_zeros_are_gaps_unless_kept() {
+        let line = "1\t0\t0\t0.0\t-0\tNaN\t1\t2\t\tnan\t3\t4\t5\t6";
+        let frame = row(line, 5).unwrap();
+        assert_eq!(
+            frame.gaps,
+            vec![
+                Some(GapKind::Zeros),
+                Some(GapKind::NaN),
+                Some(GapKind::Empty),
+                None,
+                Some(GapKind::Empty)
+            ]
+        );
+        assert_eq!(frame.positions[3], Some(DVec3::new(4.0, 5.0, 6.0)));
+        assert_eq!(frame.positions[0], None);
+        let mut kept = Frame::default();
+        parse_row(line.as_bytes(), 5, true, &mut kept).unwrap();
+        assert_eq!(kept.positions[0], Some(DVec3::ZERO));
+        assert_eq!(kept.gaps[0], None);
+        // A marker with one zero coordinate is a position.
+        assert_eq!(row("1\t0\t0\t0\t1", 1).unwrap().gaps, vec![None]);
+    }
+
+    #[test]
     fn a_short_row_leaves_the_rest_missing() {
         let frame = row("1\t0.5\t1\t2\t3\t4", 3).unwrap();
         assert_eq!(
