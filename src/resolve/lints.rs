@@ -72,38 +72,53 @@ pub fn unused_markers(
     Some(d.with_help("use them in rules, remove them from the set, or `allow unused_marker`"))
 }
 
-/// The mirror partner a left or right joint name asks for: `left_knee` and
-/// `right_knee`, `l_knee` and `r_knee`, `LeftArm` and `RightArm`, `LKnee`
-/// and `RKnee`. None for names without a side.
+/// The mirror partner a left or right joint name asks for, following the
+/// conventions riggers use; None for names without a side.
+///
+/// - a side word and `_` before the name: `left_knee`/`right_knee`,
+///   `Left_knee`, `LEFT_KNEE`, `l_knee`/`r_knee`, `L_knee`/`R_knee`;
+/// - `_` and a side after it: `knee_l`/`knee_r`, `knee_L`/`knee_R`,
+///   `knee_left`/`knee_right`, `knee_Left`, `knee_LEFT`;
+/// - camelCase: `leftFoot`/`rightFoot`, `LeftArm`/`RightArm`,
+///   `footLeft`/`footRight`, `ShoulderLeft`/`ShoulderRight`;
+/// - one capital side letter before a capitalized word: `LKnee`/`RKnee`.
+///
+/// A side must be a whole word: `lower_back`, `rib`, `Lumbar`, `Leftover`,
+/// `cleft` and all-capital marker-like names (`LASI`, `ROOT`) have none.
 pub fn partner(name: &str) -> Option<String> {
-    const PREFIXES: [(&str, &str); 6] = [
+    sided_prefix(name)
+        .or_else(|| sided_suffix(name))
+        .or_else(|| side_letter(name))
+}
+
+/// The mirror spellings of a side, each way round.
+fn both_ways<'a>(pairs: &'a [(&'a str, &'a str)]) -> impl Iterator<Item = (&'a str, &'a str)> {
+    pairs
+        .iter()
+        .flat_map(|&(left, right)| [(left, right), (right, left)])
+}
+
+/// `left_knee`, `l_knee`, `leftFoot`, `LeftArm`.
+fn sided_prefix(name: &str) -> Option<String> {
+    const WITH_UNDERSCORE: [(&str, &str); 5] = [
         ("left_", "right_"),
         ("Left_", "Right_"),
         ("LEFT_", "RIGHT_"),
         ("l_", "r_"),
         ("L_", "R_"),
-        ("Left", "Right"),
     ];
-    for (left, right) in PREFIXES {
-        for (from, to) in [(left, right), (right, left)] {
-            if let Some(rest) = name.strip_prefix(from) {
-                // `Left`/`Right` alone must start a new word: `LeftArm`,
-                // not `Leftover`.
-                let word_start = from.ends_with('_')
-                    || rest.chars().next().is_some_and(|c| c.is_ascii_uppercase());
-                if !rest.is_empty() && word_start {
-                    return Some(format!("{to}{rest}"));
-                }
+    for (from, to) in both_ways(&WITH_UNDERSCORE) {
+        if let Some(rest) = name.strip_prefix(from) {
+            if rest.starts_with(|c: char| c.is_ascii_alphanumeric()) {
+                return Some(format!("{to}{rest}"));
             }
         }
     }
-    // `LKnee`, `RShoulder`: one capital side letter, then a capitalized
-    // word. All-capital names (`ROOT`, `LASI`-like) are not sided words.
-    for (from, to) in [("L", "R"), ("R", "L")] {
+    // camelCase: the side word must be followed by a capital, which starts
+    // the next word (`leftFoot`, not `leftover`).
+    for (from, to) in both_ways(&[("left", "right"), ("Left", "Right")]) {
         if let Some(rest) = name.strip_prefix(from) {
-            let capital = rest.chars().next().is_some_and(|c| c.is_ascii_uppercase());
-            let has_lowercase = rest.chars().any(|c| c.is_ascii_lowercase());
-            if capital && has_lowercase {
+            if rest.starts_with(|c: char| c.is_ascii_uppercase()) {
                 return Some(format!("{to}{rest}"));
             }
         }
@@ -111,48 +126,305 @@ pub fn partner(name: &str) -> Option<String> {
     None
 }
 
+/// `knee_l`, `knee_L`, `knee_left`, `footLeft`, `ShoulderRight`.
+fn sided_suffix(name: &str) -> Option<String> {
+    const WITH_UNDERSCORE: [(&str, &str); 5] = [
+        ("_left", "_right"),
+        ("_Left", "_Right"),
+        ("_LEFT", "_RIGHT"),
+        ("_l", "_r"),
+        ("_L", "_R"),
+    ];
+    for (from, to) in both_ways(&WITH_UNDERSCORE) {
+        if let Some(rest) = name.strip_suffix(from) {
+            if rest.ends_with(|c: char| c.is_ascii_alphanumeric()) {
+                return Some(format!("{rest}{to}"));
+            }
+        }
+    }
+    // camelCase: `Left` after a lowercase letter or a digit ends the name
+    // as a word of its own (`footLeft`, not `CLeft` or `cleft`).
+    for (from, to) in both_ways(&[("Left", "Right")]) {
+        if let Some(rest) = name.strip_suffix(from) {
+            if rest.ends_with(|c: char| c.is_ascii_lowercase() || c.is_ascii_digit()) {
+                return Some(format!("{rest}{to}"));
+            }
+        }
+    }
+    None
+}
+
+/// `LKnee`, `RShoulder`: one capital side letter, then a capitalized word
+/// (`Lumbar` and `Rib` are words; all-capital names such as `ROOT` or
+/// `LASI`, and `ROOTjoint`, are not sided words).
+fn side_letter(name: &str) -> Option<String> {
+    for (from, to) in both_ways(&[("L", "R")]) {
+        if let Some(rest) = name.strip_prefix(from) {
+            let mut chars = rest.chars();
+            let capital = chars.next().is_some_and(|c| c.is_ascii_uppercase());
+            let then_lowercase = chars.next().is_some_and(|c| c.is_ascii_lowercase());
+            if capital && then_lowercase {
+                return Some(format!("{to}{rest}"));
+            }
+        }
+    }
+    None
+}
+
+/// A joint as `unpaired_joint` sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct SidedJoint<'a> {
+    pub name: &'a str,
+    pub span: Span,
+    /// Index of the parent in the same list.
+    pub parent: Option<usize>,
+    /// Inherited from the base skeleton (not written in this one).
+    pub inherited: bool,
+}
+
+/// How many joints a removal's warning names before "and N more".
+const LISTED_UNPAIRED: usize = 6;
+
+/// The skeleton `unpaired_joint` checks: its name, its base, and the
+/// joints its `remove` statements dropped (name -> the `remove` and the
+/// joint it names).
+pub struct Lineage<'a> {
+    pub skeleton: &'a str,
+    pub base: Option<&'a str>,
+    pub removed: &'a HashMap<&'a str, (Span, &'a str)>,
+}
+
 /// `unpaired_joint` (W0002): every sided joint whose partner is missing.
-pub fn unpaired_joints<'j>(joints: impl Iterator<Item = (&'j str, Span)>) -> Vec<Diagnostic> {
-    let joints: Vec<(&str, Span)> = joints.collect();
-    let names: HashMap<&str, Span> = joints.iter().copied().collect();
+///
+/// A partner dropped by one of the skeleton's own `remove`s gives one
+/// warning per `remove` (a removed arm leaves the other arm's shoulder,
+/// elbow and wrist unpaired: one cause, one message), on the `remove`,
+/// with the inherited joints as secondary labels. An inherited joint whose
+/// partner the base already lacked is the base's warning, not this one's.
+pub fn unpaired_joints(joints: &[SidedJoint<'_>], lineage: &Lineage<'_>) -> Vec<Diagnostic> {
+    let names: HashSet<&str> = joints.iter().map(|j| j.name).collect();
     let mut out = Vec::new();
-    for (name, span) in joints {
-        let Some(partner) = partner(name) else {
+    // Per `remove` (in the order first met): the joints it left unpaired.
+    let mut by_removal: Vec<(Span, &str, Vec<usize>)> = Vec::new();
+    for (index, joint) in joints.iter().enumerate() {
+        let Some(partner) = partner(joint.name) else {
             continue;
         };
-        if names.contains_key(partner.as_str()) {
+        if names.contains(partner.as_str()) {
+            continue;
+        }
+        if let Some(&(remove_span, target)) = lineage.removed.get(partner.as_str()) {
+            match by_removal.iter_mut().find(|(s, _, _)| *s == remove_span) {
+                Some((_, _, left)) => left.push(index),
+                None => by_removal.push((remove_span, target, vec![index])),
+            }
+            continue;
+        }
+        if joint.inherited {
             continue;
         }
         out.push(
             Diagnostic::new(
                 &codes::UNPAIRED_JOINT,
-                format!("the joint `{name}` has no mirror partner `{partner}`"),
+                format!(
+                    "the joint `{}` has no mirror partner `{partner}`",
+                    joint.name
+                ),
             )
-            .with_primary(span, format!("no `{partner}` in this skeleton"))
+            .with_primary(joint.span, format!("no `{partner}` in this skeleton"))
             .with_help(format!(
                 "add a joint `{partner}`, or `allow unpaired_joint` for an asymmetric character"
             )),
         );
     }
+    for (remove_span, target, left) in by_removal {
+        out.push(removal_leaves_unpaired(
+            joints,
+            lineage,
+            remove_span,
+            target,
+            &left,
+        ));
+    }
     out
+}
+
+/// The one warning of a `remove` that left joints without their partners.
+fn removal_leaves_unpaired(
+    joints: &[SidedJoint<'_>],
+    lineage: &Lineage<'_>,
+    remove_span: Span,
+    target: &str,
+    left: &[usize],
+) -> Diagnostic {
+    let skeleton = lineage.skeleton;
+    let name = |i: usize| joints.get(i).map_or("?", |j| j.name);
+    let below = lineage
+        .removed
+        .values()
+        .filter(|(span, _)| *span == remove_span)
+        .count()
+        .saturating_sub(1);
+    let what = match below {
+        0 => format!("`{target}`"),
+        _ => format!("`{target}` and its subtree"),
+    };
+    let message = match left {
+        [one] => format!(
+            "the skeleton `{skeleton}` removes {what}, leaving `{}` without its mirror partner",
+            name(*one)
+        ),
+        _ => {
+            let listed: Vec<&str> = left
+                .iter()
+                .take(LISTED_UNPAIRED)
+                .map(|&i| name(i))
+                .collect();
+            let list = if left.len() > listed.len() {
+                format!(
+                    "{}, and {} more",
+                    listed
+                        .iter()
+                        .map(|n| format!("`{n}`"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    left.len() - listed.len()
+                )
+            } else {
+                super::suggest::list(&listed)
+            };
+            format!(
+                "the skeleton `{skeleton}` removes {what}, leaving {} joints without mirror partners: {list}",
+                left.len()
+            )
+        }
+    };
+    let primary = match below {
+        0 => format!("removes `{target}`"),
+        1 => format!("removes `{target}` and 1 joint below it"),
+        n => format!("removes `{target}` and {n} joints below it"),
+    };
+    let mut d = Diagnostic::new(&codes::UNPAIRED_JOINT, message).with_primary(remove_span, primary);
+    // The top of each unpaired subtree: its other joints follow it.
+    let tops: Vec<usize> = left
+        .iter()
+        .copied()
+        .filter(|&i| {
+            joints
+                .get(i)
+                .and_then(|j| j.parent)
+                .is_none_or(|p| !left.contains(&p))
+        })
+        .collect();
+    for &top in &tops {
+        let Some(joint) = joints.get(top) else {
+            continue;
+        };
+        let label = match (joint.inherited, lineage.base) {
+            (true, Some(base)) => {
+                format!("`{}`, inherited from `{base}`, keeps its side", joint.name)
+            }
+            _ => format!("`{}` keeps its side", joint.name),
+        };
+        d = d.with_secondary(joint.span, label);
+    }
+    let also_remove = match tops.as_slice() {
+        [top] => format!(", or `remove {}` as well", name(*top)),
+        _ => String::new(),
+    };
+    d.with_help(format!(
+        "`allow unpaired_joint` in `{skeleton}` for a one-sided character{also_remove}"
+    ))
 }
 
 #[cfg(test)]
 mod tests {
     use super::partner;
 
+    /// Every convention, both ways round.
     #[test]
     fn sided_names_have_partners() {
-        assert_eq!(partner("left_knee").as_deref(), Some("right_knee"));
-        assert_eq!(partner("r_hip").as_deref(), Some("l_hip"));
-        assert_eq!(partner("LeftArm").as_deref(), Some("RightArm"));
-        assert_eq!(partner("LShoulder").as_deref(), Some("RShoulder"));
-        assert_eq!(partner("RKnee").as_deref(), Some("LKnee"));
+        let pairs = [
+            ("left_knee", "right_knee"),
+            ("Left_Knee", "Right_Knee"),
+            ("LEFT_KNEE", "RIGHT_KNEE"),
+            ("l_hip", "r_hip"),
+            ("L_hip", "R_hip"),
+            ("L_Hip", "R_Hip"),
+            ("knee_l", "knee_r"),
+            ("knee_L", "knee_R"),
+            ("upper_arm_l", "upper_arm_r"),
+            ("thigh_left", "thigh_right"),
+            ("thigh_Left", "thigh_Right"),
+            ("THIGH_LEFT", "THIGH_RIGHT"),
+            ("leftFoot", "rightFoot"),
+            ("leftUpLeg", "rightUpLeg"),
+            ("LeftArm", "RightArm"),
+            ("LeftHandIndex1", "RightHandIndex1"),
+            ("footLeft", "footRight"),
+            ("ShoulderLeft", "ShoulderRight"),
+            ("HandTipLeft", "HandTipRight"),
+            ("toe2Left", "toe2Right"),
+            ("LShoulder", "RShoulder"),
+            ("LKnee", "RKnee"),
+            ("LLeg", "RLeg"),
+            ("l_toe_2", "r_toe_2"),
+            ("finger1_l", "finger1_r"),
+        ];
+        for (left, right) in pairs {
+            assert_eq!(partner(left).as_deref(), Some(right), "{left}");
+            assert_eq!(partner(right).as_deref(), Some(left), "{right}");
+        }
     }
 
+    /// Names that merely contain the letters of a side.
     #[test]
     fn unsided_names_have_none() {
-        for name in ["root", "ROOT", "Leftover", "LASI", "L", "left_", "Rib"] {
+        let names = [
+            "root",
+            "ROOT",
+            "ROOTjoint",
+            "RootJoint",
+            "Leftover",
+            "leftover",
+            "lefty",
+            "LASI",
+            "RASI",
+            "LKNE",
+            "L",
+            "R",
+            "l",
+            "left",
+            "Right",
+            "left_",
+            "_left",
+            "l_",
+            "_l",
+            "_r_",
+            "Rib",
+            "rib",
+            "ribcage",
+            "Lumbar",
+            "lumbar",
+            "lower_back",
+            "lowerBack",
+            "Lower_Back",
+            "rear_spine",
+            "ribs_upper",
+            "skull",
+            "pelvis",
+            "cleft",
+            "Cleft",
+            "theft",
+            "upright",
+            "Upright",
+            "CLeft",
+            "neck_lr",
+            "spine_ll",
+            "throat",
+            "head",
+        ];
+        for name in names {
             assert_eq!(partner(name), None, "{name}");
         }
     }

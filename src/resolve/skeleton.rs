@@ -34,6 +34,8 @@ struct DraftJoint<'a> {
     parent: Option<usize>,
     children: Vec<usize>,
     removed: bool,
+    /// Comes from the base skeleton (`extends`), not from this one.
+    inherited: bool,
     /// Not counted as a root even at the top: its `under` failed, or it
     /// repeats a joint's name (one diagnostic per root cause).
     detached: bool,
@@ -128,7 +130,17 @@ pub fn resolve<'a>(
 
     // The tree: inherited joints, then the edits, then the new joints.
     let mut tree = Tree {
-        joints: base.map(|b| b.joints.clone()).unwrap_or_default(),
+        joints: base
+            .map(|b| {
+                b.joints
+                    .iter()
+                    .map(|j| DraftJoint {
+                        inherited: true,
+                        ..j.clone()
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
         names: HashMap::new(),
         removed: HashMap::new(),
         errors: Vec::new(),
@@ -277,8 +289,22 @@ pub fn resolve<'a>(
                 .map_or(skeleton.name.span, |s| s.span);
             warnings.extend(lints::unused_markers(set, &markers_used, name, used_at));
         }
+        let sided: Vec<lints::SidedJoint<'_>> = joints
+            .iter()
+            .map(|j| lints::SidedJoint {
+                name: j.name.text.as_str(),
+                span: j.name.span,
+                parent: j.parent,
+                inherited: j.inherited,
+            })
+            .collect();
         warnings.extend(lints::unpaired_joints(
-            joints.iter().map(|j| (j.name.text.as_str(), j.name.span)),
+            &sided,
+            &lints::Lineage {
+                skeleton: name,
+                base: skeleton.extends.as_ref().map(|b| b.text.as_str()),
+                removed: &removed,
+            },
         ));
         warnings.retain(|w| {
             w.code
@@ -406,6 +432,7 @@ impl<'a> Tree<'a> {
                 parent,
                 children: Vec::new(),
                 removed: false,
+                inherited: false,
                 detached,
             });
             if let Some(p) = parent.and_then(|p| self.joints.get_mut(p)) {
