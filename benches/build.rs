@@ -100,6 +100,7 @@ fn skeleton(sources: &mut SourceMap) -> Skeleton {
         name_span: span,
         docs: Vec::new(),
         up: Axis::Y,
+        up_span: None,
         markerset: None,
         joints,
         eval_order: (0..n as u32).map(JointId).collect(),

@@ -101,7 +101,28 @@ fn check_capture(
         }
     }
     diagnostics.extend(capture_checks(&header, programs, sources));
+    diagnostics.extend(pose_checks(path, programs, sources)?);
     Ok(diagnostics)
+}
+
+/// The pose sanity lints of every resolved skeleton on its first complete
+/// frame: the pose `skelc build` uses by default. Each skeleton reads the
+/// capture again, from its start to that frame.
+fn pose_checks(
+    path: &Path,
+    programs: &[ir::Program],
+    sources: &mut SourceMap,
+) -> miette::Result<Vec<Diagnostic>> {
+    let name = path.display().to_string();
+    let mut found = Vec::new();
+    for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
+        let input = std::io::BufReader::new(super::inputs::open_capture(path)?);
+        // The header's problems were reported by the first reading.
+        if let Ok((reader, _)) = TrcReader::open(&name, input, sources) {
+            found.extend(crate::eval::first_frame_sanity(skeleton, reader, sources));
+        }
+    }
+    Ok(found)
 }
 
 /// The problems of every resolved skeleton of `programs` against the

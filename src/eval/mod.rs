@@ -11,6 +11,7 @@
 
 mod pose;
 pub mod rules;
+pub mod sanity;
 mod space;
 
 use std::collections::HashMap;
@@ -415,6 +416,7 @@ pub fn evaluate<R: BufRead>(
         file,
     ));
     lints.extend(origin_lints(&rules, &needed, &picked));
+    lints.extend(pose_sanity(skeleton, &needed, &header, &picked, &positions));
     lints.retain(|d| {
         d.code
             .lint
@@ -436,6 +438,63 @@ pub fn evaluate<R: BufRead>(
         space,
     };
     (Some(posed), diagnostics)
+}
+
+/// The pose sanity lints ([`sanity`]) of the evaluated pose.
+fn pose_sanity(
+    skeleton: &ir::Skeleton,
+    needed: &Needed,
+    header: &TrcHeader,
+    picked: &pose::Picked,
+    positions: &[Option<DVec3>],
+) -> Vec<Diagnostic> {
+    let Some(evaluated) = positions.iter().copied().collect::<Option<Vec<DVec3>>>() else {
+        return Vec::new();
+    };
+    let up = skeleton.up.index();
+    let compiler = Compiler {
+        slots: &needed.slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up,
+    };
+    let point = |p: &ir::Point| {
+        let evaluator = Evaluator {
+            cells: &picked.cells,
+            joints: positions,
+            up,
+        };
+        evaluator.point(&compiler.point(p)).ok()
+    };
+    let pose = picked.pose.describe();
+    let facts = sanity::PoseFacts {
+        skeleton,
+        positions: &evaluated,
+        unit: header.units,
+        units_span: header.units_span,
+        capture: &header.file_name,
+        pose: &pose,
+    };
+    sanity::pose_lints(&facts, &point)
+}
+
+/// The pose sanity lints of `skeleton` on the first complete frame of the
+/// capture behind `reader` (what `build` warns about with its default
+/// pose), for `skelc check --trc`. Errors and the other lints of that
+/// evaluation are left to the whole-capture checks; a skeleton that cannot
+/// be evaluated there has no pose to check.
+pub fn first_frame_sanity<R: BufRead>(
+    skeleton: &ir::Skeleton,
+    reader: TrcReader<R>,
+    sources: &mut SourceMap,
+) -> Vec<Diagnostic> {
+    let (posed, diagnostics) = evaluate(skeleton, reader, sources, &Options::default());
+    if posed.is_none() {
+        return Vec::new();
+    }
+    diagnostics
+        .into_iter()
+        .filter(|d| sanity::CODES.contains(&d.code))
+        .collect()
 }
 
 fn marker_list(names: &[&str]) -> String {

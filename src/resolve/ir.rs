@@ -39,6 +39,9 @@ pub struct Skeleton {
     pub docs: Vec<String>,
     /// The capture's vertical axis (`up = ...`, default `y`).
     pub up: Axis,
+    /// Where `up` was set (in this skeleton or the base it inherits it
+    /// from); None when it is the default `y`.
+    pub up_span: Option<Span>,
     /// The marker set declared with `: NAME`, if any.
     pub markerset: Option<String>,
     pub joints: Vec<Joint>,

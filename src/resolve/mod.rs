@@ -13,7 +13,7 @@
 
 mod imports;
 pub mod ir;
-mod lints;
+pub mod lints;
 mod order;
 pub mod print;
 mod rules;

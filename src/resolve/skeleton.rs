@@ -47,6 +47,8 @@ pub struct Built<'a> {
     /// Live joints in depth-first pre-order.
     joints: Vec<DraftJoint<'a>>,
     up: Axis,
+    /// Where `up` was set, if it was.
+    up_span: Option<Span>,
     set: Option<&'a str>,
     allows: Vec<String>,
     /// It, or a skeleton it extends, has errors.
@@ -63,6 +65,7 @@ impl Built<'_> {
         Built {
             joints: Vec::new(),
             up: Axis::Y,
+            up_span: None,
             set: None,
             allows: Vec::new(),
             failed: true,
@@ -111,10 +114,10 @@ pub fn resolve<'a>(
             _ => {}
         }
     }
-    let up = up
-        .map(|(axis, _)| axis)
-        .or(base.map(|b| b.up))
-        .unwrap_or(Axis::Y);
+    let (up, up_span) = match up {
+        Some((axis, span)) => (axis, Some(span)),
+        None => base.map_or((Axis::Y, None), |b| (b.up, b.up_span)),
+    };
     let set_name: Option<&'a str> = match &skeleton.markerset {
         Some(set) => {
             if scope.sets.contains_key(set.text.as_str()) {
@@ -321,13 +324,22 @@ pub fn resolve<'a>(
     let ir = if failed {
         None
     } else {
-        build_ir(skeleton, &joints, rules, eval_order, up, set_name, &allows)
+        build_ir(
+            skeleton,
+            &joints,
+            rules,
+            eval_order,
+            (up, up_span),
+            set_name,
+            &allows,
+        )
     };
     out.append(&mut errors);
     out.append(&mut warnings);
     Built {
         joints,
         up,
+        up_span,
         set: set_name,
         allows,
         failed,
@@ -679,7 +691,7 @@ fn build_ir(
     joints: &[DraftJoint<'_>],
     rules: Vec<Option<ir::Point>>,
     eval_order: Vec<usize>,
-    up: Axis,
+    (up, up_span): (Axis, Option<Span>),
     set: Option<&str>,
     allows: &[String],
 ) -> Option<ir::Skeleton> {
@@ -709,6 +721,7 @@ fn build_ir(
         name_span: skeleton.name.span,
         docs: skeleton.docs.clone(),
         up,
+        up_span,
         markerset: set.map(String::from),
         joints: ir_joints,
         eval_order: eval_order

@@ -126,6 +126,7 @@ impl Fixture {
             name_span: self.span(),
             docs: Vec::new(),
             up,
+            up_span: None,
             markerset: None,
             joints: built,
             eval_order: order,

@@ -1,0 +1,422 @@
+//! The pose sanity lints: warnings about a posed skeleton that evaluated
+//! without errors but is probably not what the capture holds.
+//!
+//! - `up_axis_mismatch` (W0405): the pose does not stand along the
+//!   skeleton's `up` axis.
+//! - `implausible_scale` (W0406): the skeleton is implausibly small or
+//!   large in the capture's declared unit.
+//! - `collinear_outside` (W0407): a `collinear` point lies outside the
+//!   segment between its two points by more than the segment's length.
+//!
+//! [`pose_lints`] is a pure function of the resolved skeleton and its
+//! joint positions (in the capture's units and axes), so that `build` (on
+//! the built pose) and `check --trc` (on the first complete frame) give
+//! the same warnings. The thresholds are the constants below; the code
+//! registry's explanations state them for users.
+
+use glam::DVec3;
+
+use crate::diagnostics::{codes, Diagnostic};
+use crate::resolve::{ir, lints, print};
+use crate::source::Span;
+use crate::syntax::ast::{Axis, Unit};
+
+/// The smallest plausible character, in metres (the longest side of the
+/// box around its joints).
+pub const MIN_SIZE_M: f64 = 0.3;
+/// The largest plausible character, in metres.
+pub const MAX_SIZE_M: f64 = 3.0;
+/// The size a suggested unit should come closest to: a standing adult.
+pub const TYPICAL_SIZE_M: f64 = 1.7;
+/// `up_axis_mismatch` fires when the spine (root to its end) is more than
+/// this many degrees away from the `up` axis.
+pub const MAX_TILT_DEGREES: f64 = 60.0;
+/// The fewest joints a skeleton needs for its size to say something about
+/// the character (two bones); smaller ones are not checked for scale.
+pub const MIN_JOINTS_FOR_SIZE: usize = 3;
+/// The fewest bones from the root to the spine's end for the spine to say
+/// which way is up; shorter spines are not checked.
+pub const MIN_SPINE_BONES: usize = 2;
+/// A spine shorter than this fraction of the skeleton's size says nothing
+/// about which way is up.
+pub const MIN_SPINE_FRACTION: f64 = 0.1;
+/// `collinear_outside` fires when the point is more than this many
+/// segment lengths outside the segment.
+pub const MAX_OUTSIDE_SEGMENTS: f64 = 1.0;
+
+/// The codes of this module's lints.
+pub static CODES: [&codes::Code; 3] = [
+    &codes::UP_AXIS_MISMATCH,
+    &codes::IMPLAUSIBLE_SCALE,
+    &codes::COLLINEAR_OUTSIDE,
+];
+
+/// What the lints look at: a skeleton in one pose.
+pub struct PoseFacts<'a> {
+    pub skeleton: &'a ir::Skeleton,
+    /// Every joint's position, in the order of `skeleton.joints`, in the
+    /// capture's units and axes.
+    pub positions: &'a [DVec3],
+    /// The capture's declared unit, and where its header says it.
+    pub unit: Unit,
+    pub units_span: Span,
+    /// The capture's display name.
+    pub capture: &'a str,
+    /// The pose in words (`frame 1 (time 0.01 s)`).
+    pub pose: &'a str,
+}
+
+/// Evaluates a sub-expression of a rule in the same pose (markers from the
+/// pose's cells, joints from `PoseFacts::positions`); None when it cannot
+/// be evaluated there.
+pub type PointIn<'a> = dyn Fn(&ir::Point) -> Option<DVec3> + 'a;
+
+/// Every pose sanity lint of the skeleton in this pose (before `allow`).
+pub fn pose_lints(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    out.extend(implausible_scale(facts));
+    out.extend(up_axis_mismatch(facts));
+    out.extend(collinear_outside(facts, point));
+    out
+}
+
+/// The longest side of the box around every joint, in the capture's unit.
+pub fn size(positions: &[DVec3]) -> f64 {
+    let Some(first) = positions.first() else {
+        return 0.0;
+    };
+    let (low, high) = positions
+        .iter()
+        .fold((*first, *first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    (high - low).max_element()
+}
+
+/// A length for a message: three significant digits, no trailing zeros.
+fn amount(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let digits = (2 - value.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{value:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+fn implausible_scale(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
+    let size = size(facts.positions);
+    if facts.positions.len() < MIN_JOINTS_FOR_SIZE || !(size.is_finite() && size > 0.0) {
+        return None;
+    }
+    let metres = |unit: Unit| size * unit.in_mm() / 1000.0;
+    let plausible = |m: f64| (MIN_SIZE_M..=MAX_SIZE_M).contains(&m);
+    if plausible(metres(facts.unit)) {
+        return None;
+    }
+    let declared = facts.unit.suffix();
+    let skeleton = facts.skeleton;
+    let fits = [Unit::Mm, Unit::Cm, Unit::M]
+        .into_iter()
+        .filter(|u| plausible(metres(*u)))
+        .min_by(|a, b| {
+            let off = |u: Unit| (metres(u) / TYPICAL_SIZE_M).ln().abs();
+            off(*a).total_cmp(&off(*b))
+        });
+    let too = if metres(facts.unit) < MIN_SIZE_M {
+        "too small"
+    } else {
+        "too large"
+    };
+    let d = Diagnostic::new(
+        &codes::IMPLAUSIBLE_SCALE,
+        format!(
+            "the skeleton `{}` measures {}{declared} across in {} of `{}`: {too} for a character in the capture's unit `{declared}`",
+            skeleton.name,
+            amount(size),
+            facts.pose,
+            facts.capture
+        ),
+    )
+    .with_primary(facts.units_span, format!("the capture declares `{declared}`"))
+    .with_secondary(
+        skeleton.name_span,
+        format!("`{}` measures {}{declared} across", skeleton.name, amount(size)),
+    )
+    .with_note(format!(
+        "skelc expects a character between {MIN_SIZE_M} m and {MAX_SIZE_M} m across (the longest side of the box around its joints)"
+    ));
+    Some(match fits {
+        Some(unit) => d.with_help(format!(
+            "the values look like {}: if they are, write `{}` as the capture's `Units` (the skeleton would measure {} m); or `allow implausible_scale`",
+            unit_words(unit),
+            unit.suffix(),
+            amount(metres(unit))
+        )),
+        None => d.with_help(
+            "no unit of mm, cm or m gives a plausible size: check the capture's values and its `Units`, or `allow implausible_scale`",
+        ),
+    })
+}
+
+fn unit_words(unit: Unit) -> &'static str {
+    match unit {
+        Unit::Mm => "millimetres",
+        Unit::Cm => "centimetres",
+        Unit::M => "metres",
+    }
+}
+
+/// The end of the skeleton's spine: from the root, the unsided child
+/// (its name has no left or right side, see [`lints::partner`]) with the
+/// most joints below it (the first written on a tie), and so on until a
+/// joint has no unsided child. Returns the end and how many bones lead to
+/// it; None when the root has no unsided child.
+pub fn spine_end(skeleton: &ir::Skeleton) -> Option<(ir::JointId, usize)> {
+    // Joints are in pre-order, every parent before its children, so one
+    // pass from the end adds each subtree into its parent.
+    let mut sizes = vec![1usize; skeleton.joints.len()];
+    for (index, joint) in skeleton.joints.iter().enumerate().rev() {
+        if let Some(parent) = joint.parent {
+            let own = sizes.get(index).copied().unwrap_or(1);
+            if let Some(p) = sizes.get_mut(parent.index()) {
+                *p += own;
+            }
+        }
+    }
+    let mut at = skeleton.root();
+    let mut bones = 0;
+    loop {
+        let joint = skeleton.joints.get(at.index())?;
+        let mut best: Option<(usize, ir::JointId)> = None;
+        for &child in &joint.children {
+            let Some(c) = skeleton.joints.get(child.index()) else {
+                continue;
+            };
+            if lints::partner(&c.name).is_some() {
+                continue;
+            }
+            let size = sizes.get(child.index()).copied().unwrap_or(1);
+            if best.is_none_or(|(s, _)| size > s) {
+                best = Some((size, child));
+            }
+        }
+        match best {
+            Some((_, child)) => {
+                at = child;
+                bones += 1;
+            }
+            None if bones == 0 => return None,
+            None => return Some((at, bones)),
+        }
+    }
+}
+
+fn up_axis_mismatch(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
+    let skeleton = facts.skeleton;
+    let (end, bones) = spine_end(skeleton)?;
+    if bones < MIN_SPINE_BONES {
+        return None;
+    }
+    let root = facts.positions.get(skeleton.root().index())?;
+    let top = facts.positions.get(end.index())?;
+    let spine = *top - *root;
+    let length = spine.length();
+    if !(length.is_finite() && length > MIN_SPINE_FRACTION * size(facts.positions)) {
+        return None;
+    }
+    let up = skeleton.up;
+    if spine[up.index()] / length >= MAX_TILT_DEGREES.to_radians().cos() {
+        return None;
+    }
+    let axes = [Axis::X, Axis::Y, Axis::Z];
+    let closest = axes
+        .into_iter()
+        .max_by(|a, b| spine[a.index()].abs().total_cmp(&spine[b.index()].abs()))
+        .unwrap_or(up);
+    let upward = spine[closest.index()] > 0.0;
+    let suggested = if upward {
+        closest.letter().to_string()
+    } else {
+        format!("-{}", closest.letter())
+    };
+    let unit = facts.unit.suffix();
+    let end_name = &skeleton.joint(end).name;
+    let root_name = &skeleton.joint(skeleton.root()).name;
+    let mut d = Diagnostic::new(
+        &codes::UP_AXIS_MISMATCH,
+        format!(
+            "the skeleton `{}` has `up = {}`, but its pose in {} of `{}` stands along `{suggested}`",
+            skeleton.name,
+            up.letter(),
+            facts.pose,
+            facts.capture
+        ),
+    );
+    d = match skeleton.up_span {
+        Some(span) => d.with_primary(span, format!("`up = {}` is set here", up.letter())),
+        None => d.with_primary(
+            skeleton.name_span,
+            format!("`{}` sets no `up`, so it is `y`", skeleton.name),
+        ),
+    };
+    d = d
+        .with_secondary(
+            skeleton.joint(end).name_span,
+            format!("`{end_name}`, the end of the spine from `{root_name}`"),
+        )
+        .with_note(format!(
+            "from `{root_name}` to `{end_name}` the pose moves {} along x, {} along y and {} along z ({unit})",
+            amount(spine.x),
+            amount(spine.y),
+            amount(spine.z)
+        ));
+    Some(if upward {
+        d.with_help(format!(
+            "write `up = {suggested}` in the skeleton `{}`",
+            skeleton.name
+        ))
+    } else {
+        d.with_help(format!(
+            "`up` takes a positive axis, and the pose is upside down along `{}`: re-export the capture with a positive vertical axis, or `allow up_axis_mismatch` for a character that is not upright",
+            closest.letter()
+        ))
+    })
+}
+
+/// One `collinear` sub-expression that the joint's evaluation used (an
+/// `else` alternative only when the ones before it could not be
+/// evaluated).
+fn used_collinears<'r>(rule: &'r ir::Point, point: &PointIn<'_>, out: &mut Vec<&'r ir::Point>) {
+    match rule {
+        ir::Point::Marker { .. } | ir::Point::Joint { .. } | ir::Point::Build { .. } => {}
+        ir::Point::Avg { points, .. } => {
+            for p in points {
+                used_collinears(p, point, out);
+            }
+        }
+        ir::Point::Collinear { a, b, at, .. } => {
+            out.push(rule);
+            used_collinears(a, point, out);
+            used_collinears(b, point, out);
+            if let ir::Height::Point(h) = at {
+                used_collinears(h, point, out);
+            }
+        }
+        ir::Point::Lerp { a, b, .. } => {
+            used_collinears(a, point, out);
+            used_collinears(b, point, out);
+        }
+        ir::Point::Offset { point: p, .. } => used_collinears(p, point, out),
+        ir::Point::Else {
+            first, fallback, ..
+        } => {
+            if point(first).is_some() {
+                used_collinears(first, point, out);
+            } else {
+                used_collinears(fallback, point, out);
+            }
+        }
+    }
+}
+
+fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<Diagnostic> {
+    let skeleton = facts.skeleton;
+    let up = skeleton.up.index();
+    let per_mm = 1.0 / facts.unit.in_mm();
+    let height = |h: &ir::Height| -> Option<f64> {
+        match h {
+            ir::Height::Point(p) => point(p).map(|p| p[up]),
+            ir::Height::Length(ir::Length::Literal { millimetres, .. }) => {
+                Some(millimetres * per_mm)
+            }
+            ir::Height::Length(ir::Length::Component { point: p, axis, .. }) => {
+                point(p).map(|p| p[axis.index()])
+            }
+        }
+    };
+    let mut out = Vec::new();
+    for joint in &skeleton.joints {
+        let mut found = Vec::new();
+        used_collinears(&joint.rule, point, &mut found);
+        for rule in found {
+            let ir::Point::Collinear { a, b, at, span } = rule else {
+                continue;
+            };
+            let (Some(pa), Some(pb), Some(h)) = (point(a), point(b), height(at)) else {
+                continue;
+            };
+            let rise = pb[up] - pa[up];
+            let s = (h - pa[up]) / rise;
+            if !s.is_finite() {
+                continue;
+            }
+            let (outside, beyond) = if s < 0.0 {
+                (-s, a.as_ref())
+            } else {
+                (s - 1.0, b.as_ref())
+            };
+            if outside <= MAX_OUTSIDE_SEGMENTS {
+                continue;
+            }
+            out.push(collinear_diagnostic(
+                facts,
+                joint,
+                *span,
+                [a, b].map(|p| print::rule(skeleton, p)),
+                print::rule(skeleton, beyond),
+                outside,
+                [pa[up], pb[up], h],
+            ));
+        }
+    }
+    out
+}
+
+fn collinear_diagnostic(
+    facts: &PoseFacts<'_>,
+    joint: &ir::Joint,
+    span: Span,
+    [a, b]: [String; 2],
+    beyond: String,
+    outside: f64,
+    [ha, hb, h]: [f64; 3],
+) -> Diagnostic {
+    let up = facts.skeleton.up.letter();
+    let unit = facts.unit.suffix();
+    Diagnostic::new(
+        &codes::COLLINEAR_OUTSIDE,
+        format!(
+            "the `collinear` rule of joint `{}` puts it outside the segment from `{a}` to `{b}` in {}, by {} times the segment's length",
+            joint.name,
+            facts.pose,
+            amount(outside)
+        ),
+    )
+    .with_primary(span, format!("{} segment lengths beyond `{beyond}`", amount(outside)))
+    .with_note(format!(
+        "along `{up}`, `{a}` is at {}{unit} and `{b}` at {}{unit}, and the height asked for is {}{unit}",
+        amount(ha),
+        amount(hb),
+        amount(h)
+    ))
+    .with_help(
+        "base the rule on the two points the joint lies between, with a height between theirs, or `allow collinear_outside`",
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::amount;
+
+    #[test]
+    fn amounts_have_three_significant_digits() {
+        assert_eq!(amount(1.6), "1.6");
+        assert_eq!(amount(0.0016), "0.0016");
+        assert_eq!(amount(1700.0), "1700");
+        assert_eq!(amount(1.23456), "1.23");
+        assert_eq!(amount(-0.051234), "-0.0512");
+        assert_eq!(amount(0.0), "0");
+    }
+}
