@@ -408,7 +408,246 @@ fn collinear_diagnostic(
 
 #[cfg(test)]
 mod tests {
-    use super::amount;
+    use glam::DVec3;
+
+    use super::*;
+    use crate::resolve::ir::{Joint, JointId, Point, Skeleton};
+    use crate::source::FileId;
+
+    fn span() -> Span {
+        Span::new(FileId(0), 0..0)
+    }
+
+    fn marker(name: &str) -> Point {
+        Point::Marker {
+            name: name.into(),
+            span: span(),
+        }
+    }
+
+    fn joint_point(index: u32) -> Point {
+        Point::Joint {
+            joint: JointId(index),
+            span: span(),
+        }
+    }
+
+    /// A skeleton from (name, parent, rule), joints in pre-order.
+    fn skeleton(up: Axis, joints: &[(&str, Option<u32>, Point)]) -> Skeleton {
+        let mut built: Vec<Joint> = joints
+            .iter()
+            .map(|(name, parent, rule)| Joint {
+                name: (*name).into(),
+                name_span: span(),
+                parent: parent.map(JointId),
+                children: Vec::new(),
+                rule: rule.clone(),
+                docs: Vec::new(),
+            })
+            .collect();
+        for i in 0..built.len() {
+            if let Some(p) = built[i].parent {
+                built[p.index()].children.push(JointId(i as u32));
+            }
+        }
+        Skeleton {
+            name: "s".into(),
+            name_span: span(),
+            docs: Vec::new(),
+            up,
+            up_span: None,
+            markerset: None,
+            eval_order: (0..built.len() as u32).map(JointId).collect(),
+            joints: built,
+            allowed_lints: Vec::new(),
+        }
+    }
+
+    /// A human-like tree: the spine root -> back -> neck -> head, with
+    /// sided legs and arms that are not on it.
+    fn human(up: Axis) -> Skeleton {
+        skeleton(
+            up,
+            &[
+                ("root", None, marker("A")),
+                ("back", Some(0), marker("A")),
+                ("neck", Some(1), marker("A")),
+                ("head", Some(2), marker("A")),
+                ("left_arm", Some(2), marker("A")),
+                ("left_hand", Some(4), marker("A")),
+                ("right_arm", Some(2), marker("A")),
+                ("left_leg", Some(0), marker("A")),
+                ("right_leg", Some(0), marker("A")),
+            ],
+        )
+    }
+
+    fn lints_of(skeleton: &Skeleton, positions: &[DVec3], unit: Unit) -> Vec<&'static str> {
+        let facts = PoseFacts {
+            skeleton,
+            positions,
+            unit,
+            units_span: span(),
+            capture: "c.trc",
+            pose: "frame 1",
+        };
+        let point = |p: &ir::Point| match p {
+            Point::Joint { joint, .. } => positions.get(joint.index()).copied(),
+            Point::Marker { name, .. } => match name.as_str() {
+                "LOW" => Some(DVec3::new(0.0, 0.0, 0.0)),
+                "MID" => Some(DVec3::new(0.0, 0.5, 0.0)),
+                "HIGH" => Some(DVec3::new(0.0, 1.0, 0.0)),
+                _ => None,
+            },
+            _ => None,
+        };
+        pose_lints(&facts, &point)
+            .iter()
+            .map(|d| d.code.name)
+            .collect()
+    }
+
+    /// A standing human, in metres, with `up` along `axis`.
+    fn standing(axis: usize) -> Vec<DVec3> {
+        let at = |side: f64, height: f64| {
+            let mut p = DVec3::new(side, 0.0, 0.0);
+            p[axis] = height;
+            if axis == 0 {
+                p.y = side;
+            }
+            p
+        };
+        vec![
+            at(0.0, 1.0),
+            at(0.0, 1.2),
+            at(0.0, 1.5),
+            at(0.0, 1.7),
+            at(-0.2, 1.45),
+            at(-0.3, 1.1),
+            at(0.2, 1.45),
+            at(-0.1, 0.1),
+            at(0.1, 0.1),
+        ]
+    }
+
+    #[test]
+    fn the_spine_ends_at_the_head() {
+        let s = human(Axis::Y);
+        assert_eq!(spine_end(&s), Some((JointId(3), 3)));
+        let legs_only = skeleton(
+            Axis::Y,
+            &[
+                ("root", None, marker("A")),
+                ("left_leg", Some(0), marker("A")),
+                ("right_leg", Some(0), marker("A")),
+            ],
+        );
+        assert_eq!(spine_end(&legs_only), None);
+    }
+
+    #[test]
+    fn a_standing_human_is_clean() {
+        assert!(lints_of(&human(Axis::Y), &standing(1), Unit::M).is_empty());
+        assert!(lints_of(&human(Axis::Z), &standing(2), Unit::M).is_empty());
+    }
+
+    #[test]
+    fn a_spine_along_another_axis_is_a_mismatch() {
+        assert_eq!(
+            lints_of(&human(Axis::Y), &standing(2), Unit::M),
+            ["up_axis_mismatch"]
+        );
+        assert_eq!(
+            lints_of(&human(Axis::Z), &standing(0), Unit::M),
+            ["up_axis_mismatch"]
+        );
+    }
+
+    /// 60 degrees from `up` is the limit: a spine leaning 55 degrees is
+    /// accepted, one leaning 65 degrees is not.
+    #[test]
+    fn leaning_spines_up_to_sixty_degrees_are_accepted() {
+        for (degrees, expected) in [(55.0_f64, 0), (65.0, 1)] {
+            let mut positions = standing(1);
+            let (sin, cos) = degrees.to_radians().sin_cos();
+            for (i, height) in [(1, 0.2), (2, 0.5), (3, 0.7)] {
+                positions[i] = positions[0] + DVec3::new(0.0, cos, sin) * height;
+            }
+            let found = lints_of(&human(Axis::Y), &positions, Unit::M);
+            assert_eq!(found.len(), expected, "{degrees}: {found:?}");
+        }
+    }
+
+    #[test]
+    fn sizes_outside_the_plausible_range_are_implausible() {
+        let metres = standing(1);
+        assert_eq!(
+            lints_of(&human(Axis::Y), &metres, Unit::Mm),
+            ["implausible_scale"]
+        );
+        let millimetres: Vec<DVec3> = metres.iter().map(|p| *p * 1000.0).collect();
+        assert_eq!(
+            lints_of(&human(Axis::Y), &millimetres, Unit::M),
+            ["implausible_scale"]
+        );
+        assert!(lints_of(&human(Axis::Y), &millimetres, Unit::Mm).is_empty());
+        let centimetres: Vec<DVec3> = metres.iter().map(|p| *p * 100.0).collect();
+        assert!(lints_of(&human(Axis::Y), &centimetres, Unit::Cm).is_empty());
+        // 0.3 m and 3 m are the limits, inclusive.
+        for (scale, expected) in [(0.29, 1), (0.3, 0), (3.0, 0), (3.1, 1)] {
+            let scaled: Vec<DVec3> = metres.iter().map(|p| *p * scale / 1.6).collect();
+            let found = lints_of(&human(Axis::Y), &scaled, Unit::M);
+            assert_eq!(found.len(), expected, "{scale} m: {found:?}");
+        }
+    }
+
+    /// `collinear(LOW, HIGH, at = H)` on a unit segment: fires only more
+    /// than one segment length outside, below or above.
+    #[test]
+    fn collinear_points_more_than_a_segment_outside_are_flagged() {
+        for (h, expected) in [(0.5, 0), (-0.9, 0), (-1.1, 1), (1.9, 0), (2.1, 1)] {
+            let rule = Point::Collinear {
+                a: Box::new(marker("LOW")),
+                b: Box::new(marker("HIGH")),
+                at: ir::Height::Length(ir::Length::Literal {
+                    millimetres: h * 1000.0,
+                    span: span(),
+                }),
+                span: span(),
+            };
+            let mut s = human(Axis::Y);
+            s.joints[1].rule = rule;
+            let found = lints_of(&s, &standing(1), Unit::M);
+            assert_eq!(found.len(), expected, "at = {h}: {found:?}");
+        }
+    }
+
+    /// Only the `else` alternative that was used is checked.
+    #[test]
+    fn an_unused_fallback_is_not_checked() {
+        let outside = Point::Collinear {
+            a: Box::new(marker("LOW")),
+            b: Box::new(marker("HIGH")),
+            at: ir::Height::Point(Box::new(joint_point(3))),
+            span: span(),
+        };
+        let mut s = human(Axis::Y);
+        s.joints[1].rule = Point::Else {
+            first: Box::new(marker("MID")),
+            fallback: Box::new(outside.clone()),
+            span: span(),
+        };
+        // The head is at 1.7: inside one segment length above HIGH.
+        assert!(lints_of(&s, &standing(1), Unit::M).is_empty());
+        let mut positions = standing(1);
+        positions[3].y = 2.5;
+        s.joints[1].rule = Point::Else {
+            first: Box::new(marker("MISSING")),
+            fallback: Box::new(outside),
+            span: span(),
+        };
+        assert_eq!(lints_of(&s, &positions, Unit::M), ["collinear_outside"]);
+    }
 
     #[test]
     fn amounts_have_three_significant_digits() {
