@@ -107,19 +107,34 @@ fn check_capture(
 
 /// The pose sanity lints of every resolved skeleton on its first complete
 /// frame: the pose `skelc build` uses by default. Each skeleton reads the
-/// capture again, from its start to that frame.
+/// capture again, from its start to that frame. A rule inherited by
+/// several skeletons of the run gives its warning once (compared by file
+/// name, as in [`capture_checks`]).
 fn pose_checks(
     path: &Path,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
     let name = path.display().to_string();
+    let mut seen: Vec<(&str, String, Vec<(String, u32, u32)>)> = Vec::new();
     let mut found = Vec::new();
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
         let input = std::io::BufReader::new(super::inputs::open_capture(path)?);
         // The header's problems were reported by the first reading.
-        if let Ok((reader, _)) = TrcReader::open(&name, input, sources) {
-            found.extend(crate::eval::first_frame_sanity(skeleton, reader, sources));
+        let Ok((reader, _)) = TrcReader::open(&name, input, sources) else {
+            continue;
+        };
+        for diagnostic in crate::eval::first_frame_sanity(skeleton, reader, sources) {
+            let labels = diagnostic
+                .labels
+                .iter()
+                .map(|l| (sources.name(l.span.file).to_string(), l.span.start, l.span.end))
+                .collect();
+            let key = (diagnostic.code.id, diagnostic.message.clone(), labels);
+            if !seen.contains(&key) {
+                seen.push(key);
+                found.push(diagnostic);
+            }
         }
     }
     Ok(found)
