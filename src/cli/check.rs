@@ -128,7 +128,13 @@ fn pose_checks(
             let labels = diagnostic
                 .labels
                 .iter()
-                .map(|l| (sources.name(l.span.file).to_string(), l.span.start, l.span.end))
+                .map(|l| {
+                    (
+                        sources.name(l.span.file).to_string(),
+                        l.span.start,
+                        l.span.end,
+                    )
+                })
                 .collect();
             let key = (diagnostic.code.id, diagnostic.message.clone(), labels);
             if !seen.contains(&key) {
