@@ -105,6 +105,9 @@ fn check_capture(
     Ok(diagnostics)
 }
 
+/// A diagnostic's code, message and labels (file name and byte range).
+type Place = (&'static str, String, Vec<(String, u32, u32)>);
+
 /// The pose sanity lints of every resolved skeleton on its first complete
 /// frame: the pose `skelc build` uses by default. Each skeleton reads the
 /// capture again, from its start to that frame. A rule inherited by
@@ -116,7 +119,7 @@ fn pose_checks(
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
     let name = path.display().to_string();
-    let mut seen: Vec<(&str, String, Vec<(String, u32, u32)>)> = Vec::new();
+    let mut seen: Vec<Place> = Vec::new();
     let mut found = Vec::new();
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
         let input = std::io::BufReader::new(super::inputs::open_capture(path)?);
