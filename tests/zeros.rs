@@ -447,8 +447,9 @@ fn check_trc_reports_every_needed_marker_with_gaps_over_the_whole_capture() {
 
 #[test]
 fn check_deny_warnings_fails_whenever_build_warns_for_a_reason_not_about_the_frame() {
-    // The warnings that depend on the chosen frame.
-    let frame_dependent = ["W0401", "W0403"];
+    // The warnings that depend on the chosen frame (`check --trc` computes
+    // the pose lints W0405-W0407 on the first complete frame only).
+    let frame_dependent = ["W0401", "W0403", "W0405", "W0406", "W0407"];
     let checked = skelc(&[
         "check", HUMAN, "--trc", NIMBLE, "--deny", "warnings", "--format", "short",
     ]);
