@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use miette::{miette, IntoDiagnostic, WrapErr};
 
 use super::compile::compile_file;
-use super::output::{refuse_overwriting_inputs, write_atomically};
+use super::output::{check_output, write_atomically};
 use super::{LintArgs, Outcome};
 use crate::capture::TrcReader;
 use crate::diagnostics::render::Format;
@@ -187,7 +187,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let compiled = compile_file(&args.file, args.rules.as_deref())?;
     if let Some(output) = &args.output {
         let inputs = [&args.file, &args.trc].into_iter().chain(&compiled.inputs);
-        refuse_overwriting_inputs(output, inputs)?;
+        check_output(output, inputs)?;
     }
     let mut sources = compiled.sources;
     let mut diagnostics = compiled.diagnostics;

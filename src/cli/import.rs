@@ -35,7 +35,7 @@ pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
     let compiled = super::compile::compile_file(&args.file, args.rules.as_deref())?;
     if let Some(output) = &args.output {
         let inputs = std::iter::once(&args.file).chain(&compiled.inputs);
-        super::output::refuse_overwriting_inputs(output, inputs)?;
+        super::output::check_output(output, inputs)?;
     }
     let tally = super::report(&compiled.diagnostics, &compiled.sources);
     let Some(ast) = compiled.ast.as_ref().filter(|_| tally.errors == 0) else {

@@ -1,4 +1,5 @@
-//! Writing outputs: atomically, and never over an input.
+//! Writing outputs: atomically, never over an input, and only to a file in
+//! a folder that exists (E0602, E0603: said before any work is done).
 
 use std::io::Write;
 use std::path::Path;
@@ -20,10 +21,10 @@ pub fn write_atomically_with(
     path: &Path,
     write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
 ) -> miette::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
+    // Checked again here, not only before the work: the folder may have
+    // gone, or the file become a folder, while the command ran.
+    check_output_path(path)?;
+    let dir = folder_of(path);
     let name = path.display();
     let mut temp = tempfile::Builder::new()
         .prefix(".skelc-")
@@ -31,7 +32,10 @@ pub fn write_atomically_with(
         .tempfile_in(dir)
         .map_err(|e| {
             miette!(
-                help = "check that the folder exists and can be written to",
+                help = format!(
+                    "check that the folder `{}` can be written to",
+                    dir.display()
+                ),
                 "cannot write `{name}`: cannot create a file in its folder: {}",
                 plain_io_error(&e)
             )
@@ -44,13 +48,84 @@ pub fn write_atomically_with(
     Ok(())
 }
 
+/// The folder an output is written into (`.` for a bare file name).
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// Checks, before any work is done, that `output` can be a file: not a
+/// folder (E0602), in a folder that exists (E0603), and not one of the
+/// `inputs` (E0601).
+pub fn check_output<P: AsRef<Path>>(
+    output: &Path,
+    inputs: impl IntoIterator<Item = P>,
+) -> miette::Result<()> {
+    check_output_path(output)?;
+    refuse_overwriting_inputs(output, inputs)
+}
+
+/// Refuses an output path that names a folder (E0602) or lies in a folder
+/// that does not exist or is a file (E0603), naming that folder.
+pub fn check_output_path(output: &Path) -> miette::Result<()> {
+    let name = output.display();
+    let text = output.as_os_str().to_string_lossy();
+    let ends_with_separator = text.ends_with('/') || text.ends_with(std::path::MAIN_SEPARATOR);
+    if output.is_dir() || ends_with_separator {
+        let what = if output.is_dir() {
+            "is a folder"
+        } else {
+            "ends with a separator, so it names a folder"
+        };
+        return Err(miette!(
+            code = "E0602",
+            help = format!(
+                "name the file to write, e.g. `-o {}`",
+                output.join("FILE").display()
+            ),
+            "the output `{name}` {what}, not a file"
+        ));
+    }
+    let folder = folder_of(output);
+    // The first missing folder on the way, so that the message names the
+    // one to create, not only the last.
+    let missing = folder
+        .ancestors()
+        .filter(|a| !a.as_os_str().is_empty())
+        .take_while(|a| std::fs::symlink_metadata(a).is_err())
+        .last();
+    if let Some(first_missing) = missing {
+        return Err(miette!(
+            code = "E0603",
+            help = format!(
+                "create it first (`mkdir -p {}`), or choose another output path with -o",
+                folder.display()
+            ),
+            "cannot write `{name}`: the folder `{}` does not exist",
+            first_missing.display()
+        ));
+    }
+    if !folder.is_dir() {
+        return Err(miette!(
+            code = "E0603",
+            help = "choose an output path inside a folder",
+            "cannot write `{name}`: `{}` is a file, not a folder",
+            folder.display()
+        ));
+    }
+    Ok(())
+}
+
 /// The failure to run when an output cannot be written, in plain words.
 fn cannot_write(name: &dyn std::fmt::Display, err: &std::io::Error) -> miette::Report {
-    miette!(
-        help = "check the free disk space and the permissions of the target",
-        "cannot write `{name}`: {}",
-        plain_io_error(err)
-    )
+    let help = match err.kind() {
+        std::io::ErrorKind::PermissionDenied => "check the permissions of the target and its folder",
+        std::io::ErrorKind::StorageFull => "free some disk space, or write the output elsewhere",
+        _ => "check that the target's folder can be written to and has free space",
+    };
+    miette!(help = help, "cannot write `{name}`: {}", plain_io_error(err))
 }
 
 /// Refuses an output path that names one of the inputs.

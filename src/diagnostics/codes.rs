@@ -275,6 +275,12 @@ registry! {
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
         "the output file is one of the input files",
         "The output path names one of the command's input files. Writing the output there would destroy the input, so skelc refuses and writes nothing.\n\nExample:\n\n    skelc import lab.xml -o lab.xml\n\nFix: choose another output path.";
+    OUTPUT_IS_FOLDER = "E0602" "output_is_folder" error,
+        "the output path names a folder",
+        "`-o` names a folder that exists. skelc writes one file, and does not guess a file name inside the folder, so it refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o out/\n\nFix: name the file, e.g. `-o out/human.mel`.";
+    OUTPUT_FOLDER_MISSING = "E0603" "output_folder_missing" error,
+        "the folder of the output path does not exist",
+        "The output is written into a folder that does not exist (or whose name is taken by a file). skelc does not create folders; the message names the first folder of the path that is missing. It refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o rigs/human.mel\n\nwhere there is no folder `rigs`.\n\nFix: create the folder (`mkdir -p rigs`), or correct the path.";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
