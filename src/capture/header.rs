@@ -5,7 +5,7 @@
 //! (line ends normalised to `\n`, every trailing `\r` removed) and every
 //! span points into it.
 
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::{FileId, Span};
 use crate::syntax::ast::Unit;
 
@@ -463,8 +463,9 @@ pub(crate) fn parse(
             .find(|d| d.code == &codes::DUPLICATE_TRC_MARKER)
         {
             last.notes.push(format!(
-                "{} more markers are named twice; only the first {MAX_DUPLICATE_REPORTS} are shown",
-                duplicates - MAX_DUPLICATE_REPORTS
+                "{} {} named twice; only the first {MAX_DUPLICATE_REPORTS} are shown",
+                words::count(duplicates - MAX_DUPLICATE_REPORTS, "more marker"),
+                words::is_are(duplicates - MAX_DUPLICATE_REPORTS)
             ));
         }
     }
@@ -473,7 +474,8 @@ pub(crate) fn parse(
             Diagnostic::new(
                 &codes::TRC_HEADER_MISMATCH,
                 format!(
-                    "the header declares {declared_markers} markers but the marker row names {}",
+                    "the header declares {} but the marker row names {}",
+                    words::count(declared_markers, "marker"),
                     markers.len()
                 ),
             )
@@ -481,7 +483,10 @@ pub(crate) fn parse(
                 declared_markers_span,
                 format!("`NumMarkers` is {declared_markers}"),
             )
-            .with_secondary(marker_row_span, format!("{} names here", markers.len()))
+            .with_secondary(
+                marker_row_span,
+                format!("{} here", words::count(markers.len(), "name")),
+            )
             .with_note("skelc uses the names of the marker row")
             .with_help("none needed; re-export the capture to correct `NumMarkers`"),
         );

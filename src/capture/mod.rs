@@ -16,7 +16,7 @@ use std::io::BufRead;
 
 use glam::DVec3;
 
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::{FileId, SourceMap, Span};
 use crate::syntax::ast::Unit;
 
@@ -399,12 +399,17 @@ impl<R: BufRead> TrcReader<R> {
             row::RowProblem::TooLong { values, extra } => Diagnostic::new(
                 &codes::TRC_ROW_TOO_LONG,
                 format!(
-                    "this row has {values} values but the capture has {markers} markers ({} values)",
-                    2 + 3 * markers
+                    "this row has {} but the capture has {} ({})",
+                    words::count(values, "value"),
+                    words::count(markers, "marker"),
+                    words::count(2 + 3 * markers, "value")
                 ),
             )
             .with_primary(span(extra), "values beyond the last marker's columns")
-            .with_secondary(marker_row, format!("{markers} markers named here"))
+            .with_secondary(
+                marker_row,
+                format!("{} named here", words::count(markers, "marker")),
+            )
             .with_note("each row holds the frame number, the time and three values per marker; extra values are never shifted into other markers")
             .with_help("repair the row, or add the missing marker names to the marker row"),
             row::RowProblem::BadCell { column, range } => {
@@ -554,11 +559,14 @@ impl<R: BufRead> TrcReader<R> {
         if let (Some(declared), Some(span)) = (header.declared_frames, header.declared_frames_span)
         {
             if declared != rows {
-                let rows_word = if rows == 1 { "row" } else { "rows" };
                 diagnostics.push(
                     Diagnostic::new(
                         &codes::TRC_HEADER_MISMATCH,
-                        format!("the header declares {declared} frames but the capture has {rows} {rows_word}"),
+                        format!(
+                            "the header declares {} but the capture has {}",
+                            words::count(declared, "frame"),
+                            words::count(rows, "row")
+                        ),
                     )
                     .with_primary(span, format!("`NumFrames` is {declared}"))
                     .with_note("skelc uses the rows")

@@ -51,10 +51,9 @@ pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
 }
 
 fn refused(tally: Tally) -> String {
-    let plural = if tally.errors == 1 { "" } else { "s" };
     format!(
-        "error: nothing written: the XML has {} error{plural}",
-        tally.errors
+        "error: nothing written: the XML has {}",
+        crate::diagnostics::words::count(tally.errors, "error")
     )
 }
 

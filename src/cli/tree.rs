@@ -64,9 +64,9 @@ pub fn render(skeleton: &ir::Skeleton) -> String {
         out.push_str(&format!(" : {set}"));
     }
     out.push_str(&format!(
-        " (up = {}, {} joints)\n",
+        " (up = {}, {})\n",
         skeleton.up.letter(),
-        skeleton.joints.len()
+        crate::diagnostics::words::count(skeleton.joints.len(), "joint")
     ));
     // (joint, prefix of its children's lines, whether it is a last child)
     let mut stack: Vec<(ir::JointId, String, Option<bool>)> =

@@ -6,6 +6,7 @@
 
 pub mod codes;
 pub mod render;
+pub mod words;
 
 pub use codes::{Code, Lint};
 

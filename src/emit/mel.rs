@@ -73,14 +73,7 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
     line(&mut out, &format!("pose: {}", posed.pose.explain()));
     line(
         &mut out,
-        &format!(
-            "units: capture {}, Maya scene {} (1 {} = {} {})",
-            space.capture_unit.suffix(),
-            space.scene_unit.suffix(),
-            space.capture_unit.suffix(),
-            space.scale(),
-            space.scene_unit.suffix()
-        ),
+        &format!("units: {}", space.describe_units()),
     );
     line(
         &mut out,

@@ -21,7 +21,7 @@ use glam::DVec3;
 pub use space::{MayaUp, SceneSpace};
 
 use crate::capture::{TrcHeader, TrcReader};
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::resolve::{ir, suggest};
 use crate::source::{SourceMap, Span};
 use crate::syntax::ast::Unit;
@@ -117,7 +117,11 @@ impl Pose {
                 format!("{}, {why}", self.describe())
             }
             Pose::Mean { frames, .. } => {
-                format!("{} ({frames} frames, gaps skipped)", self.describe())
+                format!(
+                    "{} ({}, gaps skipped)",
+                    self.describe(),
+                    words::count(*frames, "frame")
+                )
             }
         }
     }
@@ -240,16 +244,17 @@ pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnos
             }
             if spans.len() > MAX_USES_LABELLED {
                 d = d.with_note(format!(
-                    "`{name}` is used {} more times; only the first {MAX_USES_LABELLED} uses are shown",
-                    spans.len() - MAX_USES_LABELLED
+                    "`{name}` is used {} more {}; only the first {MAX_USES_LABELLED} uses are shown",
+                    spans.len() - MAX_USES_LABELLED,
+                    words::noun_for(spans.len() - MAX_USES_LABELLED, "time")
                 ));
             }
             d = d
                 .with_secondary(header.marker_row_span, "the capture's markers")
                 .with_note(format!(
-                    "`{}` has {} markers",
+                    "`{}` has {}",
                     header.file_name,
-                    header.markers.len()
+                    words::count(header.markers.len(), "marker")
                 ));
             let close = suggest::suggest(&name, header.markers.iter().map(|m| m.name.as_str()));
             d.with_help(suggest::did_you_mean(&close).unwrap_or_else(|| {
@@ -439,12 +444,11 @@ pub fn evaluate<R: BufRead>(
 }
 
 fn marker_list(names: &[&str]) -> String {
-    let word = if names.len() == 1 {
-        "marker"
-    } else {
-        "markers"
-    };
-    format!("{word} {}", suggest::list(names))
+    format!(
+        "{} {}",
+        words::noun_for(names.len(), "marker"),
+        suggest::list(names)
+    )
 }
 
 fn failure_diagnostic(
@@ -470,7 +474,7 @@ fn failure_diagnostic(
                     format!("missing in every frame of {first}..{last}")
                 }
             };
-            let verb = if names.len() == 1 { "is" } else { "are" };
+            let verb = words::is_are(names.len());
             let mut d = Diagnostic::new(
                 &codes::MARKER_MISSING_IN_FRAME,
                 format!(
@@ -558,7 +562,8 @@ fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[pose::Gaps], frame
     worst.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(b.1)));
     for (frames, name) in worst.into_iter().take(3) {
         d.notes.push(format!(
-            "`{name}` is missing in {frames} of the {frames_read} frames"
+            "`{name}` is missing in {frames} of the {}",
+            words::count(frames_read, "frame")
         ));
     }
 }
@@ -583,16 +588,14 @@ fn gap_lints(
         let mut d = Diagnostic::new(
             &codes::MARKER_GAP,
             format!(
-                "marker `{name}` has gaps in {} of the {frames_read} frames of `{file}` read",
-                g.frames
+                "marker `{name}` has gaps in {} of the {} of `{file}` read",
+                g.frames,
+                words::count(frames_read, "frame")
             ),
         )
         .with_primary(
             *span,
-            match g.frames {
-                1 => "missing in 1 frame".to_string(),
-                n => format!("missing in {n} frames"),
-            },
+            format!("missing in {}", words::count(g.frames, "frame")),
         );
         if let Some(m) = header.markers.get(*column) {
             d = d.with_secondary(m.span, "this marker of the capture");

@@ -9,7 +9,7 @@ use glam::DVec3;
 use super::rules::{usable, Rule, Usable};
 use super::{Chosen, Pose, PoseChoice};
 use crate::capture::{Frame, TrcHeader, TrcReader};
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::{SourceMap, Span};
 
 /// Gaps of one needed marker in the frames read: cells that are empty,
@@ -180,8 +180,8 @@ impl<R: BufRead> Scan<R> {
     pub fn range_note(&self, file: &str) -> String {
         match (self.first, self.last) {
             (Some((f, ft)), Some((l, lt))) => format!(
-                "`{file}` holds frames {f} to {l} (times {ft} s to {lt} s, {} rows)",
-                self.frames_read
+                "`{file}` holds frames {f} to {l} (times {ft} s to {lt} s, {})",
+                words::count(self.frames_read, "row")
             ),
             _ => format!("`{file}` holds no frames"),
         }
@@ -210,11 +210,12 @@ fn out_of_range<R: BufRead>(
     if let Some(span) = declared.span {
         let label = match declared.count {
             Some(count) if count == scan.frames_read => {
-                format!("the capture declares {count} frames here")
+                format!("the capture declares {} here", words::count(count, "frame"))
             }
             Some(count) => format!(
-                "the capture declares {count} frames here (it holds {} rows)",
-                scan.frames_read
+                "the capture declares {} here (it holds {})",
+                words::count(count, "frame"),
+                words::count(scan.frames_read, "row")
             ),
             None => "the capture's frame count".to_string(),
         };

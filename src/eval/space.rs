@@ -72,6 +72,21 @@ impl SceneSpace {
         }
     }
 
+    /// The units in words, for the MEL header: `capture m, Maya scene cm
+    /// (1 m = 100 cm)`, or `capture cm, Maya scene cm (no conversion)`
+    /// when they are the same unit.
+    pub fn describe_units(&self) -> String {
+        let (capture, scene) = (self.capture_unit.suffix(), self.scene_unit.suffix());
+        if self.capture_unit == self.scene_unit {
+            format!("capture {capture}, Maya scene {scene} (no conversion)")
+        } else {
+            format!(
+                "capture {capture}, Maya scene {scene} (1 {capture} = {} {scene})",
+                self.scale()
+            )
+        }
+    }
+
     /// The mapping in words, for the MEL header:
     /// `Maya (X, Y, Z) = capture (x, z, -y)`.
     pub fn describe_rotation(&self) -> String {
@@ -102,6 +117,17 @@ mod tests {
             capture_up,
             maya_up,
         }
+    }
+
+    #[test]
+    fn units_say_the_conversion_only_when_there_is_one() {
+        let mut s = space(Axis::Y, MayaUp::Y);
+        assert_eq!(s.describe_units(), "capture mm, Maya scene mm (no conversion)");
+        s.capture_unit = Unit::M;
+        s.scene_unit = Unit::Cm;
+        assert_eq!(s.describe_units(), "capture m, Maya scene cm (1 m = 100 cm)");
+        s.capture_unit = Unit::Mm;
+        assert_eq!(s.describe_units(), "capture mm, Maya scene cm (1 mm = 0.1 cm)");
     }
 
     /// Every mapping is a proper rotation (determinant +1) that puts the

@@ -5,7 +5,7 @@
 use std::collections::{HashMap, HashSet};
 
 use super::MarkerSetInfo;
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::Span;
 
 /// How many unused markers the message names before "and N more".
@@ -45,11 +45,10 @@ pub fn unused_markers(
             unused.len() - listed.len()
         );
     }
-    let (count, verb) = if unused.len() == 1 {
-        ("1 marker".to_string(), "is")
-    } else {
-        (format!("{} markers", unused.len()), "are")
-    };
+    let (count, verb) = (
+        words::count(unused.len(), "marker"),
+        words::is_are(unused.len()),
+    );
     let mut d = Diagnostic::new(
         &codes::UNUSED_MARKER,
         format!(

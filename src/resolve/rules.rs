@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use super::ir::{Height, JointId, Length, Point};
 use super::suggest;
 use super::MarkerSetInfo;
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::Span;
 use crate::syntax::ast::{self, Axis, Component, ExprKind};
 
@@ -434,9 +434,8 @@ impl<'n, 'd> Checker<'n, 'd> {
                         Diagnostic::new(
                             &codes::WRONG_ARITY,
                             format!(
-                                "`point` takes only named coordinates, found {} positional argument{}",
-                                positional.len(),
-                                if positional.len() == 1 { "" } else { "s" }
+                                "`point` takes only named coordinates, found {}",
+                                words::count(positional.len(), "positional argument")
                             ),
                         )
                         .with_primary(first.span, "unexpected argument")
@@ -612,10 +611,9 @@ impl<'n, 'd> Checker<'n, 'd> {
         let mut d = Diagnostic::new(
             &codes::WRONG_ARITY,
             format!(
-                "`{}` takes {what}, found {} argument{}",
+                "`{}` takes {what}, found {}",
                 function.text,
-                positional.len(),
-                if positional.len() == 1 { "" } else { "s" }
+                words::count(positional.len(), "argument")
             ),
         );
         d = match positional.get(count) {

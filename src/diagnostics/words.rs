@@ -1,0 +1,71 @@
+//! Counts in words, the one way every message says how many: "1 frame",
+//! "2 frames", "0 frames", never "1 frames".
+
+/// `n` and the noun, singular for exactly one: `count(1, "frame")` is
+/// `1 frame`, `count(3, "frame")` is `3 frames`. The plural adds `s`; for
+/// other plurals use [`count_irregular`].
+pub fn count(n: impl Count, noun: &str) -> String {
+    format!("{n} {}", noun_for(n, noun))
+}
+
+/// Like [`count`], with the plural given (`count_irregular(2, "axis",
+/// "axes")`).
+pub fn count_irregular(n: impl Count, singular: &str, plural: &str) -> String {
+    format!("{n} {}", if n.is_one() { singular } else { plural })
+}
+
+/// The noun alone, in the number `n` asks for: `noun_for(1, "row")` is
+/// `row`, `noun_for(0, "row")` is `rows` (for a count printed elsewhere in
+/// the sentence).
+pub fn noun_for(n: impl Count, noun: &str) -> String {
+    if n.is_one() {
+        noun.to_string()
+    } else {
+        format!("{noun}s")
+    }
+}
+
+/// The verb `is` or `are`, agreeing with a count of `n`.
+pub fn is_are(n: impl Count) -> &'static str {
+    if n.is_one() {
+        "is"
+    } else {
+        "are"
+    }
+}
+
+/// A count of things: any integer type the stages count with.
+pub trait Count: Copy + std::fmt::Display {
+    /// Whether the count is exactly one (the only singular count).
+    fn is_one(self) -> bool;
+}
+
+macro_rules! counts {
+    ($($t:ty),*) => {$(
+        impl Count for $t {
+            fn is_one(self) -> bool {
+                self == 1
+            }
+        }
+    )*};
+}
+
+counts!(u8, u16, u32, u64, usize, i32, i64);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_is_singular_and_every_other_count_plural() {
+        assert_eq!(count(1u32, "frame"), "1 frame");
+        assert_eq!(count(0u32, "frame"), "0 frames");
+        assert_eq!(count(2usize, "marker"), "2 markers");
+        assert_eq!(count(-1i64, "frame"), "-1 frames");
+        assert_eq!(count_irregular(1u8, "axis", "axes"), "1 axis");
+        assert_eq!(count_irregular(3u8, "axis", "axes"), "3 axes");
+        assert_eq!(noun_for(1u8, "row"), "row");
+        assert_eq!(is_are(1u8), "is");
+        assert_eq!(is_are(2u8), "are");
+    }
+}
