@@ -74,6 +74,7 @@ fn human_mel_reads_back_to_the_json_tree() {
         &["--prefix", "hero_", "--orient", "xyz"],
         &["--maya-up", "z", "--scene-unit", "mm"],
         &["--mean", "30..250"],
+        &["--prefix", "chr:body:", "--scene-unit", "m"],
     ] {
         let mut args = HUMAN.to_vec();
         args.extend(extra);

@@ -91,7 +91,7 @@ fn hostile_inputs_cannot_inject_mel() {
 #[test]
 fn invalid_prefix_is_refused() {
     let (_, posed) = hostile();
-    for prefix in ["1x", "a;b", "x\"", "a b", "é"] {
+    for prefix in ["1x", "a;b", "x\"", "a b", "é", "chr::", ":chr:", "1c:", "c\":", "c:1"] {
         let options = MelOptions {
             prefix: prefix.into(),
             orient_xyz: false,
@@ -104,15 +104,69 @@ fn invalid_prefix_is_refused() {
 #[test]
 fn mel_rebuilds_exactly_the_json_tree() {
     let (_, posed) = hostile();
-    for prefix in ["", "b_"] {
+    for prefix in ["", "b_", "chr:", "a:b:", "a:b:hero_"] {
         let options = MelOptions {
             prefix: prefix.into(),
-            orient_xyz: false,
+            orient_xyz: prefix == "a:b:",
         };
         let from_mel = read_mel(&mel(&posed, &options).expect("mel"), &[]).expect("readable");
         let from_json = read_json(&json(&posed, prefix).expect("json"));
         assert_eq!(from_mel, from_json);
     }
+}
+
+/// `--prefix chr:` puts the joints in the Maya namespace `chr`, made when
+/// the scene lacks it; nested namespaces are made level by level.
+#[test]
+fn a_namespace_prefix_makes_or_uses_the_namespace() {
+    let (_, posed) = hostile();
+    let options = |prefix: &str| MelOptions {
+        prefix: prefix.into(),
+        orient_xyz: false,
+    };
+    let text = mel(&posed, &options("chr:")).expect("mel");
+    assert!(
+        text.contains("    if (!`namespace -exists \"chr\"`) namespace -add \"chr\";\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("string $chr_root = `joint -n \"chr:root\" -p "),
+        "{text}"
+    );
+    assert!(text.contains("select -r $chr_root;"), "{text}");
+    let text = mel(&posed, &options("a:b:")).expect("mel");
+    assert!(
+        text.contains(
+            "    if (!`namespace -exists \"a\"`) namespace -add \"a\";\n    \
+             if (!`namespace -exists \"a:b\"`) namespace -add \"b\" -parent \"a\";\n"
+        ),
+        "{text}"
+    );
+    let joints = read_mel(&text, &[]).expect("readable");
+    assert_eq!(joints[0].0, "a:b:root");
+    let json_text = json(&posed, "a:b:").expect("json");
+    assert!(json_text.contains("\"name\": \"a:b:root\""), "{json_text}");
+}
+
+/// The script warns at run time when the open scene's linear unit is not
+/// the one its positions are in, and one undo removes the whole build.
+#[test]
+fn the_script_guards_the_scene_unit_and_is_one_undo_chunk() {
+    let (_, posed) = hostile();
+    let text = mel(&posed, &MelOptions::default()).expect("mel");
+    let commands: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("//"))
+        .collect();
+    assert_eq!(commands[0], "{");
+    assert!(
+        commands[1].starts_with("if (`currentUnit -q -linear` != \"cm\") warning \"skelc: "),
+        "{text}"
+    );
+    assert_eq!(commands[2], "undoInfo -openChunk;");
+    assert_eq!(commands[commands.len() - 2], "undoInfo -closeChunk;");
+    assert_eq!(commands[commands.len() - 1], "}");
 }
 
 #[test]

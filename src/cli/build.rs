@@ -52,7 +52,8 @@ pub struct BuildArgs {
     /// Orient the joints after building them (`joint -e -oj xyz ...`).
     #[arg(long, value_enum, value_name = "ORDER")]
     pub orient: Option<Orient>,
-    /// Prefix every joint name (several characters in one scene).
+    /// Prefix every joint name (several characters in one scene); `chr:`
+    /// puts the joints in the Maya namespace `chr` (nested: `a:b:`).
     #[arg(long, value_name = "P")]
     pub prefix: Option<String>,
     /// A rule table for XML joints without rules: FILE.skel[:SKELETON].
@@ -179,7 +180,12 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     };
     let prefix = args.prefix.clone().unwrap_or_default();
     crate::emit::names::check_prefix(&prefix)
-        .map_err(|reason| miette!(help = "e.g. `--prefix hero_`", "{reason}"))?;
+        .map_err(|reason| {
+            miette!(
+                help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr` (nested: `--prefix chr:body:`)",
+                "{reason}"
+            )
+        })?;
     let levels = args.lints.checked_levels()?;
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds.

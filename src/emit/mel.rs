@@ -2,20 +2,26 @@
 //! independent of the scene's selection.
 //!
 //! Shape: a header comment block (generator, inputs, skeleton, pose, units,
-//! axes), then a `{ }` block holding, per joint in depth-first order, a
+//! axes), then a `{ }` block holding the guard (a run-time `warning` when
+//! the open scene's linear unit is not the one the positions were written
+//! in), `undoInfo -openChunk` (so that one undo removes the whole build),
+//! the namespaces of a `--prefix chr:` (created when missing), then, per
+//! joint in depth-first order, a
 //! comment with its rule and doc lines, the selection of its parent
 //! (`select -r $PARENT;`, or `select -cl;` for the root) and
 //! ``string $NAME = `joint -n "NAME" -p X Y Z`;`` with the absolute world
 //! position. Each parent is selected through the name Maya returned when it
 //! made the joint, never by the name asked for: in a scene that already has
 //! a node `root`, Maya calls the new joint `root1`, and `select -r "root"`
-//! would parent to the old node. Joint names are checked Maya names (and so
-//! valid MEL variable names); everything else from the inputs reaches the
-//! output only inside comments, through [`names::comment_text`].
+//! would parent to the old node. The block ends by clearing the selection
+//! and `undoInfo -closeChunk`. Joint names are checked Maya names (and,
+//! with each namespace `:` written `_`, valid MEL variable names);
+//! everything else from the inputs reaches the output only inside
+//! comments, through [`names::comment_text`].
 
 use std::fmt::Write as _;
 
-use super::names::{self, comment_text, mel_string};
+use super::names::{self, comment_text, mel_string, mel_variable};
 use crate::eval::{MayaUp, PosedSkeleton};
 
 /// Choices of the MEL output beyond the posed skeleton.
@@ -55,6 +61,7 @@ pub fn coordinate(value: f64) -> String {
 /// and the resolver rule both out, so this is a last guard.
 pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String> {
     let names_out = names::joint_names(posed, &options.prefix)?;
+    let prefix = names::parse_prefix(&options.prefix)?;
     let mut out = String::new();
     let space = &posed.space;
     let line = |out: &mut String, text: &str| {
@@ -97,23 +104,56 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
         let _ = writeln!(out, "{INDENT}{text}");
     };
     let note = |out: &mut String, text: &str| step(out, &format!("// {}", comment_text(text)));
-    for (index, (joint, name)) in posed.joints.iter().zip(&names_out).enumerate() {
-        if index > 0 {
-            out.push('\n');
-        }
+    let unit = space.scene_unit.suffix();
+    note(
+        &mut out,
+        &format!("Maya reads these positions in the scene's linear unit: they are in {unit}."),
+    );
+    step(
+        &mut out,
+        &format!(
+            "if (`currentUnit -q -linear` != {}) warning {};",
+            mel_string(unit),
+            mel_string(&format!(
+                "skelc: this skeleton was written for a scene in {unit}, but the open scene's linear unit is not {unit}: the joints will be the wrong size (set Preferences > Settings > Working Units > Linear to {unit}, or rebuild with --scene-unit)"
+            ))
+        ),
+    );
+    note(&mut out, "One undo removes the whole build.");
+    step(&mut out, "undoInfo -openChunk;");
+    for (path, name, parent) in prefix.namespace_paths() {
+        let add = match parent {
+            Some(parent) => format!(
+                "namespace -add {} -parent {}",
+                mel_string(name),
+                mel_string(&parent)
+            ),
+            None => format!("namespace -add {}", mel_string(name)),
+        };
+        step(
+            &mut out,
+            &format!(
+                "if (!`namespace -exists {}`) {add};",
+                mel_string(&path)
+            ),
+        );
+    }
+    for (joint, name) in posed.joints.iter().zip(&names_out) {
+        out.push('\n');
         note(&mut out, &format!("joint {} = {}", joint.name, joint.rule));
         for doc in &joint.docs {
             note(&mut out, doc);
         }
         match joint.parent.and_then(|p| names_out.get(p)) {
-            Some(parent) => step(&mut out, &format!("select -r ${parent};")),
+            Some(parent) => step(&mut out, &format!("select -r ${};", mel_variable(parent))),
             None => step(&mut out, "select -cl;"),
         }
         let p = joint.position;
         step(
             &mut out,
             &format!(
-                "string ${name} = `joint -n {} -p {} {} {}`;",
+                "string ${} = `joint -n {} -p {} {} {}`;",
+                mel_variable(name),
                 mel_string(name),
                 coordinate(p.x),
                 coordinate(p.y),
@@ -129,12 +169,13 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
             };
             out.push('\n');
             note(&mut out, "orient every joint: X down the bone, Y (or Z) up");
-            step(&mut out, &format!("select -r ${root};"));
+            step(&mut out, &format!("select -r ${};", mel_variable(root)));
             step(&mut out, &format!("joint -e -oj xyz -sao {up} -ch -zso;"));
         }
     }
     out.push('\n');
     step(&mut out, "select -cl;");
+    step(&mut out, "undoInfo -closeChunk;");
     out.push_str("}\n");
     Ok(out)
 }

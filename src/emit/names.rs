@@ -12,30 +12,105 @@ pub fn is_maya_name(name: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
-/// Checks a `--prefix`: prefixed to a valid joint name it must give a
-/// valid Maya name, so it must itself be one. The error is a plain reason.
-pub fn check_prefix(prefix: &str) -> Result<(), String> {
-    if prefix.is_empty() || is_maya_name(prefix) {
-        Ok(())
-    } else {
-        Err(format!(
-            "the prefix `{}` is not a valid start of a Maya name: use letters, digits and `_`, starting with a letter or `_`",
-            prefix.escape_debug()
-        ))
+/// A checked `--prefix`: Maya namespaces (`chr:`, nested `a:b:`), then a
+/// plain start of every joint name (`hero_`), either part possibly empty.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Prefix<'a> {
+    /// The namespaces, outermost first (`["a", "b"]` for `a:b:`).
+    pub namespaces: Vec<&'a str>,
+    /// What follows the last `:`, put before every joint name.
+    pub plain: &'a str,
+}
+
+impl Prefix<'_> {
+    /// Each namespace, outermost first, as (its path, its own name, its
+    /// parent's path): `a:b:` gives `("a", "a", None)` and
+    /// `("a:b", "b", Some("a"))`. Paths are relative to the scene's current
+    /// namespace, as the joints' names are.
+    pub fn namespace_paths(&self) -> Vec<(String, &str, Option<String>)> {
+        let mut out: Vec<(String, &str, Option<String>)> = Vec::new();
+        for namespace in &self.namespaces {
+            let parent = out.last().map(|(path, _, _)| path.clone());
+            let path = match &parent {
+                Some(parent) => format!("{parent}:{namespace}"),
+                None => namespace.to_string(),
+            };
+            out.push((path, namespace, parent));
+        }
+        out
     }
+}
+
+/// Checks a `--prefix` and splits it into namespaces and a plain part:
+/// every namespace (each part before a `:`) must be a valid Maya name, and
+/// the part after the last `:`, prefixed to a valid joint name, must give
+/// one, so it must itself be one. The error is a plain reason.
+pub fn parse_prefix(prefix: &str) -> Result<Prefix<'_>, String> {
+    let mut parts: Vec<&str> = prefix.split(':').collect();
+    let plain = parts.pop().unwrap_or_default();
+    for (index, namespace) in parts.iter().enumerate() {
+        if namespace.is_empty() {
+            let position = if index == 0 {
+                "it starts with `:`".to_string()
+            } else {
+                "it has an empty namespace between two `:`".to_string()
+            };
+            return Err(format!(
+                "the prefix `{}` is not a valid Maya namespace: {position}",
+                prefix.escape_debug()
+            ));
+        }
+        if !is_maya_name(namespace) {
+            return Err(format!(
+                "the prefix `{}` is not a valid Maya namespace: `{}` must be letters, digits and `_`, starting with a letter or `_`",
+                prefix.escape_debug(),
+                namespace.escape_debug()
+            ));
+        }
+    }
+    if !plain.is_empty() && !is_maya_name(plain) {
+        let what = if parts.is_empty() {
+            format!("the prefix `{}`", prefix.escape_debug())
+        } else {
+            format!(
+                "`{}`, after the namespace of the prefix `{}`,",
+                plain.escape_debug(),
+                prefix.escape_debug()
+            )
+        };
+        return Err(format!(
+            "{what} is not a valid start of a Maya name: use letters, digits and `_`, starting with a letter or `_`"
+        ));
+    }
+    Ok(Prefix {
+        namespaces: parts,
+        plain,
+    })
+}
+
+/// Checks a `--prefix` (see [`parse_prefix`]).
+pub fn check_prefix(prefix: &str) -> Result<(), String> {
+    parse_prefix(prefix).map(|_| ())
+}
+
+/// The MEL variable that holds the joint named `name` (a checked output
+/// name): the name with each namespace `:` written `_`. With one prefix for
+/// every joint, distinct joint names keep distinct variables.
+pub fn mel_variable(name: &str) -> String {
+    name.replace(':', "_")
 }
 
 /// The output names of `posed`'s joints (`prefix` + name), in joint
 /// order, after the last guard both emitters share: the prefix, every
 /// name and every position are checked. `Err` is a plain reason.
 pub fn joint_names(posed: &PosedSkeleton, prefix: &str) -> Result<Vec<String>, String> {
-    check_prefix(prefix)?;
+    let parsed = parse_prefix(prefix)?;
     posed
         .joints
         .iter()
         .map(|joint| {
             let name = format!("{prefix}{}", joint.name);
-            if !is_maya_name(&name) {
+            if !is_maya_name(&format!("{}{}", parsed.plain, joint.name)) {
                 Err(format!(
                     "`{}` is not a valid Maya name",
                     name.escape_debug()
@@ -110,6 +185,34 @@ mod tests {
         assert!(check_prefix("").is_ok());
         assert!(check_prefix("1_").is_err());
         assert!(check_prefix("a;b").is_err());
+    }
+
+    #[test]
+    fn a_prefix_may_name_maya_namespaces() {
+        let chr = parse_prefix("chr:").expect("a namespace");
+        assert_eq!((chr.namespaces, chr.plain), (vec!["chr"], ""));
+        let nested = parse_prefix("a:b:hero_").expect("nested namespaces");
+        assert_eq!((nested.namespaces.clone(), nested.plain), (vec!["a", "b"], "hero_"));
+        assert_eq!(
+            nested.namespace_paths(),
+            [
+                ("a".to_string(), "a", None),
+                ("a:b".to_string(), "b", Some("a".to_string()))
+            ]
+        );
+        let plain = parse_prefix("hero_").expect("plain");
+        assert!(plain.namespaces.is_empty());
+        for (bad, reason) in [
+            ("a::", "empty namespace between two `:`"),
+            (":a:", "it starts with `:`"),
+            ("1a:", "`1a` must be letters"),
+            ("a b:", "`a b` must be letters"),
+            ("chr:1", "`1`, after the namespace of the prefix `chr:1`, is not"),
+        ] {
+            let error = parse_prefix(bad).expect_err(bad);
+            assert!(error.contains(reason), "{bad}: {error}");
+        }
+        assert_eq!(mel_variable("a:b:root"), "a_b_root");
     }
 
     #[test]

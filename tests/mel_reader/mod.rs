@@ -7,10 +7,15 @@ use std::collections::HashMap;
 pub type ReadJoint = (String, Option<String>, [f64; 3]);
 
 /// A small reader of the MEL subset skelc writes: `//` comment lines and
-/// blank lines; one `{ }` block holding, indented, `select -cl;`,
-/// `select -r $VAR;`, ``string $VAR = `joint -n "NAME" -p X Y Z`;`` and
-/// the orient step. Anything else is an error: that is the injection
-/// check. The script runs in a scene that already holds the nodes named
+/// blank lines; one `{ }` block holding, indented, first the scene-unit
+/// guard (``if (`currentUnit -q -linear` != "cm") warning "...";``) and
+/// `undoInfo -openChunk;`, then the namespaces
+/// (``if (!`namespace -exists "a:b"`) namespace -add "b" -parent "a";``),
+/// `select -cl;`, `select -r $VAR;`,
+/// ``string $VAR = `joint -n "NAME" -p X Y Z`;`` and the orient step, and
+/// last `undoInfo -closeChunk;` (so one undo removes every joint). A joint
+/// named `a:b:NAME` needs its namespace created first. Anything else is an
+/// error: that is the injection check. The script runs in a scene that already holds the nodes named
 /// in `scene`: as Maya does, a new joint whose name is taken gets the
 /// first free name with a number appended (`root1`). A variable holds the
 /// name Maya gave the joint made when it was declared; it must be declared
@@ -21,6 +26,11 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
     let mut joints: Vec<ReadJoint> = Vec::new();
     let mut variables: HashMap<String, String> = HashMap::new();
     let mut block = Block::Before;
+    // The undo chunk: its opening must come before every other command of
+    // the block (the guard aside) and its closing be the last.
+    let mut guarded = false;
+    let mut chunk = Chunk::NotOpened;
+    let mut namespaces: Vec<String> = Vec::new();
     let quoted = |s: &str| -> Result<String, String> {
         let inner = s
             .strip_prefix('"')
@@ -55,11 +65,61 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
                 continue;
             }
             (Block::Inside, "}") => {
+                if chunk != Chunk::Closed {
+                    return Err("the block ends without `undoInfo -closeChunk;`".into());
+                }
                 block = Block::After;
                 continue;
             }
             (Block::Inside, _) => {}
             _ => return Err(format!("outside the block: {line:?}")),
+        }
+        if let Some(rest) = command.strip_prefix("if (`currentUnit -q -linear` != ") {
+            let (unit, message) = rest.split_once(") warning ").ok_or("a bad unit guard")?;
+            let unit = quoted(unit)?;
+            if !["mm", "cm", "m"].contains(&unit.as_str()) {
+                return Err(format!("the guard checks for an unknown unit {unit:?}"));
+            }
+            let message = quoted(message.strip_suffix(';').ok_or("no `;`")?)?;
+            if !message.contains(&format!("written for a scene in {unit}")) {
+                return Err(format!("the guard's warning does not name {unit}: {message}"));
+            }
+            if guarded || chunk != Chunk::NotOpened {
+                return Err("the unit guard must come first, once".into());
+            }
+            guarded = true;
+            continue;
+        }
+        match (command, chunk) {
+            ("undoInfo -openChunk;", Chunk::NotOpened) if guarded => {
+                chunk = Chunk::Open;
+                continue;
+            }
+            ("undoInfo -closeChunk;", Chunk::Open) => {
+                chunk = Chunk::Closed;
+                continue;
+            }
+            (_, Chunk::Open) => {}
+            _ => return Err(format!("outside the undo chunk: {line:?}")),
+        }
+        if let Some(rest) = command.strip_prefix("if (!`namespace -exists ") {
+            let (path, add) = rest.split_once("`) namespace -add ").ok_or("a bad namespace")?;
+            let path = quoted(path)?;
+            let add = add.strip_suffix(';').ok_or("no `;`")?;
+            let (name, parent) = match add.split_once(" -parent ") {
+                Some((name, parent)) => (quoted(name)?, Some(quoted(parent)?)),
+                None => (quoted(add)?, None),
+            };
+            let expected = match &parent {
+                Some(parent) if namespaces.contains(parent) => format!("{parent}:{name}"),
+                Some(parent) => return Err(format!("the parent namespace `{parent}` is not made")),
+                None => name.clone(),
+            };
+            if path != expected || name.contains(':') {
+                return Err(format!("namespace `{path}` is made as `{expected}`"));
+            }
+            namespaces.push(path);
+            continue;
         }
         let words: Vec<&str> = command.split(' ').collect();
         match words.as_slice() {
@@ -74,6 +134,11 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
             ["string", var, "=", "`joint", "-n", name, "-p", x, y, z] => {
                 let var = variable(var)?;
                 let name = quoted(name)?;
+                if let Some((namespace, _)) = name.rsplit_once(':') {
+                    if !namespaces.iter().any(|n| n == namespace) {
+                        return Err(format!("`{name}` is in a namespace not made first"));
+                    }
+                }
                 let z = z.strip_suffix("`;").ok_or("no `` `; ``")?;
                 let parse = |v: &str| v.parse::<f64>().map_err(|e| format!("{v}: {e}"));
                 let name = (0..)
@@ -103,6 +168,14 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
         return Err("the block is not closed".into());
     }
     Ok(joints)
+}
+
+/// Where [`read_mel`] is in the undo chunk.
+#[derive(Clone, Copy, PartialEq)]
+enum Chunk {
+    NotOpened,
+    Open,
+    Closed,
 }
 
 /// Where [`read_mel`] is: before, inside or after the script's block.
