@@ -182,7 +182,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     crate::emit::names::check_prefix(&prefix)
         .map_err(|reason| {
             miette!(
-                help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr` (nested: `--prefix chr:body:`)",
+                help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
                 "{reason}"
             )
         })?;

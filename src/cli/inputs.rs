@@ -13,7 +13,48 @@ use crate::source::{FileId, SourceMap, Span};
 /// kilobytes; this bounds memory for a wrong or hostile input.
 pub const MAX_SOURCE_BYTES: u64 = 16 * 1024 * 1024;
 
-/// Reads a `.skel` or `.xml` file into `sources`.
+/// The name diagnostics give the text read from standard input (`-`).
+pub const STDIN_NAME: &str = "<stdin>";
+
+/// The std file a command-line path names, as `use` names them: `std/NAME`
+/// (or `std/NAME.skel`) is the file shipped inside skelc when skelc ships
+/// `NAME`, whatever the current folder holds. Returns `NAME`.
+pub fn std_file(path: &Path) -> Option<&'static str> {
+    let text = path.to_str()?;
+    let name = text.strip_prefix("std/")?;
+    let name = name.strip_suffix(".skel").unwrap_or(name);
+    crate::std_skeletons::FILES
+        .iter()
+        .map(|(n, _)| *n)
+        .find(|n| *n == name)
+}
+
+/// The failure to run for `std/NAME` that skelc does not ship (and that is
+/// no file on disk either), with the closest std names.
+fn unknown_std_file(path: &Path) -> Option<miette::Report> {
+    let text = path.to_str()?;
+    text.strip_prefix("std/")?;
+    if path.exists() {
+        return None;
+    }
+    let shipped: Vec<String> = crate::std_skeletons::FILES
+        .iter()
+        .map(|(n, _)| format!("std/{n}"))
+        .collect();
+    let shipped: Vec<&str> = shipped.iter().map(String::as_str).collect();
+    let wanted = text.strip_suffix(".skel").unwrap_or(text);
+    let close = crate::resolve::suggest::suggest(wanted, shipped.iter().copied());
+    let help = crate::resolve::suggest::did_you_mean(&close)
+        .unwrap_or_else(|| format!("the std files are {}", crate::resolve::suggest::list(&shipped)));
+    Some(miette!(
+        help = help,
+        "cannot read `{text}`: skelc ships no such std file"
+    ))
+}
+
+/// Reads a `.skel` or `.xml` file into `sources`; `std/NAME` is the std
+/// file shipped inside skelc, named `std/NAME` in diagnostics (the same
+/// stable name as when it is reached through `use`).
 ///
 /// `Err` is a failure to run (the file cannot be read at all). A file that
 /// can be read but is not acceptable text (too large, not UTF-8, NUL bytes)
@@ -22,6 +63,13 @@ pub fn read_source(
     path: &Path,
     sources: &mut SourceMap,
 ) -> miette::Result<Result<FileId, Diagnostic>> {
+    if let Some(name) = std_file(path) {
+        let text = crate::std_skeletons::get(name).unwrap_or_default();
+        return Ok(Ok(sources.add(format!("std/{name}"), text)));
+    }
+    if let Some(report) = unknown_std_file(path) {
+        return Err(report);
+    }
     let name = path.display().to_string();
     let metadata = std::fs::metadata(path).map_err(|e| cannot_read(&name, &e))?;
     if metadata.is_dir() {
@@ -45,6 +93,37 @@ pub fn read_source(
     }
     let bytes = std::fs::read(path).map_err(|e| cannot_read(&name, &e))?;
     Ok(add_text(name, bytes, sources))
+}
+
+/// Reads standard input (`skelc fmt -`) into `sources` as [`STDIN_NAME`],
+/// with the limits of a file: `Ok(Err)` with a diagnostic when it is too
+/// large or not acceptable text.
+pub fn read_stdin(sources: &mut SourceMap) -> miette::Result<Result<FileId, Diagnostic>> {
+    use std::io::Read as _;
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .lock()
+        .take(MAX_SOURCE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| {
+            miette!(
+                help = "pass the text on standard input, e.g. `skelc fmt - < human.skel`",
+                "cannot read standard input: {}",
+                plain_io_error(&e)
+            )
+        })?;
+    if bytes.len() as u64 > MAX_SOURCE_BYTES {
+        let id = sources.add(STDIN_NAME, String::new());
+        return Ok(Err(Diagnostic::new(
+            &codes::FILE_TOO_LARGE,
+            format!(
+                "standard input holds more than the {MAX_SOURCE_BYTES} bytes skelc reads from a skeleton file"
+            ),
+        )
+        .with_primary(Span::new(id, 0..0), "this input")
+        .with_help("check that this is the skeleton text you meant to pass")));
+    }
+    Ok(add_text(STDIN_NAME.to_string(), bytes, sources))
 }
 
 /// Checks that `bytes` are acceptable text and adds them to `sources`. A

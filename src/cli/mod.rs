@@ -7,6 +7,7 @@
 
 mod build;
 mod check;
+mod completions;
 pub mod compile;
 mod explain;
 mod fmt;
@@ -50,6 +51,8 @@ pub enum Command {
     Tree(tree::TreeArgs),
     /// Show what a TRC capture holds: markers, frames, rate, units, gaps.
     Markers(markers::MarkersArgs),
+    /// Print the shell completion script (bash, zsh, fish, powershell).
+    Completions(completions::CompletionsArgs),
 }
 
 /// What `--deny` takes.
@@ -148,6 +151,7 @@ pub fn run(cli: Cli) -> miette::Result<Outcome> {
         Command::Explain(args) => explain::run(args),
         Command::Tree(args) => tree::run(args),
         Command::Markers(args) => markers::run(args),
+        Command::Completions(args) => completions::run(args),
     }
 }
 

@@ -62,7 +62,7 @@ pub fn parse_prefix(prefix: &str) -> Result<Prefix<'_>, String> {
         }
         if !is_maya_name(namespace) {
             return Err(format!(
-                "the prefix `{}` is not a valid Maya namespace: `{}` must be letters, digits and `_`, starting with a letter or `_`",
+                "the prefix `{}` is not a valid Maya namespace: `{}` is not a Maya name (letters, digits and `_`, starting with a letter or `_`)",
                 prefix.escape_debug(),
                 namespace.escape_debug()
             ));
@@ -205,8 +205,8 @@ mod tests {
         for (bad, reason) in [
             ("a::", "empty namespace between two `:`"),
             (":a:", "it starts with `:`"),
-            ("1a:", "`1a` must be letters"),
-            ("a b:", "`a b` must be letters"),
+            ("1a:", "`1a` is not a Maya name"),
+            ("a b:", "`a b` is not a Maya name"),
             ("chr:1", "`1`, after the namespace of the prefix `chr:1`, is not"),
         ] {
             let error = parse_prefix(bad).expect_err(bad);
