@@ -38,7 +38,11 @@ fn run(dir: &Path, args: &[&str], stdin: &str) -> (i32, String, String, String) 
         .collect();
     files.sort();
     for file in files {
-        let name = file.file_name().expect("a name").to_string_lossy().into_owned();
+        let name = file
+            .file_name()
+            .expect("a name")
+            .to_string_lossy()
+            .into_owned();
         let text = std::fs::read_to_string(&file).unwrap_or_default();
         let _ = write!(shown, "\n--- {name}\n{text}");
     }
@@ -60,7 +64,8 @@ fn folder_with(files: &[(&str, &str)]) -> tempfile::TempDir {
     dir
 }
 
-const UNFORMATTED: &str = "skeleton s {\njoint root = avg(LASI,RASI) {\n        joint tip = RASI }\n}\n";
+const UNFORMATTED: &str =
+    "skeleton s {\njoint root = avg(LASI,RASI) {\n        joint tip = RASI }\n}\n";
 
 #[test]
 fn fmt_dash_formats_standard_input_to_standard_output() {
@@ -98,17 +103,30 @@ fn fmt_of_an_xml_file_points_to_import_and_changes_nothing() {
     assert_eq!(code, 2, "{shown}");
     // Refused before anything is written.
     let text = |n: &str| std::fs::read_to_string(dir.path().join(n)).expect("read");
-    assert_eq!((text("lab.xml"), text("a.skel")), (xml.into(), UNFORMATTED.into()));
+    assert_eq!(
+        (text("lab.xml"), text("a.skel")),
+        (xml.into(), UNFORMATTED.into())
+    );
     insta::assert_snapshot!("fmt_xml", shown);
 }
 
 #[test]
 fn fmt_checks_std_files_but_never_writes_them() {
     let dir = folder_with(&[]);
-    for name in ["human", "markersets", "opensim_gait", "pose2sim", "rajagopal"] {
+    for name in [
+        "human",
+        "markersets",
+        "opensim_gait",
+        "pose2sim",
+        "rajagopal",
+    ] {
         let path = format!("std/{name}");
         let (code, stdout, stderr, _) = run(dir.path(), &["fmt", "--check", &path], "");
-        assert_eq!((code, stdout.as_str(), stderr.as_str()), (0, "", ""), "{path}");
+        assert_eq!(
+            (code, stdout.as_str(), stderr.as_str()),
+            (0, "", ""),
+            "{path}"
+        );
     }
     let (code, _, _, shown) = run(dir.path(), &["fmt", "std/human"], "");
     assert_eq!(code, 2, "{shown}");
@@ -118,13 +136,26 @@ fn fmt_checks_std_files_but_never_writes_them() {
 #[test]
 fn std_paths_are_files_wherever_a_file_is_taken() {
     let dir = folder_with(&[]);
-    let (code, stdout, stderr, shown) = run(dir.path(), &["tree", "std/human", "--skeleton", "one_arm"], "");
+    let (code, stdout, stderr, shown) = run(
+        dir.path(),
+        &["tree", "std/human", "--skeleton", "one_arm"],
+        "",
+    );
     assert_eq!((code, stderr.as_str()), (0, ""), "{shown}");
-    assert!(stdout.starts_with("skeleton one_arm : plug_in_gait (up = y, "), "{stdout}");
+    assert!(
+        stdout.starts_with("skeleton one_arm : plug_in_gait (up = y, "),
+        "{stdout}"
+    );
     insta::assert_snapshot!("tree_std_human", shown);
     for args in [
         &["check", "std/human"][..],
-        &["check", "std/human.skel", "std/markersets", "--deny", "warnings"],
+        &[
+            "check",
+            "std/human.skel",
+            "std/markersets",
+            "--deny",
+            "warnings",
+        ],
         &["check", "std/pose2sim", "std/rajagopal", "std/opensim_gait"],
     ] {
         let (code, _, stderr, _) = run(dir.path(), args, "");
@@ -141,7 +172,16 @@ fn build_takes_a_std_file_and_names_it_std_in_the_output_and_diagnostics() {
         .join("examples/std-human/nimble_WeirdFormatTests_markers.trc");
     let capture = capture.display().to_string();
     let dir = folder_with(&[]);
-    let args = ["build", "std/human", "--skeleton", "one_arm", "--trc", &capture, "--frame", "60"];
+    let args = [
+        "build",
+        "std/human",
+        "--skeleton",
+        "one_arm",
+        "--trc",
+        &capture,
+        "--frame",
+        "60",
+    ];
     let (code, stdout, stderr, _) = run(dir.path(), &args, "");
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("// skeleton file: std/human\n"), "{stdout}");
@@ -165,7 +205,14 @@ fn build_takes_a_std_file_and_names_it_std_in_the_output_and_diagnostics() {
     let head: Vec<&str> = text.lines().take(8).collect();
     let renamed = head.join("\n").replace("\tLKNE\t", "\tLKNX\t");
     std::fs::write(dir.path().join("no_lkne.trc"), renamed + "\n").expect("write");
-    let args = ["build", "std/human", "--skeleton", "one_arm", "--trc", "no_lkne.trc"];
+    let args = [
+        "build",
+        "std/human",
+        "--skeleton",
+        "one_arm",
+        "--trc",
+        "no_lkne.trc",
+    ];
     let (code, _, stderr, _) = run(dir.path(), &args, "");
     assert_eq!(code, 1, "{stderr}");
     assert!(stderr.contains("┌─ std/human:"), "{stderr}");
@@ -178,7 +225,16 @@ fn prefix_namespaces_that_maya_cannot_take_are_refused_clearly() {
     let capture = capture.display().to_string();
     let mut shown = String::new();
     for prefix in ["chr::", "1chr:", "chr:2"] {
-        let args = ["build", "std/human", "--skeleton", "human", "--trc", &capture, "--prefix", prefix];
+        let args = [
+            "build",
+            "std/human",
+            "--skeleton",
+            "human",
+            "--trc",
+            &capture,
+            "--prefix",
+            prefix,
+        ];
         let (code, stdout, stderr, _) = run(dir.path(), &args, "");
         assert_eq!((code, stdout.as_str()), (2, ""), "{prefix}: {stderr}");
         let _ = write!(shown, "--- --prefix {prefix}\n{stderr}\n");
@@ -204,7 +260,11 @@ fn completions_are_generated_for_every_shell_and_bash_parses_its_own() {
         .arg(&script)
         .output()
         .expect("bash runs");
-    assert!(parsed.status.success(), "{}", String::from_utf8_lossy(&parsed.stderr));
+    assert!(
+        parsed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&parsed.stderr)
+    );
     // And it completes: `skelc bu<TAB>` offers `build`, `skelc build
     // --scene-u<TAB>` the flag.
     let complete = |words: &str, index: usize| {
@@ -213,7 +273,11 @@ fn completions_are_generated_for_every_shell_and_bash_parses_its_own() {
             script.display(),
             index - 1
         );
-        let out = Command::new("bash").arg("-c").arg(program).output().expect("bash runs");
+        let out = Command::new("bash")
+            .arg("-c")
+            .arg(program)
+            .output()
+            .expect("bash runs");
         String::from_utf8_lossy(&out.stdout).trim().to_string()
     };
     assert_eq!(complete("skelc bu", 1), "build");

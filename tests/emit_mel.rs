@@ -91,7 +91,9 @@ fn hostile_inputs_cannot_inject_mel() {
 #[test]
 fn invalid_prefix_is_refused() {
     let (_, posed) = hostile();
-    for prefix in ["1x", "a;b", "x\"", "a b", "é", "chr::", ":chr:", "1c:", "c\":", "c:1"] {
+    for prefix in [
+        "1x", "a;b", "x\"", "a b", "é", "chr::", ":chr:", "1c:", "c\":", "c:1",
+    ] {
         let options = MelOptions {
             prefix: prefix.into(),
             orient_xyz: false,

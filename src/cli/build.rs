@@ -179,13 +179,12 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         _ => PoseChoice::FirstComplete,
     };
     let prefix = args.prefix.clone().unwrap_or_default();
-    crate::emit::names::check_prefix(&prefix)
-        .map_err(|reason| {
-            miette!(
-                help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
-                "{reason}"
-            )
-        })?;
+    crate::emit::names::check_prefix(&prefix).map_err(|reason| {
+        miette!(
+            help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
+            "{reason}"
+        )
+    })?;
     let levels = args.lints.checked_levels()?;
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds.

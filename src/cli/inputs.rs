@@ -44,8 +44,12 @@ fn unknown_std_file(path: &Path) -> Option<miette::Report> {
     let shipped: Vec<&str> = shipped.iter().map(String::as_str).collect();
     let wanted = text.strip_suffix(".skel").unwrap_or(text);
     let close = crate::resolve::suggest::suggest(wanted, shipped.iter().copied());
-    let help = crate::resolve::suggest::did_you_mean(&close)
-        .unwrap_or_else(|| format!("the std files are {}", crate::resolve::suggest::list(&shipped)));
+    let help = crate::resolve::suggest::did_you_mean(&close).unwrap_or_else(|| {
+        format!(
+            "the std files are {}",
+            crate::resolve::suggest::list(&shipped)
+        )
+    });
     Some(miette!(
         help = help,
         "cannot read `{text}`: skelc ships no such std file"

@@ -7,8 +7,8 @@
 
 mod build;
 mod check;
-mod completions;
 pub mod compile;
+mod completions;
 mod explain;
 mod fmt;
 mod import;

@@ -121,11 +121,17 @@ pub fn check_output_path(output: &Path) -> miette::Result<()> {
 /// The failure to run when an output cannot be written, in plain words.
 fn cannot_write(name: &dyn std::fmt::Display, err: &std::io::Error) -> miette::Report {
     let help = match err.kind() {
-        std::io::ErrorKind::PermissionDenied => "check the permissions of the target and its folder",
+        std::io::ErrorKind::PermissionDenied => {
+            "check the permissions of the target and its folder"
+        }
         std::io::ErrorKind::StorageFull => "free some disk space, or write the output elsewhere",
         _ => "check that the target's folder can be written to and has free space",
     };
-    miette!(help = help, "cannot write `{name}`: {}", plain_io_error(err))
+    miette!(
+        help = help,
+        "cannot write `{name}`: {}",
+        plain_io_error(err)
+    )
 }
 
 /// Refuses an output path that names one of the inputs.

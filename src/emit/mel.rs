@@ -78,10 +78,7 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
     line(&mut out, &format!("skeleton file: {}", posed.skeleton_file));
     line(&mut out, &format!("capture: {}", posed.capture_file));
     line(&mut out, &format!("pose: {}", posed.pose.explain()));
-    line(
-        &mut out,
-        &format!("units: {}", space.describe_units()),
-    );
+    line(&mut out, &format!("units: {}", space.describe_units()));
     line(
         &mut out,
         &format!(
@@ -132,10 +129,7 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
         };
         step(
             &mut out,
-            &format!(
-                "if (!`namespace -exists {}`) {add};",
-                mel_string(&path)
-            ),
+            &format!("if (!`namespace -exists {}`) {add};", mel_string(&path)),
         );
     }
     for (joint, name) in posed.joints.iter().zip(&names_out) {

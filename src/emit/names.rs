@@ -192,7 +192,10 @@ mod tests {
         let chr = parse_prefix("chr:").expect("a namespace");
         assert_eq!((chr.namespaces, chr.plain), (vec!["chr"], ""));
         let nested = parse_prefix("a:b:hero_").expect("nested namespaces");
-        assert_eq!((nested.namespaces.clone(), nested.plain), (vec!["a", "b"], "hero_"));
+        assert_eq!(
+            (nested.namespaces.clone(), nested.plain),
+            (vec!["a", "b"], "hero_")
+        );
         assert_eq!(
             nested.namespace_paths(),
             [
@@ -207,7 +210,10 @@ mod tests {
             (":a:", "it starts with `:`"),
             ("1a:", "`1a` is not a Maya name"),
             ("a b:", "`a b` is not a Maya name"),
-            ("chr:1", "`1`, after the namespace of the prefix `chr:1`, is not"),
+            (
+                "chr:1",
+                "`1`, after the namespace of the prefix `chr:1`, is not",
+            ),
         ] {
             let error = parse_prefix(bad).expect_err(bad);
             assert!(error.contains(reason), "{bad}: {error}");

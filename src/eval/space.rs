@@ -122,12 +122,21 @@ mod tests {
     #[test]
     fn units_say_the_conversion_only_when_there_is_one() {
         let mut s = space(Axis::Y, MayaUp::Y);
-        assert_eq!(s.describe_units(), "capture mm, Maya scene mm (no conversion)");
+        assert_eq!(
+            s.describe_units(),
+            "capture mm, Maya scene mm (no conversion)"
+        );
         s.capture_unit = Unit::M;
         s.scene_unit = Unit::Cm;
-        assert_eq!(s.describe_units(), "capture m, Maya scene cm (1 m = 100 cm)");
+        assert_eq!(
+            s.describe_units(),
+            "capture m, Maya scene cm (1 m = 100 cm)"
+        );
         s.capture_unit = Unit::Mm;
-        assert_eq!(s.describe_units(), "capture mm, Maya scene cm (1 mm = 0.1 cm)");
+        assert_eq!(
+            s.describe_units(),
+            "capture mm, Maya scene cm (1 mm = 0.1 cm)"
+        );
     }
 
     /// Every mapping is a proper rotation (determinant +1) that puts the

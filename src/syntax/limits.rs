@@ -10,8 +10,27 @@ use crate::source::{FileId, Span};
 /// skeletons are a few dozen joints deep.
 pub const MAX_NESTING: usize = 256;
 
-/// The longest name (identifier or string) in bytes.
-pub const MAX_NAME_BYTES: usize = 1024;
+/// The longest joint, marker, marker set or skeleton name, in bytes: the
+/// one name limit (E0004) of both front ends, `.skel` (identifiers and
+/// quoted names) and XML (element and attribute names, names inside rules).
+/// Maya handles long names badly; a longer name is a broken file.
+pub const MAX_NAME_BYTES: usize = 256;
+
+/// The longest string read before parsing (a quoted name or a `use`
+/// path), in bytes: a bound for hostile input. A string used as a name is
+/// then held to [`MAX_NAME_BYTES`] like any name.
+pub const MAX_STRING_BYTES: usize = 4096;
+
+/// E0004 for a `what` (`name`, `joint name`, `string`) of `bytes` bytes
+/// over its limit, labelled at `span`; the one wording of both front ends.
+pub fn too_long(what: &str, bytes: usize, limit: usize, span: Span) -> Diagnostic {
+    Diagnostic::new(
+        &codes::NAME_TOO_LONG,
+        format!("a {what} of {bytes} bytes is longer than the {limit} bytes skelc accepts"),
+    )
+    .with_primary(span, format!("this {what}"))
+    .with_help(format!("use a shorter {what}"))
+}
 
 /// Refuses text whose braces and parentheses nest deeper than
 /// [`MAX_NESTING`] (label on the first brace over the limit), or that holds
@@ -23,7 +42,7 @@ pub fn check_nesting(file: FileId, text: &str, base: usize) -> Result<(), Diagno
     for token in Tokens::new(text, 0) {
         let long = match token.kind {
             TokenKind::Word => token.range.len() > MAX_NAME_BYTES,
-            TokenKind::String { .. } => token.range.len() > MAX_NAME_BYTES + 2,
+            TokenKind::String { .. } => token.range.len() > MAX_STRING_BYTES + 2,
             _ => false,
         };
         if long {
@@ -34,15 +53,16 @@ pub fn check_nesting(file: FileId, text: &str, base: usize) -> Result<(), Diagno
                 .char_indices()
                 .nth(16)
                 .map_or(token.range.len(), |(i, _)| i);
-            return Err(Diagnostic::new(
-                &codes::NAME_TOO_LONG,
-                format!(
-                    "a name of {} bytes is longer than the {MAX_NAME_BYTES} bytes skelc accepts",
-                    token.range.len()
-                ),
-            )
-            .with_primary(Span::new(file, start..start + shown), "this name")
-            .with_help("use a shorter name"));
+            let (what, limit) = match token.kind {
+                TokenKind::String { .. } => ("string", MAX_STRING_BYTES),
+                _ => ("name", MAX_NAME_BYTES),
+            };
+            return Err(too_long(
+                what,
+                token.range.len(),
+                limit,
+                Span::new(file, start..start + shown),
+            ));
         }
         match token.kind {
             TokenKind::Punct('{' | '(') => {

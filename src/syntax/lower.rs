@@ -151,17 +151,12 @@ impl<'t> Parser<'t> {
 
     fn check_name_length(&mut self, name: &ast::Name) {
         if name.text.len() > MAX_NAME_BYTES {
-            self.diagnostics.push(
-                Diagnostic::new(
-                    &codes::NAME_TOO_LONG,
-                    format!(
-                        "a name of {} bytes is longer than the {MAX_NAME_BYTES} bytes skelc accepts",
-                        name.text.len()
-                    ),
-                )
-                .with_primary(name.span, "this name")
-                .with_help("use a shorter name"),
-            );
+            self.diagnostics.push(super::limits::too_long(
+                "name",
+                name.text.len(),
+                MAX_NAME_BYTES,
+                name.span,
+            ));
         }
     }
 

@@ -28,7 +28,7 @@ use crate::source::{FileId, Span};
 use grammar::{Rule, SkelParser};
 use lexer::{TokenKind, Tokens};
 
-pub use limits::{MAX_NAME_BYTES, MAX_NESTING};
+pub use limits::{MAX_NAME_BYTES, MAX_NESTING, MAX_STRING_BYTES};
 
 /// The `.skel` keywords: names that cannot be written bare (the grammar's
 /// `keyword` rule; a test keeps the two equal).

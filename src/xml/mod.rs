@@ -50,8 +50,9 @@ struct FormBParts {
 /// How many XML nodes (elements, texts, comments) a file may hold.
 pub const MAX_NODES: u32 = 1_000_000;
 
-/// The longest joint, marker or skeleton name accepted, in bytes.
-pub const MAX_NAME_BYTES: usize = 256;
+/// The longest joint, marker or skeleton name accepted, in bytes: the
+/// same limit as `.skel` names, from the same constant.
+pub use crate::syntax::MAX_NAME_BYTES;
 
 /// The attributes that give a joint its rule.
 const RULE_ATTRIBUTES: [&str; 4] = ["marker", "avg", "collinear", "rule"];
@@ -898,17 +899,12 @@ impl<'t> Reader<'t> {
 
     fn check_name_length(&mut self, name: &str, span: Span, what: &str) {
         if name.len() > MAX_NAME_BYTES {
-            self.diagnostics.push(
-                Diagnostic::new(
-                    &codes::NAME_TOO_LONG,
-                    format!(
-                        "this {what} name is {} bytes long, more than the {MAX_NAME_BYTES} skelc accepts",
-                        name.len()
-                    ),
-                )
-                .with_primary(span, "name too long")
-                .with_help("use a shorter name"),
-            );
+            self.diagnostics.push(crate::syntax::limits::too_long(
+                &format!("{what} name"),
+                name.len(),
+                MAX_NAME_BYTES,
+                span,
+            ));
         }
     }
 

@@ -82,7 +82,9 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
             }
             let message = quoted(message.strip_suffix(';').ok_or("no `;`")?)?;
             if !message.contains(&format!("written for a scene in {unit}")) {
-                return Err(format!("the guard's warning does not name {unit}: {message}"));
+                return Err(format!(
+                    "the guard's warning does not name {unit}: {message}"
+                ));
             }
             if guarded || chunk != Chunk::NotOpened {
                 return Err("the unit guard must come first, once".into());
@@ -103,7 +105,9 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
             _ => return Err(format!("outside the undo chunk: {line:?}")),
         }
         if let Some(rest) = command.strip_prefix("if (!`namespace -exists ") {
-            let (path, add) = rest.split_once("`) namespace -add ").ok_or("a bad namespace")?;
+            let (path, add) = rest
+                .split_once("`) namespace -add ")
+                .ok_or("a bad namespace")?;
             let path = quoted(path)?;
             let add = add.strip_suffix(';').ok_or("no `;`")?;
             let (name, parent) = match add.split_once(" -parent ") {
