@@ -285,3 +285,41 @@ fn completions_are_generated_for_every_shell_and_bash_parses_its_own() {
     let (code, _, stderr, _) = run(dir.path(), &["completions", "tcsh"], "");
     assert_eq!(code, 2, "{stderr}");
 }
+
+/// `import -o` is refused like `build -o` before anything is written: a
+/// folder (E0602), a missing folder (E0603, naming it).
+#[test]
+fn import_refuses_an_output_that_is_a_folder_or_in_a_missing_one() {
+    let xml = "<skeleton name=\"s\">\n  <joint name=\"root\" marker=\"LASI\"/>\n</skeleton>\n";
+    let dir = folder_with(&[("lab.xml", xml)]);
+    std::fs::create_dir(dir.path().join("rigs")).expect("a folder");
+    let (code, stdout, stderr, _) = run(dir.path(), &["import", "lab.xml", "-o", "rigs"], "");
+    assert_eq!((code, stdout.as_str()), (2, ""), "{stderr}");
+    assert!(
+        stderr.starts_with("error[E0602]: the output `rigs` is a folder, not a file\n"),
+        "{stderr}"
+    );
+    let (code, _, stderr, _) = run(
+        dir.path(),
+        &["import", "lab.xml", "-o", "new/v1/lab.skel"],
+        "",
+    );
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.starts_with(
+            "error[E0603]: cannot write `new/v1/lab.skel`: the folder `new` does not exist\n"
+        ),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("help: create it first (`mkdir -p new/v1`)"),
+        "{stderr}"
+    );
+    let (code, _, stderr, _) = run(
+        dir.path(),
+        &["import", "lab.xml", "-o", "rigs/lab.skel"],
+        "",
+    );
+    assert_eq!(code, 0, "{stderr}");
+    assert!(dir.path().join("rigs/lab.skel").is_file());
+}

@@ -52,7 +52,11 @@ fn a_name_at_the_limit_is_accepted_and_one_byte_more_refused_everywhere() {
         assert_eq!(too_long(&skel(&text)), Vec::<String>::new(), "{text}");
     }
     for text in skel_cases(&over) {
-        assert_eq!(too_long(&skel(&text)), [expected.clone()], "{text}");
+        assert_eq!(
+            too_long(&skel(&text)),
+            std::slice::from_ref(&expected),
+            "{text}"
+        );
     }
     let xml_cases = |name: &str| {
         [
