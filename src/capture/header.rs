@@ -244,8 +244,8 @@ pub(crate) fn parse(
         if shown == MAX_UNKNOWN_KEY_REPORTS {
             if let Some(last) = warnings.last_mut() {
                 last.notes.push(format!(
-                    "{} more unknown keys; only the first {MAX_UNKNOWN_KEY_REPORTS} are shown",
-                    unknown_count - MAX_UNKNOWN_KEY_REPORTS
+                    "{}; only the first {MAX_UNKNOWN_KEY_REPORTS} are shown",
+                    words::count(unknown_count - MAX_UNKNOWN_KEY_REPORTS, "more unknown key")
                 ));
             }
             break;

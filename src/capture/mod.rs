@@ -604,8 +604,9 @@ impl<R: BufRead> TrcReader<R> {
         if row_errors > summary::MAX_ROW_ERRORS {
             if let Some(last) = diagnostics.last_mut() {
                 last.notes.push(format!(
-                    "{} more rows have problems; only the first {} are shown",
-                    row_errors - summary::MAX_ROW_ERRORS,
+                    "{} {} problems; only the first {} are shown",
+                    words::count(row_errors - summary::MAX_ROW_ERRORS, "more row"),
+                    words::agree(row_errors - summary::MAX_ROW_ERRORS, "has", "have"),
                     summary::MAX_ROW_ERRORS
                 ));
             }

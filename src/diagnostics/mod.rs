@@ -114,8 +114,9 @@ pub fn limit_repeats(diagnostics: &mut Vec<Diagnostic>, max: usize) {
         }
         if let Some(last) = diagnostics.iter_mut().rev().find(|d| d.code.id == code) {
             last.notes.push(format!(
-                "{} more `{code}` problems like this one are not shown; only the first {max} are",
-                count - max
+                "{} like this one {} not shown; only the first {max} are",
+                words::count(count - max, &format!("more `{code}` problem")),
+                words::is_are(count - max)
             ));
         }
     }

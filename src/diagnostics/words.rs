@@ -34,6 +34,16 @@ pub fn is_are(n: impl Count) -> &'static str {
     }
 }
 
+/// The verb form agreeing with a count of `n`: `agree(1, "has", "have")`
+/// is `has`.
+pub fn agree<'a>(n: impl Count, singular: &'a str, plural: &'a str) -> &'a str {
+    if n.is_one() {
+        singular
+    } else {
+        plural
+    }
+}
+
 /// A count of things: any integer type the stages count with.
 pub trait Count: Copy + std::fmt::Display {
     /// Whether the count is exactly one (the only singular count).
@@ -67,5 +77,7 @@ mod tests {
         assert_eq!(noun_for(1u8, "row"), "row");
         assert_eq!(is_are(1u8), "is");
         assert_eq!(is_are(2u8), "are");
+        assert_eq!(agree(1u8, "has", "have"), "has");
+        assert_eq!(agree(0u8, "has", "have"), "have");
     }
 }

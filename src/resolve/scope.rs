@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 
 use super::MarkerSetInfo;
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::syntax::ast;
 
 /// Marker sets and skeletons by name, plus their names in file order (for
@@ -94,8 +94,9 @@ fn marker_set<'a>(set: &'a ast::MarkerSet, diagnostics: &mut Vec<Diagnostic>) ->
             .find(|d| d.code == &codes::DUPLICATE_MARKER)
         {
             last.notes.push(format!(
-                "{} more markers are listed twice in `{}`; only the first {MAX_DUPLICATE_REPORTS} are shown",
-                duplicates - MAX_DUPLICATE_REPORTS,
+                "{} {} listed twice in `{}`; only the first {MAX_DUPLICATE_REPORTS} are shown",
+                words::count(duplicates - MAX_DUPLICATE_REPORTS, "more marker"),
+                words::is_are(duplicates - MAX_DUPLICATE_REPORTS),
                 set.name.text
             ));
         }
