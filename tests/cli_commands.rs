@@ -199,6 +199,28 @@ fn build_takes_a_std_file_and_names_it_std_in_the_output_and_diagnostics() {
             .collect()
     };
     assert_eq!(joints(&stdout), joints(&example));
+    // The capture is in metres: built for a scene in metres, the header
+    // says there is no conversion (not "1 m = 1 m") and the guard checks
+    // for `m`.
+    let args = [
+        "build",
+        "std/human",
+        "--skeleton",
+        "one_arm",
+        "--trc",
+        &capture,
+        "--frame",
+        "60",
+        "--scene-unit",
+        "m",
+    ];
+    let (code, stdout, stderr, _) = run(dir.path(), &args, "");
+    assert_eq!(code, 0, "{stderr}");
+    let header: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with("// units") || l.contains("currentUnit"))
+        .collect();
+    insta::assert_snapshot!("mel_same_unit", header.join("\n"));
     // A diagnostic in the std file is labelled `std/human`: here the
     // capture lacks `LKNE`, which a rule of std/human's `one_arm` uses.
     let text = std::fs::read_to_string(&capture).expect("the capture");
