@@ -6,8 +6,8 @@
 //! the open scene's linear unit is not the one the positions were written
 //! in), `undoInfo -openChunk` (so that one undo removes the whole build),
 //! the namespaces of a `--prefix chr:` (created when missing), then, per
-//! joint in depth-first order, a
-//! comment with its rule and doc lines, the selection of its parent
+//! joint in depth-first order, a comment with its rule and doc lines, the
+//! selection of its parent
 //! (`select -r $PARENT;`, or `select -cl;` for the root) and
 //! ``string $NAME = `joint -n "NAME" -p X Y Z`;`` with the absolute world
 //! position. Each parent is selected through the name Maya returned when it
@@ -27,7 +27,8 @@ use crate::eval::{MayaUp, PosedSkeleton};
 /// Choices of the MEL output beyond the posed skeleton.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct MelOptions {
-    /// Prefixed to every joint name (`--prefix`); a valid Maya name or
+    /// Prefixed to every joint name (`--prefix`): Maya namespaces
+    /// (`chr:`), then a valid start of a Maya name, either possibly
     /// empty.
     pub prefix: String,
     /// `--orient xyz`: orient the joints after building them.
