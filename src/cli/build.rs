@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use miette::{miette, IntoDiagnostic, WrapErr};
 
 use super::compile::compile_file;
-use super::output::{refuse_overwriting_inputs, write_atomically};
+use super::output::{check_output, write_atomically};
 use super::{LintArgs, Outcome};
 use crate::capture::TrcReader;
 use crate::diagnostics::render::Format;
@@ -52,7 +52,8 @@ pub struct BuildArgs {
     /// Orient the joints after building them (`joint -e -oj xyz ...`).
     #[arg(long, value_enum, value_name = "ORDER")]
     pub orient: Option<Orient>,
-    /// Prefix every joint name (several characters in one scene).
+    /// Prefix every joint name (several characters in one scene); `chr:`
+    /// puts the joints in the Maya namespace `chr` (nested: `a:b:`).
     #[arg(long, value_name = "P")]
     pub prefix: Option<String>,
     /// A rule table for XML joints without rules: FILE.skel[:SKELETON].
@@ -178,8 +179,12 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         _ => PoseChoice::FirstComplete,
     };
     let prefix = args.prefix.clone().unwrap_or_default();
-    crate::emit::names::check_prefix(&prefix)
-        .map_err(|reason| miette!(help = "e.g. `--prefix hero_`", "{reason}"))?;
+    crate::emit::names::check_prefix(&prefix).map_err(|reason| {
+        miette!(
+            help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
+            "{reason}"
+        )
+    })?;
     let levels = args.lints.checked_levels()?;
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds.
@@ -187,7 +192,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let compiled = compile_file(&args.file, args.rules.as_deref())?;
     if let Some(output) = &args.output {
         let inputs = [&args.file, &args.trc].into_iter().chain(&compiled.inputs);
-        refuse_overwriting_inputs(output, inputs)?;
+        check_output(output, inputs)?;
     }
     let mut sources = compiled.sources;
     let mut diagnostics = compiled.diagnostics;
