@@ -23,7 +23,7 @@ use glam::DVec3;
 pub use space::{MayaUp, SceneSpace};
 
 use crate::capture::{CaptureSummary, GapKind, MarkerGaps, TrcHeader, TrcReader};
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::resolve::{ir, suggest};
 use crate::source::{SourceMap, Span};
 use crate::syntax::ast::Unit;
@@ -119,7 +119,11 @@ impl Pose {
                 format!("{}, {why}", self.describe())
             }
             Pose::Mean { frames, .. } => {
-                format!("{} ({frames} frames, gaps skipped)", self.describe())
+                format!(
+                    "{} ({}, gaps skipped)",
+                    self.describe(),
+                    words::count(*frames, "frame")
+                )
             }
         }
     }
@@ -323,16 +327,17 @@ fn marker_not_in_capture(name: &str, spans: &[Span], header: &TrcHeader) -> Diag
     }
     if spans.len() > MAX_USES_LABELLED {
         d = d.with_note(format!(
-            "`{name}` is used {} more times; only the first {MAX_USES_LABELLED} uses are shown",
-            spans.len() - MAX_USES_LABELLED
+            "`{name}` is used {} more {}; only the first {MAX_USES_LABELLED} uses are shown",
+            spans.len() - MAX_USES_LABELLED,
+            words::noun_for(spans.len() - MAX_USES_LABELLED, "time")
         ));
     }
     d = d
         .with_secondary(header.marker_row_span, "the capture's markers")
         .with_note(format!(
-            "`{}` has {} markers",
+            "`{}` has {}",
             header.file_name,
-            header.markers.len()
+            words::count(header.markers.len(), "marker")
         ));
     let close = suggest::suggest(name, header.markers.iter().map(|m| m.name.as_str()));
     d.with_help(suggest::did_you_mean(&close).unwrap_or_else(|| {
@@ -714,12 +719,11 @@ pub fn first_frame_sanity<R: BufRead>(
 }
 
 fn marker_list(names: &[&str]) -> String {
-    let word = if names.len() == 1 {
-        "marker"
-    } else {
-        "markers"
-    };
-    format!("{word} {}", suggest::list(names))
+    format!(
+        "{} {}",
+        words::noun_for(names.len(), "marker"),
+        suggest::list(names)
+    )
 }
 
 fn failure_diagnostic(
@@ -745,7 +749,7 @@ fn failure_diagnostic(
                     format!("missing in every frame of {first}..{last}")
                 }
             };
-            let verb = if names.len() == 1 { "is" } else { "are" };
+            let verb = words::is_are(names.len());
             let mut d = Diagnostic::new(
                 &codes::MARKER_MISSING_IN_FRAME,
                 format!(
@@ -855,7 +859,8 @@ fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[MarkerGaps], frame
     worst.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(b.1)));
     for (frames, name, g) in worst.into_iter().take(3) {
         d.notes.push(format!(
-            "`{name}` is missing in {frames} of the {frames_read} frames (written as {})",
+            "`{name}` is missing in {frames} of the {} (written as {})",
+            words::count(frames_read, "frame"),
             g.describe_encodings()
         ));
     }
@@ -879,17 +884,16 @@ fn gap_lints(
         if count == 0 {
             continue;
         }
-        let frames_word = if frames == 1 { "frame" } else { "frames" };
         let mut d = Diagnostic::new(
             &codes::MARKER_GAP,
-            format!("marker `{name}` has gaps in {count} of the {frames} {frames_word} of `{file}`{read}"),
+            format!(
+                "marker `{name}` has gaps in {count} of the {} of `{file}`{read}",
+                words::count(frames, "frame")
+            ),
         )
         .with_primary(
             *span,
-            match count {
-                1 => "missing in 1 frame".to_string(),
-                n => format!("missing in {n} frames"),
-            },
+            format!("missing in {}", words::count(count, "frame")),
         );
         if let Some(m) = header.markers.get(*column) {
             d = d.with_secondary(m.span, "this marker of the capture");
