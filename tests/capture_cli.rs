@@ -3,7 +3,7 @@
 use std::process::Command;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/trc");
-const REAL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/real/trc");
+const REAL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/trc");
 
 fn markers(dir: &str, args: &[&str]) -> (i32, String, String) {
     let output = Command::new(env!("CARGO_BIN_EXE_skelc"))

@@ -1,4 +1,4 @@
-//! Every real capture in `../shared/data/real/trc/` read end to end:
+//! Every real capture in `tests/data/trc/` read end to end:
 //! marker count, names, frame count and sampled values, the expectations
 //! taken from each file's text (a naive split of the row on TABs, checked
 //! by hand), plus the warnings each file deserves.
@@ -10,7 +10,7 @@ use skelc::capture::{Frame, TrcReader};
 use skelc::diagnostics::render;
 use skelc::source::SourceMap;
 
-const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/real/trc/");
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/trc/");
 
 struct Real {
     file: &'static str,

@@ -242,7 +242,7 @@ fn generate_trc(rng: &mut Rng) -> Vec<u8> {
 }
 
 fn trc_target() -> Target {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/real/trc");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/trc");
     let seeds = harness::files_in(std::path::Path::new(dir))
         .iter()
         .map(|path| harness::head(path, 40))

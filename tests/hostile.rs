@@ -401,7 +401,7 @@ const ROWS: &[Row] = &[
         input: || {
             std::fs::read(concat!(
                 env!("CARGO_MANIFEST_DIR"),
-                "/../shared/data/real/trc/pyomeca_markers_commas.trc"
+                "/tests/data/trc/pyomeca_markers_commas.trc"
             ))
             .unwrap_or_default()
         },

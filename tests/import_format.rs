@@ -33,7 +33,7 @@ fn skelc(args: &[&str], dir: &Path) -> Output {
 /// has them all.
 const CAPTURE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/data/real/trc/nimble_WeirdFormatTests_markers.trc"
+    "/tests/data/trc/nimble_WeirdFormatTests_markers.trc"
 );
 
 fn skelc_ok(args: &[&str], dir: &Path) -> Vec<u8> {

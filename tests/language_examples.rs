@@ -1,19 +1,22 @@
-//! Every complete example of the language reference (`language.md` of the
-//! design, copied into `tests/fixtures/syntax/`) parses and checks clean,
-//! warnings denied.
+//! The complete example of the language reference (the design's example,
+//! copied into `docs/language.md` and into `tests/fixtures/syntax/`) parses
+//! and checks clean, warnings denied.
 
 use std::path::Path;
 use std::process::Command;
 
 const FIXTURE: &str = "tests/fixtures/syntax/human_and_one_arm.skel";
 
-/// The ```skel blocks of a Markdown text.
+/// The ```skel blocks of a Markdown text (the info string may go on after
+/// `skel`, as in ```` ```skel file=NAME ````).
 fn skel_blocks(markdown: &str) -> Vec<String> {
     let mut blocks = Vec::new();
     let mut current: Option<String> = None;
     for line in markdown.lines() {
         match (&mut current, line.trim_end()) {
-            (None, "```skel") => current = Some(String::new()),
+            (None, fence) if fence == "```skel" || fence.starts_with("```skel ") => {
+                current = Some(String::new())
+            }
             (Some(block), "```") => {
                 blocks.push(std::mem::take(block));
                 current = None;
@@ -31,11 +34,10 @@ fn skel_blocks(markdown: &str) -> Vec<String> {
 #[test]
 fn the_copy_is_the_example_of_the_language_reference() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let design = root.join("../shared/design/language.md");
-    let markdown =
-        std::fs::read_to_string(&design).expect("the design's language.md is beside the project");
+    let reference = root.join("docs/language.md");
+    let markdown = std::fs::read_to_string(&reference).expect("docs/language.md exists");
     let blocks = skel_blocks(&markdown);
-    assert_eq!(blocks.len(), 1, "language.md has one complete example");
+    assert_eq!(blocks.len(), 1, "docs/language.md has one complete example");
     let copy = std::fs::read_to_string(root.join(FIXTURE)).expect("the copy exists");
     assert_eq!(blocks[0], copy);
 }

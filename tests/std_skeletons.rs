@@ -33,7 +33,7 @@ struct Run {
 
 struct Example {
     dir: &'static str,
-    /// The real capture, as named in `../shared/data/real/trc/`.
+    /// The real capture, as named in `tests/data/trc/`.
     capture: &'static str,
     runs: &'static [Run],
 }
@@ -251,7 +251,7 @@ fn example_captures_are_the_real_files_byte_for_byte() {
         let copy = std::fs::read(dir.join(example.capture)).expect("the capture is copied in");
         let real = std::fs::read(
             Path::new(ROOT)
-                .join("../shared/data/real/trc")
+                .join("tests/data/trc")
                 .join(example.capture),
         )
         .expect("the real capture exists");

@@ -9,7 +9,7 @@ use std::process::Command;
 /// has them all.
 const CAPTURE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/data/real/trc/nimble_WeirdFormatTests_markers.trc"
+    "/tests/data/trc/nimble_WeirdFormatTests_markers.trc"
 );
 
 fn skelc(args: &[&str], dir: &Path) -> Vec<u8> {

@@ -4,9 +4,8 @@
 //! [`TrcHeader`] and a stream of [`Frame`]s out. Positions are
 //! `glam::DVec3` in the capture's own units; a missing cell is `None`.
 //! Picking one frame reads only up to it, and a pass over all frames holds
-//! one row at a time. See `../shared/design/trc.md` for the variations of
-//! the format this reader accepts, and `docs/trc.md` for what it does with
-//! each.
+//! one row at a time. See `docs/trc.md` for the variations of the format
+//! this reader accepts and what it does with each.
 
 mod header;
 mod row;
