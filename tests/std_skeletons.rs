@@ -249,12 +249,8 @@ fn example_captures_are_the_real_files_byte_for_byte() {
     for example in EXAMPLES {
         let dir = example_dir(example);
         let copy = std::fs::read(dir.join(example.capture)).expect("the capture is copied in");
-        let real = std::fs::read(
-            Path::new(ROOT)
-                .join("tests/data/trc")
-                .join(example.capture),
-        )
-        .expect("the real capture exists");
+        let real = std::fs::read(Path::new(ROOT).join("tests/data/trc").join(example.capture))
+            .expect("the real capture exists");
         assert!(
             copy == real,
             "{}: {} differs from the real file",
