@@ -395,21 +395,37 @@ fn line_matches(expected: &str, actual: &str) -> bool {
 }
 
 /// The output to write when blessing: today's output, elided as the page
-/// elided it (as many leading and trailing lines around one `...`).
+/// elided it around one `...`. The kept head ends at today's line that
+/// matches the page's last line before the `...` (the kept tail starts at
+/// the one matching its first line after it), so an example keeps showing
+/// the same part of a long output when lines before it come or go; when
+/// that line is gone, as many lines as the page showed are kept.
 fn blessed(expected: &[String], actual: &[&str]) -> Vec<String> {
     let all = || actual.iter().map(|s| s.to_string()).collect();
     let Some(first) = expected.iter().position(|l| l == "...") else {
         return all();
     };
     let last = expected.iter().rposition(|l| l == "...").unwrap_or(first);
-    let head = first;
-    let tail = expected.len() - last - 1;
-    if head + tail >= actual.len() {
+    let head_end = match expected[..first].last() {
+        Some(anchor) => actual
+            .iter()
+            .position(|line| line_matches(anchor, line))
+            .map_or(first, |at| at + 1),
+        None => 0,
+    };
+    let tail_start = match expected.get(last + 1) {
+        Some(anchor) => actual
+            .iter()
+            .rposition(|line| line_matches(anchor, line))
+            .unwrap_or(actual.len().saturating_sub(expected.len() - last - 1)),
+        None => actual.len(),
+    };
+    if head_end >= tail_start {
         return all();
     }
-    let mut lines: Vec<String> = actual[..head].iter().map(|s| s.to_string()).collect();
+    let mut lines: Vec<String> = actual[..head_end].iter().map(|s| s.to_string()).collect();
     lines.push("...".to_string());
-    lines.extend(actual[actual.len() - tail..].iter().map(|s| s.to_string()));
+    lines.extend(actual[tail_start..].iter().map(|s| s.to_string()));
     lines
 }
 
@@ -674,6 +690,13 @@ fn blessing_keeps_the_elision_of_the_page() {
     assert_eq!(
         blessed(&expected, &["1", "2"]),
         ["1", "2"].map(String::from).to_vec()
+    );
+    // The head and tail follow their lines when lines come before them.
+    assert_eq!(
+        blessed(&expected, &["new", "head", "a", "tail", "b"]),
+        ["new", "head", "...", "tail", "b"]
+            .map(String::from)
+            .to_vec()
     );
 }
 

@@ -135,13 +135,14 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
-/// The `skelc build` command lines of an example's README, as arguments.
+/// The `skelc build` command lines of an example's README (`$ skelc ...`
+/// in its console block), as arguments.
 fn readme_builds(example: &Example) -> Vec<Vec<String>> {
     let readme = std::fs::read_to_string(example_dir(example).join("README.md"))
         .expect("every example has a README.md");
     let builds: Vec<Vec<String>> = readme
         .lines()
-        .filter_map(|line| line.trim().strip_prefix("skelc "))
+        .filter_map(|line| line.trim().strip_prefix("$ skelc "))
         .map(|args| args.split_whitespace().map(str::to_string).collect())
         .collect();
     assert!(
