@@ -24,6 +24,10 @@
 //!   checked alone (a console block then shows what it does).
 //!   `file=PATH` names the file, which is written into the page's sandbox
 //!   before the blocks that follow it run.
+//! - ```` ```yaml ```` blocks (CI jobs): each `run: skelc ...` step runs
+//!   and must exit 0 or 1 (skelc could run), output unchecked.
+//! - ```` ```rust ```` blocks: every code line is a line of a function
+//!   below that is compiled and run (`trc_api_example`).
 //! - ```` ```sh ```` blocks (and `shell`, `bash`, `zsh`, unmarked ones)
 //!   may not hold `skelc` or `cargo run` commands: a command of skelc shown
 //!   without its output could go stale. A synopsis (`skelc build FILE
@@ -581,6 +585,31 @@ fn check_page(relative: &str, bless: bool) -> Vec<String> {
                     }
                 }
             }
+            "yaml" | "yml" => {
+                // A CI job's `run: skelc ...` steps have no output to show,
+                // but they must still be commands skelc runs (exit 0 or 1,
+                // never 2 for a bad argument, never a crash), on the files
+                // the page defined.
+                for (offset, line) in lines[block.first_line..block.end_line].iter().enumerate() {
+                    let step = line.trim_start().trim_start_matches("- ");
+                    let Some(command) = step.strip_prefix("run: ") else {
+                        continue;
+                    };
+                    if !command.trim_start().starts_with("skelc ") {
+                        continue;
+                    }
+                    let ran = run(command, &cwd, sandbox);
+                    if ran.code != 0 && ran.code != 1 {
+                        failures.push(format!(
+                            "{relative}:{}: the CI step `{}` exits {}:\n{}\n",
+                            block.first_line + offset + 1,
+                            command.trim(),
+                            ran.code,
+                            ran.output
+                        ));
+                    }
+                }
+            }
             _ => {}
         }
     }
@@ -732,4 +761,82 @@ fn a_console_block_reads_commands_codes_and_outputs() {
     assert_eq!(shown[0].output, ["error"]);
     assert_eq!(shown[1].code, 0);
     assert!(shown[1].output.is_empty());
+}
+
+// ---- the Rust examples -----------------------------------------------------
+
+/// Either error of the capture API, so that the example below can use `?`
+/// on both as the page does.
+#[derive(Debug)]
+#[allow(dead_code)] // read only through `Debug` when the example fails
+enum CaptureProblem {
+    Open(Vec<skelc::diagnostics::Diagnostic>),
+    Row(skelc::diagnostics::Diagnostic),
+}
+
+impl From<Vec<skelc::diagnostics::Diagnostic>> for CaptureProblem {
+    fn from(diagnostics: Vec<skelc::diagnostics::Diagnostic>) -> Self {
+        CaptureProblem::Open(diagnostics)
+    }
+}
+
+impl From<skelc::diagnostics::Diagnostic> for CaptureProblem {
+    fn from(diagnostic: skelc::diagnostics::Diagnostic) -> Self {
+        CaptureProblem::Row(diagnostic)
+    }
+}
+
+/// The API example of `docs/trc.md`, line for line (the test below keeps
+/// the page's block and this code the same), run on a real capture.
+fn trc_api_example(file: fs::File) -> Result<(usize, usize, usize), CaptureProblem> {
+    use skelc::capture::{Frame, TrcReader};
+    use std::io::BufReader;
+    let mut sources = skelc::source::SourceMap::default();
+    let mut rows = 0;
+    // ---- the page's block starts here
+    let (mut reader, warnings) = TrcReader::open("walk.trc", BufReader::new(file), &mut sources)?;
+    let header = reader.header(); // rate, units, markers (names + spans), declared counts
+    let mut frame = Frame::default(); // reused: no allocation per row
+    let markers = header.markers.len();
+    while reader.next_frame(&mut frame, &mut sources)? {
+        // frame.number (Frame# as written), frame.time, frame.line,
+        // frame.positions[k]: Option<DVec3> in the capture's units
+        assert_eq!(frame.positions.len(), markers);
+        rows += 1;
+    }
+    let more = reader.finish(&mut sources); // whole-file warnings (and E0308 for no rows)
+                                            // ---- and ends here
+    Ok((rows, markers, warnings.len() + more.len()))
+}
+
+#[test]
+fn the_trc_api_example_runs_on_a_real_capture() {
+    let file = fs::File::open(Path::new(ROOT).join("examples/human/capture.trc"))
+        .expect("the example capture exists");
+    let (rows, markers, _) = trc_api_example(file).expect("the capture reads");
+    assert_eq!((rows, markers), (281, 61));
+}
+
+#[test]
+fn every_rust_block_of_the_docs_is_code_this_file_compiles() {
+    let this_file = include_str!("docs.rs");
+    // Compared with runs of spaces collapsed: rustfmt aligns comments its way.
+    let collapse = |line: &str| line.split_whitespace().collect::<Vec<_>>().join(" ");
+    let code: Vec<String> = this_file.lines().map(collapse).collect();
+    for page in pages() {
+        let text = fs::read_to_string(Path::new(ROOT).join(&page)).expect("the page is readable");
+        let lines: Vec<String> = text.lines().map(str::to_string).collect();
+        for block in blocks(&lines).iter().filter(|b| b.language == "rust") {
+            for (offset, line) in lines[block.first_line..block.end_line].iter().enumerate() {
+                let line = collapse(line);
+                let is_code = !line.is_empty() && !line.starts_with("//") && line != "}";
+                assert!(
+                    !is_code || code.contains(&line),
+                    "{page}:{}: `{line}` is not in the compiled copy of the example in \
+                     tests/docs.rs: change both together",
+                    block.first_line + offset + 1
+                );
+            }
+        }
+    }
 }
