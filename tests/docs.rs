@@ -1,4 +1,5 @@
 //! The documentation is tested: every command shown in `README.md`,
+//! `ARCHITECTURE.md`,
 //! `docs/*.md` and `examples/*/README.md` runs here against the real
 //! binary, and its output is compared with the output the page shows, so
 //! the examples are always today's output.
@@ -124,13 +125,13 @@ struct Shown {
     output_end: usize,
 }
 
-fn console_commands(lines: &[String], block: &Block) -> Vec<Shown> {
+fn console_commands(page: &str, lines: &[String], block: &Block) -> Vec<Shown> {
     let mut shown = Vec::new();
     let mut index = block.first_line;
     while index < block.end_line {
         let Some(first) = lines[index].strip_prefix("$ ") else {
             panic!(
-                "line {}: a console block starts with a `$ ` command",
+                "{page}:{}: a console block starts with a `$ ` command",
                 index + 1
             );
         };
@@ -149,7 +150,7 @@ fn console_commands(lines: &[String], block: &Block) -> Vec<Shown> {
         if index < block.end_line {
             if let Some(rest) = lines[index].strip_prefix("? ") {
                 code = rest.trim().parse().unwrap_or_else(|_| {
-                    panic!("line {}: `? N` needs an exit code number", index + 1)
+                    panic!("{page}:{}: `? N` needs an exit code number", index + 1)
                 });
                 has_code_line = true;
                 index += 1;
@@ -478,7 +479,7 @@ fn check_page(relative: &str, bless: bool) -> Vec<String> {
                     Some(dir) => sandbox.join(dir),
                     None => cwd.clone(),
                 };
-                for shown in console_commands(&lines, &block) {
+                for shown in console_commands(relative, &lines, &block) {
                     let ran = run(&shown.command, &cwd, sandbox);
                     let actual: Vec<&str> = if ran.output.is_empty() {
                         Vec::new()
@@ -629,7 +630,7 @@ fn check_page(relative: &str, bless: bool) -> Vec<String> {
 
 /// Every page the harness reads, relative to the repository.
 fn pages() -> Vec<String> {
-    let mut pages = vec!["README.md".to_string()];
+    let mut pages = vec!["README.md".to_string(), "ARCHITECTURE.md".to_string()];
     for folder in ["docs", "examples"] {
         let mut found: Vec<String> = Vec::new();
         for entry in fs::read_dir(Path::new(ROOT).join(folder)).expect("the folder exists") {
@@ -678,12 +679,20 @@ fn the_readme_lists_every_page_of_the_docs_and_nothing_outside() {
             "README.md's Documentation list does not name `{page}`"
         );
     }
+    // Every file it names is in the repository.
+    for named in section.split('`').skip(1).step_by(2) {
+        if named.ends_with(".md") {
+            assert!(
+                Path::new(ROOT).join(named).is_file(),
+                "README.md's Documentation list names `{named}`, which is not in the repository"
+            );
+        }
+    }
 }
 
 #[test]
 fn no_page_points_outside_the_repository() {
     let mut pages = pages();
-    pages.push("ARCHITECTURE.md".to_string());
     pages.push("tests/data/SOURCES.md".to_string());
     for page in pages {
         let text = fs::read_to_string(Path::new(ROOT).join(&page)).expect("the page is readable");
@@ -754,7 +763,7 @@ fn a_console_block_reads_commands_codes_and_outputs() {
     .to_vec();
     let found = blocks(&page);
     assert_eq!(found.len(), 1);
-    let shown = console_commands(&page, &found[0]);
+    let shown = console_commands("test.md", &page, &found[0]);
     assert_eq!(shown.len(), 2);
     assert_eq!(shown[0].command, "skelc check a.skel  --deny warnings");
     assert_eq!(shown[0].code, 1);
