@@ -1,8 +1,7 @@
 //! The documentation is tested: every command shown in `README.md`,
-//! `ARCHITECTURE.md`,
-//! `docs/*.md` and `examples/*/README.md` runs here against the real
-//! binary, and its output is compared with the output the page shows, so
-//! the examples are always today's output.
+//! `ARCHITECTURE.md`, `docs/*.md` and `examples/*/README.md` runs here
+//! against the real binary, and its output is compared with the output the
+//! page shows, so the examples are always today's output.
 //!
 //! What a page may hold (the rules are also in `docs/testing.md`):
 //!
