@@ -33,7 +33,7 @@ struct Run {
 
 struct Example {
     dir: &'static str,
-    /// The real capture, as named in `../shared/data/real/trc/`.
+    /// The real capture, as named in `tests/data/trc/`.
     capture: &'static str,
     runs: &'static [Run],
 }
@@ -135,13 +135,14 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
-/// The `skelc build` command lines of an example's README, as arguments.
+/// The `skelc build` command lines of an example's README (`$ skelc ...`
+/// in its console block), as arguments.
 fn readme_builds(example: &Example) -> Vec<Vec<String>> {
     let readme = std::fs::read_to_string(example_dir(example).join("README.md"))
         .expect("every example has a README.md");
     let builds: Vec<Vec<String>> = readme
         .lines()
-        .filter_map(|line| line.trim().strip_prefix("skelc "))
+        .filter_map(|line| line.trim().strip_prefix("$ skelc "))
         .map(|args| args.split_whitespace().map(str::to_string).collect())
         .collect();
     assert!(
@@ -249,12 +250,8 @@ fn example_captures_are_the_real_files_byte_for_byte() {
     for example in EXAMPLES {
         let dir = example_dir(example);
         let copy = std::fs::read(dir.join(example.capture)).expect("the capture is copied in");
-        let real = std::fs::read(
-            Path::new(ROOT)
-                .join("../shared/data/real/trc")
-                .join(example.capture),
-        )
-        .expect("the real capture exists");
+        let real = std::fs::read(Path::new(ROOT).join("tests/data/trc").join(example.capture))
+            .expect("the real capture exists");
         assert!(
             copy == real,
             "{}: {} differs from the real file",
