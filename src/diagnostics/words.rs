@@ -25,6 +25,19 @@ pub fn noun_for(n: impl Count, noun: &str) -> String {
     }
 }
 
+/// A part of a whole, in words: `part_of(29, 30, "frame")` is `29 of the
+/// 30 frames`, `part_of(30, 30, "frame")` is `all 30 frames`, and a whole
+/// of one is `the only frame` (never "1 of the 1 frame").
+pub fn part_of(part: u64, whole: u64, noun: &str) -> String {
+    if whole == 1 && part == 1 {
+        format!("the only {noun}")
+    } else if part == whole {
+        format!("all {}", count(whole, noun))
+    } else {
+        format!("{part} of the {}", count(whole, noun))
+    }
+}
+
 /// The verb `is` or `are`, agreeing with a count of `n`.
 pub fn is_are(n: impl Count) -> &'static str {
     if n.is_one() {

@@ -859,8 +859,8 @@ fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[MarkerGaps], frame
     worst.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(b.1)));
     for (frames, name, g) in worst.into_iter().take(3) {
         d.notes.push(format!(
-            "`{name}` is missing in {frames} of the {} (written as {})",
-            words::count(frames_read, "frame"),
+            "`{name}` is missing in {} (written as {})",
+            words::part_of(frames, frames_read, "frame"),
             g.describe_encodings()
         ));
     }
@@ -887,8 +887,8 @@ fn gap_lints(
         let mut d = Diagnostic::new(
             &codes::MARKER_GAP,
             format!(
-                "marker `{name}` has gaps in {count} of the {} of `{file}`{read}",
-                words::count(frames, "frame")
+                "marker `{name}` has gaps in {} of `{file}`{read}",
+                words::part_of(count, frames, "frame")
             ),
         )
         .with_primary(
