@@ -2,11 +2,13 @@
 //!
 //! TRC text in (any [`std::io::BufRead`]; the CLI opens the file), a
 //! [`TrcHeader`] and a stream of [`Frame`]s out. Positions are
-//! `glam::DVec3` in the capture's own units; a missing cell is `None`.
+//! `glam::DVec3` in the capture's own units; a missing marker is `None`,
+//! and [`Frame::gaps`] says how its gap was written (empty cells, NaN, or
+//! an exact (0, 0, 0) triple, unless [`TrcReader::keep_zeros`] reads those
+//! as data).
 //! Picking one frame reads only up to it, and a pass over all frames holds
-//! one row at a time. See `../shared/design/trc.md` for the variations of
-//! the format this reader accepts, and `docs/trc.md` for what it does with
-//! each.
+//! one row at a time. See `docs/trc.md` for the variations of the format
+//! this reader accepts and what it does with each.
 
 mod header;
 mod row;
@@ -16,12 +18,12 @@ use std::io::BufRead;
 
 use glam::DVec3;
 
-use crate::diagnostics::{codes, Diagnostic};
+use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::{FileId, SourceMap, Span};
 use crate::syntax::ast::Unit;
 
 pub use header::MAX_MARKERS;
-pub use summary::CaptureSummary;
+pub use summary::{CaptureSummary, MarkerGaps};
 
 /// One marker of the capture: its name and where the name is written.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,6 +83,29 @@ impl TrcHeader {
     }
 }
 
+/// How a gap (a marker missing in a row) is written in the capture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum GapKind {
+    /// An empty or blank cell, or a row cut short before the marker.
+    Empty,
+    /// `NaN` in any case.
+    NaN,
+    /// Exactly (0, 0, 0), the way several writers mark a gap.
+    Zeros,
+}
+
+impl GapKind {
+    /// The encoding in words, for diagnostics: "empty cells", "NaN",
+    /// "0, 0, 0".
+    pub fn describe(self) -> &'static str {
+        match self {
+            GapKind::Empty => "empty cells",
+            GapKind::NaN => "NaN",
+            GapKind::Zeros => "0, 0, 0",
+        }
+    }
+}
+
 /// One data row.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Frame {
@@ -91,8 +116,13 @@ pub struct Frame {
     /// The 1-based line of the row in the TRC.
     pub line: usize,
     /// One entry per marker of the header, in header order; `None` where
-    /// any of the three cells is empty or NaN.
+    /// any of the three cells is empty or NaN, or all three are exactly 0
+    /// (unless the reader keeps zeros).
     pub positions: Vec<Option<DVec3>>,
+    /// Beside `positions`: how each missing marker is written (`None`
+    /// where the marker is present). Only this row's; the reader keeps no
+    /// history of cells.
+    pub gaps: Vec<Option<GapKind>>,
 }
 
 /// What the reader remembers about the rows it has read, for the checks
@@ -129,6 +159,8 @@ pub struct TrcReader<R: BufRead> {
     /// Line 5 was a data row and sits in `line`, not yet returned.
     pending_row: bool,
     at_end: bool,
+    /// Read exact (0, 0, 0) triples as data (`--keep-zeros`).
+    keep_zeros: bool,
     history: RowHistory,
     warnings: Vec<Diagnostic>,
 }
@@ -290,6 +322,7 @@ impl<R: BufRead> TrcReader<R> {
             next_line: lines_read,
             pending_row: parsed.line5_is_data,
             at_end: false,
+            keep_zeros: false,
             history: RowHistory::default(),
             warnings: Vec::new(),
         };
@@ -298,6 +331,19 @@ impl<R: BufRead> TrcReader<R> {
 
     pub fn header(&self) -> &TrcHeader {
         &self.header
+    }
+
+    /// Whether an exact (0, 0, 0) triple is read as a position (`true`,
+    /// `--keep-zeros`) or as a gap written as zeros (`false`, the default:
+    /// the captures that hold such triples use them for gaps).
+    pub fn keep_zeros(mut self, keep: bool) -> TrcReader<R> {
+        self.keep_zeros = keep;
+        self
+    }
+
+    /// Whether exact (0, 0, 0) triples are read as data.
+    pub fn keeps_zeros(&self) -> bool {
+        self.keep_zeros
     }
 
     /// How many data rows have been returned so far.
@@ -364,7 +410,7 @@ impl<R: BufRead> TrcReader<R> {
             }
             let markers = self.header.markers.len();
             frame.line = line_index + 1;
-            if let Err(problem) = row::parse_row(&self.line, markers, frame) {
+            if let Err(problem) = row::parse_row(&self.line, markers, self.keep_zeros, frame) {
                 self.history.failed_rows += 1;
                 return Err(self.row_diagnostic(problem, line_index, sources));
             }
@@ -399,12 +445,17 @@ impl<R: BufRead> TrcReader<R> {
             row::RowProblem::TooLong { values, extra } => Diagnostic::new(
                 &codes::TRC_ROW_TOO_LONG,
                 format!(
-                    "this row has {values} values but the capture has {markers} markers ({} values)",
-                    2 + 3 * markers
+                    "this row has {} but the capture has {} ({})",
+                    words::count(values, "value"),
+                    words::count(markers, "marker"),
+                    words::count(2 + 3 * markers, "value")
                 ),
             )
             .with_primary(span(extra), "values beyond the last marker's columns")
-            .with_secondary(marker_row, format!("{markers} markers named here"))
+            .with_secondary(
+                marker_row,
+                format!("{} named here", words::count(markers, "marker")),
+            )
             .with_note("each row holds the frame number, the time and three values per marker; extra values are never shifted into other markers")
             .with_help("repair the row, or add the missing marker names to the marker row"),
             row::RowProblem::BadCell { column, range } => {
@@ -554,11 +605,14 @@ impl<R: BufRead> TrcReader<R> {
         if let (Some(declared), Some(span)) = (header.declared_frames, header.declared_frames_span)
         {
             if declared != rows {
-                let rows_word = if rows == 1 { "row" } else { "rows" };
                 diagnostics.push(
                     Diagnostic::new(
                         &codes::TRC_HEADER_MISMATCH,
-                        format!("the header declares {declared} frames but the capture has {rows} {rows_word}"),
+                        format!(
+                            "the header declares {} but the capture has {}",
+                            words::count(declared, "frame"),
+                            words::count(rows, "row")
+                        ),
                     )
                     .with_primary(span, format!("`NumFrames` is {declared}"))
                     .with_note("skelc uses the rows")
@@ -596,8 +650,9 @@ impl<R: BufRead> TrcReader<R> {
         if row_errors > summary::MAX_ROW_ERRORS {
             if let Some(last) = diagnostics.last_mut() {
                 last.notes.push(format!(
-                    "{} more rows have problems; only the first {} are shown",
-                    row_errors - summary::MAX_ROW_ERRORS,
+                    "{} {} problems; only the first {} are shown",
+                    words::count(row_errors - summary::MAX_ROW_ERRORS, "more row"),
+                    words::agree(row_errors - summary::MAX_ROW_ERRORS, "has", "have"),
                     summary::MAX_ROW_ERRORS
                 ));
             }

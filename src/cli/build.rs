@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use miette::{miette, IntoDiagnostic, WrapErr};
 
 use super::compile::compile_file;
-use super::output::{refuse_overwriting_inputs, write_atomically};
+use super::output::{check_output, write_atomically};
 use super::{LintArgs, Outcome};
 use crate::capture::TrcReader;
 use crate::diagnostics::render::Format;
@@ -40,6 +40,9 @@ pub struct BuildArgs {
     /// Pose from each marker's mean over frames A..B (inclusive).
     #[arg(long, value_name = "A..B", conflicts_with_all = ["frame", "time"])]
     pub mean: Option<String>,
+    /// Read an exact (0, 0, 0) marker as a position, not as a gap.
+    #[arg(long = "keep-zeros")]
+    pub keep_zeros: bool,
     /// What to write.
     #[arg(long, value_enum, default_value = "mel")]
     pub emit: Emit,
@@ -52,7 +55,8 @@ pub struct BuildArgs {
     /// Orient the joints after building them (`joint -e -oj xyz ...`).
     #[arg(long, value_enum, value_name = "ORDER")]
     pub orient: Option<Orient>,
-    /// Prefix every joint name (several characters in one scene).
+    /// Prefix every joint name (several characters in one scene); `chr:`
+    /// puts the joints in the Maya namespace `chr` (nested: `a:b:`).
     #[arg(long, value_name = "P")]
     pub prefix: Option<String>,
     /// A rule table for XML joints without rules: FILE.skel[:SKELETON].
@@ -184,8 +188,12 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         _ => PoseChoice::FirstComplete,
     };
     let prefix = args.prefix.clone().unwrap_or_default();
-    crate::emit::names::check_prefix(&prefix)
-        .map_err(|reason| miette!(help = "e.g. `--prefix hero_`", "{reason}"))?;
+    crate::emit::names::check_prefix(&prefix).map_err(|reason| {
+        miette!(
+            help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
+            "{reason}"
+        )
+    })?;
     let levels = args.lints.checked_levels()?;
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds.
@@ -193,7 +201,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let compiled = compile_file(&args.file, args.rules.as_deref())?;
     if let Some(output) = &args.output {
         let inputs = [&args.file, &args.trc].into_iter().chain(&compiled.inputs);
-        refuse_overwriting_inputs(output, inputs)?;
+        check_output(output, inputs)?;
     }
     let mut sources = compiled.sources;
     let mut diagnostics = compiled.diagnostics;
@@ -220,8 +228,13 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         &mut sources,
     ) {
         Ok((reader, warnings)) => {
-            diagnostics.extend(warnings);
-            reader
+            // The capture's lints obey the skeleton's `allow`.
+            diagnostics.extend(
+                warnings
+                    .into_iter()
+                    .filter(|d| !eval::allowed_by(skeleton, d)),
+            );
+            reader.keep_zeros(args.keep_zeros)
         }
         Err(errors) => {
             diagnostics.extend(errors);

@@ -231,7 +231,7 @@ registry! {
         "Every marker a rule uses (outside an `else` fallback that covers it) must be in the capture's marker list.\n\nFix: correct the marker name, use `else` to fall back, or use a capture of the right protocol.";
     MARKER_MISSING_IN_FRAME = "E0402" "marker_missing_in_frame" error,
         "a needed marker is missing in the chosen frame",
-        "The cell is empty or NaN in the chosen frame, and no `else` alternative applies.\n\nFix: choose a frame where it is present (the message lists the nearest), add an `else` fallback, or use `--mean`.";
+        "The marker is missing in the chosen frame (its cells are empty or NaN, or all three are exactly 0, which skelc reads as a gap unless `--keep-zeros` is given), and no `else` alternative of the rule has all its markers there. The label says how the gap is written.\n\nExample: `joint back1 = collinear(root, throat, at = T10)` at `--frame 270` of a capture whose T10 is `0 0 0` there.\n\nFix: choose a frame where it is present (the message lists the nearest), add an `else` fallback (or end the rule's `else` chain with one that does not need the marker), or use `--mean`.";
     FRAME_OUT_OF_RANGE = "E0403" "frame_out_of_range" error,
         "the chosen frame or time is not in the capture",
         "`--frame N` takes a Frame# as written in the file; `--time T` and `--mean A..B` must lie within the capture.\n\nFix: choose a value within the range the message names.";
@@ -244,6 +244,9 @@ registry! {
     NON_FINITE_RESULT = "E0406" "non_finite_result" error,
         "a joint position is not a finite number",
         "Evaluating a rule produced NaN or infinity (from extreme values in the capture), which must never reach Maya.\n\nFix: check the capture values in that frame.";
+    FOREIGN_CAPTURE = "E0407" "foreign_capture" error,
+        "the capture has none, or almost none, of the skeleton's markers",
+        "The skeleton's rules use markers of which the capture has fewer than a quarter (and at least two needed markers are absent): the capture is of another marker protocol, or the skeleton is the wrong one for it. This one error replaces the E0401 each absent marker would get. When the capture's names match a std marker set (`use \"std/markersets\"`) better, the message names the set and a std skeleton built on it.\n\nExample: `std/human` (Plug-in Gait) on an OpenSim gait2354 capture.\n\nFix: use a capture of the skeleton's marker protocol, or a skeleton for the capture's (such as the std skeleton the message names).";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,
@@ -279,6 +282,12 @@ registry! {
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
         "the output file is one of the input files",
         "The output path names one of the command's input files. Writing the output there would destroy the input, so skelc refuses and writes nothing.\n\nExample:\n\n    skelc import lab.xml -o lab.xml\n\nFix: choose another output path.";
+    OUTPUT_IS_FOLDER = "E0602" "output_is_folder" error,
+        "the output path names a folder",
+        "`-o` names a folder that exists. skelc writes one file, and does not guess a file name inside the folder, so it refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o out/\n\nFix: name the file, e.g. `-o out/human.mel`.";
+    OUTPUT_FOLDER_MISSING = "E0603" "output_folder_missing" error,
+        "the folder of the output path does not exist",
+        "The output is written into a folder that does not exist (or whose name is taken by a file). skelc does not create folders; the message names the first folder of the path that is missing. It refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o rigs/human.mel\n\nwhere there is no folder `rigs`.\n\nFix: create the folder (`mkdir -p rigs`), or correct the path.";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
@@ -286,7 +295,7 @@ registry! {
         "The skeleton's marker set lists a marker that no rule uses. Often a typo in a rule, or a set copied from another protocol. Only a marker set defined in the same file as the skeleton is checked: an imported set, such as `plug_in_gait` from `use \"std/markersets\"`, describes a whole capture protocol, and a skeleton may rightly use only part of it.\n\nExample:\n\n    markerset lab { LASI RASI LKNE }\n    skeleton s : lab { joint root = avg(LASI, RASI) }\n\nFix: use the marker, remove it from the set, or `allow unused_marker`.";
     UNPAIRED_JOINT = "W0002" "unpaired_joint" lint,
         "a left or right joint has no mirror partner",
-        "A joint named `left_*`, `l_*` or `L*` (or `right_*`, `r_*`, `R*`) has no partner on the other side. Usually a forgotten or misspelled joint; for deliberately asymmetric characters, `allow unpaired_joint`.\n\nFix: add the partner, or `allow unpaired_joint`.";
+        "A sided joint has no partner on the other side. The sides riggers write are recognised: `left_`/`right_`, `l_`/`r_`, `L_`/`R_` before the name; `_l`/`_r`, `_L`/`_R`, `_left`/`_right` after it; `left`/`right` and `Left`/`Right` as a camelCase word at either end (`leftFoot`, `LeftArm`, `footLeft`); and one capital side letter before a capitalized word (`LKnee`, `RShoulder`). A side is a whole word: `lower_back`, `rib`, `Lumbar`, `Leftover` and marker-like names (`LASI`) are not sided.\n\nUsually a forgotten or misspelled joint. In a skeleton that `extends` another, a `remove` that drops one side of a pair gives one warning on the `remove`, naming the skeleton and the joints it left unpaired (the base's joints as secondary labels); an inherited joint that was already unpaired in the base is the base's warning.\n\nExample:\n\n    skeleton pirate extends biped { remove right_hip }\n\nFix: add the partner, remove the other side too, or `allow unpaired_joint` for a deliberately asymmetric character.";
     LERP_FRACTION = "W0003" "lerp_fraction" lint,
         "a `lerp` fraction is outside [0, 1]",
         "`lerp(A, B, T)` with T outside [0, 1] extrapolates beyond A or B, which is rarely intended.\n\nFix: use a fraction between 0 and 1, or `allow lerp_fraction`.";
@@ -305,10 +314,22 @@ registry! {
         "The joint's position equals its parent's in the chosen frame, so the bone between them has no length and Maya cannot orient it.\n\nFix: change one of the rules.";
     MARKER_GAP = "W0402" "marker_gap" lint,
         "a needed marker has gaps in the capture",
-        "A marker a rule needs is missing in some frames. The chosen frame is fine, but other frames would fail.\n\nFix: fill the gaps in the capture, or add an `else` fallback.";
+        "A marker a rule needs is missing in some frames. The chosen frame is fine, but other frames would fail. Every encoding of a gap counts: empty cells, NaN, and an exact (0, 0, 0) triple (which several writers use for gaps; `--keep-zeros` reads it as data instead). The notes list the frames (runs of consecutive rows) and how the gaps are written, so one warning covers every gap of a marker whatever its encoding. `skelc build` reports the gaps in the frames it read to reach the pose; `skelc check --trc` reads the whole capture and reports them all.\n\nFix: fill the gaps in the capture, or add an `else` fallback (for a rule that has one, end its `else` chain with an alternative that does not need the marker).";
     MARKER_AT_ORIGIN = "W0403" "marker_at_origin" lint,
         "a marker is exactly at the origin",
-        "A marker at exactly (0, 0, 0) is almost always a gap written as zeros by the exporting tool.\n\nFix: treat it as missing in the capture, or choose another frame.";
+        "With `--keep-zeros`, an exact (0, 0, 0) triple is read as a position, and a marker the chosen frame uses sits there. Without `--keep-zeros` such a triple is a gap (reported with W0402, `marker_gap`), so this warning only appears when zeros are kept: a marker at exactly the origin is almost always a gap written as zeros by the exporting tool.\n\nFix: build without `--keep-zeros` if the capture writes its gaps as zeros, or choose another frame.";
+    JOINT_SHADOWS_MARKER = "W0404" "joint_shadows_marker" lint,
+        "a joint has the name of a capture marker",
+        "In a skeleton without a marker set, a name in a rule means the joint when a joint has that name, and the capture's marker otherwise. A joint named like a marker of the capture therefore hides that marker from every rule, silently. (With a marker set, a name that is both is error E0207.)\n\nExample:\n\n    skeleton s { joint LKNE = avg(LASI, RASI) { joint shin = LKNE } }\n\nbuilt on a capture with a marker `LKNE`: `shin` is placed on the joint, not on the marker.\n\nFix: rename the joint (joints are usually named in words, `left_knee`), or give the skeleton a marker set (`skeleton s : plug_in_gait`) so that names are checked; or `allow joint_shadows_marker`.";
+    UP_AXIS_MISMATCH = "W0405" "up_axis_mismatch" lint,
+        "the skeleton's `up` axis disagrees with the pose",
+        "The pose the skeleton was built in (with `check --trc`, the first complete frame) does not stand along the skeleton's `up` axis (`y` unless `up = ...` says otherwise).\n\nskelc follows the skeleton's spine: from the root, the joint below it that is not sided (not `left_*`, `r_*`, `LeftArm`, ...) with the most joints below it, and so on down to a joint with no unsided child, normally the head. When the direction from the root to that joint is more than 60 degrees away from `up`, the lint fires and names the axis that direction is closest to; `-z` means the head is below the root along `z`. A skeleton whose spine has fewer than two bones, or whose spine's end is closer to the root than a tenth of the skeleton's size, is not checked.\n\nExample: a Z-up capture (most lab systems, OpenSim after rotation) with a skeleton that keeps the default `up = y`: the spine lies along `z`, and `collinear` heights, `.up` and Maya's axes all come out wrong.\n\nFix: write `up = z` (the suggested axis) in the skeleton. When the suggestion is a negative axis, the capture is upside down along it, which `up` cannot express: re-export the capture with a positive vertical axis. A character that is not upright in that pose (lying, crawling): `allow up_axis_mismatch`.";
+    IMPLAUSIBLE_SCALE = "W0406" "implausible_scale" lint,
+        "the skeleton's size is implausible in the capture's unit",
+        "The skeleton's size in the pose it was built in (with `check --trc`, the first complete frame), read in the unit the capture declares (`Units` in its header), is outside 0.3 m to 3 m. The size is the longest side of the box around every joint: a standing human's height, a T-pose's arm span. Skeletons of fewer than three joints are not checked.\n\nA capture whose header says `mm` but whose values are metres gives a character 1.7 mm tall; one that says `m` but holds millimetres, one 1.7 km tall. The message names the unit (`mm`, `cm` or `m`) that would give a plausible size, the one closest to a typical 1.7 m.\n\nExample: a TRC exported with `Units mm` whose LASI is at `0.12 0.95 0.31`.\n\nFix: correct the `Units` value in the capture's header (line 3) to the unit of its values, and re-export it if the tool that wrote it is wrong. For a very small or very large character: `allow implausible_scale`.";
+    COLLINEAR_OUTSIDE = "W0407" "collinear_outside" lint,
+        "a `collinear` point lies far outside its segment",
+        "`collinear(A, B, at = H)` puts the joint on the line through A and B, at height H. In the pose the skeleton was built in (with `check --trc`, the first complete frame), that point lies outside the segment from A to B by more than the segment's length: H is not between the heights of A and B, and more than A-to-B's own height difference away from the nearer one. That is almost always a rule on the wrong points (a marker of another body part, a joint of the other side), not an extrapolation meant on purpose.\n\nExample:\n\n    joint back1 = collinear(throat, head, at = LASI)\n\ntakes the neck's line (throat to head) where the trunk's (root to throat) was meant: extended down to the height of the pelvis, it ends about two and a half neck lengths below the throat, in front of or behind the body.\n\nFix: base the rule on the two points the joint lies between, with a height between theirs; or `allow collinear_outside`.";
 }
 
 #[cfg(test)]

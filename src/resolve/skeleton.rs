@@ -34,6 +34,8 @@ struct DraftJoint<'a> {
     parent: Option<usize>,
     children: Vec<usize>,
     removed: bool,
+    /// Comes from the base skeleton (`extends`), not from this one.
+    inherited: bool,
     /// Not counted as a root even at the top: its `under` failed, or it
     /// repeats a joint's name (one diagnostic per root cause).
     detached: bool,
@@ -45,6 +47,8 @@ pub struct Built<'a> {
     /// Live joints in depth-first pre-order.
     joints: Vec<DraftJoint<'a>>,
     up: Axis,
+    /// Where `up` was set, if it was.
+    up_span: Option<Span>,
     set: Option<&'a str>,
     allows: Vec<String>,
     /// It, or a skeleton it extends, has errors.
@@ -61,6 +65,7 @@ impl Built<'_> {
         Built {
             joints: Vec::new(),
             up: Axis::Y,
+            up_span: None,
             set: None,
             allows: Vec::new(),
             failed: true,
@@ -112,10 +117,10 @@ pub fn resolve<'a>(
             _ => {}
         }
     }
-    let up = up
-        .map(|(axis, _)| axis)
-        .or(base.map(|b| b.up))
-        .unwrap_or(Axis::Y);
+    let (up, up_span) = match up {
+        Some((axis, span)) => (axis, Some(span)),
+        None => base.map_or((Axis::Y, None), |b| (b.up, b.up_span)),
+    };
     let set_name: Option<&'a str> = match &skeleton.markerset {
         Some(set) => {
             if scope.sets.contains_key(set.text.as_str()) {
@@ -136,7 +141,17 @@ pub fn resolve<'a>(
 
     // The tree: inherited joints, then the edits, then the new joints.
     let mut tree = Tree {
-        joints: base.map(|b| b.joints.clone()).unwrap_or_default(),
+        joints: base
+            .map(|b| {
+                b.joints
+                    .iter()
+                    .map(|j| DraftJoint {
+                        inherited: true,
+                        ..j.clone()
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
         names: HashMap::new(),
         removed: HashMap::new(),
         errors: Vec::new(),
@@ -285,10 +300,26 @@ pub fn resolve<'a>(
                 .map_or(skeleton.name.span, |s| s.span);
             warnings.extend(lints::unused_markers(set, &markers_used, name, used_at));
         }
+        let sided: Vec<lints::SidedJoint<'_>> = joints
+            .iter()
+            .map(|j| lints::SidedJoint {
+                name: j.name.text.as_str(),
+                span: j.name.span,
+                parent: j.parent,
+                inherited: j.inherited,
+            })
+            .collect();
         warnings.extend(
-            lints::unpaired_joints(joints.iter().map(|j| (j.name.text.as_str(), j.name.span)))
-                .into_iter()
-                .filter(|w| !follows_broken_joint(w, &joints)),
+            lints::unpaired_joints(
+                &sided,
+                &lints::Lineage {
+                    skeleton: name,
+                    base: skeleton.extends.as_ref().map(|b| b.text.as_str()),
+                    removed: &removed,
+                },
+            )
+            .into_iter()
+            .filter(|w| !follows_broken_joint(w, &joints)),
         );
         warnings.retain(|w| {
             w.code
@@ -306,13 +337,22 @@ pub fn resolve<'a>(
     let ir = if failed {
         None
     } else {
-        build_ir(skeleton, &joints, rules, eval_order, up, set_name, &allows)
+        build_ir(
+            skeleton,
+            &joints,
+            rules,
+            eval_order,
+            (up, up_span),
+            set_name,
+            &allows,
+        )
     };
     out.append(&mut errors);
     out.append(&mut warnings);
     Built {
         joints,
         up,
+        up_span,
         set: set_name,
         allows,
         failed,
@@ -422,6 +462,7 @@ impl<'a> Tree<'a> {
                 parent,
                 children: Vec::new(),
                 removed: false,
+                inherited: false,
                 detached,
             });
             if let Some(p) = parent.and_then(|p| self.joints.get_mut(p)) {
@@ -694,7 +735,7 @@ fn build_ir(
     joints: &[DraftJoint<'_>],
     rules: Vec<Option<ir::Point>>,
     eval_order: Vec<usize>,
-    up: Axis,
+    (up, up_span): (Axis, Option<Span>),
     set: Option<&str>,
     allows: &[String],
 ) -> Option<ir::Skeleton> {
@@ -724,6 +765,7 @@ fn build_ir(
         name_span: skeleton.name.span,
         docs: skeleton.docs.clone(),
         up,
+        up_span,
         markerset: set.map(String::from),
         joints: ir_joints,
         eval_order: eval_order
