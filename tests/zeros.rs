@@ -305,7 +305,12 @@ fn the_default_pose_skips_frames_with_zero_gaps() {
 
 #[test]
 fn hsorby_ij_is_a_gap_in_every_frame() {
-    let arm = build("tests/fixtures/zeros/hsorby_zero_marker.skel", "arm", HSORBY, &[]);
+    let arm = build(
+        "tests/fixtures/zeros/hsorby_zero_marker.skel",
+        "arm",
+        HSORBY,
+        &[],
+    );
     // mm to cm: `gu` alone, not the mean with the origin.
     let raw = Raw::read(HSORBY);
     let first = raw.rows[0].0;
@@ -325,7 +330,7 @@ fn hsorby_ij_is_a_gap_in_every_frame() {
     assert!(run.stderr.contains("error[E0405]"), "{}", run.stderr);
     assert!(
         run.stderr
-            .contains("`ij` is missing in 1091 of the 1091 frames (written as 0, 0, 0)"),
+            .contains("`ij` is missing in all 1091 frames (written as 0, 0, 0)"),
         "{}",
         run.stderr
     );
@@ -398,7 +403,12 @@ fn cali_zero_gaps_fall_back_and_check_reports_them_all() {
         );
         close(j["foot_r"], j["ankle_r"]);
     }
-    let run = skelc(&["check", "tests/fixtures/zeros/cali_holistic.skel", "--trc", CALI]);
+    let run = skelc(&[
+        "check",
+        "tests/fixtures/zeros/cali_holistic.skel",
+        "--trc",
+        CALI,
+    ]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(
         run.stderr
@@ -527,7 +537,12 @@ fn a_skeletons_allow_silences_the_capture_lints() {
     assert!(loud.stderr.contains("W0302"), "{}", loud.stderr);
     // In `check`, a capture lint is dropped when every skeleton checked
     // against the capture allows it: `strict` does not.
-    let checked = skelc(&["check", "tests/fixtures/zeros/human_variants.skel", "--trc", NIMBLE]);
+    let checked = skelc(&[
+        "check",
+        "tests/fixtures/zeros/human_variants.skel",
+        "--trc",
+        NIMBLE,
+    ]);
     assert!(checked.stderr.contains("W0302"), "{}", checked.stderr);
 }
 
