@@ -94,7 +94,7 @@ fn zeros_are_gaps_unless_kept_and_only_then_the_default_falls_back_to_presence()
     assert_eq!(codes, ["E0405"]);
     let gaps = fx.render(&diagnostics);
     assert!(
-        gaps.contains("`M` is missing in all 2 frames (written as empty cells (1 frame) and 0, 0, 0 (1 frame))"),
+        gaps.contains("`M` is missing in both frames (written as empty cells (1 frame) and 0, 0, 0 (1 frame))"),
         "{gaps}"
     );
     // `--keep-zeros`: frame 2 is usable, with the origin warning.

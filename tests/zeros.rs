@@ -360,7 +360,7 @@ fn hsorby_ij_is_a_gap_in_every_frame() {
     let run = check(&[]);
     assert_eq!(
         run.stderr
-            .matches("warning[W0402(marker_gap)]: marker `ij` has gaps in 1091 of the 1091 frames")
+            .matches("warning[W0402(marker_gap)]: marker `ij` has gaps in all 1091 frames")
             .count(),
         2,
         "{}",

@@ -26,11 +26,13 @@ pub fn noun_for(n: impl Count, noun: &str) -> String {
 }
 
 /// A part of a whole, in words: `part_of(29, 30, "frame")` is `29 of the
-/// 30 frames`, `part_of(30, 30, "frame")` is `all 30 frames`, and a whole
+/// 30 frames`, `part_of(30, 30, "frame")` is `all 30 frames` (two of two: `both frames`), and a whole
 /// of one is `the only frame` (never "1 of the 1 frame").
 pub fn part_of(part: u64, whole: u64, noun: &str) -> String {
     if whole == 1 && part == 1 {
         format!("the only {noun}")
+    } else if whole == 2 && part == 2 {
+        format!("both {noun}s")
     } else if part == whole {
         format!("all {}", count(whole, noun))
     } else {
