@@ -6,6 +6,8 @@
 //! The diagnostics are built here over fixture texts rather than produced
 //! by the stages, so that the renderers are tested on their own.
 
+use std::path::Path;
+
 use serde_json::Value;
 use skelc::diagnostics::render::{render, Format};
 use skelc::diagnostics::{codes, Diagnostic};
@@ -159,8 +161,11 @@ fn check_sarif_structure(log: &Value) {
     let driver = &run["tool"]["driver"];
     assert_eq!(driver["name"], "skelc");
     assert_eq!(driver["version"], env!("CARGO_PKG_VERSION"));
-    // Optional in SARIF 2.1.0, and skelc has no published address to give.
-    assert!(driver.get("informationUri").is_none());
+    // Optional in SARIF 2.1.0, but the SARIF Multitool warns without it
+    // (SARIF2005); it must be an absolute URI.
+    let information = driver["informationUri"].as_str().expect("informationUri");
+    assert_eq!(information, skelc::diagnostics::render::INFORMATION_URI);
+    assert!(information.starts_with("https://"));
     let rules = driver["rules"].as_array().expect("rules is an array");
     for rule in rules {
         let id = rule["id"].as_str().expect("rule id is a string");
@@ -314,4 +319,55 @@ fn short_output_keeps_each_diagnostic_on_one_line() {
         out.starts_with("dir,x/we:ird%.skel:1:7: error[E0206]: name `a\"b`"),
         "{out}"
     );
+}
+
+/// A TRC header line is often 700 to 1,500 columns long; no format prints
+/// one whole. `human` shows windows of about 120 columns around the labels
+/// (`diagnostics::render::window`); the others print positions, never the
+/// line. The captures are the long-header diagnostics cases.
+#[test]
+fn no_format_prints_a_whole_long_header_line() {
+    let cases = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/diagnostics");
+    for case in [
+        "E0305-long-header-start",
+        "E0305-long-header-middle",
+        "E0305-long-header-end",
+        "E0305-long-header-far-apart",
+        "E0305-long-header-non-ascii",
+        "W0301-long-marker-row",
+    ] {
+        let bytes = std::fs::read(cases.join(case).join("take.trc")).expect("the case's capture");
+        let mut sources = SourceMap::new();
+        let diagnostics =
+            match skelc::capture::TrcReader::open("take.trc", &bytes[..], &mut sources) {
+                Ok((_, warnings)) => warnings,
+                Err(errors) => errors,
+            };
+        assert!(!diagnostics.is_empty(), "{case}: no diagnostic");
+        let text = String::from_utf8_lossy(&bytes);
+        let marker_row = text.lines().nth(3).expect("a marker row");
+        assert!(
+            marker_row.chars().count() > 1_000,
+            "{case}: a short marker row"
+        );
+        // Any 160 characters of the row in a row would be more than the
+        // window (120 columns, a little more with the ellipses).
+        let starts: Vec<usize> = marker_row.char_indices().map(|(i, _)| i).collect();
+        let pieces: Vec<&str> = starts
+            .iter()
+            .zip(starts.iter().skip(160))
+            .map(|(&from, &to)| &marker_row[from..to])
+            .collect();
+        for format in ALL_FORMATS {
+            let out = render(format, &diagnostics, &sources, false);
+            let shown = pieces.iter().find(|piece| out.contains(*piece));
+            assert!(shown.is_none(), "{case}, {format:?} prints {shown:?}");
+            if format == Format::Human {
+                for line in out.lines() {
+                    let width = line.chars().count();
+                    assert!(width <= 200, "{case}: a line of {width} characters");
+                }
+            }
+        }
+    }
 }

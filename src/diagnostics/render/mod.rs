@@ -10,6 +10,7 @@
 mod github;
 mod json;
 mod sarif;
+mod window;
 
 use std::ops::Range;
 
@@ -17,7 +18,7 @@ use codespan_reporting::diagnostic as cs;
 use codespan_reporting::term;
 
 use super::{Diagnostic, Label, Severity, Tally};
-use crate::source::{SourceMap, Span};
+use crate::source::{FileId, SourceMap, Span};
 
 pub use github::github;
 pub use json::json;
@@ -100,17 +101,28 @@ pub fn human(diagnostic: &Diagnostic, sources: &SourceMap, color: bool) -> Strin
         Severity::Error => cs::Severity::Error,
         Severity::Warning => cs::Severity::Warning,
     };
-    let labels = diagnostic
+    // Labels whose file the map holds, clamped into it; then the sources
+    // as this diagnostic shows them (long lines cut down to windows).
+    let kept: Vec<&Label> = diagnostic
         .labels
         .iter()
-        .filter_map(|label| {
-            let range = byte_range(label.span, sources)?;
+        .filter(|label| byte_range(label.span, sources).is_some())
+        .collect();
+    let ranges: Vec<(FileId, Range<usize>)> = kept
+        .iter()
+        .filter_map(|label| Some((label.span.file, byte_range(label.span, sources)?)))
+        .collect();
+    let (windowed, shown) = window::Windowed::new(sources, &ranges);
+    let labels = kept
+        .iter()
+        .zip(shown)
+        .map(|(label, range)| {
             let style = if label.primary {
                 cs::LabelStyle::Primary
             } else {
                 cs::LabelStyle::Secondary
             };
-            Some(cs::Label::new(style, label.span.file, range).with_message(label.message.clone()))
+            cs::Label::new(style, label.span.file, range).with_message(label.message.clone())
         })
         .collect();
     let mut notes: Vec<String> = diagnostic
@@ -131,10 +143,10 @@ pub fn human(diagnostic: &Diagnostic, sources: &SourceMap, color: bool) -> Strin
     let mut out = Vec::new();
     let result = if color {
         let mut writer = term::termcolor::Ansi::new(&mut out);
-        term::emit_to_write_style(&mut writer, &config, sources, &rendered)
+        term::emit_to_write_style(&mut writer, &config, &windowed, &rendered)
     } else {
         let mut writer = term::termcolor::NoColor::new(&mut out);
-        term::emit_to_write_style(&mut writer, &config, sources, &rendered)
+        term::emit_to_write_style(&mut writer, &config, &windowed, &rendered)
     };
     if result.is_err() {
         // Cannot happen with clamped labels, but the user must still see
