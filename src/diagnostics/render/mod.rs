@@ -22,7 +22,7 @@ use crate::source::{FileId, SourceMap, Span};
 
 pub use github::github;
 pub use json::json;
-pub use sarif::sarif;
+pub use sarif::{sarif, INFORMATION_URI};
 
 /// The output formats of `skelc check --format`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

@@ -17,6 +17,11 @@ use crate::source::SourceMap;
 pub const SCHEMA: &str =
     "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json";
 
+/// Where people learn about skelc (`tool.driver.informationUri`, which
+/// the SARIF Multitool warns about when absent): the `homepage` of
+/// Cargo.toml, the one place the project's address is written.
+pub const INFORMATION_URI: &str = env!("CARGO_PKG_HOMEPAGE");
+
 // The SARIF objects skelc writes, with the property names of the standard
 // (section numbers of SARIF 2.1.0 in the comments).
 
@@ -49,8 +54,7 @@ struct Tool {
 #[serde(rename_all = "camelCase")]
 struct Driver {
     name: &'static str,
-    // No `informationUri`: it is optional in SARIF 2.1.0 and skelc
-    // has no published home to point to.
+    information_uri: &'static str,
     version: &'static str,
     rules: Vec<Rule>,
 }
@@ -146,6 +150,7 @@ pub fn sarif(diagnostics: &[Diagnostic], sources: &SourceMap) -> String {
             tool: Tool {
                 driver: Driver {
                     name: "skelc",
+                    information_uri: INFORMATION_URI,
                     version: env!("CARGO_PKG_VERSION"),
                     rules: rules.iter().map(|code| rule(code)).collect(),
                 },
