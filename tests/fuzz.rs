@@ -57,13 +57,17 @@ fn check_diagnostics(diagnostics: &[Diagnostic], sources: &SourceMap) -> Result<
             }
         }
         for debug in ["Some(", "None", "Err(", "Ok(", "\\n", "Rule::"] {
-            // A message may quote the input, and the input may hold anything.
-            let quoted = (0..sources.len()).any(|i| {
-                sources
-                    .text(skelc::source::FileId(i as u32))
-                    .contains(debug)
-            });
-            if d.message.contains(debug) && !quoted {
+            // A message may quote the input, and the input may hold
+            // anything. (Searched only when the message has the text: the
+            // inputs can be large and the diagnostics many.)
+            let quoted = || {
+                (0..sources.len()).any(|i| {
+                    sources
+                        .text(skelc::source::FileId(i as u32))
+                        .contains(debug)
+                })
+            };
+            if d.message.contains(debug) && !quoted() {
                 return Err(Finding::new(
                     "message",
                     format!("{}: debug text in `{}`", d.code.id, d.message),
@@ -637,12 +641,23 @@ fn build_once(input: &[u8]) -> Result<(Vec<String>, Vec<Diagnostic>, SourceMap),
         None => (input, &b""[..]),
     };
     let mut sources = SourceMap::new();
-    let file = match skelc::cli::inputs::add_text("fuzz.skel".into(), skel.to_vec(), &mut sources) {
+    // A skeleton starting with `<` is an XML one, read with the default
+    // rule table (`std/human`, as `skelc build x.xml` without `--rules`).
+    let xml = skel.trim_ascii_start().starts_with(b"<");
+    let name = if xml { "fuzz.xml" } else { "fuzz.skel" };
+    let file = match skelc::cli::inputs::add_text(name.into(), skel.to_vec(), &mut sources) {
         Ok(file) => file,
         Err(diagnostic) => return Ok((Vec::new(), vec![diagnostic], sources)),
     };
     let text = sources.text(file).to_string();
-    let (ast, mut diagnostics) = skelc::syntax::parse(file, &text);
+    let (ast, mut diagnostics) = if xml {
+        let (table, mut found) = skelc::xml::RuleTable::paper_human(&mut sources);
+        let (ast, parsed) = skelc::xml::parse(file, &text, Some(&table));
+        found.extend(parsed);
+        (ast, found)
+    } else {
+        skelc::syntax::parse(file, &text)
+    };
     let (program, resolved) =
         skelc::resolve::resolve(&ast, &mut sources, &mut skelc::resolve::NoFiles);
     diagnostics.extend(resolved);
@@ -846,16 +861,103 @@ fn generate_build(rng: &mut Rng) -> Vec<u8> {
     out
 }
 
+/// A small capture with the markers the generated skeletons use, for the
+/// hostile skeletons below.
+const HOSTILE_CAPTURE: &str = "PathFileType\t4\t(X/Y/Z)\tfuzz.trc\n\
+DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n\
+100\t100\t1\t2\tmm\t100\t1\t1\nFrame#\tTime\tLASI\t\t\tRASI\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n\
+1\t0\t1\t2\t3\t4\t5\t6\n";
+
+/// Skeletons that stop in the front end, the way an outside mutation run
+/// writes them: a Form A XML file 100,000 elements deep (on one line or one
+/// element a line, closed or not), a `.skel` file nested 100,000 joints
+/// deep, and XML entities (a billion laughs, an external entity). `build`
+/// must reject each as fast as `check` does: well under the 2 s a case may
+/// take (`docs/robustness.md`, section 6 of issue 14). `kind` picks the
+/// skeleton (0 to 3), `depth` its depth, `one_line` whether it has line ends.
+fn hostile_build_skeleton(kind: usize, depth: usize, one_line: bool) -> Vec<u8> {
+    let line_end = if one_line { "" } else { "\n" };
+    let mut out = String::new();
+    match kind % 4 {
+        // Form A XML, closed (0) or ending before its elements close (1).
+        0 | 1 => {
+            out.push_str("<root>");
+            out.push_str(line_end);
+            for _ in 0..depth {
+                out.push_str("<a>");
+                out.push_str(line_end);
+            }
+            if kind % 4 == 0 {
+                for _ in 0..depth {
+                    out.push_str("</a>");
+                    out.push_str(line_end);
+                }
+                out.push_str("</root>\n");
+            }
+        }
+        2 => {
+            out.push_str("skeleton s {");
+            out.push_str(line_end);
+            for i in 0..depth {
+                out.push_str(&format!("joint j{i} = LASI {{{line_end}"));
+            }
+            for _ in 0..depth {
+                out.push('}');
+                out.push_str(line_end);
+            }
+            out.push_str("}\n");
+        }
+        _ => {
+            let laughs: String = (1..10)
+                .map(|i| format!("<!ENTITY e{i} \"{}\">", format!("&e{};", i - 1).repeat(10)))
+                .collect();
+            out.push_str(&format!(
+                "<?xml version=\"1.0\"?><!DOCTYPE root [<!ENTITY e0 \"laugh\">{laughs}\
+                 <!ENTITY xxe SYSTEM \"file:///etc/passwd\">]>{line_end}<root avg=\"&e9;\">"
+            ));
+            for _ in 0..depth.min(5_000) {
+                out.push_str(&format!("<a avg=\"&e9; &xxe;\">&e9;</a>{line_end}"));
+            }
+            out.push_str("</root>\n");
+        }
+    }
+    let mut input = out.into_bytes();
+    input.extend_from_slice(BUILD_SEPARATOR);
+    input.extend_from_slice(HOSTILE_CAPTURE.as_bytes());
+    input
+}
+
+/// Mostly skeletons that fit the capture; one case in 16 a hostile one.
+fn generate_build_or_hostile(rng: &mut Rng) -> Vec<u8> {
+    if rng.chance(16) {
+        let depth = if rng.chance(4) {
+            100_000
+        } else {
+            1 + rng.below(20_000)
+        };
+        hostile_build_skeleton(rng.below(4), depth, rng.chance(2))
+    } else {
+        generate_build(rng)
+    }
+}
+
 fn build_target() -> Target {
     let mut rng = Rng::new(7);
     let mut seeds: Vec<Vec<u8>> = (0..8).map(|_| generate_build(&mut rng)).collect();
+    // Every run starts with each kind of hostile skeleton (each seed runs
+    // once as it is, under the 2 s property).
+    for kind in 0..4 {
+        for one_line in [true, false] {
+            seeds.push(hostile_build_skeleton(kind, 100_000, one_line));
+        }
+    }
     for path in harness::files_in(&harness::manifest_dir().join("tests/fuzz/corpus/build")) {
         seeds.push(std::fs::read(&path).unwrap_or_default());
     }
     Target {
         name: "build",
         seeds,
-        generate: generate_build,
+        generate: generate_build_or_hostile,
         tokens: SKEL_TOKENS,
         check: check_build,
     }

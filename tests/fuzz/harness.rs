@@ -584,7 +584,15 @@ pub fn replay(target: &str, check: Check) -> usize {
     let files = files_in(&dir);
     for file in &files {
         let input = std::fs::read(file).unwrap_or_default();
-        if let Err(finding) = run_case(check, &input) {
+        let started = Instant::now();
+        let mut outcome = run_case(check, &input);
+        let took = started.elapsed();
+        // The same time property as [`run`]: several regressions are slow
+        // cases, and only a timed replay keeps them fixed.
+        if outcome.is_ok() && took > SLOW_CASE && !cfg!(debug_assertions) {
+            outcome = Err(Finding::new("slow", format!("took {took:?}")));
+        }
+        if let Err(finding) = outcome {
             panic!(
                 "regression {} fails again: {}: {}",
                 file.display(),

@@ -159,10 +159,7 @@ impl View {
             .map(|(a, _)| a + 1)
             .collect();
         shown.extend(gaps);
-        let is_long = |line: usize| {
-            let text = content(file, line);
-            text.len() > WIDTH && columns(text) > WIDTH
-        };
+        let is_long = |line: usize| is_long(content(file, line));
         if !shown.iter().any(|&line| is_long(line)) {
             return None;
         }
@@ -198,36 +195,23 @@ impl View {
                 elided,
             });
         };
-        if text.len() <= WIDTH || columns(text) <= WIDTH {
+        if !is_long(text) {
             copy(&mut self.text, whole.clone(), false);
         } else {
-            // Character offsets of the line, and the columns before each.
-            let offsets: Vec<usize> = text
-                .char_indices()
-                .map(|(i, _)| whole.start + i)
-                .chain([content_end])
-                .collect();
-            let widths = char_columns(text);
-            let mut before = Vec::with_capacity(widths.len() + 1);
-            before.push(0);
-            for w in &widths {
-                before.push(before.last().copied().unwrap_or(0) + w);
-            }
-            let char_at = |byte: usize| match offsets.binary_search(&byte) {
-                Ok(i) => i,
-                Err(i) => i.saturating_sub(1),
-            };
+            // The marks as byte ranges of `text`, each covering at least
+            // one character (codespan draws a caret for an empty label).
             let marks: Vec<Range<usize>> = marks
                 .iter()
                 .map(|m| {
-                    let s = char_at(m.start.clamp(whole.start, content_end));
-                    let e = char_at(m.end.clamp(whole.start, content_end)).max(s + 1);
-                    s..e.min(widths.len()).max(s)
+                    let s = m.start.clamp(whole.start, content_end) - whole.start;
+                    let e = (m.end.clamp(whole.start, content_end) - whole.start).max(s);
+                    let e = if e == s { next_char(text, s) } else { e };
+                    s..e
                 })
                 .collect();
             let mut at = whole.start;
-            for segment in windows(&before, &marks) {
-                let (from, to) = (offsets[segment.start], offsets[segment.end]);
+            for segment in windows(text, &marks) {
+                let (from, to) = (whole.start + segment.start, whole.start + segment.end);
                 if from > at {
                     copy(&mut self.text, at..from, true);
                 }
@@ -325,17 +309,17 @@ impl View {
     }
 }
 
-/// The windows (character ranges of a long line) to show for labels at
-/// `marks` (character ranges); `before[i]` is the columns before char `i`.
-fn windows(before: &[usize], marks: &[Range<usize>]) -> Vec<Range<usize>> {
-    let chars = before.len() - 1;
-    let cols = |r: &Range<usize>| before[r.end] - before[r.start];
+/// The windows (byte ranges of a long line's `text`) to show for labels
+/// at `marks` (byte ranges of `text`). The work is bounded by the width
+/// shown, not by the line: a line of a megabyte costs what one of 200
+/// columns does, however many diagnostics show it.
+fn windows(text: &str, marks: &[Range<usize>]) -> Vec<Range<usize>> {
     // What must stay visible: each mark, or both ends of a long one.
     let mut keep: Vec<Range<usize>> = Vec::new();
     for mark in marks {
-        if cols(mark) > LONG_LABEL {
-            let head_end = char_after(before, mark.start, LONG_LABEL_END).min(mark.end);
-            let tail_start = char_before(before, mark.end, LONG_LABEL_END).max(head_end);
+        if columns_between(text, mark.start, mark.end, LONG_LABEL) > LONG_LABEL {
+            let head_end = walk_right(text, mark.start, LONG_LABEL_END).min(mark.end);
+            let tail_start = walk_left(text, mark.end, LONG_LABEL_END).max(head_end);
             keep.push(mark.start..head_end);
             keep.push(tail_start..mark.end);
         } else {
@@ -355,58 +339,108 @@ fn windows(before: &[usize], marks: &[Range<usize>]) -> Vec<Range<usize>> {
         }
     }
     // Share the width out as context around each cluster.
-    let kept: usize = clusters.iter().map(cols).sum();
-    let context = (WIDTH.saturating_sub(kept) / clusters.len()).max(2 * MIN_CONTEXT);
-    let mut windows: Vec<Range<usize>> = clusters
+    let kept: usize = clusters
         .iter()
-        .map(|cluster| {
-            let left = char_before(before, cluster.start, context / 2);
-            let used_left = before[cluster.start] - before[left];
-            let right = char_after(before, cluster.end, context - used_left);
-            let used_right = before[right] - before[cluster.end];
-            // Give what the right could not use back to the left.
-            let left = char_before(before, cluster.start, context - used_right);
-            left..right
-        })
-        .collect();
+        .map(|c| columns_between(text, c.start, c.end, WIDTH))
+        .sum();
+    let context = (WIDTH.saturating_sub(kept) / clusters.len()).max(2 * MIN_CONTEXT);
+    let windows = clusters.iter().map(|cluster| {
+        let left = walk_left(text, cluster.start, context / 2);
+        let used_left = columns_between(text, left, cluster.start, context);
+        let right = walk_right(text, cluster.end, context - used_left);
+        let used_right = columns_between(text, cluster.end, right, context);
+        // Give what the right could not use back to the left.
+        let left = walk_left(text, cluster.start, context - used_right);
+        left..right
+    });
     // Join windows that (nearly) touch, and reach the line's ends when an
     // ellipsis would hide almost nothing there.
-    windows.sort_by_key(|r| r.start);
     let mut joined: Vec<Range<usize>> = Vec::new();
     for window in windows {
         match joined.last_mut() {
-            Some(last) if before[window.start] <= before[last.end] + JOIN_GAP => {
+            Some(last)
+                if window.start <= last.end
+                    || columns_between(text, last.end, window.start, JOIN_GAP) <= JOIN_GAP =>
+            {
                 last.end = last.end.max(window.end)
             }
             _ => joined.push(window),
         }
     }
     if let Some(first) = joined.first_mut() {
-        if before[first.start] <= JOIN_GAP {
+        if columns_between(text, 0, first.start, JOIN_GAP) <= JOIN_GAP {
             first.start = 0;
         }
     }
     if let Some(last) = joined.last_mut() {
-        if before[chars] - before[last.end] <= JOIN_GAP {
-            last.end = chars;
+        if columns_between(text, last.end, text.len(), JOIN_GAP) <= JOIN_GAP {
+            last.end = text.len();
         }
     }
     joined
 }
 
-/// The furthest char index at or before `from` that leaves at most `cols`
-/// columns between it and `from`.
-fn char_before(before: &[usize], from: usize, cols: usize) -> usize {
-    let limit = before[from].saturating_sub(cols);
-    // `before` is sorted: the first index whose column is >= limit.
-    before[..=from].partition_point(|&c| c < limit)
+/// Whether a line is wider than [`WIDTH`], looking at no more of it than
+/// that.
+fn is_long(text: &str) -> bool {
+    text.len() > WIDTH && columns_between(text, 0, text.len(), WIDTH) > WIDTH
 }
 
-/// The furthest char index at or after `from` that leaves at most `cols`
+/// The columns a character takes, as codespan-reporting draws it (tabs at
+/// their widest). Zero-width characters count one here, so that walking a
+/// budget of columns always ends.
+fn char_columns(c: char) -> usize {
+    match c {
+        '\t' => tab_width(),
+        c => c.width().unwrap_or(0).max(1),
+    }
+}
+
+/// The columns of `text[from..to]`, counted up to just past `cap`.
+fn columns_between(text: &str, from: usize, to: usize, cap: usize) -> usize {
+    let mut columns = 0;
+    for c in text[from..to.max(from)].chars() {
+        columns += char_columns(c);
+        if columns > cap {
+            break;
+        }
+    }
+    columns
+}
+
+/// The furthest character boundary left of `from` with at most `columns`
+/// columns between it and `from`.
+fn walk_left(text: &str, from: usize, columns: usize) -> usize {
+    let mut used = 0;
+    let mut at = from;
+    for (i, c) in text[..from].char_indices().rev() {
+        used += char_columns(c);
+        if used > columns {
+            break;
+        }
+        at = i;
+    }
+    at
+}
+
+/// The furthest character boundary right of `from` with at most `columns`
 /// columns between `from` and it.
-fn char_after(before: &[usize], from: usize, cols: usize) -> usize {
-    let limit = before[from] + cols;
-    from + before[from..].partition_point(|&c| c <= limit) - 1
+fn walk_right(text: &str, from: usize, columns: usize) -> usize {
+    let mut used = 0;
+    let mut at = from;
+    for (i, c) in text[from..].char_indices() {
+        used += char_columns(c);
+        if used > columns {
+            break;
+        }
+        at = from + i + c.len_utf8();
+    }
+    at
+}
+
+/// The boundary after the character at `at` (`at` itself at the end).
+fn next_char(text: &str, at: usize) -> usize {
+    text[at..].chars().next().map_or(at, |c| at + c.len_utf8())
 }
 
 /// A line's text without its line end.
@@ -416,22 +450,6 @@ fn content(file: &SourceFile, line: usize) -> &str {
     text.strip_suffix('\n')
         .map(|t| t.strip_suffix('\r').unwrap_or(t))
         .unwrap_or(text)
-}
-
-/// The columns each character of `text` takes, as codespan-reporting
-/// draws them (tabs at their widest).
-fn char_columns(text: &str) -> Vec<usize> {
-    let tab = tab_width();
-    text.chars()
-        .map(|c| match c {
-            '\t' => tab,
-            c => c.width().unwrap_or(0),
-        })
-        .collect()
-}
-
-fn columns(text: &str) -> usize {
-    char_columns(text).iter().sum()
 }
 
 impl<'a> Files<'a> for Windowed<'a> {
@@ -522,7 +540,7 @@ mod tests {
         let out = shown(&line, &[700..705]);
         assert!(out.starts_with("...x") && out.ends_with("y..."), "{out}");
         assert!(out.contains("LABEL"));
-        assert!(columns(&out) <= WIDTH + 2 * ELLIPSIS.len(), "{}", out.len());
+        assert!(columns_between(&out, 0, out.len(), usize::MAX) <= WIDTH + 2 * ELLIPSIS.len(), "{}", out.len());
     }
 
     #[test]
@@ -540,7 +558,7 @@ mod tests {
         let start = "é".len() * 700;
         let out = shown(&line, &[start..start + 5]);
         assert!(out.contains("LABEL"));
-        assert!(columns(&out) <= WIDTH + 2 * ELLIPSIS.len());
+        assert!(columns_between(&out, 0, out.len(), usize::MAX) <= WIDTH + 2 * ELLIPSIS.len());
     }
 
     #[test]
@@ -548,7 +566,7 @@ mod tests {
         let line = "a".repeat(200) + "[" + &"b".repeat(1000) + "]" + &"c".repeat(200);
         let out = shown(&line, &[200..1202]);
         assert!(out.contains("[bbb") && out.contains("bbb]"), "{out}");
-        assert!(columns(&out) <= WIDTH + 4 * ELLIPSIS.len(), "{out}");
+        assert!(columns_between(&out, 0, out.len(), usize::MAX) <= WIDTH + 4 * ELLIPSIS.len(), "{out}");
     }
 
     #[test]
