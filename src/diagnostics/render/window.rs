@@ -507,7 +507,8 @@ impl<'a> Files<'a> for Windowed<'a> {
 mod tests {
     use super::*;
 
-    fn shown(line: &str, marks: &[Range<usize>]) -> String {
+    fn shown(line: &str, marks: &[(usize, usize)]) -> String {
+        let marks: Vec<Range<usize>> = marks.iter().map(|&(s, e)| s..e).collect();
         let mut sources = SourceMap::new();
         let file = sources.add("a.trc", format!("{line}\nnext\n"));
         let labels: Vec<_> = marks.iter().map(|m| (file, m.clone())).collect();
@@ -537,18 +538,22 @@ mod tests {
     #[test]
     fn a_label_in_the_middle_of_a_long_line_gets_a_window() {
         let line = "x".repeat(700) + "LABEL" + &"y".repeat(800);
-        let out = shown(&line, &[700..705]);
+        let out = shown(&line, &[(700, 705)]);
         assert!(out.starts_with("...x") && out.ends_with("y..."), "{out}");
         assert!(out.contains("LABEL"));
-        assert!(columns_between(&out, 0, out.len(), usize::MAX) <= WIDTH + 2 * ELLIPSIS.len(), "{}", out.len());
+        assert!(
+            columns_between(&out, 0, out.len(), usize::MAX) <= WIDTH + 2 * ELLIPSIS.len(),
+            "{}",
+            out.len()
+        );
     }
 
     #[test]
     fn labels_at_the_ends_keep_the_ends() {
         let line = "LABEL".to_string() + &"y".repeat(1500) + "END";
-        let out = shown(&line, &[0..5]);
+        let out = shown(&line, &[(0, 5)]);
         assert!(out.starts_with("LABEL") && out.ends_with("..."), "{out}");
-        let out = shown(&line, &[1505..1508]);
+        let out = shown(&line, &[(1505, 1508)]);
         assert!(out.starts_with("...") && out.ends_with("END"), "{out}");
     }
 
@@ -556,7 +561,7 @@ mod tests {
     fn windows_never_cut_a_character() {
         let line = "é".repeat(700) + "LABEL" + &"日本".repeat(400);
         let start = "é".len() * 700;
-        let out = shown(&line, &[start..start + 5]);
+        let out = shown(&line, &[(start, start + 5)]);
         assert!(out.contains("LABEL"));
         assert!(columns_between(&out, 0, out.len(), usize::MAX) <= WIDTH + 2 * ELLIPSIS.len());
     }
@@ -564,15 +569,18 @@ mod tests {
     #[test]
     fn a_long_label_shows_both_its_ends() {
         let line = "a".repeat(200) + "[" + &"b".repeat(1000) + "]" + &"c".repeat(200);
-        let out = shown(&line, &[200..1202]);
+        let out = shown(&line, &[(200, 1202)]);
         assert!(out.contains("[bbb") && out.contains("bbb]"), "{out}");
-        assert!(columns_between(&out, 0, out.len(), usize::MAX) <= WIDTH + 4 * ELLIPSIS.len(), "{out}");
+        assert!(
+            columns_between(&out, 0, out.len(), usize::MAX) <= WIDTH + 4 * ELLIPSIS.len(),
+            "{out}"
+        );
     }
 
     #[test]
     fn far_apart_labels_get_a_window_each() {
         let line = "A".to_string() + &"x".repeat(1500) + "B";
-        let out = shown(&line, &[0..1, 1501..1502]);
+        let out = shown(&line, &[(0, 1), (1501, 1502)]);
         assert!(out.starts_with('A') && out.ends_with('B'), "{out}");
         assert!(out.contains(ELLIPSIS));
     }
@@ -587,5 +595,27 @@ mod tests {
         let location = windowed.location(file, moved[0].start);
         let location = location.map(|l| (l.line_number, l.column_number));
         assert_eq!(location.ok(), Some((2, 901)));
+    }
+
+    #[test]
+    fn a_label_over_several_lines_from_a_long_one_renders() {
+        use crate::diagnostics::{codes, Diagnostic};
+        use crate::source::Span;
+        let mut sources = SourceMap::new();
+        let long = "x".repeat(1000);
+        let text = format!("{long}START{long}\nmiddle\n{long}END{long}\nlast\n");
+        let file = sources.add("a.xml", text.clone());
+        let start = text.find("START").unwrap_or(0);
+        let end = text.find("END").unwrap_or(0) + 3;
+        let diagnostic = Diagnostic::new(&codes::UNKNOWN_NAME, "spans lines")
+            .with_primary(Span::new(file, start..end), "from here to there")
+            .with_secondary(Span::new(file, 0..1), "the first character");
+        let out = super::super::human(&diagnostic, &sources, false);
+        assert!(
+            out.contains("START") && out.contains("END") && out.contains("middle"),
+            "{out}"
+        );
+        assert!(out.contains("a.xml:1:1001"), "{out}");
+        assert!(out.lines().all(|l| l.chars().count() < 200), "{out}");
     }
 }
