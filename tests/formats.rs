@@ -324,7 +324,9 @@ fn short_output_keeps_each_diagnostic_on_one_line() {
 /// A TRC header line is often 700 to 1,500 columns long; no format prints
 /// one whole. `human` shows windows of about 120 columns around the labels
 /// (`diagnostics::render::window`); the others print positions, never the
-/// line. The captures are the long-header diagnostics cases.
+/// line, and every format shortens long quotes of the input in messages
+/// (`diagnostics::render::quote`). The captures are the long-header
+/// diagnostics cases.
 #[test]
 fn no_format_prints_a_whole_long_header_line() {
     let cases = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/diagnostics");
@@ -335,6 +337,7 @@ fn no_format_prints_a_whole_long_header_line() {
         "E0305-long-header-far-apart",
         "E0305-long-header-non-ascii",
         "W0301-long-marker-row",
+        "E0304-long-units-token",
     ] {
         let bytes = std::fs::read(cases.join(case).join("take.trc")).expect("the case's capture");
         let mut sources = SourceMap::new();
@@ -345,19 +348,20 @@ fn no_format_prints_a_whole_long_header_line() {
             };
         assert!(!diagnostics.is_empty(), "{case}: no diagnostic");
         let text = String::from_utf8_lossy(&bytes);
-        let marker_row = text.lines().nth(3).expect("a marker row");
-        assert!(
-            marker_row.chars().count() > 1_000,
-            "{case}: a short marker row"
-        );
-        // Any 160 characters of the row in a row would be more than the
-        // window (120 columns, a little more with the ellipses).
-        let starts: Vec<usize> = marker_row.char_indices().map(|(i, _)| i).collect();
-        let pieces: Vec<&str> = starts
-            .iter()
-            .zip(starts.iter().skip(160))
-            .map(|(&from, &to)| &marker_row[from..to])
-            .collect();
+        let long: Vec<&str> = text.lines().take(5).filter(|l| l.len() > 1_000).collect();
+        assert!(!long.is_empty(), "{case}: no long header line");
+        // Any 160 characters of a long line in a row would be more than
+        // the window (120 columns, a little more with the ellipses).
+        let mut pieces: Vec<&str> = Vec::new();
+        for line in &long {
+            let starts: Vec<usize> = line.char_indices().map(|(i, _)| i).collect();
+            pieces.extend(
+                starts
+                    .iter()
+                    .zip(starts.iter().skip(160))
+                    .map(|(&from, &to)| &line[from..to]),
+            );
+        }
         for format in ALL_FORMATS {
             let out = render(format, &diagnostics, &sources, false);
             let shown = pieces.iter().find(|piece| out.contains(*piece));

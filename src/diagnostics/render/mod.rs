@@ -9,6 +9,7 @@
 
 mod github;
 mod json;
+mod quote;
 mod sarif;
 mod window;
 
@@ -50,13 +51,15 @@ impl Format {
 /// Renders all diagnostics of a run in `format`. `color` only affects
 /// `human` and is decided by the caller (a terminal, and `NO_COLOR` unset).
 /// The `human` output ends with a summary line (`2 errors, 1 warning`)
-/// unless there is nothing to report.
+/// unless there is nothing to report. In every format a quote of the input
+/// longer than 80 characters is shortened to its ends (`quote.rs`).
 pub fn render(
     format: Format,
     diagnostics: &[Diagnostic],
     sources: &SourceMap,
     color: bool,
 ) -> String {
+    let diagnostics = &*quote::shorten_quotes(diagnostics);
     match format {
         Format::Human => {
             let mut out: String = diagnostics

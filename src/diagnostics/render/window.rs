@@ -42,6 +42,10 @@ const MIN_CONTEXT: usize = 10;
 /// hide almost nothing.
 const JOIN_GAP: usize = 8;
 
+/// A window this close to an end of its line reaches it: the line's start
+/// (or end) is worth the few columns more.
+const END_GAP: usize = 2 * MIN_CONTEXT;
+
 /// The tab width codespan-reporting expands tabs to (its default
 /// configuration, which the renderer uses).
 fn tab_width() -> usize {
@@ -368,12 +372,12 @@ fn windows(text: &str, marks: &[Range<usize>]) -> Vec<Range<usize>> {
         }
     }
     if let Some(first) = joined.first_mut() {
-        if columns_between(text, 0, first.start, JOIN_GAP) <= JOIN_GAP {
+        if columns_between(text, 0, first.start, END_GAP) <= END_GAP {
             first.start = 0;
         }
     }
     if let Some(last) = joined.last_mut() {
-        if columns_between(text, last.end, text.len(), JOIN_GAP) <= JOIN_GAP {
+        if columns_between(text, last.end, text.len(), END_GAP) <= END_GAP {
             last.end = text.len();
         }
     }
