@@ -158,12 +158,16 @@ fn allowing_an_unknown_lint_cannot_run_and_suggests_the_name() {
 }
 
 #[test]
-fn tree_of_a_misspelt_skeleton_cannot_run_and_suggests_the_name() {
+fn tree_of_a_misspelt_skeleton_is_e0223_and_suggests_the_name() {
     let dir = fixtures();
     let output = skelc(dir.path(), &["tree", "clean.skel", "--skeleton", "S"]);
-    assert_eq!(output.status.code(), Some(2));
+    // The same E0223 as `skelc build --skeleton S` (exit 1, like build's).
+    assert_eq!(output.status.code(), Some(1));
     let err = stderr(&output);
-    assert!(err.contains("the file has no skeleton named `S`"), "{err}");
+    assert!(
+        err.contains("error[E0223]: there is no skeleton `S` in `clean.skel`"),
+        "{err}"
+    );
     assert!(err.contains("help: did you mean `s`?"), "{err}");
 }
 

@@ -118,21 +118,18 @@ fn parse_mean(text: &str) -> miette::Result<PoseChoice> {
     }
 }
 
-/// Picks the skeleton to build: the only one, or `--skeleton NAME`.
-fn choose_skeleton<'p>(
+/// Picks the skeleton to build: the only one, or `--skeleton NAME` (also
+/// `skelc tree --skeleton NAME`, so that both say E0223 alike).
+pub(super) fn choose_skeleton<'p>(
     program: &'p ir::Program,
     wanted: Option<&str>,
     file: &str,
 ) -> Result<&'p ir::Skeleton, Diagnostic> {
-    let names: Vec<String> = program
-        .skeletons
-        .iter()
-        .map(|s| format!("`{}`", s.name))
-        .collect();
+    let names: Vec<&str> = program.skeletons.iter().map(|s| s.name.as_str()).collect();
     let listed = if names.is_empty() {
         format!("`{file}` defines no skeleton without errors")
     } else {
-        format!("`{file}` defines {}", names.join(", "))
+        format!("`{file}` defines {}", crate::resolve::suggest::list(&names))
     };
     match wanted {
         Some(name) => program

@@ -131,7 +131,11 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
         _ => String::new(),
     };
     let times = match (summary.first_time, summary.last_time) {
-        (Some(first), Some(last)) => format!("{first} s to {last} s"),
+        (Some(first), Some(last)) => format!(
+            "{} s to {} s",
+            crate::diagnostics::words::seconds(first),
+            crate::diagnostics::words::seconds(last)
+        ),
         _ => "-".into(),
     };
     out.push_str(&format!("capture  {}\n", header.file_name));

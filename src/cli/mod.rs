@@ -83,15 +83,13 @@ impl LintArgs {
                     .iter()
                     .filter_map(|code| code.lint.map(|l| l.name))
                     .collect();
-                let closest = lints
-                    .iter()
-                    .map(|lint| (strsim::normalized_damerau_levenshtein(name, lint), lint))
-                    .filter(|(score, _)| *score >= 0.6)
-                    .max_by(|a, b| a.0.total_cmp(&b.0));
-                let help = match closest {
-                    Some((_, lint)) => format!("did you mean `{lint}`?"),
-                    None => format!("the lints are {}", lints.join(", ")),
-                };
+                // The same matcher as `allow NAME` in a skeleton (E0225).
+                let suggest = crate::resolve::suggest::suggest;
+                let help =
+                    crate::resolve::suggest::did_you_mean(&suggest(name, lints.iter().copied()))
+                        .unwrap_or_else(|| {
+                            format!("the lints are {}", crate::resolve::suggest::list(&lints))
+                        });
                 return Err(miette::miette!(
                     help = help,
                     "`--allow {name}`: there is no lint named `{name}`"

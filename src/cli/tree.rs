@@ -24,38 +24,22 @@ pub fn run(args: TreeArgs) -> miette::Result<Outcome> {
     }
     let chosen: Vec<&ir::Skeleton> = match &args.skeleton {
         None => compiled.program.skeletons.iter().collect(),
-        Some(name) => compiled
-            .program
-            .skeletons
-            .iter()
-            .filter(|s| &s.name == name)
-            .collect(),
+        Some(name) => {
+            let file = args.file.display().to_string();
+            match super::build::choose_skeleton(&compiled.program, Some(name), &file) {
+                Ok(skeleton) => vec![skeleton],
+                Err(d) => {
+                    super::report(&[d], &compiled.sources);
+                    return Ok(Outcome::ProblemsFound);
+                }
+            }
+        }
     };
     if chosen.is_empty() {
-        let names: Vec<&str> = compiled
-            .program
-            .skeletons
-            .iter()
-            .map(|s| s.name.as_str())
-            .collect();
-        let close = match &args.skeleton {
-            Some(name) => crate::resolve::suggest::suggest(name, names.iter().copied()),
-            None => Vec::new(),
-        };
-        let help = if names.is_empty() {
-            "the file defines no skeleton".to_string()
-        } else if let Some(did_you_mean) = crate::resolve::suggest::did_you_mean(&close) {
-            did_you_mean
-        } else {
-            format!(
-                "the skeletons are {}",
-                crate::resolve::suggest::list(&names)
-            )
-        };
-        return Err(match &args.skeleton {
-            Some(name) => miette::miette!(help = help, "the file has no skeleton named `{name}`"),
-            None => miette::miette!(help = help, "there is no skeleton to show"),
-        });
+        return Err(miette::miette!(
+            help = "the file defines no skeleton",
+            "there is no skeleton to show"
+        ));
     }
     let text: Vec<String> = chosen.iter().map(|s| render(s)).collect();
     print!("{}", text.join("\n"));

@@ -40,6 +40,22 @@ pub fn part_of(part: u64, whole: u64, noun: &str) -> String {
     }
 }
 
+/// A time in seconds for people, without the float noise of a rate such
+/// as 60 Hz: at most six decimals (a microsecond), trailing zeros dropped.
+/// `seconds(0.3)` is `0.3`, `seconds(1.0 / 60.0)` is `0.016667`,
+/// `seconds(2.0)` is `2`.
+pub fn seconds(t: f64) -> String {
+    if !t.is_finite() {
+        return t.to_string();
+    }
+    let text = format!("{t:.6}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    match text {
+        "-0" => "0".to_string(),
+        other => other.to_string(),
+    }
+}
+
 /// The verb `is` or `are`, agreeing with a count of `n`.
 pub fn is_are(n: impl Count) -> &'static str {
     if n.is_one() {
@@ -94,5 +110,17 @@ mod tests {
         assert_eq!(is_are(2u8), "are");
         assert_eq!(agree(1u8, "has", "have"), "has");
         assert_eq!(agree(0u8, "has", "have"), "have");
+    }
+
+    #[test]
+    fn seconds_drop_float_noise() {
+        assert_eq!(seconds(0.3), "0.3");
+        assert_eq!(seconds(1.0 / 60.0), "0.016667");
+        assert_eq!(seconds(25.0 / 60.0), "0.416667");
+        assert_eq!(seconds(2.0), "2");
+        assert_eq!(seconds(10.0), "10");
+        assert_eq!(seconds(0.0), "0");
+        assert_eq!(seconds(-1e-9), "0");
+        assert_eq!(seconds(0.01), "0.01");
     }
 }

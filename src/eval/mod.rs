@@ -97,7 +97,9 @@ impl Pose {
     /// The pose in words: `frame 30 (time 0.3 s)`, `the mean of frames 1..100`.
     pub fn describe(&self) -> String {
         match self {
-            Pose::Frame { number, time, .. } => format!("frame {number} (time {time} s)"),
+            Pose::Frame { number, time, .. } => {
+                format!("frame {number} (time {} s)", words::seconds(*time))
+            }
             Pose::Mean { first, last, .. } => format!("the mean of frames {first}..{last}"),
         }
     }

@@ -178,7 +178,9 @@ impl<R: BufRead> Scan<R> {
     pub fn range_note(&self, file: &str) -> String {
         match (self.first, self.last) {
             (Some((f, ft)), Some((l, lt))) => format!(
-                "`{file}` holds frames {f} to {l} (times {ft} s to {lt} s, {})",
+                "`{file}` holds frames {f} to {l} (times {} s to {} s, {})",
+                words::seconds(ft),
+                words::seconds(lt),
                 words::count(self.frames_read, "row")
             ),
             _ => format!("`{file}` holds no frames"),

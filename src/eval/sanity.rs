@@ -132,7 +132,7 @@ fn implausible_scale(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
     let d = Diagnostic::new(
         &codes::IMPLAUSIBLE_SCALE,
         format!(
-            "the skeleton `{}` measures {}{declared} across in {} of `{}`: {too} for a character in the capture's unit `{declared}`",
+            "the skeleton `{}` measures {} {declared} across in {} of `{}`: {too} for a character in the capture's unit `{declared}`",
             skeleton.name,
             amount(size),
             facts.pose,
@@ -142,7 +142,7 @@ fn implausible_scale(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
     .with_primary(facts.units_span, format!("the capture declares `{declared}`"))
     .with_secondary(
         skeleton.name_span,
-        format!("`{}` measures {}{declared} across", skeleton.name, amount(size)),
+        format!("`{}` measures {} {declared} across", skeleton.name, amount(size)),
     )
     .with_note(format!(
         "skelc expects a character between {MIN_SIZE_M} m and {MAX_SIZE_M} m across (the longest side of the box around its joints)"

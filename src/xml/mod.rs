@@ -418,6 +418,11 @@ impl<'t> Reader<'t> {
             .take(3)
             .map(|n| format!("`{}`", n.tag_name().name()))
             .collect();
+        let shown_names: Vec<&str> = first_of_each
+            .iter()
+            .take(3)
+            .map(|n| n.tag_name().name())
+            .collect();
         let more = match first_of_each.len() - shown.len() {
             0 => String::new(),
             1 => " and 1 more".to_string(),
@@ -451,7 +456,11 @@ impl<'t> Reader<'t> {
                 .with_note(format!(
                     "{} elements have no rule attribute and take their rules from the table, which has none of their names: {}{more}",
                     needing.len(),
-                    shown.join(", ")
+                    if more.is_empty() {
+                        crate::resolve::suggest::list(&shown_names)
+                    } else {
+                        shown.join(", ")
+                    }
                 ))
                 .with_help(
                     "pass the `.skel` file whose skeleton has these joint names: `--rules FILE.skel[:SKELETON]`",
@@ -1080,11 +1089,7 @@ impl<'t> Reader<'t> {
     }
 
     fn unknown_attribute(&mut self, attribute: &roxmltree::Attribute, name: &str, known: &[&str]) {
-        let list = known
-            .iter()
-            .map(|k| format!("`{k}`"))
-            .collect::<Vec<_>>()
-            .join(", ");
+        let list = crate::resolve::suggest::list(known);
         let mut diagnostic = Diagnostic::new(
             &codes::UNKNOWN_XML_ATTRIBUTE,
             format!("unknown attribute `{name}`"),
