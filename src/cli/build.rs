@@ -32,7 +32,7 @@ pub struct BuildArgs {
     #[arg(long, value_name = "NAME")]
     pub skeleton: Option<String>,
     /// Pose from this frame (the Frame# as written in the capture).
-    #[arg(long, value_name = "N", conflicts_with_all = ["time", "mean"])]
+    #[arg(long, value_name = "N", conflicts_with_all = ["time", "mean"], allow_negative_numbers = true)]
     pub frame: Option<i64>,
     /// Pose from the row nearest to this time (seconds).
     #[arg(long, value_name = "T", conflicts_with_all = ["frame", "mean"], allow_negative_numbers = true)]

@@ -664,6 +664,29 @@ fn rule_cycle(cycle: &[order::Link], joints: &[DraftJoint<'_>]) -> Diagnostic {
             d.with_secondary(span, message)
         };
     }
+    if let [(joint, span)] = cycle {
+        // `joint LKNE = LKNE`: a name in a rule is the joint of that name
+        // when there is one, so the rule reads the joint itself, never the
+        // marker the user meant.
+        let own = name(*joint);
+        let lower = own.to_lowercase();
+        let other = if lower == own {
+            format!("{own}_joint")
+        } else {
+            lower
+        };
+        return Diagnostic::new(
+            &codes::RULE_CYCLE,
+            format!("the rule of joint `{own}` uses the joint itself"),
+        )
+        .with_primary(*span, format!("`{own}` here is this joint, not a marker"))
+        .with_note(
+            "in a rule, a name means the joint of that name when there is one, before any marker",
+        )
+        .with_help(format!(
+            "to use the marker `{own}`, give the joint another name, e.g. `joint {other}`"
+        ));
+    }
     d.with_note("no order exists in which these joints could be evaluated")
         .with_help("base one of these joints on markers only")
 }
