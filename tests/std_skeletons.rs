@@ -51,7 +51,7 @@ const EXAMPLES: &[Example] = &[
                     "warning[W0302]: the capture's time column is labelled `Times` instead of `Time`",
                     // LWRA is written as 0, 0, 0 in frames 1 to 29; frame 60
                     // is clean, and `else LWRB` covers empty cells.
-                    "warning[W0402]: marker `LWRA` has gaps in 29 of the 60 frames of `nimble_WeirdFormatTests_markers.trc` read",
+                    "warning[W0402]: marker `LWRA` has gaps in 29 of the 60 frames read from `nimble_WeirdFormatTests_markers.trc`",
                 ],
             },
             Run {

@@ -481,7 +481,7 @@ pub fn check_gaps(
         .iter()
         .map(|m| summary.gaps.get(m.1).cloned().unwrap_or_default())
         .collect();
-    let mut out = gap_lints(&needed, &gaps, summary.frames, header, "");
+    let mut out = gap_lints(&needed, &gaps, summary.frames, header, false);
     out.retain(|d| !allowed_by(skeleton, d));
     out
 }
@@ -638,7 +638,7 @@ pub fn evaluate<R: BufRead>(
         &scan.gaps,
         scan.frames_read,
         &header,
-        " read",
+        true,
     ));
     lints.extend(origin_lints(&rules, &needed, &picked));
     lints.extend(pose_sanity(skeleton, &needed, &header, &picked, &positions));
@@ -868,14 +868,15 @@ fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[MarkerGaps], frame
     }
 }
 
-/// W0402 for every needed marker with gaps in `frames` frames; `read` is
-/// `" read"` when only the frames up to the pose were read.
+/// W0402 for every needed marker with gaps in `frames` frames; `partial`
+/// when only the frames up to the pose were read ("29 of the 30 frames
+/// read from `x.trc`", not "of `x.trc` read").
 fn gap_lints(
     needed: &Needed,
     gaps: &[MarkerGaps],
     frames: u64,
     header: &TrcHeader,
-    read: &str,
+    partial: bool,
 ) -> Vec<Diagnostic> {
     let file = header.file_name.as_str();
     let mut out = Vec::new();
@@ -889,8 +890,9 @@ fn gap_lints(
         let mut d = Diagnostic::new(
             &codes::MARKER_GAP,
             format!(
-                "marker `{name}` has gaps in {} of `{file}`{read}",
-                words::part_of(count, frames, "frame")
+                "marker `{name}` has gaps in {} {} `{file}`",
+                words::part_of(count, frames, "frame"),
+                if partial { "read from" } else { "of" }
             ),
         )
         .with_primary(
