@@ -108,14 +108,15 @@ fn check_capture(
     Ok(diagnostics)
 }
 
-/// A diagnostic's code, message and labels (file name and byte range).
-type Place = (&'static str, String, Vec<(String, u32, u32)>);
+/// A diagnostic's code and primary place (file name and byte range).
+type Place = (&'static str, Option<(String, u32, u32)>);
 
 /// The pose sanity lints of every resolved skeleton on its first complete
 /// frame: the pose `skelc build` uses by default. Each skeleton reads the
-/// capture again, from its start to that frame. A rule inherited by
-/// several skeletons of the run gives its warning once (compared by file
-/// name, as in [`capture_checks`]).
+/// capture again, from its start to that frame. A cause shared by
+/// several skeletons of the run (an inherited rule or `up`, the capture's
+/// unit) gives its warning once: compared by code and primary place (by
+/// file name, as in [`capture_checks`]).
 fn pose_checks(
     path: &Path,
     keep_zeros: bool,
@@ -133,18 +134,18 @@ fn pose_checks(
         };
         let reader = reader.keep_zeros(keep_zeros);
         for diagnostic in crate::eval::first_frame_sanity(skeleton, reader, sources) {
-            let labels = diagnostic
-                .labels
-                .iter()
-                .map(|l| {
-                    (
-                        sources.name(l.span.file).to_string(),
-                        l.span.start,
-                        l.span.end,
-                    )
-                })
-                .collect();
-            let key = (diagnostic.code.id, diagnostic.message.clone(), labels);
+            // One cause, one warning: the key is the code and the primary
+            // place (`up = y` of a base that two skeletons inherit, the
+            // capture's `Units`), not the message, which names the
+            // skeleton.
+            let primary = diagnostic.primary().map(|l| {
+                (
+                    sources.name(l.span.file).to_string(),
+                    l.span.start,
+                    l.span.end,
+                )
+            });
+            let key = (diagnostic.code.id, primary);
             if !seen.contains(&key) {
                 seen.push(key);
                 found.push(diagnostic);
