@@ -55,3 +55,36 @@ fn rules_from_a_file_with_several_skeletons_need_its_name() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("defines several skeletons"), "{stderr}");
 }
+
+#[test]
+fn a_misspelt_rules_skeleton_gets_a_did_you_mean() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(dir.path().join("legs.xml"), "<root/>\n").expect("write");
+    let output = skelc(
+        &["check", "legs.xml", "--rules", "std/human:humna"],
+        dir.path(),
+    );
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains(
+            "bad `--rules`: `std/human` has no skeleton `humna`; it defines `human` and `one_arm`"
+        ),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("help: did you mean `--rules std/human:human`?"),
+        "{stderr}"
+    );
+    // Applied, the help gives a clean check.
+    let output = skelc(
+        &["check", "legs.xml", "--rules", "std/human:human"],
+        dir.path(),
+    );
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}

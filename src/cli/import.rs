@@ -81,10 +81,14 @@ pub fn load_rule_table(
     };
     let text = sources.text(file).to_string();
     let (ast, diagnostics) = crate::syntax::parse(file, &text);
-    let table = RuleTable::new(&ast, path, skeleton).map_err(|reason| {
+    let table = RuleTable::new(&ast, path, skeleton).map_err(|error| {
         miette!(
-            help = "`--rules FILE.skel:SKELETON` names the skeleton whose joints supply the rules",
-            "bad `--rules`: {reason}"
+            help = error.help.unwrap_or_else(|| {
+                "`--rules FILE.skel:SKELETON` names the skeleton whose joints supply the rules"
+                    .to_string()
+            }),
+            "bad `--rules`: {}",
+            error.reason
         )
     })?;
     Ok((table, diagnostics))

@@ -84,44 +84,55 @@ pub struct RuleTable {
     rules: HashMap<String, ast::Expr>,
 }
 
+/// Why a `--rules` argument names no usable rule table.
+#[derive(Debug, Clone)]
+pub struct TableError {
+    /// The problem, in plain words.
+    pub reason: String,
+    /// A fix, when one is known (the closest skeleton name).
+    pub help: Option<String>,
+}
+
 impl RuleTable {
     /// Builds the table from skeleton `skeleton` of a parsed `.skel` file
     /// named `source_name`, or from its only skeleton when `skeleton` is
     /// `None`. The error names the problem in plain words (the CLI reports
-    /// it as a bad `--rules` argument).
+    /// it as a bad `--rules` argument), with a did-you-mean for a
+    /// misspelt skeleton name.
     pub fn new(
         file: &ast::File,
         source_name: &str,
         skeleton: Option<&str>,
-    ) -> Result<RuleTable, String> {
+    ) -> Result<RuleTable, TableError> {
         let skeletons: Vec<&ast::Skeleton> = file.skeletons().collect();
-        let listed = || {
-            skeletons
-                .iter()
-                .map(|s| format!("`{}`", s.name.text))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
+        let names: Vec<&str> = skeletons.iter().map(|s| s.name.text.as_str()).collect();
+        let listed = || crate::resolve::suggest::list(&names);
+        let plain = |reason: String| TableError { reason, help: None };
         let chosen = match skeleton {
             Some(name) => skeletons
                 .iter()
                 .find(|s| s.name.text == name)
                 .copied()
                 .ok_or_else(|| match skeletons.len() {
-                    0 => format!("`{source_name}` defines no skeleton"),
-                    _ => format!(
-                        "`{source_name}` has no skeleton `{name}`; it defines {}",
-                        listed()
-                    ),
+                    0 => plain(format!("`{source_name}` defines no skeleton")),
+                    _ => TableError {
+                        reason: format!(
+                            "`{source_name}` has no skeleton `{name}`; it defines {}",
+                            listed()
+                        ),
+                        help: crate::resolve::suggest::suggest(name, names.iter().copied())
+                            .first()
+                            .map(|close| format!("did you mean `--rules {source_name}:{close}`?")),
+                    },
                 })?,
             None => match skeletons.as_slice() {
                 [only] => *only,
-                [] => return Err(format!("`{source_name}` defines no skeleton")),
+                [] => return Err(plain(format!("`{source_name}` defines no skeleton"))),
                 _ => {
-                    return Err(format!(
+                    return Err(plain(format!(
                         "`{source_name}` defines several skeletons ({}); name one with `{source_name}:SKELETON`",
                         listed()
-                    ))
+                    )))
                 }
             },
         };
