@@ -126,8 +126,10 @@ pub(super) fn choose_skeleton<'p>(
     file: &str,
 ) -> Result<&'p ir::Skeleton, Diagnostic> {
     let names: Vec<&str> = program.skeletons.iter().map(|s| s.name.as_str()).collect();
+    // Called only on a file without errors: no skeleton means none is
+    // written (a file of marker sets, an empty file).
     let listed = if names.is_empty() {
-        format!("`{file}` defines no skeleton without errors")
+        format!("`{file}` defines no skeleton")
     } else {
         format!("`{file}` defines {}", crate::resolve::suggest::list(&names))
     };
@@ -152,16 +154,17 @@ pub(super) fn choose_skeleton<'p>(
             }),
         None => match program.skeletons.as_slice() {
             [only] => Ok(only),
-            _ => Err(Diagnostic::new(
+            [] => Err(Diagnostic::new(
                 &codes::SKELETON_CHOICE,
-                if program.skeletons.is_empty() {
-                    format!("`{file}` has no skeleton to build")
-                } else {
-                    format!(
-                        "`{file}` has {} skeletons: which one to build is unclear",
-                        program.skeletons.len()
-                    )
-                },
+                format!("`{file}` defines no skeleton to build"),
+            )
+            .with_help("build a file that defines a skeleton (`skeleton NAME : SET { ... }`)")),
+            several => Err(Diagnostic::new(
+                &codes::SKELETON_CHOICE,
+                format!(
+                    "`{file}` has {} skeletons: which one to build is unclear",
+                    several.len()
+                ),
             )
             .with_note(listed)
             .with_help("pass `--skeleton NAME`")),

@@ -131,7 +131,7 @@ registry! {
         "A rule names something that is both a joint of the skeleton and a marker of its set, so it cannot tell whether it means the joint's position or the marker's.\n\nExample:\n\n    markerset m { LKNE }\n    skeleton s : m { joint LKNE = LKNE }\n\nFix: rename the joint (joints are usually named in words, `left_knee`).";
     RULE_CYCLE = "E0208" "rule_cycle" error,
         "joint rules depend on each other in a cycle",
-        "A joint's rule uses another joint's position, which uses ... the first joint again; no order of evaluation exists. The cycle is drawn as a chain (`back1 -> throat -> back1`).\n\nExample:\n\n    joint back1 = lerp(root, throat, 0.5)\n    joint throat = lerp(back1, C7, 0.5)\n\nFix: base one of the joints on markers only.";
+        "A joint's rule uses another joint's position, which uses ... the first joint again; no order of evaluation exists. The cycle is drawn as a chain (`back1 -> throat -> back1`).\n\nExample:\n\n    joint back1 = lerp(root, throat, 0.5)\n    joint throat = lerp(back1, C7, 0.5)\n\nFix: base one of the joints on markers only.\n\nThe shortest cycle is a joint whose rule names the joint itself: in a skeleton without a marker set, `joint LKNE = LKNE` reads the joint `LKNE`, not the marker, since a name in a rule means the joint of that name when there is one. Fix: give the joint another name (`joint lkne = LKNE`).";
     WRONG_ARITY = "E0209" "wrong_arity" error,
         "a rule function has the wrong number of arguments",
         "Each rule function takes a fixed number of arguments: `avg` two or more points, `collinear(A, B, at = H)`, `lerp(A, B, T)`, `offset(P, x = L, y = L, z = L)`, `point(x = L, y = L, z = L)`.\n\nFix: pass the arguments the function takes.";
