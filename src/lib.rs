@@ -12,6 +12,7 @@
 //! Nothing in the library touches the file system, stdout or stderr: the
 //! `cli` module is the edge.
 
+pub mod animate;
 pub mod capture;
 pub mod cli;
 pub mod diagnostics;

@@ -52,9 +52,18 @@ pub struct BuildArgs {
     /// Maya's up axis.
     #[arg(long = "maya-up", value_enum, default_value = "y")]
     pub maya_up: MayaUp,
-    /// Orient the joints after building them (`joint -e -oj xyz ...`).
-    #[arg(long, value_enum, value_name = "ORDER")]
+    /// Orient every joint: X toward its first child, Y toward its second
+    /// (or the world up), written as each joint's jointOrient.
+    #[arg(long, value_enum, value_name = "ORDER", num_args = 0..=1, default_missing_value = "xyz")]
     pub orient: Option<Orient>,
+    /// Animate the skeleton with every frame of the capture, or with
+    /// frames A..B (Frame#s, inclusive); the pose options choose the rest
+    /// pose.
+    #[arg(long, value_name = "A..B", num_args = 0..=1, default_missing_value = "")]
+    pub animate: Option<String>,
+    /// Maya's frames per second for the keys of `--animate`.
+    #[arg(long, value_name = "N", default_value_t = 24, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub fps: u32,
     /// Prefix every joint name (several characters in one scene); `chr:`
     /// puts the joints in the Maya namespace `chr` (nested: `a:b:`).
     #[arg(long, value_name = "P")]
@@ -73,6 +82,8 @@ pub struct BuildArgs {
 pub enum Emit {
     Mel,
     Json,
+    /// A BVH motion file (with `--animate`).
+    Bvh,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -189,6 +200,17 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         )
     })?;
     let levels = args.lints.checked_levels()?;
+    let range = args
+        .animate
+        .as_deref()
+        .map(super::animate::Range::parse)
+        .transpose()?;
+    if args.emit == Emit::Bvh && range.is_none() {
+        return Err(miette!(
+            help = "add `--animate` (every frame) or `--animate A..B`",
+            "`--emit bvh` writes a motion, so it needs `--animate`"
+        ));
+    }
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds.
     let trc = super::inputs::open_capture(&args.trc)?;
@@ -243,6 +265,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             MayaUp::Z => eval::MayaUp::Z,
         },
     };
+    let trc_header = reader.header().clone();
     let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, &mut sources, &options);
     diagnostics.extend(eval_diagnostics);
     let Some(mut posed) = posed else {
@@ -260,17 +283,83 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             eprintln!("skelc: using {}", posed.pose.explain());
         }
     }
-    let text = match args.emit {
-        Emit::Mel => emit::mel::mel(
-            &posed,
-            &emit::mel::MelOptions {
-                prefix,
-                orient_xyz: args.orient == Some(Orient::Xyz),
-            },
-        ),
-        Emit::Json => emit::json::json(&posed, &prefix),
-    }
-    .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+    let machine = args.format.is_machine_readable();
+    let text = if range.is_some() || args.orient.is_some() {
+        let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
+        diagnostics.extend(warnings);
+        let rest = match rest {
+            Ok(rest) => rest,
+            Err(errors) => {
+                diagnostics.extend(errors);
+                return finish(&levels, args.format, diagnostics, &sources, None);
+            }
+        };
+        let mut animated = None;
+        if let Some(range) = range {
+            let again = super::inputs::open_capture(&args.trc)?;
+            let reader = match TrcReader::open(
+                &trc_name,
+                BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, again),
+                &mut sources,
+            ) {
+                // The header's warnings were reported by the first pass.
+                Ok((reader, _)) => reader.keep_zeros(args.keep_zeros),
+                Err(errors) => {
+                    diagnostics.extend(errors);
+                    return finish(&levels, args.format, diagnostics, &sources, None);
+                }
+            };
+            let result = super::animate::motion(
+                skeleton,
+                &rig,
+                &rest,
+                &posed,
+                reader,
+                &mut sources,
+                range,
+                args.emit == Emit::Bvh,
+            );
+            diagnostics.extend(result.diagnostics);
+            let Some(motion) = result.motion else {
+                return finish(&levels, args.format, diagnostics, &sources, None);
+            };
+            animated = Some((motion, result.rate));
+        }
+        let animation = emit::animation::Animation {
+            rig: &rig,
+            rest: &rest,
+            motion: animated.as_ref().map(|(m, _)| m),
+            fps: args.fps,
+            rate: animated.as_ref().map_or(0.0, |(_, r)| *r),
+        };
+        let options = emit::mel::MelOptions {
+            prefix: prefix.clone(),
+            orient_xyz: true,
+        };
+        let text = match (args.emit, animation.motion.is_some()) {
+            (Emit::Mel, _) => emit::mel::mel_animated(&posed, &options, &animation),
+            (Emit::Json, true) => emit::json::animation_json(&posed, &prefix, &animation),
+            (Emit::Json, false) => emit::json::json(&posed, &prefix),
+            (Emit::Bvh, _) => emit::bvh::bvh(&posed, &prefix, &animation),
+        }
+        .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+        if let (Some(motion), false) = (animation.motion, machine) {
+            eprintln!("{}", super::animate::summary(&posed, motion));
+        }
+        text
+    } else {
+        match args.emit {
+            Emit::Mel => emit::mel::mel(
+                &posed,
+                &emit::mel::MelOptions {
+                    prefix,
+                    orient_xyz: false,
+                },
+            ),
+            Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
+        }
+        .map_err(|reason| miette!("cannot write the output: {reason}"))?
+    };
     finish(
         &levels,
         args.format,

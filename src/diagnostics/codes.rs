@@ -247,6 +247,15 @@ registry! {
     FOREIGN_CAPTURE = "E0407" "foreign_capture" error,
         "the capture has none, or almost none, of the skeleton's markers",
         "The skeleton's rules use markers of which the capture has fewer than a quarter (and at least two needed markers are absent): the capture is of another marker protocol, or the skeleton is the wrong one for it. This one error replaces the E0401 each absent marker would get. When the capture's names match a std marker set (`use \"std/markersets\"`) better, the message names the set and a std skeleton built on it.\n\nExample: `std/human` (Plug-in Gait) on an OpenSim gait2354 capture.\n\nFix: use a capture of the skeleton's marker protocol, or a skeleton for the capture's (such as the std skeleton the message names).";
+    AIM_COINCIDES = "E0410" "aim_coincides" error,
+        "a joint and its aim point coincide in the rest pose",
+        "To orient a joint, skelc points its local X axis from the joint to its aim point (by default its first child). In the rest pose (the pose `build` picks: `--frame`, `--time`, `--mean` or the first complete frame) the two are closer than 1e-6 scene units, so there is no direction to aim at and the joint's axes, its jointOrient and every rotation of an animation would be arbitrary.\n\nExample:\n\n    joint knee = LKNE { joint ankle = LKNE }\n\nFix: correct one of the two rules, or choose a rest pose where they differ (`--frame N`).";
+    JOINT_NEVER_EVALUABLE = "E0411" "joint_never_evaluable" error,
+        "a joint cannot be evaluated in any frame of the animation",
+        "`--animate` needs every joint's rule, and the points it orients toward (its first and second child by default), in at least one frame of the animated range: the frames where one is missing are interpolated from the nearest frames where it is present, and held at the ends. This joint has no such frame, so nothing can be interpolated.\n\nFix: animate a range where the markers are present (`--animate A..B`), add an `else` fallback to the rule, or fill the capture's gaps.";
+    ANIMATE_RANGE_OUTSIDE = "E0412" "animate_range_outside" error,
+        "the `--animate` range lies outside the capture",
+        "`--animate A..B` animates the frames whose Frame# lies from A to B (inclusive). Both ends must be frames of the capture; the note gives the frames it holds.\n\nExample: `--animate 1..500` on a capture of frames 1 to 281.\n\nFix: give a range within the capture, or `--animate` alone for every frame.";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,
@@ -326,6 +335,15 @@ registry! {
     COLLINEAR_OUTSIDE = "W0407" "collinear_outside" lint,
         "a `collinear` point lies far outside its segment",
         "`collinear(A, B, at = H)` puts the joint on the line through A and B, at height H. In the pose the skeleton was built in (with `check --trc`, the first complete frame), that point lies outside the segment from A to B by more than the segment's length: H is not between the heights of A and B, and more than A-to-B's own height difference away from the nearer one. That is almost always a rule on the wrong points (a marker of another body part, a joint of the other side), not an extrapolation meant on purpose.\n\nExample:\n\n    joint back1 = collinear(throat, head, at = LASI)\n\ntakes the neck's line (throat to head) where the trunk's (root to throat) was meant: extended down to the height of the pelvis, it ends about two and a half neck lengths below the throat, in front of or behind the body.\n\nFix: base the rule on the two points the joint lies between, with a height between theirs; or `allow collinear_outside`.";
+    DEGENERATE_ORIENT = "W0410" "degenerate_orient" lint,
+        "a joint fell back to swing-only orientation",
+        "A joint with an up point (by default its second child) turns its local Y axis toward it. When the up point lies within 1 degree of the aim line (the line from the joint to its aim point, by default its first child), it says nothing about the twist about the bone, so skelc turns the joint by the shortest swing that aims it, carrying its twist from its parent (\"swing only\"). In the rest pose that holds for every frame; in a frame of an animation, for that frame. A joint whose aim point coincides with it in a frame is carried rigidly by its parent there; those frames count too.\n\nThe twist of the joint about its bone is then not measured, so a spine twisting about its own axis, for example, looks stiff.\n\nFix: choose a rest pose where the second child lies off the aim line, or `allow degenerate_orient` when the twist does not matter (a straight leg whose knee and ankle are children of the hip).";
+    BONE_STRETCH = "W0411" "bone_stretch" lint,
+        "a bone's rule length departs far from its rest length",
+        "An animated skeleton keeps every bone at its length in the rest pose. In some frames the distance between the joint's rule and its parent's departs from that length by more than 20% and more than 1 cm, so the moving joint is drawn far from where its rule puts it. Usual causes: a rule on a marker of another body part, two markers swapped in part of the take, a marker jumping (a mislabelled marker in the capture), or a capture unit that is wrong.\n\nThe message names the frame where the departure is largest.\n\nFix: check the rule and its markers in that frame; or `allow bone_stretch`.";
+    IRREGULAR_RATE = "W0412" "irregular_rate" lint,
+        "the capture's time steps are irregular, and a BVH holds one frame time",
+        "A BVH file says one `Frame Time` for all its frames (1 / the capture's `DataRate`). In this capture at least one step of the `Time` column is more than 1% off that frame time (dropped frames, a capture stitched from several takes, a wrong `DataRate`), so the BVH plays those frames at the wrong times. MEL and JSON keep each frame's own time.\n\nFix: resample the capture to a constant rate, correct its `DataRate`, or `allow irregular_rate`.";
 }
 
 #[cfg(test)]

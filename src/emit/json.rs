@@ -77,3 +77,139 @@ pub fn json(posed: &PosedSkeleton, prefix: &str) -> Result<String, String> {
     text.push('\n');
     Ok(text)
 }
+
+/// The animated document (`--animate --emit json`):
+///
+/// ```json
+/// {"skeleton": "human", "unit": "cm", "up": "y", "rate": 100.0, "fps": 24,
+///  "rest": 30,
+///  "joints": [{"name": "root", "parent": null, "position": [x, y, z],
+///              "axes": [[xx, xy, xz], [yx, yy, yz], [zx, zy, zz]],
+///              "joint_orient": [a, b, c], "offset": [x, y, z]}, ...],
+///  "frames": [{"frame": 1, "time": 0.0,
+///              "positions": [[x, y, z], ...],
+///              "orientations": [[qx, qy, qz, qw], ...],
+///              "rotations": [[rx, ry, rz], ...]}, ...]}
+/// ```
+///
+/// `rest` is the rest Frame# or `{"mean": [A, B]}`; `position` the rest
+/// position, `axes` the rest frame's X, Y, Z axes; per frame, `positions`
+/// are `F_j(t)`, `orientations` the world quaternions (w last) and
+/// `rotations` Maya's rotate values in degrees. Numbers are written in
+/// full (shortest round-trip form).
+pub fn animation_json(
+    posed: &PosedSkeleton,
+    prefix: &str,
+    animation: &super::animation::Animation,
+) -> Result<String, String> {
+    let names = names::joint_names(posed, prefix)?;
+    let rest = animation.rest;
+    let v3 = |v: glam::DVec3| [v.x, v.y, v.z];
+    let mut joints = Vec::with_capacity(names.len());
+    for (j, name) in names.iter().enumerate() {
+        let r = rest.frames[j];
+        joints.push(AnimatedJoint {
+            name: name.clone(),
+            parent: animation.rig.parents[j].and_then(|p| names.get(p).cloned()),
+            position: v3(rest.positions[j]),
+            axes: [v3(r.x_axis), v3(r.y_axis), v3(r.z_axis)],
+            joint_orient: animation.joint_orient_degrees(j),
+            offset: v3(rest.offsets[j]),
+        });
+    }
+    let mut frames = Vec::new();
+    for frame in animation.frames().into_iter().flatten() {
+        frames.push(AnimatedFrame {
+            frame: frame.number,
+            time: frame.time,
+            positions: frame.positions.iter().map(|p| v3(*p)).collect(),
+            orientations: frame
+                .orientations
+                .iter()
+                .map(|q| [q.x, q.y, q.z, q.w])
+                .collect(),
+            rotations: frame.maya,
+        });
+    }
+    let document = AnimatedDocument {
+        skeleton: &posed.name,
+        unit: posed.space.scene_unit.suffix(),
+        up: posed.space.maya_up.letter(),
+        rate: animation.rate,
+        fps: animation.fps,
+        rest: match posed.pose {
+            Pose::Frame { number, .. } => FrameField::Number(number),
+            Pose::Mean { first, last, .. } => FrameField::Mean {
+                mean: [first, last],
+            },
+        },
+        joints,
+        frames,
+    };
+    let finite = |values: &mut dyn Iterator<Item = f64>| {
+        let mut all = true;
+        for v in values {
+            all &= v.is_finite();
+        }
+        all
+    };
+    let joints_finite = document.joints.iter().all(|j| {
+        finite(
+            &mut j
+                .position
+                .iter()
+                .chain(j.axes.iter().flatten())
+                .chain(&j.joint_orient)
+                .chain(&j.offset)
+                .copied(),
+        )
+    });
+    let frames_finite = document.frames.iter().all(|f| {
+        finite(
+            &mut f
+                .positions
+                .iter()
+                .flatten()
+                .chain(f.orientations.iter().flatten())
+                .chain(f.rotations.iter().flatten())
+                .copied(),
+        ) && f.time.is_finite()
+    });
+    if !(joints_finite && frames_finite && document.rate.is_finite()) {
+        return Err("a number of the animation is not finite".to_string());
+    }
+    let mut text = serde_json::to_string(&document).map_err(|e| e.to_string())?;
+    text.push('\n');
+    Ok(text)
+}
+
+#[derive(Serialize)]
+struct AnimatedDocument<'a> {
+    skeleton: &'a str,
+    unit: &'static str,
+    up: &'static str,
+    rate: f64,
+    fps: u32,
+    rest: FrameField,
+    joints: Vec<AnimatedJoint>,
+    frames: Vec<AnimatedFrame>,
+}
+
+#[derive(Serialize)]
+struct AnimatedJoint {
+    name: String,
+    parent: Option<String>,
+    position: [f64; 3],
+    axes: [[f64; 3]; 3],
+    joint_orient: [f64; 3],
+    offset: [f64; 3],
+}
+
+#[derive(Serialize)]
+struct AnimatedFrame {
+    frame: i64,
+    time: f64,
+    positions: Vec<[f64; 3]>,
+    orientations: Vec<[f64; 4]>,
+    rotations: Vec<[f64; 3]>,
+}

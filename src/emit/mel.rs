@@ -21,6 +21,7 @@
 
 use std::fmt::Write as _;
 
+use super::animation::{self, Animation};
 use super::names::{self, comment_text, mel_string, mel_variable};
 use crate::eval::{MayaUp, PosedSkeleton};
 
@@ -61,6 +62,25 @@ pub fn coordinate(value: f64) -> String {
 /// not be a valid Maya name or a position is not finite; the eval stage
 /// and the resolver rule both out, so this is a last guard.
 pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String> {
+    script(posed, options, None)
+}
+
+/// The MEL script for `posed` with its rest frames written as each
+/// joint's jointOrient and, when `animation` holds a motion, its keys
+/// (`skelc build --orient`, `skelc build --animate`).
+pub fn mel_animated(
+    posed: &PosedSkeleton,
+    options: &MelOptions,
+    animation: &Animation,
+) -> Result<String, String> {
+    script(posed, options, Some(animation))
+}
+
+fn script(
+    posed: &PosedSkeleton,
+    options: &MelOptions,
+    animation: Option<&Animation>,
+) -> Result<String, String> {
     let names_out = names::joint_names(posed, &options.prefix)?;
     let prefix = names::parse_prefix(&options.prefix)?;
     let mut out = String::new();
@@ -117,6 +137,9 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
             ))
         ),
     );
+    if let Some(animation) = animation {
+        animation::mel_guards(&mut out, animation);
+    }
     note(&mut out, "One undo removes the whole build.");
     step(&mut out, "undoInfo -openChunk;");
     for (path, name, parent) in prefix.namespace_paths() {
@@ -133,7 +156,7 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
             &format!("if (!`namespace -exists {}`) {add};", mel_string(&path)),
         );
     }
-    for (joint, name) in posed.joints.iter().zip(&names_out) {
+    for (index, (joint, name)) in posed.joints.iter().zip(&names_out).enumerate() {
         out.push('\n');
         note(&mut out, &format!("joint {} = {}", joint.name, joint.rule));
         for doc in &joint.docs {
@@ -155,8 +178,13 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
                 coordinate(p.z)
             ),
         );
+        if let Some(animation) = animation {
+            animation::mel_joint_orient(&mut out, animation, index, name);
+        }
     }
-    if options.orient_xyz {
+    if let Some(animation) = animation {
+        animation::mel_motion(&mut out, animation, &names_out)?;
+    } else if options.orient_xyz {
         if let Some(root) = names_out.first() {
             let up = match space.maya_up {
                 MayaUp::Y => "yup",

@@ -5,6 +5,8 @@
 //! passes through [`names`] before it reaches the output, so that no input
 //! can close a MEL string or comment and run a command.
 
+pub mod animation;
+pub mod bvh;
 pub mod json;
 pub mod mel;
 pub mod names;

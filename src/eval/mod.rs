@@ -9,6 +9,7 @@
 //! capture's own units and axes, and only then converted to Maya's scene
 //! unit and up axis ([`SceneSpace`]).
 
+pub mod frames;
 mod pose;
 mod protocols;
 pub mod rules;

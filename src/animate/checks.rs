@@ -1,0 +1,355 @@
+//! The diagnostics of the animate stage: its plain problems and counts,
+//! given the joints' spans in the skeleton and the capture's header.
+
+use super::motion::{Motion, MotionProblem, Part};
+use super::rest::{Rest, RestProblem};
+use super::{Rig, Target};
+use crate::capture::TrcHeader;
+use crate::diagnostics::{codes, words, Diagnostic};
+use crate::resolve::ir;
+use crate::source::Span;
+
+/// What the checks need to know beside the problems.
+pub struct Context<'a> {
+    pub skeleton: &'a ir::Skeleton,
+    pub rig: &'a Rig,
+    /// The capture of the animation.
+    pub header: &'a TrcHeader,
+    /// The rest pose in words (`frame 30 (time 0.3 s)`).
+    pub rest_pose: &'a str,
+    /// The scene unit's suffix (`cm`).
+    pub unit: &'a str,
+}
+
+impl Context<'_> {
+    fn name(&self, joint: usize) -> &str {
+        self.skeleton
+            .joints
+            .get(joint)
+            .map_or("?", |j| j.name.as_str())
+    }
+
+    fn name_span(&self, joint: usize) -> Option<Span> {
+        self.skeleton.joints.get(joint).map(|j| j.name_span)
+    }
+
+    fn rule_span(&self, joint: usize) -> Option<Span> {
+        self.skeleton.joints.get(joint).map(|j| j.rule.span())
+    }
+
+    /// `its first child \`ankle\``, `its aim point`.
+    fn describe(&self, joint: usize, target: Target, aim: bool) -> String {
+        match target {
+            Target::Joint(t) => {
+                let default = if aim {
+                    self.skeleton
+                        .joints
+                        .get(joint)
+                        .and_then(|j| j.children.first())
+                } else {
+                    self.skeleton
+                        .joints
+                        .get(joint)
+                        .and_then(|j| j.children.get(1))
+                };
+                let which = if aim { "first" } else { "second" };
+                if default.map(|c| c.index()) == Some(t) {
+                    format!("its {which} child `{}`", self.name(t))
+                } else {
+                    format!("joint `{}`", self.name(t))
+                }
+            }
+            Target::Point(_) => {
+                if aim {
+                    "its aim point".to_string()
+                } else {
+                    "its up point".to_string()
+                }
+            }
+        }
+    }
+
+    fn target_span(&self, target: Target) -> Option<Span> {
+        match target {
+            Target::Joint(t) => self.name_span(t),
+            Target::Point(k) => self.rig.points.get(k).map(|p| p.span()),
+        }
+    }
+
+    /// The capture's columns of the markers `joint`'s rule uses (at most
+    /// three), for a label on the capture.
+    fn marker_spans(&self, joint: usize) -> Vec<Span> {
+        let mut out: Vec<Span> = Vec::new();
+        if let Some(j) = self.skeleton.joints.get(joint) {
+            j.rule.visit_markers(&mut |name, _| {
+                if let Some(m) = self
+                    .header
+                    .marker_index(name)
+                    .and_then(|c| self.header.markers.get(c))
+                {
+                    if !out.contains(&m.span) && out.len() < 3 {
+                        out.push(m.span);
+                    }
+                }
+            });
+        }
+        out
+    }
+
+    fn with_capture(&self, mut d: Diagnostic, joint: usize, label: &str) -> Diagnostic {
+        let spans = self.marker_spans(joint);
+        if spans.is_empty() {
+            return d.with_secondary(self.header.marker_row_span, label.to_string());
+        }
+        for (i, span) in spans.into_iter().enumerate() {
+            d = d.with_secondary(
+                span,
+                if i == 0 {
+                    label.to_string()
+                } else {
+                    "also used".to_string()
+                },
+            );
+        }
+        d
+    }
+}
+
+/// E0410 (and, for an explicit up point, the same error about the up
+/// point) for a rest pose that cannot orient a joint.
+pub fn rest_problems(cx: &Context, problems: &[RestProblem]) -> Vec<Diagnostic> {
+    problems
+        .iter()
+        .map(|problem| match *problem {
+            RestProblem::AimCoincides { joint, target } => {
+                let what = cx.describe(joint, target, true);
+                let mut d = Diagnostic::new(
+                    &codes::AIM_COINCIDES,
+                    format!(
+                        "joint `{}` and {what} coincide in the rest pose, {}",
+                        cx.name(joint),
+                        cx.rest_pose
+                    ),
+                );
+                if let Some(span) = cx.name_span(joint) {
+                    d = d.with_primary(span, "no direction from this joint to its aim point");
+                }
+                if let Some(span) = cx.target_span(target) {
+                    d = d.with_secondary(span, "the aim point, at the same position");
+                }
+                d.with_note("skelc points a joint's X axis at its aim point; closer than 1e-6 scene units there is no direction")
+                    .with_help("correct one of the two rules, or choose a rest pose where they differ (`--frame N`)")
+            }
+            RestProblem::UpOnAimLine { joint, target } => {
+                // Only an explicit `orient up = ...` can give this, and the
+                // language has no `orient` statement yet: its own code
+                // comes with the statement. Until then, an error under the
+                // nearest code.
+                let what = cx.describe(joint, target, false);
+                let mut d = Diagnostic::new(
+                    &codes::DEGENERATE_ORIENT,
+                    format!(
+                        "{what} of joint `{}` lies on its aim line in the rest pose, {}",
+                        cx.name(joint),
+                        cx.rest_pose
+                    ),
+                );
+                d.severity = crate::diagnostics::Severity::Error;
+                if let Some(span) = cx.name_span(joint) {
+                    d = d.with_primary(span, "its up point gives no up direction");
+                }
+                d
+            }
+        })
+        .collect()
+}
+
+/// W0410 for the joints whose default up point lay on the aim line at
+/// rest.
+pub fn demoted(cx: &Context, rest: &Rest) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for &joint in &rest.demoted {
+        let Some(super::Up::Default(target)) = cx.rig.ups.get(joint).copied() else {
+            continue;
+        };
+        let up = cx.describe(joint, target, false);
+        let aim = cx
+            .rig
+            .aims
+            .get(joint)
+            .copied()
+            .flatten()
+            .map(|a| cx.describe(joint, a, true))
+            .unwrap_or_else(|| "its aim point".to_string());
+        let mut d = Diagnostic::new(
+            &codes::DEGENERATE_ORIENT,
+            format!(
+                "joint `{}` orients by swing only: {up} lies on the line to {aim} in the rest pose",
+                cx.name(joint)
+            ),
+        );
+        if let Some(span) = cx.name_span(joint) {
+            d = d.with_primary(span, "swing only in every frame");
+        }
+        if let Some(span) = cx.target_span(target) {
+            d = d.with_secondary(span, "the up point, within 1 degree of the aim line");
+        }
+        out.push(
+            d.with_note(format!(
+                "in {}, so the twist of `{}` about its bone follows its parent's",
+                cx.rest_pose,
+                cx.name(joint)
+            ))
+            .with_help("choose a rest pose where the second child lies off the aim line, or `allow degenerate_orient`"),
+        );
+    }
+    out
+}
+
+/// E0411 for every joint that no frame can evaluate (and a plain error
+/// for an empty range).
+pub fn motion_problems(cx: &Context, problems: &[MotionProblem], range: &str) -> Vec<Diagnostic> {
+    let file = &cx.header.file_name;
+    problems
+        .iter()
+        .map(|problem| match *problem {
+            MotionProblem::NoFrames => Diagnostic::new(
+                &codes::ANIMATE_RANGE_OUTSIDE,
+                format!("the capture `{file}` has no frame in {range}"),
+            )
+            .with_primary(cx.header.marker_row_span, "no data row follows in that range")
+            .with_help("animate a range that holds frames"),
+            MotionProblem::NeverEvaluable { joint, part } => {
+                let (what, span) = match part {
+                    Part::Rule => ("its rule".to_string(), cx.rule_span(joint)),
+                    Part::Aim(t) => (cx.describe(joint, t, true), cx.target_span(t)),
+                    Part::Up(t) => (cx.describe(joint, t, false), cx.target_span(t)),
+                };
+                let mut d = Diagnostic::new(
+                    &codes::JOINT_NEVER_EVALUABLE,
+                    format!(
+                        "joint `{}` cannot be evaluated in any frame of {range}",
+                        cx.name(joint)
+                    ),
+                );
+                if let Some(span) = cx.name_span(joint) {
+                    d = d.with_primary(span, format!("{what} is missing in every frame"));
+                }
+                if let (Part::Aim(_) | Part::Up(_), Some(span)) = (part, span) {
+                    d = d.with_secondary(span, "missing in every frame");
+                }
+                let target_joint = match part {
+                    Part::Rule => Some(joint),
+                    Part::Aim(Target::Joint(t)) | Part::Up(Target::Joint(t)) => Some(t),
+                    _ => None,
+                };
+                if let Some(t) = target_joint {
+                    d = cx.with_capture(d, t, &format!("missing in every frame of {range}"));
+                }
+                d.with_help("animate a range where its markers are present (`--animate A..B`), add an `else` fallback, or fill the capture's gaps")
+            }
+        })
+        .collect()
+}
+
+/// W0410 (frames that fell back), W0411 (stretched bones).
+pub fn motion_lints(cx: &Context, rest: &Rest, motion: &Motion, range: &str) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let frames = motion.frames() as u64;
+    for (joint, degenerate) in motion.degenerate.iter().enumerate() {
+        let (Some(first), n) = (degenerate.first, degenerate.frames) else {
+            continue;
+        };
+        let mut d = Diagnostic::new(
+            &codes::DEGENERATE_ORIENT,
+            format!(
+                "joint `{}` falls back to swing only in {} of the {} of {range}",
+                cx.name(joint),
+                n,
+                words::count(frames, "frame")
+            ),
+        );
+        if let Some(span) = cx.name_span(joint) {
+            d = d.with_primary(span, format!("swing only in {}", words::count(n, "frame")));
+        }
+        d = cx.with_capture(d, joint, &format!("first in frame {first}"));
+        out.push(
+            d.with_note("there its up point lies within 1 degree of its aim line (or its aim point on the joint), so its twist follows its parent's")
+                .with_help("check the markers of the joint and its children in those frames, or `allow degenerate_orient`"),
+        );
+    }
+    for (joint, stretch) in motion.stretch.iter().enumerate() {
+        let (Some((frame, length)), Some(parent)) =
+            (stretch.worst, cx.rig.parents.get(joint).copied().flatten())
+        else {
+            continue;
+        };
+        let rest_length = rest.offsets.get(joint).map_or(0.0, |o| o.length());
+        let unit = cx.unit;
+        let mut d = Diagnostic::new(
+            &codes::BONE_STRETCH,
+            format!(
+                "the bone from `{}` to `{}` departs from its rest length by more than 20% in {} of {range}",
+                cx.name(parent),
+                cx.name(joint),
+                words::count(stretch.frames, "frame")
+            ),
+        );
+        if let Some(span) = cx.rule_span(joint) {
+            d = d.with_primary(
+                span,
+                format!("{length:.2} {unit} from its parent in frame {frame}"),
+            );
+        }
+        if let Some(span) = cx.name_span(parent) {
+            d = d.with_secondary(span, "the parent");
+        }
+        d = cx.with_capture(d, joint, &format!("worst in frame {frame}"));
+        out.push(
+            d.with_note(format!(
+                "its rest length is {rest_length:.2} {unit} ({}); the animated skeleton keeps it, so the joint is drawn away from its rule",
+                cx.rest_pose
+            ))
+            .with_help("check the rule and its markers in that frame (a wrong or swapped marker, a wrong unit), or `allow bone_stretch`"),
+        );
+    }
+    out
+}
+
+/// W0412: a time step more than 1% off `1 / rate` (for BVH, which holds
+/// one frame time).
+pub fn irregular_rate(header: &TrcHeader, motion: &Motion) -> Option<Diagnostic> {
+    let step = 1.0 / header.data_rate;
+    if !step.is_finite() || step <= 0.0 {
+        return None;
+    }
+    let mut count = 0u64;
+    let mut first: Option<(i64, i64, f64)> = None;
+    for t in 1..motion.frames() {
+        let dt = motion.times[t] - motion.times[t - 1];
+        if (dt - step).abs() > 0.01 * step {
+            count += 1;
+            first.get_or_insert((motion.numbers[t - 1], motion.numbers[t], dt));
+        }
+    }
+    let (a, b, dt) = first?;
+    Some(
+        Diagnostic::new(
+            &codes::IRREGULAR_RATE,
+            format!(
+                "the capture `{}` has irregular time steps, but a BVH holds one frame time",
+                header.file_name
+            ),
+        )
+        .with_primary(
+            header.data_rate_span,
+            format!("the BVH's frame time is 1 / {} s", header.data_rate),
+        )
+        .with_note(format!(
+            "the step from frame {a} to frame {b} is {dt} s, more than 1% off {step} s ({} {} so)",
+            words::count(count, "step"),
+            if count == 1 { "is" } else { "are" }
+        ))
+        .with_help("resample the capture to a constant rate, correct its `DataRate`, or `allow irregular_rate`"),
+    )
+}

@@ -1,0 +1,249 @@
+//! `skelc build --animate` and `--orient`: drives the animate stage from
+//! the posed skeleton (the rest pose) and a second streaming pass over the
+//! capture, whose rule positions the eval stage computes frame by frame.
+
+use std::io::BufRead;
+
+use miette::miette;
+
+use crate::animate::checks::{self, Context};
+use crate::animate::motion::{Motion, Recorder};
+use crate::animate::rest::{self, Rest};
+use crate::animate::{Orient, Rig};
+use crate::capture::{Frame, TrcReader};
+use crate::diagnostics::{codes, words, Diagnostic};
+use crate::eval::frames::{Evaluated, FrameEvaluator};
+use crate::eval::{self, MayaUp, PosedSkeleton};
+use crate::resolve::ir;
+use crate::source::SourceMap;
+
+/// `--animate` or `--animate A..B`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Range {
+    All,
+    Frames { first: i64, last: i64 },
+}
+
+impl Range {
+    /// Parses the value of `--animate` (empty: every frame). The error is
+    /// a usage message.
+    pub fn parse(text: &str) -> miette::Result<Range> {
+        if text.trim().is_empty() {
+            return Ok(Range::All);
+        }
+        let parsed = text.split_once("..").and_then(|(a, b)| {
+            Some((a.trim().parse::<i64>().ok()?, b.trim().parse::<i64>().ok()?))
+        });
+        match parsed {
+            Some((first, last)) if first <= last => Ok(Range::Frames { first, last }),
+            Some((first, last)) => Err(miette!(
+                help = format!("write the first frame first, e.g. `--animate {last}..{first}`"),
+                "`--animate {}` ends before it starts",
+                text.escape_debug()
+            )),
+            None => Err(miette!(
+                help = "write the range as two Frame#s, e.g. `--animate 1..100`, or `--animate` alone for every frame",
+                "`--animate {}` is not a frame range",
+                text.escape_debug()
+            )),
+        }
+    }
+
+    fn contains(self, number: i64) -> bool {
+        match self {
+            Range::All => true,
+            Range::Frames { first, last } => (first..=last).contains(&number),
+        }
+    }
+
+    /// `the capture`, `frames 10..20`.
+    fn describe(self) -> String {
+        match self {
+            Range::All => "the capture".to_string(),
+            Range::Frames { first, last } => format!("frames {first}..{last}"),
+        }
+    }
+}
+
+/// The rig with the default orientation of every joint, and its rest
+/// frames from the posed skeleton. `Err` holds E0410 (and the other rest
+/// errors); the warnings (W0410) are returned beside.
+pub fn rest_frames(
+    skeleton: &ir::Skeleton,
+    posed: &PosedSkeleton,
+    header: &crate::capture::TrcHeader,
+) -> (Rig, Result<Rest, Vec<Diagnostic>>, Vec<Diagnostic>) {
+    // The language has no `orient` statement yet: every joint takes the
+    // defaults (aim = first child, up = second child).
+    let orients = vec![Orient::default(); skeleton.joints.len()];
+    let rig = Rig::new(skeleton, &orients);
+    let positions: Vec<glam::DVec3> = posed.joints.iter().map(|j| j.position).collect();
+    let world_up = match posed.space.maya_up {
+        MayaUp::Y => glam::DVec3::Y,
+        MayaUp::Z => glam::DVec3::Z,
+    };
+    let rest_pose = posed.pose.describe();
+    let unit = posed.space.scene_unit.suffix();
+    let cx = Context {
+        skeleton,
+        rig: &rig,
+        header,
+        rest_pose: &rest_pose,
+        unit,
+    };
+    // `rig.points` is empty while every joint has the default orient.
+    let result = rest::rest(&rig, &positions, &[], world_up);
+    let (result, warnings) = match result {
+        Ok(rest) => {
+            let warnings = checks::demoted(&cx, &rest);
+            (Ok(rest), warnings)
+        }
+        Err(problems) => (Err(checks::rest_problems(&cx, &problems)), Vec::new()),
+    };
+    let warnings = warnings
+        .into_iter()
+        .filter(|d| !eval::allowed_by(skeleton, d))
+        .collect();
+    (rig, result, warnings)
+}
+
+/// What the motion pass gives.
+pub struct Animated {
+    pub motion: Option<Motion>,
+    pub diagnostics: Vec<Diagnostic>,
+    pub rate: f64,
+}
+
+/// Streams the capture behind `reader`, evaluates every frame of `range`
+/// and records the motion.
+#[allow(clippy::too_many_arguments)]
+pub fn motion<R: BufRead>(
+    skeleton: &ir::Skeleton,
+    rig: &Rig,
+    rest: &Rest,
+    posed: &PosedSkeleton,
+    mut reader: TrcReader<R>,
+    sources: &mut SourceMap,
+    range: Range,
+    bvh: bool,
+) -> Animated {
+    let header = reader.header().clone();
+    let mut evaluator = FrameEvaluator::new(skeleton, &rig.points, &header, posed.space);
+    let mut recorder = Recorder::new(rig, rest);
+    let mut frame = Frame::default();
+    let mut evaluated = Evaluated::default();
+    let mut diagnostics = Vec::new();
+    let mut seen: Option<(i64, i64, f64, f64)> = None;
+    let mut rows = 0u64;
+    loop {
+        match reader.next_frame(&mut frame, sources) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(d) => {
+                // A malformed row is the capture's error; reading goes on
+                // so that every such row is reported.
+                diagnostics.push(d);
+                continue;
+            }
+        }
+        rows += 1;
+        seen = Some(match seen {
+            None => (frame.number, frame.number, frame.time, frame.time),
+            Some((a, b, ta, tb)) => (
+                a.min(frame.number),
+                b.max(frame.number),
+                ta.min(frame.time),
+                tb.max(frame.time),
+            ),
+        });
+        if range.contains(frame.number) {
+            evaluator.evaluate(&frame, &mut evaluated);
+            recorder.push(
+                frame.number,
+                frame.time,
+                &evaluated.joints,
+                &evaluated.points,
+            );
+        }
+    }
+    let rest_pose = posed.pose.describe();
+    let unit = posed.space.scene_unit.suffix();
+    let cx = Context {
+        skeleton,
+        rig,
+        header: &header,
+        rest_pose: &rest_pose,
+        unit,
+    };
+    let described = range.describe();
+    if let (Range::Frames { first, last }, Some((a, b, ta, tb))) = (range, seen) {
+        if first < a || last > b {
+            let mut d = Diagnostic::new(
+                &codes::ANIMATE_RANGE_OUTSIDE,
+                format!(
+                    "`--animate {first}..{last}` lies outside the capture `{}`",
+                    header.file_name
+                ),
+            );
+            d = match header.declared_frames_span {
+                Some(span) => d.with_primary(span, "the capture's frame count"),
+                None => d.with_primary(header.marker_row_span, "the capture's markers"),
+            };
+            diagnostics.push(
+                d.with_note(format!(
+                    "`{}` holds frames {a} to {b} (times {ta} s to {tb} s, {})",
+                    header.file_name,
+                    words::count(rows, "row")
+                ))
+                .with_help(format!(
+                    "give a range within {a}..{b}, or `--animate` alone for every frame"
+                )),
+            );
+        }
+    }
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return Animated {
+            motion: None,
+            diagnostics,
+            rate: header.data_rate,
+        };
+    }
+    let centimetre = 10.0 / posed.space.scene_unit.in_mm();
+    let mut lints = Vec::new();
+    let motion = match recorder.finish(centimetre) {
+        Ok(motion) => {
+            lints.extend(checks::motion_lints(&cx, rest, &motion, &described));
+            if bvh {
+                lints.extend(checks::irregular_rate(&header, &motion));
+            }
+            Some(motion)
+        }
+        Err(problems) => {
+            diagnostics.extend(checks::motion_problems(&cx, &problems, &described));
+            None
+        }
+    };
+    lints.retain(|d| !eval::allowed_by(skeleton, d));
+    diagnostics.extend(lints);
+    Animated {
+        motion,
+        diagnostics,
+        rate: header.data_rate,
+    }
+}
+
+/// The one summary line after an animated build.
+pub fn summary(posed: &PosedSkeleton, motion: &Motion) -> String {
+    let unit = posed.space.scene_unit.suffix();
+    let frames = words::count(motion.frames() as u64, "frame");
+    let joints = words::count(posed.joints.len() as u64, "joint");
+    match motion.largest {
+        Some(l) => format!(
+            "skelc: animated {frames} of {joints}; the skeleton is at most {:.3} {unit} from its rules (joint `{}`, frame {})",
+            l.distance,
+            posed.joints.get(l.joint).map_or("?", |j| j.name.as_str()),
+            l.frame
+        ),
+        None => format!("skelc: animated {frames} of {joints}"),
+    }
+}
