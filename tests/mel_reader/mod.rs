@@ -21,6 +21,53 @@ pub type ReadJoint = (String, Option<String>, [f64; 3]);
 /// name Maya gave the joint made when it was declared; it must be declared
 /// once and before it is used. Returns (name, parent, position) per joint.
 pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
+    read_mel_animation(text, scene).map(|(joints, _)| joints)
+}
+
+/// One animation curve as read back: its node type, name, the joint it
+/// drives (by its Maya name), the attribute and the keys (time, value).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadCurve {
+    pub kind: String,
+    pub name: String,
+    pub joint: String,
+    pub attribute: String,
+    pub keys: Vec<(f64, f64)>,
+}
+
+/// What an oriented or animated script adds to the joints: jointOrient
+/// per joint (by Maya name), the curves, the time unit its guard checks
+/// and the playback range.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ReadAnimation {
+    pub joint_orients: HashMap<String, [f64; 3]>,
+    pub curves: Vec<ReadCurve>,
+    pub time_unit: Option<String>,
+    pub angle_guard: bool,
+    pub playback: Option<(f64, f64)>,
+}
+
+/// A curve being read: its block opened, `string $c` made, keys read.
+struct OpenCurve {
+    kind: String,
+    name: String,
+    count: usize,
+    keys: Vec<f64>,
+    /// The `setAttr` statement has ended with `;`.
+    keyed: bool,
+}
+
+/// [`read_mel`], also reading the jointOrient of each joint (which must
+/// follow the joint's creation, before any other joint is made), the
+/// angle and time guards (right after the unit guard), each curve's block
+/// (``{ string $c = `createNode animCurveTA -n "N"`; setAttr -s N ($c +
+/// ".ktv[0:N-1]") t v ...; connectAttr -f ($c + ".output") ($j +
+/// ".rotateX"); }``) and `playbackOptions -min A -max B;`.
+pub fn read_mel_animation(text: &str, scene: &[&str]) -> Result<(Vec<ReadJoint>, ReadAnimation), String> {
+    let mut animation = ReadAnimation::default();
+    let mut curve: Option<OpenCurve> = None;
+    let mut last_made: Option<(String, String)> = None;
+    let mut in_curve_block = false;
     let mut taken: Vec<String> = scene.iter().map(|s| s.to_string()).collect();
     let mut selected: Option<String> = None;
     let mut joints: Vec<ReadJoint> = Vec::new();
@@ -64,7 +111,7 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
                 block = Block::Inside;
                 continue;
             }
-            (Block::Inside, "}") => {
+            (Block::Inside, "}") if line == "}" => {
                 if chunk != Chunk::Closed {
                     return Err("the block ends without `undoInfo -closeChunk;`".into());
                 }
@@ -90,6 +137,23 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
                 return Err("the unit guard must come first, once".into());
             }
             guarded = true;
+            continue;
+        }
+        if let Some(rest) = command.strip_prefix("if (`currentUnit -q -angle` != \"deg\") warning ") {
+            if !guarded || chunk != Chunk::NotOpened || animation.angle_guard {
+                return Err("the angle guard must follow the unit guard, once".into());
+            }
+            quoted(rest.strip_suffix(';').ok_or("no `;`")?)?;
+            animation.angle_guard = true;
+            continue;
+        }
+        if let Some(rest) = command.strip_prefix("if (`currentUnit -q -time` != ") {
+            let (unit, message) = rest.split_once(") warning ").ok_or("a bad time guard")?;
+            if !animation.angle_guard || chunk != Chunk::NotOpened || animation.time_unit.is_some() {
+                return Err("the time guard must follow the angle guard, once".into());
+            }
+            quoted(message.strip_suffix(';').ok_or("no `;`")?)?;
+            animation.time_unit = Some(quoted(unit)?);
             continue;
         }
         match (command, chunk) {
@@ -125,7 +189,102 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
             namespaces.push(path);
             continue;
         }
-        let words: Vec<&str> = command.split(' ').collect();
+        let words: Vec<&str> = command.split(' ').filter(|w| !w.is_empty()).collect();
+        let parse = |v: &str| v.parse::<f64>().map_err(|e| format!("{v}: {e}"));
+        if let Some(open) = curve.as_mut() {
+            let inner = command.strip_prefix("    ").unwrap_or("");
+            if open.kind.is_empty() {
+                let rest = inner
+                    .strip_prefix("string $c = `createNode ")
+                    .and_then(|r| r.strip_suffix("`;"))
+                    .ok_or(format!("a curve block must make its curve first: {line:?}"))?;
+                let (kind, name) = rest.split_once(" -n ").ok_or("a curve without a name")?;
+                if kind != "animCurveTA" && kind != "animCurveTL" {
+                    return Err(format!("not a curve type skelc writes: {kind}"));
+                }
+                open.kind = kind.to_string();
+                open.name = quoted(name)?;
+                continue;
+            }
+            if !open.keyed {
+                let mut body = inner.trim_start();
+                if open.count == 0 {
+                    let rest = body.strip_prefix("setAttr -s ").ok_or(format!("expected the keys: {line:?}"))?;
+                    let (count, rest) = rest.split_once(' ').ok_or("a bad setAttr")?;
+                    let count: usize = count.parse().map_err(|_| "a bad key count")?;
+                    let expected = format!("($c + \".ktv[0:{}]\")", count.saturating_sub(1));
+                    body = rest.strip_prefix(expected.as_str()).ok_or(format!("a bad key range: {line:?}"))?;
+                    open.count = count.max(1);
+                }
+                let (body, done) = match body.strip_suffix(';') {
+                    Some(b) => (b, true),
+                    None => (body, false),
+                };
+                for v in body.split(' ').filter(|w| !w.is_empty()) {
+                    open.keys.push(parse(v)?);
+                }
+                open.keyed = done;
+                continue;
+            }
+            if inner.is_empty() && command == "}" {
+                return Err("a curve block ends without connecting its curve".into());
+            }
+            let rest = inner
+                .strip_prefix("connectAttr -f ($c + \".output\") ($")
+                .and_then(|r| r.strip_suffix("\");"))
+                .ok_or(format!("expected the connection: {line:?}"))?;
+            let (var, attribute) = rest.split_once(" + \".").ok_or("a bad connection")?;
+            let var = variable(&format!("${var}"))?;
+            let joint = variables.get(&var).ok_or(format!("connects to undeclared `${var}`"))?.clone();
+            if open.keys.len() != 2 * open.count {
+                return Err(format!("curve {} has {} numbers for {} keys", open.name, open.keys.len(), open.count));
+            }
+            let keys = open.keys.chunks(2).map(|k| (k[0], k[1])).collect();
+            animation.curves.push(ReadCurve {
+                kind: open.kind.clone(),
+                name: open.name.clone(),
+                joint,
+                attribute: attribute.to_string(),
+                keys,
+            });
+            curve = None;
+            continue;
+        }
+        if command == "{" {
+            if in_curve_block {
+                return Err("a curve block inside another".into());
+            }
+            in_curve_block = true;
+            curve = Some(OpenCurve { kind: String::new(), name: String::new(), count: 0, keys: Vec::new(), keyed: false });
+            continue;
+        }
+        if command == "}" {
+            if !in_curve_block {
+                return Err("a `}` closes no curve block".into());
+            }
+            in_curve_block = false;
+            continue;
+        }
+        if let Some(rest) = command.strip_prefix("setAttr ($") {
+            let (var, values) = rest.split_once(" + \".jointOrient\") -type double3 ").ok_or(format!("not a jointOrient: {line:?}"))?;
+            let var = variable(&format!("${var}"))?;
+            let name = variables.get(&var).ok_or(format!("orients undeclared `${var}`"))?.clone();
+            if last_made.as_ref().map(|(v, _)| v) != Some(&var) {
+                return Err(format!("the jointOrient of `{name}` does not follow its creation"));
+            }
+            let v: Vec<f64> = values.strip_suffix(';').ok_or("no `;`")?.split(' ').map(parse).collect::<Result<_, _>>()?;
+            let [a, b, c] = v.as_slice() else {
+                return Err("a jointOrient needs three angles".into());
+            };
+            if animation.joint_orients.insert(name, [*a, *b, *c]).is_some() {
+                return Err("a joint oriented twice".into());
+            }
+            continue;
+        }
+        if let ["playbackOptions", "-min", a, "-max", b] = words.as_slice() {
+            animation.playback = Some((parse(a)?, parse(b.strip_suffix(';').ok_or("no `;`")?)?));
+            continue;
+        }
         match words.as_slice() {
             ["select", "-cl;"] => selected = None,
             ["select", "-r", var] => {
@@ -144,7 +303,6 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
                     }
                 }
                 let z = z.strip_suffix("`;").ok_or("no `` `; ``")?;
-                let parse = |v: &str| v.parse::<f64>().map_err(|e| format!("{v}: {e}"));
                 let name = (0..)
                     .map(|n| match n {
                         0 => name.clone(),
@@ -156,6 +314,7 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
                 if variables.insert(var.clone(), name.clone()).is_some() {
                     return Err(format!("`${var}` declared twice"));
                 }
+                last_made = Some((var.clone(), name.clone()));
                 joints.push((
                     name.clone(),
                     selected.clone(),
@@ -171,7 +330,10 @@ pub fn read_mel(text: &str, scene: &[&str]) -> Result<Vec<ReadJoint>, String> {
     if block != Block::After {
         return Err("the block is not closed".into());
     }
-    Ok(joints)
+    if curve.is_some() || in_curve_block {
+        return Err("a curve block is not closed".into());
+    }
+    Ok((joints, animation))
 }
 
 /// Where [`read_mel`] is in the undo chunk.

@@ -1,0 +1,452 @@
+//! `skelc build --animate`: hand-computed cases (world frames, Maya
+//! rotations and BVH channels in closed form, within 1e-9), and the
+//! invariants of every std skeleton animated over its real capture.
+
+mod eval_support;
+mod mel_reader;
+
+use std::path::Path;
+use std::process::Command;
+
+use eval_support::trc;
+use glam::{DMat3, DQuat, DVec3};
+use serde_json::Value;
+
+const SKELC: &str = env!("CARGO_BIN_EXE_skelc");
+const TOLERANCE: f64 = 1e-9;
+
+/// Runs skelc in `dir`; (stdout, stderr, exit code).
+fn skelc(dir: &Path, args: &[&str]) -> (String, String, i32) {
+    let out = Command::new(SKELC)
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("skelc runs");
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        out.status.code().unwrap_or(-1),
+    )
+}
+
+/// A skeleton and a capture in a temporary folder.
+struct Case {
+    dir: tempfile::TempDir,
+}
+
+impl Case {
+    fn new(skel: &str, capture: &str) -> Case {
+        let dir = tempfile::tempdir().expect("temp dir");
+        std::fs::write(dir.path().join("s.skel"), skel).expect("write");
+        std::fs::write(dir.path().join("c.trc"), capture).expect("write");
+        Case { dir }
+    }
+
+    fn build(&self, extra: &[&str]) -> (String, String) {
+        let mut args = vec!["build", "s.skel", "--trc", "c.trc", "--frame", "1", "--animate"];
+        args.extend(extra);
+        let (out, err, code) = skelc(self.dir.path(), &args);
+        assert_eq!(code, 0, "{err}");
+        (out, err)
+    }
+
+    fn json(&self) -> (Value, String) {
+        let (out, err) = self.build(&["--emit", "json"]);
+        (serde_json::from_str(&out).expect("valid JSON"), err)
+    }
+
+    fn bvh(&self) -> Vec<Vec<f64>> {
+        let (out, _) = self.build(&["--emit", "bvh"]);
+        bvh_motion(&out)
+    }
+}
+
+/// The numbers of each frame line of a BVH's MOTION section.
+fn bvh_motion(text: &str) -> Vec<Vec<f64>> {
+    let motion = text.split("MOTION\n").nth(1).expect("a MOTION section");
+    motion
+        .lines()
+        .skip(2)
+        .map(|l| l.split(' ').map(|v| v.parse::<f64>().expect("a number")).collect())
+        .collect()
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().expect("a number")
+}
+
+fn vec3(v: &Value) -> DVec3 {
+    DVec3::new(f(&v[0]), f(&v[1]), f(&v[2]))
+}
+
+fn world(json: &Value, frame: usize, joint: usize) -> DMat3 {
+    let q = &json["frames"][frame]["orientations"][joint];
+    DMat3::from_quat(DQuat::from_xyzw(f(&q[0]), f(&q[1]), f(&q[2]), f(&q[3])))
+}
+
+fn maya(json: &Value, frame: usize, joint: usize) -> [f64; 3] {
+    let r = &json["frames"][frame]["rotations"][joint];
+    [f(&r[0]), f(&r[1]), f(&r[2])]
+}
+
+fn position(json: &Value, frame: usize, joint: usize) -> DVec3 {
+    vec3(&json["frames"][frame]["positions"][joint])
+}
+
+fn assert_mat(a: DMat3, b: DMat3, what: &str) {
+    for c in 0..3 {
+        assert!(
+            (a.col(c) - b.col(c)).length() < TOLERANCE,
+            "{what}: {a:?} != {b:?}"
+        );
+    }
+}
+
+fn assert_angles(a: [f64; 3], b: [f64; 3], what: &str) {
+    for i in 0..3 {
+        assert!((a[i] - b[i]).abs() < TOLERANCE, "{what}: {a:?} != {b:?}");
+    }
+}
+
+fn assert_point(a: DVec3, b: DVec3, what: &str) {
+    assert!((a - b).length() < TOLERANCE, "{what}: {a} != {b}");
+}
+
+/// BVH channels of joint `j` (ZXY) as [x, y, z] degrees; the root has
+/// three position channels first.
+fn bvh_angles(line: &[f64], j: usize) -> [f64; 3] {
+    let at = 3 + 3 * j;
+    [line[at + 1], line[at + 2], line[at]]
+}
+
+type Cell = Option<[f64; 3]>;
+
+fn p(v: DVec3) -> Cell {
+    Some([v.x, v.y, v.z])
+}
+
+const ARM: &str = "skeleton arm {\n    joint shoulder = S {\n        joint elbow = E {\n            joint wrist = W\n        }\n    }\n}\n";
+
+/// The arm: shoulder, elbow and wrist along +X at rest; the elbow bends by
+/// `theta` degrees about Z.
+fn arm_rows(angles: &[(i64, f64, Option<f64>)]) -> String {
+    let s = DVec3::new(10.0, 100.0, 5.0);
+    let e = s + DVec3::new(30.0, 0.0, 0.0);
+    let rows: Vec<(i64, f64, Vec<Cell>)> = angles
+        .iter()
+        .map(|&(frame, time, theta)| {
+            let w = theta.map(|t| {
+                let t = t.to_radians();
+                e + 30.0 * DVec3::new(t.cos(), t.sin(), 0.0)
+            });
+            (frame, time, vec![p(s), p(e), w.and_then(p)])
+        })
+        .collect();
+    trc("cm", &["S", "E", "W"], &rows)
+}
+
+#[test]
+fn two_bone_arm_bends_at_the_elbow() {
+    let theta = 60.0_f64;
+    let case = Case::new(ARM, &arm_rows(&[(1, 0.0, Some(0.0)), (2, 0.01, Some(theta))]));
+    let (json, stderr) = case.json();
+    assert!(stderr.contains("animated 2 frames of 3 joints"), "{stderr}");
+    let bend = DMat3::from_rotation_z(theta.to_radians());
+    // Rest frames: every joint's X along the arm, Y world up.
+    for j in 0..3 {
+        let axes = &json["joints"][j]["axes"];
+        assert_point(vec3(&axes[0]), DVec3::X, "rest X");
+        assert_point(vec3(&axes[1]), DVec3::Y, "rest Y");
+    }
+    assert_mat(world(&json, 1, 0), DMat3::IDENTITY, "shoulder");
+    assert_mat(world(&json, 1, 1), bend, "elbow");
+    assert_mat(world(&json, 1, 2), bend, "wrist, rigid with the elbow");
+    assert_angles(maya(&json, 1, 0), [0.0; 3], "shoulder rotate");
+    assert_angles(maya(&json, 1, 1), [0.0, 0.0, theta], "elbow rotate");
+    assert_angles(maya(&json, 1, 2), [0.0; 3], "wrist rotate");
+    let e = DVec3::new(40.0, 100.0, 5.0);
+    assert_point(
+        position(&json, 1, 2),
+        e + bend * DVec3::new(30.0, 0.0, 0.0),
+        "wrist by forward kinematics",
+    );
+    let bvh = case.bvh();
+    assert_angles(bvh_angles(&bvh[1], 1), [0.0, 0.0, theta], "elbow channels");
+    assert_angles(bvh_angles(&bvh[1], 2), [0.0; 3], "wrist channels");
+    assert_angles(bvh_angles(&bvh[0], 1), [0.0; 3], "rest channels");
+}
+
+#[test]
+fn a_gap_in_the_middle_is_interpolated_by_time() {
+    // The wrist is missing in frame 3 (time 0.02), between frame 2
+    // (time 0.01, 20 degrees) and frame 4 (time 0.04, 80 degrees): a
+    // third of the way in time, so 40 degrees.
+    let case = Case::new(
+        ARM,
+        &arm_rows(&[
+            (1, 0.0, Some(0.0)),
+            (2, 0.01, Some(20.0)),
+            (3, 0.02, None),
+            (4, 0.04, Some(80.0)),
+        ]),
+    );
+    let (json, _) = case.json();
+    let expected = [0.0, 20.0, 40.0, 80.0_f64];
+    for (frame, theta) in expected.iter().enumerate() {
+        let bend = DMat3::from_rotation_z(theta.to_radians());
+        assert_mat(world(&json, frame, 1), bend, "elbow");
+        assert_angles(maya(&json, frame, 1), [0.0, 0.0, *theta], "elbow rotate");
+    }
+    let e = DVec3::new(40.0, 100.0, 5.0);
+    assert_point(
+        position(&json, 2, 2),
+        e + DMat3::from_rotation_z(40f64.to_radians()) * DVec3::new(30.0, 0.0, 0.0),
+        "the wrist in the gap",
+    );
+    let bvh = case.bvh();
+    assert_angles(bvh_angles(&bvh[2], 1), [0.0, 0.0, 40.0], "elbow channels in the gap");
+}
+
+#[test]
+fn a_spine_twists_about_its_own_axis_with_the_default_up() {
+    // The chest aims at the neck (first child) and turns Y toward the
+    // clavicle (second child), which turns by phi about the spine.
+    let skel = "skeleton spine {\n    joint hips = H {\n        joint chest = C {\n            joint neck = N\n            joint clavicle = K\n        }\n    }\n}\n";
+    let h = DVec3::new(0.0, 100.0, 0.0);
+    let c = h + DVec3::new(0.0, 30.0, 0.0);
+    let n = c + DVec3::new(0.0, 20.0, 0.0);
+    let phi = 35.0_f64;
+    let k = |phi: f64| {
+        let r = phi.to_radians();
+        c + 15.0 * DVec3::new(r.sin(), 0.0, r.cos())
+    };
+    let rows = vec![
+        (1, 0.0, vec![p(h), p(c), p(n), p(k(0.0))]),
+        (2, 0.01, vec![p(h), p(c), p(n), p(k(phi))]),
+    ];
+    let case = Case::new(skel, &trc("cm", &["H", "C", "N", "K"], &rows));
+    let (json, _) = case.json();
+    // Rest: X up the spine, Y toward +Z (the clavicle; for the hips, world
+    // Z since world up lies on the aim line), Z = X x Y = +X.
+    let rest = DMat3::from_cols(DVec3::Y, DVec3::Z, DVec3::X);
+    for j in 0..4 {
+        let axes = &json["joints"][j]["axes"];
+        let r = DMat3::from_cols(vec3(&axes[0]), vec3(&axes[1]), vec3(&axes[2]));
+        assert_mat(r, rest, "rest frame");
+    }
+    let twist = DMat3::from_rotation_y(phi.to_radians());
+    assert_mat(world(&json, 1, 0), rest, "hips");
+    assert_mat(world(&json, 1, 1), twist * rest, "chest");
+    // About the chest's own X axis (the bone): Maya rotateX.
+    assert_angles(maya(&json, 1, 1), [phi, 0.0, 0.0], "chest rotate");
+    assert_angles(maya(&json, 1, 0), [0.0; 3], "hips rotate");
+    // BVH: D = W R^T = Ry(phi), a Y rotation in world axes.
+    let bvh = case.bvh();
+    assert_angles(bvh_angles(&bvh[1], 1), [0.0, phi, 0.0], "chest channels");
+    assert_point(position(&json, 1, 3), k(phi), "clavicle by forward kinematics");
+}
+
+#[test]
+fn a_root_turns_around_the_vertical() {
+    // The root aims at `nose` (+X) and turns Y toward `crown` (+Y); it
+    // turns about Y by 0, 100, 200 and 300 degrees while moving: the
+    // rotation keeps growing rather than jumping back by 360.
+    let skel = "skeleton turn {\n    joint root = R {\n        joint nose = F\n        joint crown = T\n    }\n}\n";
+    let turns = [0.0, 100.0, 200.0, 300.0_f64];
+    let rows: Vec<(i64, f64, Vec<Cell>)> = turns
+        .iter()
+        .enumerate()
+        .map(|(i, psi)| {
+            let r = DVec3::new(5.0 * i as f64, 100.0, 0.0);
+            let a = psi.to_radians();
+            (
+                i as i64 + 1,
+                i as f64 * 0.01,
+                vec![
+                    p(r),
+                    p(r + 30.0 * DVec3::new(a.cos(), 0.0, -a.sin())),
+                    p(r + DVec3::new(0.0, 20.0, 0.0)),
+                ],
+            )
+        })
+        .collect();
+    let case = Case::new(skel, &trc("cm", &["R", "F", "T"], &rows));
+    let (json, _) = case.json();
+    let bvh = case.bvh();
+    for (t, psi) in turns.iter().enumerate() {
+        assert_mat(world(&json, t, 0), DMat3::from_rotation_y(psi.to_radians()), "root");
+        assert_angles(maya(&json, t, 0), [0.0, *psi, 0.0], "root rotate");
+        assert_angles(bvh_angles(&bvh[t], 0), [0.0, *psi, 0.0], "root channels");
+        let root = DVec3::new(5.0 * t as f64, 100.0, 0.0);
+        assert_point(position(&json, t, 0), root, "root translation");
+        assert!((DVec3::new(bvh[t][0], bvh[t][1], bvh[t][2]) - root).length() < 1e-6);
+    }
+}
+
+#[test]
+fn a_straight_leg_falls_back_to_swing_only() {
+    // The second child (ankle) lies on the line to the first (knee): no up
+    // direction, so swing only, with a warning.
+    let skel = "skeleton leg {\n    joint hip = H {\n        joint knee = K\n        joint ankle = A\n    }\n}\n";
+    let h = DVec3::new(0.0, 100.0, 0.0);
+    let alpha = 25.0_f64;
+    let leg = |alpha: f64, length: f64| {
+        let a = alpha.to_radians();
+        h + length * DVec3::new(0.0, -a.cos(), -a.sin())
+    };
+    let rows = vec![
+        (1, 0.0, vec![p(h), p(leg(0.0, 40.0)), p(leg(0.0, 80.0))]),
+        (2, 0.01, vec![p(h), p(leg(alpha, 40.0)), p(leg(alpha, 80.0))]),
+    ];
+    let case = Case::new(skel, &trc("cm", &["H", "K", "A"], &rows));
+    let (json, stderr) = case.json();
+    assert!(
+        stderr.contains("warning[W0410(degenerate_orient)]: joint `hip` orients by swing only"),
+        "{stderr}"
+    );
+    // Rest: X down the leg; the world up lies on that line, so (the root)
+    // world Z: Y = +Z, Z = X x Y = -X.
+    let rest = DMat3::from_cols(-DVec3::Y, DVec3::Z, -DVec3::X);
+    let swing = DMat3::from_rotation_x(alpha.to_radians());
+    assert_mat(world(&json, 1, 0), swing * rest, "hip");
+    // R^T Rx R turns about R^T X = -Z: Maya rotateZ = -alpha.
+    assert_angles(maya(&json, 1, 0), [0.0, 0.0, -alpha], "hip rotate");
+    let bvh = case.bvh();
+    assert_angles(bvh_angles(&bvh[1], 0), [alpha, 0.0, 0.0], "hip channels");
+}
+
+#[test]
+fn the_animated_mel_reads_back_to_the_json() {
+    let case = Case::new(ARM, &arm_rows(&[(1, 0.0, Some(0.0)), (2, 0.01, Some(30.0)), (3, 0.02, Some(90.0))]));
+    let (mel, _) = case.build(&["--fps", "30"]);
+    let (json, _) = case.json();
+    let (joints, animation) = mel_reader::read_mel_animation(&mel, &[]).unwrap_or_else(|e| panic!("{e}\n{mel}"));
+    assert_eq!(joints.len(), 3);
+    assert_eq!(animation.time_unit.as_deref(), Some("ntsc"));
+    assert!(animation.angle_guard);
+    // Root translation and 3 rotations per joint.
+    assert_eq!(animation.curves.len(), 3 + 9);
+    let elbow_z = animation
+        .curves
+        .iter()
+        .find(|c| c.joint == "elbow" && c.attribute == "rotateZ")
+        .expect("a curve on elbow.rotateZ");
+    assert_eq!(elbow_z.kind, "animCurveTA");
+    assert_eq!(elbow_z.name, "elbow_rotateZ");
+    // Key times: 1 + (time - first) * fps.
+    let times: Vec<f64> = elbow_z.keys.iter().map(|k| k.0).collect();
+    assert_eq!(times, vec![1.0, 1.3, 1.6]);
+    for (t, (_, v)) in elbow_z.keys.iter().enumerate() {
+        assert!((v - maya(&json, t, 1)[2]).abs() < 1e-8);
+    }
+    assert_eq!(animation.playback, Some((1.0, 1.6)));
+    // Maya's rule, W = W_parent JO Rot, rebuilds the JSON's world frames.
+    let euler = |[x, y, z]: [f64; 3]| {
+        DMat3::from_rotation_z(z.to_radians()) * DMat3::from_rotation_y(y.to_radians()) * DMat3::from_rotation_x(x.to_radians())
+    };
+    for t in 0..3 {
+        let mut parent = DMat3::IDENTITY;
+        for (j, (name, _, _)) in joints.iter().enumerate() {
+            let key = |attribute: &str| {
+                animation
+                    .curves
+                    .iter()
+                    .find(|c| &c.joint == name && c.attribute == attribute)
+                    .map(|c| c.keys[t].1)
+                    .expect("a curve")
+            };
+            let jo = euler(animation.joint_orients[name]);
+            let w = parent * jo * euler([key("rotateX"), key("rotateY"), key("rotateZ")]);
+            assert_mat_near(w, world(&json, t, j), 1e-8);
+            parent = w;
+        }
+    }
+}
+
+fn assert_mat_near(a: DMat3, b: DMat3, tolerance: f64) {
+    for c in 0..3 {
+        assert!((a.col(c) - b.col(c)).length() < tolerance, "{a:?} != {b:?}");
+    }
+}
+
+#[test]
+fn a_static_orient_build_has_the_joints_of_an_animated_one() {
+    let case = Case::new(ARM, &arm_rows(&[(1, 0.0, Some(10.0)), (2, 0.01, Some(30.0))]));
+    let (animated, _) = case.build(&[]);
+    let (still, _, code) = skelc(case.dir.path(), &["build", "s.skel", "--trc", "c.trc", "--frame", "1", "--orient"]);
+    assert_eq!(code, 0);
+    let (joints_a, anim_a) = mel_reader::read_mel_animation(&animated, &[]).expect("reads");
+    let (joints_s, anim_s) = mel_reader::read_mel_animation(&still, &[]).expect("reads");
+    assert_eq!(joints_a, joints_s);
+    assert_eq!(anim_a.joint_orients, anim_s.joint_orients);
+    assert!(anim_s.curves.is_empty() && anim_s.time_unit.is_none());
+}
+
+/// Every std example, its rest frame as its README builds it.
+const STD: &[(&str, &str, &str, &str)] = &[
+    ("std-gait2354", "human_gait2354.skel", "osm_Gait2354_subject01_walk1.trc", "41"),
+    ("std-human", "human.skel", "nimble_WeirdFormatTests_markers.trc", "60"),
+    ("std-human", "one_arm.skel", "nimble_WeirdFormatTests_markers.trc", "60"),
+    ("std-pose2sim", "human_pose2sim.skel", "p2s_Standing_for_Scaling.trc", "1"),
+    ("std-rajagopal", "human_rajagopal.skel", "osm_Rajagopal_motion_capture_walk.trc", "41"),
+];
+
+#[test]
+fn std_skeletons_animate_their_captures_with_the_invariants() {
+    for &(dir, skel, capture, rest) in STD {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(dir);
+        let base = ["build", skel, "--trc", capture, "--frame", rest, "--animate"];
+        let run = |emit: &str| {
+            let mut args = base.to_vec();
+            args.extend(["--emit", emit]);
+            let (out, err, code) = skelc(&dir, &args);
+            assert_eq!(code, 0, "{skel}: {err}");
+            out
+        };
+        let json: Value = serde_json::from_str(&run("json")).expect("JSON");
+        let bvh = bvh_motion(&run("bvh"));
+        let joints = json["joints"].as_array().expect("joints");
+        let frames = json["frames"].as_array().expect("frames");
+        assert_eq!(bvh.len(), frames.len());
+        let parents: Vec<Option<usize>> = joints
+            .iter()
+            .map(|j| j["parent"].as_str().map(|p| joints.iter().position(|k| k["name"] == p).expect("parent")))
+            .collect();
+        let rest_number: i64 = rest.parse().expect("number");
+        let mut previous: Option<(Vec<[f64; 3]>, &Vec<f64>)> = None;
+        for (t, frame) in frames.iter().enumerate() {
+            let what = format!("{skel}, frame {}", frame["frame"]);
+            let maya_now: Vec<[f64; 3]> = (0..joints.len()).map(|j| maya(&json, t, j)).collect();
+            if frame["frame"].as_i64() == Some(rest_number) {
+                for (j, r) in maya_now.iter().enumerate() {
+                    assert_angles(*r, [0.0; 3], &format!("{what}: rest rotation of joint {j}"));
+                    assert_angles(bvh_angles(&bvh[t], j), [0.0; 3], &format!("{what}: rest channels of joint {j}"));
+                }
+            }
+            for (j, parent) in parents.iter().enumerate() {
+                let Some(parent) = *parent else { continue };
+                let bone = position(&json, t, j) - position(&json, t, parent);
+                let rest_length = vec3(&joints[j]["offset"]).length();
+                assert!((bone.length() - rest_length).abs() < 1e-9, "{what}: bone length of joint {j}");
+                // The aimed (first) child lies on its parent's X axis.
+                if parents.iter().position(|p| *p == Some(parent)) == Some(j) && rest_length > 0.0 {
+                    let x = world(&json, t, parent).x_axis;
+                    assert!(bone.normalize().cross(x).length() < 1e-9, "{what}: joint {j} off its parent's X axis");
+                    assert!(bone.dot(x) > 0.0, "{what}: joint {j} behind its parent");
+                }
+            }
+            if let Some((maya_before, bvh_before)) = &previous {
+                for j in 0..joints.len() {
+                    for i in 0..3 {
+                        assert!((maya_now[j][i] - maya_before[j][i]).abs() <= 90.0, "{what}: Maya channel jumps");
+                    }
+                }
+                for (a, b) in bvh[t].iter().zip(bvh_before.iter()).skip(3) {
+                    assert!((a - b).abs() <= 90.0, "{what}: BVH channel jumps");
+                }
+            }
+            previous = Some((maya_now, &bvh[t]));
+        }
+    }
+}
