@@ -210,8 +210,21 @@ pub fn demoted(cx: &Context, rest: &Rest) -> Vec<Diagnostic> {
 /// for an empty range).
 pub fn motion_problems(cx: &Context, problems: &[MotionProblem], range: &str) -> Vec<Diagnostic> {
     let file = &cx.header.file_name;
+    // One error per cause: a joint that fails only because the joint it
+    // aims at (or turns toward) fails on its own rule is left to that one.
+    let fails_alone = |t: usize| {
+        problems.iter().any(|p| {
+            matches!(p, MotionProblem::NeverEvaluable { joint, part: Part::Rule } if *joint == t)
+        })
+    };
     problems
         .iter()
+        .filter(|problem| {
+            !matches!(problem, MotionProblem::NeverEvaluable {
+                part: Part::Aim(Target::Joint(t)) | Part::Up(Target::Joint(t)),
+                ..
+            } if fails_alone(*t))
+        })
         .map(|problem| match *problem {
             MotionProblem::NoFrames => Diagnostic::new(
                 &codes::ANIMATE_RANGE_OUTSIDE,
@@ -333,6 +346,8 @@ pub fn irregular_rate(header: &TrcHeader, motion: &Motion) -> Option<Diagnostic>
         }
     }
     let (a, b, dt) = first?;
+    // Rounded to a nanosecond: the difference of two times as written.
+    let dt = (dt * 1e9).round() / 1e9;
     Some(
         Diagnostic::new(
             &codes::IRREGULAR_RATE,
