@@ -44,7 +44,15 @@ impl Case {
     }
 
     fn build(&self, extra: &[&str]) -> (String, String) {
-        let mut args = vec!["build", "s.skel", "--trc", "c.trc", "--frame", "1", "--animate"];
+        let mut args = vec![
+            "build",
+            "s.skel",
+            "--trc",
+            "c.trc",
+            "--frame",
+            "1",
+            "--animate",
+        ];
         args.extend(extra);
         let (out, err, code) = skelc(self.dir.path(), &args);
         assert_eq!(code, 0, "{err}");
@@ -68,7 +76,11 @@ fn bvh_motion(text: &str) -> Vec<Vec<f64>> {
     motion
         .lines()
         .skip(2)
-        .map(|l| l.split(' ').map(|v| v.parse::<f64>().expect("a number")).collect())
+        .map(|l| {
+            l.split(' ')
+                .map(|v| v.parse::<f64>().expect("a number"))
+                .collect()
+        })
         .collect()
 }
 
@@ -149,7 +161,10 @@ fn arm_rows(angles: &[(i64, f64, Option<f64>)]) -> String {
 #[test]
 fn two_bone_arm_bends_at_the_elbow() {
     let theta = 60.0_f64;
-    let case = Case::new(ARM, &arm_rows(&[(1, 0.0, Some(0.0)), (2, 0.01, Some(theta))]));
+    let case = Case::new(
+        ARM,
+        &arm_rows(&[(1, 0.0, Some(0.0)), (2, 0.01, Some(theta))]),
+    );
     let (json, stderr) = case.json();
     assert!(stderr.contains("animated 2 frames of 3 joints"), "{stderr}");
     let bend = DMat3::from_rotation_z(theta.to_radians());
@@ -205,7 +220,11 @@ fn a_gap_in_the_middle_is_interpolated_by_time() {
         "the wrist in the gap",
     );
     let bvh = case.bvh();
-    assert_angles(bvh_angles(&bvh[2], 1), [0.0, 0.0, 40.0], "elbow channels in the gap");
+    assert_angles(
+        bvh_angles(&bvh[2], 1),
+        [0.0, 0.0, 40.0],
+        "elbow channels in the gap",
+    );
 }
 
 #[test]
@@ -244,7 +263,11 @@ fn a_spine_twists_about_its_own_axis_with_the_default_up() {
     // BVH: D = W R^T = Ry(phi), a Y rotation in world axes.
     let bvh = case.bvh();
     assert_angles(bvh_angles(&bvh[1], 1), [0.0, phi, 0.0], "chest channels");
-    assert_point(position(&json, 1, 3), k(phi), "clavicle by forward kinematics");
+    assert_point(
+        position(&json, 1, 3),
+        k(phi),
+        "clavicle by forward kinematics",
+    );
 }
 
 #[test]
@@ -275,7 +298,11 @@ fn a_root_turns_around_the_vertical() {
     let (json, _) = case.json();
     let bvh = case.bvh();
     for (t, psi) in turns.iter().enumerate() {
-        assert_mat(world(&json, t, 0), DMat3::from_rotation_y(psi.to_radians()), "root");
+        assert_mat(
+            world(&json, t, 0),
+            DMat3::from_rotation_y(psi.to_radians()),
+            "root",
+        );
         assert_angles(maya(&json, t, 0), [0.0, *psi, 0.0], "root rotate");
         assert_angles(bvh_angles(&bvh[t], 0), [0.0, *psi, 0.0], "root channels");
         let root = DVec3::new(5.0 * t as f64, 100.0, 0.0);
@@ -297,7 +324,11 @@ fn a_straight_leg_falls_back_to_swing_only() {
     };
     let rows = vec![
         (1, 0.0, vec![p(h), p(leg(0.0, 40.0)), p(leg(0.0, 80.0))]),
-        (2, 0.01, vec![p(h), p(leg(alpha, 40.0)), p(leg(alpha, 80.0))]),
+        (
+            2,
+            0.01,
+            vec![p(h), p(leg(alpha, 40.0)), p(leg(alpha, 80.0))],
+        ),
     ];
     let case = Case::new(skel, &trc("cm", &["H", "K", "A"], &rows));
     let (json, stderr) = case.json();
@@ -318,10 +349,18 @@ fn a_straight_leg_falls_back_to_swing_only() {
 
 #[test]
 fn the_animated_mel_reads_back_to_the_json() {
-    let case = Case::new(ARM, &arm_rows(&[(1, 0.0, Some(0.0)), (2, 0.01, Some(30.0)), (3, 0.02, Some(90.0))]));
+    let case = Case::new(
+        ARM,
+        &arm_rows(&[
+            (1, 0.0, Some(0.0)),
+            (2, 0.01, Some(30.0)),
+            (3, 0.02, Some(90.0)),
+        ]),
+    );
     let (mel, _) = case.build(&["--fps", "30"]);
     let (json, _) = case.json();
-    let (joints, animation) = mel_reader::read_mel_animation(&mel, &[]).unwrap_or_else(|e| panic!("{e}\n{mel}"));
+    let (joints, animation) =
+        mel_reader::read_mel_animation(&mel, &[]).unwrap_or_else(|e| panic!("{e}\n{mel}"));
     assert_eq!(joints.len(), 3);
     assert_eq!(animation.time_unit.as_deref(), Some("ntsc"));
     assert!(animation.angle_guard);
@@ -343,7 +382,9 @@ fn the_animated_mel_reads_back_to_the_json() {
     assert_eq!(animation.playback, Some((1.0, 1.6)));
     // Maya's rule, W = W_parent JO Rot, rebuilds the JSON's world frames.
     let euler = |[x, y, z]: [f64; 3]| {
-        DMat3::from_rotation_z(z.to_radians()) * DMat3::from_rotation_y(y.to_radians()) * DMat3::from_rotation_x(x.to_radians())
+        DMat3::from_rotation_z(z.to_radians())
+            * DMat3::from_rotation_y(y.to_radians())
+            * DMat3::from_rotation_x(x.to_radians())
     };
     for t in 0..3 {
         let mut parent = DMat3::IDENTITY;
@@ -372,31 +413,85 @@ fn assert_mat_near(a: DMat3, b: DMat3, tolerance: f64) {
 
 #[test]
 fn a_static_orient_build_has_the_joints_of_an_animated_one() {
-    let case = Case::new(ARM, &arm_rows(&[(1, 0.0, Some(10.0)), (2, 0.01, Some(30.0))]));
+    let case = Case::new(
+        ARM,
+        &arm_rows(&[(1, 0.0, Some(10.0)), (2, 0.01, Some(30.0))]),
+    );
     let (animated, _) = case.build(&[]);
-    let (still, _, code) = skelc(case.dir.path(), &["build", "s.skel", "--trc", "c.trc", "--frame", "1", "--orient"]);
+    let (still, _, code) = skelc(
+        case.dir.path(),
+        &[
+            "build", "s.skel", "--trc", "c.trc", "--frame", "1", "--orient",
+        ],
+    );
     assert_eq!(code, 0);
     let (joints_a, anim_a) = mel_reader::read_mel_animation(&animated, &[]).expect("reads");
     let (joints_s, anim_s) = mel_reader::read_mel_animation(&still, &[]).expect("reads");
     assert_eq!(joints_a, joints_s);
     assert_eq!(anim_a.joint_orients, anim_s.joint_orients);
     assert!(anim_s.curves.is_empty() && anim_s.time_unit.is_none());
+    // And the joints of the static JSON, to the bit.
+    let (json, _, _) = skelc(
+        case.dir.path(),
+        &[
+            "build", "s.skel", "--trc", "c.trc", "--frame", "1", "--emit", "json",
+        ],
+    );
+    assert_eq!(
+        mel_reader::read_mel(&animated, &[]).expect("reads"),
+        mel_reader::read_json(&json)
+    );
 }
 
 /// Every std example, its rest frame as its README builds it.
 const STD: &[(&str, &str, &str, &str)] = &[
-    ("std-gait2354", "human_gait2354.skel", "osm_Gait2354_subject01_walk1.trc", "41"),
-    ("std-human", "human.skel", "nimble_WeirdFormatTests_markers.trc", "60"),
-    ("std-human", "one_arm.skel", "nimble_WeirdFormatTests_markers.trc", "60"),
-    ("std-pose2sim", "human_pose2sim.skel", "p2s_Standing_for_Scaling.trc", "1"),
-    ("std-rajagopal", "human_rajagopal.skel", "osm_Rajagopal_motion_capture_walk.trc", "41"),
+    (
+        "std-gait2354",
+        "human_gait2354.skel",
+        "osm_Gait2354_subject01_walk1.trc",
+        "41",
+    ),
+    (
+        "std-human",
+        "human.skel",
+        "nimble_WeirdFormatTests_markers.trc",
+        "60",
+    ),
+    (
+        "std-human",
+        "one_arm.skel",
+        "nimble_WeirdFormatTests_markers.trc",
+        "60",
+    ),
+    (
+        "std-pose2sim",
+        "human_pose2sim.skel",
+        "p2s_Standing_for_Scaling.trc",
+        "1",
+    ),
+    (
+        "std-rajagopal",
+        "human_rajagopal.skel",
+        "osm_Rajagopal_motion_capture_walk.trc",
+        "41",
+    ),
 ];
 
 #[test]
 fn std_skeletons_animate_their_captures_with_the_invariants() {
     for &(dir, skel, capture, rest) in STD {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(dir);
-        let base = ["build", skel, "--trc", capture, "--frame", rest, "--animate"];
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(dir);
+        let base = [
+            "build",
+            skel,
+            "--trc",
+            capture,
+            "--frame",
+            rest,
+            "--animate",
+        ];
         let run = |emit: &str| {
             let mut args = base.to_vec();
             args.extend(["--emit", emit]);
@@ -411,7 +506,11 @@ fn std_skeletons_animate_their_captures_with_the_invariants() {
         assert_eq!(bvh.len(), frames.len());
         let parents: Vec<Option<usize>> = joints
             .iter()
-            .map(|j| j["parent"].as_str().map(|p| joints.iter().position(|k| k["name"] == p).expect("parent")))
+            .map(|j| {
+                j["parent"]
+                    .as_str()
+                    .map(|p| joints.iter().position(|k| k["name"] == p).expect("parent"))
+            })
             .collect();
         let rest_number: i64 = rest.parse().expect("number");
         let mut previous: Option<(Vec<[f64; 3]>, &Vec<f64>)> = None;
@@ -421,25 +520,38 @@ fn std_skeletons_animate_their_captures_with_the_invariants() {
             if frame["frame"].as_i64() == Some(rest_number) {
                 for (j, r) in maya_now.iter().enumerate() {
                     assert_angles(*r, [0.0; 3], &format!("{what}: rest rotation of joint {j}"));
-                    assert_angles(bvh_angles(&bvh[t], j), [0.0; 3], &format!("{what}: rest channels of joint {j}"));
+                    assert_angles(
+                        bvh_angles(&bvh[t], j),
+                        [0.0; 3],
+                        &format!("{what}: rest channels of joint {j}"),
+                    );
                 }
             }
             for (j, parent) in parents.iter().enumerate() {
                 let Some(parent) = *parent else { continue };
                 let bone = position(&json, t, j) - position(&json, t, parent);
                 let rest_length = vec3(&joints[j]["offset"]).length();
-                assert!((bone.length() - rest_length).abs() < 1e-9, "{what}: bone length of joint {j}");
+                assert!(
+                    (bone.length() - rest_length).abs() < 1e-9,
+                    "{what}: bone length of joint {j}"
+                );
                 // The aimed (first) child lies on its parent's X axis.
                 if parents.iter().position(|p| *p == Some(parent)) == Some(j) && rest_length > 0.0 {
                     let x = world(&json, t, parent).x_axis;
-                    assert!(bone.normalize().cross(x).length() < 1e-9, "{what}: joint {j} off its parent's X axis");
+                    assert!(
+                        bone.normalize().cross(x).length() < 1e-9,
+                        "{what}: joint {j} off its parent's X axis"
+                    );
                     assert!(bone.dot(x) > 0.0, "{what}: joint {j} behind its parent");
                 }
             }
             if let Some((maya_before, bvh_before)) = &previous {
                 for j in 0..joints.len() {
                     for i in 0..3 {
-                        assert!((maya_now[j][i] - maya_before[j][i]).abs() <= 90.0, "{what}: Maya channel jumps");
+                        assert!(
+                            (maya_now[j][i] - maya_before[j][i]).abs() <= 90.0,
+                            "{what}: Maya channel jumps"
+                        );
                     }
                 }
                 for (a, b) in bvh[t].iter().zip(bvh_before.iter()).skip(3) {
@@ -447,6 +559,216 @@ fn std_skeletons_animate_their_captures_with_the_invariants() {
                 }
             }
             previous = Some((maya_now, &bvh[t]));
+        }
+    }
+}
+
+/// Every `skelc` command of `docs/animation.md` runs in a copy of
+/// `examples/std-human` and writes its output.
+#[test]
+fn the_commands_of_the_animation_doc_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(root.join("docs/animation.md")).expect("the doc");
+    let dir = tempfile::tempdir().expect("temp dir");
+    for file in ["human.skel", "nimble_WeirdFormatTests_markers.trc"] {
+        std::fs::copy(
+            root.join("examples/std-human").join(file),
+            dir.path().join(file),
+        )
+        .expect("copy");
+    }
+    let mut ran = 0;
+    let mut in_sh = false;
+    for line in doc.lines() {
+        match line {
+            "```sh" => in_sh = true,
+            "```" => in_sh = false,
+            command if in_sh && command.starts_with("skelc ") => {
+                let args: Vec<&str> = command.split(' ').skip(1).collect();
+                let (_, stderr, code) = skelc(dir.path(), &args);
+                assert_eq!(code, 0, "{command}: {stderr}");
+                let output = args
+                    .iter()
+                    .skip_while(|a| **a != "-o")
+                    .nth(1)
+                    .expect("-o FILE");
+                assert!(dir.path().join(output).is_file(), "{command} wrote nothing");
+                ran += 1;
+            }
+            _ => {}
+        }
+    }
+    assert_eq!(ran, 5);
+}
+
+/// Hostile captures: huge and NaN values, one frame, a rest pose on
+/// coincident points, a marker missing everywhere. Clear diagnostics,
+/// no panic, no non-finite number in any output.
+#[test]
+fn hostile_captures_give_diagnostics_and_finite_outputs() {
+    type Hostile<'a> = (&'a str, Vec<(i64, f64, Vec<Cell>)>, &'a [&'a str], i32);
+    let cases: Vec<Hostile> = vec![
+        (
+            "huge",
+            vec![
+                (
+                    1,
+                    0.0,
+                    vec![
+                        Some([10.0, 100.0, 5.0]),
+                        Some([40.0, 100.0, 5.0]),
+                        Some([70.0, 100.0, 5.0]),
+                    ],
+                ),
+                (
+                    2,
+                    0.01,
+                    vec![
+                        Some([1e300, -1e300, 1e308]),
+                        Some([40.0, 100.0, 5.0]),
+                        Some([f64::MAX, 0.0, 1.0]),
+                    ],
+                ),
+                (
+                    3,
+                    0.02,
+                    vec![
+                        Some([10.0, 100.0, 5.0]),
+                        Some([40.0, 1e-300, 5.0]),
+                        Some([70.0, 100.0, 5.0]),
+                    ],
+                ),
+            ],
+            &[],
+            0,
+        ),
+        (
+            "nan",
+            vec![
+                (
+                    1,
+                    0.0,
+                    vec![
+                        Some([10.0, 100.0, 5.0]),
+                        Some([40.0, 100.0, 5.0]),
+                        Some([70.0, 100.0, 5.0]),
+                    ],
+                ),
+                (
+                    2,
+                    0.01,
+                    vec![
+                        Some([f64::NAN, 1.0, 1.0]),
+                        Some([40.0, 100.0, 5.0]),
+                        Some([f64::NAN, f64::NAN, f64::NAN]),
+                    ],
+                ),
+            ],
+            &[],
+            0,
+        ),
+        (
+            "one frame",
+            vec![(
+                1,
+                0.0,
+                vec![
+                    Some([10.0, 100.0, 5.0]),
+                    Some([40.0, 100.0, 5.0]),
+                    Some([70.0, 100.0, 5.0]),
+                ],
+            )],
+            &[],
+            0,
+        ),
+        (
+            "coincident rest",
+            vec![(
+                1,
+                0.0,
+                vec![
+                    Some([10.0, 100.0, 5.0]),
+                    Some([10.0, 100.0, 5.0]),
+                    Some([70.0, 100.0, 5.0]),
+                ],
+            )],
+            &[],
+            1,
+        ),
+        (
+            "missing everywhere",
+            vec![
+                (
+                    1,
+                    0.0,
+                    vec![
+                        Some([10.0, 100.0, 5.0]),
+                        Some([40.0, 100.0, 5.0]),
+                        Some([70.0, 100.0, 5.0]),
+                    ],
+                ),
+                (
+                    2,
+                    0.01,
+                    vec![Some([10.0, 100.0, 5.0]), Some([40.0, 100.0, 5.0]), None],
+                ),
+            ],
+            &["--frame", "1", "--animate", "2..2"],
+            1,
+        ),
+        (
+            "range outside",
+            vec![(
+                1,
+                0.0,
+                vec![
+                    Some([10.0, 100.0, 5.0]),
+                    Some([40.0, 100.0, 5.0]),
+                    Some([70.0, 100.0, 5.0]),
+                ],
+            )],
+            &["--animate", "0..1"],
+            1,
+        ),
+    ];
+    for (what, rows, extra, expected) in cases {
+        let case = Case::new(ARM, &trc("cm", &["S", "E", "W"], &rows));
+        for emit in ["mel", "json", "bvh"] {
+            let mut args = vec!["build", "s.skel", "--trc", "c.trc"];
+            if extra.is_empty() {
+                args.push("--animate");
+            }
+            args.extend(extra);
+            args.extend(["--emit", emit]);
+            let (out, err, code) = skelc(case.dir.path(), &args);
+            assert_eq!(code, expected, "{what} {emit}: {err}");
+            assert!(
+                !err.contains("panicked") && !err.contains("bug"),
+                "{what}: {err}"
+            );
+            let bad = out
+                .split(|c: char| c.is_whitespace() || ",[]:;".contains(c))
+                .any(|t| {
+                    [
+                        "nan",
+                        "-nan",
+                        "inf",
+                        "-inf",
+                        "infinity",
+                        "-infinity",
+                        "null",
+                    ]
+                    .contains(&t.to_lowercase().as_str())
+                });
+            assert!(
+                !bad || out.contains("\"parent\":null") && !out.contains("null,\"position\":[0"),
+                "{what} {emit}: {out}"
+            );
+            assert!(!out.to_lowercase().contains("nan"), "{what} {emit}: {out}");
+            if expected == 1 {
+                assert!(err.contains("error[E04"), "{what}: {err}");
+                assert!(out.is_empty());
+            }
         }
     }
 }

@@ -17,7 +17,10 @@ pub const UP_TOLERANCE_DEGREES: f64 = 1.0;
 pub fn frame_from(x: DVec3, u: DVec3) -> Option<DMat3> {
     let length = u.length();
     let off_line = x.cross(u).length();
-    if !(length > 0.0) || off_line <= UP_TOLERANCE_DEGREES.to_radians().sin() * length {
+    if length.is_nan()
+        || length <= 0.0
+        || off_line <= UP_TOLERANCE_DEGREES.to_radians().sin() * length
+    {
         return None;
     }
     let y = (u - u.dot(x) * x).normalize();

@@ -243,11 +243,11 @@ impl<'a> Recorder<'a> {
         for t in 0..motion.numbers.len() {
             motion.positions_into(rig, rest, t, &mut f);
             let frame = motion.numbers[t];
-            for j in 0..joints {
+            for (j, fj) in f.iter().enumerate() {
                 let Some(p) = Some(self.positions[t * joints + j]).filter(|p| p.is_finite()) else {
                     continue;
                 };
-                let distance = f[j].distance(p);
+                let distance = fj.distance(p);
                 if motion.largest.is_none_or(|l| distance > l.distance) {
                     motion.largest = Some(Largest {
                         distance,
@@ -318,12 +318,7 @@ fn orient_in_frame(
 /// The frames of a gap, from the nearest evaluated frames before and after
 /// (slerp by time), held at the ends. At least one frame is `Some`.
 fn fill_gaps(local: &[Option<DQuat>], times: &[f64]) -> Vec<DQuat> {
-    fill(
-        local,
-        times,
-        |a, b, s| math::slerp(a, b, s),
-        DQuat::IDENTITY,
-    )
+    fill(local, times, math::slerp, DQuat::IDENTITY)
 }
 
 fn fill_translation(rule: &[Option<DVec3>], times: &[f64]) -> Vec<DVec3> {

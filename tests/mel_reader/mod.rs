@@ -63,7 +63,10 @@ struct OpenCurve {
 /// (``{ string $c = `createNode animCurveTA -n "N"`; setAttr -s N ($c +
 /// ".ktv[0:N-1]") t v ...; connectAttr -f ($c + ".output") ($j +
 /// ".rotateX"); }``) and `playbackOptions -min A -max B;`.
-pub fn read_mel_animation(text: &str, scene: &[&str]) -> Result<(Vec<ReadJoint>, ReadAnimation), String> {
+pub fn read_mel_animation(
+    text: &str,
+    scene: &[&str],
+) -> Result<(Vec<ReadJoint>, ReadAnimation), String> {
     let mut animation = ReadAnimation::default();
     let mut curve: Option<OpenCurve> = None;
     let mut last_made: Option<(String, String)> = None;
@@ -139,7 +142,8 @@ pub fn read_mel_animation(text: &str, scene: &[&str]) -> Result<(Vec<ReadJoint>,
             guarded = true;
             continue;
         }
-        if let Some(rest) = command.strip_prefix("if (`currentUnit -q -angle` != \"deg\") warning ") {
+        if let Some(rest) = command.strip_prefix("if (`currentUnit -q -angle` != \"deg\") warning ")
+        {
             if !guarded || chunk != Chunk::NotOpened || animation.angle_guard {
                 return Err("the angle guard must follow the unit guard, once".into());
             }
@@ -149,7 +153,8 @@ pub fn read_mel_animation(text: &str, scene: &[&str]) -> Result<(Vec<ReadJoint>,
         }
         if let Some(rest) = command.strip_prefix("if (`currentUnit -q -time` != ") {
             let (unit, message) = rest.split_once(") warning ").ok_or("a bad time guard")?;
-            if !animation.angle_guard || chunk != Chunk::NotOpened || animation.time_unit.is_some() {
+            if !animation.angle_guard || chunk != Chunk::NotOpened || animation.time_unit.is_some()
+            {
                 return Err("the time guard must follow the angle guard, once".into());
             }
             quoted(message.strip_suffix(';').ok_or("no `;`")?)?;
@@ -209,11 +214,15 @@ pub fn read_mel_animation(text: &str, scene: &[&str]) -> Result<(Vec<ReadJoint>,
             if !open.keyed {
                 let mut body = inner.trim_start();
                 if open.count == 0 {
-                    let rest = body.strip_prefix("setAttr -s ").ok_or(format!("expected the keys: {line:?}"))?;
+                    let rest = body
+                        .strip_prefix("setAttr -s ")
+                        .ok_or(format!("expected the keys: {line:?}"))?;
                     let (count, rest) = rest.split_once(' ').ok_or("a bad setAttr")?;
                     let count: usize = count.parse().map_err(|_| "a bad key count")?;
                     let expected = format!("($c + \".ktv[0:{}]\")", count.saturating_sub(1));
-                    body = rest.strip_prefix(expected.as_str()).ok_or(format!("a bad key range: {line:?}"))?;
+                    body = rest
+                        .strip_prefix(expected.as_str())
+                        .ok_or(format!("a bad key range: {line:?}"))?;
                     open.count = count.max(1);
                 }
                 let (body, done) = match body.strip_suffix(';') {
@@ -235,9 +244,17 @@ pub fn read_mel_animation(text: &str, scene: &[&str]) -> Result<(Vec<ReadJoint>,
                 .ok_or(format!("expected the connection: {line:?}"))?;
             let (var, attribute) = rest.split_once(" + \".").ok_or("a bad connection")?;
             let var = variable(&format!("${var}"))?;
-            let joint = variables.get(&var).ok_or(format!("connects to undeclared `${var}`"))?.clone();
+            let joint = variables
+                .get(&var)
+                .ok_or(format!("connects to undeclared `${var}`"))?
+                .clone();
             if open.keys.len() != 2 * open.count {
-                return Err(format!("curve {} has {} numbers for {} keys", open.name, open.keys.len(), open.count));
+                return Err(format!(
+                    "curve {} has {} numbers for {} keys",
+                    open.name,
+                    open.keys.len(),
+                    open.count
+                ));
             }
             let keys = open.keys.chunks(2).map(|k| (k[0], k[1])).collect();
             animation.curves.push(ReadCurve {
@@ -255,7 +272,13 @@ pub fn read_mel_animation(text: &str, scene: &[&str]) -> Result<(Vec<ReadJoint>,
                 return Err("a curve block inside another".into());
             }
             in_curve_block = true;
-            curve = Some(OpenCurve { kind: String::new(), name: String::new(), count: 0, keys: Vec::new(), keyed: false });
+            curve = Some(OpenCurve {
+                kind: String::new(),
+                name: String::new(),
+                count: 0,
+                keys: Vec::new(),
+                keyed: false,
+            });
             continue;
         }
         if command == "}" {
@@ -266,13 +289,25 @@ pub fn read_mel_animation(text: &str, scene: &[&str]) -> Result<(Vec<ReadJoint>,
             continue;
         }
         if let Some(rest) = command.strip_prefix("setAttr ($") {
-            let (var, values) = rest.split_once(" + \".jointOrient\") -type double3 ").ok_or(format!("not a jointOrient: {line:?}"))?;
+            let (var, values) = rest
+                .split_once(" + \".jointOrient\") -type double3 ")
+                .ok_or(format!("not a jointOrient: {line:?}"))?;
             let var = variable(&format!("${var}"))?;
-            let name = variables.get(&var).ok_or(format!("orients undeclared `${var}`"))?.clone();
+            let name = variables
+                .get(&var)
+                .ok_or(format!("orients undeclared `${var}`"))?
+                .clone();
             if last_made.as_ref().map(|(v, _)| v) != Some(&var) {
-                return Err(format!("the jointOrient of `{name}` does not follow its creation"));
+                return Err(format!(
+                    "the jointOrient of `{name}` does not follow its creation"
+                ));
             }
-            let v: Vec<f64> = values.strip_suffix(';').ok_or("no `;`")?.split(' ').map(parse).collect::<Result<_, _>>()?;
+            let v: Vec<f64> = values
+                .strip_suffix(';')
+                .ok_or("no `;`")?
+                .split(' ')
+                .map(parse)
+                .collect::<Result<_, _>>()?;
             let [a, b, c] = v.as_slice() else {
                 return Err("a jointOrient needs three angles".into());
             };
