@@ -772,3 +772,121 @@ fn hostile_captures_give_diagnostics_and_finite_outputs() {
         }
     }
 }
+
+/// A BVH as read back: per joint its parent and offset, and per frame
+/// every joint's world position by the BVH's own rule (root position
+/// channels; each joint's rotation `Rz · Rx · Ry` from its ZXY channels,
+/// composed down the hierarchy; positions = parent + parent rotation ·
+/// offset).
+fn bvh_positions(text: &str) -> Vec<Vec<DVec3>> {
+    let (hierarchy, _) = text.split_once("MOTION\n").expect("MOTION");
+    let mut parents: Vec<Option<usize>> = Vec::new();
+    let mut offsets: Vec<DVec3> = Vec::new();
+    let mut channels: Vec<usize> = Vec::new();
+    // The open blocks: Some(joint) or None for an End Site.
+    let mut stack: Vec<Option<usize>> = Vec::new();
+    let mut pending_end = false;
+    let mut current: Option<usize> = None;
+    for line in hierarchy.lines().map(str::trim) {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        match words.as_slice() {
+            ["HIERARCHY"] => {}
+            ["ROOT" | "JOINT", _name] => {
+                parents.push(stack.iter().rev().flatten().next().copied());
+                offsets.push(DVec3::ZERO);
+                channels.push(0);
+                current = Some(parents.len() - 1);
+            }
+            ["End", "Site"] => pending_end = true,
+            ["{"] => {
+                if pending_end {
+                    stack.push(None);
+                    pending_end = false;
+                } else {
+                    stack.push(current);
+                }
+            }
+            ["}"] => {
+                stack.pop();
+            }
+            ["OFFSET", x, y, z] => {
+                if let Some(Some(j)) = stack.last() {
+                    offsets[*j] = DVec3::new(x.parse().unwrap(), y.parse().unwrap(), z.parse().unwrap());
+                }
+            }
+            ["CHANNELS", n, ..] => {
+                let j = stack.last().copied().flatten().expect("a joint's channels");
+                channels[j] = n.parse().unwrap();
+            }
+            other => panic!("not BVH: {other:?}"),
+        }
+    }
+    assert!(stack.is_empty(), "unbalanced braces");
+    let rz_rx_ry = |z: f64, x: f64, y: f64| {
+        DMat3::from_rotation_z(z.to_radians()) * DMat3::from_rotation_x(x.to_radians()) * DMat3::from_rotation_y(y.to_radians())
+    };
+    bvh_motion(text)
+        .iter()
+        .map(|values| {
+            let mut at = 0;
+            let mut world = vec![DMat3::IDENTITY; parents.len()];
+            let mut position = vec![DVec3::ZERO; parents.len()];
+            for j in 0..parents.len() {
+                let mut base = DVec3::ZERO;
+                if channels[j] == 6 {
+                    base = DVec3::new(values[at], values[at + 1], values[at + 2]);
+                    at += 3;
+                }
+                let local = rz_rx_ry(values[at], values[at + 1], values[at + 2]);
+                at += 3;
+                match parents[j] {
+                    Some(p) => {
+                        position[j] = position[p] + world[p] * offsets[j];
+                        world[j] = world[p] * local;
+                    }
+                    None => {
+                        position[j] = base + offsets[j];
+                        world[j] = local;
+                    }
+                }
+            }
+            assert_eq!(at, values.len(), "channels per frame");
+            position
+        })
+        .collect()
+}
+
+/// The BVH rebuilds the JSON's positions (1e-4 scene units) in every
+/// frame of every std example and of a hand case.
+#[test]
+fn the_bvh_rebuilds_the_json_positions() {
+    let mut checked = 0;
+    let mut check = |dir: &Path, args: &[&str]| {
+        let run = |emit: &str| {
+            let mut all = args.to_vec();
+            all.extend(["--emit", emit]);
+            let (out, err, code) = skelc(dir, &all);
+            assert_eq!(code, 0, "{err}");
+            out
+        };
+        let json: Value = serde_json::from_str(&run("json")).expect("JSON");
+        let bvh = bvh_positions(&run("bvh"));
+        let frames = json["frames"].as_array().expect("frames");
+        assert_eq!(bvh.len(), frames.len());
+        for (t, positions) in bvh.iter().enumerate() {
+            for (j, p) in positions.iter().enumerate() {
+                let expected = position(&json, t, j);
+                assert!((*p - expected).length() < 1e-4, "{args:?}: frame {t}, joint {j}: {p} != {expected}");
+            }
+        }
+        checked += 1;
+    };
+    for &(dir, skel, capture, rest) in STD {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(dir);
+        check(&dir, &["build", skel, "--trc", capture, "--frame", rest, "--animate"]);
+        check(&dir, &["build", skel, "--trc", capture, "--frame", rest, "--animate", "--maya-up", "z", "--scene-unit", "m"]);
+    }
+    let case = Case::new(ARM, &arm_rows(&[(1, 0.0, Some(5.0)), (2, 0.01, Some(50.0)), (3, 0.02, None), (4, 0.03, Some(170.0))]));
+    check(case.dir.path(), &["build", "s.skel", "--trc", "c.trc", "--animate"]);
+    assert_eq!(checked, 2 * STD.len() + 1);
+}
