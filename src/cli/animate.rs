@@ -134,6 +134,8 @@ pub fn motion<R: BufRead>(
     let mut evaluated = Evaluated::default();
     let mut diagnostics = Vec::new();
     let mut seen: Option<(i64, i64, f64, f64)> = None;
+    // The gaps of the animated frames, for W0402 over the range.
+    let mut gaps = crate::capture::CaptureSummary::new(header.markers.len());
     let mut rows = 0u64;
     loop {
         match reader.next_frame(&mut frame, sources) {
@@ -157,6 +159,7 @@ pub fn motion<R: BufRead>(
             ),
         });
         if range.contains(frame.number) {
+            gaps.add(&frame);
             evaluator.evaluate(&frame, &mut evaluated);
             recorder.push(
                 frame.number,
@@ -209,7 +212,8 @@ pub fn motion<R: BufRead>(
         };
     }
     let centimetre = 10.0 / posed.space.scene_unit.in_mm();
-    let mut lints = Vec::new();
+    // `check_gaps` leaves out what the skeleton allows.
+    let mut lints = eval::gap_warnings(skeleton, &header, &gaps, " animated");
     let motion = match recorder.finish(centimetre) {
         Ok(motion) => {
             lints.extend(checks::motion_lints(&cx, rest, &motion, &described));

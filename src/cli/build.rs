@@ -296,6 +296,9 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         };
         let mut animated = None;
         if let Some(range) = range {
+            // The gaps are reported over the animated frames instead of
+            // the frames read to reach the rest pose.
+            diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
             let again = super::inputs::open_capture(&args.trc)?;
             let reader = match TrcReader::open(
                 &trc_name,

@@ -474,13 +474,25 @@ pub fn check_gaps(
     header: &TrcHeader,
     summary: &CaptureSummary,
 ) -> Vec<Diagnostic> {
+    gap_warnings(skeleton, header, summary, "")
+}
+
+/// [`check_gaps`] over the frames `summary` counted, with `read` after
+/// the capture's name in each message (`" animated"`: the frames of
+/// `build --animate`).
+pub fn gap_warnings(
+    skeleton: &ir::Skeleton,
+    header: &TrcHeader,
+    summary: &CaptureSummary,
+    read: &str,
+) -> Vec<Diagnostic> {
     let needed = Needed::new(skeleton, header);
     let gaps: Vec<MarkerGaps> = needed
         .markers
         .iter()
         .map(|m| summary.gaps.get(m.1).cloned().unwrap_or_default())
         .collect();
-    let mut out = gap_lints(&needed, &gaps, summary.frames, header, "");
+    let mut out = gap_lints(&needed, &gaps, summary.frames, header, read);
     out.retain(|d| !allowed_by(skeleton, d));
     out
 }
