@@ -811,7 +811,8 @@ fn bvh_positions(text: &str) -> Vec<Vec<DVec3>> {
             }
             ["OFFSET", x, y, z] => {
                 if let Some(Some(j)) = stack.last() {
-                    offsets[*j] = DVec3::new(x.parse().unwrap(), y.parse().unwrap(), z.parse().unwrap());
+                    offsets[*j] =
+                        DVec3::new(x.parse().unwrap(), y.parse().unwrap(), z.parse().unwrap());
                 }
             }
             ["CHANNELS", n, ..] => {
@@ -823,7 +824,9 @@ fn bvh_positions(text: &str) -> Vec<Vec<DVec3>> {
     }
     assert!(stack.is_empty(), "unbalanced braces");
     let rz_rx_ry = |z: f64, x: f64, y: f64| {
-        DMat3::from_rotation_z(z.to_radians()) * DMat3::from_rotation_x(x.to_radians()) * DMat3::from_rotation_y(y.to_radians())
+        DMat3::from_rotation_z(z.to_radians())
+            * DMat3::from_rotation_x(x.to_radians())
+            * DMat3::from_rotation_y(y.to_radians())
     };
     bvh_motion(text)
         .iter()
@@ -876,17 +879,59 @@ fn the_bvh_rebuilds_the_json_positions() {
         for (t, positions) in bvh.iter().enumerate() {
             for (j, p) in positions.iter().enumerate() {
                 let expected = position(&json, t, j);
-                assert!((*p - expected).length() < 1e-4, "{args:?}: frame {t}, joint {j}: {p} != {expected}");
+                assert!(
+                    (*p - expected).length() < 1e-4,
+                    "{args:?}: frame {t}, joint {j}: {p} != {expected}"
+                );
             }
         }
         checked += 1;
     };
     for &(dir, skel, capture, rest) in STD {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(dir);
-        check(&dir, &["build", skel, "--trc", capture, "--frame", rest, "--animate"]);
-        check(&dir, &["build", skel, "--trc", capture, "--frame", rest, "--animate", "--maya-up", "z", "--scene-unit", "m"]);
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(dir);
+        check(
+            &dir,
+            &[
+                "build",
+                skel,
+                "--trc",
+                capture,
+                "--frame",
+                rest,
+                "--animate",
+            ],
+        );
+        check(
+            &dir,
+            &[
+                "build",
+                skel,
+                "--trc",
+                capture,
+                "--frame",
+                rest,
+                "--animate",
+                "--maya-up",
+                "z",
+                "--scene-unit",
+                "m",
+            ],
+        );
     }
-    let case = Case::new(ARM, &arm_rows(&[(1, 0.0, Some(5.0)), (2, 0.01, Some(50.0)), (3, 0.02, None), (4, 0.03, Some(170.0))]));
-    check(case.dir.path(), &["build", "s.skel", "--trc", "c.trc", "--animate"]);
+    let case = Case::new(
+        ARM,
+        &arm_rows(&[
+            (1, 0.0, Some(5.0)),
+            (2, 0.01, Some(50.0)),
+            (3, 0.02, None),
+            (4, 0.03, Some(170.0)),
+        ]),
+    );
+    check(
+        case.dir.path(),
+        &["build", "s.skel", "--trc", "c.trc", "--animate"],
+    );
     assert_eq!(checked, 2 * STD.len() + 1);
 }

@@ -676,8 +676,93 @@ fn build_once(input: &[u8]) -> Result<(Vec<String>, Vec<Diagnostic>, SourceMap),
         if let Err(reason) = skelc::emit::json::json(&posed, "") {
             diagnostics_free_failure(&reason)?;
         }
+        animate_once(
+            skeleton,
+            &posed,
+            trc,
+            &mut sources,
+            &mut diagnostics,
+            &mut mels,
+        )?;
     }
     Ok((mels, diagnostics, sources))
+}
+
+/// `build --animate` in-process on every frame, with every emit kind: the
+/// stage may refuse with diagnostics, an emitter may not refuse what it
+/// accepted.
+fn animate_once(
+    skeleton: &skelc::resolve::ir::Skeleton,
+    posed: &skelc::eval::PosedSkeleton,
+    trc: &[u8],
+    sources: &mut SourceMap,
+    diagnostics: &mut Vec<Diagnostic>,
+    mels: &mut Vec<String>,
+) -> Result<(), Finding> {
+    use skelc::cli::animate;
+    let Ok((reader, _)) = TrcReader::open("fuzz.trc", trc, sources) else {
+        return Ok(());
+    };
+    let header = reader.header().clone();
+    let (rig, rest, warnings) = animate::rest_frames(skeleton, posed, &header);
+    diagnostics.extend(warnings);
+    let rest = match rest {
+        Ok(rest) => rest,
+        Err(errors) => {
+            diagnostics.extend(errors);
+            return Ok(());
+        }
+    };
+    let result = animate::motion(
+        skeleton,
+        &rig,
+        &rest,
+        posed,
+        reader,
+        sources,
+        animate::Range::All,
+        true,
+    );
+    diagnostics.extend(result.diagnostics);
+    let Some(motion) = result.motion else {
+        return Ok(());
+    };
+    let animation = skelc::emit::animation::Animation {
+        rig: &rig,
+        rest: &rest,
+        motion: Some(&motion),
+        fps: 24,
+        rate: result.rate,
+    };
+    let options = skelc::emit::mel::MelOptions {
+        prefix: "p_".into(),
+        orient_xyz: true,
+    };
+    match skelc::emit::mel::mel_animated(posed, &options, &animation) {
+        Ok(mel) => mels.push(mel),
+        Err(reason) => diagnostics_free_failure(&reason)?,
+    }
+    for text in [
+        skelc::emit::bvh::bvh(posed, "", &animation),
+        skelc::emit::json::animation_json(posed, "", &animation),
+    ] {
+        match text {
+            Ok(text)
+                if text.split_whitespace().any(|t| {
+                    ["NaN", "inf", "-inf", "null"]
+                        .contains(&t.trim_matches(|c| c == ',' || c == ']'))
+                }) =>
+            {
+                return Err(Finding::new(
+                    "emit",
+                    "a non-finite number in an animated output".to_string(),
+                ));
+            }
+            Ok(_) => {}
+            Err(reason) => diagnostics_free_failure(&reason)?,
+        }
+    }
+    Ok(())
 }
 
 /// An emitter refusing a posed skeleton that eval accepted is a bug: eval

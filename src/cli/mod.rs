@@ -5,7 +5,7 @@
 //! warnings under `--deny warnings`), 2 the tool could not run (bad
 //! arguments, unreadable or unwritable files).
 
-mod animate;
+pub mod animate;
 mod build;
 mod check;
 pub mod compile;
