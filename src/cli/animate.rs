@@ -126,6 +126,7 @@ pub fn motion<R: BufRead>(
     sources: &mut SourceMap,
     range: Range,
     bvh: bool,
+    progress: bool,
 ) -> Animated {
     let header = reader.header().clone();
     let mut evaluator = FrameEvaluator::new(skeleton, &rig.points, &header, posed.space);
@@ -137,7 +138,13 @@ pub fn motion<R: BufRead>(
     // The gaps of the animated frames, for W0402 over the range.
     let mut gaps = crate::capture::CaptureSummary::new(header.markers.len());
     let mut rows = 0u64;
+    let bar = progress.then(|| progress_bar(header.declared_frames));
     loop {
+        if let Some(bar) = &bar {
+            if rows % 256 == 0 {
+                bar.set_position(rows);
+            }
+        }
         match reader.next_frame(&mut frame, sources) {
             Ok(true) => {}
             Ok(false) => break,
@@ -168,6 +175,9 @@ pub fn motion<R: BufRead>(
                 &evaluated.points,
             );
         }
+    }
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
     }
     let rest_pose = posed.pose.describe();
     let unit = posed.space.scene_unit.suffix();
@@ -234,6 +244,26 @@ pub fn motion<R: BufRead>(
         diagnostics,
         rate: header.data_rate,
     }
+}
+
+/// A bar over the capture's declared frames (a counter without them), on
+/// stderr.
+fn progress_bar(frames: Option<u64>) -> indicatif::ProgressBar {
+    let bar = match frames {
+        Some(n) => indicatif::ProgressBar::new(n),
+        None => indicatif::ProgressBar::new_spinner(),
+    };
+    let style = match frames {
+        Some(_) => {
+            indicatif::ProgressStyle::with_template("skelc: animating {bar:40} {pos}/{len} frames")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        }
+        None => indicatif::ProgressStyle::with_template("skelc: animating {spinner} {pos} frames")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    };
+    bar.set_style(style);
+    bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    bar
 }
 
 /// The one summary line after an animated build.

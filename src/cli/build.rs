@@ -321,6 +321,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                 &mut sources,
                 range,
                 args.emit == Emit::Bvh,
+                !machine && std::io::IsTerminal::is_terminal(&std::io::stderr()),
             );
             diagnostics.extend(result.diagnostics);
             let Some(motion) = result.motion else {
