@@ -722,6 +722,7 @@ fn animate_once(
         sources,
         animate::Range::All,
         true,
+        false,
     );
     diagnostics.extend(result.diagnostics);
     let Some(motion) = result.motion else {
