@@ -401,10 +401,11 @@ pub struct FrameOut {
     pub positions: Vec<DVec3>,
     /// The world quaternion of `W_j(t)`.
     pub orientations: Vec<DQuat>,
-    /// Maya's `Rot_j(t) = JO_j^T W_parent^T W_j`, XYZ, degrees.
+    /// Maya's `Rot_j(t) = JO_j^T W_parent^T W_j`, XYZ, degrees (empty
+    /// unless asked for, see [`Frames::only`]).
     pub maya: Vec<[f64; 3]>,
     /// BVH's `D_parent^T D_j`, `D_j = W_j R_j^T`, as [x, y, z] degrees
-    /// of the order ZXY.
+    /// of the order ZXY (empty unless asked for).
     pub bvh: Vec<[f64; 3]>,
 }
 
@@ -419,6 +420,8 @@ pub struct Frames<'a> {
     /// `JO_j^T` and `R_j^T`, once.
     orient_t: Vec<DMat3>,
     rest_t: Vec<DMat3>,
+    want_maya: bool,
+    want_bvh: bool,
 }
 
 impl<'a> Frames<'a> {
@@ -435,7 +438,17 @@ impl<'a> Frames<'a> {
                 .map(|j| rest.joint_orient(rig, j).transpose())
                 .collect(),
             rest_t: rest.frames.iter().map(|r| r.transpose()).collect(),
+            want_maya: true,
+            want_bvh: true,
         }
+    }
+
+    /// Computes only the angles asked for; the others are left empty in
+    /// every [`FrameOut`].
+    pub fn only(mut self, maya: bool, bvh: bool) -> Frames<'a> {
+        self.want_maya = maya;
+        self.want_bvh = bvh;
+        self
     }
 }
 
@@ -458,18 +471,22 @@ impl Iterator for Frames<'_> {
         for j in 0..joints {
             let parent = self.rig.parents[j];
             let wp = parent.map_or(DMat3::IDENTITY, |p| world[p]);
-            let rot = self.orient_t[j] * wp.transpose() * world[j];
-            let d = |k: usize| world[k] * self.rest_t[k];
-            let channel = match parent {
-                Some(p) => d(p).transpose() * d(j),
-                None => d(j),
-            };
-            let m = math::euler_near(Order::Xyz, rot, self.maya[j]);
-            let b = math::euler_near(Order::Zxy, channel, self.bvh[j]);
-            self.maya[j] = Some(m);
-            self.bvh[j] = Some(b);
-            maya.push(m.map(f64::to_degrees));
-            bvh.push(b.map(f64::to_degrees));
+            if self.want_maya {
+                let rot = self.orient_t[j] * wp.transpose() * world[j];
+                let m = math::euler_near(Order::Xyz, rot, self.maya[j]);
+                self.maya[j] = Some(m);
+                maya.push(m.map(f64::to_degrees));
+            }
+            if self.want_bvh {
+                let d = |k: usize| world[k] * self.rest_t[k];
+                let channel = match parent {
+                    Some(p) => d(p).transpose() * d(j),
+                    None => d(j),
+                };
+                let b = math::euler_near(Order::Zxy, channel, self.bvh[j]);
+                self.bvh[j] = Some(b);
+                bvh.push(b.map(f64::to_degrees));
+            }
         }
         Some(FrameOut {
             number: motion.numbers[t],

@@ -50,25 +50,31 @@ impl Animation<'_> {
 /// An angle or quaternion component: 9 decimals (far more than 9
 /// significant digits for degrees), trailing zeros dropped, no `-0`.
 pub fn angle(value: f64) -> String {
-    trimmed(value, 9)
+    let mut out = String::new();
+    push_trimmed(&mut out, value, 9);
+    out
 }
 
 /// A key time: 6 decimals, trailing zeros dropped.
 pub fn time(value: f64) -> String {
-    trimmed(value, 6)
+    let mut out = String::new();
+    push_trimmed(&mut out, value, 6);
+    out
 }
 
-fn trimmed(value: f64, decimals: usize) -> String {
-    let text = format!("{value:.decimals$}");
-    let text = if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        text
-    };
-    if text == "-0" {
-        "0".to_string()
-    } else {
-        text
+/// Appends `value` with `decimals` decimals, trailing zeros (and a bare
+/// point) dropped, `-0` written `0`: without a new allocation, since the
+/// motion writes millions of numbers.
+pub fn push_trimmed(out: &mut String, value: f64, decimals: usize) {
+    let start = out.len();
+    let _ = write!(out, "{value:.decimals$}");
+    if out[start..].contains('.') {
+        let kept = out.trim_end_matches('0').trim_end_matches('.').len();
+        out.truncate(kept);
+    }
+    if &out[start..] == "-0" {
+        out.truncate(start);
+        out.push('0');
     }
 }
 
@@ -147,7 +153,7 @@ const KEYS_PER_LINE: usize = 8;
 /// One animation curve per channel (the root's translation, every joint's
 /// rotation), then the playback range.
 pub fn mel_motion(out: &mut String, animation: &Animation, names: &[String]) -> Result<(), String> {
-    let Some(frames) = animation.frames() else {
+    let Some(frames) = animation.frames().map(|f| f.only(true, false)) else {
         return Ok(());
     };
     let joints = names.len();

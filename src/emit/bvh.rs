@@ -11,7 +11,7 @@
 
 use std::fmt::Write as _;
 
-use super::animation::{angle, Animation};
+use super::animation::{angle, push_trimmed, Animation};
 use super::mel::coordinate;
 use super::names;
 use crate::eval::PosedSkeleton;
@@ -21,7 +21,7 @@ use crate::eval::PosedSkeleton;
 /// is not finite.
 pub fn bvh(posed: &PosedSkeleton, prefix: &str, animation: &Animation) -> Result<String, String> {
     let names = names::joint_names(posed, prefix)?;
-    let Some(frames) = animation.frames() else {
+    let Some(frames) = animation.frames().map(|f| f.only(false, true)) else {
         return Err("a BVH needs an animation (`--animate`)".to_string());
     };
     let rest = animation.rest;
@@ -101,7 +101,10 @@ pub fn bvh(posed: &PosedSkeleton, prefix: &str, animation: &Animation) -> Result
         let root = frame.positions.first().copied().unwrap_or_default();
         let _ = write!(line, "{}", vector(root));
         for [x, y, z] in &frame.bvh {
-            let _ = write!(line, " {} {} {}", angle(*z), angle(*x), angle(*y));
+            for v in [z, x, y] {
+                line.push(' ');
+                push_trimmed(&mut line, *v, 9);
+            }
         }
         if line.contains("NaN") || line.contains("inf") {
             return Err(format!(

@@ -118,7 +118,12 @@ pub fn animation_json(
         });
     }
     let mut frames = Vec::new();
-    for frame in animation.frames().into_iter().flatten() {
+    for frame in animation
+        .frames()
+        .map(|f| f.only(true, false))
+        .into_iter()
+        .flatten()
+    {
         frames.push(AnimatedFrame {
             frame: frame.number,
             time: frame.time,
