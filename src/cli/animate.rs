@@ -111,6 +111,9 @@ pub fn rest_frames(
 pub struct Animated {
     pub motion: Option<Motion>,
     pub diagnostics: Vec<Diagnostic>,
+    /// The capture's lints of the whole file (W0301, W0302), some of which
+    /// the rest pose's pass may have reported already.
+    pub capture_lints: Vec<Diagnostic>,
     pub rate: f64,
 }
 
@@ -179,6 +182,14 @@ pub fn motion<R: BufRead>(
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
+    // The capture's own lints over the whole file (the first pass may
+    // have stopped at the rest pose); the caller drops those it already
+    // reported.
+    let capture_lints: Vec<Diagnostic> = reader
+        .finish(sources)
+        .into_iter()
+        .filter(|d| !eval::allowed_by(skeleton, d))
+        .collect();
     let rest_pose = posed.pose.describe();
     let unit = posed.space.scene_unit.suffix();
     let cx = Context {
@@ -218,6 +229,7 @@ pub fn motion<R: BufRead>(
         return Animated {
             motion: None,
             diagnostics,
+            capture_lints,
             rate: header.data_rate,
         };
     }
@@ -242,6 +254,7 @@ pub fn motion<R: BufRead>(
     Animated {
         motion,
         diagnostics,
+        capture_lints,
         rate: header.data_rate,
     }
 }

@@ -323,6 +323,14 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                 args.emit == Emit::Bvh,
                 !machine && std::io::IsTerminal::is_terminal(&std::io::stderr()),
             );
+            for lint in result.capture_lints {
+                let known = diagnostics
+                    .iter()
+                    .any(|d| d.code == lint.code && d.message == lint.message);
+                if !known {
+                    diagnostics.push(lint);
+                }
+            }
             diagnostics.extend(result.diagnostics);
             let Some(motion) = result.motion else {
                 return finish(&levels, args.format, diagnostics, &sources, None);
