@@ -344,9 +344,11 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             fps: args.fps,
             rate: animated.as_ref().map_or(0.0, |(_, r)| *r),
         };
+        // The rest frames replace Maya's own `joint -e -oj` orientation:
+        // `mel_animated` writes jointOrient and ignores `orient_xyz`.
         let options = emit::mel::MelOptions {
             prefix: prefix.clone(),
-            orient_xyz: true,
+            orient_xyz: false,
         };
         let text = match (args.emit, animation.motion.is_some()) {
             (Emit::Mel, _) => emit::mel::mel_animated(&posed, &options, &animation),

@@ -67,7 +67,8 @@ pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String
 
 /// The MEL script for `posed` with its rest frames written as each
 /// joint's jointOrient and, when `animation` holds a motion, its keys
-/// (`skelc build --orient`, `skelc build --animate`).
+/// (`skelc build --orient`, `skelc build --animate`). `options.orient_xyz`
+/// is ignored: the jointOrient values are the orientation.
 pub fn mel_animated(
     posed: &PosedSkeleton,
     options: &MelOptions,
