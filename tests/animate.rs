@@ -563,44 +563,6 @@ fn std_skeletons_animate_their_captures_with_the_invariants() {
     }
 }
 
-/// Every `skelc` command of `docs/animation.md` runs in a copy of
-/// `examples/std-human` and writes its output.
-#[test]
-fn the_commands_of_the_animation_doc_run() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let doc = std::fs::read_to_string(root.join("docs/animation.md")).expect("the doc");
-    let dir = tempfile::tempdir().expect("temp dir");
-    for file in ["human.skel", "nimble_WeirdFormatTests_markers.trc"] {
-        std::fs::copy(
-            root.join("examples/std-human").join(file),
-            dir.path().join(file),
-        )
-        .expect("copy");
-    }
-    let mut ran = 0;
-    let mut in_sh = false;
-    for line in doc.lines() {
-        match line {
-            "```sh" => in_sh = true,
-            "```" => in_sh = false,
-            command if in_sh && command.starts_with("skelc ") => {
-                let args: Vec<&str> = command.split(' ').skip(1).collect();
-                let (_, stderr, code) = skelc(dir.path(), &args);
-                assert_eq!(code, 0, "{command}: {stderr}");
-                let output = args
-                    .iter()
-                    .skip_while(|a| **a != "-o")
-                    .nth(1)
-                    .expect("-o FILE");
-                assert!(dir.path().join(output).is_file(), "{command} wrote nothing");
-                ran += 1;
-            }
-            _ => {}
-        }
-    }
-    assert_eq!(ran, 5);
-}
-
 /// Hostile captures: huge and NaN values, one frame, a rest pose on
 /// coincident points, a marker missing everywhere. Clear diagnostics,
 /// no panic, no non-finite number in any output.

@@ -1,5 +1,5 @@
 //! The pose sanity lints (W0405-W0407) on a real capture, through the
-//! binary: a Z-up walking capture (`tests/data/osc_std_walking2_markers.trc`,
+//! binary: a Z-up walking capture (`tests/data/trc/osc_std_walking2_markers.trc`,
 //! in mm) warns `up_axis_mismatch` for a skeleton with the default
 //! `up = y`, in `build` and in `check --trc`, and nothing with `up = z`.
 //! The hand-written cases, one per lint firing and allowed, are in
@@ -10,7 +10,7 @@ use std::process::Command;
 
 const CAPTURE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/tests/data/osc_std_walking2_markers.trc"
+    "/tests/data/trc/osc_std_walking2_markers.trc"
 );
 
 /// The walker's trunk on the capture's Plug-in Gait-like markers.

@@ -2,7 +2,7 @@
 //! `--mean`, `check --trc`) unless `--keep-zeros`, shown on the real
 //! captures that write their gaps so: `nimble_WeirdFormatTests_markers.trc`
 //! (in `examples/std-human/`), and `cali_rain_day_xyz_HOLISTIC.trc` and
-//! `hsorby_test_file_06_2tab_one_space.trc` (in `tests/data/`).
+//! `hsorby_test_file_06_2tab_one_space.trc` (in `tests/data/trc/`).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -10,10 +10,10 @@ use std::process::Command;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 const NIMBLE: &str = "examples/std-human/nimble_WeirdFormatTests_markers.trc";
-const CALI: &str = "tests/data/cali_rain_day_xyz_HOLISTIC.trc";
-const HSORBY: &str = "tests/data/hsorby_test_file_06_2tab_one_space.trc";
+const CALI: &str = "tests/data/trc/cali_rain_day_xyz_HOLISTIC.trc";
+const HSORBY: &str = "tests/data/trc/hsorby_test_file_06_2tab_one_space.trc";
 const HUMAN: &str = "std-skeletons/human.skel";
-const FORMS: &str = "tests/data/zero_gap_rules.skel";
+const FORMS: &str = "tests/fixtures/zeros/zero_gap_rules.skel";
 
 type V = [f64; 3];
 
@@ -155,7 +155,7 @@ fn frame_270_back1_falls_back_instead_of_landing_on_the_floor() {
     // gap is written.
     let run = skelc(&[
         "build",
-        "tests/data/human_variants.skel",
+        "tests/fixtures/zeros/human_variants.skel",
         "--skeleton",
         "strict",
         "--trc",
@@ -305,7 +305,12 @@ fn the_default_pose_skips_frames_with_zero_gaps() {
 
 #[test]
 fn hsorby_ij_is_a_gap_in_every_frame() {
-    let arm = build("tests/data/hsorby_zero_marker.skel", "arm", HSORBY, &[]);
+    let arm = build(
+        "tests/fixtures/zeros/hsorby_zero_marker.skel",
+        "arm",
+        HSORBY,
+        &[],
+    );
     // mm to cm: `gu` alone, not the mean with the origin.
     let raw = Raw::read(HSORBY);
     let first = raw.rows[0].0;
@@ -315,7 +320,7 @@ fn hsorby_ij_is_a_gap_in_every_frame() {
     );
     let run = skelc(&[
         "build",
-        "tests/data/hsorby_zero_marker.skel",
+        "tests/fixtures/zeros/hsorby_zero_marker.skel",
         "--skeleton",
         "needs_ij",
         "--trc",
@@ -325,13 +330,13 @@ fn hsorby_ij_is_a_gap_in_every_frame() {
     assert!(run.stderr.contains("error[E0405]"), "{}", run.stderr);
     assert!(
         run.stderr
-            .contains("`ij` is missing in 1091 of the 1091 frames (written as 0, 0, 0)"),
+            .contains("`ij` is missing in all 1091 frames (written as 0, 0, 0)"),
         "{}",
         run.stderr
     );
     let run = skelc(&[
         "build",
-        "tests/data/hsorby_zero_marker.skel",
+        "tests/fixtures/zeros/hsorby_zero_marker.skel",
         "--skeleton",
         "needs_ij",
         "--trc",
@@ -345,7 +350,7 @@ fn hsorby_ij_is_a_gap_in_every_frame() {
     let check = |extra: &[&str]| {
         let mut args = vec![
             "check",
-            "tests/data/hsorby_zero_marker.skel",
+            "tests/fixtures/zeros/hsorby_zero_marker.skel",
             "--trc",
             HSORBY,
         ];
@@ -355,7 +360,7 @@ fn hsorby_ij_is_a_gap_in_every_frame() {
     let run = check(&[]);
     assert_eq!(
         run.stderr
-            .matches("warning[W0402(marker_gap)]: marker `ij` has gaps in 1091 of the 1091 frames")
+            .matches("warning[W0402(marker_gap)]: marker `ij` has gaps in all 1091 frames")
             .count(),
         2,
         "{}",
@@ -377,7 +382,7 @@ fn cali_zero_gaps_fall_back_and_check_reports_them_all() {
         .expect("a frame with right_foot_index written as zeros");
     let f = frame.to_string();
     let j = build(
-        "tests/data/cali_holistic.skel",
+        "tests/fixtures/zeros/cali_holistic.skel",
         "holistic",
         CALI,
         &["--frame", &f],
@@ -391,14 +396,19 @@ fn cali_zero_gaps_fall_back_and_check_reports_them_all() {
     }) {
         let f = both.to_string();
         let j = build(
-            "tests/data/cali_holistic.skel",
+            "tests/fixtures/zeros/cali_holistic.skel",
             "holistic",
             CALI,
             &["--frame", &f],
         );
         close(j["foot_r"], j["ankle_r"]);
     }
-    let run = skelc(&["check", "tests/data/cali_holistic.skel", "--trc", CALI]);
+    let run = skelc(&[
+        "check",
+        "tests/fixtures/zeros/cali_holistic.skel",
+        "--trc",
+        CALI,
+    ]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(
         run.stderr
@@ -414,7 +424,7 @@ fn cali_zero_gaps_fall_back_and_check_reports_them_all() {
     );
     let denied = skelc(&[
         "check",
-        "tests/data/cali_holistic.skel",
+        "tests/fixtures/zeros/cali_holistic.skel",
         "--trc",
         CALI,
         "--deny",
@@ -500,7 +510,7 @@ fn check_deny_warnings_fails_whenever_build_warns_for_a_reason_not_about_the_fra
 fn a_skeletons_allow_silences_the_capture_lints() {
     let built = skelc(&[
         "build",
-        "tests/data/human_variants.skel",
+        "tests/fixtures/zeros/human_variants.skel",
         "--skeleton",
         "quiet",
         "--trc",
@@ -527,7 +537,12 @@ fn a_skeletons_allow_silences_the_capture_lints() {
     assert!(loud.stderr.contains("W0302"), "{}", loud.stderr);
     // In `check`, a capture lint is dropped when every skeleton checked
     // against the capture allows it: `strict` does not.
-    let checked = skelc(&["check", "tests/data/human_variants.skel", "--trc", NIMBLE]);
+    let checked = skelc(&[
+        "check",
+        "tests/fixtures/zeros/human_variants.skel",
+        "--trc",
+        NIMBLE,
+    ]);
     assert!(checked.stderr.contains("W0302"), "{}", checked.stderr);
 }
 

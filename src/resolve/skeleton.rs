@@ -89,6 +89,9 @@ pub fn resolve<'a>(
     let mut warnings: Vec<Diagnostic> = Vec::new();
     let name = skeleton.name.text.as_str();
     let extends = skeleton.extends.is_some();
+    // Set when a name the skeleton needs is missing because a `use`
+    // failed: not reported again, but the skeleton cannot be built.
+    let mut import_poisoned = false;
 
     // Settings.
     let mut up: Option<(Axis, Span)> = None;
@@ -122,6 +125,11 @@ pub fn resolve<'a>(
         Some(set) => {
             if scope.sets.contains_key(set.text.as_str()) {
                 Some(set.text.as_str())
+            } else if scope.import_failed {
+                // The set is most likely in the file that could not be
+                // imported (E0201 says so): one diagnostic per root cause.
+                import_poisoned = true;
+                None
             } else {
                 errors.push(unknown_set(set, scope));
                 None
@@ -229,7 +237,7 @@ pub fn resolve<'a>(
         check_roots(skeleton, &joints, &mut errors);
     }
     if let Some(set) = set {
-        for joint in &joints {
+        for joint in joints.iter().filter(|j| !j.rule.kind.is_error()) {
             if let Some(marker) = set.markers.get(joint.name.text.as_str()) {
                 errors.push(
                     Diagnostic::new(
@@ -264,7 +272,7 @@ pub fn resolve<'a>(
     let mut rules: Vec<Option<ir::Point>> = Vec::with_capacity(joints.len());
     let mut uses: Vec<Vec<(usize, Span)>> = Vec::with_capacity(joints.len());
     for joint in &joints {
-        let (rule, used) = checker.rule(joint.rule);
+        let (rule, used) = checker.rule(&joint.name.text, joint.rule);
         rules.push(rule);
         uses.push(used);
     }
@@ -301,14 +309,18 @@ pub fn resolve<'a>(
                 inherited: j.inherited,
             })
             .collect();
-        warnings.extend(lints::unpaired_joints(
-            &sided,
-            &lints::Lineage {
-                skeleton: name,
-                base: skeleton.extends.as_ref().map(|b| b.text.as_str()),
-                removed: &removed,
-            },
-        ));
+        warnings.extend(
+            lints::unpaired_joints(
+                &sided,
+                &lints::Lineage {
+                    skeleton: name,
+                    base: skeleton.extends.as_ref().map(|b| b.text.as_str()),
+                    removed: &removed,
+                },
+            )
+            .into_iter()
+            .filter(|w| !follows_broken_joint(w, &joints)),
+        );
         warnings.retain(|w| {
             w.code
                 .lint
@@ -319,6 +331,7 @@ pub fn resolve<'a>(
     }
 
     let failed = base.is_some_and(|b| b.failed)
+        || import_poisoned
         || (extends && base.is_none())
         || errors.iter().any(|e| e.severity == Severity::Error);
     let ir = if failed {
@@ -414,7 +427,12 @@ impl<'a> Tree<'a> {
         let mut stack: Vec<(&'a ast::Joint, Option<usize>, bool)> = vec![(joint, parent, detached)];
         while let Some((joint, parent, detached)) = stack.pop() {
             let index = self.joints.len();
-            self.check_name(joint);
+            // A joint whose head did not parse keeps its place for its
+            // children; its name is not checked further (one diagnostic
+            // per root cause).
+            if !joint.rule.kind.is_error() {
+                self.check_name(joint);
+            }
             let mut detached = detached;
             match self.names.get(joint.name.text.as_str()) {
                 Some(&first) => {
@@ -503,6 +521,32 @@ impl<'a> Tree<'a> {
             );
         }
     }
+}
+
+/// Whether an `unpaired_joint` warning follows from a joint whose head or
+/// rule did not parse (reported already): it is about that joint (whose
+/// name may be the mistake), or the missing partner is close to that
+/// joint's name (`right_ankle` beside a misspelt `left_ankel`).
+fn follows_broken_joint(warning: &Diagnostic, joints: &[DraftJoint<'_>]) -> bool {
+    let broken: Vec<&str> = joints
+        .iter()
+        .filter(|j| j.rule.kind.is_error())
+        .map(|j| j.name.text.as_str())
+        .collect();
+    if broken.is_empty() {
+        return false;
+    }
+    let Some(about) = warning
+        .labels
+        .iter()
+        .find(|l| l.primary)
+        .and_then(|l| joints.iter().find(|j| j.name.span == l.span))
+    else {
+        return false;
+    };
+    about.rule.kind.is_error()
+        || lints::partner(&about.name.text)
+            .is_some_and(|partner| !suggest::suggest(&partner, broken.iter().copied()).is_empty())
 }
 
 /// A name made valid for Maya, for the help line.

@@ -4,7 +4,7 @@
 
 use super::grammar::Rule;
 use super::lexer::{self, Token, TokenKind};
-use super::{Parser, KEYWORDS, STATEMENT_WORDS};
+use super::{braces, Parser, KEYWORDS, STATEMENT_WORDS};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::Span;
 
@@ -118,9 +118,103 @@ impl Parser<'_> {
             &codes::SYNTAX_ERROR,
             format!("expected `}}` to close {what}, found {found}"),
         )
-        .with_primary(self.span(range), "expected `}`")
+        .with_primary(self.span(range.clone()), "expected `}`")
         .with_secondary(open, format!("{what} opens here"))
-        .with_help("add the missing `}`")
+        .with_help(if range.start >= self.text.len() {
+            format!("add `}}` at the end of the file to close {what}")
+        } else {
+            format!("add `}}` before this line to close {what}")
+        })
+    }
+
+    /// A brace the indentation shows missing (see [`braces`]), labelled
+    /// where it is missing, at the block's opening line and where the
+    /// parser noticed.
+    pub(super) fn missing_brace(&self, missing: &braces::Missing, noticed: Span) -> Diagnostic {
+        let text = self.text;
+        // Lines end with `\n`, `\r\n` or a lone `\r`.
+        let line_of = |pos: usize| {
+            let before = &text[..pos];
+            before.matches('\n').count() + before.matches('\r').count()
+                - before.matches("\r\n").count()
+                + 1
+        };
+        let here = |at: usize| self.span(at..at);
+        match missing {
+            braces::Missing::Close { at, open, line } => {
+                let what = self.block_name(open.start);
+                let d = Diagnostic::new(
+                    &codes::SYNTAX_ERROR,
+                    format!("{what} is not closed: its `}}` is missing"),
+                )
+                .with_primary(here(*at), format!("expected `}}` here, to close {what}"))
+                .with_secondary(self.span(open.clone()), format!("{what} opens here"))
+                .with_secondary(
+                    self.span(line.clone()),
+                    format!("this line is indented as if {what} had ended"),
+                );
+                let d = if noticed.start as usize >= text.len() {
+                    d.with_secondary(
+                        noticed,
+                        "so the last block is still open at the end of the file",
+                    )
+                } else if noticed == self.span(line.clone()) {
+                    d
+                } else {
+                    d.with_secondary(noticed, "the parser noticed only here")
+                };
+                d.with_help(format!(
+                    "add `}}` after line {}, indented like line {}",
+                    line_of(*at),
+                    line_of(open.start)
+                ))
+            }
+            braces::Missing::Open {
+                at,
+                head,
+                child,
+                close,
+            } => {
+                let name = lexer::Tokens::new(text, head.end)
+                    .next()
+                    .map_or("", |t| &text[t.range]);
+                let head_text = text[head.start..*at].trim();
+                Diagnostic::new(
+                    &codes::SYNTAX_ERROR,
+                    format!("the joint `{name}` has children but no `{{` to open its block"),
+                )
+                .with_primary(here(*at), "expected `{` here")
+                .with_secondary(
+                    self.span(child.clone()),
+                    format!("this line is indented as a child of `{name}`"),
+                )
+                .with_secondary(
+                    self.span(close.clone()),
+                    format!("this `}}` is indented to close the block of `{name}`"),
+                )
+                .with_secondary(noticed, "so this `}` closes no block")
+                .with_help(format!(
+                    "add `{{` at the end of line {}: `{head_text} {{`",
+                    line_of(*at)
+                ))
+            }
+        }
+    }
+
+    /// How the block whose `{` is at `brace` reads in a message: from the
+    /// words that open its line.
+    fn block_name(&self, brace: usize) -> String {
+        let text = self.text;
+        let line_start = text[..brace].rfind(['\n', '\r']).map_or(0, |i| i + 1);
+        let mut words = lexer::Tokens::new(text, line_start)
+            .take_while(|t| t.range.end <= brace)
+            .map(|t| &text[t.range]);
+        match (words.next(), words.next()) {
+            (Some("joint"), Some(name)) => format!("the joint block of `{name}`"),
+            (Some("skeleton"), Some(name)) => format!("skeleton `{name}`"),
+            (Some("markerset"), Some(name)) => format!("marker set `{name}`"),
+            _ => "the block".to_string(),
+        }
     }
 
     /// Turns a pest error of a piece that started at `start` into a
@@ -209,7 +303,12 @@ impl Parser<'_> {
             .text
             .get(found_range.end..)
             .is_some_and(|rest| rest.starts_with(|c: char| c.is_ascii_digit()));
-        if let Some(help) = self.help(
+        let specific = previous
+            .as_ref()
+            .and_then(|p| self.specific_help(start, p, token.as_ref(), &expected));
+        if let Some(help) = specific {
+            diagnostic = diagnostic.with_help(help);
+        } else if let Some(help) = self.help(
             context,
             &expected,
             found_text,
@@ -273,6 +372,167 @@ impl Parser<'_> {
         }
     }
 
+    /// Help lines for mistakes whose fix is exact, so that the fix,
+    /// applied, parses: an unquoted `use` path, an axis in capitals, a
+    /// joint name that is not an identifier, a space before a unit.
+    /// `previous` is the last token before the error, `found` the token
+    /// at it.
+    fn specific_help(
+        &self,
+        start: usize,
+        previous: &Token,
+        found: Option<&Token>,
+        expected: &[&str],
+    ) -> Option<String> {
+        let text = self.text;
+        let previous_text = &text[previous.range.clone()];
+        let found_token = found?;
+        let found_text = &text[found_token.range.clone()];
+        let glued = found_token.range.start == previous.range.end;
+        if previous_text == "use" && expected.contains(&"a string") {
+            let path = self.unquoted_path(start)?;
+            return Some(format!(
+                "write the path as a string: `use \"{}\"`",
+                &text[path]
+            ));
+        }
+        if previous_text == "="
+            && expected.contains(&"an axis (`x`, `y` or `z`)")
+            && ["X", "Y", "Z"].contains(&found_text)
+        {
+            return Some(format!(
+                "axes are written in lowercase: `up = {}`",
+                found_text.to_ascii_lowercase()
+            ));
+        }
+        let in_joint_head = text[start..].starts_with("joint");
+        let name_start = if previous_text == "joint" {
+            Some(found_token.range.start)
+        } else if in_joint_head && glued && expected == ["`=`"] {
+            Some(previous.range.start)
+        } else {
+            None
+        };
+        if let Some(name_start) = name_start.filter(|_| in_joint_head) {
+            let written = &text[name_start..self.glued_end(name_start)];
+            if let Some(fixed) = identifier_for(written) {
+                let rule = if written.starts_with(|c: char| c.is_ascii_digit()) {
+                    "joint names start with a letter or `_`"
+                } else if !written.is_ascii() {
+                    "joint names hold only ASCII letters, digits and `_`, as Maya node names do"
+                } else {
+                    "joint names hold only letters, digits and `_`"
+                };
+                return Some(format!("{rule}: write `joint {fixed}`"));
+            }
+        }
+        if found_text == "(" && expected.contains(&"a rule") {
+            if let Some(inside) = self.parenthesised(found_token) {
+                return Some(format!(
+                    "rules are not grouped with parentheses (`A else B` already tries `A` first): write `{inside}`"
+                ));
+            }
+        }
+        // `joint knee LKNE`: the `=` is missing.
+        if expected == ["`=`"] && in_joint_head && !glued {
+            let head_start = text[start..].find("joint").map_or(start, |i| start + i);
+            let line_end = text[found_token.range.start..]
+                .find(['\n', '\r'])
+                .map_or(text.len(), |i| found_token.range.start + i);
+            let name = text[head_start + "joint".len()..previous.range.end].trim();
+            let rule = text[found_token.range.start..line_end].trim();
+            if !name.is_empty() && !rule.is_empty() && !rule.starts_with(['=', '{', '}']) {
+                return Some(format!(
+                    "write `=` between the joint's name and its rule: `joint {name} = {rule}`"
+                ));
+            }
+        }
+        // A call whose `)` never came: the next line was reached.
+        if expected.contains(&"`)`")
+            && text[previous.range.end..found_token.range.start].contains(['\n', '\r'])
+        {
+            let line = text[..previous.range.end].matches('\n').count() + 1;
+            let open: usize = lexer::Tokens::new(text, start)
+                .take_while(|t| t.range.end <= previous.range.end)
+                .fold(0isize, |depth, t| match t.kind {
+                    TokenKind::Punct('(') => depth + 1,
+                    TokenKind::Punct(')') => depth - 1,
+                    _ => depth,
+                })
+                .max(1)
+                .unsigned_abs();
+            let (what, parens) = if open == 1 {
+                ("the call", ")".to_string())
+            } else {
+                ("the calls", ")".repeat(open))
+            };
+            return Some(format!(
+                "close {what} with `{parens}` at the end of line {line}, after {}",
+                quoted(previous_text)
+            ));
+        }
+        if previous.kind == TokenKind::Number
+            && !glued
+            && ["mm", "cm", "m"].contains(&found_text)
+            && previous_text
+                .bytes()
+                .all(|b| b.is_ascii_digit() || b"-.eE+".contains(&b))
+        {
+            return Some(format!(
+                "write the unit right after the number, with no space: `{previous_text}{found_text}`"
+            ));
+        }
+        None
+    }
+
+    /// The text between a `(` and its `)` on the same line, when the
+    /// parentheses group a rule (the `(` follows no function name).
+    fn parenthesised(&self, open: &Token) -> Option<&str> {
+        let mut depth = 0usize;
+        let mut previous_end = open.range.start;
+        for token in lexer::Tokens::new(self.text, open.range.start) {
+            // One line only, so that an error per line never reads the
+            // rest of the file.
+            if self.text[previous_end..token.range.start].contains(['\n', '\r']) {
+                return None;
+            }
+            previous_end = token.range.end;
+            match token.kind {
+                TokenKind::Punct('(') => depth += 1,
+                TokenKind::Punct(')') => {
+                    depth = depth.saturating_sub(1);
+                    if depth == 0 {
+                        let inside = self.text[open.range.end..token.range.start].trim();
+                        return (!inside.is_empty()).then_some(inside);
+                    }
+                }
+                TokenKind::Punct('{' | '}') => return None,
+                _ => {}
+            }
+        }
+        None
+    }
+
+    /// Where the run of tokens glued together (no space between) from
+    /// `from` ends, on one line.
+    fn glued_end(&self, from: usize) -> usize {
+        let mut end = from;
+        for token in lexer::Tokens::new(self.text, from) {
+            let stop = token.range.start != end && end != from
+                || matches!(
+                    token.kind,
+                    TokenKind::Punct('=' | '{' | '}' | '(' | ')' | ',')
+                        | TokenKind::LineComment
+                        | TokenKind::BlockComment { .. }
+                );
+            if stop {
+                break;
+            }
+            end = token.range.end;
+        }
+        end
+    }
+
     /// A help line, where the fix is known.
     fn help(
         &self,
@@ -286,6 +546,9 @@ impl Parser<'_> {
         let expects = |w: &str| expected.contains(&w);
         if found == ";" {
             return Some("statements need no `;`: remove it".into());
+        }
+        if found == "," && at_statement_start {
+            return Some("statements are not separated by `,`: remove it".into());
         }
         if at_statement_start {
             match context {
@@ -348,6 +611,28 @@ impl Parser<'_> {
     }
 }
 
+/// A name written for a joint, made an identifier: `left-knee` ->
+/// `left_knee`, `2knee` -> `knee2`. `None` when it already is one, or
+/// when nothing of it is a letter.
+fn identifier_for(written: &str) -> Option<String> {
+    if super::is_plain_name(written) || !written.chars().any(|c| c.is_ascii_alphabetic()) {
+        return None;
+    }
+    let mut out: String = written
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    // Leading digits move to the end, as riggers number joints
+    // (`2knee` -> `knee2`).
+    let digits = out.len() - out.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+    if digits > 0 {
+        let (number, rest) = out.split_at(digits);
+        out = format!("{}{number}", rest.trim_start_matches('_'));
+    }
+    let out = out.trim_matches('_').to_string();
+    (super::is_plain_name(&out)).then_some(out)
+}
+
 /// The first escape in a string token (quotes included) that is not one
 /// of `\"`, `\\`, `\n`, `\t`, `\u{HEX}`: its byte offset and text.
 fn first_bad_escape(token: &str) -> Option<(usize, String)> {
@@ -399,6 +684,15 @@ mod tests {
             first_bad_escape(r#""\u{zz}""#),
             Some((1, r"\u".to_string()))
         );
+    }
+
+    #[test]
+    fn joint_names_are_made_identifiers() {
+        assert_eq!(identifier_for("left-knee").as_deref(), Some("left_knee"));
+        assert_eq!(identifier_for("2knee").as_deref(), Some("knee2"));
+        assert_eq!(identifier_for("R.ASIS").as_deref(), Some("R_ASIS"));
+        assert_eq!(identifier_for("knee"), None);
+        assert_eq!(identifier_for("2"), None);
     }
 
     #[test]
