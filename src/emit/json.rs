@@ -117,25 +117,6 @@ pub fn animation_json(
             offset: v3(rest.offsets[j]),
         });
     }
-    let mut frames = Vec::new();
-    for frame in animation
-        .frames()
-        .map(|f| f.only(true, false))
-        .into_iter()
-        .flatten()
-    {
-        frames.push(AnimatedFrame {
-            frame: frame.number,
-            time: frame.time,
-            positions: frame.positions.iter().map(|p| v3(*p)).collect(),
-            orientations: frame
-                .orientations
-                .iter()
-                .map(|q| [q.x, q.y, q.z, q.w])
-                .collect(),
-            rotations: frame.maya,
-        });
-    }
     let document = AnimatedDocument {
         skeleton: &posed.name,
         unit: posed.space.scene_unit.suffix(),
@@ -149,7 +130,7 @@ pub fn animation_json(
             },
         },
         joints,
-        frames,
+        frames: Vec::new(),
     };
     let finite = |values: &mut dyn Iterator<Item = f64>| {
         let mut all = true;
@@ -169,22 +150,50 @@ pub fn animation_json(
                 .copied(),
         )
     });
-    let frames_finite = document.frames.iter().all(|f| {
-        finite(
-            &mut f
+    if !(joints_finite && document.rate.is_finite()) {
+        return Err("a number of the animation is not finite".to_string());
+    }
+    // The document without its frames ends in `"frames":[]}`; the frames
+    // are written into the text one by one, never all held as values.
+    let head = serde_json::to_string(&document).map_err(|e| e.to_string())?;
+    let mut text = head
+        .strip_suffix("[]}")
+        .ok_or("the JSON document does not end with its frames")?
+        .to_string();
+    text.push('[');
+    let frames = animation.frames().map(|f| f.only(true, false));
+    for (index, frame) in frames.into_iter().flatten().enumerate() {
+        let entry = AnimatedFrame {
+            frame: frame.number,
+            time: frame.time,
+            positions: frame.positions.iter().map(|p| v3(*p)).collect(),
+            orientations: frame
+                .orientations
+                .iter()
+                .map(|q| [q.x, q.y, q.z, q.w])
+                .collect(),
+            rotations: frame.maya,
+        };
+        let frame_finite = finite(
+            &mut entry
                 .positions
                 .iter()
                 .flatten()
-                .chain(f.orientations.iter().flatten())
-                .chain(f.rotations.iter().flatten())
+                .chain(entry.orientations.iter().flatten())
+                .chain(entry.rotations.iter().flatten())
                 .copied(),
-        ) && f.time.is_finite()
-    });
-    if !(joints_finite && frames_finite && document.rate.is_finite()) {
-        return Err("a number of the animation is not finite".to_string());
+        ) && entry.time.is_finite();
+        if !frame_finite {
+            return Err(format!("a number of frame {} is not finite", entry.frame));
+        }
+        if index > 0 {
+            text.push(',');
+        }
+        // Writing into a String cannot fail but for a bug in serde_json.
+        let json = serde_json::to_string(&entry).map_err(|e| e.to_string())?;
+        text.push_str(&json);
     }
-    let mut text = serde_json::to_string(&document).map_err(|e| e.to_string())?;
-    text.push('\n');
+    text.push_str("]}\n");
     Ok(text)
 }
 
