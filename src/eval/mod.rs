@@ -9,6 +9,7 @@
 //! capture's own units and axes, and only then converted to Maya's scene
 //! unit and up axis ([`SceneSpace`]).
 
+pub mod frames;
 mod pose;
 mod protocols;
 pub mod rules;
@@ -475,13 +476,25 @@ pub fn check_gaps(
     header: &TrcHeader,
     summary: &CaptureSummary,
 ) -> Vec<Diagnostic> {
+    gap_warnings(skeleton, header, summary, "")
+}
+
+/// [`check_gaps`] over the frames `summary` counted; `read` says which
+/// frames those are (`"animated"`: the frames of `build --animate`, "10 of
+/// the 100 frames animated from `x.trc`"), or is empty for all of them.
+pub fn gap_warnings(
+    skeleton: &ir::Skeleton,
+    header: &TrcHeader,
+    summary: &CaptureSummary,
+    read: &str,
+) -> Vec<Diagnostic> {
     let needed = Needed::new(skeleton, header);
     let gaps: Vec<MarkerGaps> = needed
         .markers
         .iter()
         .map(|m| summary.gaps.get(m.1).cloned().unwrap_or_default())
         .collect();
-    let mut out = gap_lints(&needed, &gaps, summary.frames, header, false);
+    let mut out = gap_lints(&needed, &gaps, summary.frames, header, read);
     out.retain(|d| !allowed_by(skeleton, d));
     out
 }
@@ -638,7 +651,7 @@ pub fn evaluate<R: BufRead>(
         &scan.gaps,
         scan.frames_read,
         &header,
-        true,
+        "read",
     ));
     lints.extend(origin_lints(&rules, &needed, &picked));
     lints.extend(pose_sanity(skeleton, &needed, &header, &picked, &positions));
@@ -868,15 +881,16 @@ fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[MarkerGaps], frame
     }
 }
 
-/// W0402 for every needed marker with gaps in `frames` frames; `partial`
-/// when only the frames up to the pose were read ("29 of the 30 frames
-/// read from `x.trc`", not "of `x.trc` read").
+/// W0402 for every needed marker with gaps in `frames` frames; `read` is
+/// empty for the whole capture, or the participle naming the frames
+/// counted: "29 of the 30 frames read from `x.trc`" (the frames up to the
+/// pose), "animated from" (not "of `x.trc` read").
 fn gap_lints(
     needed: &Needed,
     gaps: &[MarkerGaps],
     frames: u64,
     header: &TrcHeader,
-    partial: bool,
+    read: &str,
 ) -> Vec<Diagnostic> {
     let file = header.file_name.as_str();
     let mut out = Vec::new();
@@ -892,7 +906,10 @@ fn gap_lints(
             format!(
                 "marker `{name}` has gaps in {} {} `{file}`",
                 words::part_of(count, frames, "frame"),
-                if partial { "read from" } else { "of" }
+                match read.trim() {
+                    "" => "of".to_string(),
+                    participle => format!("{participle} from"),
+                }
             ),
         )
         .with_primary(
