@@ -527,6 +527,7 @@ pub(crate) fn parse(
             declared_frames_span,
             orig_data_start_frame,
             header_file: file,
+            c3d: None,
         },
         warnings,
         line5_is_data,

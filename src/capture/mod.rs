@@ -11,8 +11,10 @@
 //! the format this reader accepts, and `docs/trc.md` for what it does with
 //! each.
 
+pub mod c3d;
 mod header;
 mod row;
+mod source;
 mod summary;
 
 use std::io::BufRead;
@@ -23,7 +25,9 @@ use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::{FileId, SourceMap, Span};
 use crate::syntax::ast::Unit;
 
+pub use c3d::{C3dInfo, C3dOptions, C3dReader, Processor, Storage};
 pub use header::MAX_MARKERS;
+pub use source::{open, CaptureReader, FrameSource, OpenOptions, Peeked};
 pub use summary::{CaptureSummary, MarkerGaps};
 
 /// One marker of the capture: its name and where the name is written.
@@ -66,8 +70,12 @@ pub struct TrcHeader {
     /// `OrigDataStartFrame` as declared.
     pub orig_data_start_frame: Option<i64>,
     /// The header's text in the [`SourceMap`] (lines 1-5, named by the
-    /// capture's file name).
+    /// capture's file name; for a C3D capture, the description of its
+    /// parameters, named `FILE (parameters)`).
     pub header_file: FileId,
+    /// Set when the capture is a C3D file: its processor, storage and
+    /// layout. The spans above then point into the description.
+    pub c3d: Option<C3dInfo>,
 }
 
 impl TrcHeader {
@@ -93,6 +101,9 @@ pub enum GapKind {
     NaN,
     /// Exactly (0, 0, 0), the way several writers mark a gap.
     Zeros,
+    /// A negative residual (the fourth word of a C3D point): the C3D way
+    /// to mark a point invalid in a frame.
+    Residual,
 }
 
 impl GapKind {
@@ -103,6 +114,7 @@ impl GapKind {
             GapKind::Empty => "empty cells",
             GapKind::NaN => "NaN",
             GapKind::Zeros => "0, 0, 0",
+            GapKind::Residual => "a negative residual",
         }
     }
 }

@@ -25,6 +25,8 @@ pub struct MarkerGaps {
     pub nan: u64,
     /// Gap frames written as exactly (0, 0, 0).
     pub zeros: u64,
+    /// Gap frames marked by a negative residual (C3D).
+    pub residual: u64,
     /// The first [`MAX_RUNS`] runs of consecutive gap rows, as the first
     /// and last Frame# of each run.
     pub runs: Vec<(i64, i64)>,
@@ -49,6 +51,7 @@ impl MarkerGaps {
             GapKind::Empty => self.empty += 1,
             GapKind::NaN => self.nan += 1,
             GapKind::Zeros => self.zeros += 1,
+            GapKind::Residual => self.residual += 1,
         }
         if self.open {
             if let (Some(last), true) = (self.runs.last_mut(), self.run_count <= MAX_RUNS as u64) {
@@ -65,7 +68,7 @@ impl MarkerGaps {
 
     /// Frames in which the marker is missing, whatever the encoding.
     pub fn frames(&self) -> u64 {
-        self.empty + self.nan + self.zeros
+        self.empty + self.nan + self.zeros + self.residual
     }
 
     /// The first and last Frame# with a gap.
@@ -111,6 +114,7 @@ impl MarkerGaps {
             (self.empty, GapKind::Empty),
             (self.nan, GapKind::NaN),
             (self.zeros, GapKind::Zeros),
+            (self.residual, GapKind::Residual),
         ];
         let used: Vec<&(u64, GapKind)> = kinds.iter().filter(|(n, _)| *n > 0).collect();
         match used.as_slice() {

@@ -9,7 +9,7 @@ use miette::{miette, IntoDiagnostic, WrapErr};
 use super::compile::compile_file;
 use super::output::{check_output, write_atomically};
 use super::{LintArgs, Outcome};
-use crate::capture::TrcReader;
+use crate::capture;
 use crate::diagnostics::render::Format;
 use crate::diagnostics::{codes, Diagnostic, LintLevels};
 use crate::emit;
@@ -22,9 +22,12 @@ use crate::syntax::ast::Unit;
 pub struct BuildArgs {
     /// The skeleton: a .skel or .xml file.
     pub file: PathBuf,
-    /// The marker capture (.trc).
-    #[arg(long, value_name = "CAPTURE")]
+    /// The marker capture (.trc or .c3d, recognised by its content).
+    #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
     pub trc: PathBuf,
+    /// The unit of a C3D capture that does not say (no POINT:UNITS).
+    #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
+    pub capture_unit: Option<SceneUnit>,
     /// Write the output here (atomically) instead of to stdout.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -94,7 +97,7 @@ pub enum Orient {
 }
 
 impl SceneUnit {
-    fn unit(self) -> Unit {
+    pub(crate) fn unit(self) -> Unit {
         match self {
             SceneUnit::Mm => Unit::Mm,
             SceneUnit::Cm => Unit::Cm,
@@ -216,10 +219,13 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     };
 
     let trc_name = args.trc.display().to_string();
-    let reader = match TrcReader::open(
+    let reader = match capture::open(
         &trc_name,
         BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, trc),
         &mut sources,
+        capture::OpenOptions {
+            unit: args.capture_unit.map(SceneUnit::unit),
+        },
     ) {
         Ok((reader, warnings)) => {
             // The capture's lints obey the skeleton's `allow`.

@@ -10,7 +10,7 @@ use clap::Args;
 use miette::miette;
 
 use super::{LintArgs, Outcome};
-use crate::capture::TrcReader;
+use crate::capture::{self, OpenOptions};
 use crate::diagnostics::render::Format;
 use crate::diagnostics::{Diagnostic, Tally};
 use crate::resolve::ir;
@@ -21,9 +21,13 @@ pub struct CheckArgs {
     /// The files to check (.skel or .xml).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Also check against this capture.
-    #[arg(long, value_name = "CAPTURE")]
+    /// Also check against this capture (.trc or .c3d, recognised by its
+    /// content).
+    #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
     pub trc: Option<PathBuf>,
+    /// The unit of a C3D capture that does not say (no POINT:UNITS).
+    #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
+    pub capture_unit: Option<super::build::SceneUnit>,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
     pub format: Format,
@@ -49,9 +53,13 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
         programs.push(program);
     }
     if let Some(trc) = &args.trc {
+        let options = crate::capture::OpenOptions {
+            unit: args.capture_unit.map(super::build::SceneUnit::unit),
+        };
         diagnostics.extend(check_capture(
             trc,
             args.keep_zeros,
+            options,
             &programs,
             &mut sources,
         )?);
@@ -76,13 +84,14 @@ fn outcome(tally: Tally) -> Outcome {
 fn check_capture(
     path: &Path,
     keep_zeros: bool,
+    options: OpenOptions,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
     let name = path.display().to_string();
     let file = super::inputs::open_capture(path)?;
     let input = std::io::BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, file);
-    let (reader, mut diagnostics) = match TrcReader::open(&name, input, sources) {
+    let (reader, mut diagnostics) = match capture::open(&name, input, sources, options) {
         Ok(opened) => opened,
         Err(problems) if problems.is_empty() => {
             // The reader always explains why it could not read a header;
@@ -104,7 +113,7 @@ fn check_capture(
         diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
-    diagnostics.extend(pose_checks(path, keep_zeros, programs, sources)?);
+    diagnostics.extend(pose_checks(path, keep_zeros, options, programs, sources)?);
     Ok(diagnostics)
 }
 
@@ -119,6 +128,7 @@ type Place = (&'static str, String, Vec<(String, u32, u32)>);
 fn pose_checks(
     path: &Path,
     keep_zeros: bool,
+    options: OpenOptions,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
@@ -128,7 +138,7 @@ fn pose_checks(
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
         let input = std::io::BufReader::new(super::inputs::open_capture(path)?);
         // The header's problems were reported by the first reading.
-        let Ok((reader, _)) = TrcReader::open(&name, input, sources) else {
+        let Ok((reader, _)) = capture::open(&name, input, sources, options) else {
             continue;
         };
         let reader = reader.keep_zeros(keep_zeros);

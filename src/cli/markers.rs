@@ -8,13 +8,16 @@ use miette::{IntoDiagnostic, WrapErr};
 use serde::Serialize;
 
 use super::Outcome;
-use crate::capture::{CaptureSummary, TrcHeader, TrcReader};
+use crate::capture::{self, CaptureSummary, TrcHeader};
 use crate::source::SourceMap;
 
 #[derive(Debug, Args)]
 pub struct MarkersArgs {
-    /// The capture (.trc).
+    /// The capture (.trc or .c3d, recognised by its content).
     pub capture: PathBuf,
+    /// The unit of a C3D capture that does not say (no POINT:UNITS).
+    #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
+    pub capture_unit: Option<super::build::SceneUnit>,
     /// Output format.
     #[arg(long, value_enum, default_value = "human")]
     pub format: MarkersFormat,
@@ -34,7 +37,10 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
     let file = super::inputs::open_capture(&args.capture)?;
     let input = BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, file);
     let mut sources = SourceMap::new();
-    let (reader, mut diagnostics) = match TrcReader::open(&name, input, &mut sources) {
+    let options = capture::OpenOptions {
+        unit: args.capture_unit.map(super::build::SceneUnit::unit),
+    };
+    let (reader, mut diagnostics) = match capture::open(&name, input, &mut sources, options) {
         Ok(opened) => opened,
         Err(errors) => {
             super::report(&errors, &sources);
@@ -86,6 +92,8 @@ fn json(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Strin
         empty: PerMarker(header, &empty),
         nan: PerMarker(header, &nan),
         keep_zeros,
+        processor: header.c3d.as_ref().map(|c| c.processor.name()),
+        storage: header.c3d.as_ref().map(|c| c.storage.name()),
     };
     let mut text = serde_json::to_string_pretty(&document).unwrap_or_default();
     text.push('\n');
@@ -109,6 +117,12 @@ struct Document<'a> {
     empty: PerMarker<'a>,
     nan: PerMarker<'a>,
     keep_zeros: bool,
+    /// C3D only: `Intel`, `DEC` or `MIPS`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    processor: Option<&'static str>,
+    /// C3D only: `float` or `integer`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    storage: Option<&'static str>,
 }
 
 /// A count per marker, serialized as an object in the capture's column
@@ -140,6 +154,13 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
     out.push_str(&format!("rate     {} Hz\n", header.data_rate));
     out.push_str(&format!("units    {}\n", header.units.suffix()));
     out.push_str(&format!("markers  {}\n", header.markers.len()));
+    if let Some(c3d) = &header.c3d {
+        out.push_str(&format!(
+            "format   C3D, {} processor, {} data\n",
+            c3d.processor.name(),
+            c3d.storage.name()
+        ));
+    }
     if !header.markers.is_empty() {
         let width = header
             .markers
@@ -149,9 +170,15 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
             .unwrap_or(0)
             .max("marker".len());
         out.push('\n');
+        // A C3D capture marks gaps by a negative residual, not by cells.
+        let (empty, cell) = if header.c3d.is_some() {
+            ("residual", 8)
+        } else {
+            ("empty", 7)
+        };
         out.push_str(&format!(
-            "{:<width$}  {:>7}  {:>7}  {:>7}  {:>7}\n",
-            "marker", "missing", "empty", "NaN", "zeros"
+            "{:<width$}  {:>7}  {:>cell$}  {:>7}  {:>7}\n",
+            "marker", "missing", empty, "NaN", "zeros"
         ));
         let rows = header
             .markers
@@ -160,13 +187,24 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
             .zip(&summary.zeros)
             .zip(&summary.gaps);
         for (((marker, missing), zeros), gaps) in rows {
+            let first = if header.c3d.is_some() {
+                gaps.residual
+            } else {
+                gaps.empty
+            };
             out.push_str(&format!(
-                "{:<width$}  {missing:>7}  {:>7}  {:>7}  {zeros:>7}\n",
-                marker.name, gaps.empty, gaps.nan
+                "{:<width$}  {missing:>7}  {first:>cell$}  {:>7}  {zeros:>7}\n",
+                marker.name, gaps.nan
             ));
         }
         out.push('\n');
-        out.push_str(if keep_zeros {
+        out.push_str(if header.c3d.is_some() {
+            if keep_zeros {
+                "missing counts negative residuals; zeros (exact 0, 0, 0) are read as positions (--keep-zeros)\n"
+            } else {
+                "missing counts every gap: negative residuals and zeros (exact 0, 0, 0)\n"
+            }
+        } else if keep_zeros {
             "missing counts empty and NaN cells; zeros (exact 0, 0, 0) are read as positions (--keep-zeros)\n"
         } else {
             "missing counts every gap: empty cells, NaN and zeros (exact 0, 0, 0)\n"

@@ -225,6 +225,22 @@ registry! {
         "the capture has no data rows",
         "The header was read but no frame follows it.\n\nFix: pass a capture that holds frames.";
 
+    NOT_A_C3D = "E0310" "not_a_c3d" error,
+        "the file is not a C3D capture",
+        "A C3D file starts with a 512-byte header block whose first byte points at the parameter section (block 2 in nearly every file) and whose second byte is `0x50`; the fourth byte of the parameter section is the processor type: 84 (Intel), 85 (DEC) or 86 (MIPS). skelc recognises a C3D by these bytes, whatever the file's extension, and reads anything else as TRC text. A file named `.c3d` that fails the test, or a file that is something else altogether (a PNG image, a gzip archive), is refused here.\n\nFix: pass the C3D file the capture system wrote (not a compressed or converted copy), or a `.trc` export.";
+    TRUNCATED_C3D = "E0311" "truncated_c3d" error,
+        "the C3D file ends too early",
+        "The file ends inside a section its own header promises: the header block, a parameter block, the gap before the data section, or a frame. The message gives the byte offset where the file ends and what should have been there. A frame count larger than the data is reported at the first frame that is not there; the frames before it are read.\n\nFix: copy the file again from the capture system (an interrupted transfer is the usual cause), or export it again.";
+    CORRUPT_C3D = "E0312" "corrupt_c3d" error,
+        "the C3D parameter section is damaged",
+        "The parameter section is a chain of group and parameter records, each with a pointer to the next. A pointer that goes backwards or past the end of the section, a record whose data runs past the section, or a data section that starts inside the parameters means the file is damaged (or not a C3D at all). The message gives the byte offset of the bad record.\n\nFix: export the capture again.";
+    BAD_C3D_PARAMETER = "E0313" "bad_c3d_parameter" error,
+        "a C3D parameter has an impossible value",
+        "A parameter skelc needs (such as `POINT:RATE`, `POINT:SCALE`, `POINT:USED` or `POINT:DATA_START`) has the wrong type or a value no capture can have: a rate that is zero or negative, an integer scale of zero, a first frame after the last one.\n\nFix: correct the parameter with a C3D editor (Mokka, the C3D.org editor) or export the capture again.";
+    AMBIGUOUS_C3D_LABEL = "E0314" "ambiguous_c3d_label" error,
+        "a rule uses a label the C3D capture has twice",
+        "C3D files often repeat a label (placeholder points, the raw and the processed copy of a marker). skelc reads such files and warns (W0311), but a rule that uses a repeated label cannot know which of the points it means, so it is an error naming both points.\n\nExample: a BTS file whose POINT:LABELS holds `c7` as point 19 and again as point 23, and a rule `joint neck = c7`.\n\nFix: rename one of the points in the capture (POINT:LABELS), or use another marker in the rule.";
+
     // ---- E04xx: evaluation --------------------------------------------------
     MARKER_NOT_IN_CAPTURE = "E0401" "marker_not_in_capture" error,
         "the skeleton needs a marker that the capture does not have",
@@ -303,6 +319,16 @@ registry! {
     TRC_ODD_LAYOUT = "W0302" "trc_odd_layout" lint,
         "the TRC layout deviates from the usual form",
         "Something in the file's layout is unusual (a `Times` label, frame numbers that repeat or go back, time going backwards, data after an empty line). skelc reads it, but check the capture.\n\nFix: none needed if the data is right.";
+
+    C3D_UNITS_ASSUMED = "W0310" "c3d_units_assumed" lint,
+        "the C3D capture does not say its units",
+        "POINT:UNITS is absent (SIMI and BTS writers omit it) or holds a unit skelc does not know, so skelc reads the coordinates as millimetres, the C3D default. If the capture is in metres or centimetres, the built skeleton is 1000 or 10 times too small.\n\nFix: pass `--capture-unit m` (or `cm`, `mm`) to say what the capture's unit is, or `allow c3d_units_assumed` once checked.";
+    C3D_DUPLICATE_LABEL = "W0311" "c3d_duplicate_label" lint,
+        "two points of the C3D capture have the same label",
+        "Real C3D files often repeat labels (placeholder points, raw and processed copies). skelc reads every point, but a label that is repeated cannot be used by a rule (E0314 when one is).\n\nFix: none needed unless a rule uses the label; rename one point in POINT:LABELS to use it.";
+    C3D_EMPTY_LABEL = "W0312" "c3d_empty_label" lint,
+        "a point of the C3D capture has no label",
+        "A point's entry in POINT:LABELS is blank (unnamed force-plate outputs, placeholders), or POINT:LABELS holds fewer labels than POINT:USED says there are points. skelc names such a point `point N` (its 1-based index); no rule can use it.\n\nFix: none needed; label the point in the capture to use it.";
 
     // ---- W04xx: runtime lints ----------------------------------------------
     ZERO_LENGTH_BONE = "W0401" "zero_length_bone" lint,

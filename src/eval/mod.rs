@@ -15,14 +15,14 @@ pub mod rules;
 pub mod sanity;
 mod space;
 
+use crate::capture::FrameSource;
 use std::collections::HashMap;
-use std::io::BufRead;
 
 use glam::DVec3;
 
 pub use space::{MayaUp, SceneSpace};
 
-use crate::capture::{CaptureSummary, GapKind, MarkerGaps, TrcHeader, TrcReader};
+use crate::capture::{CaptureSummary, GapKind, MarkerGaps, TrcHeader};
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::resolve::{ir, suggest};
 use crate::source::{SourceMap, Span};
@@ -306,7 +306,47 @@ pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnos
             .collect(),
     };
     out.extend(shadowed_markers(skeleton, header));
+    out.extend(ambiguous_markers(&needed, header));
     out.retain(|d| !allowed_by(skeleton, d));
+    out
+}
+
+/// A needed marker whose name the capture gives to two points (a C3D file
+/// may repeat labels; the reader only warns): the rule cannot say which
+/// point it means. One error per name, at its first use, naming both.
+fn ambiguous_markers(needed: &Needed, header: &TrcHeader) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for &(name, column, span) in &needed.markers {
+        let Some(other) = header
+            .markers
+            .iter()
+            .enumerate()
+            .skip(column + 1)
+            .find(|(_, m)| m.name == name)
+            .map(|(i, _)| i)
+        else {
+            continue;
+        };
+        let mut d = Diagnostic::new(
+            &codes::AMBIGUOUS_C3D_LABEL,
+            format!(
+                "marker `{name}` is two points of the capture `{}` (points {} and {})",
+                header.file_name,
+                column + 1,
+                other + 1
+            ),
+        )
+        .with_primary(span, "this marker could be either point");
+        for index in [column, other] {
+            if let Some(marker) = header.markers.get(index) {
+                d = d.with_secondary(marker.span, format!("`{name}` (point {})", index + 1));
+            }
+        }
+        out.push(
+            d.with_note("the capture labels both points the same; skelc cannot tell which one the rule means")
+                .with_help("rename one of the points in the capture (POINT:LABELS), or use another marker"),
+        );
+    }
     out
 }
 
@@ -488,9 +528,9 @@ pub fn check_gaps(
 /// evaluates every rule, converts to Maya's scene unit and axes. Returns
 /// the posed skeleton unless an error was found, and every diagnostic
 /// (errors, and the runtime lints not allowed by the skeleton).
-pub fn evaluate<R: BufRead>(
+pub fn evaluate<R: FrameSource>(
     skeleton: &ir::Skeleton,
-    reader: TrcReader<R>,
+    reader: R,
     sources: &mut SourceMap,
     options: &Options,
 ) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
@@ -703,9 +743,9 @@ fn pose_sanity(
 /// pose), for `skelc check --trc`. Errors and the other lints of that
 /// evaluation are left to the whole-capture checks; a skeleton that cannot
 /// be evaluated there has no pose to check.
-pub fn first_frame_sanity<R: BufRead>(
+pub fn first_frame_sanity<R: FrameSource>(
     skeleton: &ir::Skeleton,
-    reader: TrcReader<R>,
+    reader: R,
     sources: &mut SourceMap,
 ) -> Vec<Diagnostic> {
     let (posed, diagnostics) = evaluate(skeleton, reader, sources, &Options::default());

@@ -2,13 +2,13 @@
 //! what the choice needs (one frame's cells, or running sums for
 //! `--mean`), whatever the number of frames.
 
-use std::io::BufRead;
+use crate::capture::FrameSource;
 
 use glam::DVec3;
 
 use super::rules::{usable, Rule, Usable};
 use super::{Chosen, Pose, PoseChoice};
-use crate::capture::{Frame, GapKind, MarkerGaps, TrcHeader, TrcReader};
+use crate::capture::{Frame, GapKind, MarkerGaps, TrcHeader};
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::{SourceMap, Span};
 
@@ -19,8 +19,8 @@ fn is_present(cell: &Option<DVec3>) -> bool {
 }
 
 /// The streaming pass and what it learned about the frames read.
-pub struct Scan<R: BufRead> {
-    reader: Option<TrcReader<R>>,
+pub struct Scan<R: FrameSource> {
+    reader: Option<R>,
     frame: Frame,
     /// The capture column of each needed marker (by slot).
     columns: Vec<usize>,
@@ -53,8 +53,8 @@ pub struct Picked {
     pub after: Vec<Option<i64>>,
 }
 
-impl<R: BufRead> Scan<R> {
-    pub fn new(reader: TrcReader<R>, columns: Vec<usize>) -> Scan<R> {
+impl<R: FrameSource> Scan<R> {
+    pub fn new(reader: R, columns: Vec<usize>) -> Scan<R> {
         let n = columns.len();
         Scan {
             reader: Some(reader),
@@ -197,7 +197,7 @@ struct DeclaredFrames {
 
 /// E0403: the requested pose lies outside the capture (read to its end, so
 /// that the note names the frames it really holds).
-fn out_of_range<R: BufRead>(
+fn out_of_range<R: FrameSource>(
     scan: &Scan<R>,
     declared: DeclaredFrames,
     file: &str,
@@ -224,7 +224,7 @@ fn out_of_range<R: BufRead>(
 
 /// Runs the pass for `choice`. `Err` carries the diagnostics that end
 /// the evaluation (out of range, no complete frame, unreadable rows).
-pub fn choose<R: BufRead>(
+pub fn choose<R: FrameSource>(
     scan: &mut Scan<R>,
     choice: &PoseChoice,
     rules: &[Rule],
@@ -320,7 +320,7 @@ pub fn choose<R: BufRead>(
     }
 }
 
-fn mean<R: BufRead>(
+fn mean<R: FrameSource>(
     scan: &mut Scan<R>,
     first: i64,
     last: i64,
@@ -407,7 +407,11 @@ fn mean<R: BufRead>(
     })
 }
 
-fn no_complete_frame<R: BufRead>(scan: &Scan<R>, file: &str, skeleton_span: Span) -> Diagnostic {
+fn no_complete_frame<R: FrameSource>(
+    scan: &Scan<R>,
+    file: &str,
+    skeleton_span: Span,
+) -> Diagnostic {
     Diagnostic::new(
         &codes::NO_COMPLETE_FRAME,
         format!("no frame of `{file}` has every marker the skeleton needs"),
