@@ -107,10 +107,20 @@ impl C3d {
         if !self.header_only {
             records.push(param("SCALE", 4, &[], self.f32(self.scale).to_vec()));
             records.push(param("RATE", 4, &[], self.f32(self.rate).to_vec()));
-            records.push(param("DATA_START", 2, &[], self.i16(data_start as i16).to_vec()));
+            records.push(param(
+                "DATA_START",
+                2,
+                &[],
+                self.i16(data_start as i16).to_vec(),
+            ));
         }
         if let Some(units) = &self.units {
-            records.push(param("UNITS", -1, &[units.len() as u8], units.as_bytes().to_vec()));
+            records.push(param(
+                "UNITS",
+                -1,
+                &[units.len() as u8],
+                units.as_bytes().to_vec(),
+            ));
         }
         for (n, chunk) in self.labels.chunks(255).enumerate() {
             let name = if n == 0 {

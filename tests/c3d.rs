@@ -1,0 +1,521 @@
+//! C3D files written in the test (`c3d_support`): every processor and
+//! storage, the header fallbacks, labels, analog data, damaged files cut
+//! or broken at every section, and a C3D written from a TRC giving the
+//! same `build` output as the TRC.
+
+mod c3d_support;
+
+use std::io::Cursor;
+
+use c3d_support::{C3d, Proc};
+use skelc::capture::{self, CaptureReader, Frame, FrameSource, GapKind, OpenOptions};
+use skelc::diagnostics::{render, Diagnostic};
+use skelc::source::SourceMap;
+
+type Opened = Result<(CaptureReader<Cursor<Vec<u8>>>, Vec<Diagnostic>), Vec<Diagnostic>>;
+
+fn open(name: &str, bytes: Vec<u8>, sources: &mut SourceMap) -> Opened {
+    capture::open(name, Cursor::new(bytes), sources, OpenOptions::default())
+}
+
+/// Every frame, or the first error.
+fn read_all(
+    reader: &mut CaptureReader<Cursor<Vec<u8>>>,
+    sources: &mut SourceMap,
+) -> Result<Vec<Frame>, Diagnostic> {
+    let mut frames = Vec::new();
+    let mut frame = Frame::default();
+    while reader.next_frame(&mut frame, sources)? {
+        frames.push(frame.clone());
+    }
+    Ok(frames)
+}
+
+/// Every label inside its file, and the diagnostics render.
+fn check_labels(diagnostics: &[Diagnostic], sources: &SourceMap) {
+    for d in diagnostics {
+        for l in &d.labels {
+            assert!(
+                l.span.end as usize <= sources.text(l.span.file).len(),
+                "{d:?}"
+            );
+        }
+    }
+    let text = render::render(render::Format::Short, diagnostics, sources, false);
+    assert!(!text.is_empty() || diagnostics.is_empty());
+}
+
+fn sample(points: usize, frames: usize) -> Vec<Vec<Option<[f32; 3]>>> {
+    (0..frames)
+        .map(|f| {
+            (0..points)
+                .map(|p| {
+                    if (f + p) % 7 == 3 {
+                        None
+                    } else {
+                        Some([
+                            100.0 + p as f32 * 10.5 + f as f32,
+                            -200.25 + f as f32 * 0.5,
+                            900.0 - p as f32,
+                        ])
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn every_processor_and_storage_reads_back() {
+    let labels = ["LASI", "RASI", "Subject01:LKNE", "r should"];
+    for processor in [Proc::Intel, Proc::Dec, Proc::Mips] {
+        for scale in [-0.5f32, 0.25] {
+            let mut c3d = C3d::new(&labels, sample(4, 12));
+            c3d.processor = processor;
+            c3d.scale = scale;
+            c3d.rate = 120.0;
+            c3d.first_frame = 40;
+            c3d.analog_words = 6;
+            c3d.label_width = 16;
+            let mut sources = SourceMap::new();
+            let (mut reader, warnings) =
+                open("take.c3d", c3d.bytes(), &mut sources).expect("opens");
+            assert!(warnings.is_empty(), "{warnings:?}");
+            let header = reader.header().clone();
+            let info = header.c3d.clone().expect("C3D");
+            let what = format!("{processor:?} {scale}");
+            assert_eq!(header.data_rate, 120.0, "{what}");
+            let names: Vec<&str> = header.markers.iter().map(|m| m.name.as_str()).collect();
+            assert_eq!(names, labels, "{what}");
+            assert_eq!(
+                info.storage.name(),
+                if scale < 0.0 { "float" } else { "integer" }
+            );
+            let frames = read_all(&mut reader, &mut sources).expect("frames");
+            assert_eq!(frames.len(), 12, "{what}");
+            for (f, frame) in frames.iter().enumerate() {
+                assert_eq!(frame.number, 40 + f as i64);
+                assert!((frame.time - f as f64 / 120.0).abs() < 1e-12);
+                for (p, want) in c3d.frames[f].iter().enumerate() {
+                    match (frame.positions[p], want) {
+                        (Some(got), Some(want)) => {
+                            for (g, w) in got.to_array().iter().zip(want) {
+                                let tolerance = if scale < 0.0 { 0.0 } else { 0.125 };
+                                assert!(
+                                    (g - f64::from(*w)).abs() <= tolerance,
+                                    "{what}: {got:?} {want:?}"
+                                );
+                            }
+                        }
+                        (None, None) => assert_eq!(frame.gaps[p], Some(GapKind::Residual)),
+                        other => panic!("{what}: frame {f} point {p}: {other:?}"),
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_c3d_is_recognised_by_its_content_not_its_name() {
+    let c3d = C3d::new(&["A"], sample(1, 2));
+    for name in ["take.trc", "take", "take.C3D"] {
+        let mut sources = SourceMap::new();
+        let (reader, _) = open(name, c3d.bytes(), &mut sources).expect("opens");
+        assert!(matches!(reader, CaptureReader::C3d(_)), "{name}");
+    }
+    let mut sources = SourceMap::new();
+    let trc = b"PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t1\t1\tmm\nFrame#\tTime\tA\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n";
+    let (reader, _) = open("x.trc", trc.to_vec(), &mut sources).expect("TRC opens");
+    assert!(matches!(reader, CaptureReader::Trc(_)));
+    let png = b"\x89PNG\r\n\x1a\n0000".to_vec();
+    let errors = open("take.c3d", png, &mut sources).err().expect("refused");
+    assert_eq!(errors[0].code.id, "E0310");
+    assert!(
+        errors[0].message.contains("a PNG image"),
+        "{}",
+        errors[0].message
+    );
+}
+
+#[test]
+fn missing_point_parameters_fall_back_on_the_header() {
+    let mut c3d = C3d::new(&["A", "B"], sample(2, 5));
+    c3d.header_only = true;
+    c3d.units = None;
+    c3d.rate = 50.0;
+    c3d.analog_words = 3;
+    let mut sources = SourceMap::new();
+    let (mut reader, warnings) = open("bts.c3d", c3d.bytes(), &mut sources).expect("opens");
+    assert_eq!(reader.header().data_rate, 50.0);
+    let codes: Vec<&str> = warnings.iter().map(|w| w.code.id).collect();
+    assert_eq!(codes, ["W0310"]);
+    check_labels(&warnings, &sources);
+    let frames = read_all(&mut reader, &mut sources).expect("frames");
+    assert_eq!(frames.len(), 5);
+    assert_eq!(frames[0].positions[0].map(|p| p.x), Some(100.0));
+
+    // --capture-unit gives the unit, and there is nothing to warn about.
+    let options = OpenOptions {
+        unit: Some(skelc::syntax::ast::Unit::M),
+    };
+    let (reader, warnings) =
+        capture::open("bts.c3d", Cursor::new(c3d.bytes()), &mut sources, options).expect("opens");
+    assert!(warnings.is_empty());
+    assert_eq!(reader.header().units, skelc::syntax::ast::Unit::M);
+}
+
+#[test]
+fn more_than_255_labels_continue_in_labels2_and_used_decides() {
+    let labels: Vec<String> = (0..300).map(|i| format!("M{i}")).collect();
+    let refs: Vec<&str> = labels.iter().map(|s| s.as_str()).collect();
+    let c3d = C3d::new(&refs, sample(300, 2));
+    let mut sources = SourceMap::new();
+    let (reader, warnings) = open("many.c3d", c3d.bytes(), &mut sources).expect("opens");
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let names: Vec<&str> = reader
+        .header()
+        .markers
+        .iter()
+        .map(|m| m.name.as_str())
+        .collect();
+    assert_eq!(names, refs);
+    assert!(sources
+        .text(reader.header().header_file)
+        .contains("POINT:LABELS2[45] = \"M299\" (point 300)"));
+}
+
+#[test]
+fn empty_and_repeated_labels_are_warnings_and_the_file_is_read() {
+    let c3d = C3d::new(&["c7", "", "c7", "sacrum", "  "], sample(5, 3));
+    let mut sources = SourceMap::new();
+    let (mut reader, warnings) = open("bts.c3d", c3d.bytes(), &mut sources).expect("opens");
+    let codes: Vec<&str> = warnings.iter().map(|w| w.code.id).collect();
+    assert_eq!(codes, ["W0312", "W0311"]);
+    check_labels(&warnings, &sources);
+    let names: Vec<&str> = reader
+        .header()
+        .markers
+        .iter()
+        .map(|m| m.name.as_str())
+        .collect();
+    assert_eq!(names, ["c7", "point 2", "c7", "sacrum", "point 5"]);
+    assert_eq!(
+        read_all(&mut reader, &mut sources).expect("frames").len(),
+        3
+    );
+}
+
+/// Cut the file at every section boundary and inside each section: always
+/// an error with the byte offset (or the frames before the cut), never a
+/// panic.
+#[test]
+fn a_truncated_file_is_an_error_with_the_byte_offset() {
+    let mut c3d = C3d::new(&["A", "B", "C"], sample(3, 4));
+    c3d.analog_words = 2;
+    let bytes = c3d.bytes();
+    let (parameters, data, end) = c3d.layout();
+    let frame = (end - data) / 4;
+    let cuts = [
+        0,
+        1,
+        2,
+        100,
+        parameters - 1,
+        parameters,
+        parameters + 3,
+        parameters + 4,
+        data - 1,
+        data,
+        data + 1,
+        data + frame,
+        data + frame + 7,
+        end - 1,
+    ];
+    for cut in cuts {
+        let mut sources = SourceMap::new();
+        let name = "cut.c3d";
+        match open(name, bytes[..cut].to_vec(), &mut sources) {
+            Err(errors) => {
+                check_labels(&errors, &sources);
+                let message = &errors[0].message;
+                assert!(
+                    ["E0311", "E0310", "E0312"].contains(&errors[0].code.id),
+                    "cut at {cut}: {message}"
+                );
+                if errors[0].code.id == "E0311" {
+                    assert!(
+                        message.contains(&format!("byte {cut}")),
+                        "cut at {cut}: {message}"
+                    );
+                }
+            }
+            Ok((mut reader, _)) => {
+                assert!(cut >= data, "cut at {cut} opened");
+                let error = read_all(&mut reader, &mut sources).expect_err("frames missing");
+                assert_eq!(error.code.id, "E0311");
+                assert!(
+                    error.message.contains(&format!("ends at byte {cut}")),
+                    "{}",
+                    error.message
+                );
+                let whole = (cut - data) / frame;
+                assert_eq!(reader.rows_read(), whole as u64, "cut at {cut}");
+                check_labels(&[error], &sources);
+            }
+        }
+    }
+}
+
+fn patched(bytes: &[u8], at: usize, with: &[u8]) -> Vec<u8> {
+    let mut b = bytes.to_vec();
+    b[at..at + with.len()].copy_from_slice(with);
+    b
+}
+
+#[test]
+fn bad_pointers_and_huge_counts_are_errors_not_panics() {
+    let c3d = C3d::new(&["A", "B"], sample(2, 3));
+    let bytes = c3d.bytes();
+    // The first record is the POINT group: [5, -1, "POINT", next (2 bytes)].
+    let group_pointer = 512 + 4 + 2 + 5;
+    let cases: Vec<(&str, Vec<u8>, &str)> = vec![
+        (
+            "pointer backwards",
+            patched(&bytes, group_pointer, &(-40i16).to_le_bytes()),
+            "E0312",
+        ),
+        (
+            "pointer far out",
+            patched(&bytes, group_pointer, &(30000i16).to_le_bytes()),
+            "E0312",
+        ),
+        ("no processor", patched(&bytes, 512 + 3, &[7]), "E0310"),
+        (
+            "parameters before the header ends",
+            patched(&bytes, 0, &[1]),
+            "E0310",
+        ),
+        (
+            "parameters past the end",
+            patched(&bytes, 0, &[30]),
+            "E0311",
+        ),
+        (
+            "255 parameter blocks",
+            patched(&patched(&bytes, 512 + 2, &[255]), 16, &300u16.to_le_bytes()),
+            "E0311",
+        ),
+        (
+            "data inside the parameters",
+            {
+                let mut plain = c3d.clone();
+                plain.header_only = true;
+                patched(&plain.bytes(), 16, &2u16.to_le_bytes())
+            },
+            "E0312",
+        ),
+        (
+            "a dimension past the section",
+            {
+                // USED follows the group record (10 bytes): [4, 1, "USED",
+                // next, type, ndims, ...]; one dimension of 255 integers runs
+                // past the 512-byte section.
+                let used = 512 + 4 + 10;
+                patched(&bytes, used + 2 + 4 + 2 + 1, &[1, 255])
+            },
+            "E0312",
+        ),
+    ];
+    for (what, input, code) in cases {
+        let mut sources = SourceMap::new();
+        let errors = open("bad.c3d", input, &mut sources)
+            .err()
+            .unwrap_or_else(|| panic!("{what} opened"));
+        assert_eq!(errors[0].code.id, code, "{what}: {}", errors[0].message);
+        assert!(
+            errors[0].message.contains("byte"),
+            "{what}: {}",
+            errors[0].message
+        );
+        check_labels(&errors, &sources);
+    }
+
+    // A frame count far above the data: the frames there are read, then
+    // an error at the first missing one; nothing is sized by the count.
+    let mut huge = C3d::new(&["A"], sample(1, 2));
+    huge.header_only = true;
+    let mut bytes = huge.bytes();
+    bytes[8..10].copy_from_slice(&65000u16.to_le_bytes());
+    let mut sources = SourceMap::new();
+    let (mut reader, _) = open("huge.c3d", bytes, &mut sources).expect("opens");
+    let error = read_all(&mut reader, &mut sources).expect_err("short");
+    assert_eq!(error.code.id, "E0311");
+    assert!(
+        error.message.contains("declares 65000 frames"),
+        "{}",
+        error.message
+    );
+    // The writer pads the data to a block: 512 bytes hold 32 frames.
+    assert_eq!(reader.rows_read(), 32);
+}
+
+/// Random damage to a valid file never panics, and every label stays in
+/// its file.
+#[test]
+fn random_damage_never_panics() {
+    let mut c3d = C3d::new(&["LASI", "RASI", "LKNE"], sample(3, 6));
+    c3d.analog_words = 4;
+    let bytes = c3d.bytes();
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    for _ in 0..3000 {
+        let mut input = bytes.clone();
+        for _ in 0..1 + next() % 6 {
+            let at = (next() as usize) % input.len();
+            input[at] = next() as u8;
+        }
+        if next() % 4 == 0 {
+            let len = (next() as usize) % input.len();
+            input.truncate(len);
+        }
+        let mut sources = SourceMap::new();
+        match open("fuzz.c3d", input, &mut sources) {
+            Ok((reader, warnings)) => {
+                check_labels(&warnings, &sources);
+                let (_, found) = reader.summarize(&mut sources);
+                check_labels(&found, &sources);
+            }
+            Err(errors) => {
+                assert!(!errors.is_empty());
+                check_labels(&errors, &sources);
+            }
+        }
+    }
+}
+
+// ---- the same take as TRC and as C3D ---------------------------------------
+
+fn skelc(args: &[&str]) -> (String, String, i32) {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .expect("run skelc");
+    (
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+        output.status.code().unwrap_or(-1),
+    )
+}
+
+/// The numbers of a JSON document, in order.
+fn numbers(value: &serde_json::Value, out: &mut Vec<f64>) {
+    match value {
+        serde_json::Value::Number(n) => out.push(n.as_f64().unwrap_or(f64::NAN)),
+        serde_json::Value::Array(a) => a.iter().for_each(|v| numbers(v, out)),
+        serde_json::Value::Object(o) => o.values().for_each(|v| numbers(v, out)),
+        _ => {}
+    }
+}
+
+/// `examples/human/capture.trc` rounded to f32 (what a float C3D holds),
+/// written once as TRC and once as C3D: `skelc build` gives the same
+/// skeleton from both, within 1e-6.
+#[test]
+fn a_c3d_written_from_a_trc_builds_the_same_skeleton() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let trc = std::fs::read(format!("{root}/examples/human/capture.trc")).expect("capture");
+    let mut sources = SourceMap::new();
+    let (mut reader, _) = open("capture.trc", trc, &mut sources).expect("TRC");
+    let header = reader.header().clone();
+    let frames = read_all(&mut reader, &mut sources).expect("rows");
+    let rounded: Vec<Vec<Option<[f32; 3]>>> = frames
+        .iter()
+        .map(|f| {
+            f.positions
+                .iter()
+                .map(|p| p.map(|p| [p.x as f32, p.y as f32, p.z as f32]))
+                .collect()
+        })
+        .collect();
+    let names: Vec<&str> = header.markers.iter().map(|m| m.name.as_str()).collect();
+    let rate = header.data_rate;
+
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut text = String::from("PathFileType\t4\t(X/Y/Z)\tround.trc\n");
+    text.push_str("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n");
+    text.push_str(&format!(
+        "{rate}\t{rate}\t{}\t{}\t{}\n",
+        rounded.len(),
+        names.len(),
+        header.units.suffix()
+    ));
+    text.push_str("Frame#\tTime");
+    for n in &names {
+        text.push_str(&format!("\t{n}\t\t"));
+    }
+    text.push_str("\n\t");
+    for i in 1..=names.len() {
+        text.push_str(&format!("\tX{i}\tY{i}\tZ{i}"));
+    }
+    text.push_str("\n\n");
+    for (f, frame) in rounded.iter().enumerate() {
+        text.push_str(&format!("{}\t{}", f + 1, f as f64 / rate));
+        for p in frame {
+            match p {
+                Some([x, y, z]) => text.push_str(&format!(
+                    "\t{}\t{}\t{}",
+                    f64::from(*x),
+                    f64::from(*y),
+                    f64::from(*z)
+                )),
+                None => text.push_str("\t\t\t"),
+            }
+        }
+        text.push('\n');
+    }
+    let trc_path = dir.path().join("round.trc");
+    std::fs::write(&trc_path, text).expect("write trc");
+    let mut c3d = C3d::new(&names, rounded);
+    c3d.rate = rate as f32;
+    c3d.units = Some(header.units.suffix().to_string());
+    c3d.label_width = 4;
+    c3d.analog_words = 8;
+    let c3d_path = dir.path().join("round.c3d");
+    std::fs::write(&c3d_path, c3d.bytes()).expect("write c3d");
+
+    let skel = format!("{root}/examples/human/human.skel");
+    let build = |capture: &std::path::Path, flag: &str, extra: &[&str]| {
+        let capture = capture.display().to_string();
+        let mut args = vec![
+            "build",
+            skel.as_str(),
+            flag,
+            capture.as_str(),
+            "--emit",
+            "json",
+        ];
+        args.extend(extra);
+        let (out, err, code) = skelc(&args);
+        assert_eq!(code, 0, "{err}");
+        let value: serde_json::Value = serde_json::from_str(&out).expect("json");
+        let mut found = Vec::new();
+        numbers(&value, &mut found);
+        found
+    };
+    for extra in [&[][..], &["--mean", "30..250"], &["--frame", "100"]] {
+        let from_trc = build(&trc_path, "--trc", extra);
+        let from_c3d = build(&c3d_path, "--capture", extra);
+        assert_eq!(from_trc.len(), from_c3d.len());
+        assert!(from_trc.len() > 30);
+        for (a, b) in from_trc.iter().zip(&from_c3d) {
+            assert!((a - b).abs() <= 1e-6, "{extra:?}: {a} vs {b}");
+        }
+    }
+}
