@@ -519,3 +519,69 @@ fn a_c3d_written_from_a_trc_builds_the_same_skeleton() {
         }
     }
 }
+
+// ---- the inputs of the diagnostic cases ------------------------------------
+
+/// The C3D inputs of the `tests/diagnostics/` cases, made here so that
+/// they can be checked and remade: `SKELC_WRITE_CASES=1 cargo test --test
+/// c3d case_inputs` writes them.
+fn case_inputs() -> Vec<(&'static str, Vec<u8>)> {
+    let frames = |points: usize, n: usize| sample(points, n);
+    let base = |labels: &[&str]| {
+        let mut c = C3d::new(labels, frames(labels.len(), 3));
+        c.label_width = 4;
+        c
+    };
+    let mut cases = Vec::new();
+    let good = base(&["LASI", "RASI"]);
+    cases.push(("E0310-not-a-c3d/take.c3d", patched(&good.bytes(), 512 + 3, &[7])));
+    let (_, data, _) = good.layout();
+    let mut cut = good.bytes();
+    cut[8..10].copy_from_slice(&10u16.to_le_bytes());
+    cut.truncate(data + 3 * 32 + 10);
+    cases.push(("E0311-truncated-c3d/take.c3d", cut));
+    let group_pointer = 512 + 4 + 2 + 5;
+    cases.push((
+        "E0312-corrupt-c3d/take.c3d",
+        patched(&good.bytes(), group_pointer, &(-40i16).to_le_bytes()),
+    ));
+    let mut no_rate = base(&["LASI", "RASI"]);
+    no_rate.rate = 0.0;
+    cases.push(("E0313-bad-c3d-parameter/take.c3d", no_rate.bytes()));
+    let mut twice = base(&["LASI", "RASI", "c7", "c7"]);
+    // No gaps: the case shows the one error.
+    for frame in &mut twice.frames {
+        for (p, point) in frame.iter_mut().enumerate() {
+            point.get_or_insert([10.0 * p as f32, 20.0, 900.0]);
+        }
+    }
+    cases.push(("E0314-ambiguous-c3d-label/take.c3d", twice.bytes()));
+    let mut no_units = base(&["LASI", "RASI"]);
+    no_units.units = None;
+    no_units.header_only = true;
+    cases.push(("W0310-c3d-units-assumed/take.c3d", no_units.bytes()));
+    let repeated = base(&["c7", "RASI", "c7", "T10", "c7", "T10"]);
+    cases.push(("W0311-c3d-duplicate-label/take.c3d", repeated.bytes()));
+    let blank = base(&["LASI", "", "RASI", ""]);
+    cases.push(("W0312-c3d-empty-label/take.c3d", blank.bytes()));
+    cases
+}
+
+#[test]
+fn case_inputs_are_current() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/diagnostics");
+    let write = std::env::var_os("SKELC_WRITE_CASES").is_some();
+    for (path, bytes) in case_inputs() {
+        let path = root.join(path);
+        if write {
+            std::fs::create_dir_all(path.parent().expect("dir")).expect("mkdir");
+            std::fs::write(&path, &bytes).expect("write");
+        }
+        let committed = std::fs::read(&path).unwrap_or_default();
+        assert!(
+            committed == bytes,
+            "{} is stale: SKELC_WRITE_CASES=1 cargo test --test c3d case_inputs",
+            path.display()
+        );
+    }
+}
