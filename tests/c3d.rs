@@ -534,7 +534,10 @@ fn case_inputs() -> Vec<(&'static str, Vec<u8>)> {
     };
     let mut cases = Vec::new();
     let good = base(&["LASI", "RASI"]);
-    cases.push(("E0310-not-a-c3d/take.c3d", patched(&good.bytes(), 512 + 3, &[7])));
+    cases.push((
+        "E0310-not-a-c3d/take.c3d",
+        patched(&good.bytes(), 512 + 3, &[7]),
+    ));
     let (_, data, _) = good.layout();
     let mut cut = good.bytes();
     cut[8..10].copy_from_slice(&10u16.to_le_bytes());

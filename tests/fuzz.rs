@@ -6,6 +6,8 @@
 //! `SKELC_FUZZ_SECONDS=600 cargo test --release --test fuzz -- trc`.
 //! See `docs/robustness.md`.
 
+#[path = "c3d_support/mod.rs"]
+mod c3d_support;
 #[path = "fuzz/harness.rs"]
 mod harness;
 
@@ -264,6 +266,176 @@ fn trc() {
 #[test]
 fn trc_regressions() {
     harness::replay("trc", check_trc);
+}
+
+// ---- c3d -----------------------------------------------------------------------
+
+/// The C3D reader over all frames: no panic, labels inside the described
+/// parameters, one position per point, no position that is not finite,
+/// and no more frames than the input's bytes could hold.
+fn check_c3d(input: &[u8]) -> Result<(), Finding> {
+    let mut sources = SourceMap::new();
+    let opened = skelc::capture::open(
+        "fuzz.c3d",
+        input,
+        &mut sources,
+        skelc::capture::OpenOptions::default(),
+    );
+    let (mut reader, mut diagnostics) = match opened {
+        Ok(opened) => opened,
+        Err(problems) => {
+            if problems.is_empty() {
+                return Err(Finding::new("label", "refused without a diagnostic"));
+            }
+            return check_diagnostics(&problems, &sources);
+        }
+    };
+    let markers = reader.header().markers.len();
+    let mut frame = Frame::default();
+    let mut frames = 0usize;
+    loop {
+        match reader.next_frame(&mut frame, &mut sources) {
+            Ok(true) => {
+                frames += 1;
+                if frame.positions.len() != markers || frame.gaps.len() != markers {
+                    return Err(Finding::new(
+                        "shape",
+                        "a frame without one position per point",
+                    ));
+                }
+                if let Some(p) = frame.positions.iter().flatten().find(|p| !p.is_finite()) {
+                    return Err(Finding::new(
+                        "nan",
+                        format!("frame {} has position {p}", frame.number),
+                    ));
+                }
+                if !frame.time.is_finite() {
+                    return Err(Finding::new(
+                        "nan",
+                        format!("frame {} has time {}", frame.number, frame.time),
+                    ));
+                }
+                if frames > input.len() {
+                    return Err(Finding::new("unbounded", "more frames than bytes"));
+                }
+            }
+            Ok(false) => break,
+            Err(problem) => {
+                diagnostics.push(problem);
+                break;
+            }
+        }
+    }
+    diagnostics.extend(skelc::capture::FrameSource::finish(reader, &mut sources));
+    check_diagnostics(&diagnostics, &sources)?;
+    let mut sources = SourceMap::new();
+    if let Ok((reader, _)) = skelc::capture::open(
+        "fuzz.c3d",
+        input,
+        &mut sources,
+        skelc::capture::OpenOptions::default(),
+    ) {
+        let (_, found) = reader.summarize(&mut sources);
+        check_diagnostics(&found, &sources)?;
+    }
+    Ok(())
+}
+
+const C3D_TOKENS: &[&str] = &[
+    "\x02P",
+    "\x01P",
+    "\x00\x00",
+    "\x7f\x7f",
+    "\x00\x00\x40\x3f",
+    "POINT",
+    "USED",
+    "SCALE",
+    "RATE",
+    "DATA_START",
+    "UNITS",
+    "LABELS",
+    "LABELS2",
+    "FRAMES",
+    "TRIAL",
+    "ACTUAL_END_FIELD",
+    "ANALOG",
+    "T",
+    "U",
+    "V",
+    "\x01",
+    "\x7f",
+];
+
+/// A C3D from the test writer with random processor, storage, labels,
+/// units, analog words and missing parameters.
+fn generate_c3d(rng: &mut Rng) -> Vec<u8> {
+    use c3d_support::{C3d, Proc};
+    let points = rng.below(6);
+    let frames = rng.below(6);
+    let labels: Vec<String> = (0..points)
+        .map(|i| match rng.below(5) {
+            0 => String::new(),
+            1 => "LASI".into(),
+            2 => "Subject01:LKNE".into(),
+            _ => format!("M{i}"),
+        })
+        .collect();
+    let refs: Vec<&str> = labels.iter().map(|s| s.as_str()).collect();
+    let data = (0..frames)
+        .map(|_| {
+            (0..points)
+                .map(|_| match rng.below(6) {
+                    0 => None,
+                    1 => Some([0.0, 0.0, 0.0]),
+                    2 => Some([f32::NAN, f32::INFINITY, 1e30]),
+                    _ => Some([(rng.next() % 2000) as f32 - 1000.0, 1.5, -2.25]),
+                })
+                .collect()
+        })
+        .collect();
+    let mut c3d = C3d::new(&refs, data);
+    c3d.processor = *rng.pick(&[Proc::Intel, Proc::Dec, Proc::Mips]);
+    c3d.scale = *rng.pick(&[-1.0, -0.01, 0.1, 0.0, 2.0]);
+    c3d.rate = *rng.pick(&[100.0, 0.0, -5.0, f32::NAN, 1e-30]);
+    c3d.first_frame = *rng.pick(&[1, 0, 389, 65535]);
+    c3d.units = rng
+        .pick(&[Some("mm"), Some("m"), None, Some(""), Some("in")])
+        .map(String::from);
+    c3d.analog_words = *rng.pick(&[0, 3, 16]);
+    c3d.header_only = rng.chance(3);
+    c3d.label_width = 1 + rng.below(12);
+    c3d.bytes()
+}
+
+fn c3d_target() -> Target {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/c3d");
+    let seeds = harness::files_in(std::path::Path::new(dir))
+        .iter()
+        .filter(|path| !path.to_string_lossy().ends_with(".json"))
+        .map(|path| {
+            let mut bytes = std::fs::read(path).unwrap_or_default();
+            // The header, the parameters and a few frames.
+            bytes.truncate(16 * 1024);
+            bytes
+        })
+        .collect();
+    Target {
+        name: "c3d",
+        seeds,
+        generate: generate_c3d,
+        tokens: C3D_TOKENS,
+        check: check_c3d,
+    }
+}
+
+#[test]
+fn c3d() {
+    harness::run(&c3d_target());
+}
+
+#[test]
+fn c3d_regressions() {
+    harness::replay("c3d", check_c3d);
 }
 
 // ---- skel ------------------------------------------------------------------------

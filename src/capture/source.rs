@@ -231,11 +231,9 @@ impl<R: BufRead> CaptureReader<R> {
     }
 }
 
-impl<R: BufRead> FrameSource for CaptureReader<R> {
-    fn header(&self) -> &TrcHeader {
-        CaptureReader::header(self)
-    }
-    fn next_frame(
+impl<R: BufRead> CaptureReader<R> {
+    /// Reads the next frame into `frame`; `Ok(false)` at the end.
+    pub fn next_frame(
         &mut self,
         frame: &mut Frame,
         sources: &mut SourceMap,
@@ -245,10 +243,28 @@ impl<R: BufRead> FrameSource for CaptureReader<R> {
             CaptureReader::C3d(r) => r.next_frame(frame, sources),
         }
     }
-    fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
+
+    /// The warnings that need the whole capture; call after the last frame.
+    pub fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
         match self {
             CaptureReader::Trc(r) => r.finish(sources),
             CaptureReader::C3d(r) => r.finish(sources),
         }
+    }
+}
+
+impl<R: BufRead> FrameSource for CaptureReader<R> {
+    fn header(&self) -> &TrcHeader {
+        CaptureReader::header(self)
+    }
+    fn next_frame(
+        &mut self,
+        frame: &mut Frame,
+        sources: &mut SourceMap,
+    ) -> Result<bool, Diagnostic> {
+        CaptureReader::next_frame(self, frame, sources)
+    }
+    fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
+        CaptureReader::finish(self, sources)
     }
 }

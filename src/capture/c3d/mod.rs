@@ -517,7 +517,13 @@ impl<R: BufRead> C3dReader<R> {
                 "export the capture again",
             ));
         }
-        let frames = (last_frame - first_frame + 1) as u64;
+        // Without points there is nothing to read in a frame, and a frame
+        // count (up to 2^32 from TRIAL) would be a loop over nothing.
+        let frames = if points == 0 {
+            0
+        } else {
+            (last_frame - first_frame + 1) as u64
+        };
         let word_size = match storage {
             Storage::Float => 4,
             Storage::Integer => 2,
@@ -930,12 +936,20 @@ impl<R: BufRead> C3dReader<R> {
     pub fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
         let _ = sources;
         if self.at_end && self.info.frames == 0 {
-            return vec![Diagnostic::new(
-                &codes::EMPTY_CAPTURE,
-                format!("the capture `{}` has no frames", self.header.file_name),
-            )
-            .with_primary(self.frames_span, "the file declares no frames")
-            .with_help("pass a capture that holds frames")];
+            let (message, label) = if self.info.points == 0 {
+                (
+                    format!("the C3D capture `{}` has no points", self.header.file_name),
+                    "POINT:USED (or the header) says 0 points",
+                )
+            } else {
+                (
+                    format!("the capture `{}` has no frames", self.header.file_name),
+                    "the file declares no frames",
+                )
+            };
+            return vec![Diagnostic::new(&codes::EMPTY_CAPTURE, message)
+                .with_primary(self.frames_span, label)
+                .with_help("pass a capture that holds frames")];
         }
         Vec::new()
     }
