@@ -8,7 +8,7 @@ mod c3d_support;
 use std::io::Cursor;
 
 use c3d_support::{C3d, Proc};
-use skelc::capture::{self, CaptureReader, Frame, FrameSource, GapKind, OpenOptions};
+use skelc::capture::{self, CaptureReader, Frame, GapKind, OpenOptions};
 use skelc::diagnostics::{render, Diagnostic};
 use skelc::source::SourceMap;
 
@@ -183,6 +183,26 @@ fn more_than_255_labels_continue_in_labels2_and_used_decides() {
     assert!(sources
         .text(reader.header().header_file)
         .contains("POINT:LABELS2[45] = \"M299\" (point 300)"));
+}
+
+/// More frames than the header's 16-bit words hold: the last frame comes
+/// from TRIAL:ACTUAL_END_FIELD (two words).
+#[test]
+fn frames_past_65535_come_from_trial() {
+    let frames: Vec<Vec<Option<[f32; 3]>>> = (0..70_000)
+        .map(|f| vec![Some([f as f32, 1.0, 2.0])])
+        .collect();
+    let mut c3d = C3d::new(&["A"], frames);
+    c3d.first_frame = 10;
+    let mut sources = SourceMap::new();
+    let (mut reader, _) = open("long.c3d", c3d.bytes(), &mut sources).expect("opens");
+    assert_eq!(reader.header().c3d.as_ref().map(|c| c.frames), Some(70_000));
+    let mut frame = Frame::default();
+    let mut last = None;
+    while reader.next_frame(&mut frame, &mut sources).expect("frame") {
+        last = Some((frame.number, frame.positions[0].map(|p| p.x)));
+    }
+    assert_eq!(last, Some((70_009, Some(69_999.0))));
 }
 
 #[test]

@@ -74,7 +74,7 @@ impl C3d {
     }
 
     /// The parameter section's records (without the 4-byte block header).
-    fn parameters(&self, data_start: u16) -> Vec<u8> {
+    fn parameters(&self, data_start: u16, frames: u32) -> Vec<u8> {
         let mut records: Vec<Vec<u8>> = Vec::new();
         let group = |name: &str, id: i8| {
             let mut r = vec![name.len() as u8, (-id) as u8];
@@ -83,8 +83,8 @@ impl C3d {
             r.push(0);
             r
         };
-        let param = |name: &str, kind: i8, dims: &[u8], data: Vec<u8>| {
-            let mut r = vec![name.len() as u8, 1u8];
+        let param_in = |group: u8, name: &str, kind: i8, dims: &[u8], data: Vec<u8>| {
+            let mut r = vec![name.len() as u8, group];
             r.extend(name.as_bytes());
             let rest = 1 + 1 + dims.len() + data.len() + 1;
             r.extend(self.i16((2 + rest) as i16));
@@ -95,6 +95,8 @@ impl C3d {
             r.push(0);
             r
         };
+        let param =
+            |name: &str, kind: i8, dims: &[u8], data: Vec<u8>| param_in(1, name, kind, dims, data);
         records.push(group("POINT", 1));
         let points = self.labels.len() as i16;
         records.push(param("USED", 2, &[], self.i16(points).to_vec()));
@@ -102,8 +104,28 @@ impl C3d {
             "FRAMES",
             2,
             &[],
-            self.i16(self.frames.len() as u16 as i16).to_vec(),
+            self.i16(frames.min(65535) as u16 as i16).to_vec(),
         ));
+        if self.last_frame(frames) > 65535 {
+            // The header cannot hold the last frame: TRIAL's two words do.
+            records.push(group("TRIAL", 2));
+            let field =
+                |v: u32| [self.i16(v as u16 as i16), self.i16((v >> 16) as u16 as i16)].concat();
+            records.push(param_in(
+                2,
+                "ACTUAL_START_FIELD",
+                2,
+                &[2],
+                field(u32::from(self.first_frame)),
+            ));
+            records.push(param_in(
+                2,
+                "ACTUAL_END_FIELD",
+                2,
+                &[2],
+                field(self.last_frame(frames)),
+            ));
+        }
         if !self.header_only {
             records.push(param("SCALE", 4, &[], self.f32(self.scale).to_vec()));
             records.push(param("RATE", 4, &[], self.f32(self.rate).to_vec()));
@@ -149,14 +171,33 @@ impl C3d {
         records.concat()
     }
 
+    fn last_frame(&self, frames: u32) -> u32 {
+        (u32::from(self.first_frame) + frames).saturating_sub(1)
+    }
+
     /// Blocks of the parameter section.
     fn parameter_blocks(&self) -> usize {
-        (4 + self.parameters(0).len()).div_ceil(512).max(1)
+        (4 + self.parameters(0, self.frames.len() as u32).len())
+            .div_ceil(512)
+            .max(1)
     }
 
     /// The file's bytes.
     pub fn bytes(&self) -> Vec<u8> {
-        let blocks = self.parameter_blocks();
+        let mut out = self.head(self.frames.len() as u32);
+        for frame in &self.frames {
+            self.write_frame(frame, &mut out);
+        }
+        // The data section ends on a block boundary, as writers do.
+        let len = out.len().div_ceil(512) * 512;
+        out.resize(len, 0);
+        out
+    }
+
+    /// The header block and the parameter section of a file of `frames`
+    /// frames; the frames follow (`write_frame`).
+    pub fn head(&self, frames: u32) -> Vec<u8> {
+        let blocks = (4 + self.parameters(0, frames).len()).div_ceil(512).max(1);
         let data_start = (2 + blocks) as u16;
         let mut out = vec![0u8; 512];
         out[0] = 2;
@@ -165,11 +206,7 @@ impl C3d {
             (2, self.labels.len() as i16),
             (3, self.analog_words as i16),
             (4, self.first_frame as i16),
-            (
-                5,
-                (u32::from(self.first_frame) + self.frames.len() as u32).saturating_sub(1) as u16
-                    as i16,
-            ),
+            (5, self.last_frame(frames).min(65535) as u16 as i16),
             (9, data_start as i16),
             (10, if self.analog_words > 0 { 1 } else { 0 }),
         ];
@@ -185,10 +222,15 @@ impl C3d {
             Proc::Mips => 86,
         };
         let mut section = vec![1u8, 0x50, blocks as u8, processor];
-        section.extend(self.parameters(data_start));
+        section.extend(self.parameters(data_start, frames));
         section.resize(blocks * 512, 0);
         out.extend(section);
-        for frame in &self.frames {
+        out
+    }
+
+    /// Appends one frame's bytes.
+    pub fn write_frame(&self, frame: &[Option<[f32; 3]>], out: &mut Vec<u8>) {
+        {
             for point in frame {
                 match (point, self.scale < 0.0) {
                     (Some(p), true) => {
@@ -225,10 +267,6 @@ impl C3d {
                 }
             }
         }
-        // The data section ends on a block boundary, as writers do.
-        let len = out.len().div_ceil(512) * 512;
-        out.resize(len, 0);
-        out
     }
 
     /// Byte offsets of the sections: parameters, data, end of the frames.
