@@ -132,6 +132,7 @@ impl Description {
 
 /// An error while opening: the description so far with a last line about
 /// the problem, and the diagnostic.
+#[allow(clippy::too_many_arguments)]
 fn fail(
     file_name: &str,
     mut description: Description,
@@ -679,8 +680,12 @@ impl<R: BufRead> C3dReader<R> {
         let mut by_name: std::collections::HashMap<&str, Vec<usize>> =
             std::collections::HashMap::new();
         let mut order: Vec<&str> = Vec::new();
+        let mut unlabelled = vec![false; markers.len()];
+        for (index, _) in &empty {
+            unlabelled[*index] = true;
+        }
         for (index, (name, _)) in markers.iter().enumerate() {
-            if empty.iter().any(|(i, _)| *i == index) {
+            if unlabelled[index] {
                 continue;
             }
             let entry = by_name.entry(name.as_str()).or_default();
