@@ -585,6 +585,7 @@ fn case_inputs() -> Vec<(&'static str, Vec<u8>)> {
     cases.push(("W0310-c3d-units-assumed/take.c3d", no_units.bytes()));
     let repeated = base(&["c7", "RASI", "c7", "T10", "c7", "T10"]);
     cases.push(("W0311-c3d-duplicate-label/take.c3d", repeated.bytes()));
+    cases.push(("E0401-marker-not-in-c3d/take.c3d", good.bytes()));
     let blank = base(&["LASI", "", "RASI", ""]);
     cases.push(("W0312-c3d-empty-label/take.c3d", blank.bytes()));
     cases

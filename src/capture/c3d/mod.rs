@@ -612,7 +612,11 @@ impl<R: BufRead> C3dReader<R> {
                 let quoted = format!("\"{label}\"");
                 d.line(&format!("{place} = {quoted} ({point})"), &quoted)
             };
-            first_label_range.get_or_insert(range.clone());
+            // The marker list spans every label line, first to last.
+            let start = first_label_range
+                .as_ref()
+                .map_or(range.start, |r: &std::ops::Range<usize>| r.start);
+            first_label_range = Some(start..range.end);
             let name = if label.is_empty() {
                 empty.push((index, range.clone()));
                 point
