@@ -38,6 +38,14 @@ pub enum Storage {
 }
 
 impl Storage {
+    /// Bytes per word.
+    pub fn word_size(self) -> usize {
+        match self {
+            Storage::Float => 4,
+            Storage::Integer => 2,
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Storage::Float => "float",
@@ -525,10 +533,7 @@ impl<R: BufRead> C3dReader<R> {
         } else {
             (last_frame - first_frame + 1) as u64
         };
-        let word_size = match storage {
-            Storage::Float => 4,
-            Storage::Integer => 2,
-        };
+        let word_size = storage.word_size();
         let analog_words = usize::from(head.analog_words);
         let frame_bytes = (4 * points + analog_words) * word_size;
         let frames_range = d.line(
@@ -898,44 +903,22 @@ impl<R: BufRead> C3dReader<R> {
         frame.number = number;
         frame.time = (number - self.info.first_frame) as f64 / self.header.data_rate;
         frame.line = 0;
-        frame.positions.clear();
-        frame.gaps.clear();
-        let processor = self.info.processor;
-        let scale = self.info.scale.abs();
-        for point in 0..self.info.points {
-            let (xyz, residual) = match self.info.storage {
-                Storage::Float => {
-                    let at = |i: usize| {
-                        processor
-                            .float_at(&self.buffer, 16 * point + 4 * i)
-                            .unwrap_or(f64::NAN)
-                    };
-                    (DVec3::new(at(0), at(1), at(2)), at(3))
-                }
-                Storage::Integer => {
-                    let at = |i: usize| {
-                        f64::from(
-                            processor
-                                .word_at(&self.buffer, 8 * point + 2 * i)
-                                .unwrap_or(-1),
-                        )
-                    };
-                    (DVec3::new(at(0), at(1), at(2)) * scale, at(3))
-                }
-            };
-            let gap = if residual < 0.0 {
-                Some(GapKind::Residual)
-            } else if !xyz.is_finite() {
-                Some(GapKind::NaN)
-            } else if xyz == DVec3::ZERO && !self.keep_zeros {
-                Some(GapKind::Zeros)
-            } else {
-                None
-            };
-            frame
-                .positions
-                .push(if gap.is_some() { None } else { Some(xyz) });
-            frame.gaps.push(gap);
+        let points = self.info.points;
+        frame.positions.resize(points, None);
+        frame.gaps.resize(points, None);
+        let data = &self.buffer[..points * 4 * self.info.storage.word_size()];
+        let out = (&mut frame.positions[..], &mut frame.gaps[..]);
+        let keep = self.keep_zeros;
+        // One loop per number format, so that the hot loop does not
+        // branch on the processor for every value.
+        match (self.info.storage, self.info.processor) {
+            (Storage::Float, Processor::Intel) => decode(data, f32_le, 1.0, keep, out),
+            (Storage::Float, Processor::Mips) => decode(data, f32_be, 1.0, keep, out),
+            (Storage::Float, Processor::Dec) => decode(data, params::dec_float, 1.0, keep, out),
+            (Storage::Integer, Processor::Mips) => {
+                decode(data, i16_be, self.info.scale.abs(), keep, out)
+            }
+            (Storage::Integer, _) => decode(data, i16_le, self.info.scale.abs(), keep, out),
         }
         Ok(true)
     }
@@ -961,6 +944,56 @@ impl<R: BufRead> C3dReader<R> {
                 .with_help("pass a capture that holds frames")];
         }
         Vec::new()
+    }
+}
+
+fn f32_le(b: [u8; 4]) -> f64 {
+    f64::from(f32::from_le_bytes(b))
+}
+
+fn f32_be(b: [u8; 4]) -> f64 {
+    f64::from(f32::from_be_bytes(b))
+}
+
+fn i16_le(b: [u8; 2]) -> f64 {
+    f64::from(i16::from_le_bytes(b))
+}
+
+fn i16_be(b: [u8; 2]) -> f64 {
+    f64::from(i16::from_be_bytes(b))
+}
+
+/// Decodes the points of one frame: four words per point (x, y, z and the
+/// residual word), each `W` bytes read by `read`; x, y, z times `scale`.
+/// A negative residual is a gap, then a value that is not finite, then an
+/// exact (0, 0, 0) unless zeros are kept.
+#[inline(always)]
+fn decode<const W: usize>(
+    data: &[u8],
+    read: fn([u8; W]) -> f64,
+    scale: f64,
+    keep_zeros: bool,
+    (positions, gaps): (&mut [Option<DVec3>], &mut [Option<GapKind>]),
+) {
+    let word = |chunk: &[u8], i: usize| {
+        let mut bytes = [0u8; W];
+        bytes.copy_from_slice(&chunk[i * W..(i + 1) * W]);
+        read(bytes)
+    };
+    for ((chunk, position), gap) in data.chunks_exact(4 * W).zip(positions).zip(gaps) {
+        let xyz = DVec3::new(word(chunk, 0), word(chunk, 1), word(chunk, 2)) * scale;
+        let residual = word(chunk, 3);
+        let kind = if residual < 0.0 {
+            Some(GapKind::Residual)
+        } else if !xyz.is_finite() {
+            Some(GapKind::NaN)
+        } else if xyz == DVec3::ZERO && !keep_zeros {
+            Some(GapKind::Zeros)
+        } else {
+            None
+        };
+        *position = if kind.is_some() { None } else { Some(xyz) };
+        *gap = kind;
     }
 }
 
