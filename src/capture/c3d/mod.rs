@@ -411,12 +411,13 @@ impl<R: BufRead> C3dReader<R> {
                       unsigned: bool,
                       fallback: f64,
                       what: &str|
-         -> Result<f64, (String, String)> {
+         -> Result<(f64, std::ops::Range<usize>), (String, String)> {
             match p.get("POINT", name) {
                 Some(param) => match p.number(param, 0, unsigned) {
                     Some(v) => {
-                        d.line(&format!("POINT:{name} = {v}"), "");
-                        Ok(v)
+                        let value = v.to_string();
+                        let range = d.line(&format!("POINT:{name} = {value}"), &value);
+                        Ok((v, range))
                     }
                     None => Err((
                         format!("POINT:{name} at byte {}: {} with no value", param.offset, param.kind.name()),
@@ -424,8 +425,12 @@ impl<R: BufRead> C3dReader<R> {
                     )),
                 },
                 None => {
-                    d.line(&format!("POINT:{name} absent: the header's {what}, {fallback}"), "");
-                    Ok(fallback)
+                    let value = fallback.to_string();
+                    let range = d.line(
+                        &format!("POINT:{name} absent: the header's {what}, {value}"),
+                        &value,
+                    );
+                    Ok((fallback, range))
                 }
             }
         };
@@ -436,9 +441,15 @@ impl<R: BufRead> C3dReader<R> {
             ("DATA_START", true, f64::from(head.data_start), "data block"),
         ];
         let mut values = [0.0f64; 4];
-        for (slot, (name, unsigned, fallback, what)) in values.iter_mut().zip(fallbacks) {
+        let mut ranges: [std::ops::Range<usize>; 4] = Default::default();
+        for ((slot, range), (name, unsigned, fallback, what)) in
+            values.iter_mut().zip(ranges.iter_mut()).zip(fallbacks)
+        {
             match number(&mut d, name, unsigned, fallback, what) {
-                Ok(v) => *slot = v,
+                Ok((v, r)) => {
+                    *slot = v;
+                    *range = r;
+                }
                 Err((line, message)) => {
                     return Err(bad(
                         d,
@@ -549,10 +560,12 @@ impl<R: BufRead> C3dReader<R> {
         );
 
         // Units.
+        let units_range;
         let (units, units_assumed) = match p.get("POINT", "UNITS") {
             Some(param) => {
                 let raw = p.strings(param).into_iter().next().unwrap_or_default();
                 let range = d.line(&format!("POINT:UNITS = \"{raw}\""), &format!("\"{raw}\""));
+                units_range = range.clone();
                 match unit_named(&raw) {
                     Some(u) => (u, false),
                     None => {
@@ -568,6 +581,7 @@ impl<R: BufRead> C3dReader<R> {
                     &format!("POINT:UNITS absent: read as {}", unit.suffix()),
                     "POINT:UNITS absent",
                 );
+                units_range = range.clone();
                 if options.unit.is_none() {
                     later.push((range, Pending::NoUnits));
                 }
@@ -799,10 +813,10 @@ impl<R: BufRead> C3dReader<R> {
                 })
                 .collect(),
             marker_row_span,
-            units_span: marker_row_span,
+            units_span: span(units_range),
             path_type: None,
             camera_rate: Some(rate),
-            data_rate_span: marker_row_span,
+            data_rate_span: span(ranges[2].clone()),
             declared_markers: points as u64,
             declared_markers_span: marker_row_span,
             declared_frames_span: Some(span(frames_range.clone())),
