@@ -380,6 +380,29 @@ fn bad_pointers_and_huge_counts_are_errors_not_panics() {
     assert_eq!(reader.rows_read(), 32);
 }
 
+/// A float POINT:USED (found by the fuzzer: 2e12 points made the reader
+/// ask for 33 TB) is an error, and so is one that is not a count.
+#[test]
+fn a_point_count_no_c3d_can_hold_is_an_error() {
+    for used in [2e12f32, -3.0, f32::NAN, 65536.0] {
+        let mut c3d = C3d::new(&["A"], sample(1, 2));
+        c3d.used_float = Some(used);
+        let mut sources = SourceMap::new();
+        let errors = open("used.c3d", c3d.bytes(), &mut sources)
+            .err()
+            .unwrap_or_else(|| panic!("{used} opened"));
+        assert_eq!(errors[0].code.id, "E0313", "{used}: {}", errors[0].message);
+        assert!(errors[0].message.contains("POINT:USED"));
+        check_labels(&errors, &sources);
+    }
+    // A float count that is a count is read.
+    let mut c3d = C3d::new(&["A", "B"], sample(2, 2));
+    c3d.used_float = Some(2.0);
+    let mut sources = SourceMap::new();
+    let (reader, _) = open("used.c3d", c3d.bytes(), &mut sources).expect("opens");
+    assert_eq!(reader.header().markers.len(), 2);
+}
+
 /// Random damage to a valid file never panics, and every label stays in
 /// its file.
 #[test]
@@ -542,7 +565,8 @@ fn a_c3d_written_from_a_trc_builds_the_same_skeleton() {
 
 // ---- the inputs of the diagnostic cases ------------------------------------
 
-/// The C3D inputs of the `tests/diagnostics/` cases, made here so that
+/// The C3D inputs of the `tests/diagnostics/` cases (and of a fuzz
+/// regression), made here so that
 /// they can be checked and remade: `SKELC_WRITE_CASES=1 cargo test --test
 /// c3d case_inputs` writes them.
 fn case_inputs() -> Vec<(&'static str, Vec<u8>)> {
@@ -588,6 +612,13 @@ fn case_inputs() -> Vec<(&'static str, Vec<u8>)> {
     cases.push(("E0401-marker-not-in-c3d/take.c3d", good.bytes()));
     let blank = base(&["LASI", "", "RASI", ""]);
     cases.push(("W0312-c3d-empty-label/take.c3d", blank.bytes()));
+    // A fuzz finding, kept for `tests/fuzz.rs` to replay.
+    let mut huge = base(&["A"]);
+    huge.used_float = Some(2e12);
+    cases.push((
+        "../fuzz/regressions/c3d/point-count-of-2e12.c3d",
+        huge.bytes(),
+    ));
     cases
 }
 

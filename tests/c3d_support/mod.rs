@@ -30,6 +30,9 @@ pub struct C3d {
     pub header_only: bool,
     /// Pad the labels to this width.
     pub label_width: usize,
+    /// Write POINT:USED as this float instead of the label count (a
+    /// hostile file).
+    pub used_float: Option<f32>,
 }
 
 impl C3d {
@@ -45,6 +48,7 @@ impl C3d {
             analog_words: 0,
             header_only: false,
             label_width: 8,
+            used_float: None,
         }
     }
 
@@ -99,7 +103,10 @@ impl C3d {
             |name: &str, kind: i8, dims: &[u8], data: Vec<u8>| param_in(1, name, kind, dims, data);
         records.push(group("POINT", 1));
         let points = self.labels.len() as i16;
-        records.push(param("USED", 2, &[], self.i16(points).to_vec()));
+        match self.used_float {
+            Some(v) => records.push(param("USED", 4, &[], self.f32(v).to_vec())),
+            None => records.push(param("USED", 2, &[], self.i16(points).to_vec())),
+        }
         records.push(param(
             "FRAMES",
             2,

@@ -463,7 +463,24 @@ impl<R: BufRead> C3dReader<R> {
             }
         }
         let [used, scale, rate, data_start] = values;
-        let points = used.max(0.0) as usize;
+        // Counts are 16-bit words in a C3D file; a float parameter could
+        // say anything, and nothing may be sized by it.
+        for (value, name, low, range) in [
+            (used, "POINT:USED", 0.0, &ranges[0]),
+            (data_start, "POINT:DATA_START", 1.0, &ranges[3]),
+        ] {
+            if !(value.is_finite() && (low..=65535.0).contains(&value)) {
+                let range = range.clone();
+                let file = sources.add(format!("{file_name} (parameters)"), d.text);
+                return Err(vec![Diagnostic::new(
+                    &codes::BAD_C3D_PARAMETER,
+                    format!("{name} of `{file_name}` is {value}; it must be a whole number from {low} to 65535"),
+                )
+                .with_primary(Span::new(file, range), "this value")
+                .with_help("correct the parameter with a C3D editor, or export the capture again")]);
+            }
+        }
+        let points = used as usize;
         if !(rate.is_finite() && rate > 0.0) {
             return Err(bad(
                 d,
@@ -509,9 +526,12 @@ impl<R: BufRead> C3dReader<R> {
         let mut last_frame = i64::from(head.last_frame);
         let field = |name: &str| {
             p.get("TRIAL", name).and_then(|param| {
-                let low = p.number(param, 0, true)?;
-                let high = p.number(param, 1, true).unwrap_or(0.0);
-                Some((high as i64) * 65536 + low as i64)
+                // Two unsigned 16-bit words (a float parameter is clamped
+                // to the same range).
+                let word = |v: f64| v.clamp(0.0, 65535.0) as i64;
+                let low = word(p.number(param, 0, true)?);
+                let high = word(p.number(param, 1, true).unwrap_or(0.0));
+                Some(high * 65536 + low)
             })
         };
         if let Some(start) = field("ACTUAL_START_FIELD").filter(|&s| s > 0) {
@@ -522,7 +542,7 @@ impl<R: BufRead> C3dReader<R> {
                 last_frame = end;
             } else if let Some(frames) = p.get("POINT", "FRAMES").and_then(|f| p.number(f, 0, true))
             {
-                last_frame = first_frame + frames as i64 - 1;
+                last_frame = first_frame + frames.clamp(0.0, 65535.0) as i64 - 1;
             }
         }
         if last_frame < first_frame - 1 {
