@@ -7,9 +7,8 @@
 //! an exact (0, 0, 0) triple, unless [`TrcReader::keep_zeros`] reads those
 //! as data).
 //! Picking one frame reads only up to it, and a pass over all frames holds
-//! one row at a time. See `../shared/design/trc.md` for the variations of
-//! the format this reader accepts, and `docs/trc.md` for what it does with
-//! each.
+//! one row at a time. See `docs/trc.md` for the variations of the format
+//! this reader accepts and what it does with each.
 
 pub mod c3d;
 mod header;

@@ -9,6 +9,7 @@
 //! capture's own units and axes, and only then converted to Maya's scene
 //! unit and up axis ([`SceneSpace`]).
 
+pub mod frames;
 mod pose;
 mod protocols;
 pub mod rules;
@@ -513,13 +514,25 @@ pub fn check_gaps(
     header: &TrcHeader,
     summary: &CaptureSummary,
 ) -> Vec<Diagnostic> {
+    gap_warnings(skeleton, header, summary, "")
+}
+
+/// [`check_gaps`] over the frames `summary` counted, with `read` after
+/// the capture's name in each message (`" animated"`: the frames of
+/// `build --animate`).
+pub fn gap_warnings(
+    skeleton: &ir::Skeleton,
+    header: &TrcHeader,
+    summary: &CaptureSummary,
+    read: &str,
+) -> Vec<Diagnostic> {
     let needed = Needed::new(skeleton, header);
     let gaps: Vec<MarkerGaps> = needed
         .markers
         .iter()
         .map(|m| summary.gaps.get(m.1).cloned().unwrap_or_default())
         .collect();
-    let mut out = gap_lints(&needed, &gaps, summary.frames, header, "");
+    let mut out = gap_lints(&needed, &gaps, summary.frames, header, read);
     out.retain(|d| !allowed_by(skeleton, d));
     out
 }
@@ -899,8 +912,8 @@ fn add_gap_notes(d: &mut Diagnostic, needed: &Needed, gaps: &[MarkerGaps], frame
     worst.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(b.1)));
     for (frames, name, g) in worst.into_iter().take(3) {
         d.notes.push(format!(
-            "`{name}` is missing in {frames} of the {} (written as {})",
-            words::count(frames_read, "frame"),
+            "`{name}` is missing in {} (written as {})",
+            words::part_of(frames, frames_read, "frame"),
             g.describe_encodings()
         ));
     }
@@ -927,8 +940,8 @@ fn gap_lints(
         let mut d = Diagnostic::new(
             &codes::MARKER_GAP,
             format!(
-                "marker `{name}` has gaps in {count} of the {} of `{file}`{read}",
-                words::count(frames, "frame")
+                "marker `{name}` has gaps in {} of `{file}`{read}",
+                words::part_of(count, frames, "frame")
             ),
         )
         .with_primary(

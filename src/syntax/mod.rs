@@ -13,12 +13,14 @@
 //! errors.
 
 pub mod ast;
+mod braces;
 mod errors;
 mod fast;
 mod grammar;
 mod lexer;
 pub mod limits;
 mod lower;
+mod recover;
 
 use pest::iterators::Pair;
 use pest::Parser as _;
@@ -80,7 +82,65 @@ fn parse_with(file: FileId, text: &str, fast: bool) -> (ast::File, Vec<Diagnosti
     }
     let mut parser = Parser::new(file, text, 0);
     parser.fast = fast;
-    parser.file()
+    let (tree, diagnostics, brace_noticed) = parser.file();
+    match brace_noticed {
+        Some(noticed) => with_missing_brace(file, text, fast, tree, diagnostics, noticed),
+        None => (tree, diagnostics),
+    }
+}
+
+/// After the parser noticed a brace problem at `noticed` (a block still
+/// open at the end of the file or at the next item, or a `}` that closes
+/// nothing): when the indentation shows where a brace is missing, that
+/// diagnostic is replaced by one that points there, and the file is
+/// parsed again with the brace written in, so that the tree is the one
+/// the author meant and its checks raise no follow-ups. The second parse
+/// is kept only when it has fewer errors.
+fn with_missing_brace(
+    file: FileId,
+    text: &str,
+    fast: bool,
+    tree: ast::File,
+    mut diagnostics: Vec<Diagnostic>,
+    noticed: Span,
+) -> (ast::File, Vec<Diagnostic>) {
+    let Some(missing) = braces::locate(text) else {
+        return (tree, diagnostics);
+    };
+    let located = Parser::new(file, text, 0).missing_brace(&missing, noticed);
+    let is_noticed = |d: &Diagnostic| {
+        d.code.id == crate::diagnostics::codes::SYNTAX_ERROR.id
+            && d.labels.iter().any(|l| l.primary && l.span == noticed)
+    };
+    if let Some(patched) = braces::patched(text, &missing) {
+        let mut parser = Parser::new(file, &patched, 0);
+        parser.fast = fast;
+        let (patched_tree, mut patched_diagnostics, _) = parser.file();
+        let errors = |ds: &[Diagnostic]| ds.iter().filter(|d| d.is_error()).count();
+        if errors(&patched_diagnostics) < errors(&diagnostics) {
+            let at = patched_diagnostics
+                .iter()
+                .position(|d| primary_span(d).is_some_and(|s| s.start > located_start(&located)))
+                .unwrap_or(patched_diagnostics.len());
+            patched_diagnostics.insert(at, located);
+            return (patched_tree, patched_diagnostics);
+        }
+    }
+    match diagnostics.iter().position(is_noticed) {
+        Some(i) => diagnostics[i] = located,
+        None => diagnostics.push(located),
+    }
+    (tree, diagnostics)
+}
+
+/// The span of a diagnostic's primary label.
+fn primary_span(diagnostic: &Diagnostic) -> Option<Span> {
+    diagnostic.labels.iter().find(|l| l.primary).map(|l| l.span)
+}
+
+/// Where a diagnostic's primary label starts (0 when it has none).
+fn located_start(diagnostic: &Diagnostic) -> u32 {
+    primary_span(diagnostic).map_or(0, |s| s.start)
 }
 
 /// Parses a lone rule expression, as found in an XML `rule="..."`
@@ -104,6 +164,12 @@ pub fn parse_expr(file: FileId, text: &str, offset: usize) -> Result<ast::Expr, 
         Some(expr) if parser.diagnostics.is_empty() => Ok(expr),
         _ => Err(parser.diagnostics),
     }
+}
+
+/// A span's range relative to the parsed text.
+fn span_range(span: Span, base: usize) -> std::ops::Range<usize> {
+    let range = span.range();
+    range.start.saturating_sub(base)..range.end.saturating_sub(base)
 }
 
 /// The most diagnostics of one code reported for one file.
@@ -148,6 +214,8 @@ struct Parser<'t> {
     /// Whether plain joint heads are read by [`fast`] before the grammar
     /// runs (off only in the tests that compare the two paths).
     fast: bool,
+    /// Where the first brace problem was noticed (see [`braces`]).
+    brace_noticed: Option<Span>,
 }
 
 /// The `//!` lines that lead the first item's comments: only comments
@@ -183,6 +251,7 @@ impl<'t> Parser<'t> {
             diagnostics: Vec::new(),
             swallowed_to_end: std::cell::Cell::new(false),
             fast: true,
+            brace_noticed: None,
         }
     }
 
@@ -218,7 +287,8 @@ impl<'t> Parser<'t> {
     fn run(&mut self, rule: Rule) -> Result<(usize, Pair<'t, Rule>), pest::error::Error<Rule>> {
         let start = self.pos;
         let text: &'t str = self.text;
-        let mut pairs = SkelParser::parse(rule, &text[start..])?;
+        let end = self.statement_window_end(start);
+        let mut pairs = SkelParser::parse(rule, &text[start..end])?;
         match pairs.next() {
             Some(pair) => {
                 // pest skips trivia before an optional part even when the
@@ -238,6 +308,34 @@ impl<'t> Parser<'t> {
                 pest::Position::from_start(&text[start..]),
             )),
         }
+    }
+
+    /// Where the text given to pest for the statement or item head at
+    /// `start` ends: before the next line that starts an item or a
+    /// statement, which no head reaches into. pest looks at that line
+    /// only to see that it is no `else`, `.`, `(` or `under`, which the end
+    /// of the text answers alike; but when a head fails, pest measures
+    /// its error's line by walking back from the end of the text it was
+    /// given, so handing it the rest of the file made every broken
+    /// statement cost the length of the file.
+    fn statement_window_end(&self, start: usize) -> usize {
+        let text = self.text;
+        let mut previous_end = start;
+        let mut after_dot = false;
+        for token in Tokens::new(text, start).skip(1) {
+            let line_start = text[previous_end..token.range.start].contains(['\n', '\r']);
+            previous_end = token.range.end;
+            if line_start && token.kind == TokenKind::Word {
+                let word = &text[token.range.clone()];
+                // `P.` then `up` on the next line is the component `.up`.
+                let component = after_dot && word == "up";
+                if !component && (ITEM_WORDS.contains(&word) || STATEMENT_WORDS.contains(&word)) {
+                    return token.range.start;
+                }
+            }
+            after_dot = token.kind == TokenKind::Punct('.');
+        }
+        text.len()
     }
 
     /// Reads the whitespace and comments at the current position. (The
@@ -292,8 +390,9 @@ impl<'t> Parser<'t> {
         comments
     }
 
-    /// The whole file, item by item.
-    fn file(mut self) -> (ast::File, Vec<Diagnostic>) {
+    /// The whole file, item by item; with the place where the parser
+    /// first noticed a brace problem, if it did.
+    fn file(mut self) -> (ast::File, Vec<Diagnostic>, Option<Span>) {
         if self.text.starts_with('\u{feff}') {
             self.pos = '\u{feff}'.len_utf8();
         }
@@ -329,8 +428,13 @@ impl<'t> Parser<'t> {
                 }
                 Err(error) => {
                     let diagnostic = self.syntax_error(error, start, errors::Context::Item);
+                    if self.at_char('}') && self.brace_noticed.is_none() {
+                        self.brace_noticed = primary_span(&diagnostic);
+                    }
                     self.diagnostics.push(diagnostic);
-                    if !self.broken_skeleton_body(start) {
+                    if let Some(item) = self.broken_use(start, std::mem::take(&mut pending)) {
+                        file.items.push(ast::Item::Use(item));
+                    } else if !self.broken_skeleton_body(start) {
                         self.skip(start, Level::Item);
                     }
                 }
@@ -338,7 +442,7 @@ impl<'t> Parser<'t> {
             pending = self.trivia();
         }
         crate::diagnostics::limit_repeats(&mut self.diagnostics, MAX_REPEATS);
-        (file, self.diagnostics)
+        (file, self.diagnostics, self.brace_noticed)
     }
 
     /// After a skeleton head that does not parse (say `skeleton 3d {`),
@@ -563,7 +667,9 @@ impl<'t> Parser<'t> {
                 Err(error) => {
                     let diagnostic = self.syntax_error(error, start, context);
                     self.diagnostics.push(diagnostic);
-                    if !self.broken_joint_block(start) {
+                    if let Some(joint) = self.broken_joint(start, pending) {
+                        entries.push(from_joint(joint));
+                    } else if !self.broken_joint_block(start) {
                         self.skip(start, Level::Statement);
                     }
                 }
@@ -591,6 +697,9 @@ impl<'t> Parser<'t> {
         }
         if self.at_end() || next_item.is_some() {
             let diagnostic = self.unclosed_block(context, open);
+            if self.brace_noticed.is_none() {
+                self.brace_noticed = primary_span(&diagnostic);
+            }
             self.diagnostics.push(diagnostic);
             return Some(self.code_end.unwrap_or(self.pos));
         }
@@ -651,7 +760,9 @@ impl<'t> Parser<'t> {
             Rule::remap_stmt => {
                 let name = self.name(offset, parts.next()?);
                 let expr = parts.find(|p| p.as_rule() == Rule::expr)?;
-                let rule = self.expr(offset, expr, 0).ok()?;
+                let rule = self
+                    .expr(offset, expr, 0)
+                    .unwrap_or_else(|()| self.poisoned_rule_in(span_range(span, self.base), false));
                 Some(ast::Statement::Remap {
                     comments,
                     name,
@@ -729,10 +840,16 @@ impl<'t> Parser<'t> {
             // No block: the comments belong to whatever comes next.
             (self.pos, self.code_end) = (saved_pos, saved_code_end);
         }
+        let rule = match rule? {
+            Ok(rule) => rule,
+            // The rule's own mistake (an unknown unit, say) is reported;
+            // the joint keeps its place for its children.
+            Err(()) => self.poisoned_rule_in(head.clone(), under.is_some()),
+        };
         Some(ast::Joint {
             comments,
             docs,
-            rule: rule?.ok()?,
+            rule,
             name,
             under,
             children,
