@@ -552,7 +552,12 @@ fn a_c3d_written_from_a_trc_builds_the_same_skeleton() {
         numbers(&value, &mut found);
         found
     };
-    for extra in [&[][..], &["--mean", "30..250"], &["--frame", "100"]] {
+    for extra in [
+        &[][..],
+        &["--mean", "30..250"],
+        &["--frame", "100"],
+        &["--animate", "30..60"],
+    ] {
         let from_trc = build(&trc_path, "--trc", extra);
         let from_c3d = build(&c3d_path, "--capture", extra);
         assert_eq!(from_trc.len(), from_c3d.len());
