@@ -825,6 +825,36 @@ fn the_trc_api_example_runs_on_a_real_capture() {
     assert_eq!((rows, markers), (281, 61));
 }
 
+/// The API example of `docs/c3d.md`, line for line, run on a real C3D.
+fn c3d_api_example(file: fs::File) -> Result<usize, CaptureProblem> {
+    use skelc::capture::{self, Frame, OpenOptions};
+    use std::io::BufReader;
+    let mut sources = skelc::source::SourceMap::default();
+    let mut frames = 0;
+    // ---- the page's block starts here
+    let (mut reader, warnings) = capture::open(
+        "walk.c3d",
+        BufReader::new(file),
+        &mut sources,
+        OpenOptions::default(),
+    )?;
+    let mut frame = Frame::default();
+    while reader.next_frame(&mut frame, &mut sources)? {
+        /* frame.positions, frame.gaps */
+        frames += 1;
+    }
+    // ---- and ends here
+    assert!(warnings.is_empty());
+    Ok(frames)
+}
+
+#[test]
+fn the_c3d_api_example_runs_on_a_real_capture() {
+    let file = fs::File::open(Path::new(ROOT).join("tests/data/c3d/c3dorg_s01_Eb015sr.c3d"))
+        .expect("the C3D capture exists");
+    assert_eq!(c3d_api_example(file).expect("the capture reads"), 450);
+}
+
 #[test]
 fn every_rust_block_of_the_docs_is_code_this_file_compiles() {
     let this_file = include_str!("docs.rs");

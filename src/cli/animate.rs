@@ -2,15 +2,13 @@
 //! the posed skeleton (the rest pose) and a second streaming pass over the
 //! capture, whose rule positions the eval stage computes frame by frame.
 
-use std::io::BufRead;
-
 use miette::miette;
 
 use crate::animate::checks::{self, Context};
 use crate::animate::motion::{Motion, Recorder};
 use crate::animate::rest::{self, Rest};
 use crate::animate::{Orient, Rig};
-use crate::capture::{Frame, TrcReader};
+use crate::capture::{Frame, FrameSource};
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::eval::frames::{Evaluated, FrameEvaluator};
 use crate::eval::{self, MayaUp, PosedSkeleton};
@@ -120,12 +118,12 @@ pub struct Animated {
 /// Streams the capture behind `reader`, evaluates every frame of `range`
 /// and records the motion.
 #[allow(clippy::too_many_arguments)]
-pub fn motion<R: BufRead>(
+pub fn motion<R: FrameSource>(
     skeleton: &ir::Skeleton,
     rig: &Rig,
     rest: &Rest,
     posed: &PosedSkeleton,
-    mut reader: TrcReader<R>,
+    mut reader: R,
     sources: &mut SourceMap,
     range: Range,
     bvh: bool,
