@@ -93,6 +93,7 @@ fn skeleton(sources: &mut SourceMap) -> Skeleton {
             },
             rule,
             docs: Vec::new(),
+            orient: Default::default(),
         })
         .collect();
     Skeleton {

@@ -271,6 +271,60 @@ fn a_spine_twists_about_its_own_axis_with_the_default_up() {
 }
 
 #[test]
+fn a_spine_twists_about_its_own_axis_with_an_explicit_up() {
+    // The chest has one child, so no default up: `orient up = K` turns its
+    // Y axis toward the marker K (an expression, not a joint), which turns
+    // by phi about the spine. Without it the chest would swing only and
+    // keep its parent's twist.
+    let skel = "skeleton spine {\n    joint hips = H {\n        joint chest = C {\n            orient up = K\n            joint neck = N\n        }\n    }\n}\n";
+    let h = DVec3::new(0.0, 100.0, 0.0);
+    let c = h + DVec3::new(0.0, 30.0, 0.0);
+    let n = c + DVec3::new(0.0, 20.0, 0.0);
+    let phi = 35.0_f64;
+    let k = |phi: f64| {
+        let r = phi.to_radians();
+        c + 15.0 * DVec3::new(r.sin(), 0.0, r.cos())
+    };
+    let rows = vec![
+        (1, 0.0, vec![p(h), p(c), p(n), p(k(0.0))]),
+        (2, 0.01, vec![p(h), p(c), p(n), p(k(phi))]),
+        (3, 0.02, vec![p(h), p(c), p(n), p(k(-2.0 * phi))]),
+    ];
+    let case = Case::new(skel, &trc("cm", &["H", "C", "N", "K"], &rows));
+    let (json, stderr) = case.json();
+    assert!(!stderr.contains("W0410"), "{stderr}");
+    // Rest: X up the spine; the chest's Y toward K (+Z); the hips' Y is
+    // world Z (world up lies on its aim line); the neck (a leaf) keeps
+    // the chest's frame.
+    let rest = DMat3::from_cols(DVec3::Y, DVec3::Z, DVec3::X);
+    for j in 0..3 {
+        let axes = &json["joints"][j]["axes"];
+        let r = DMat3::from_cols(vec3(&axes[0]), vec3(&axes[1]), vec3(&axes[2]));
+        assert_mat(r, rest, "rest frame");
+    }
+    let bvh = case.bvh();
+    for (frame, angle) in [(1, phi), (2, -2.0 * phi)] {
+        let twist = DMat3::from_rotation_y(angle.to_radians());
+        assert_mat(world(&json, frame, 0), rest, "hips");
+        assert_mat(world(&json, frame, 1), twist * rest, "chest");
+        assert_mat(
+            world(&json, frame, 2),
+            twist * rest,
+            "neck, rigid with the chest",
+        );
+        assert_angles(maya(&json, frame, 1), [angle, 0.0, 0.0], "chest rotate");
+        assert_angles(maya(&json, frame, 0), [0.0; 3], "hips rotate");
+        assert_angles(maya(&json, frame, 2), [0.0; 3], "neck rotate");
+        assert_angles(
+            bvh_angles(&bvh[frame], 1),
+            [0.0, angle, 0.0],
+            "chest channels",
+        );
+        assert_point(position(&json, frame, 2), n, "neck by forward kinematics");
+    }
+}
+
+#[test]
 fn a_root_turns_around_the_vertical() {
     // The root aims at `nose` (+X) and turns Y toward `crown` (+Y); it
     // turns about Y by 0, 100, 200 and 300 degrees while moving: the

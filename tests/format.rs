@@ -62,6 +62,17 @@ fn every_construct_formats_canonically() {
 }
 
 #[test]
+fn orient_statements_format_canonically() {
+    let text = fixture("orient.skel");
+    let formatted = check_properties("orient.skel", &text);
+    // In a joint's block the `orient` comes first, on one line.
+    assert!(formatted.contains(
+        "        joint knee = LKNE {\n            // after the children: the formatter moves it first\n            orient aim = ankle, up = LTIB\n            joint ankle = LANK\n        }"
+    ));
+    insta::assert_snapshot!("orient", format!("{text}\n---\n{formatted}"));
+}
+
+#[test]
 fn the_language_reference_example_is_already_formatted() {
     let text = fixture("human_and_one_arm.skel");
     assert_eq!(check_properties("the example", &text), text);

@@ -136,6 +136,56 @@ fn the_example_of_the_language_reference_parses_to_its_tree() {
 }
 
 #[test]
+fn orient_statements_parse_in_blocks_and_at_skeleton_level() {
+    let text = fixture("orient.skel");
+    let (file, diagnostics, _) = parse("orient.skel", &text);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let skeletons: Vec<&ast::Skeleton> = file.skeletons().collect();
+    let ast::Statement::Joint(hip) = &skeletons[0].body[0] else {
+        panic!("no hip")
+    };
+    let hip_orient = hip.orient.as_ref().expect("hip orient");
+    assert!(hip_orient.joint.is_none() && hip_orient.aim.is_none());
+    assert!(matches!(
+        hip_orient.up.as_ref().map(|e| &e.kind),
+        Some(ast::ExprKind::Call { function, .. }) if function.text == "offset"
+    ));
+    // After its children, and with `up` on the next line.
+    let knee = &hip.children[0];
+    let knee_orient = knee.orient.as_ref().expect("knee orient");
+    assert_eq!(knee.children.len(), 1);
+    assert!(matches!(
+        knee_orient.aim.as_ref().map(|e| &e.kind),
+        Some(ast::ExprKind::Name(n)) if n.text == "ankle"
+    ));
+    assert!(matches!(
+        knee_orient.up.as_ref().map(|e| &e.kind),
+        Some(ast::ExprKind::Name(n)) if n.text == "LTIB"
+    ));
+    // At skeleton level, with the joint's name (`aim` is one here).
+    let named: Vec<(&str, bool, bool)> = skeletons[1]
+        .body
+        .iter()
+        .filter_map(|s| match s {
+            ast::Statement::Orient(o) => Some((
+                o.joint.as_ref().map_or("", |n| n.text.as_str()),
+                o.aim.is_some(),
+                o.up.is_some(),
+            )),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        named,
+        vec![
+            ("ankle", true, false),
+            ("knee", false, true),
+            ("hip", true, true)
+        ]
+    );
+}
+
+#[test]
 fn every_construct_parses_to_its_tree() {
     let text = fixture("every_construct.skel");
     let (file, diagnostics, sources) = parse("every_construct.skel", &text);

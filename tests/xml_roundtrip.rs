@@ -56,3 +56,32 @@ fn the_papers_tree_builds_the_same_in_form_a_and_form_b() {
     assert!(form_a.contains("joint -n \"left_toe\""), "{form_a}");
     assert_eq!(form_a, build("paper_form_b.xml"));
 }
+
+#[test]
+fn import_writes_a_form_b_joints_aim_and_up_as_orient() {
+    let dir = std::env::temp_dir().join(format!("skelc-orient-import-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let xml = "<skeleton name=\"leg\">\n  <joint name=\"hip\" avg=\"LASI RASI\">\n    <joint name=\"knee\" marker=\"LKNE\" aim=\"ankle\" up=\"offset(LTIB, z = 10mm)\">\n      <joint name=\"ankle\" marker=\"LANK\" up=\"LTOE\"/>\n    </joint>\n  </joint>\n</skeleton>\n";
+    std::fs::write(dir.join("leg.xml"), xml).unwrap();
+    skelc(&["import", "leg.xml", "-o", "leg.skel"], &dir);
+    let skel = std::fs::read_to_string(dir.join("leg.skel")).unwrap();
+    assert!(
+        skel.contains(
+            "    joint knee = LKNE {\n            orient aim = ankle, up = offset(LTIB, z = 10mm)\n            joint ankle = LANK {\n                orient up = LTOE\n            }\n"
+        ) || skel.contains(
+            "        joint knee = LKNE {\n            orient aim = ankle, up = offset(LTIB, z = 10mm)\n            joint ankle = LANK {\n                orient up = LTOE\n            }\n"
+        ),
+        "{skel}"
+    );
+    // The imported file checks clean, and its tree shows the orientation.
+    let tree = String::from_utf8(skelc(&["tree", "leg.skel"], &dir)).unwrap();
+    assert!(
+        tree.contains("knee = LKNE  [aim = ankle, up = offset(LTIB, z = 10mm)]"),
+        "{tree}"
+    );
+    assert!(
+        tree.contains("ankle = LANK  [no aim: its parent's axes]"),
+        "{tree}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -141,24 +141,44 @@ pub fn rest_problems(cx: &Context, problems: &[RestProblem]) -> Vec<Diagnostic> 
                     .with_help("correct one of the two rules, or choose a rest pose where they differ (`--frame N`)")
             }
             RestProblem::UpOnAimLine { joint, target } => {
-                // Only an explicit `orient up = ...` can give this, and the
-                // language has no `orient` statement yet: its own code
-                // comes with the statement. Until then, an error under the
-                // nearest code.
-                let what = cx.describe(joint, target, false);
+                let aim = cx
+                    .rig
+                    .aims
+                    .get(joint)
+                    .copied()
+                    .flatten()
+                    .map(|a| cx.describe(joint, a, true))
+                    .unwrap_or_else(|| "its aim point".to_string());
                 let mut d = Diagnostic::new(
-                    &codes::DEGENERATE_ORIENT,
+                    &codes::UP_ON_AIM_LINE,
                     format!(
-                        "{what} of joint `{}` lies on its aim line in the rest pose, {}",
+                        "the `orient up` point of joint `{}` lies on the line to {aim} in the rest pose, {}",
                         cx.name(joint),
                         cx.rest_pose
                     ),
                 );
-                d.severity = crate::diagnostics::Severity::Error;
-                if let Some(span) = cx.name_span(joint) {
-                    d = d.with_primary(span, "its up point gives no up direction");
+                // The `up = ...` as written, else the point it names.
+                let written = cx
+                    .skeleton
+                    .joints
+                    .get(joint)
+                    .and_then(|j| j.orient.up.as_ref())
+                    .map(|p| p.span());
+                match written.or_else(|| cx.target_span(target)) {
+                    Some(span) => {
+                        d = d.with_primary(span, "within 1 degree of the aim line");
+                        if let Some(joint_span) = cx.name_span(joint) {
+                            d = d.with_secondary(joint_span, "the joint being oriented");
+                        }
+                    }
+                    None => {
+                        if let Some(span) = cx.name_span(joint) {
+                            d = d.with_primary(span, "its up point gives no up direction");
+                        }
+                    }
                 }
-                d
+                d.with_note("an up point turns the joint's Y axis toward it, across the bone; on the bone's line it gives no direction")
+                    .with_help("choose an up point off the bone, such as a marker on the side of the limb, or a rest pose where it lies off the line (`--frame N`)")
             }
         })
         .collect()

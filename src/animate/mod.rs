@@ -33,13 +33,8 @@ pub enum Target {
 }
 
 /// A joint's `orient` statement: explicit aim and up points, `None` where
-/// the default applies. (The language has no `orient` statement yet, so
-/// every joint gets `Orient::default()` today.)
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Orient {
-    pub aim: Option<ir::Point>,
-    pub up: Option<ir::Point>,
-}
+/// the default applies (the IR's [`ir::Orient`], each joint's `orient`).
+pub use crate::resolve::ir::Orient;
 
 /// Where a joint's up direction comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

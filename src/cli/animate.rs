@@ -73,11 +73,28 @@ pub fn rest_frames(
     posed: &PosedSkeleton,
     header: &crate::capture::TrcHeader,
 ) -> (Rig, Result<Rest, Vec<Diagnostic>>, Vec<Diagnostic>) {
-    // The language has no `orient` statement yet: every joint takes the
-    // defaults (aim = first child, up = second child).
-    let orients = vec![Orient::default(); skeleton.joints.len()];
+    // Each joint's `orient` (its defaults where it has none).
+    let orients: Vec<Orient> = skeleton.joints.iter().map(|j| j.orient.clone()).collect();
     let rig = Rig::new(skeleton, &orients);
     let positions: Vec<glam::DVec3> = posed.joints.iter().map(|j| j.position).collect();
+    // The rest positions of `rig.points`, in the order `Rig::new` made
+    // them: per joint, its aim then its up, when not a plain joint.
+    let mut point_positions = Vec::with_capacity(rig.points.len());
+    for (joint, posed_joint) in skeleton.joints.iter().zip(&posed.joints) {
+        for (point, at) in [&joint.orient.aim, &joint.orient.up]
+            .into_iter()
+            .zip(posed_joint.orient)
+        {
+            if point
+                .as_ref()
+                .is_some_and(|p| !matches!(p, ir::Point::Joint { .. }))
+            {
+                // A point the rest pose cannot evaluate gives no
+                // direction: reported as the rest problem it causes.
+                point_positions.push(at.unwrap_or(glam::DVec3::NAN));
+            }
+        }
+    }
     let world_up = match posed.space.maya_up {
         MayaUp::Y => glam::DVec3::Y,
         MayaUp::Z => glam::DVec3::Z,
@@ -91,8 +108,7 @@ pub fn rest_frames(
         rest_pose: &rest_pose,
         unit,
     };
-    // `rig.points` is empty while every joint has the default orient.
-    let result = rest::rest(&rig, &positions, &[], world_up);
+    let result = rest::rest(&rig, &positions, &point_positions, world_up);
     let (result, warnings) = match result {
         Ok(rest) => {
             let warnings = checks::demoted(&cx, &rest);

@@ -62,6 +62,33 @@ pub fn run(args: TreeArgs) -> miette::Result<Outcome> {
     Ok(Outcome::Success)
 }
 
+/// A joint's aim and up points, given by its `orient` or the defaults
+/// (aim: the first child; up: the second child, else none).
+fn orientation(skeleton: &ir::Skeleton, joint: &ir::Joint) -> String {
+    let child = |i: usize| {
+        joint
+            .children
+            .get(i)
+            .and_then(|c| skeleton.joints.get(c.index()))
+            .map(|c| c.name.clone())
+    };
+    let aim = match &joint.orient.aim {
+        Some(point) => format!("aim = {}", print::rule(skeleton, point)),
+        None => match child(0) {
+            Some(name) => format!("aim = {name} (first child)"),
+            None => return "no aim: its parent's axes".to_string(),
+        },
+    };
+    let up = match &joint.orient.up {
+        Some(point) => format!("up = {}", print::rule(skeleton, point)),
+        None => match child(1) {
+            Some(name) => format!("up = {name} (second child)"),
+            None => "no up".to_string(),
+        },
+    };
+    format!("{aim}, {up}")
+}
+
 /// The tree of one skeleton: a header line, then every joint with its
 /// rule, drawn with box-drawing characters.
 pub fn render(skeleton: &ir::Skeleton) -> String {
@@ -87,9 +114,10 @@ pub fn render(skeleton: &ir::Skeleton) -> String {
             Some(false) => ("├── ", format!("{prefix}│   ")),
         };
         out.push_str(&format!(
-            "{prefix}{branch}{} = {}\n",
+            "{prefix}{branch}{} = {}  [{}]\n",
             joint.name,
-            print::rule(skeleton, &joint.rule)
+            print::rule(skeleton, &joint.rule),
+            orientation(skeleton, joint)
         ));
         let count = joint.children.len();
         for (i, child) in joint.children.iter().enumerate().rev() {

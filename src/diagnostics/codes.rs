@@ -256,6 +256,12 @@ registry! {
     ANIMATE_RANGE_OUTSIDE = "E0412" "animate_range_outside" error,
         "the `--animate` range lies outside the capture",
         "`--animate A..B` animates the frames whose Frame# lies from A to B (inclusive). Both ends must be frames of the capture; the note gives the frames it holds.\n\nExample: `--animate 1..500` on a capture of frames 1 to 281.\n\nFix: give a range within the capture, or `--animate` alone for every frame.";
+    ORIENT_AT_ITSELF = "E0413" "orient_at_itself" error,
+        "a joint's `orient` aims at, or turns toward, the joint itself",
+        "`orient aim = POINT, up = POINT` says which point a joint's X axis aims at and which its Y axis turns toward. Both directions start at the joint, so neither point may be the joint itself: there would be no direction at all.\n\nExample:\n\n    joint knee = LKNE {\n        orient aim = knee\n        joint ankle = LANK\n    }\n\nFix: name another point (a child joint, a marker, `avg(...)`), or leave the part out to take the default (aim: the first child; up: the second child).";
+    UP_ON_AIM_LINE = "E0414" "up_on_aim_line" error,
+        "an explicit up point lies on the aim line in the rest pose",
+        "A joint's explicit up point (`orient up = POINT`) turns its Y axis toward it, made perpendicular to the X axis (the aim). When the up point lies within 1 degree of the line from the joint to its aim point in the rest pose, it gives no direction across the bone, so the joint's twist is arbitrary. Unlike the default up point (the second child), which then falls back to swing only with a `degenerate_orient` warning, an up point you wrote is an error: it does not do what it says.\n\nFix: choose an up point off the bone (a marker on the side of the limb, such as `LTIB` for the knee), or a rest pose where it lies off the line (`--frame N`).";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,

@@ -158,6 +158,10 @@ pub struct PosedJoint {
     pub docs: Vec<String>,
     /// The joint's rule in `.skel` syntax (lengths in mm).
     pub rule: String,
+    /// Where its explicit `orient` aim and up points are in this pose, in
+    /// the scene unit and axes (`None` where it has none, or the point
+    /// cannot be evaluated here).
+    pub orient: [Option<DVec3>; 2],
 }
 
 /// The needed markers that the capture has, each with a slot.
@@ -213,10 +217,16 @@ impl<'a> Needed<'a> {
         let mut markers: Vec<(&str, usize, Span)> = Vec::new();
         let mut contexts: Vec<(ElseContext, Span)> = Vec::new();
         let mut slots: HashMap<String, usize> = HashMap::new();
-        for joint in &skeleton.joints {
-            joint.rule.visit_markers(&mut |name, span| {
+        // An `orient` point's markers are needed like a rule's: the rest
+        // pose must have them.
+        let points = skeleton
+            .joints
+            .iter()
+            .flat_map(|j| std::iter::once(&j.rule).chain(j.orient.points()));
+        for rule in points {
+            rule.visit_markers(&mut |name, span| {
                 if let Some(&slot) = slots.get(name) {
-                    let here = else_context(&joint.rule, span);
+                    let here = else_context(rule, span);
                     if let Some(kept) = contexts.get_mut(slot) {
                         if here > kept.0 {
                             *kept = (here, span);
@@ -227,7 +237,7 @@ impl<'a> Needed<'a> {
                 if let Some(column) = header.marker_index(name) {
                     slots.insert(name.to_string(), markers.len());
                     markers.push((name, column, span));
-                    contexts.push((else_context(&joint.rule, span), span));
+                    contexts.push((else_context(rule, span), span));
                 }
             });
         }
@@ -587,10 +597,30 @@ pub fn evaluate<R: BufRead>(
     };
     let mut joints = Vec::with_capacity(skeleton.joints.len());
     let mut lints = Vec::new();
+    let orient_compiler = Compiler {
+        slots: &needed.slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up,
+    };
     for (index, joint) in skeleton.joints.iter().enumerate() {
         let Some(position) = positions.get(index).copied().flatten() else {
             continue;
         };
+        let orient_point = |point: &Option<ir::Point>| {
+            let evaluator = Evaluator {
+                cells: &picked.cells,
+                joints: &positions,
+                up,
+            };
+            let p = evaluator
+                .point(&orient_compiler.point(point.as_ref()?))
+                .ok()?;
+            Some(space.to_scene(p)).filter(|p| p.is_finite())
+        };
+        let orient = [
+            orient_point(&joint.orient.aim),
+            orient_point(&joint.orient.up),
+        ];
         let scene = space.to_scene(position);
         if !scene.is_finite() {
             diagnostics.push(
@@ -638,6 +668,7 @@ pub fn evaluate<R: BufRead>(
             position: scene,
             docs: joint.docs.clone(),
             rule: crate::resolve::print::rule(skeleton, &joint.rule),
+            orient,
         });
     }
     if diagnostics.iter().any(Diagnostic::is_error) {

@@ -443,6 +443,7 @@ mod tests {
                 children: Vec::new(),
                 rule: rule.clone(),
                 docs: Vec::new(),
+                orient: Default::default(),
             })
             .collect();
         for i in 0..built.len() {

@@ -210,7 +210,13 @@ impl Printer {
                 self.line(1, &format!("remap {} = {}", name(n), expr(rule)));
             }
             ast::Statement::Joint(joint) => self.joint(joint, 1, blank),
+            ast::Statement::Orient(o) => self.orient(o, 1, blank),
         }
+    }
+
+    fn orient(&mut self, orient: &ast::Orient, indent: usize, blank: bool) {
+        self.comments(&orient.comments, indent, blank);
+        self.line(indent, &orient_line(orient));
     }
 
     fn joint(&mut self, joint: &ast::Joint, indent: usize, blank: bool) {
@@ -220,14 +226,24 @@ impl Printer {
         if let Some(parent) = &joint.under {
             head.push_str(&format!(" under {}", name(parent)));
         }
-        let block =
-            joint.has_block || !joint.children.is_empty() || !joint.closing_comments.is_empty();
+        let block = joint.has_block
+            || !joint.children.is_empty()
+            || !joint.closing_comments.is_empty()
+            || joint.orient.is_some();
         if !block {
             self.line(indent, &head);
-        } else if joint.children.is_empty() && joint.closing_comments.is_empty() {
+        } else if joint.children.is_empty()
+            && joint.closing_comments.is_empty()
+            && joint.orient.is_none()
+        {
             self.line(indent, &format!("{head} {{}}"));
         } else {
             self.line(indent, &format!("{head} {{"));
+            // The orientation first, wherever the block had it: it is
+            // about the joint, the children follow.
+            if let Some(orient) = &joint.orient {
+                self.orient(orient, indent + 1, false);
+            }
             for child in &joint.children {
                 self.joint(child, indent + 1, false);
             }
@@ -235,6 +251,22 @@ impl Printer {
             self.line(indent, "}");
         }
     }
+}
+
+/// `orient [NAME] aim = POINT, up = POINT` on one line.
+pub fn orient_line(orient: &ast::Orient) -> String {
+    let mut line = "orient".to_string();
+    if let Some(joint) = &orient.joint {
+        line.push(' ');
+        line.push_str(&name(joint));
+    }
+    let parts: Vec<String> = [("aim", &orient.aim), ("up", &orient.up)]
+        .into_iter()
+        .filter_map(|(word, point)| point.as_ref().map(|p| format!("{word} = {}", expr(p))))
+        .collect();
+    line.push(' ');
+    line.push_str(&parts.join(", "));
+    line
 }
 
 /// A rule on one line.

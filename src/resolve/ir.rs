@@ -63,11 +63,13 @@ impl Skeleton {
     pub fn markers_used(&self) -> Vec<&str> {
         let mut out: Vec<&str> = Vec::new();
         for joint in &self.joints {
-            joint.rule.visit_markers(&mut |name, _| {
-                if !out.contains(&name) {
-                    out.push(name);
-                }
-            });
+            for point in std::iter::once(&joint.rule).chain(joint.orient.points()) {
+                point.visit_markers(&mut |name, _| {
+                    if !out.contains(&name) {
+                        out.push(name);
+                    }
+                });
+            }
         }
         out
     }
@@ -83,6 +85,24 @@ pub struct Joint {
     pub rule: Point,
     /// `///` lines before the joint (or its XML element).
     pub docs: Vec<String>,
+    /// Its `orient` statement's points; `None` parts take the defaults
+    /// (aim: the first child, up: the second child).
+    pub orient: Orient,
+}
+
+/// A joint's explicit aim and up points (`orient aim = ..., up = ...`),
+/// `None` where the default applies.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Orient {
+    pub aim: Option<Point>,
+    pub up: Option<Point>,
+}
+
+impl Orient {
+    /// The explicit points, aim first.
+    pub fn points(&self) -> impl Iterator<Item = &Point> {
+        self.aim.iter().chain(self.up.iter())
+    }
 }
 
 /// An expression of type Point.

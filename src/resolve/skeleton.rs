@@ -31,6 +31,9 @@ struct DraftJoint<'a> {
     name: &'a ast::Name,
     rule: &'a ast::Expr,
     docs: &'a [String],
+    /// Its `orient`: from its block, or a skeleton-level `orient NAME`
+    /// (which replaces an inherited one).
+    orient: Option<&'a ast::Orient>,
     parent: Option<usize>,
     children: Vec<usize>,
     removed: bool,
@@ -201,6 +204,33 @@ pub fn resolve<'a>(
             }
         }
     }
+    // `orient NAME ...` gives an inherited joint a new orientation; one
+    // per joint, like `remap`.
+    let mut oriented: HashMap<&'a str, &'a ast::Orient> = HashMap::new();
+    for statement in &skeleton.body {
+        let ast::Statement::Orient(orient) = statement else {
+            continue;
+        };
+        let Some(target) = &orient.joint else {
+            continue;
+        };
+        if let Some(first) = oriented.get(target.text.as_str()) {
+            tree.errors
+                .push(duplicate_orient(&target.text, orient.span, first.span));
+            continue;
+        }
+        oriented.insert(&target.text, orient);
+        if !extends {
+            tree.errors
+                .push(edit_without_base("orient", orient.span, skeleton));
+        } else if edits_apply {
+            if let Some(joint) = tree.find(target, "orient") {
+                if let Some(j) = tree.joints.get_mut(joint) {
+                    j.orient = Some(orient);
+                }
+            }
+        }
+    }
     for statement in &skeleton.body {
         let ast::Statement::Joint(joint) = statement else {
             continue;
@@ -276,8 +306,39 @@ pub fn resolve<'a>(
         rules.push(rule);
         uses.push(used);
     }
+    // The `orient` points, checked like rules (names, types); a marker
+    // named only there counts as used. They do not take part in the
+    // evaluation order: they are evaluated after every joint.
+    let mut orients: Vec<Option<ir::Orient>> = Vec::with_capacity(joints.len());
+    let mut self_aims: Vec<Diagnostic> = Vec::new();
+    for (index, joint) in joints.iter().enumerate() {
+        let mut orient = ir::Orient::default();
+        let mut ok = true;
+        if let Some(statement) = joint.orient {
+            for (part, expr) in [("aim", &statement.aim), ("up", &statement.up)] {
+                let Some(expr) = expr else { continue };
+                let (point, _) = checker.rule(&joint.name.text, expr);
+                match point {
+                    Some(ir::Point::Joint { joint: own, span }) if own.index() == index => {
+                        self_aims.push(orient_at_itself(
+                            &joint.name.text,
+                            part,
+                            span,
+                            joint.name.span,
+                        ));
+                        ok = false;
+                    }
+                    Some(point) if part == "aim" => orient.aim = Some(point),
+                    Some(point) => orient.up = Some(point),
+                    None => ok = false,
+                }
+            }
+        }
+        orients.push(ok.then_some(orient));
+    }
     let markers_used = std::mem::take(&mut checker.markers_used);
     drop(checker);
+    errors.append(&mut self_aims);
     let eval_order = match order::evaluation_order(&uses) {
         Ok(order) => order,
         Err(cycles) => {
@@ -340,7 +401,7 @@ pub fn resolve<'a>(
         build_ir(
             skeleton,
             &joints,
-            rules,
+            (rules, orients),
             eval_order,
             (up, up_span),
             set_name,
@@ -459,6 +520,7 @@ impl<'a> Tree<'a> {
                 name: &joint.name,
                 rule: &joint.rule,
                 docs: &joint.docs,
+                orient: joint.orient.as_deref(),
                 parent,
                 children: Vec::new(),
                 removed: false,
@@ -678,6 +740,38 @@ fn duplicate_remap(again: &ast::Name, first: &ast::Name) -> Diagnostic {
     .with_help("keep one `remap` per joint; `else` gives a rule a fallback")
 }
 
+fn duplicate_orient(joint: &str, again: Span, first: Span) -> Diagnostic {
+    Diagnostic::new(
+        &codes::DUPLICATE_SETTING,
+        format!("the joint `{joint}` is given two `orient` statements"),
+    )
+    .with_primary(again, "given again here")
+    .with_secondary(first, "first given here")
+    .with_help("keep one `orient` per joint; it takes both `aim` and `up`")
+}
+
+/// E0413: an `orient` whose aim or up point is the joint itself.
+fn orient_at_itself(joint: &str, part: &str, span: Span, joint_span: Span) -> Diagnostic {
+    let what = if part == "aim" {
+        "aims at itself"
+    } else {
+        "turns toward itself"
+    };
+    Diagnostic::new(
+        &codes::ORIENT_AT_ITSELF,
+        format!("the `orient` of joint `{joint}` {what}"),
+    )
+    .with_primary(span, format!("`{part}` is the joint `{joint}` itself"))
+    .with_secondary(joint_span, "the joint being oriented")
+    .with_note(format!(
+        "the {} axis points from the joint toward its `{part}` point, so that point must lie elsewhere",
+        if part == "aim" { "X" } else { "Y" }
+    ))
+    .with_help(format!(
+        "name another point, such as a child of `{joint}`, or remove `{part} = {joint}` to take the default"
+    ))
+}
+
 fn edit_without_base(edit: &str, span: Span, skeleton: &ast::Skeleton) -> Diagnostic {
     Diagnostic::new(
         &codes::EDIT_WITHOUT_BASE,
@@ -688,10 +782,17 @@ fn edit_without_base(edit: &str, span: Span, skeleton: &ast::Skeleton) -> Diagno
     )
     .with_primary(span, format!("`{edit}` edits an inherited joint"))
     .with_secondary(skeleton.name.span, "this skeleton has no `extends`")
-    .with_help(format!(
-        "add `extends BASE` after `skeleton {}`, or write the joint directly",
-        skeleton.name.text
-    ))
+    .with_help(if edit == "orient" {
+        format!(
+            "add `extends BASE` after `skeleton {}`, or move the `orient` into the joint's block",
+            skeleton.name.text
+        )
+    } else {
+        format!(
+            "add `extends BASE` after `skeleton {}`, or write the joint directly",
+            skeleton.name.text
+        )
+    })
 }
 
 fn unknown_lint(lint: &ast::Name) -> Diagnostic {
@@ -733,14 +834,14 @@ fn unknown_set(set: &ast::Name, scope: &Scope<'_>) -> Diagnostic {
 fn build_ir(
     skeleton: &ast::Skeleton,
     joints: &[DraftJoint<'_>],
-    rules: Vec<Option<ir::Point>>,
+    (rules, orients): (Vec<Option<ir::Point>>, Vec<Option<ir::Orient>>),
     eval_order: Vec<usize>,
     (up, up_span): (Axis, Option<Span>),
     set: Option<&str>,
     allows: &[String],
 ) -> Option<ir::Skeleton> {
     let mut ir_joints = Vec::with_capacity(joints.len());
-    for (joint, rule) in joints.iter().zip(rules) {
+    for ((joint, rule), orient) in joints.iter().zip(rules).zip(orients) {
         ir_joints.push(ir::Joint {
             name: joint.name.text.clone(),
             name_span: joint.name.span,
@@ -752,6 +853,7 @@ fn build_ir(
                 .collect(),
             rule: rule?,
             docs: joint.docs.to_vec(),
+            orient: orient?,
         });
     }
     let mut allowed_lints: Vec<String> = Vec::new();

@@ -132,6 +132,22 @@ pub enum Statement {
         rule: Expr,
         span: Span,
     },
+    /// `orient NAME aim = POINT, up = POINT`: the orientation of an
+    /// inherited joint (`joint` is always `Some` here).
+    Orient(Orient),
+}
+
+/// `orient [NAME] aim = POINT, up = POINT` (either part optional): which
+/// point a joint's X axis aims at and which its Y axis turns toward.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Orient {
+    pub comments: Vec<Comment>,
+    /// The joint it orients, at skeleton level; `None` in a joint's block
+    /// (the block's joint).
+    pub joint: Option<Name>,
+    pub aim: Option<Expr>,
+    pub up: Option<Expr>,
+    pub span: Span,
 }
 
 impl Statement {
@@ -142,6 +158,7 @@ impl Statement {
             | Statement::Remove { span, .. }
             | Statement::Remap { span, .. } => *span,
             Statement::Joint(j) => j.span,
+            Statement::Orient(o) => o.span,
         }
     }
 }
@@ -157,6 +174,9 @@ pub struct Joint {
     /// `under PARENT`: attach below an inherited joint.
     pub under: Option<Name>,
     pub children: Vec<Joint>,
+    /// The `orient` statement of its block, before or after the children
+    /// (the formatter prints it first).
+    pub orient: Option<Box<Orient>>,
     /// Comments before the closing `}` of the children block.
     pub closing_comments: Vec<Comment>,
     /// Whether the joint was written with a `{ }` block (even an empty one).
@@ -360,6 +380,17 @@ impl File {
                 ExprKind::Error { names } => names.iter_mut().for_each(name),
             }
         }
+        fn orient(o: &mut Orient, zero: Span) {
+            o.span = zero;
+            o.comments.iter_mut().for_each(|c| c.span = zero);
+            if let Some(n) = &mut o.joint {
+                n.span = zero;
+                n.quoted = !super::is_plain_name(&n.text);
+            }
+            for e in o.aim.iter_mut().chain(o.up.iter_mut()) {
+                expr(e, zero);
+            }
+        }
         fn joint(j: &mut Joint, zero: Span) {
             j.span = zero;
             j.comments.iter_mut().for_each(|c| c.span = zero);
@@ -369,6 +400,9 @@ impl File {
                 n.quoted = !super::is_plain_name(&n.text);
             }
             expr(&mut j.rule, zero);
+            if let Some(o) = &mut j.orient {
+                orient(o, zero);
+            }
             // Printing a block without children as `{}` keeps `has_block`.
             for child in &mut j.children {
                 joint(child, zero);
@@ -438,6 +472,7 @@ impl File {
                                 *span = zero;
                             }
                             Statement::Joint(j) => joint(j, zero),
+                            Statement::Orient(o) => orient(o, zero),
                         }
                     }
                 }

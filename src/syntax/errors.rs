@@ -32,7 +32,11 @@ fn words(rule: Rule) -> &'static str {
         Rule::statement | Rule::statement_tree => {
             "a statement (`joint`, `up`, `allow`, `remove` or `remap`)"
         }
-        Rule::joint_tree | Rule::joint_head => "a joint",
+        Rule::joint_tree | Rule::joint_head | Rule::block_entry => "a joint",
+        Rule::orient_stmt | Rule::kw_orient => "`orient`",
+        Rule::orient_aim | Rule::kw_aim => "`aim`",
+        Rule::orient_parts => "`aim` or `up`",
+        Rule::orient_up => "`up`",
         Rule::up_stmt => "`up`",
         Rule::allow_stmt => "`allow`",
         Rule::remove_stmt => "`remove`",
@@ -260,6 +264,11 @@ impl Parser<'_> {
             }
         }
         let at_statement_start = token.as_ref().is_some_and(|t| t.range.start == start);
+        if at_statement_start {
+            // `orient` is rarer than a joint and already in the docs; the
+            // list at the start of a statement stays the common words.
+            expected.retain(|w| *w != "`orient`");
+        }
         if at_statement_start && matches!(context, Context::Skeleton(_) | Context::Joint(_)) {
             expected.push("`}`");
         }

@@ -46,6 +46,7 @@ pub const KEYWORDS: &[&str] = &[
     "up",
     "allow",
     "else",
+    "orient",
 ];
 
 /// Whether a name can be written without quotes: an identifier that is
@@ -195,7 +196,13 @@ struct BrokenHead<'t> {
 }
 
 const ITEM_WORDS: &[&str] = &["use", "markerset", "skeleton"];
-const STATEMENT_WORDS: &[&str] = &["joint", "up", "allow", "remove", "remap"];
+const STATEMENT_WORDS: &[&str] = &["joint", "up", "allow", "remove", "remap", "orient"];
+
+/// One entry of a joint's block.
+enum Entry {
+    Joint(ast::Joint),
+    Orient(ast::Orient),
+}
 
 /// The state of one parse: where it is, and what it has reported.
 struct Parser<'t> {
@@ -327,13 +334,14 @@ impl<'t> Parser<'t> {
             previous_end = token.range.end;
             if line_start && token.kind == TokenKind::Word {
                 let word = &text[token.range.clone()];
-                // `P.` then `up` on the next line is the component `.up`.
-                let component = after_dot && word == "up";
-                if !component && (ITEM_WORDS.contains(&word) || STATEMENT_WORDS.contains(&word)) {
+                // `P.` then `up` on the next line is the component `.up`;
+                // `orient aim = P,` then `up = U` is the orient's up part.
+                let continues = after_dot && word == "up";
+                if !continues && (ITEM_WORDS.contains(&word) || STATEMENT_WORDS.contains(&word)) {
                     return token.range.start;
                 }
             }
-            after_dot = token.kind == TokenKind::Punct('.');
+            after_dot = matches!(token.kind, TokenKind::Punct('.') | TokenKind::Punct(','));
         }
         text.len()
     }
@@ -617,19 +625,143 @@ impl<'t> Parser<'t> {
     }
 
     /// The children of a joint up to the `}` that closes its block; returns
-    /// them, the comments before the `}`, and where the block ends.
+    /// them, its `orient` statement, the comments before the `}`, and where
+    /// the block ends. A second `orient` is reported and dropped.
     fn joint_block(
         &mut self,
         name: &str,
         open: Span,
-    ) -> (Vec<ast::Joint>, Vec<ast::Comment>, usize) {
-        self.block(
+    ) -> (
+        Vec<ast::Joint>,
+        Option<Box<ast::Orient>>,
+        Vec<ast::Comment>,
+        usize,
+    ) {
+        let (entries, closing, end) = self.block(
             errors::Context::Joint(name),
             open,
-            Rule::joint_head,
-            Parser::joint,
-            |joint| joint,
-        )
+            Rule::block_entry,
+            Parser::block_entry,
+            Entry::Joint,
+        );
+        let (mut entries, mut closing) = (entries, closing);
+        // The formatter prints the `orient` first: a comment trailing its
+        // line (the first comments of what follows it) moves above it, so
+        // that it stays with the orient.
+        for i in 0..entries.len() {
+            if !matches!(entries[i], Entry::Orient(_)) {
+                continue;
+            }
+            let next = match entries.get_mut(i + 1) {
+                Some(Entry::Joint(joint)) => &mut joint.comments,
+                Some(Entry::Orient(o)) => &mut o.comments,
+                None => &mut closing,
+            };
+            let trailing = next.iter().take_while(|c| c.trailing).count();
+            let moved: Vec<ast::Comment> = next
+                .drain(..trailing)
+                .map(|c| ast::Comment {
+                    trailing: false,
+                    ..c
+                })
+                .collect();
+            if let Some(Entry::Orient(o)) = entries.get_mut(i) {
+                o.comments.extend(moved);
+            }
+        }
+        let mut children = Vec::new();
+        let mut orient: Option<Box<ast::Orient>> = None;
+        for entry in entries {
+            match entry {
+                Entry::Joint(joint) => children.push(joint),
+                Entry::Orient(again) => match &orient {
+                    Some(first) => self.diagnostics.push(
+                        Diagnostic::new(
+                            &crate::diagnostics::codes::DUPLICATE_SETTING,
+                            format!("the joint `{name}` has two `orient` statements"),
+                        )
+                        .with_primary(again.span, "given again here")
+                        .with_secondary(first.span, "first given here")
+                        .with_help("keep one `orient` per joint; it takes both `aim` and `up`"),
+                    ),
+                    None => {
+                        if let Some(named) = &again.joint {
+                            self.diagnostics.push(
+                                Diagnostic::new(
+                                    &crate::diagnostics::codes::SYNTAX_ERROR,
+                                    format!(
+                                        "`orient` in the block of `{name}` names the joint `{}`",
+                                        named.text
+                                    ),
+                                )
+                                .with_primary(named.span, "no joint name here")
+                                .with_note(format!(
+                                    "an `orient` in a joint's block orients that joint, `{name}`"
+                                ))
+                                .with_help(format!(
+                                    "remove `{}`, or move the statement into the block of `{}`",
+                                    named.text, named.text
+                                )),
+                            );
+                        }
+                        orient = Some(Box::new(again));
+                    }
+                },
+            }
+        }
+        (children, orient, closing, end)
+    }
+
+    /// One entry of a joint's block: a child joint or an `orient`.
+    fn block_entry(
+        &mut self,
+        offset: usize,
+        entry: Pair<'t, Rule>,
+        comments: Vec<ast::Comment>,
+    ) -> Option<Entry> {
+        let inner = lower::code(entry).next()?;
+        match inner.as_rule() {
+            Rule::joint_head => self.joint(offset, inner, comments).map(Entry::Joint),
+            Rule::orient_stmt => self.orient(offset, inner, comments).map(Entry::Orient),
+            _ => None,
+        }
+    }
+
+    /// An `orient_stmt` pair.
+    fn orient(
+        &mut self,
+        offset: usize,
+        pair: Pair<'t, Rule>,
+        mut comments: Vec<ast::Comment>,
+    ) -> Option<ast::Orient> {
+        comments.extend(self.comments_within(offset, &pair));
+        let span = self.span(offset + pair.as_span().start()..offset + lower::code_end(&pair));
+        let mut orient = ast::Orient {
+            comments,
+            joint: None,
+            aim: None,
+            up: None,
+            span,
+        };
+        for part in lower::code(pair) {
+            let rule = part.as_rule();
+            match rule {
+                Rule::name => orient.joint = Some(self.name(offset, part)),
+                Rule::orient_aim | Rule::orient_up => {
+                    let expr = lower::code(part).find(|p| p.as_rule() == Rule::expr)?;
+                    let expr = self.expr(offset, expr, 0).unwrap_or_else(|()| {
+                        self.poisoned_rule_in(span_range(span, self.base), false)
+                    });
+                    if rule == Rule::orient_aim {
+                        orient.aim = Some(expr);
+                    } else {
+                        orient.up = Some(expr);
+                    }
+                }
+                _ => {}
+            }
+        }
+        Some(orient)
     }
 
     /// The entries of a block up to its `}`: each one read by the fast
@@ -717,6 +849,23 @@ impl<'t> Parser<'t> {
             return self
                 .joint(offset, inner, comments)
                 .map(ast::Statement::Joint);
+        }
+        if inner.as_rule() == Rule::orient_stmt {
+            let orient = self.orient(offset, inner, comments)?;
+            if orient.joint.is_none() {
+                self.diagnostics.push(
+                    Diagnostic::new(
+                        &crate::diagnostics::codes::SYNTAX_ERROR,
+                        "`orient` in a skeleton body names no joint",
+                    )
+                    .with_primary(orient.span, "which joint does this orient?")
+                    .with_help(
+                        "write `orient JOINT aim = ...`, or move the statement into the joint's block",
+                    ),
+                );
+                return None;
+            }
+            return Some(ast::Statement::Orient(orient));
         }
         let mut comments = comments;
         comments.extend(self.comments_within(offset, &inner));
@@ -820,6 +969,7 @@ impl<'t> Parser<'t> {
     ) -> Option<ast::Joint> {
         let (start, mut end) = (head.start, head.end);
         let mut children = Vec::new();
+        let mut orient = None;
         let mut closing_comments = Vec::new();
         let mut has_block = false;
         let (saved_pos, saved_code_end) = (self.pos, self.code_end);
@@ -835,7 +985,7 @@ impl<'t> Parser<'t> {
             });
             lower::hoist_within(&mut comments, &mut docs, between.collect());
             has_block = true;
-            (children, closing_comments, end) = self.joint_block(&name.text, open);
+            (children, orient, closing_comments, end) = self.joint_block(&name.text, open);
         } else {
             // No block: the comments belong to whatever comes next.
             (self.pos, self.code_end) = (saved_pos, saved_code_end);
@@ -853,6 +1003,7 @@ impl<'t> Parser<'t> {
             name,
             under,
             children,
+            orient,
             closing_comments,
             has_block,
             span: self.span(start..end),
@@ -932,6 +1083,7 @@ mod tests {
         for text in [
             include_str!("../../tests/fixtures/syntax/human_and_one_arm.skel"),
             include_str!("../../tests/fixtures/syntax/every_construct.skel"),
+            include_str!("../../tests/fixtures/syntax/orient.skel"),
             include_str!("../../std-skeletons/markersets.skel"),
         ] {
             assert!(SkelParser::parse(Rule::file, text).is_ok());

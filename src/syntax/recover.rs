@@ -83,6 +83,7 @@ impl<'t> Parser<'t> {
             rule,
             under,
             children: Vec::new(),
+            orient: None,
             closing_comments: Vec::new(),
             has_block: false,
             span: self.span(start..head_end),
@@ -93,8 +94,9 @@ impl<'t> Parser<'t> {
                 self.code_end = Some(self.pos);
                 let open_span = self.span(open.range);
                 let name = joint.name.text.clone();
-                let (children, closing, end) = self.joint_block(&name, open_span);
+                let (children, orient, closing, end) = self.joint_block(&name, open_span);
                 joint.children = children;
+                joint.orient = orient;
                 joint.closing_comments = closing;
                 joint.has_block = true;
                 joint.span = self.span(start..end);

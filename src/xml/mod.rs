@@ -150,6 +150,9 @@ impl RuleTable {
                     ast::Statement::Remap { name, rule, .. } => {
                         rules.insert(name.text.clone(), rule.clone());
                     }
+                    // A rule table gives rules; a Form A joint's orientation
+                    // is its own (Form B writes it as `aim`/`up`).
+                    ast::Statement::Orient(_) => {}
                     ast::Statement::Up { .. } => {
                         settings.retain(|s| !matches!(s, ast::Statement::Up { .. }));
                         settings.push(without_comments(statement));
@@ -243,6 +246,7 @@ fn without_comments(statement: &ast::Statement) -> ast::Statement {
         | ast::Statement::Remove { comments, .. }
         | ast::Statement::Remap { comments, .. } => comments.clear(),
         ast::Statement::Joint(joint) => joint.comments.clear(),
+        ast::Statement::Orient(orient) => orient.comments.clear(),
     }
     statement
 }
@@ -699,6 +703,10 @@ impl<'t> Reader<'t> {
             }
         };
         let rule = self.joint_rule(node, &name, form);
+        let orient = match form {
+            Form::A => None,
+            Form::B => self.orient(node).map(Box::new),
+        };
         let mut children = Vec::new();
         let mut pending = Vec::new();
         self.joint_children(node, depth, form, &mut pending, &mut children);
@@ -708,11 +716,38 @@ impl<'t> Reader<'t> {
             name,
             rule,
             under: None,
-            has_block: !children.is_empty(),
+            has_block: !children.is_empty() || orient.is_some(),
+            orient,
             children,
             closing_comments: pending,
             span: self.span(node.range()),
         })
+    }
+
+    /// A Form B joint's `aim` and `up` attributes (rule expressions, like
+    /// `at`) as its `orient` statement.
+    fn orient(&mut self, node: Node) -> Option<ast::Orient> {
+        let mut orient = ast::Orient {
+            comments: Vec::new(),
+            joint: None,
+            aim: None,
+            up: None,
+            span: self.span(node.range()),
+        };
+        let mut first: Option<Span> = None;
+        for attribute in node.attributes() {
+            let part = match attribute.name() {
+                "aim" => &mut orient.aim,
+                "up" => &mut orient.up,
+                _ => continue,
+            };
+            let value = self.attribute_value(&attribute);
+            *part = Some(self.expression(&attribute, &value));
+            let span = self.span(attribute.range());
+            first = Some(first.map_or(span, |f: Span| f.to(span)));
+        }
+        orient.span = first?;
+        Some(orient)
     }
 
     fn joint_children(
@@ -762,7 +797,16 @@ impl<'t> Reader<'t> {
     fn joint_rule(&mut self, node: Node, name: &ast::Name, form: Form) -> ast::Expr {
         let known: &[&str] = match form {
             Form::A => &JOINT_ATTRIBUTES,
-            Form::B => &["name", "marker", "avg", "collinear", "at", "rule"],
+            Form::B => &[
+                "name",
+                "marker",
+                "avg",
+                "collinear",
+                "at",
+                "rule",
+                "aim",
+                "up",
+            ],
         };
         let mut rule_attribute: Option<roxmltree::Attribute> = None;
         let mut at = None;

@@ -99,6 +99,7 @@ impl Fixture {
                 children: Vec::new(),
                 rule,
                 docs: Vec::new(),
+                orient: Default::default(),
             })
             .collect();
         for i in 0..built.len() {
