@@ -688,3 +688,65 @@ fn warnings_alone_still_build_the_ir() {
     assert_eq!(checked.codes(), BTreeSet::from(["W0001"]));
     assert_eq!(checked.program.skeletons.len(), 1);
 }
+
+// ---- orient -------------------------------------------------------------
+
+/// The orient of joint `name` in the first skeleton named `skeleton`.
+fn orient_of<'p>(program: &'p ir::Program, skeleton: &str, name: &str) -> &'p ir::Orient {
+    let s = program
+        .skeletons
+        .iter()
+        .find(|s| s.name == skeleton)
+        .expect("skeleton resolved");
+    &s.joints.iter().find(|j| j.name == name).expect("joint").orient
+}
+
+#[test]
+fn e0413_an_orient_aiming_at_or_turning_toward_its_own_joint() {
+    let checked = case(
+        "E0413_orient_at_itself",
+        &lab("skeleton s : lab {\n    joint root = avg(LASI, RASI) {\n        orient aim = root\n        joint knee = LKNE {\n            orient up = knee\n        }\n    }\n}\n"),
+        &["E0413"],
+    );
+    assert_eq!(checked.count("E0413"), 2);
+    assert!(checked.rendered().contains("turns toward itself"));
+}
+
+#[test]
+fn orient_points_are_checked_like_rules() {
+    // An unknown name with did-you-mean, a type mismatch, a removed joint.
+    let checked = case(
+        "orient_points_checked_like_rules",
+        &derived("skeleton mine extends base {\n    remove left_knee\n    remove right_knee\n    orient root aim = avg(LASI, RAS), up = 20mm\n    orient spine up = right_knee\n}\n"),
+        &["E0206", "E0210", "E0220"],
+    );
+    assert!(checked.rendered().contains("`RASI`"), "{}", checked.rendered());
+}
+
+#[test]
+fn a_marker_named_only_in_an_orient_counts_as_used() {
+    let text = "markerset own { LASI RASI LKNE LTIB }\n\nskeleton s : own {\n    joint root = avg(LASI, RASI) {\n        joint knee = LKNE {\n            orient up = LTIB\n        }\n    }\n}\n";
+    let checked = check_files(&[("test.skel", text)]);
+    assert!(checked.codes().is_empty(), "{}", checked.rendered());
+    let without = text.replace("            orient up = LTIB\n", "");
+    let checked = check_files(&[("test.skel", &without)]);
+    assert!(checked.codes().contains("W0001"), "{}", checked.rendered());
+}
+
+#[test]
+fn orient_is_carried_through_extends_remap_and_remove() {
+    let text = derived("skeleton oriented extends base {\n    orient spine aim = C7, up = LKNE\n}\n\nskeleton remapped extends oriented {\n    remap spine = avg(LASI, C7)\n    remove left_knee\n    remove right_knee\n}\n\nskeleton again extends remapped {\n    orient spine up = RKNE\n}\n");
+    let checked = check_files(&with_lab(&text));
+    assert!(checked.codes().is_empty(), "{}", checked.rendered());
+    let program = &checked.program;
+    assert_eq!(orient_of(program, "base", "spine"), &ir::Orient::default());
+    let given = orient_of(program, "oriented", "spine").clone();
+    assert!(matches!(&given.aim, Some(ir::Point::Marker { name, .. }) if name == "C7"));
+    assert!(matches!(&given.up, Some(ir::Point::Marker { name, .. }) if name == "LKNE"));
+    // `remap` keeps the base's orient; `remove` of another joint too.
+    assert_eq!(orient_of(program, "remapped", "spine"), &given);
+    // A new `orient` replaces the inherited one whole: no aim now.
+    let again = orient_of(program, "again", "spine");
+    assert!(again.aim.is_none());
+    assert!(matches!(&again.up, Some(ir::Point::Marker { name, .. }) if name == "RKNE"));
+}
