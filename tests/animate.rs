@@ -951,3 +951,96 @@ fn the_bvh_rebuilds_the_json_positions() {
     );
     assert_eq!(checked, 2 * STD.len() + 1);
 }
+
+#[test]
+fn the_rest_pose_comes_from_a_separate_static_trial() {
+    // Two real Pose2Sim captures of the same keypoint protocol: the T-pose
+    // for scaling (21 keypoints) and a balancing trial (64 markers, those
+    // 21 among them).
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trc");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/std-pose2sim");
+    let standing = data.join("p2s_Standing_for_Scaling.trc");
+    let balancing = data.join("p2s_BalancingTrial_0-100_filt_butterworth_LSTM.trc");
+    let (standing, balancing) = (standing.to_str().unwrap(), balancing.to_str().unwrap());
+    let run = |args: &[&str]| {
+        let (out, err, code) = skelc(&dir, args);
+        assert!(code == 0, "{args:?}: {err}");
+        serde_json::from_str::<Value>(&out).unwrap()
+    };
+    let animated = run(&[
+        "build",
+        "human_pose2sim.skel",
+        "--trc",
+        balancing,
+        "--rest-trc",
+        standing,
+        "--frame",
+        "2",
+        "--animate",
+        "10..19",
+        "--emit",
+        "json",
+    ]);
+    assert_eq!(animated["rest"]["frame"], 2);
+    assert_eq!(animated["rest"]["trc"], standing);
+    // The rest pose is the static trial's frame 2...
+    let rest = run(&[
+        "build",
+        "human_pose2sim.skel",
+        "--trc",
+        standing,
+        "--frame",
+        "2",
+        "--emit",
+        "json",
+    ]);
+    let joints = rest["joints"].as_array().unwrap();
+    assert_eq!(animated["joints"].as_array().unwrap().len(), joints.len());
+    // (The static JSON has 6 decimals.)
+    for (j, joint) in joints.iter().enumerate() {
+        let d = vec3(&animated["joints"][j]["position"]) - vec3(&joint["position"]);
+        assert!(
+            d.length() < 1e-5,
+            "rest position of joint {j} from the static trial"
+        );
+    }
+    // ...and the frames are the movement trial's: the root follows its
+    // rule there, frame by frame.
+    let frames = animated["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 10);
+    for (i, frame) in frames.iter().enumerate() {
+        let number = 10 + i as i64;
+        assert_eq!(frame["frame"], number);
+        let posed = run(&[
+            "build",
+            "human_pose2sim.skel",
+            "--trc",
+            balancing,
+            "--frame",
+            &number.to_string(),
+            "--emit",
+            "json",
+        ]);
+        let root = vec3(&posed["joints"][0]["position"]);
+        assert!(
+            (vec3(&frame["positions"][0]) - root).length() < 1e-5,
+            "root in frame {number}"
+        );
+    }
+    // The bone lengths are the static trial's in every frame.
+    let length = |p: DVec3, q: DVec3| (p - q).length();
+    for frame in frames {
+        for (j, joint) in joints.iter().enumerate() {
+            let Some(parent) = joint["parent"].as_str() else {
+                continue;
+            };
+            let p = joints.iter().position(|k| k["name"] == parent).unwrap();
+            let rest_length = length(
+                vec3(&animated["joints"][j]["position"]),
+                vec3(&animated["joints"][p]["position"]),
+            );
+            let moving = length(vec3(&frame["positions"][j]), vec3(&frame["positions"][p]));
+            assert!((rest_length - moving).abs() < 1e-5, "bone of joint {j}");
+        }
+    }
+}

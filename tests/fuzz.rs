@@ -746,6 +746,7 @@ fn animate_once(
     let animation = skelc::emit::animation::Animation {
         rig: &rig,
         rest: &rest,
+        rest_capture: None,
         motion: Some(&motion),
         fps: 24,
         rate: result.rate,

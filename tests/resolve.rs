@@ -698,7 +698,11 @@ fn orient_of<'p>(program: &'p ir::Program, skeleton: &str, name: &str) -> &'p ir
         .iter()
         .find(|s| s.name == skeleton)
         .expect("skeleton resolved");
-    &s.joints.iter().find(|j| j.name == name).expect("joint").orient
+    &s.joints
+        .iter()
+        .find(|j| j.name == name)
+        .expect("joint")
+        .orient
 }
 
 #[test]
@@ -720,7 +724,11 @@ fn orient_points_are_checked_like_rules() {
         &derived("skeleton mine extends base {\n    remove left_knee\n    remove right_knee\n    orient root aim = avg(LASI, RAS), up = 20mm\n    orient spine up = right_knee\n}\n"),
         &["E0206", "E0210", "E0220"],
     );
-    assert!(checked.rendered().contains("`RASI`"), "{}", checked.rendered());
+    assert!(
+        checked.rendered().contains("`RASI`"),
+        "{}",
+        checked.rendered()
+    );
 }
 
 #[test]

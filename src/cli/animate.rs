@@ -310,3 +310,47 @@ pub fn summary(posed: &PosedSkeleton, motion: &Motion) -> String {
         None => format!("skelc: animated {frames} of {joints}"),
     }
 }
+
+/// E0415: the static trial of `--rest-trc` lacks markers the skeleton's
+/// rules or `orient` points need (the movement trial `motion` has them:
+/// it was checked first).
+pub fn rest_capture_lacks(
+    skeleton: &ir::Skeleton,
+    rest: &crate::capture::TrcHeader,
+    motion: &str,
+) -> Option<Diagnostic> {
+    /// The uses labelled, at most.
+    const LABELLED: usize = 6;
+    let absent = eval::absent_markers(skeleton, rest);
+    if absent.is_empty() {
+        return None;
+    }
+    let names: Vec<String> = absent.iter().map(|(n, _)| format!("`{n}`")).collect();
+    let listed = match names.as_slice() {
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+        [] => String::new(),
+    };
+    let mut d = Diagnostic::new(
+        &codes::REST_CAPTURE_LACKS_MARKERS,
+        format!(
+            "the rest capture `{}` lacks {} the skeleton needs: {listed}",
+            rest.file_name,
+            words::count(absent.len(), "marker")
+        ),
+    )
+    .with_primary(rest.marker_row_span, "the rest capture's markers");
+    for (name, spans) in absent.iter().take(LABELLED) {
+        if let Some(&span) = spans.first() {
+            d = d.with_secondary(span, format!("`{name}` is used here"));
+        }
+    }
+    Some(
+        d.with_note(format!(
+            "`--rest-trc` gives the rest pose, `--trc` (`{motion}`, which has them) the motion: both need every marker"
+        ))
+        .with_help(format!(
+            "use a static trial of the same marker protocol, or drop `--rest-trc` to take the rest pose from `{motion}` (`--frame N`)"
+        )),
+    )
+}

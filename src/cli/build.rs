@@ -61,6 +61,10 @@ pub struct BuildArgs {
     /// pose.
     #[arg(long, value_name = "A..B", num_args = 0..=1, default_missing_value = "")]
     pub animate: Option<String>,
+    /// Take the rest pose of `--animate` from this static trial (the pose
+    /// options then apply to it); the motion comes from `--trc`.
+    #[arg(long = "rest-trc", value_name = "CAPTURE", requires = "animate")]
+    pub rest_trc: Option<PathBuf>,
     /// Maya's frames per second for the keys of `--animate`.
     #[arg(long, value_name = "N", default_value_t = 24, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub fps: u32,
@@ -218,11 +222,20 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         ));
     }
     // Opened first: a missing capture cannot run (exit 2) whatever the
-    // skeleton holds.
-    let trc = super::inputs::open_capture(&args.trc)?;
+    // skeleton holds. The first pass reads the rest pose: from the static
+    // trial of `--rest-trc` when there is one.
+    let rest_path = args.rest_trc.as_ref().unwrap_or(&args.trc);
+    let trc = super::inputs::open_capture(rest_path)?;
+    let motion_trc = match &args.rest_trc {
+        Some(_) => Some(super::inputs::open_capture(&args.trc)?),
+        None => None,
+    };
     let compiled = compile_file(&args.file, args.rules.as_deref())?;
     if let Some(output) = &args.output {
-        let inputs = [&args.file, &args.trc].into_iter().chain(&compiled.inputs);
+        let inputs = [&args.file, &args.trc]
+            .into_iter()
+            .chain(&args.rest_trc)
+            .chain(&compiled.inputs);
         check_output(output, inputs)?;
     }
     let mut sources = compiled.sources;
@@ -244,8 +257,31 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     };
 
     let trc_name = args.trc.display().to_string();
+    let rest_name = rest_path.display().to_string();
+    // With `--rest-trc`, the movement trial's header is checked first (its
+    // own problems, the markers it lacks), then the static trial's markers.
+    if let Some(motion_trc) = motion_trc {
+        match TrcReader::open(
+            &trc_name,
+            BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, motion_trc),
+            &mut sources,
+        ) {
+            Ok((reader, warnings)) => {
+                diagnostics.extend(
+                    warnings
+                        .into_iter()
+                        .filter(|d| !eval::allowed_by(skeleton, d)),
+                );
+                diagnostics.extend(eval::check_capture(skeleton, reader.header()));
+            }
+            Err(errors) => diagnostics.extend(errors),
+        }
+        if diagnostics.iter().any(Diagnostic::is_error) {
+            return finish(&levels, args.format, diagnostics, &sources, None);
+        }
+    }
     let reader = match TrcReader::open(
-        &trc_name,
+        &rest_name,
         BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, trc),
         &mut sources,
     ) {
@@ -272,12 +308,22 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         },
     };
     let trc_header = reader.header().clone();
+    if args.rest_trc.is_some() {
+        if let Some(d) = super::animate::rest_capture_lacks(skeleton, &trc_header, &trc_name) {
+            diagnostics.push(d);
+            return finish(&levels, args.format, diagnostics, &sources, None);
+        }
+    }
     let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, &mut sources, &options);
     diagnostics.extend(eval_diagnostics);
     let Some(mut posed) = posed else {
         return finish(&levels, args.format, diagnostics, &sources, None);
     };
     posed.file_docs = compiled.program.file_docs.clone();
+    if args.rest_trc.is_some() {
+        // The motion's capture; the rest pose's is named beside it.
+        posed.capture_file = trc_name.clone();
+    }
     if let eval::Pose::Frame {
         chosen: eval::Chosen::FirstComplete | eval::Chosen::FirstPresent,
         ..
@@ -311,7 +357,8 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                 BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, again),
                 &mut sources,
             ) {
-                // The header's warnings were reported by the first pass.
+                // The header's warnings were reported by the first pass
+                // (or, with `--rest-trc`, before it).
                 Ok((reader, _)) => reader.keep_zeros(args.keep_zeros),
                 Err(errors) => {
                     diagnostics.extend(errors);
@@ -346,6 +393,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         let animation = emit::animation::Animation {
             rig: &rig,
             rest: &rest,
+            rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
             motion: animated.as_ref().map(|(m, _)| m),
             fps: args.fps,
             rate: animated.as_ref().map_or(0.0, |(_, r)| *r),

@@ -262,6 +262,9 @@ registry! {
     UP_ON_AIM_LINE = "E0414" "up_on_aim_line" error,
         "an explicit up point lies on the aim line in the rest pose",
         "A joint's explicit up point (`orient up = POINT`) turns its Y axis toward it, made perpendicular to the X axis (the aim). When the up point lies within 1 degree of the line from the joint to its aim point in the rest pose, it gives no direction across the bone, so the joint's twist is arbitrary. Unlike the default up point (the second child), which then falls back to swing only with a `degenerate_orient` warning, an up point you wrote is an error: it does not do what it says.\n\nFix: choose an up point off the bone (a marker on the side of the limb, such as `LTIB` for the knee), or a rest pose where it lies off the line (`--frame N`).";
+    REST_CAPTURE_LACKS_MARKERS = "E0415" "rest_capture_lacks_markers" error,
+        "the rest capture lacks markers the skeleton needs",
+        "`--rest-trc FILE` takes the rest pose (bone lengths, joint axes) from a separate static trial, and `--trc` gives the motion. Every marker the skeleton's rules and `orient` points use must be in both captures; the static trial lacks the ones listed.\n\nFix: use a static trial of the same marker protocol, or drop `--rest-trc` to take the rest pose from the movement trial (`--frame N`).";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,

@@ -16,6 +16,9 @@ use crate::animate::Rig;
 pub struct Animation<'a> {
     pub rig: &'a Rig,
     pub rest: &'a Rest,
+    /// The static trial the rest pose came from (`--rest-trc`), when it is
+    /// not the motion's capture.
+    pub rest_capture: Option<&'a str>,
     /// `None` for a static build with `--orient` (jointOrient only).
     pub motion: Option<&'a Motion>,
     /// Maya's frames per second (`--fps`).

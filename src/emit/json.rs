@@ -123,10 +123,18 @@ pub fn animation_json(
         up: posed.space.maya_up.letter(),
         rate: animation.rate,
         fps: animation.fps,
-        rest: match posed.pose {
-            Pose::Frame { number, .. } => FrameField::Number(number),
-            Pose::Mean { first, last, .. } => FrameField::Mean {
+        rest: match (posed.pose, animation.rest_capture) {
+            (Pose::Frame { number, .. }, None) => RestField::Frame(FrameField::Number(number)),
+            (Pose::Mean { first, last, .. }, None) => RestField::Frame(FrameField::Mean {
                 mean: [first, last],
+            }),
+            (Pose::Frame { number, .. }, Some(trc)) => RestField::FrameOf {
+                frame: number,
+                trc: trc.to_string(),
+            },
+            (Pose::Mean { first, last, .. }, Some(trc)) => RestField::MeanOf {
+                mean: [first, last],
+                trc: trc.to_string(),
             },
         },
         joints,
@@ -204,9 +212,19 @@ struct AnimatedDocument<'a> {
     up: &'static str,
     rate: f64,
     fps: u32,
-    rest: FrameField,
+    rest: RestField,
     joints: Vec<AnimatedJoint>,
     frames: Vec<AnimatedFrame>,
+}
+
+/// `rest`: the rest Frame# or `{"mean": [A, B]}`, and with `--rest-trc`
+/// `{"frame": N, "trc": NAME}` or `{"mean": [A, B], "trc": NAME}`.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum RestField {
+    Frame(FrameField),
+    FrameOf { frame: i64, trc: String },
+    MeanOf { mean: [i64; 2], trc: String },
 }
 
 #[derive(Serialize)]

@@ -99,6 +99,9 @@ fn script(
     line(&mut out, &format!("skeleton: {}", posed.name));
     line(&mut out, &format!("skeleton file: {}", posed.skeleton_file));
     line(&mut out, &format!("capture: {}", posed.capture_file));
+    if let Some(rest) = animation.and_then(|a| a.rest_capture) {
+        line(&mut out, &format!("rest pose capture: {rest}"));
+    }
     line(&mut out, &format!("pose: {}", posed.pose.explain()));
     line(&mut out, &format!("units: {}", space.describe_units()));
     line(

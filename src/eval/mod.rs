@@ -289,9 +289,37 @@ const FOREIGN_SHARE: f64 = 0.25;
 /// Used by `skelc build` and `skelc check --trc`; lints the skeleton allows
 /// are left out.
 pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
+    let absent = absent_markers(skeleton, header);
+    let mut out = match foreign_capture(skeleton, header, absent.len()) {
+        Some(d) => vec![d],
+        None => absent
+            .into_iter()
+            .map(|(name, spans)| marker_not_in_capture(&name, &spans, header))
+            .collect(),
+    };
+    out.extend(shadowed_markers(skeleton, header));
+    out.retain(|d| !allowed_by(skeleton, d));
+    out
+}
+
+/// The markers the skeleton's rules and `orient` points need (no `else`
+/// covering them) that the capture of `header` lacks, each with its uses.
+pub fn absent_markers(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<(String, Vec<Span>)> {
     let needed = Needed::new(skeleton, header);
-    let rules = needed.compile(skeleton, header.units);
-    // One diagnostic per absent marker, labelled at its first uses.
+    let mut rules = needed.compile(skeleton, header.units);
+    let compiler = Compiler {
+        slots: &needed.slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up: skeleton.up.index(),
+    };
+    rules.extend(
+        skeleton
+            .joints
+            .iter()
+            .flat_map(|j| j.orient.points())
+            .map(|p| compiler.point(p)),
+    );
+    // One entry per absent marker, with its uses.
     let mut absent: Vec<(String, Vec<Span>)> = Vec::new();
     let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for rule in &rules {
@@ -309,16 +337,7 @@ pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnos
             }
         }
     }
-    let mut out = match foreign_capture(skeleton, header, absent.len()) {
-        Some(d) => vec![d],
-        None => absent
-            .into_iter()
-            .map(|(name, spans)| marker_not_in_capture(&name, &spans, header))
-            .collect(),
-    };
-    out.extend(shadowed_markers(skeleton, header));
-    out.retain(|d| !allowed_by(skeleton, d));
-    out
+    absent
 }
 
 fn marker_not_in_capture(name: &str, spans: &[Span], header: &TrcHeader) -> Diagnostic {
