@@ -10,8 +10,12 @@
 //! of each other's length. Every std file must also pass
 //! `skelc check --deny warnings` with no output at all.
 //!
+//! The README's animated builds (`--animate ... --emit bvh`) write the
+//! committed `.bvh` files the same way, and must give no `degenerate_orient`
+//! and only the `bone_stretch` listed (with why).
+//!
 //! After an intended change of the output, regenerate the committed `.mel`
-//! files with `SKELC_BLESS=1 cargo test --test std_skeletons` and review
+//! and `.bvh` files with `SKELC_BLESS=1 cargo test --test std_skeletons` and review
 //! the diff.
 
 use std::collections::BTreeMap;
@@ -63,34 +67,79 @@ const EXAMPLES: &[Example] = &[
                     "warning[W0302]: the capture's time column is labelled `Times` instead of `Time`",
                 ],
             },
+            Run {
+                mel: "human.bvh",
+                base: "human",
+                warnings: &[
+                    "warning[W0302]: the capture's time column is labelled `Times` instead of `Time`",
+                    // A true stretch: `lerp(LASI, LKNE, 0.15)` follows the
+                    // thigh, so its distance from the root changes with hip
+                    // flexion (15.3 to 18.5 cm over the walk; see the
+                    // example's README). LWRA has no gap in 60..110.
+                    "warning[W0411]: the bone from `root` to `left_crotch` departs from its rest length by more than 20% in 3 frames of frames 60..110",
+                ],
+            },
+            Run {
+                mel: "one_arm.bvh",
+                base: "one_arm",
+                warnings: &[
+                    "warning[W0302]: the capture's time column is labelled `Times` instead of `Time`",
+                    "warning[W0411]: the bone from `root` to `left_crotch` departs from its rest length by more than 20% in 3 frames of frames 60..110",
+                ],
+            },
         ],
     },
     Example {
         dir: "std-gait2354",
         capture: "osm_Gait2354_subject01_walk1.trc",
-        runs: &[Run {
-            mel: "human_gait2354.mel",
-            base: "human_gait2354",
-            warnings: &[],
-        }],
+        runs: &[
+            Run {
+                mel: "human_gait2354.mel",
+                base: "human_gait2354",
+                warnings: &[],
+            },
+            Run {
+                mel: "human_gait2354.bvh",
+                base: "human_gait2354",
+                // Its times are rounded to the millisecond (steps of 16 and
+                // 17 ms at 60 Hz); a BVH has one frame time.
+                warnings: &["warning[W0412]: the capture `osm_Gait2354_subject01_walk1.trc` has irregular time steps, but a BVH holds one frame time"],
+            },
+        ],
     },
     Example {
         dir: "std-rajagopal",
         capture: "osm_Rajagopal_motion_capture_walk.trc",
-        runs: &[Run {
-            mel: "human_rajagopal.mel",
-            base: "human_rajagopal",
-            warnings: &[],
-        }],
+        runs: &[
+            Run {
+                mel: "human_rajagopal.mel",
+                base: "human_rajagopal",
+                warnings: &[],
+            },
+            Run {
+                mel: "human_rajagopal.bvh",
+                base: "human_rajagopal",
+                warnings: &[],
+            },
+        ],
     },
     Example {
         dir: "std-pose2sim",
         capture: "p2s_Standing_for_Scaling.trc",
-        runs: &[Run {
-            mel: "human_pose2sim.mel",
-            base: "human_pose2sim",
-            warnings: &[],
-        }],
+        runs: &[
+            Run {
+                mel: "human_pose2sim.mel",
+                base: "human_pose2sim",
+                warnings: &[],
+            },
+            Run {
+                mel: "human_pose2sim.bvh",
+                base: "human_pose2sim",
+                // The motion pass reads the whole capture: its header's
+                // frame count is wrong (50 for 25 rows).
+                warnings: &["warning[W0301]: the header declares 50 frames but the capture has 25 rows"],
+            },
+        ],
     },
 ];
 
@@ -485,7 +534,11 @@ fn anatomy_failures(pose: &Pose) -> Vec<String> {
 fn every_std_skeleton_poses_an_anatomically_sane_human() {
     let mut failures = Vec::new();
     for example in EXAMPLES {
-        for args in readme_builds(example) {
+        // The static builds: an animated one's rest pose is one of them.
+        for args in readme_builds(example)
+            .into_iter()
+            .filter(|a| !a.iter().any(|w| w == "--animate"))
+        {
             let mel = output_of(&args).to_string();
             let run = run_for(example, &mel);
             let pose = pose_of(example, &args);
