@@ -187,7 +187,7 @@ fn form_a_takes_its_rules_and_settings_from_the_paper_human() {
     let back1 = find(root, "back1").expect("back1");
     assert_eq!(
         read.sources.slice(back1.rule.span),
-        "collinear(root, throat, at = T10) else lerp(root, throat, 0.5)"
+        "collinear(root, throat, at = T10) else lerp(root, throat, 0.52)"
     );
 }
 

@@ -148,8 +148,11 @@ fn frame_270_back1_falls_back_instead_of_landing_on_the_floor() {
     let raw = Raw::read(NIMBLE);
     assert!(raw.is_zero(270, "T10"));
     let joints = build(HUMAN, "human", NIMBLE, &["--frame", "270"]);
-    // `else lerp(root, throat, 0.5)`: halfway up, a metre above the floor.
-    close(joints["back1"], lerp(joints["root"], joints["throat"], 0.5));
+    // `else lerp(root, throat, 0.52)`: where T10 lies, a metre above the floor.
+    close(
+        joints["back1"],
+        lerp(joints["root"], joints["throat"], 0.52),
+    );
     assert!(joints["back1"][1] > 100.0, "{:?}", joints["back1"]);
     // Without the fallback it is the missing-marker error, saying how the
     // gap is written.
