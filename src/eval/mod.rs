@@ -543,11 +543,25 @@ pub fn evaluate<R: BufRead>(
     }
     let needed = Needed::new(skeleton, &header);
     let rules = needed.compile(skeleton, header.units);
+    // A complete frame has the markers of the `orient` points too.
+    let mut complete = needed.compile(skeleton, header.units);
+    let point_compiler = Compiler {
+        slots: &needed.slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up: skeleton.up.index(),
+    };
+    complete.extend(
+        skeleton
+            .joints
+            .iter()
+            .flat_map(|j| j.orient.points())
+            .map(|p| point_compiler.point(p)),
+    );
     let mut scan = pose::Scan::new(reader, needed.markers.iter().map(|m| m.1).collect());
     let picked = pose::choose(
         &mut scan,
         &options.pose,
-        &rules,
+        &complete,
         &header,
         skeleton.name_span,
         sources,
@@ -587,6 +601,28 @@ pub fn evaluate<R: BufRead>(
             Err(failure) => failures.push((id, failure)),
         }
     }
+    // The `orient` points must be evaluable in the rest pose too: a missing
+    // marker there is the joint's E0402, like one of its rule.
+    let orient_compiler = Compiler {
+        slots: &needed.slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up,
+    };
+    if failures.is_empty() {
+        for (index, joint) in skeleton.joints.iter().enumerate() {
+            for point in joint.orient.points() {
+                let evaluator = Evaluator {
+                    cells: &picked.cells,
+                    joints: &positions,
+                    up,
+                };
+                match evaluator.point(&orient_compiler.point(point)) {
+                    Ok(_) | Err(Failure::Upstream) => {}
+                    Err(failure) => failures.push((ir::JointId(index as u32), failure)),
+                }
+            }
+        }
+    }
     if !failures.is_empty() {
         // The nearest frames where the missing markers are present.
         let missing_slots: Vec<usize> = failures
@@ -616,11 +652,6 @@ pub fn evaluate<R: BufRead>(
     };
     let mut joints = Vec::with_capacity(skeleton.joints.len());
     let mut lints = Vec::new();
-    let orient_compiler = Compiler {
-        slots: &needed.slots,
-        per_mm: 1.0 / header.units.in_mm(),
-        up,
-    };
     for (index, joint) in skeleton.joints.iter().enumerate() {
         let Some(position) = positions.get(index).copied().flatten() else {
             continue;
