@@ -709,7 +709,7 @@ fn orient_of<'p>(program: &'p ir::Program, skeleton: &str, name: &str) -> &'p ir
 fn e0413_an_orient_aiming_at_or_turning_toward_its_own_joint() {
     let checked = case(
         "E0413_orient_at_itself",
-        &lab("skeleton s : lab {\n    joint root = avg(LASI, RASI) {\n        orient aim = root\n        joint knee = LKNE {\n            orient up = knee\n        }\n    }\n}\n"),
+        &lab("skeleton s : lab {\n    joint root = avg(LASI, RASI) {\n        orient aim = root\n        joint knee = LKNE {\n            orient aim = RKNE, up = knee\n        }\n    }\n}\n"),
         &["E0413"],
     );
     assert_eq!(checked.count("E0413"), 2);
@@ -733,10 +733,10 @@ fn orient_points_are_checked_like_rules() {
 
 #[test]
 fn a_marker_named_only_in_an_orient_counts_as_used() {
-    let text = "markerset own { LASI RASI LKNE LTIB }\n\nskeleton s : own {\n    joint root = avg(LASI, RASI) {\n        joint knee = LKNE {\n            orient up = LTIB\n        }\n    }\n}\n";
+    let text = "markerset own { LASI RASI LKNE LTIB }\n\nskeleton s : own {\n    joint root = avg(LASI, RASI) {\n        joint knee = LKNE {\n            orient aim = LTIB\n        }\n    }\n}\n";
     let checked = check_files(&[("test.skel", text)]);
     assert!(checked.codes().is_empty(), "{}", checked.rendered());
-    let without = text.replace("            orient up = LTIB\n", "");
+    let without = text.replace("            orient aim = LTIB\n", "");
     let checked = check_files(&[("test.skel", &without)]);
     assert!(checked.codes().contains("W0001"), "{}", checked.rendered());
 }

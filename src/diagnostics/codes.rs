@@ -357,6 +357,9 @@ registry! {
     IRREGULAR_RATE = "W0412" "irregular_rate" lint,
         "the capture's time steps are irregular, and a BVH holds one frame time",
         "A BVH file says one `Frame Time` for all its frames (1 / the capture's `DataRate`). In this capture at least one step of the `Time` column is more than 1% off that frame time (dropped frames, a capture stitched from several takes, a wrong `DataRate`), so the BVH plays those frames at the wrong times. MEL and JSON keep each frame's own time.\n\nFix: resample the capture to a constant rate, correct its `DataRate`, or `allow irregular_rate`.";
+    UNUSED_ORIENT_UP = "W0413" "unused_orient_up" lint,
+        "an `orient up` on a joint without an aim point is not used",
+        "A joint's up point turns its Y axis toward it about its X axis, which points at its aim point. A leaf (a joint without children) has no default aim, so without `orient aim = ...` it has no X axis of its own: it keeps its parent's axes and turns with it, and its `up` says nothing.\n\nExample:\n\n    joint ankle = LANK {\n        orient up = LTOE\n    }\n\nFix: give the joint an aim too (`orient aim = LTOE, up = LHEE`), or remove the `up`; `allow unused_orient_up` to keep it.";
 }
 
 #[cfg(test)]

@@ -311,10 +311,16 @@ pub fn resolve<'a>(
     // evaluation order: they are evaluated after every joint.
     let mut orients: Vec<Option<ir::Orient>> = Vec::with_capacity(joints.len());
     let mut self_aims: Vec<Diagnostic> = Vec::new();
+    let mut unused_ups: Vec<Diagnostic> = Vec::new();
     for (index, joint) in joints.iter().enumerate() {
         let mut orient = ir::Orient::default();
         let mut ok = true;
         if let Some(statement) = joint.orient {
+            if let (None, Some(up), true) =
+                (&statement.aim, &statement.up, joint.children.is_empty())
+            {
+                unused_ups.push(unused_orient_up(&joint.name.text, up.span, joint.name.span));
+            }
             for (part, expr) in [("aim", &statement.aim), ("up", &statement.up)] {
                 let Some(expr) = expr else { continue };
                 let (point, _) = checker.rule(&joint.name.text, expr);
@@ -339,6 +345,7 @@ pub fn resolve<'a>(
     let markers_used = std::mem::take(&mut checker.markers_used);
     drop(checker);
     errors.append(&mut self_aims);
+    warnings.append(&mut unused_ups);
     let eval_order = match order::evaluation_order(&uses) {
         Ok(order) => order,
         Err(cycles) => {
@@ -748,6 +755,24 @@ fn duplicate_orient(joint: &str, again: Span, first: Span) -> Diagnostic {
     .with_primary(again, "given again here")
     .with_secondary(first, "first given here")
     .with_help("keep one `orient` per joint; it takes both `aim` and `up`")
+}
+
+/// W0413: `orient up = ...` on a leaf without `aim`: it keeps its parent's
+/// axes, so the up point says nothing.
+fn unused_orient_up(joint: &str, up: Span, joint_span: Span) -> Diagnostic {
+    Diagnostic::new(
+        &codes::UNUSED_ORIENT_UP,
+        format!("the `orient up` of joint `{joint}` is not used: the joint has no aim point"),
+    )
+    .with_primary(up, "no X axis to turn about")
+    .with_secondary(
+        joint_span,
+        "a joint without children, and its `orient` has no `aim`",
+    )
+    .with_note(format!(
+        "a joint without an aim point keeps its parent's axes, so `{joint}` turns with its parent"
+    ))
+    .with_help("add `aim = POINT` to the `orient`, or remove `up = ...`")
 }
 
 /// E0413: an `orient` whose aim or up point is the joint itself.
