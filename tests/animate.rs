@@ -271,6 +271,60 @@ fn a_spine_twists_about_its_own_axis_with_the_default_up() {
 }
 
 #[test]
+fn a_spine_twists_about_its_own_axis_with_an_explicit_up() {
+    // The chest has one child, so no default up: `orient up = K` turns its
+    // Y axis toward the marker K (an expression, not a joint), which turns
+    // by phi about the spine. Without it the chest would swing only and
+    // keep its parent's twist.
+    let skel = "skeleton spine {\n    joint hips = H {\n        joint chest = C {\n            orient up = K\n            joint neck = N\n        }\n    }\n}\n";
+    let h = DVec3::new(0.0, 100.0, 0.0);
+    let c = h + DVec3::new(0.0, 30.0, 0.0);
+    let n = c + DVec3::new(0.0, 20.0, 0.0);
+    let phi = 35.0_f64;
+    let k = |phi: f64| {
+        let r = phi.to_radians();
+        c + 15.0 * DVec3::new(r.sin(), 0.0, r.cos())
+    };
+    let rows = vec![
+        (1, 0.0, vec![p(h), p(c), p(n), p(k(0.0))]),
+        (2, 0.01, vec![p(h), p(c), p(n), p(k(phi))]),
+        (3, 0.02, vec![p(h), p(c), p(n), p(k(-2.0 * phi))]),
+    ];
+    let case = Case::new(skel, &trc("cm", &["H", "C", "N", "K"], &rows));
+    let (json, stderr) = case.json();
+    assert!(!stderr.contains("W0410"), "{stderr}");
+    // Rest: X up the spine; the chest's Y toward K (+Z); the hips' Y is
+    // world Z (world up lies on its aim line); the neck (a leaf) keeps
+    // the chest's frame.
+    let rest = DMat3::from_cols(DVec3::Y, DVec3::Z, DVec3::X);
+    for j in 0..3 {
+        let axes = &json["joints"][j]["axes"];
+        let r = DMat3::from_cols(vec3(&axes[0]), vec3(&axes[1]), vec3(&axes[2]));
+        assert_mat(r, rest, "rest frame");
+    }
+    let bvh = case.bvh();
+    for (frame, angle) in [(1, phi), (2, -2.0 * phi)] {
+        let twist = DMat3::from_rotation_y(angle.to_radians());
+        assert_mat(world(&json, frame, 0), rest, "hips");
+        assert_mat(world(&json, frame, 1), twist * rest, "chest");
+        assert_mat(
+            world(&json, frame, 2),
+            twist * rest,
+            "neck, rigid with the chest",
+        );
+        assert_angles(maya(&json, frame, 1), [angle, 0.0, 0.0], "chest rotate");
+        assert_angles(maya(&json, frame, 0), [0.0; 3], "hips rotate");
+        assert_angles(maya(&json, frame, 2), [0.0; 3], "neck rotate");
+        assert_angles(
+            bvh_angles(&bvh[frame], 1),
+            [0.0, angle, 0.0],
+            "chest channels",
+        );
+        assert_point(position(&json, frame, 2), n, "neck by forward kinematics");
+    }
+}
+
+#[test]
 fn a_root_turns_around_the_vertical() {
     // The root aims at `nose` (+X) and turns Y toward `crown` (+Y); it
     // turns about Y by 0, 100, 200 and 300 degrees while moving: the
@@ -896,4 +950,97 @@ fn the_bvh_rebuilds_the_json_positions() {
         &["build", "s.skel", "--trc", "c.trc", "--animate"],
     );
     assert_eq!(checked, 2 * STD.len() + 1);
+}
+
+#[test]
+fn the_rest_pose_comes_from_a_separate_static_trial() {
+    // Two real Pose2Sim captures of the same keypoint protocol: the T-pose
+    // for scaling (21 keypoints) and a balancing trial (64 markers, those
+    // 21 among them).
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trc");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/std-pose2sim");
+    let standing = data.join("p2s_Standing_for_Scaling.trc");
+    let balancing = data.join("p2s_BalancingTrial_0-100_filt_butterworth_LSTM.trc");
+    let (standing, balancing) = (standing.to_str().unwrap(), balancing.to_str().unwrap());
+    let run = |args: &[&str]| {
+        let (out, err, code) = skelc(&dir, args);
+        assert!(code == 0, "{args:?}: {err}");
+        serde_json::from_str::<Value>(&out).unwrap()
+    };
+    let animated = run(&[
+        "build",
+        "human_pose2sim.skel",
+        "--trc",
+        balancing,
+        "--rest-trc",
+        standing,
+        "--frame",
+        "2",
+        "--animate",
+        "10..19",
+        "--emit",
+        "json",
+    ]);
+    assert_eq!(animated["rest"]["frame"], 2);
+    assert_eq!(animated["rest"]["trc"], standing);
+    // The rest pose is the static trial's frame 2...
+    let rest = run(&[
+        "build",
+        "human_pose2sim.skel",
+        "--trc",
+        standing,
+        "--frame",
+        "2",
+        "--emit",
+        "json",
+    ]);
+    let joints = rest["joints"].as_array().unwrap();
+    assert_eq!(animated["joints"].as_array().unwrap().len(), joints.len());
+    // (The static JSON has 6 decimals.)
+    for (j, joint) in joints.iter().enumerate() {
+        let d = vec3(&animated["joints"][j]["position"]) - vec3(&joint["position"]);
+        assert!(
+            d.length() < 1e-5,
+            "rest position of joint {j} from the static trial"
+        );
+    }
+    // ...and the frames are the movement trial's: the root follows its
+    // rule there, frame by frame.
+    let frames = animated["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 10);
+    for (i, frame) in frames.iter().enumerate() {
+        let number = 10 + i as i64;
+        assert_eq!(frame["frame"], number);
+        let posed = run(&[
+            "build",
+            "human_pose2sim.skel",
+            "--trc",
+            balancing,
+            "--frame",
+            &number.to_string(),
+            "--emit",
+            "json",
+        ]);
+        let root = vec3(&posed["joints"][0]["position"]);
+        assert!(
+            (vec3(&frame["positions"][0]) - root).length() < 1e-5,
+            "root in frame {number}"
+        );
+    }
+    // The bone lengths are the static trial's in every frame.
+    let length = |p: DVec3, q: DVec3| (p - q).length();
+    for frame in frames {
+        for (j, joint) in joints.iter().enumerate() {
+            let Some(parent) = joint["parent"].as_str() else {
+                continue;
+            };
+            let p = joints.iter().position(|k| k["name"] == parent).unwrap();
+            let rest_length = length(
+                vec3(&animated["joints"][j]["position"]),
+                vec3(&animated["joints"][p]["position"]),
+            );
+            let moving = length(vec3(&frame["positions"][j]), vec3(&frame["positions"][p]));
+            assert!((rest_length - moving).abs() < 1e-5, "bone of joint {j}");
+        }
+    }
 }

@@ -71,11 +71,28 @@ pub fn rest_frames(
     posed: &PosedSkeleton,
     header: &crate::capture::TrcHeader,
 ) -> (Rig, Result<Rest, Vec<Diagnostic>>, Vec<Diagnostic>) {
-    // The language has no `orient` statement yet: every joint takes the
-    // defaults (aim = first child, up = second child).
-    let orients = vec![Orient::default(); skeleton.joints.len()];
+    // Each joint's `orient` (its defaults where it has none).
+    let orients: Vec<Orient> = skeleton.joints.iter().map(|j| j.orient.clone()).collect();
     let rig = Rig::new(skeleton, &orients);
     let positions: Vec<glam::DVec3> = posed.joints.iter().map(|j| j.position).collect();
+    // The rest positions of `rig.points`, in the order `Rig::new` made
+    // them: per joint, its aim then its up, when not a plain joint.
+    let mut point_positions = Vec::with_capacity(rig.points.len());
+    for (joint, posed_joint) in skeleton.joints.iter().zip(&posed.joints) {
+        for (point, at) in [&joint.orient.aim, &joint.orient.up]
+            .into_iter()
+            .zip(posed_joint.orient)
+        {
+            if point
+                .as_ref()
+                .is_some_and(|p| !matches!(p, ir::Point::Joint { .. }))
+            {
+                // A point the rest pose cannot evaluate gives no
+                // direction: reported as the rest problem it causes.
+                point_positions.push(at.unwrap_or(glam::DVec3::NAN));
+            }
+        }
+    }
     let world_up = match posed.space.maya_up {
         MayaUp::Y => glam::DVec3::Y,
         MayaUp::Z => glam::DVec3::Z,
@@ -89,8 +106,7 @@ pub fn rest_frames(
         rest_pose: &rest_pose,
         unit,
     };
-    // `rig.points` is empty while every joint has the default orient.
-    let result = rest::rest(&rig, &positions, &[], world_up);
+    let result = rest::rest(&rig, &positions, &point_positions, world_up);
     let (result, warnings) = match result {
         Ok(rest) => {
             let warnings = checks::demoted(&cx, &rest);
@@ -291,4 +307,48 @@ pub fn summary(posed: &PosedSkeleton, motion: &Motion) -> String {
         ),
         None => format!("skelc: animated {frames} of {joints}"),
     }
+}
+
+/// E0415: the static trial of `--rest-trc` lacks markers the skeleton's
+/// rules or `orient` points need (the movement trial `motion` has them:
+/// it was checked first).
+pub fn rest_capture_lacks(
+    skeleton: &ir::Skeleton,
+    rest: &crate::capture::TrcHeader,
+    motion: &str,
+) -> Option<Diagnostic> {
+    /// The uses labelled, at most.
+    const LABELLED: usize = 6;
+    let absent = eval::absent_markers(skeleton, rest);
+    if absent.is_empty() {
+        return None;
+    }
+    let names: Vec<String> = absent.iter().map(|(n, _)| format!("`{n}`")).collect();
+    let listed = match names.as_slice() {
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+        [] => String::new(),
+    };
+    let mut d = Diagnostic::new(
+        &codes::REST_CAPTURE_LACKS_MARKERS,
+        format!(
+            "the rest capture `{}` lacks {} the skeleton needs: {listed}",
+            rest.file_name,
+            words::count(absent.len(), "marker")
+        ),
+    )
+    .with_primary(rest.marker_row_span, "the rest capture's markers");
+    for (name, spans) in absent.iter().take(LABELLED) {
+        if let Some(&span) = spans.first() {
+            d = d.with_secondary(span, format!("`{name}` is used here"));
+        }
+    }
+    Some(
+        d.with_note(format!(
+            "`--rest-trc` gives the rest pose, `--trc` (`{motion}`, which has them) the motion: both need every marker"
+        ))
+        .with_help(format!(
+            "use a static trial of the same marker protocol, or drop `--rest-trc` to take the rest pose from `{motion}` (`--frame N`)"
+        )),
+    )
 }

@@ -272,6 +272,15 @@ registry! {
     ANIMATE_RANGE_OUTSIDE = "E0412" "animate_range_outside" error,
         "the `--animate` range lies outside the capture",
         "`--animate A..B` animates the frames whose Frame# lies from A to B (inclusive). Both ends must be frames of the capture; the note gives the frames it holds.\n\nExample: `--animate 1..500` on a capture of frames 1 to 281.\n\nFix: give a range within the capture, or `--animate` alone for every frame.";
+    ORIENT_AT_ITSELF = "E0413" "orient_at_itself" error,
+        "a joint's `orient` aims at, or turns toward, the joint itself",
+        "`orient aim = POINT, up = POINT` says which point a joint's X axis aims at and which its Y axis turns toward. Both directions start at the joint, so neither point may be the joint itself: there would be no direction at all.\n\nExample:\n\n    joint knee = LKNE {\n        orient aim = knee\n        joint ankle = LANK\n    }\n\nFix: name another point (a child joint, a marker, `avg(...)`), or leave the part out to take the default (aim: the first child; up: the second child).";
+    UP_ON_AIM_LINE = "E0414" "up_on_aim_line" error,
+        "an explicit up point lies on the aim line in the rest pose",
+        "A joint's explicit up point (`orient up = POINT`) turns its Y axis toward it, made perpendicular to the X axis (the aim). When the up point lies within 1 degree of the line from the joint to its aim point in the rest pose, it gives no direction across the bone, so the joint's twist is arbitrary. Unlike the default up point (the second child), which then falls back to swing only with a `degenerate_orient` warning, an up point you wrote is an error: it does not do what it says.\n\nFix: choose an up point off the bone (a marker on the side of the limb, such as `LTIB` for the knee), or a rest pose where it lies off the line (`--frame N`).";
+    REST_CAPTURE_LACKS_MARKERS = "E0415" "rest_capture_lacks_markers" error,
+        "the rest capture lacks markers the skeleton needs",
+        "`--rest-trc FILE` takes the rest pose (bone lengths, joint axes) from a separate static trial, and `--trc` gives the motion. Every marker the skeleton's rules and `orient` points use must be in both captures; the static trial lacks the ones listed.\n\nFix: use a static trial of the same marker protocol, or drop `--rest-trc` to take the rest pose from the movement trial (`--frame N`).";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,
@@ -374,6 +383,9 @@ registry! {
     IRREGULAR_RATE = "W0412" "irregular_rate" lint,
         "the capture's time steps are irregular, and a BVH holds one frame time",
         "A BVH file says one `Frame Time` for all its frames (1 / the capture's `DataRate`). In this capture at least one step of the `Time` column is more than 1% off that frame time (dropped frames, a capture stitched from several takes, a wrong `DataRate`), so the BVH plays those frames at the wrong times. MEL and JSON keep each frame's own time.\n\nFix: resample the capture to a constant rate, correct its `DataRate`, or `allow irregular_rate`.";
+    UNUSED_ORIENT_UP = "W0413" "unused_orient_up" lint,
+        "an `orient up` on a joint without an aim point is not used",
+        "A joint's up point turns its Y axis toward it about its X axis, which points at its aim point. A leaf (a joint without children) has no default aim, so without `orient aim = ...` it has no X axis of its own: it keeps its parent's axes and turns with it, and its `up` says nothing.\n\nExample:\n\n    joint ankle = LANK {\n        orient up = LTOE\n    }\n\nFix: give the joint an aim too (`orient aim = LTOE, up = LHEE`), or remove the `up`; `allow unused_orient_up` to keep it.";
 }
 
 #[cfg(test)]

@@ -160,6 +160,10 @@ pub struct PosedJoint {
     pub docs: Vec<String>,
     /// The joint's rule in `.skel` syntax (lengths in mm).
     pub rule: String,
+    /// Where its explicit `orient` aim and up points are in this pose, in
+    /// the scene unit and axes (`None` where it has none, or the point
+    /// cannot be evaluated here).
+    pub orient: [Option<DVec3>; 2],
 }
 
 /// The needed markers that the capture has, each with a slot.
@@ -215,10 +219,16 @@ impl<'a> Needed<'a> {
         let mut markers: Vec<(&str, usize, Span)> = Vec::new();
         let mut contexts: Vec<(ElseContext, Span)> = Vec::new();
         let mut slots: HashMap<String, usize> = HashMap::new();
-        for joint in &skeleton.joints {
-            joint.rule.visit_markers(&mut |name, span| {
+        // An `orient` point's markers are needed like a rule's: the rest
+        // pose must have them.
+        let points = skeleton
+            .joints
+            .iter()
+            .flat_map(|j| std::iter::once(&j.rule).chain(j.orient.points()));
+        for rule in points {
+            rule.visit_markers(&mut |name, span| {
                 if let Some(&slot) = slots.get(name) {
-                    let here = else_context(&joint.rule, span);
+                    let here = else_context(rule, span);
                     if let Some(kept) = contexts.get_mut(slot) {
                         if here > kept.0 {
                             *kept = (here, span);
@@ -229,7 +239,7 @@ impl<'a> Needed<'a> {
                 if let Some(column) = header.marker_index(name) {
                     slots.insert(name.to_string(), markers.len());
                     markers.push((name, column, span));
-                    contexts.push((else_context(&joint.rule, span), span));
+                    contexts.push((else_context(rule, span), span));
                 }
             });
         }
@@ -281,9 +291,38 @@ const FOREIGN_SHARE: f64 = 0.25;
 /// Used by `skelc build` and `skelc check --trc`; lints the skeleton allows
 /// are left out.
 pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
+    let absent = absent_markers(skeleton, header);
+    let mut out = match foreign_capture(skeleton, header, absent.len()) {
+        Some(d) => vec![d],
+        None => absent
+            .into_iter()
+            .map(|(name, spans)| marker_not_in_capture(&name, &spans, header))
+            .collect(),
+    };
+    out.extend(shadowed_markers(skeleton, header));
+    out.extend(ambiguous_markers(&Needed::new(skeleton, header), header));
+    out.retain(|d| !allowed_by(skeleton, d));
+    out
+}
+
+/// The markers the skeleton's rules and `orient` points need (no `else`
+/// covering them) that the capture of `header` lacks, each with its uses.
+pub fn absent_markers(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<(String, Vec<Span>)> {
     let needed = Needed::new(skeleton, header);
-    let rules = needed.compile(skeleton, header.units);
-    // One diagnostic per absent marker, labelled at its first uses.
+    let mut rules = needed.compile(skeleton, header.units);
+    let compiler = Compiler {
+        slots: &needed.slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up: skeleton.up.index(),
+    };
+    rules.extend(
+        skeleton
+            .joints
+            .iter()
+            .flat_map(|j| j.orient.points())
+            .map(|p| compiler.point(p)),
+    );
+    // One entry per absent marker, with its uses.
     let mut absent: Vec<(String, Vec<Span>)> = Vec::new();
     let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for rule in &rules {
@@ -301,17 +340,7 @@ pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnos
             }
         }
     }
-    let mut out = match foreign_capture(skeleton, header, absent.len()) {
-        Some(d) => vec![d],
-        None => absent
-            .into_iter()
-            .map(|(name, spans)| marker_not_in_capture(&name, &spans, header))
-            .collect(),
-    };
-    out.extend(shadowed_markers(skeleton, header));
-    out.extend(ambiguous_markers(&needed, header));
-    out.retain(|d| !allowed_by(skeleton, d));
-    out
+    absent
 }
 
 /// A needed marker whose name the capture gives to two points (a C3D file
@@ -556,11 +585,25 @@ pub fn evaluate<R: FrameSource>(
     }
     let needed = Needed::new(skeleton, &header);
     let rules = needed.compile(skeleton, header.units);
+    // A complete frame has the markers of the `orient` points too.
+    let mut complete = needed.compile(skeleton, header.units);
+    let point_compiler = Compiler {
+        slots: &needed.slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up: skeleton.up.index(),
+    };
+    complete.extend(
+        skeleton
+            .joints
+            .iter()
+            .flat_map(|j| j.orient.points())
+            .map(|p| point_compiler.point(p)),
+    );
     let mut scan = pose::Scan::new(reader, needed.markers.iter().map(|m| m.1).collect());
     let picked = pose::choose(
         &mut scan,
         &options.pose,
-        &rules,
+        &complete,
         &header,
         skeleton.name_span,
         sources,
@@ -600,6 +643,28 @@ pub fn evaluate<R: FrameSource>(
             Err(failure) => failures.push((id, failure)),
         }
     }
+    // The `orient` points must be evaluable in the rest pose too: a missing
+    // marker there is the joint's E0402, like one of its rule.
+    let orient_compiler = Compiler {
+        slots: &needed.slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up,
+    };
+    if failures.is_empty() {
+        for (index, joint) in skeleton.joints.iter().enumerate() {
+            for point in joint.orient.points() {
+                let evaluator = Evaluator {
+                    cells: &picked.cells,
+                    joints: &positions,
+                    up,
+                };
+                match evaluator.point(&orient_compiler.point(point)) {
+                    Ok(_) | Err(Failure::Upstream) => {}
+                    Err(failure) => failures.push((ir::JointId(index as u32), failure)),
+                }
+            }
+        }
+    }
     if !failures.is_empty() {
         // The nearest frames where the missing markers are present.
         let missing_slots: Vec<usize> = failures
@@ -633,6 +698,21 @@ pub fn evaluate<R: FrameSource>(
         let Some(position) = positions.get(index).copied().flatten() else {
             continue;
         };
+        let orient_point = |point: &Option<ir::Point>| {
+            let evaluator = Evaluator {
+                cells: &picked.cells,
+                joints: &positions,
+                up,
+            };
+            let p = evaluator
+                .point(&orient_compiler.point(point.as_ref()?))
+                .ok()?;
+            Some(space.to_scene(p)).filter(|p| p.is_finite())
+        };
+        let orient = [
+            orient_point(&joint.orient.aim),
+            orient_point(&joint.orient.up),
+        ];
         let scene = space.to_scene(position);
         if !scene.is_finite() {
             diagnostics.push(
@@ -680,6 +760,7 @@ pub fn evaluate<R: FrameSource>(
             position: scene,
             docs: joint.docs.clone(),
             rule: crate::resolve::print::rule(skeleton, &joint.rule),
+            orient,
         });
     }
     if diagnostics.iter().any(Diagnostic::is_error) {

@@ -65,6 +65,10 @@ for dir in tests/diagnostics/*/; do
         build) (cd "$dir" && "$skelc" "${args[@]}" --format sarif 2>"$sarif" >/dev/null) ;;
         markers) (cd "$dir" && "$skelc" check "$probe/probe.skel" --trc "${args[1]}" \
             --format sarif >"$sarif" 2>/dev/null) ;;
+        # `tree` prints a tree, not diagnostics in a format: its case
+        # (a misspelt `--skeleton`) has the same E0223 as `build`, whose
+        # cases are validated.
+        tree) echo "$case: \`skelc tree\` has no SARIF output, skipped"; continue ;;
         *) echo "$case: unknown command \`${args[0]}\`" >&2; exit 1 ;;
     esac
     status=$?
