@@ -19,6 +19,7 @@ pub mod diagnostics;
 pub mod emit;
 pub mod eval;
 pub mod format;
+pub mod import;
 pub mod resolve;
 pub mod source;
 pub mod std_skeletons;

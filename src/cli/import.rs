@@ -14,7 +14,7 @@ use crate::xml::RuleTable;
 
 #[derive(Debug, Args)]
 pub struct ImportArgs {
-    /// The XML skeleton file.
+    /// The XML skeleton, Vicon .vsk/.vst or OpenSim .osim file.
     pub file: PathBuf,
     /// Write the .skel here (atomically) instead of to stdout.
     #[arg(short = 'o', long = "output", value_name = "FILE.skel")]
@@ -25,9 +25,12 @@ pub struct ImportArgs {
 }
 
 pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
+    if is_model(&args.file) {
+        return import_model(args);
+    }
     if !super::compile::is_xml(&args.file) {
         return Err(miette!(
-            help = "`skelc import` translates .xml skeletons; a .skel file needs no import",
+            help = "`skelc import` translates .xml skeletons, Vicon .vsk/.vst and OpenSim .osim files; a .skel file needs no import",
             "`{}` is not an .xml file",
             args.file.display()
         ));
@@ -43,6 +46,65 @@ pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
         return Ok(Outcome::ProblemsFound);
     };
     let skel = crate::format::format_file(ast);
+    match &args.output {
+        Some(output) => super::output::write_atomically(output, skel.as_bytes())?,
+        None => print!("{skel}"),
+    }
+    Ok(Outcome::Success)
+}
+
+/// A Vicon or OpenSim model: by extension, or by its root element.
+fn is_model(path: &Path) -> bool {
+    let by_extension = path.extension().is_some_and(|e| {
+        ["vsk", "vst", "osim"]
+            .iter()
+            .any(|known| e.eq_ignore_ascii_case(known))
+    });
+    by_extension
+        || std::fs::read(path)
+            .ok()
+            .and_then(|bytes| {
+                let head = &bytes[..bytes.len().min(4096)];
+                let text = String::from_utf8_lossy(head);
+                crate::import::detect(&text)
+            })
+            .is_some()
+}
+
+/// `skelc import` of a Vicon `.vsk`/`.vst` or an OpenSim `.osim`: the
+/// model's markers and segment tree as a starter `.skel` (src/import/).
+fn import_model(args: ImportArgs) -> miette::Result<Outcome> {
+    if args.rules.is_some() {
+        return Err(miette!(
+            help = "a model's joints take their rules from its markers; `--rules` is for XML skeletons",
+            "`--rules` does not apply to `{}`",
+            args.file.display()
+        ));
+    }
+    if let Some(output) = &args.output {
+        super::output::check_output(output, std::iter::once(&args.file))?;
+    }
+    let mut sources = SourceMap::new();
+    let (ast, diagnostics) = match super::inputs::read_source(&args.file, &mut sources)? {
+        Ok(file) => {
+            let text = sources.text(file).to_string();
+            let stem = args
+                .file
+                .file_stem()
+                .map_or_else(|| "model".into(), |s| s.to_string_lossy());
+            crate::import::parse(file, &text, &stem)
+        }
+        Err(diagnostic) => (None, vec![diagnostic]),
+    };
+    let tally = super::report(&diagnostics, &sources);
+    let Some(ast) = ast.filter(|_| tally.errors == 0) else {
+        eprintln!(
+            "error: nothing written: the model has {}",
+            crate::diagnostics::words::count(tally.errors.max(1), "error")
+        );
+        return Ok(Outcome::ProblemsFound);
+    };
+    let skel = crate::format::format_file(&ast);
     match &args.output {
         Some(output) => super::output::write_atomically(output, skel.as_bytes())?,
         None => print!("{skel}"),

@@ -303,6 +303,34 @@ registry! {
         "no element of a Form A file is a joint of the rule table",
         "In Form A every element is a joint, and an element without a rule attribute takes the rule of the same-named joint of the rule table (`--rules FILE.skel[:SKELETON]`; by default the paper's `human` skeleton of `std/human`). When not one element names a joint of the table, the file was written for another table: skelc reports that once instead of one E0504 per element.\n\nExample: `skelc check lab.xml` on a file whose elements are `<pelvis>`, `<femur_l>`, ... without `--rules`.\n\nFix: pass the `.skel` file whose skeleton has these joint names (`--rules lab_rules.skel:lab`), or give the elements rule attributes.";
 
+    NOT_A_MODEL = "E0520" "not_a_model" error,
+        "the file is not a Vicon or OpenSim model",
+        "`skelc import` reads XML skeletons, Vicon subject and template files (`.vsk`, `.vst`: root element `KinematicModel`) and OpenSim models (`.osim`: root element `OpenSimDocument`). The format is recognised by the root element; a file whose extension says `.vsk` or `.osim` but whose root element is something else is refused.\n\nExample: `skelc import subject.vsk` on a file whose root element is `<Model>`.\n\nFix: pass the subject's `.vsk`/`.vst` or the model's `.osim` file.";
+    MODEL_ELEMENT_MISSING = "E0521" "model_element_missing" error,
+        "a model file lacks an element it needs",
+        "A Vicon `KinematicModel` needs a `Skeleton` (the segment tree) and a `MarkerSet`; an OpenSim document needs a `Model` with a `BodySet` and a `MarkerSet`. Without them there is no skeleton to write.\n\nExample: a `.vsk` whose `<Skeleton>` was deleted.\n\nFix: export the file again from Nexus or OpenSim.";
+    MODEL_MARKER_ON_UNKNOWN_SEGMENT = "E0522" "model_marker_on_unknown_segment" error,
+        "a marker is attached to a segment or body that the model does not have",
+        "Every marker of a Vicon subject names its `SEGMENT` (on the `Marker` or on its `TargetLocalPointToWorldPoint`), and every marker of an OpenSim model names its body (`socket_parent_frame` in 4.x, `body` in 3.x). The joint the marker places is the joint of that segment, so the segment must be in the segment tree (`Skeleton`) or the `BodySet`.\n\nExample:\n\n    <Marker NAME=\"LKNE\" SEGMENT=\"LeftFemr\"/>\n\nFix: correct the segment name (skelc suggests a close one) or add the segment.";
+    MODEL_UNKNOWN_PARENT = "E0523" "model_unknown_parent" error,
+        "a joint of an OpenSim model names a body that the model does not have",
+        "An OpenSim joint connects a parent frame to a child frame: in 4.x its `socket_parent_frame` and `socket_child_frame` name a body (`/bodyset/femur_r`), the ground, or one of the joint's own `PhysicalOffsetFrame`s whose `socket_parent` names a body; in 3.x the joint inside a `Body` names its `parent_body`. A name that is none of these leaves the body tree without its parent.\n\nExample:\n\n    <parent_body>pelvs</parent_body>\n\nFix: correct the body name (skelc suggests a close one).";
+    MODEL_BODY_CYCLE = "E0524" "model_body_cycle" error,
+        "the bodies of a model form a loop or have two parents",
+        "The joints of a model must make a tree: each body has at most one parent joint and following parents always reaches the ground. A body with two parent joints (a closed kinematic loop) or a loop of bodies has no place in a skeleton, which is a tree.\n\nFix: remove the extra joint (skelc keeps the first one it reads); a loop closed by a constraint belongs in a `ConstraintSet`, not the `JointSet`.";
+    MODEL_NAME_MISSING = "E0525" "model_name_missing" error,
+        "a segment, body or marker of a model has no name",
+        "Segments and markers of a Vicon file carry their name in `NAME`; bodies and markers of an OpenSim model in `name`. A nameless one cannot become a joint or a marker of the `.skel`.\n\nExample:\n\n    <Marker SEGMENT=\"Head\"/>\n\nFix: give it its name.";
+    MODEL_DUPLICATE_MARKER = "E0526" "model_duplicate_marker" error,
+        "a marker is defined twice in a model",
+        "A marker name stands for one column of the capture, so a model defines it once. Two definitions with the same name would make a marker set that lists it twice.\n\nFix: rename or remove one of them.";
+    MODEL_WITHOUT_MARKERS = "E0527" "model_without_markers" error,
+        "a model has no markers",
+        "`skelc import` places each joint from the markers attached to its segment. A model without markers (an empty `MarkerSet`, as in some OpenSim models) gives no rule for any joint.\n\nExample: `<MarkerSet><objects /></MarkerSet>`.\n\nFix: import a model with its marker set (OpenSim's scaled model of the subject, or the Vicon `.vsk` of the labelled subject).";
+    MODEL_NESTING_TOO_DEEP = "E0528" "model_nesting_too_deep" error,
+        "the segment tree of a model is too deep",
+        "skelc accepts segment trees up to 256 levels deep, like the joints of `.skel` and XML skeletons; a deeper tree is almost certainly a broken or hostile file.\n\nFix: check that this is the model you meant to import.";
+
     // ---- E06xx: output ------------------------------------------------------
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
         "the output file is one of the input files",

@@ -275,6 +275,27 @@ pub fn parse(file: FileId, text: &str, rules: Option<&RuleTable>) -> (ast::File,
     (ast, reader.diagnostics)
 }
 
+/// Parses `text` as XML under the front end's rules (no DTD, so no entity
+/// is expanded or fetched; at most [`MAX_NODES`] nodes), for the other XML
+/// readers (`src/import/`): a problem is the same diagnostic as here.
+pub fn document(file: FileId, text: &str) -> Result<roxmltree::Document<'_>, Diagnostic> {
+    let reader = Reader {
+        file,
+        text,
+        rules: None,
+        diagnostics: Vec::new(),
+        too_deep_reported: false,
+        table_mismatch_reported: false,
+        element_names: Default::default(),
+    };
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: false,
+        nodes_limit: MAX_NODES,
+        ..roxmltree::ParsingOptions::default()
+    };
+    roxmltree::Document::parse_with_options(text, options).map_err(|error| reader.xml_error(&error))
+}
+
 struct Reader<'t> {
     file: FileId,
     text: &'t str,

@@ -1,0 +1,494 @@
+//! The model importers: Vicon subject and template skeletons (`.vsk`,
+//! `.vst`, [`vsk`]) and OpenSim models (`.osim`, [`osim`]), read with
+//! roxmltree under the XML front end's rules (no DTD, bounded size) into a
+//! [`Model`]: the marker list and the segment tree. [`Model::into_ast`]
+//! turns it into the [`ast::File`] of a starter `.skel` (a `markerset` and
+//! one joint per segment) that `skelc import` prints with the formatter.
+//!
+//! Spans point at the elements of the model file, so that a later stage's
+//! diagnostic about a joint or a marker shows where it came from.
+
+pub mod osim;
+pub mod vsk;
+
+use std::collections::{HashMap, HashSet};
+
+use crate::diagnostics::{codes, Diagnostic};
+use crate::resolve::suggest;
+use crate::source::{FileId, Span};
+use crate::syntax::{self, ast};
+
+/// How deep a segment tree may be (the XML front end's limit).
+pub const MAX_DEPTH: usize = crate::xml::MAX_DEPTH;
+
+/// The model formats, recognised by the root element.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A Vicon `KinematicModel` (`.vsk`, `.vst`).
+    Vicon,
+    /// An `OpenSimDocument` (`.osim`).
+    OpenSim,
+}
+
+/// Recognises a model file by the name of its root element (skipping the
+/// XML declaration, comments and any `<!DOCTYPE`, which the reader then
+/// refuses). `None` for any other file.
+pub fn detect(text: &str) -> Option<Kind> {
+    let mut rest = text.strip_prefix('\u{feff}').unwrap_or(text);
+    loop {
+        rest = rest.trim_start();
+        if let Some(after) = rest.strip_prefix("<?") {
+            rest = &after[after.find("?>")? + 2..];
+        } else if let Some(after) = rest.strip_prefix("<!--") {
+            rest = &after[after.find("-->")? + 3..];
+        } else if let Some(after) = rest.strip_prefix("<!") {
+            rest = &after[after.find('>')? + 1..];
+        } else {
+            let after = rest.strip_prefix('<')?;
+            let end = after
+                .find(|c: char| c.is_whitespace() || c == '>' || c == '/')
+                .unwrap_or(after.len());
+            return match &after[..end] {
+                "KinematicModel" => Some(Kind::Vicon),
+                "OpenSimDocument" => Some(Kind::OpenSim),
+                _ => None,
+            };
+        }
+    }
+}
+
+/// Reads a model file of either kind. `stem` (the file name without its
+/// extension) names the skeleton and its marker set. The tree is `None`
+/// when an error left nothing to write.
+pub fn parse(file: FileId, text: &str, stem: &str) -> (Option<ast::File>, Vec<Diagnostic>) {
+    let mut diagnostics = Vec::new();
+    let document = match crate::xml::document(file, text) {
+        Ok(document) => document,
+        Err(diagnostic) => return (None, vec![diagnostic]),
+    };
+    let model = match detect(text) {
+        Some(Kind::Vicon) => vsk::read(file, &document, &mut diagnostics),
+        Some(Kind::OpenSim) => osim::read(file, &document, &mut diagnostics),
+        None => {
+            let root = document.root_element();
+            diagnostics.push(
+                Diagnostic::new(
+                    &codes::NOT_A_MODEL,
+                    format!(
+                        "the root element `{}` is not a Vicon or OpenSim model",
+                        root.tag_name().name()
+                    ),
+                )
+                .with_primary(element_span(file, root), "root element")
+                .with_help("a `.vsk`/`.vst` has the root element `KinematicModel`, an `.osim` `OpenSimDocument`"),
+            );
+            None
+        }
+    };
+    let Some(model) = model else {
+        return (None, diagnostics);
+    };
+    let ast = model.into_ast(file, stem, &mut diagnostics);
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return (None, diagnostics);
+    }
+    (ast, diagnostics)
+}
+
+/// A marker of the model, in file order.
+#[derive(Debug, Clone)]
+pub struct Marker {
+    pub name: String,
+    /// The marker's element.
+    pub span: Span,
+    /// Why it is optional (a comment above it), when it is.
+    pub optional: Option<String>,
+    /// The segment it is attached to and where that is said.
+    pub segment: Option<(String, Span)>,
+}
+
+/// A segment (Vicon) or body (OpenSim).
+#[derive(Debug, Clone)]
+pub struct Segment {
+    pub name: String,
+    pub span: Span,
+    /// The index of the parent segment; `None` for a root.
+    pub parent: Option<usize>,
+}
+
+/// What a model file holds for a skeleton: its markers and its segment
+/// tree (segments in file order, parents before or after children).
+#[derive(Debug, Clone, Default)]
+pub struct Model {
+    /// What the file is, for the `//!` line (e.g. `Vicon VSK (VERSION 2.5)`).
+    pub description: String,
+    pub markers: Vec<Marker>,
+    pub segments: Vec<Segment>,
+    /// The span of the file's marker set element (for E0527).
+    pub markerset_span: Option<Span>,
+}
+
+/// The span of an element's start tag name (`<Segment`).
+pub fn element_span(file: FileId, node: roxmltree::Node) -> Span {
+    let start = node.range().start;
+    let name = node.tag_name().name().len();
+    let prefix = node
+        .tag_name()
+        .namespace()
+        .and_then(|ns| node.lookup_prefix(ns))
+        .map_or(0, |p| p.len() + 1);
+    Span::new(file, start..(start + 1 + prefix + name).min(node.range().end))
+}
+
+/// The span of an attribute's value, else of the element.
+pub fn attribute_span(file: FileId, node: roxmltree::Node, name: &str) -> Span {
+    node.attribute_node(name)
+        .map(|a| Span::new(file, a.range_value()))
+        .unwrap_or_else(|| element_span(file, node))
+}
+
+/// The span of an element's text, trimmed, else of the element.
+pub fn text_span(file: FileId, node: roxmltree::Node) -> Span {
+    match node.first_child().filter(|c| c.is_text()) {
+        Some(text) => {
+            let range = text.range();
+            let raw = text.text().unwrap_or("");
+            let lead = raw.len() - raw.trim_start().len();
+            let trimmed = raw.trim().len();
+            if text.text().is_some_and(|t| t.len() == range.len()) {
+                Span::new(file, range.start + lead..range.start + lead + trimmed)
+            } else {
+                Span::new(file, range)
+            }
+        }
+        None => element_span(file, node),
+    }
+}
+
+/// The first child element called `name`.
+pub fn child<'a, 'i>(node: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree::Node<'a, 'i>> {
+    node.children()
+        .find(|c| c.is_element() && c.tag_name().name() == name)
+}
+
+/// The child elements called `name`.
+pub fn children<'a, 'i: 'a>(
+    node: roxmltree::Node<'a, 'i>,
+    name: &'a str,
+) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> + 'a {
+    node.children()
+        .filter(move |c| c.is_element() && c.tag_name().name() == name)
+}
+
+/// The trimmed text of child element `name`, with its element.
+pub fn child_text<'a, 'i>(
+    node: roxmltree::Node<'a, 'i>,
+    name: &str,
+) -> Option<(String, roxmltree::Node<'a, 'i>)> {
+    let element = child(node, name)?;
+    let text = element.text().unwrap_or("").trim().to_string();
+    Some((text, element))
+}
+
+/// A name as a valid Maya node name: letters, digits and `_`, not
+/// starting with a digit.
+pub fn maya_name(name: &str) -> String {
+    let mut out: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .collect();
+    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert(0, '_');
+    }
+    out
+}
+
+fn name(text: &str, span: Span) -> ast::Name {
+    ast::Name {
+        text: text.to_string(),
+        span,
+        quoted: !syntax::is_plain_name(text),
+    }
+}
+
+fn comment(text: String, span: Span) -> ast::Comment {
+    ast::Comment {
+        text: format!("// {text}"),
+        span,
+        trailing: false,
+    }
+}
+
+impl Model {
+    /// The starter `.skel`: a marker set of every marker (file order) and
+    /// a skeleton with one joint per segment. Reports markers on unknown
+    /// segments, duplicate markers and a model without markers.
+    pub fn into_ast(
+        self,
+        file: FileId,
+        stem: &str,
+        diagnostics: &mut Vec<Diagnostic>,
+    ) -> Option<ast::File> {
+        let whole = Span::new(file, 0..0);
+        // Markers: duplicates and their segments.
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        let segment_index: HashMap<&str, usize> = self
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.name.as_str(), i))
+            .collect();
+        let segment_names: Vec<&str> = self.segments.iter().map(|s| s.name.as_str()).collect();
+        let mut on_segment: Vec<Vec<&str>> = vec![Vec::new(); self.segments.len()];
+        for marker in &self.markers {
+            if let Some(first) = seen.get(marker.name.as_str()) {
+                diagnostics.push(
+                    Diagnostic::new(
+                        &codes::MODEL_DUPLICATE_MARKER,
+                        format!("marker `{}` is defined twice", marker.name),
+                    )
+                    .with_primary(marker.span, "defined again here")
+                    .with_secondary(*first, "first defined here")
+                    .with_help("rename or remove one of them"),
+                );
+                continue;
+            }
+            seen.insert(&marker.name, marker.span);
+            let Some((segment, span)) = &marker.segment else {
+                continue;
+            };
+            match segment_index.get(segment.as_str()) {
+                Some(&i) => on_segment[i].push(&marker.name),
+                None => {
+                    let mut d = Diagnostic::new(
+                        &codes::MODEL_MARKER_ON_UNKNOWN_SEGMENT,
+                        format!(
+                            "marker `{}` is attached to `{segment}`, which is not a segment of the model",
+                            marker.name
+                        ),
+                    )
+                    .with_primary(*span, "no such segment");
+                    let close = suggest::suggest(segment, segment_names.iter().copied());
+                    if let Some(help) = suggest::did_you_mean(&close) {
+                        d = d.with_help(help);
+                    }
+                    diagnostics.push(d);
+                }
+            }
+        }
+        if self.markers.is_empty() {
+            diagnostics.push(
+                Diagnostic::new(&codes::MODEL_WITHOUT_MARKERS, "the model has no markers")
+                    .with_primary(self.markerset_span.unwrap_or(whole), "no marker in here")
+                    .with_help("import the model with its marker set: every joint's rule is drawn from the markers of its segment"),
+            );
+        }
+        if diagnostics.iter().any(Diagnostic::is_error) {
+            return None;
+        }
+
+        // Joint names: Maya names, unique, not a marker's name.
+        let mut taken: HashSet<String> = self.markers.iter().map(|m| m.name.clone()).collect();
+        let mut joint_names = Vec::with_capacity(self.segments.len());
+        for segment in &self.segments {
+            let base = maya_name(&segment.name);
+            let mut candidate = base.clone();
+            let mut n = 2;
+            while taken.contains(&candidate) {
+                candidate = format!("{base}_{n}");
+                n += 1;
+            }
+            taken.insert(candidate.clone());
+            joint_names.push(candidate);
+        }
+        let mut kids: Vec<Vec<usize>> = vec![Vec::new(); self.segments.len()];
+        let mut roots = Vec::new();
+        for (i, segment) in self.segments.iter().enumerate() {
+            match segment.parent {
+                Some(p) => kids[p].push(i),
+                None => roots.push(i),
+            }
+        }
+        let all_markers: Vec<&str> = self.markers.iter().map(|m| m.name.as_str()).collect();
+        let builder = Builder {
+            model: &self,
+            joint_names: &joint_names,
+            kids: &kids,
+            on_segment: &on_segment,
+            all_markers: &all_markers,
+        };
+        let body: Vec<ast::Statement> = roots
+            .iter()
+            .map(|&r| ast::Statement::Joint(builder.joint(r, None)))
+            .collect();
+
+        let skeleton_name = maya_name(stem);
+        let markerset_name = format!("{skeleton_name}_markers");
+        // A run of optional markers with the same status gets one comment
+        // and a line of its own.
+        let mut previous: Option<&String> = None;
+        let markers = self
+            .markers
+            .iter()
+            .map(|m| {
+                let starts_run = m.optional.as_ref() != previous;
+                let comments = match &m.optional {
+                    Some(why) if starts_run => vec![comment(why.clone(), m.span)],
+                    _ => Vec::new(),
+                };
+                previous = m.optional.as_ref();
+                ast::MarkerEntry {
+                    comments,
+                    name: name(&m.name, m.span),
+                    starts_line: starts_run,
+                }
+            })
+            .collect();
+        let markerset = ast::MarkerSet {
+            comments: Vec::new(),
+            docs: vec![format!(
+                "The markers of `{stem}`, in the file's order."
+            )],
+            name: name(&markerset_name, whole),
+            markers,
+            closing_comments: Vec::new(),
+            span: whole,
+        };
+        let skeleton = ast::Skeleton {
+            comments: vec![comment(
+                "TODO: a starter skeleton, one joint per segment of the model; every rule is a starting point to check against a capture".into(),
+                whole,
+            )],
+            docs: vec![format!("`{stem}`'s segment tree.")],
+            name: name(&skeleton_name, whole),
+            markerset: Some(name(&markerset_name, whole)),
+            extends: None,
+            body,
+            closing_comments: Vec::new(),
+            span: whole,
+        };
+        Some(ast::File {
+            file,
+            docs: vec![format!("Imported from {} by `skelc import`.", self.description)],
+            items: vec![ast::Item::MarkerSet(markerset), ast::Item::Skeleton(skeleton)],
+            trailing_comments: Vec::new(),
+        })
+    }
+}
+
+struct Builder<'m> {
+    model: &'m Model,
+    joint_names: &'m [String],
+    kids: &'m [Vec<usize>],
+    on_segment: &'m [Vec<&'m str>],
+    all_markers: &'m [&'m str],
+}
+
+impl Builder<'_> {
+    /// The markers of segment `i` and all segments below it.
+    fn subtree_markers(&self, i: usize, out: &mut Vec<String>) {
+        out.extend(self.on_segment[i].iter().map(|m| m.to_string()));
+        for &k in &self.kids[i] {
+            self.subtree_markers(k, out);
+        }
+    }
+
+    fn joint(&self, i: usize, parent: Option<usize>) -> ast::Joint {
+        let segment = &self.model.segments[i];
+        let span = segment.span;
+        let joint_name = &self.joint_names[i];
+        let mut comments = Vec::new();
+        if *joint_name != segment.name {
+            let why = if maya_name(&segment.name) == *joint_name {
+                "Maya names are letters, digits and `_`"
+            } else {
+                "the name is taken by a marker or another segment"
+            };
+            comments.push(comment(
+                format!("segment `{}`, renamed: {why}", segment.name),
+                span,
+            ));
+        }
+        let own = &self.on_segment[i];
+        let (markers, todo): (Vec<String>, String) = match own.len() {
+            1 => (
+                vec![own[0].to_string()],
+                format!("TODO: a starting point: the one marker of `{}`", segment.name),
+            ),
+            n if n > 1 => (
+                own.iter().map(|m| m.to_string()).collect(),
+                format!("TODO: a starting point: the average of the markers of `{}`", segment.name),
+            ),
+            _ => {
+                let mut below = Vec::new();
+                self.subtree_markers(i, &mut below);
+                if !below.is_empty() {
+                    (below, format!("TODO: a starting point: `{}` has no markers; the average of the markers below it", segment.name))
+                } else if let Some(p) = parent {
+                    (
+                        vec![self.joint_names[p].clone()],
+                        format!("TODO: a starting point: `{}` has no markers; placed at its parent (offset it)", segment.name),
+                    )
+                } else {
+                    (
+                        self.all_markers.iter().map(|m| m.to_string()).collect(),
+                        format!("TODO: a starting point: `{}` has no markers; the average of all markers", segment.name),
+                    )
+                }
+            }
+        };
+        comments.push(comment(todo, span));
+        let rule = rule(&markers, span);
+        let children: Vec<ast::Joint> = self.kids[i].iter().map(|&k| self.joint(k, Some(i))).collect();
+        ast::Joint {
+            comments,
+            docs: Vec::new(),
+            name: name(joint_name, span),
+            rule,
+            under: None,
+            has_block: !children.is_empty(),
+            children,
+            closing_comments: Vec::new(),
+            span,
+        }
+    }
+}
+
+/// `M` for one name, `avg(M1, M2, ...)` for several.
+fn rule(names: &[String], span: Span) -> ast::Expr {
+    let expr = |n: &str| ast::Expr {
+        kind: ast::ExprKind::Name(name(n, span)),
+        span,
+    };
+    if let [one] = names {
+        return expr(one);
+    }
+    ast::Expr {
+        kind: ast::ExprKind::Call {
+            function: name("avg", span),
+            args: names
+                .iter()
+                .map(|n| ast::Arg {
+                    name: None,
+                    value: expr(n),
+                    span,
+                })
+                .collect(),
+        },
+        span,
+    }
+}
+
+/// Reports a missing element or attribute a model needs.
+pub fn missing(file: FileId, at: roxmltree::Node, what: &str, help: &str) -> Diagnostic {
+    Diagnostic::new(&codes::MODEL_ELEMENT_MISSING, format!("the model has no {what}"))
+        .with_primary(element_span(file, at), format!("no {what} in here"))
+        .with_help(help.to_string())
+}
+
+/// Reports a nameless segment, body or marker.
+pub fn nameless(file: FileId, at: roxmltree::Node, what: &str, attribute: &str) -> Diagnostic {
+    Diagnostic::new(&codes::MODEL_NAME_MISSING, format!("this {what} has no name"))
+        .with_primary(element_span(file, at), format!("no `{attribute}`"))
+        .with_help(format!("give it its name: `{attribute}=\"...\"`"))
+}

@@ -1,0 +1,197 @@
+//! OpenSim models (`.osim`): the `Model`'s bodies (`BodySet`), the body
+//! tree (4.x: the `JointSet`'s joints, parent and child frames resolved
+//! through their `PhysicalOffsetFrame`s; 3.x and older: the `Joint` inside
+//! each `Body`, naming its `parent_body`) and the `MarkerSet` (4.x:
+//! `socket_parent_frame`; 3.x: `body`). The ground is the world, not a
+//! joint: bodies attached to it are the skeleton's roots.
+
+use std::collections::HashMap;
+
+use super::{child, child_text, children, element_span, missing, nameless, text_span, Marker, Model, Segment};
+use crate::diagnostics::{codes, Diagnostic};
+use crate::resolve::suggest;
+use crate::source::{FileId, Span};
+
+type Node<'a, 'i> = roxmltree::Node<'a, 'i>;
+
+/// The last component of a frame path (`/bodyset/r_humerus`,
+/// `../r_humerus`, `r_humerus`).
+fn last_component(path: &str) -> &str {
+    path.trim().rsplit('/').next().unwrap_or("").trim()
+}
+
+/// Reads the model of an `OpenSimDocument`; `None` when an error leaves
+/// no model.
+pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<Diagnostic>) -> Option<Model> {
+    let root = document.root_element();
+    let Some(model_node) = child(root, "Model") else {
+        diagnostics.push(missing(file, root, "`Model` element", "an OpenSim document holds one `<Model>`"));
+        return None;
+    };
+    let version = root.attribute("Version").unwrap_or("").trim();
+    let model_name = model_node.attribute("name").unwrap_or("").trim();
+    let mut model = Model {
+        description: match (model_name, version) {
+            ("", "") => "an OpenSim model".to_string(),
+            ("", v) => format!("an OpenSim model (Version {v})"),
+            (m, "") => format!("the OpenSim model `{m}`"),
+            (m, v) => format!("the OpenSim model `{m}` (Version {v})"),
+        },
+        ..Model::default()
+    };
+    let Some(bodyset) = child(model_node, "BodySet") else {
+        diagnostics.push(missing(file, model_node, "`BodySet` element", "an OpenSim model lists its bodies in `<BodySet><objects>`"));
+        return None;
+    };
+    let bodies: Vec<Node> = child(bodyset, "objects")
+        .into_iter()
+        .flat_map(|o| children(o, "Body"))
+        .collect();
+    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut body_nodes = Vec::new();
+    for body in &bodies {
+        let Some(name) = body.attribute("name").map(str::trim).filter(|n| !n.is_empty()) else {
+            diagnostics.push(nameless(file, *body, "body", "name"));
+            continue;
+        };
+        // 3.x lists the ground as a body: it is the world, not a joint.
+        if name == "ground" || index.contains_key(name) {
+            continue;
+        }
+        index.insert(name.to_string(), model.segments.len());
+        body_nodes.push(*body);
+        model.segments.push(Segment {
+            name: name.to_string(),
+            span: super::attribute_span(file, *body, "name"),
+            parent: None,
+        });
+    }
+    let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
+    // Each body's parent: (parent body or None for the ground, where said).
+    let mut parents: Vec<Option<(Option<usize>, Span)>> = vec![None; model.segments.len()];
+    let mut link = |child_name: &str, child_span: Span, parent_name: &str, parent_span: Span, diagnostics: &mut Vec<Diagnostic>| {
+        let lookup = |name: &str, span: Span, diagnostics: &mut Vec<Diagnostic>| -> Option<Option<usize>> {
+            if name == "ground" {
+                return Some(None);
+            }
+            match index.get(name) {
+                Some(&i) => Some(Some(i)),
+                None => {
+                    let close = suggest::suggest(name, names.iter().map(String::as_str));
+                    let mut d = Diagnostic::new(
+                        &codes::MODEL_UNKNOWN_PARENT,
+                        format!("the joint names `{name}`, which is not a body of the model"),
+                    )
+                    .with_primary(span, "no such body");
+                    if let Some(help) = suggest::did_you_mean(&close) {
+                        d = d.with_help(help);
+                    }
+                    diagnostics.push(d);
+                    None
+                }
+            }
+        };
+        let (Some(Some(c)), Some(p)) = (lookup(child_name, child_span, diagnostics), lookup(parent_name, parent_span, diagnostics)) else {
+            return;
+        };
+        if let Some((_, first)) = parents[c] {
+            diagnostics.push(
+                Diagnostic::new(
+                    &codes::MODEL_BODY_CYCLE,
+                    format!("body `{child_name}` has two parent joints"),
+                )
+                .with_primary(child_span, "attached again here")
+                .with_secondary(first, "first attached here")
+                .with_help("a skeleton is a tree: remove one of the joints"),
+            );
+            return;
+        }
+        parents[c] = Some((p, parent_span));
+    };
+    // 4.x: the JointSet.
+    let joints = child(model_node, "JointSet").and_then(|j| child(j, "objects"));
+    for joint in joints.into_iter().flat_map(|o| o.children().filter(Node::is_element)) {
+        let (Some((parent, parent_node)), Some((child_frame, child_node))) =
+            (child_text(joint, "socket_parent_frame"), child_text(joint, "socket_child_frame"))
+        else {
+            continue;
+        };
+        let (parent_body, parent_span) = frame_body(file, joint, &parent, parent_node);
+        let (child_body, child_span) = frame_body(file, joint, &child_frame, child_node);
+        link(&child_body, child_span, &parent_body, parent_span, diagnostics);
+    }
+    // 3.x: the joint inside each body.
+    for (i, body) in body_nodes.iter().enumerate() {
+        let Some(joint) = child(*body, "Joint").and_then(|j| j.children().find(Node::is_element)) else {
+            continue;
+        };
+        let Some((parent, parent_node)) = child_text(joint, "parent_body") else {
+            continue;
+        };
+        let name = names[i].clone();
+        link(&name, model.segments[i].span, &parent, text_span(file, parent_node), diagnostics);
+    }
+    for (i, parent) in parents.iter().enumerate() {
+        model.segments[i].parent = parent.and_then(|(p, _)| p);
+    }
+    // A loop never reaches the ground.
+    for i in 0..model.segments.len() {
+        let mut at = i;
+        let mut steps = 0;
+        while let Some(p) = model.segments[at].parent {
+            at = p;
+            steps += 1;
+            if steps > model.segments.len() {
+                diagnostics.push(
+                    Diagnostic::new(
+                        &codes::MODEL_BODY_CYCLE,
+                        format!("the parents of body `{}` form a loop", model.segments[i].name),
+                    )
+                    .with_primary(model.segments[i].span, "in a loop of bodies")
+                    .with_help("a skeleton is a tree: remove one of the joints of the loop"),
+                );
+                return None;
+            }
+        }
+    }
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return None;
+    }
+
+    let Some(markerset) = child(model_node, "MarkerSet") else {
+        diagnostics.push(missing(file, model_node, "`MarkerSet` element", "import the model with its markers (OpenSim's scaled model of the subject)"));
+        return None;
+    };
+    model.markerset_span = Some(element_span(file, markerset));
+    for marker in child(markerset, "objects").into_iter().flat_map(|o| children(o, "Marker")) {
+        let Some(name) = marker.attribute("name").map(str::trim).filter(|n| !n.is_empty()) else {
+            diagnostics.push(nameless(file, marker, "marker", "name"));
+            continue;
+        };
+        let segment = child_text(marker, "socket_parent_frame")
+            .or_else(|| child_text(marker, "body"))
+            .map(|(text, node)| (last_component(&text).to_string(), text_span(file, node)));
+        model.markers.push(Marker {
+            name: name.to_string(),
+            span: super::attribute_span(file, marker, "name"),
+            optional: None,
+            segment,
+        });
+    }
+    Some(model)
+}
+
+/// The body a joint's frame is on: one of the joint's own
+/// `PhysicalOffsetFrame`s (its `socket_parent`) or a body's path.
+fn frame_body(file: FileId, joint: Node, frame: &str, node: Node) -> (String, Span) {
+    let offset = child(joint, "frames").and_then(|frames| {
+        frames
+            .children()
+            .filter(Node::is_element)
+            .find(|f| f.attribute("name").map(str::trim) == Some(last_component(frame)))
+    });
+    if let Some((parent, parent_node)) = offset.and_then(|f| child_text(f, "socket_parent")) {
+        return (last_component(&parent).to_string(), text_span(file, parent_node));
+    }
+    (last_component(frame).to_string(), text_span(file, node))
+}
