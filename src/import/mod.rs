@@ -126,6 +126,8 @@ pub struct Model {
     pub segments: Vec<Segment>,
     /// The span of the file's marker set element (for E0527).
     pub markerset_span: Option<Span>,
+    /// What the file calls a segment: `segment` (Vicon) or `body` (OpenSim).
+    pub segment_word: &'static str,
 }
 
 /// The span of an element's start tag name (`<Segment`).
@@ -263,14 +265,25 @@ impl Model {
                     let mut d = Diagnostic::new(
                         &codes::MODEL_MARKER_ON_UNKNOWN_SEGMENT,
                         format!(
-                            "marker `{}` is attached to `{segment}`, which is not a segment of the model",
-                            marker.name
+                            "marker `{}` is attached to `{segment}`, which is not a {} of the model",
+                            marker.name, self.segment_word
                         ),
                     )
-                    .with_primary(*span, "no such segment");
+                    .with_primary(*span, format!("no such {}", self.segment_word));
                     let close = suggest::suggest(segment, segment_names.iter().copied());
                     if let Some(help) = suggest::did_you_mean(&close) {
                         d = d.with_help(help);
+                    } else if let [only] = segment_names.as_slice() {
+                        d = d.with_help(format!(
+                            "the only {} of the model is `{only}`",
+                            self.segment_word
+                        ));
+                    } else if !segment_names.is_empty() && segment_names.len() <= 12 {
+                        d = d.with_help(format!(
+                            "the {}s of the model are {}",
+                            self.segment_word,
+                            suggest::list(&segment_names)
+                        ));
                     }
                     diagnostics.push(d);
                 }

@@ -37,6 +37,7 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
             (m, "") => format!("the OpenSim model `{m}`"),
             (m, v) => format!("the OpenSim model `{m}` (Version {v})"),
         },
+        segment_word: "body",
         ..Model::default()
     };
     let Some(bodyset) = child(model_node, "BodySet") else {
@@ -69,7 +70,7 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
     let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
     // Each body's parent: (parent body or None for the ground, where said).
     let mut parents: Vec<Option<(Option<usize>, Span)>> = vec![None; model.segments.len()];
-    let mut link = |child_name: &str, child_span: Span, parent_name: &str, parent_span: Span, diagnostics: &mut Vec<Diagnostic>| {
+    let mut link = |joint: &str, child_name: &str, child_span: Span, parent_name: &str, parent_span: Span, diagnostics: &mut Vec<Diagnostic>| {
         let lookup = |name: &str, span: Span, diagnostics: &mut Vec<Diagnostic>| -> Option<Option<usize>> {
             if name == "ground" {
                 return Some(None);
@@ -80,7 +81,7 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
                     let close = suggest::suggest(name, names.iter().map(String::as_str));
                     let mut d = Diagnostic::new(
                         &codes::MODEL_UNKNOWN_PARENT,
-                        format!("the joint names `{name}`, which is not a body of the model"),
+                        format!("joint `{joint}` names the body `{name}`, which the model does not have"),
                     )
                     .with_primary(span, "no such body");
                     if let Some(help) = suggest::did_you_mean(&close) {
@@ -118,7 +119,8 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
         };
         let (parent_body, parent_span) = frame_body(file, joint, &parent, parent_node);
         let (child_body, child_span) = frame_body(file, joint, &child_frame, child_node);
-        link(&child_body, child_span, &parent_body, parent_span, diagnostics);
+        let joint_name = joint.attribute("name").unwrap_or("").trim();
+        link(joint_name, &child_body, child_span, &parent_body, parent_span, diagnostics);
     }
     // 3.x: the joint inside each body.
     for (i, body) in body_nodes.iter().enumerate() {
@@ -129,7 +131,8 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
             continue;
         };
         let name = names[i].clone();
-        link(&name, model.segments[i].span, &parent, text_span(file, parent_node), diagnostics);
+        let joint_name = joint.attribute("name").unwrap_or("").trim();
+        link(joint_name, &name, model.segments[i].span, &parent, text_span(file, parent_node), diagnostics);
     }
     for (i, parent) in parents.iter().enumerate() {
         model.segments[i].parent = parent.and_then(|(p, _)| p);

@@ -20,6 +20,7 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
             (Some(m), None) => format!("the Vicon model `{m}`"),
             (None, None) => "a Vicon model".to_string(),
         },
+        segment_word: "segment",
         ..Model::default()
     };
     let Some(skeleton) = child(root, "Skeleton") else {
