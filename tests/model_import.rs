@@ -17,18 +17,29 @@ fn skelc(args: &[&str], dir: &Path) -> Output {
 }
 
 fn data(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(relative)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(relative)
 }
 
 /// Imports `model` into a temporary folder; returns the folder, the
 /// `.skel` path and its text, after checking it formats and checks clean.
 fn import(model: &str) -> (tempfile::TempDir, PathBuf, String) {
     let dir = tempfile::tempdir().expect("a temporary folder");
-    let stem = Path::new(model).file_stem().unwrap().to_string_lossy().to_string();
+    let stem = Path::new(model)
+        .file_stem()
+        .unwrap()
+        .to_string_lossy()
+        .to_string();
     let skel = dir.path().join(format!("{stem}.skel"));
     let source = data(model);
     let output = skelc(
-        &["import", source.to_str().unwrap(), "-o", skel.to_str().unwrap()],
+        &[
+            "import",
+            source.to_str().unwrap(),
+            "-o",
+            skel.to_str().unwrap(),
+        ],
         dir.path(),
     );
     assert!(
@@ -85,8 +96,14 @@ fn vicon_nexus_1_subject_imports_and_builds_on_its_static_trial() {
 fn vicon_nexus_2_template_takes_segments_from_its_targets() {
     let (_dir, _skel, text) = import("vsk/pycgm2_LowerLimb_CGM1_KADmed.vst");
     // Markers carry no SEGMENT in 3.2 files: the TargetSet attaches them.
-    assert!(text.contains("joint Root = avg(LASI, RASI, LPSI, RPSI)"), "{text}");
-    assert!(text.contains("// optional (STATUS \"constraint\")"), "{text}");
+    assert!(
+        text.contains("joint Root = avg(LASI, RASI, LPSI, RPSI)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("// optional (STATUS \"constraint\")"),
+        "{text}"
+    );
     insta::assert_snapshot!(text);
 }
 
@@ -110,7 +127,10 @@ fn opensim_3_model_imports_with_its_nested_joints() {
     let (_dir, _skel, text) = import("osim/osc_subject01_v30000.osim");
     // 3.x nests each joint in its child body: the tree comes from
     // `parent_body`, the markers' segments from `body`.
-    assert!(text.contains("joint pelvis = avg(\"R.ASIS\", \"L.ASIS\", \"V.Sacral\") {"), "{text}");
+    assert!(
+        text.contains("joint pelvis = avg(\"R.ASIS\", \"L.ASIS\", \"V.Sacral\") {"),
+        "{text}"
+    );
     insta::assert_snapshot!(text);
 }
 
@@ -120,7 +140,11 @@ fn a_model_is_recognised_by_its_root_element_not_its_extension() {
     let model = std::fs::read(data("osim/osm_arm26.osim")).expect("read");
     std::fs::write(dir.path().join("arm.model"), model).expect("write");
     let output = skelc(&["import", "arm.model"], dir.path());
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(stdout.contains("skeleton arm : arm_markers {"), "{stdout}");
 }
@@ -136,9 +160,17 @@ fn invalid_and_clashing_names_become_unique_maya_names() {
 "#;
     std::fs::write(dir.path().join("names.vsk"), model).expect("write");
     let output = skelc(&["import", "names.vsk", "-o", "names.skel"], dir.path());
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let text = std::fs::read_to_string(dir.path().join("names.skel")).expect("written");
     let check = skelc(&["check", "names.skel"], dir.path());
-    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
     insta::assert_snapshot!(format!("{model}\n---\n{text}"));
 }

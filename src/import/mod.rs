@@ -139,7 +139,10 @@ pub fn element_span(file: FileId, node: roxmltree::Node) -> Span {
         .namespace()
         .and_then(|ns| node.lookup_prefix(ns))
         .map_or(0, |p| p.len() + 1);
-    Span::new(file, start..(start + 1 + prefix + name).min(node.range().end))
+    Span::new(
+        file,
+        start..(start + 1 + prefix + name).min(node.range().end),
+    )
 }
 
 /// The span of an attribute's value, else of the element.
@@ -197,7 +200,13 @@ pub fn child_text<'a, 'i>(
 pub fn maya_name(name: &str) -> String {
     let mut out: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, '_');
@@ -289,6 +298,25 @@ impl Model {
                 }
             }
         }
+        let named = self
+            .markers
+            .iter()
+            .map(|m| (&m.name, m.span, "marker"))
+            .chain(
+                self.segments
+                    .iter()
+                    .map(|s| (&s.name, s.span, self.segment_word)),
+            );
+        for (text, span, what) in named {
+            if text.len() > syntax::MAX_NAME_BYTES {
+                diagnostics.push(crate::syntax::limits::too_long(
+                    &format!("{what} name"),
+                    text.len(),
+                    syntax::MAX_NAME_BYTES,
+                    span,
+                ));
+            }
+        }
         if self.markers.is_empty() {
             diagnostics.push(
                 Diagnostic::new(&codes::MODEL_WITHOUT_MARKERS, "the model has no markers")
@@ -359,9 +387,7 @@ impl Model {
             .collect();
         let markerset = ast::MarkerSet {
             comments: Vec::new(),
-            docs: vec![format!(
-                "The markers of `{stem}`, in the file's order."
-            )],
+            docs: vec![format!("The markers of `{stem}`, in the file's order.")],
             name: name(&markerset_name, whole),
             markers,
             closing_comments: Vec::new(),
@@ -382,8 +408,14 @@ impl Model {
         };
         Some(ast::File {
             file,
-            docs: vec![format!("Imported from {} by `skelc import`.", self.description)],
-            items: vec![ast::Item::MarkerSet(markerset), ast::Item::Skeleton(skeleton)],
+            docs: vec![format!(
+                "Imported from {} by `skelc import`.",
+                self.description
+            )],
+            items: vec![
+                ast::Item::MarkerSet(markerset),
+                ast::Item::Skeleton(skeleton),
+            ],
             trailing_comments: Vec::new(),
         })
     }
@@ -426,11 +458,17 @@ impl Builder<'_> {
         let (markers, todo): (Vec<String>, String) = match own.len() {
             1 => (
                 vec![own[0].to_string()],
-                format!("TODO: a starting point: the one marker of `{}`", segment.name),
+                format!(
+                    "TODO: a starting point: the one marker of `{}`",
+                    segment.name
+                ),
             ),
             n if n > 1 => (
                 own.iter().map(|m| m.to_string()).collect(),
-                format!("TODO: a starting point: the average of the markers of `{}`", segment.name),
+                format!(
+                    "TODO: a starting point: the average of the markers of `{}`",
+                    segment.name
+                ),
             ),
             _ => {
                 let mut below = Vec::new();
@@ -452,7 +490,10 @@ impl Builder<'_> {
         };
         comments.push(comment(todo, span));
         let rule = rule(&markers, span);
-        let children: Vec<ast::Joint> = self.kids[i].iter().map(|&k| self.joint(k, Some(i))).collect();
+        let children: Vec<ast::Joint> = self.kids[i]
+            .iter()
+            .map(|&k| self.joint(k, Some(i)))
+            .collect();
         ast::Joint {
             comments,
             docs: Vec::new(),
@@ -494,14 +535,53 @@ fn rule(names: &[String], span: Span) -> ast::Expr {
 
 /// Reports a missing element or attribute a model needs.
 pub fn missing(file: FileId, at: roxmltree::Node, what: &str, help: &str) -> Diagnostic {
-    Diagnostic::new(&codes::MODEL_ELEMENT_MISSING, format!("the model has no {what}"))
-        .with_primary(element_span(file, at), format!("no {what} in here"))
-        .with_help(help.to_string())
+    Diagnostic::new(
+        &codes::MODEL_ELEMENT_MISSING,
+        format!("the model has no {what}"),
+    )
+    .with_primary(element_span(file, at), format!("no {what} in here"))
+    .with_help(help.to_string())
 }
 
 /// Reports a nameless segment, body or marker.
 pub fn nameless(file: FileId, at: roxmltree::Node, what: &str, attribute: &str) -> Diagnostic {
-    Diagnostic::new(&codes::MODEL_NAME_MISSING, format!("this {what} has no name"))
-        .with_primary(element_span(file, at), format!("no `{attribute}`"))
-        .with_help(format!("give it its name: `{attribute}=\"...\"`"))
+    Diagnostic::new(
+        &codes::MODEL_NAME_MISSING,
+        format!("this {what} has no name"),
+    )
+    .with_primary(element_span(file, at), format!("no `{attribute}`"))
+    .with_help(format!("give it its name: `{attribute}=\"...\"`"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{detect, maya_name, Kind};
+
+    #[test]
+    fn models_are_recognised_by_their_root_element() {
+        let vsk = "\u{feff}<?xml version=\"1.0\"?>\r\n<!-- QuickCalibrate -->\n<KinematicModel VERSION=\"2.5\">";
+        assert_eq!(detect(vsk), Some(Kind::Vicon));
+        assert_eq!(
+            detect("<OpenSimDocument Version=\"40000\">"),
+            Some(Kind::OpenSim)
+        );
+        assert_eq!(
+            detect("<!DOCTYPE x>\n<OpenSimDocument>"),
+            Some(Kind::OpenSim)
+        );
+        assert_eq!(detect("<skeleton name=\"human\">"), None);
+        assert_eq!(detect("<KinematicModelX/>"), None);
+        assert_eq!(detect("<!-- never closed"), None);
+        assert_eq!(detect(""), None);
+    }
+
+    #[test]
+    fn names_become_maya_names() {
+        assert_eq!(maya_name("LeftUpLeg"), "LeftUpLeg");
+        assert_eq!(maya_name("R.ASIS"), "R_ASIS");
+        assert_eq!(maya_name("Left Leg"), "Left_Leg");
+        assert_eq!(maya_name("2nd"), "_2nd");
+        assert_eq!(maya_name("é"), "_");
+        assert_eq!(maya_name(""), "_");
+    }
 }

@@ -7,7 +7,9 @@
 
 use std::collections::HashMap;
 
-use super::{child, child_text, children, element_span, missing, nameless, text_span, Marker, Model, Segment};
+use super::{
+    child, child_text, children, element_span, missing, nameless, text_span, Marker, Model, Segment,
+};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::resolve::suggest;
 use crate::source::{FileId, Span};
@@ -22,10 +24,19 @@ fn last_component(path: &str) -> &str {
 
 /// Reads the model of an `OpenSimDocument`; `None` when an error leaves
 /// no model.
-pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<Diagnostic>) -> Option<Model> {
+pub fn read(
+    file: FileId,
+    document: &roxmltree::Document,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Model> {
     let root = document.root_element();
     let Some(model_node) = child(root, "Model") else {
-        diagnostics.push(missing(file, root, "`Model` element", "an OpenSim document holds one `<Model>`"));
+        diagnostics.push(missing(
+            file,
+            root,
+            "`Model` element",
+            "an OpenSim document holds one `<Model>`",
+        ));
         return None;
     };
     let version = root.attribute("Version").unwrap_or("").trim();
@@ -41,7 +52,12 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
         ..Model::default()
     };
     let Some(bodyset) = child(model_node, "BodySet") else {
-        diagnostics.push(missing(file, model_node, "`BodySet` element", "an OpenSim model lists its bodies in `<BodySet><objects>`"));
+        diagnostics.push(missing(
+            file,
+            model_node,
+            "`BodySet` element",
+            "an OpenSim model lists its bodies in `<BodySet><objects>`",
+        ));
         return None;
     };
     let bodies: Vec<Node> = child(bodyset, "objects")
@@ -51,7 +67,11 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
     let mut index: HashMap<String, usize> = HashMap::new();
     let mut body_nodes = Vec::new();
     for body in &bodies {
-        let Some(name) = body.attribute("name").map(str::trim).filter(|n| !n.is_empty()) else {
+        let Some(name) = body
+            .attribute("name")
+            .map(str::trim)
+            .filter(|n| !n.is_empty())
+        else {
             diagnostics.push(nameless(file, *body, "body", "name"));
             continue;
         };
@@ -70,8 +90,16 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
     let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
     // Each body's parent: (parent body or None for the ground, where said).
     let mut parents: Vec<Option<(Option<usize>, Span)>> = vec![None; model.segments.len()];
-    let mut link = |joint: &str, child_name: &str, child_span: Span, parent_name: &str, parent_span: Span, diagnostics: &mut Vec<Diagnostic>| {
-        let lookup = |name: &str, span: Span, diagnostics: &mut Vec<Diagnostic>| -> Option<Option<usize>> {
+    let mut link = |joint: &str,
+                    child_name: &str,
+                    child_span: Span,
+                    parent_name: &str,
+                    parent_span: Span,
+                    diagnostics: &mut Vec<Diagnostic>| {
+        let lookup = |name: &str,
+                      span: Span,
+                      diagnostics: &mut Vec<Diagnostic>|
+         -> Option<Option<usize>> {
             if name == "ground" {
                 return Some(None);
             }
@@ -92,7 +120,10 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
                 }
             }
         };
-        let (Some(Some(c)), Some(p)) = (lookup(child_name, child_span, diagnostics), lookup(parent_name, parent_span, diagnostics)) else {
+        let (Some(Some(c)), Some(p)) = (
+            lookup(child_name, child_span, diagnostics),
+            lookup(parent_name, parent_span, diagnostics),
+        ) else {
             return;
         };
         if let Some((_, first)) = parents[c] {
@@ -111,20 +142,32 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
     };
     // 4.x: the JointSet.
     let joints = child(model_node, "JointSet").and_then(|j| child(j, "objects"));
-    for joint in joints.into_iter().flat_map(|o| o.children().filter(Node::is_element)) {
-        let (Some((parent, parent_node)), Some((child_frame, child_node))) =
-            (child_text(joint, "socket_parent_frame"), child_text(joint, "socket_child_frame"))
-        else {
+    for joint in joints
+        .into_iter()
+        .flat_map(|o| o.children().filter(Node::is_element))
+    {
+        let (Some((parent, parent_node)), Some((child_frame, child_node))) = (
+            child_text(joint, "socket_parent_frame"),
+            child_text(joint, "socket_child_frame"),
+        ) else {
             continue;
         };
         let (parent_body, parent_span) = frame_body(file, joint, &parent, parent_node);
         let (child_body, child_span) = frame_body(file, joint, &child_frame, child_node);
         let joint_name = joint.attribute("name").unwrap_or("").trim();
-        link(joint_name, &child_body, child_span, &parent_body, parent_span, diagnostics);
+        link(
+            joint_name,
+            &child_body,
+            child_span,
+            &parent_body,
+            parent_span,
+            diagnostics,
+        );
     }
     // 3.x: the joint inside each body.
     for (i, body) in body_nodes.iter().enumerate() {
-        let Some(joint) = child(*body, "Joint").and_then(|j| j.children().find(Node::is_element)) else {
+        let Some(joint) = child(*body, "Joint").and_then(|j| j.children().find(Node::is_element))
+        else {
             continue;
         };
         let Some((parent, parent_node)) = child_text(joint, "parent_body") else {
@@ -132,7 +175,14 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
         };
         let name = names[i].clone();
         let joint_name = joint.attribute("name").unwrap_or("").trim();
-        link(joint_name, &name, model.segments[i].span, &parent, text_span(file, parent_node), diagnostics);
+        link(
+            joint_name,
+            &name,
+            model.segments[i].span,
+            &parent,
+            text_span(file, parent_node),
+            diagnostics,
+        );
     }
     for (i, parent) in parents.iter().enumerate() {
         model.segments[i].parent = parent.and_then(|(p, _)| p);
@@ -148,7 +198,10 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
                 diagnostics.push(
                     Diagnostic::new(
                         &codes::MODEL_BODY_CYCLE,
-                        format!("the parents of body `{}` form a loop", model.segments[i].name),
+                        format!(
+                            "the parents of body `{}` form a loop",
+                            model.segments[i].name
+                        ),
                     )
                     .with_primary(model.segments[i].span, "in a loop of bodies")
                     .with_help("a skeleton is a tree: remove one of the joints of the loop"),
@@ -162,12 +215,24 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
     }
 
     let Some(markerset) = child(model_node, "MarkerSet") else {
-        diagnostics.push(missing(file, model_node, "`MarkerSet` element", "import the model with its markers (OpenSim's scaled model of the subject)"));
+        diagnostics.push(missing(
+            file,
+            model_node,
+            "`MarkerSet` element",
+            "import the model with its markers (OpenSim's scaled model of the subject)",
+        ));
         return None;
     };
     model.markerset_span = Some(element_span(file, markerset));
-    for marker in child(markerset, "objects").into_iter().flat_map(|o| children(o, "Marker")) {
-        let Some(name) = marker.attribute("name").map(str::trim).filter(|n| !n.is_empty()) else {
+    for marker in child(markerset, "objects")
+        .into_iter()
+        .flat_map(|o| children(o, "Marker"))
+    {
+        let Some(name) = marker
+            .attribute("name")
+            .map(str::trim)
+            .filter(|n| !n.is_empty())
+        else {
             diagnostics.push(nameless(file, marker, "marker", "name"));
             continue;
         };
@@ -194,7 +259,10 @@ fn frame_body(file: FileId, joint: Node, frame: &str, node: Node) -> (String, Sp
             .find(|f| f.attribute("name").map(str::trim) == Some(last_component(frame)))
     });
     if let Some((parent, parent_node)) = offset.and_then(|f| child_text(f, "socket_parent")) {
-        return (last_component(&parent).to_string(), text_span(file, parent_node));
+        return (
+            last_component(&parent).to_string(),
+            text_span(file, parent_node),
+        );
     }
     (last_component(frame).to_string(), text_span(file, node))
 }

@@ -3,7 +3,9 @@
 //! `MarkerSet/Markers/Marker`s, attached to segments by `Marker@SEGMENT`
 //! (Nexus 1.x, Blade) or by `TargetSet/Targets/*@MARKER @SEGMENT` (Nexus 2).
 
-use super::{attribute_span, child, children, element_span, missing, nameless, Marker, Model, Segment};
+use super::{
+    attribute_span, child, children, element_span, missing, nameless, Marker, Model, Segment,
+};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::FileId;
 
@@ -11,7 +13,11 @@ type Node<'a, 'i> = roxmltree::Node<'a, 'i>;
 
 /// Reads the model of a `KinematicModel` document; `None` when an error
 /// leaves no model.
-pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<Diagnostic>) -> Option<Model> {
+pub fn read(
+    file: FileId,
+    document: &roxmltree::Document,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Model> {
     let root = document.root_element();
     let mut model = Model {
         description: match (root.attribute("MODEL"), root.attribute("VERSION")) {
@@ -24,19 +30,36 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
         ..Model::default()
     };
     let Some(skeleton) = child(root, "Skeleton") else {
-        diagnostics.push(missing(file, root, "`Skeleton` element", "a Vicon model holds its segment tree in `<Skeleton>`: export the subject again"));
+        diagnostics.push(missing(
+            file,
+            root,
+            "`Skeleton` element",
+            "a Vicon model holds its segment tree in `<Skeleton>`: export the subject again",
+        ));
         return None;
     };
     for segment in children(skeleton, "Segment") {
         segments(file, segment, None, 1, &mut model, diagnostics);
     }
     let Some(markerset) = child(root, "MarkerSet") else {
-        diagnostics.push(missing(file, root, "`MarkerSet` element", "a Vicon model lists its markers in `<MarkerSet><Markers>`: export the subject again"));
+        diagnostics.push(missing(
+            file,
+            root,
+            "`MarkerSet` element",
+            "a Vicon model lists its markers in `<MarkerSet><Markers>`: export the subject again",
+        ));
         return None;
     };
     model.markerset_span = Some(element_span(file, markerset));
-    for marker in child(markerset, "Markers").into_iter().flat_map(|m| children(m, "Marker")) {
-        let Some(name) = marker.attribute("NAME").map(str::trim).filter(|n| !n.is_empty()) else {
+    for marker in child(markerset, "Markers")
+        .into_iter()
+        .flat_map(|m| children(m, "Marker"))
+    {
+        let Some(name) = marker
+            .attribute("NAME")
+            .map(str::trim)
+            .filter(|n| !n.is_empty())
+        else {
             diagnostics.push(nameless(file, marker, "marker", "NAME"));
             continue;
         };
@@ -45,9 +68,12 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
             Some("optional") => Some("optional".to_string()),
             Some(other) => Some(format!("optional (STATUS \"{other}\")")),
         };
-        let segment = marker
-            .attribute("SEGMENT")
-            .map(|s| (s.trim().to_string(), attribute_span(file, marker, "SEGMENT")));
+        let segment = marker.attribute("SEGMENT").map(|s| {
+            (
+                s.trim().to_string(),
+                attribute_span(file, marker, "SEGMENT"),
+            )
+        });
         model.markers.push(Marker {
             name: name.to_string(),
             span: attribute_span(file, marker, "NAME"),
@@ -57,12 +83,23 @@ pub fn read(file: FileId, document: &roxmltree::Document, diagnostics: &mut Vec<
     }
     // Nexus 2: the segment is on the marker's target.
     let targets = child(root, "TargetSet").and_then(|t| child(t, "Targets"));
-    for target in targets.into_iter().flat_map(|t| t.children().filter(Node::is_element)) {
-        let (Some(name), Some(segment)) = (target.attribute("MARKER"), target.attribute("SEGMENT")) else {
+    for target in targets
+        .into_iter()
+        .flat_map(|t| t.children().filter(Node::is_element))
+    {
+        let (Some(name), Some(segment)) = (target.attribute("MARKER"), target.attribute("SEGMENT"))
+        else {
             continue;
         };
-        if let Some(marker) = model.markers.iter_mut().find(|m| m.name == name.trim() && m.segment.is_none()) {
-            marker.segment = Some((segment.trim().to_string(), attribute_span(file, target, "SEGMENT")));
+        if let Some(marker) = model
+            .markers
+            .iter_mut()
+            .find(|m| m.name == name.trim() && m.segment.is_none())
+        {
+            marker.segment = Some((
+                segment.trim().to_string(),
+                attribute_span(file, target, "SEGMENT"),
+            ));
         }
     }
     Some(model)
@@ -87,7 +124,11 @@ fn segments(
         );
         return;
     }
-    let Some(name) = node.attribute("NAME").map(str::trim).filter(|n| !n.is_empty()) else {
+    let Some(name) = node
+        .attribute("NAME")
+        .map(str::trim)
+        .filter(|n| !n.is_empty())
+    else {
         diagnostics.push(nameless(file, node, "segment", "NAME"));
         return;
     };
@@ -99,7 +140,10 @@ fn segments(
     });
     for segment in children(node, "Segment") {
         segments(file, segment, Some(index), depth + 1, model, diagnostics);
-        if diagnostics.iter().any(|d| std::ptr::eq(d.code, &codes::MODEL_NESTING_TOO_DEEP)) {
+        if diagnostics
+            .iter()
+            .any(|d| std::ptr::eq(d.code, &codes::MODEL_NESTING_TOO_DEEP))
+        {
             return;
         }
     }
