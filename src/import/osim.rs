@@ -187,14 +187,15 @@ pub fn read(
     for (i, parent) in parents.iter().enumerate() {
         model.segments[i].parent = parent.and_then(|(p, _)| p);
     }
-    // A loop never reaches the ground.
+    // A loop never reaches the ground; a chain deeper than the joints of
+    // a skeleton may nest is refused before it is walked again.
     for i in 0..model.segments.len() {
         let mut at = i;
         let mut steps = 0;
         while let Some(p) = model.segments[at].parent {
             at = p;
             steps += 1;
-            if steps > model.segments.len() {
+            if at == i {
                 diagnostics.push(
                     Diagnostic::new(
                         &codes::MODEL_BODY_CYCLE,
@@ -205,6 +206,17 @@ pub fn read(
                     )
                     .with_primary(model.segments[i].span, "in a loop of bodies")
                     .with_help("a skeleton is a tree: remove one of the joints of the loop"),
+                );
+                return None;
+            }
+            if steps >= super::MAX_DEPTH {
+                diagnostics.push(
+                    Diagnostic::new(
+                        &codes::MODEL_NESTING_TOO_DEEP,
+                        format!("bodies nest more than {} deep", super::MAX_DEPTH),
+                    )
+                    .with_primary(model.segments[i].span, "too deep")
+                    .with_help("check that this is the model you meant to import"),
                 );
                 return None;
             }
