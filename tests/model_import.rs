@@ -174,3 +174,57 @@ fn invalid_and_clashing_names_become_unique_maya_names() {
     );
     insta::assert_snapshot!(format!("{model}\n---\n{text}"));
 }
+
+/// Every model cut short at many places, and with bytes of its elements
+/// swapped out, is read without a panic: an error is reported, or a tree
+/// that the formatter prints (and the formatter's text parses back).
+#[test]
+fn damaged_models_are_diagnostics_never_panics() {
+    for model in [
+        "vsk/pycgm_59993_Frame_SM.vsk",
+        "vsk/pycgm2_LowerLimb_CGM1_KADmed.vst",
+        "vsk/nimble_Nick01.vsk",
+        "osim/osm_arm26.osim",
+        "osim/osc_subject01_v30000.osim",
+    ] {
+        let text = std::fs::read_to_string(data(model)).expect("a UTF-8 model");
+        let mut variants: Vec<String> = (1..60)
+            .map(|i| text.len() * i / 60)
+            .filter(|&cut| text.is_char_boundary(cut))
+            .map(|cut| text[..cut].to_string())
+            .collect();
+        for (from, to) in [
+            ("SEGMENT=\"", "SEGMENT=\"x"),
+            ("NAME=\"", "NOME=\""),
+            ("<Segment ", "<Segmant "),
+            ("<body>", "<body>x"),
+            ("<socket_parent>", "<socket_parent>x"),
+            ("<socket_child_frame>", "<socket_child_frame>/bodyset/"),
+            ("<Marker ", "<Marker name=\"\" NAME=\"\" "),
+        ] {
+            variants.push(text.replacen(from, to, 1));
+            variants.push(text.replace(from, to));
+        }
+        for variant in variants {
+            let mut sources = skelc::source::SourceMap::new();
+            let file = sources.add(model, variant.clone());
+            let (ast, diagnostics) = skelc::import::parse(file, &variant, "model");
+            match ast {
+                Some(ast) => {
+                    assert!(!diagnostics.iter().any(|d| d.is_error()), "{model}");
+                    let skel = skelc::format::format_file(&ast);
+                    let again = sources.add("again.skel", skel.clone());
+                    let (_, errors) = skelc::syntax::parse(again, &skel);
+                    assert!(
+                        errors.is_empty(),
+                        "{model}: the import does not parse:\n{skel}"
+                    );
+                }
+                None => assert!(
+                    diagnostics.iter().any(|d| d.is_error()),
+                    "{model}: nothing read and no error"
+                ),
+            }
+        }
+    }
+}
