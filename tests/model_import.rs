@@ -228,3 +228,33 @@ fn damaged_models_are_diagnostics_never_panics() {
         }
     }
 }
+
+/// A chain of segments without markers between two with markers: each
+/// sits halfway between its parent and the segment with markers below,
+/// and the rules form no cycle (the file checks).
+#[test]
+fn segments_without_markers_sit_between_their_parent_and_the_markers_below() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let model = r#"<KinematicModel><Skeleton>
+  <Segment NAME="A"><Segment NAME="B"><Segment NAME="C"><Segment NAME="D"/></Segment></Segment></Segment>
+</Skeleton><MarkerSet><Markers>
+  <Marker NAME="M1" SEGMENT="A"/><Marker NAME="M2" SEGMENT="D"/>
+</Markers></MarkerSet></KinematicModel>
+"#;
+    std::fs::write(dir.path().join("chain.vsk"), model).expect("write");
+    let output = skelc(&["import", "chain.vsk", "-o", "chain.skel"], dir.path());
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = std::fs::read_to_string(dir.path().join("chain.skel")).expect("written");
+    assert!(text.contains("joint B = lerp(A, D, 0.5) {"), "{text}");
+    assert!(text.contains("joint C = lerp(B, D, 0.5) {"), "{text}");
+    let check = skelc(&["check", "chain.skel"], dir.path());
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
+}

@@ -473,23 +473,56 @@ impl Builder<'_> {
             _ => {
                 let mut below = Vec::new();
                 self.subtree_markers(i, &mut below);
-                if !below.is_empty() {
-                    (below, format!("TODO: a starting point: `{}` has no markers; the average of the markers below it", segment.name))
-                } else if let Some(p) = parent {
-                    (
+                let nearest = self.nearest_with_markers(i);
+                match (parent, nearest) {
+                    // Between its parent and the nearest segment below
+                    // with markers (whose rule needs only markers, so
+                    // the rules never form a cycle).
+                    (Some(p), Some(d)) => {
+                        let comments_text = format!(
+                            "TODO: a starting point: `{}` has no markers; halfway between its parent and `{}`",
+                            segment.name, self.model.segments[d].name
+                        );
+                        comments.push(comment(comments_text, span));
+                        let rule = lerp(&self.joint_names[p], &self.joint_names[d], span);
+                        return self.finish(i, comments, rule);
+                    }
+                    (None, _) if !below.is_empty() => (
+                        below,
+                        format!("TODO: a starting point: `{}` has no markers; the average of the markers below it", segment.name),
+                    ),
+                    (Some(p), None) => (
                         vec![self.joint_names[p].clone()],
                         format!("TODO: a starting point: `{}` has no markers; placed at its parent (offset it)", segment.name),
-                    )
-                } else {
-                    (
+                    ),
+                    (None, _) => (
                         self.all_markers.iter().map(|m| m.to_string()).collect(),
                         format!("TODO: a starting point: `{}` has no markers; the average of all markers", segment.name),
-                    )
+                    ),
                 }
             }
         };
         comments.push(comment(todo, span));
         let rule = rule(&markers, span);
+        self.finish(i, comments, rule)
+    }
+
+    /// The nearest segment below `i` (breadth first) with markers of its own.
+    fn nearest_with_markers(&self, i: usize) -> Option<usize> {
+        let mut queue: std::collections::VecDeque<usize> = self.kids[i].iter().copied().collect();
+        while let Some(k) = queue.pop_front() {
+            if !self.on_segment[k].is_empty() {
+                return Some(k);
+            }
+            queue.extend(self.kids[k].iter().copied());
+        }
+        None
+    }
+
+    /// The joint of segment `i` with its rule and comments, and its children.
+    fn finish(&self, i: usize, comments: Vec<ast::Comment>, rule: ast::Expr) -> ast::Joint {
+        let span = self.model.segments[i].span;
+        let joint_name = &self.joint_names[i];
         let children: Vec<ast::Joint> = self.kids[i]
             .iter()
             .map(|&k| self.joint(k, Some(i)))
@@ -505,6 +538,29 @@ impl Builder<'_> {
             closing_comments: Vec::new(),
             span,
         }
+    }
+}
+
+/// `lerp(A, B, 0.5)`: halfway from joint `a` to joint `b`.
+fn lerp(a: &str, b: &str, span: Span) -> ast::Expr {
+    let arg = |kind: ast::ExprKind| ast::Arg {
+        name: None,
+        value: ast::Expr { kind, span },
+        span,
+    };
+    ast::Expr {
+        kind: ast::ExprKind::Call {
+            function: name("lerp", span),
+            args: vec![
+                arg(ast::ExprKind::Name(name(a, span))),
+                arg(ast::ExprKind::Name(name(b, span))),
+                arg(ast::ExprKind::Number {
+                    value: 0.5,
+                    text: "0.5".to_string(),
+                }),
+            ],
+        },
+        span,
     }
 }
 
