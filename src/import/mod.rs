@@ -533,6 +533,7 @@ impl Builder<'_> {
             name: name(joint_name, span),
             rule,
             under: None,
+            orient: None,
             has_block: !children.is_empty(),
             children,
             closing_comments: Vec::new(),
