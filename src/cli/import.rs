@@ -8,6 +8,7 @@ use clap::Args;
 use miette::miette;
 
 use super::Outcome;
+use crate::diagnostics::render::Format;
 use crate::diagnostics::{Diagnostic, Tally};
 use crate::source::SourceMap;
 use crate::xml::RuleTable;
@@ -22,6 +23,9 @@ pub struct ImportArgs {
     /// A rule table for joints without rules: FILE.skel[:SKELETON].
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
+    /// How to print diagnostics (on stderr: stdout is the .skel).
+    #[arg(long, value_enum, default_value = "human")]
+    pub format: Format,
 }
 
 pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
@@ -40,9 +44,17 @@ pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
         let inputs = std::iter::once(&args.file).chain(&compiled.inputs);
         super::output::check_output(output, inputs)?;
     }
-    let tally = super::report(&compiled.diagnostics, &compiled.sources);
+    let tally = super::print_diagnostics_on(
+        super::Stream::Stderr,
+        args.format,
+        &compiled.diagnostics,
+        &compiled.sources,
+    );
     let Some(ast) = compiled.ast.as_ref().filter(|_| tally.errors == 0) else {
-        eprintln!("{}", refused(tally));
+        // A machine format's stderr is the document alone.
+        if !args.format.is_machine_readable() {
+            eprintln!("{}", refused(tally));
+        }
         return Ok(Outcome::ProblemsFound);
     };
     let skel = crate::format::format_file(ast);
@@ -96,12 +108,15 @@ fn import_model(args: ImportArgs) -> miette::Result<Outcome> {
         }
         Err(diagnostic) => (None, vec![diagnostic]),
     };
-    let tally = super::report(&diagnostics, &sources);
+    let tally =
+        super::print_diagnostics_on(super::Stream::Stderr, args.format, &diagnostics, &sources);
     let Some(ast) = ast.filter(|_| tally.errors == 0) else {
-        eprintln!(
-            "error: nothing written: the model has {}",
-            crate::diagnostics::words::count(tally.errors.max(1), "error")
-        );
+        if !args.format.is_machine_readable() {
+            eprintln!(
+                "error: nothing written: the model has {}",
+                crate::diagnostics::words::count(tally.errors.max(1), "error")
+            );
+        }
         return Ok(Outcome::ProblemsFound);
     };
     let skel = crate::format::format_file(&ast);

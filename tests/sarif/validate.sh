@@ -13,7 +13,7 @@
 # target/sarif-cases/<case>.sarif and kept for inspection.
 #
 # A case's `cmd` is run in its directory with `--format sarif` added; `check`
-# writes SARIF on stdout, `build` on stderr. A case where skelc cannot run
+# writes SARIF on stdout, `build` and `import` on stderr. A case where skelc cannot run
 # at all (exit 2) has no SARIF and is skipped with a line saying so. The
 # multitool's notes (advice such as "consider a snippet") are kept in
 # target/sarif-cases/multitool.txt but do not fail the run. `markers` has no SARIF format,
@@ -62,7 +62,7 @@ for dir in tests/diagnostics/*/; do
     set +e
     case "${args[0]}" in
         check) (cd "$dir" && "$skelc" "${args[@]}" --format sarif >"$sarif" 2>/dev/null) ;;
-        build) (cd "$dir" && "$skelc" "${args[@]}" --format sarif 2>"$sarif" >/dev/null) ;;
+        build|import) (cd "$dir" && "$skelc" "${args[@]}" --format sarif 2>"$sarif" >/dev/null) ;;
         markers) (cd "$dir" && "$skelc" check "$probe/probe.skel" --trc "${args[1]}" \
             --format sarif >"$sarif" 2>/dev/null) ;;
         # `tree` prints a tree, not diagnostics in a format: its case
