@@ -691,13 +691,16 @@ fn the_readme_lists_every_page_of_the_docs_and_nothing_outside() {
 
 #[test]
 fn no_page_points_outside_the_repository() {
+    // The folder beside a clone that no page may name (written in two
+    // parts so that this test itself reads nothing outside the repository).
+    let beside = concat!("../", "shared");
     let mut pages = pages();
     pages.push("tests/data/SOURCES.md".to_string());
     for page in pages {
         let text = fs::read_to_string(Path::new(ROOT).join(&page)).expect("the page is readable");
         for (number, line) in text.lines().enumerate() {
             assert!(
-                !line.contains("../shared") && !line.contains("](../../"),
+                !line.contains(beside) && !line.contains("](../../"),
                 "{page}:{}: points outside the repository: {line}",
                 number + 1
             );

@@ -1,6 +1,6 @@
 //! `skelc build`: compile a skeleton and a capture to MEL (or JSON).
 
-use std::io::{BufReader, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
@@ -9,7 +9,6 @@ use miette::{miette, IntoDiagnostic, WrapErr};
 use super::compile::compile_file;
 use super::output::{check_output, write_atomically};
 use super::{LintArgs, Outcome};
-use crate::capture;
 use crate::diagnostics::render::Format;
 use crate::diagnostics::{codes, Diagnostic, LintLevels};
 use crate::emit;
@@ -264,13 +263,11 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     // With `--rest-trc`, the movement trial's header is checked first (its
     // own problems, the markers it lacks), then the static trial's markers.
     if let Some(motion_trc) = motion_trc {
-        match capture::open(
+        match super::inputs::read_capture_header(
             &trc_name,
-            BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, motion_trc),
+            motion_trc,
             &mut sources,
-            capture::OpenOptions {
-                unit: args.capture_unit.map(SceneUnit::unit),
-            },
+            args.capture_unit,
         ) {
             Ok((reader, warnings)) => {
                 diagnostics.extend(
@@ -286,13 +283,11 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             return finish(&levels, args.format, diagnostics, &sources, None);
         }
     }
-    let reader = match capture::open(
+    let reader = match super::inputs::read_capture_header(
         &rest_name,
-        BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, trc),
+        trc,
         &mut sources,
-        capture::OpenOptions {
-            unit: args.capture_unit.map(SceneUnit::unit),
-        },
+        args.capture_unit,
     ) {
         Ok((reader, warnings)) => {
             // The capture's lints obey the skeleton's `allow`.
@@ -361,13 +356,11 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             // the frames read to reach the rest pose.
             diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
             let again = super::inputs::open_capture(&args.trc)?;
-            let reader = match capture::open(
+            let reader = match super::inputs::read_capture_header(
                 &trc_name,
-                BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, again),
+                again,
                 &mut sources,
-                capture::OpenOptions {
-                    unit: args.capture_unit.map(SceneUnit::unit),
-                },
+                args.capture_unit,
             ) {
                 // The header's warnings were reported by the first pass
                 // (or, with `--rest-trc`, before it).

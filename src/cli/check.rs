@@ -10,7 +10,6 @@ use clap::Args;
 use miette::miette;
 
 use super::{LintArgs, Outcome};
-use crate::capture::{self, OpenOptions};
 use crate::diagnostics::render::Format;
 use crate::diagnostics::{Diagnostic, Tally};
 use crate::resolve::ir;
@@ -53,13 +52,10 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
         programs.push(program);
     }
     if let Some(trc) = &args.trc {
-        let options = crate::capture::OpenOptions {
-            unit: args.capture_unit.map(super::build::SceneUnit::unit),
-        };
         diagnostics.extend(check_capture(
             trc,
             args.keep_zeros,
-            options,
+            args.capture_unit,
             &programs,
             &mut sources,
         )?);
@@ -84,25 +80,25 @@ fn outcome(tally: Tally) -> Outcome {
 fn check_capture(
     path: &Path,
     keep_zeros: bool,
-    options: OpenOptions,
+    unit: Option<super::build::SceneUnit>,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
     let name = path.display().to_string();
     let file = super::inputs::open_capture(path)?;
-    let input = std::io::BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, file);
-    let (reader, mut diagnostics) = match capture::open(&name, input, sources, options) {
-        Ok(opened) => opened,
-        Err(problems) if problems.is_empty() => {
-            // The reader always explains why it could not read a header;
-            // this keeps the run honest if it ever does not.
-            return Err(miette!(
-                help = "check that the file is a TRC capture",
-                "cannot read the header of the capture `{name}`"
-            ));
-        }
-        Err(problems) => return Ok(problems),
-    };
+    let (reader, mut diagnostics) =
+        match super::inputs::read_capture_header(&name, file, sources, unit) {
+            Ok(opened) => opened,
+            Err(problems) if problems.is_empty() => {
+                // The reader always explains why it could not read a header;
+                // this keeps the run honest if it ever does not.
+                return Err(miette!(
+                    help = "check that the file is a TRC capture",
+                    "cannot read the header of the capture `{name}`"
+                ));
+            }
+            Err(problems) => return Ok(problems),
+        };
     let header = reader.header().clone();
     let (summary, rows) = reader.keep_zeros(keep_zeros).summarize(sources);
     diagnostics.extend(rows);
@@ -113,7 +109,7 @@ fn check_capture(
         diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
-    diagnostics.extend(pose_checks(path, keep_zeros, options, programs, sources)?);
+    diagnostics.extend(pose_checks(path, keep_zeros, unit, programs, sources)?);
     Ok(diagnostics)
 }
 
@@ -129,7 +125,7 @@ type Place = (&'static str, Option<(String, u32, u32)>);
 fn pose_checks(
     path: &Path,
     keep_zeros: bool,
-    options: OpenOptions,
+    unit: Option<super::build::SceneUnit>,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
@@ -137,9 +133,9 @@ fn pose_checks(
     let mut seen: Vec<Place> = Vec::new();
     let mut found = Vec::new();
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
-        let input = std::io::BufReader::new(super::inputs::open_capture(path)?);
+        let file = super::inputs::open_capture(path)?;
         // The header's problems were reported by the first reading.
-        let Ok((reader, _)) = capture::open(&name, input, sources, options) else {
+        let Ok((reader, _)) = super::inputs::read_capture_header(&name, file, sources, unit) else {
             continue;
         };
         let reader = reader.keep_zeros(keep_zeros);

@@ -180,6 +180,31 @@ pub fn add_text(
 /// read in few system calls, small enough to keep memory flat.
 pub const CAPTURE_BUFFER_BYTES: usize = 256 * 1024;
 
+/// A capture file opened and its header read: the reader and the header's
+/// warnings, or the errors that stopped it.
+pub type OpenedCapture = Result<
+    (
+        crate::capture::CaptureReader<std::io::BufReader<std::fs::File>>,
+        Vec<crate::diagnostics::Diagnostic>,
+    ),
+    Vec<crate::diagnostics::Diagnostic>,
+>;
+
+/// Reads the header of a capture file (TRC or C3D, by content) opened by
+/// [`open_capture`], through the one read buffer every command uses.
+pub fn read_capture_header(
+    name: &str,
+    file: std::fs::File,
+    sources: &mut crate::source::SourceMap,
+    unit: Option<super::build::SceneUnit>,
+) -> OpenedCapture {
+    let options = crate::capture::OpenOptions {
+        unit: unit.map(super::build::SceneUnit::unit),
+    };
+    let input = std::io::BufReader::with_capacity(CAPTURE_BUFFER_BYTES, file);
+    crate::capture::open(name, input, sources, options)
+}
+
 /// Opens a TRC capture for reading. `Err` (a failure to run) when it is
 /// missing, unreadable or a directory, in plain words.
 pub fn open_capture(path: &Path) -> miette::Result<std::fs::File> {

@@ -1,6 +1,6 @@
 //! `skelc markers`: what a capture holds.
 
-use std::io::{BufReader, Write};
+use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
@@ -8,7 +8,7 @@ use miette::{IntoDiagnostic, WrapErr};
 use serde::Serialize;
 
 use super::Outcome;
-use crate::capture::{self, CaptureSummary, TrcHeader};
+use crate::capture::{CaptureSummary, TrcHeader};
 use crate::source::SourceMap;
 
 #[derive(Debug, Args)]
@@ -35,18 +35,15 @@ pub enum MarkersFormat {
 pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
     let name = args.capture.display().to_string();
     let file = super::inputs::open_capture(&args.capture)?;
-    let input = BufReader::with_capacity(super::inputs::CAPTURE_BUFFER_BYTES, file);
     let mut sources = SourceMap::new();
-    let options = capture::OpenOptions {
-        unit: args.capture_unit.map(super::build::SceneUnit::unit),
-    };
-    let (reader, mut diagnostics) = match capture::open(&name, input, &mut sources, options) {
-        Ok(opened) => opened,
-        Err(errors) => {
-            super::report(&errors, &sources);
-            return Ok(Outcome::ProblemsFound);
-        }
-    };
+    let (reader, mut diagnostics) =
+        match super::inputs::read_capture_header(&name, file, &mut sources, args.capture_unit) {
+            Ok(opened) => opened,
+            Err(errors) => {
+                super::report(&errors, &sources);
+                return Ok(Outcome::ProblemsFound);
+            }
+        };
     let header = reader.header().clone();
     let reader = reader.keep_zeros(args.keep_zeros);
     let (summary, scan_diagnostics) = reader.summarize(&mut sources);
