@@ -37,6 +37,17 @@ impl Context<'_> {
         self.skeleton.joints.get(joint).map(|j| j.rule.span())
     }
 
+    /// The joint's aim point in words (see [`Context::describe`]).
+    fn describe_aim(&self, joint: usize) -> String {
+        self.rig
+            .aims
+            .get(joint)
+            .copied()
+            .flatten()
+            .map(|a| self.describe(joint, a, true))
+            .unwrap_or_else(|| "its aim point".to_string())
+    }
+
     /// `its first child \`ankle\``, `its aim point`.
     fn describe(&self, joint: usize, target: Target, aim: bool) -> String {
         match target {
@@ -141,14 +152,7 @@ pub fn rest_problems(cx: &Context, problems: &[RestProblem]) -> Vec<Diagnostic> 
                     .with_help("correct one of the two rules, or choose a rest pose where they differ (`--frame N`)")
             }
             RestProblem::UpOnAimLine { joint, target } => {
-                let aim = cx
-                    .rig
-                    .aims
-                    .get(joint)
-                    .copied()
-                    .flatten()
-                    .map(|a| cx.describe(joint, a, true))
-                    .unwrap_or_else(|| "its aim point".to_string());
+                let aim = cx.describe_aim(joint);
                 let mut d = Diagnostic::new(
                     &codes::UP_ON_AIM_LINE,
                     format!(
@@ -193,14 +197,7 @@ pub fn demoted(cx: &Context, rest: &Rest) -> Vec<Diagnostic> {
             continue;
         };
         let up = cx.describe(joint, target, false);
-        let aim = cx
-            .rig
-            .aims
-            .get(joint)
-            .copied()
-            .flatten()
-            .map(|a| cx.describe(joint, a, true))
-            .unwrap_or_else(|| "its aim point".to_string());
+        let aim = cx.describe_aim(joint);
         let mut d = Diagnostic::new(
             &codes::DEGENERATE_ORIENT,
             format!(
