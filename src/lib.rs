@@ -20,6 +20,7 @@ pub mod emit;
 pub mod eval;
 pub mod format;
 pub mod import;
+pub mod lsp;
 pub mod resolve;
 pub mod source;
 pub mod std_skeletons;

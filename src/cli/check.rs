@@ -76,8 +76,9 @@ fn outcome(tally: Tally) -> Outcome {
 
 /// Reads the whole capture (one row at a time) and returns its problems
 /// and those of the skeletons against it: everything `skelc build` would
-/// report that does not depend on a chosen frame.
-fn check_capture(
+/// report that does not depend on a chosen frame. The language server
+/// runs it too, for the project's capture.
+pub(crate) fn check_capture(
     path: &Path,
     keep_zeros: bool,
     unit: Option<super::build::SceneUnit>,

@@ -7,13 +7,14 @@
 
 pub mod animate;
 mod build;
-mod check;
+pub(crate) mod check;
 pub mod compile;
 mod completions;
 mod explain;
 mod fmt;
 mod import;
 pub mod inputs;
+mod lsp;
 mod markers;
 pub mod output;
 mod tree;
@@ -54,6 +55,8 @@ pub enum Command {
     Markers(markers::MarkersArgs),
     /// Print the shell completion script (bash, zsh, fish, powershell).
     Completions(completions::CompletionsArgs),
+    /// Run the language server for editors (on stdin and stdout).
+    Lsp(lsp::LspArgs),
 }
 
 /// What `--deny` takes.
@@ -151,6 +154,7 @@ pub fn run(cli: Cli) -> miette::Result<Outcome> {
         Command::Tree(args) => tree::run(args),
         Command::Markers(args) => markers::run(args),
         Command::Completions(args) => completions::run(args),
+        Command::Lsp(args) => lsp::run(args),
     }
 }
 

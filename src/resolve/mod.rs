@@ -27,7 +27,7 @@ use crate::diagnostics::{codes, Diagnostic};
 use crate::source::{SourceMap, Span};
 use crate::syntax::ast;
 
-pub use rules::MAX_RULE_DEPTH;
+pub use rules::{MAX_RULE_DEPTH, SIGNATURES};
 
 /// A file that a `use` item loaded.
 #[derive(Debug, Clone)]

@@ -19,6 +19,16 @@ pub const MAX_RULE_DEPTH: usize = 128;
 /// The rule functions, for "did you mean".
 const FUNCTIONS: [&str; 5] = ["avg", "collinear", "lerp", "offset", "point"];
 
+/// Each rule function with its arguments as the language reference
+/// writes them (for an editor's completion and hover).
+pub const SIGNATURES: [(&str, &str); 5] = [
+    ("avg", "avg(P, P, ...)"),
+    ("collinear", "collinear(A, B, at = H)"),
+    ("lerp", "lerp(A, B, T)"),
+    ("offset", "offset(P, x = L, y = L, z = L)"),
+    ("point", "point(x = L, y = L, z = L)"),
+];
+
 /// What a name may refer to while the rules of one skeleton are checked.
 pub struct Names<'n> {
     /// Live joints of the skeleton, by name.
