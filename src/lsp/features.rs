@@ -443,7 +443,7 @@ fn rest_position(ir: &crate::resolve::ir::Skeleton, index: usize, capture: &Path
     };
     let p = joint.position;
     format!(
-        "\n\nrest pose ({}): ({:.2}, {:.2}, {:.2}) {} in Maya's axes",
+        "\n\nrest pose, {}: ({:.2}, {:.2}, {:.2}) {} in Maya's axes",
         posed.pose.describe(),
         p.x,
         p.y,
@@ -668,15 +668,15 @@ fn rename(server: &mut Server<'_>, uri: &Uri, position: Position, new_name: &str
             format!("`{old}` is a joint of `{defining_file}`, which ships with skelc and cannot be renamed"),
         ));
     }
+    let defining_key = canonical(&defining_file);
     drop(world);
     drop(context);
     // Every skeleton file of the workspace that is the defining file or
     // reaches it through `use`.
     let mut changes: HashMap<Uri, Vec<TextEdit>> = HashMap::new();
     for (file_uri, text, analysis) in workspace_files(server) {
-        let reaches = analysis.sources.name(analysis.root) == defining_file
-            || (0..analysis.skeleton_files as u32)
-                .any(|i| analysis.sources.name(crate::source::FileId(i)) == defining_file);
+        let root_key = canonical(analysis.sources.name(analysis.root));
+        let reaches = root_key == defining_key || analysis.loaded.contains(&defining_key);
         if !reaches {
             continue;
         }
@@ -718,6 +718,11 @@ fn rename(server: &mut Server<'_>, uri: &Uri, position: Position, new_name: &str
         changes: Some(changes),
         ..WorkspaceEdit::default()
     }))
+}
+
+/// A file's canonical path (its name when it is not on disk).
+fn canonical(name: &str) -> PathBuf {
+    std::fs::canonicalize(name).unwrap_or_else(|_| PathBuf::from(name))
 }
 
 /// The `.skel` files of the workspace folders (at most this many).
