@@ -38,7 +38,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Options {
         Options {
-            debounce: Duration::from_millis(100),
+            debounce: Duration::from_millis(25),
             panic_on: None,
         }
     }
