@@ -15,6 +15,7 @@
 pub mod animate;
 pub mod capture;
 pub mod cli;
+pub mod config;
 pub mod diagnostics;
 pub mod emit;
 pub mod eval;

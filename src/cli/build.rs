@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, ValueEnum};
 use miette::{miette, IntoDiagnostic, WrapErr};
 
-use super::compile::compile_file;
+use super::compile::compile_file_in;
 use super::output::{check_output, write_atomically};
 use super::{LintArgs, Outcome};
 use crate::diagnostics::render::Format;
@@ -21,9 +21,10 @@ use crate::syntax::ast::Unit;
 pub struct BuildArgs {
     /// The skeleton: a .skel or .xml file.
     pub file: PathBuf,
-    /// The marker capture (.trc or .c3d, recognised by its content).
+    /// The marker capture (.trc or .c3d, recognised by its content);
+    /// without it, `trc` of skelc.toml.
     #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
-    pub trc: PathBuf,
+    pub trc: Option<PathBuf>,
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
     #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
     pub capture_unit: Option<SceneUnit>,
@@ -48,12 +49,12 @@ pub struct BuildArgs {
     /// What to write.
     #[arg(long, value_enum, default_value = "mel")]
     pub emit: Emit,
-    /// Maya's scene unit.
-    #[arg(long = "scene-unit", value_enum, default_value = "cm")]
-    pub scene_unit: SceneUnit,
-    /// Maya's up axis.
-    #[arg(long = "maya-up", value_enum, default_value = "y")]
-    pub maya_up: MayaUp,
+    /// Maya's scene unit [default: cm, or `scene-unit` of skelc.toml].
+    #[arg(long = "scene-unit", value_enum)]
+    pub scene_unit: Option<SceneUnit>,
+    /// Maya's up axis [default: y, or `maya-up` of skelc.toml].
+    #[arg(long = "maya-up", value_enum)]
+    pub maya_up: Option<MayaUp>,
     /// Orient every joint: X toward its first child, Y toward its second
     /// (or the world up), written as each joint's jointOrient.
     #[arg(long, value_enum, value_name = "ORDER", num_args = 0..=1, default_missing_value = "xyz")]
@@ -67,9 +68,10 @@ pub struct BuildArgs {
     /// options then apply to it); the motion comes from `--trc`.
     #[arg(long = "rest-trc", value_name = "CAPTURE", requires = "animate")]
     pub rest_trc: Option<PathBuf>,
-    /// Maya's frames per second for the keys of `--animate`.
-    #[arg(long, value_name = "N", default_value_t = 24, value_parser = clap::value_parser!(u32).range(1..=100_000))]
-    pub fps: u32,
+    /// Maya's frames per second for the keys of `--animate` [default: 24,
+    /// or `fps` of skelc.toml].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub fps: Option<u32>,
     /// Prefix every joint name (several characters in one scene); `chr:`
     /// puts the joints in the Maya namespace `chr` (nested: `a:b:`).
     #[arg(long, value_name = "P")]
@@ -212,6 +214,14 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         )
     })?;
     let levels = args.lints.checked_levels()?;
+    // The project file (skelc.toml) fills in what the flags leave out.
+    let mut sources = SourceMap::new();
+    let project = match super::project::for_file(&args.file, &mut sources) {
+        Ok(project) => project,
+        Err(problems) => return finish(&levels, args.format, problems, &sources, None),
+    };
+    let settings = super::project::BuildSettings::merge(&args, levels, project.as_ref())?;
+    let levels = settings.levels.clone();
     let range = args
         .animate
         .as_deref()
@@ -226,15 +236,15 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds. The first pass reads the rest pose: from the static
     // trial of `--rest-trc` when there is one.
-    let rest_path = args.rest_trc.as_ref().unwrap_or(&args.trc);
+    let rest_path = args.rest_trc.as_ref().unwrap_or(&settings.trc);
     let trc = super::inputs::open_capture(rest_path)?;
     let motion_trc = match &args.rest_trc {
-        Some(_) => Some(super::inputs::open_capture(&args.trc)?),
+        Some(_) => Some(super::inputs::open_capture(&settings.trc)?),
         None => None,
     };
-    let compiled = compile_file(&args.file, args.rules.as_deref())?;
+    let compiled = compile_file_in(&args.file, args.rules.as_deref(), sources)?;
     if let Some(output) = &args.output {
-        let inputs = [&args.file, &args.trc]
+        let inputs = [&args.file, &settings.trc]
             .into_iter()
             .chain(&args.rest_trc)
             .chain(&compiled.inputs);
@@ -258,7 +268,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         return finish(&levels, args.format, diagnostics, &sources, None);
     };
 
-    let trc_name = args.trc.display().to_string();
+    let trc_name = settings.trc.display().to_string();
     let rest_name = rest_path.display().to_string();
     // With `--rest-trc`, the movement trial's header is checked first (its
     // own problems, the markers it lacks), then the static trial's markers.
@@ -296,7 +306,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                     .into_iter()
                     .filter(|d| !eval::allowed_by(skeleton, d)),
             );
-            reader.keep_zeros(args.keep_zeros)
+            reader.keep_zeros(settings.keep_zeros)
         }
         Err(errors) => {
             diagnostics.extend(errors);
@@ -305,11 +315,8 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     };
     let options = eval::Options {
         pose,
-        scene_unit: args.scene_unit.unit(),
-        maya_up: match args.maya_up {
-            MayaUp::Y => eval::MayaUp::Y,
-            MayaUp::Z => eval::MayaUp::Z,
-        },
+        scene_unit: settings.scene_unit,
+        maya_up: settings.maya_up,
     };
     let trc_header = reader.header().clone();
     if args.rest_trc.is_some() {
@@ -355,7 +362,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             // The gaps are reported over the animated frames instead of
             // the frames read to reach the rest pose.
             diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
-            let again = super::inputs::open_capture(&args.trc)?;
+            let again = super::inputs::open_capture(&settings.trc)?;
             let reader = match super::inputs::read_capture_header(
                 &trc_name,
                 again,
@@ -364,7 +371,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             ) {
                 // The header's warnings were reported by the first pass
                 // (or, with `--rest-trc`, before it).
-                Ok((reader, _)) => reader.keep_zeros(args.keep_zeros),
+                Ok((reader, _)) => reader.keep_zeros(settings.keep_zeros),
                 Err(errors) => {
                     diagnostics.extend(errors);
                     return finish(&levels, args.format, diagnostics, &sources, None);
@@ -400,7 +407,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             rest: &rest,
             rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
             motion: animated.as_ref().map(|(m, _)| m),
-            fps: args.fps,
+            fps: settings.fps,
             rate: animated.as_ref().map_or(0.0, |(_, r)| *r),
         };
         // The rest frames replace Maya's own `joint -e -oj` orientation:

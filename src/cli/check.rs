@@ -21,7 +21,7 @@ pub struct CheckArgs {
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// Also check against this capture (.trc or .c3d, recognised by its
-    /// content).
+    /// content); wins over `trc` in skelc.toml.
     #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
     pub trc: Option<PathBuf>,
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
@@ -41,26 +41,42 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
-    let levels = args.lints.checked_levels()?;
+    let command_line = args.lints.checked_levels()?;
     let mut sources = SourceMap::new();
     let mut diagnostics = Vec::new();
-    let mut programs = Vec::new();
-    for path in &args.files {
-        let (_, _, program, found) =
-            super::compile::compile_into(path, args.rules.as_deref(), &mut sources)?;
-        diagnostics.extend(found);
-        programs.push(program);
+    // Files under different project files are checked with each one's
+    // settings; the flags win over every file.
+    for group in super::project::group(&args.files, &mut sources) {
+        diagnostics.extend(group.problems);
+        let project = group.project.as_ref();
+        let levels = match project {
+            Some(project) => project.merge_levels(command_line.clone()),
+            None => command_line.clone(),
+        };
+        let mut found = Vec::new();
+        let mut programs = Vec::new();
+        for path in group.files {
+            let (_, _, program, problems) =
+                super::compile::compile_into(path, args.rules.as_deref(), &mut sources)?;
+            found.extend(problems);
+            programs.push(program);
+        }
+        let trc = args
+            .trc
+            .clone()
+            .or_else(|| project.and_then(|p| p.trc.clone()));
+        let keep_zeros = args.keep_zeros || project.and_then(|p| p.keep_zeros) == Some(true);
+        if let Some(trc) = &trc {
+            found.extend(check_capture(
+                trc,
+                keep_zeros,
+                args.capture_unit,
+                &programs,
+                &mut sources,
+            )?);
+        }
+        diagnostics.extend(levels.apply(found));
     }
-    if let Some(trc) = &args.trc {
-        diagnostics.extend(check_capture(
-            trc,
-            args.keep_zeros,
-            args.capture_unit,
-            &programs,
-            &mut sources,
-        )?);
-    }
-    let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics(args.format, &diagnostics, &sources);
     Ok(outcome(tally))
 }

@@ -33,7 +33,16 @@ pub fn is_xml(path: &Path) -> bool {
 /// `--rules FILE.skel[:SKELETON]` table for XML joints without rules.
 /// `Err` only when the file cannot be read at all.
 pub fn compile_file(path: &Path, rules: Option<&str>) -> miette::Result<Compiled> {
-    let mut sources = SourceMap::new();
+    compile_file_in(path, rules, SourceMap::new())
+}
+
+/// [`compile_file`] into a source map that already holds other texts
+/// (`build`'s project file).
+pub fn compile_file_in(
+    path: &Path,
+    rules: Option<&str>,
+    mut sources: SourceMap,
+) -> miette::Result<Compiled> {
     let ((root, ast, program, diagnostics), inputs) = front_end(path, rules, &mut sources)?;
     Ok(Compiled {
         sources,

@@ -16,6 +16,7 @@ mod import;
 pub mod inputs;
 mod markers;
 pub mod output;
+mod project;
 mod tree;
 
 use std::io::IsTerminal;
@@ -105,6 +106,7 @@ impl LintArgs {
         LintLevels {
             allowed: self.allow.clone(),
             deny_warnings: self.deny == Some(Deny::Warnings),
+            denied_by: None,
         }
     }
 }

@@ -5,7 +5,7 @@
 //! `skelc explain CODE`, the SARIF rules and `docs/diagnostics.md` all come
 //! from this table. Ranges by stage: E00xx input text and limits, E01xx
 //! syntax, E02xx resolution and checking, E03xx capture, E04xx evaluation,
-//! E05xx XML, E06xx output; W00xx static lints, W03xx capture lints,
+//! E05xx XML, E06xx output, E07xx the project file; W00xx static lints, W03xx capture lints,
 //! W04xx runtime lints, W05xx XML lints.
 
 use super::Severity;
@@ -350,6 +350,29 @@ registry! {
     OUTPUT_FOLDER_MISSING = "E0603" "output_folder_missing" error,
         "the folder of the output path does not exist",
         "The output is written into a folder that does not exist (or whose name is taken by a file). skelc does not create folders; the message names the first folder of the path that is missing. It refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o rigs/human.mel\n\nwhere there is no folder `rigs`.\n\nFix: create the folder (`mkdir -p rigs`), or correct the path.";
+
+    // ---- E07xx: the project file (skelc.toml) ------------------------------
+    CONFIG_SYNTAX = "E0701" "config_syntax" error,
+        "the project file is not valid TOML",
+        "`skelc.toml` (the project file, found by walking up from the checked file's folder) could not be read as TOML: an unclosed string, a missing `=`, a key written twice. Its settings are not used; `check` still checks the files without them.\n\nExample:\n\n    trc = \"takes/calibration.trc\n\nFix: write each setting as `key = value` (`docs/config.md` lists the keys).";
+    UNKNOWN_CONFIG_KEY = "E0702" "unknown_config_key" error,
+        "the project file has a key skelc does not know",
+        "A key of `skelc.toml` is not one skelc reads. A misspelt key would otherwise be ignored silently, and its setting lost; the keys are `trc`, `allow`, `deny`, `scene-unit`, `maya-up`, `fps` and `keep-zeros` (written with `-`, like the command-line flags).\n\nExample:\n\n    keep_zeros = true\n\nFix: correct the key (the help names the closest one), or remove it.";
+    CONFIG_WRONG_TYPE = "E0703" "config_wrong_type" error,
+        "a value in the project file has the wrong type",
+        "A key of `skelc.toml` holds a value of another type than it takes: `trc`, `scene-unit` and `maya-up` take strings, `allow` and `deny` lists of strings, `fps` a whole number, `keep-zeros` `true` or `false`.\n\nExample:\n\n    deny = \"warnings\"\n\nFix: write the value in the type the key takes, here the list `deny = [\"warnings\"]`.";
+    INVALID_CONFIG_VALUE = "E0704" "invalid_config_value" error,
+        "a value in the project file is not one the key accepts",
+        "A key of `skelc.toml` has a value of the right type that it does not accept: a scene unit other than `mm`, `cm`, `m`; an up axis other than `y`, `z`; an `fps` that is not a whole number from 1 to 100000; a `deny` entry other than `warnings`; an empty `trc`.\n\nExample:\n\n    scene-unit = \"km\"\n\nFix: use one of the values the help lists.";
+    CONFIG_CAPTURE_MISSING = "E0705" "config_capture_missing" error,
+        "the capture named in the project file does not exist",
+        "`trc` in `skelc.toml` names a capture that is not there (or a folder). Paths in the project file are relative to the folder that holds it, not to the current folder or the checked file.\n\nExample: `rigs/skelc.toml` holding `trc = \"takes/calibration.trc\"` names `rigs/takes/calibration.trc`.\n\nFix: correct the path, or remove `trc` and pass `--trc CAPTURE`.";
+    CONFIG_UNKNOWN_LINT = "E0706" "config_unknown_lint" error,
+        "`allow` in the project file names no lint",
+        "An entry of `allow` in `skelc.toml` is not the name of a lint, so it would silence nothing. Lint names are the snake_case names in the brackets of a warning (`warning[W0001(unused_marker)]`); `skelc explain CODE` shows them too.\n\nExample:\n\n    allow = [\"unused_markers\"]\n\nFix: correct the name (the help names the closest lint).";
+    UNREADABLE_CONFIG = "E0707" "unreadable_config" error,
+        "the project file cannot be read as text",
+        "`skelc.toml` was found but could not be read: it is not UTF-8 text, it is larger than 1 MiB, or the system refused to read it. Its settings are not used.\n\nFix: save the file as UTF-8 text (ASCII is UTF-8), check its permissions, or remove it.";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,

@@ -130,6 +130,9 @@ pub struct LintLevels {
     pub allowed: Vec<String>,
     /// `--deny warnings`: every warning that is not allowed becomes an error.
     pub deny_warnings: bool,
+    /// What denied warnings, when it is not `--deny warnings` on the
+    /// command line (`deny = ["warnings"]` in a project file), for the note.
+    pub denied_by: Option<String>,
 }
 
 impl LintLevels {
@@ -146,8 +149,9 @@ impl LintLevels {
             .map(|mut d| {
                 if self.deny_warnings && d.severity == Severity::Warning {
                     d.severity = Severity::Error;
+                    let cause = self.denied_by.as_deref().unwrap_or("`--deny warnings`");
                     d.notes
-                        .push("this warning is an error because of `--deny warnings`".into());
+                        .push(format!("this warning is an error because of {cause}"));
                 }
                 d
             })
