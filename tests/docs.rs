@@ -24,6 +24,9 @@
 //!   checked alone (a console block then shows what it does).
 //!   `file=PATH` names the file, which is written into the page's sandbox
 //!   before the blocks that follow it run.
+//! - ```` ```toml ```` blocks with `file=PATH` (a project file,
+//!   `skelc.toml`) are written into the sandbox like `skel` ones; the
+//!   commands after them read and check them.
 //! - ```` ```yaml ```` blocks (CI jobs): each `run: skelc ...` step runs
 //!   and must exit 0 or 1 (skelc could run), output unchecked.
 //! - ```` ```rust ```` blocks: every code line is a line of a function
@@ -570,6 +573,22 @@ fn check_page(relative: &str, bless: bool) -> Vec<String> {
                          but `skelc check{deny}` exits {} and prints:\n{}\n",
                         block.language, ran.code, ran.output
                     ));
+                }
+            }
+            "toml" => {
+                // A project file (`skelc.toml`) shown with `file=PATH` is
+                // written into the sandbox for the blocks that follow; it
+                // is checked by the commands that read it.
+                if let Some(file) = block.attribute("file") {
+                    let content: String = lines[block.first_line..block.end_line]
+                        .iter()
+                        .map(|line| format!("{line}\n"))
+                        .collect();
+                    let target = cwd.join(file);
+                    if let Some(parent) = target.parent() {
+                        fs::create_dir_all(parent).expect("the sandbox is writable");
+                    }
+                    fs::write(&target, &content).expect("the sandbox is writable");
                 }
             }
             "sh" | "shell" | "bash" | "zsh" | "" => {

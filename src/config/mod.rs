@@ -192,10 +192,18 @@ pub fn load(path: &Path, sources: &mut SourceMap) -> Result<Project, Vec<Diagnos
         }
     };
     let file = sources.add(name, text);
-    let project = parse(path, file, sources.text(file))?;
-    match missing_capture(&project, sources) {
-        Some(diagnostic) => Err(vec![diagnostic]),
-        None => Ok(project),
+    let (project, mut problems) = parse::parse_all(path, file, sources.text(file));
+    // A file that is not TOML may have kept a broken string as `trc`: its
+    // syntax error is the one cause to report.
+    if !problems.iter().any(|d| d.code == &codes::CONFIG_SYNTAX) {
+        problems.extend(missing_capture(&project, sources));
+    }
+    // In the file's order, as a reader goes through it.
+    problems.sort_by_key(|d| d.primary().map(|l| l.span.start));
+    if problems.is_empty() {
+        Ok(project)
+    } else {
+        Err(problems)
     }
 }
 

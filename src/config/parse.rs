@@ -33,6 +33,17 @@ const FPS: Range<u32> = 1..100_001;
 /// map. `Err` holds every problem found; [`super::load`] also checks that
 /// the capture exists, which this does not (it reads no file).
 pub fn parse(path: &Path, file: FileId, text: &str) -> Result<Project, Vec<Diagnostic>> {
+    let (project, problems) = parse_all(path, file, text);
+    if problems.is_empty() {
+        Ok(project)
+    } else {
+        Err(problems)
+    }
+}
+
+/// What [`parse`] read, with every problem: the project holds the keys
+/// that were clean, so that [`super::load`] still checks its capture.
+pub(super) fn parse_all(path: &Path, file: FileId, text: &str) -> (Project, Vec<Diagnostic>) {
     let mut reader = Reader {
         file,
         problems: Vec::new(),
@@ -59,11 +70,7 @@ pub fn parse(path: &Path, file: FileId, text: &str) -> Result<Project, Vec<Diagn
     for (key, value) in entries {
         reader.entry(&mut project, key, value);
     }
-    if reader.problems.is_empty() {
-        Ok(project)
-    } else {
-        Err(reader.problems)
-    }
+    (project, reader.problems)
 }
 
 struct Reader {
