@@ -4,6 +4,8 @@
 //! canonically formatted and passes `skelc check` with no error, and where
 //! a capture of the same protocol is in the repository it builds.
 
+mod c3d_support;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -25,6 +27,11 @@ fn data(relative: &str) -> PathBuf {
 /// Imports `model` into a temporary folder; returns the folder, the
 /// `.skel` path and its text, after checking it formats and checks clean.
 fn import(model: &str) -> (tempfile::TempDir, PathBuf, String) {
+    import_with(model, &[])
+}
+
+/// Like [`import`], with more arguments for `skelc import` (`--trc`).
+fn import_with(model: &str, extra: &[&str]) -> (tempfile::TempDir, PathBuf, String) {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let stem = Path::new(model)
         .file_stem()
@@ -33,15 +40,14 @@ fn import(model: &str) -> (tempfile::TempDir, PathBuf, String) {
         .to_string();
     let skel = dir.path().join(format!("{stem}.skel"));
     let source = data(model);
-    let output = skelc(
-        &[
-            "import",
-            source.to_str().unwrap(),
-            "-o",
-            skel.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
+    let mut args = vec![
+        "import",
+        source.to_str().unwrap(),
+        "-o",
+        skel.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    let output = skelc(&args, dir.path());
     assert!(
         output.status.success(),
         "import {model}: {}",
@@ -132,6 +138,196 @@ fn opensim_3_model_imports_with_its_nested_joints() {
         "{text}"
     );
     insta::assert_snapshot!(text);
+}
+
+/// OpenSim's gait workflow takes the medial knee and ankle markers off
+/// after the static trial: the model has them, the walking trial not.
+/// Imported against the walking trial, every rule uses only the markers
+/// it has, the markers left out are named, and the skeleton builds on it.
+#[test]
+fn opensim_3_model_imported_against_its_walking_trial_builds_on_it() {
+    let walk = data("trc/osm_Gait2354_subject01_walk1.trc");
+    let walk = walk.to_str().unwrap();
+    let (dir, skel, text) = import_with("osim/osc_subject01_v30000.osim", &["--trc", walk]);
+    assert!(
+        text.contains(
+            "joint femur_r = avg(\"R.Thigh.Upper\", \"R.Thigh.Front\", \"R.Thigh.Rear\") {"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("// `R.Knee.Lat` and `R.Knee.Med` of `femur_r` are not in the capture `osm_Gait2354_subject01_walk1.trc`: left out of the rule"),
+        "{text}"
+    );
+    insta::assert_snapshot!(text);
+    let mel = builds(&skel, "trc/osm_Gait2354_subject01_walk1.trc", dir.path());
+    assert!(mel.contains("\"tibia_l\""), "{mel}");
+    // The whole capture checks: no marker a rule needs is absent.
+    let check = skelc(
+        &["check", skel.to_str().unwrap(), "--capture", walk],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&check.stderr);
+    assert!(check.status.success(), "{stderr}");
+    assert!(!stderr.contains("error"), "{stderr}");
+}
+
+/// Without `--trc` the same model does not build on the walking trial:
+/// the test above is not vacuous.
+#[test]
+fn the_full_opensim_3_model_lacks_markers_of_the_walking_trial() {
+    let (dir, skel, _) = import("osim/osc_subject01_v30000.osim");
+    let walk = data("trc/osm_Gait2354_subject01_walk1.trc");
+    let output = skelc(
+        &[
+            "build",
+            skel.to_str().unwrap(),
+            "--trc",
+            walk.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.matches("error[E0401]").count(), 8, "{stderr}");
+}
+
+/// Every vendored model imports and checks (the tests above, through
+/// `import`), and every one with a capture of its protocol in
+/// `tests/data/` builds on it, imported against it (`--trc`). A model
+/// vendored later must be added here.
+#[test]
+fn every_vendored_model_with_a_capture_of_its_protocol_builds_on_it() {
+    let table: &[(&str, Option<&str>)] = &[
+        // The same subject's static trial (Nexus 1.8.5).
+        (
+            "vsk/pycgm_59993_Frame_SM.vsk",
+            Some("c3d/pycgm_59993_Frame_Static.c3d"),
+        ),
+        // CGM1 is Plug-in Gait's lower body; the static trial above has
+        // its markers, not the knee alignment devices (KAD) and medial
+        // markers of the KADmed variant, which are left out.
+        (
+            "vsk/pycgm2_LowerLimb_CGM1_KADmed.vst",
+            Some("c3d/pycgm_59993_Frame_Static.c3d"),
+        ),
+        // A Vicon Blade 53-marker set (ARIEL, LFSH, LIEL, LMWT, ...): no
+        // capture of it is public in the shared data. The CMU take of
+        // the same repository is another set and its labels carry the
+        // prefix `Justin:`, so importing against it is E0529 (see
+        // `tests/diagnostics/E0529-*` and the test below).
+        ("vsk/nimble_Nick01.vsk", None),
+        ("osim/osm_arm26.osim", Some("trc/osm_arm26_elbow_flex.trc")),
+        // The walking trial lacks the 8 medial markers of the static one
+        // (which is not public with it).
+        (
+            "osim/osc_subject01_v30000.osim",
+            Some("trc/osm_Gait2354_subject01_walk1.trc"),
+        ),
+    ];
+    let mut vendored: Vec<String> = ["vsk", "osim"]
+        .iter()
+        .flat_map(|folder| {
+            std::fs::read_dir(data(folder))
+                .expect("the model folder")
+                .map(move |e| {
+                    format!(
+                        "{folder}/{}",
+                        e.expect("entry").file_name().to_string_lossy()
+                    )
+                })
+        })
+        .collect();
+    vendored.sort();
+    let mut listed: Vec<String> = table.iter().map(|(m, _)| m.to_string()).collect();
+    listed.sort();
+    assert_eq!(vendored, listed, "every vendored model is in the table");
+    for (model, capture) in table {
+        let Some(capture) = capture else {
+            import(model);
+            continue;
+        };
+        let path = data(capture);
+        let (dir, skel, text) = import_with(model, &["--trc", path.to_str().unwrap()]);
+        assert!(text.contains("joint "), "{model}: {text}");
+        builds(&skel, capture, dir.path());
+    }
+}
+
+#[test]
+fn a_capture_of_another_protocol_is_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let model = data("vsk/nimble_Nick01.vsk");
+    let capture = data("c3d/nimble_cmu_dribble_shoot_basketball.c3d");
+    let output = skelc(
+        &[
+            "import",
+            model.to_str().unwrap(),
+            "--capture",
+            capture.to_str().unwrap(),
+            "-o",
+            "nick.skel",
+        ],
+        dir.path(),
+    );
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("error[E0529]"), "{stderr}");
+    assert!(stderr.contains("`\"Justin:LFHD\"`"), "{stderr}");
+    assert!(!dir.path().join("nick.skel").exists());
+}
+
+/// A label the C3D capture gives two points is left out like an absent
+/// one (a rule using it would be E0314), and named as such.
+#[test]
+fn a_label_the_capture_repeats_is_left_out_of_the_rules() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let model = r#"<KinematicModel><Skeleton><Segment NAME="Pelvis"/></Skeleton>
+<MarkerSet><Markers>
+  <Marker NAME="LASI" SEGMENT="Pelvis"/><Marker NAME="RASI" SEGMENT="Pelvis"/><Marker NAME="SACR" SEGMENT="Pelvis"/>
+</Markers></MarkerSet></KinematicModel>
+"#;
+    std::fs::write(dir.path().join("pelvis.vsk"), model).expect("write");
+    let frames = (0..3)
+        .map(|f| {
+            (0..4)
+                .map(|m| Some([m as f32 * 100.0, 900.0 + f as f32, 10.0]))
+                .collect()
+        })
+        .collect();
+    let c3d = c3d_support::C3d::new(&["LASI", "SACR", "RASI", "SACR"], frames);
+    // Named `.dat`: the capture is recognised by its content.
+    std::fs::write(dir.path().join("take.dat"), c3d.bytes()).expect("write");
+    let output = skelc(
+        &[
+            "import",
+            "pelvis.vsk",
+            "--trc",
+            "take.dat",
+            "-o",
+            "pelvis.skel",
+        ],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    assert!(stderr.contains("warning[W0313"), "{stderr}");
+    assert!(stderr.contains("two points of the capture"), "{stderr}");
+    let text = std::fs::read_to_string(dir.path().join("pelvis.skel")).expect("written");
+    assert!(text.contains("joint Pelvis = avg(LASI, RASI)"), "{text}");
+    assert!(
+        text.contains("// `SACR` of `Pelvis` is the label of two points of the capture `take.dat`: left out of the rule"),
+        "{text}"
+    );
+    let build = skelc(
+        &["build", "pelvis.skel", "--capture", "take.dat"],
+        dir.path(),
+    );
+    assert!(
+        build.status.success(),
+        "{}",
+        String::from_utf8_lossy(&build.stderr)
+    );
 }
 
 #[test]

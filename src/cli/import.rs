@@ -23,6 +23,10 @@ pub struct ImportArgs {
     /// A rule table for joints without rules: FILE.skel[:SKELETON].
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
+    /// Draw each joint's rule only from the model's markers this capture
+    /// (.trc or .c3d) has; the markers left out are named in comments.
+    #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
+    pub trc: Option<PathBuf>,
     /// How to print diagnostics (on stderr: stdout is the .skel).
     #[arg(long, value_enum, default_value = "human")]
     pub format: Format,
@@ -31,6 +35,14 @@ pub struct ImportArgs {
 pub fn run(args: ImportArgs) -> miette::Result<Outcome> {
     if is_model(&args.file) {
         return import_model(args);
+    }
+    if let Some(capture) = &args.trc {
+        return Err(miette!(
+            help = "`--trc` chooses the markers of a Vicon or OpenSim model's rules; an XML skeleton's rules come from its rule table",
+            "`--trc {}` does not apply to `{}`",
+            capture.display(),
+            args.file.display()
+        ));
     }
     if !super::compile::is_xml(&args.file) {
         return Err(miette!(
@@ -94,9 +106,29 @@ fn import_model(args: ImportArgs) -> miette::Result<Outcome> {
         ));
     }
     if let Some(output) = &args.output {
-        super::output::check_output(output, std::iter::once(&args.file))?;
+        super::output::check_output(output, std::iter::once(&args.file).chain(&args.trc))?;
     }
     let mut sources = SourceMap::new();
+    let header = match &args.trc {
+        Some(path) => match capture_header(path, &mut sources)? {
+            Ok(header) => Some(header),
+            Err(errors) => {
+                super::print_diagnostics_on(super::Stream::Stderr, args.format, &errors, &sources);
+                return Ok(Outcome::ProblemsFound);
+            }
+        },
+        None => None,
+    };
+    let capture_name = args
+        .trc
+        .as_ref()
+        .and_then(|p| p.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let capture = header.as_ref().map(|header| crate::import::Capture {
+        name: &capture_name,
+        header,
+    });
     let (ast, diagnostics) = match super::inputs::read_source(&args.file, &mut sources)? {
         Ok(file) => {
             let text = sources.text(file).to_string();
@@ -104,7 +136,7 @@ fn import_model(args: ImportArgs) -> miette::Result<Outcome> {
                 .file
                 .file_stem()
                 .map_or_else(|| "model".into(), |s| s.to_string_lossy());
-            crate::import::parse(file, &text, &stem)
+            crate::import::parse_against(file, &text, &stem, capture)
         }
         Err(diagnostic) => (None, vec![diagnostic]),
     };
@@ -125,6 +157,24 @@ fn import_model(args: ImportArgs) -> miette::Result<Outcome> {
         None => print!("{skel}"),
     }
     Ok(Outcome::Success)
+}
+
+/// The header of the capture of `import --trc` (TRC or C3D, by content).
+/// Only its errors are kept: its warnings (a C3D's assumed unit, a
+/// repeated label) are about building on it, and `check --trc` and
+/// `build` give them where they matter.
+fn capture_header(
+    path: &Path,
+    sources: &mut SourceMap,
+) -> miette::Result<Result<crate::capture::TrcHeader, Vec<Diagnostic>>> {
+    let file = super::inputs::open_capture(path)?;
+    let name = path.display().to_string();
+    Ok(
+        match super::inputs::read_capture_header(&name, file, sources, None) {
+            Ok((reader, _warnings)) => Ok(reader.header().clone()),
+            Err(errors) => Err(errors),
+        },
+    )
 }
 
 fn refused(tally: Tally) -> String {

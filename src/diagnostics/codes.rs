@@ -339,6 +339,9 @@ registry! {
     MODEL_NESTING_TOO_DEEP = "E0528" "model_nesting_too_deep" error,
         "the segment tree of a model is too deep",
         "skelc accepts segment trees up to 256 levels deep, like the joints of `.skel` and XML skeletons; a deeper tree is almost certainly a broken or hostile file.\n\nFix: check that this is the model you meant to import.";
+    CAPTURE_SHARES_NO_MODEL_MARKER = "E0529" "capture_shares_no_model_marker" error,
+        "the capture a model is imported against has none of its markers",
+        "`skelc import MODEL --trc CAPTURE` draws every joint's rule from the model's markers that the capture has. When the capture has none of them, it is a capture of another marker protocol (or of another subject whose labels carry the subject's prefix, `Justin:LFHD`), and there is nothing to build the skeleton from. Nothing is written.\n\nExample:\n\n    skelc import Nick01.vsk --trc cmu_dribble.c3d\n\nwhere the capture's labels are `Justin:LFHD`, `Justin:RFHD`, ... and the model's `ARIEL`, `LFHD`, ...\n\nFix: import against a capture of the model's protocol, or import without `--trc` and edit the rules.";
 
     // ---- E06xx: output ------------------------------------------------------
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
@@ -379,6 +382,9 @@ registry! {
     C3D_EMPTY_LABEL = "W0312" "c3d_empty_label" lint,
         "a point of the C3D capture has no label",
         "A point's entry in POINT:LABELS is blank (unnamed force-plate outputs, placeholders), or POINT:LABELS holds fewer labels than POINT:USED says there are points. skelc names such a point `point N` (its 1-based index); no rule can use it.\n\nFix: none needed; label the point in the capture to use it.";
+    MODEL_MARKERS_NOT_IN_CAPTURE = "W0313" "model_markers_not_in_capture" lint,
+        "markers of an imported model are not usable in the capture",
+        "`skelc import MODEL --trc CAPTURE` draws every joint's rule only from the model's markers that the capture has, once. A marker the capture lacks (the medial knee and ankle markers of a gait protocol are taken off after the static trial) or labels two points is left out of every rule; the `.skel` names it in a comment above its joint and in the marker set. A segment left with none of its markers is placed like a segment without markers (halfway between its parent and the segment below it, or at its parent).\n\nExample: an OpenSim gait model imported against its walking trial, which has `R.Thigh.Upper`, `R.Thigh.Front` and `R.Thigh.Rear` but not `R.Knee.Lat` and `R.Knee.Med`: `joint femur_r = avg(\"R.Thigh.Upper\", \"R.Thigh.Front\", \"R.Thigh.Rear\")`.\n\nFix: none needed; import against a trial that has every marker (the static trial) to use them all.";
 
     // ---- W04xx: runtime lints ----------------------------------------------
     ZERO_LENGTH_BONE = "W0401" "zero_length_bone" lint,

@@ -13,6 +13,7 @@ pub mod vsk;
 
 use std::collections::{HashMap, HashSet};
 
+use crate::capture::TrcHeader;
 use crate::diagnostics::{codes, Diagnostic};
 use crate::resolve::suggest;
 use crate::source::{FileId, Span};
@@ -61,6 +62,18 @@ pub fn detect(text: &str) -> Option<Kind> {
 /// extension) names the skeleton and its marker set. The tree is `None`
 /// when an error left nothing to write.
 pub fn parse(file: FileId, text: &str, stem: &str) -> (Option<ast::File>, Vec<Diagnostic>) {
+    parse_against(file, text, stem, None)
+}
+
+/// Like [`parse`], against the capture the skeleton is for (`skelc import
+/// --trc`): every rule is drawn only from the model's markers that the
+/// capture has (once), and the `.skel` names the markers left out.
+pub fn parse_against(
+    file: FileId,
+    text: &str,
+    stem: &str,
+    capture: Option<Capture>,
+) -> (Option<ast::File>, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
     let document = match crate::xml::document(file, text) {
         Ok(document) => document,
@@ -88,11 +101,31 @@ pub fn parse(file: FileId, text: &str, stem: &str) -> (Option<ast::File>, Vec<Di
     let Some(model) = model else {
         return (None, diagnostics);
     };
-    let ast = model.into_ast(file, stem, &mut diagnostics);
+    let ast = model.into_ast(file, stem, capture, &mut diagnostics);
     if diagnostics.iter().any(Diagnostic::is_error) {
         return (None, diagnostics);
     }
     (ast, diagnostics)
+}
+
+/// The capture a model is imported against: its header's markers decide
+/// which of the model's markers the rules use.
+#[derive(Debug, Clone, Copy)]
+pub struct Capture<'a> {
+    /// The capture's file name as the `.skel`'s comments give it (no
+    /// folder, so the output does not depend on where it was run).
+    pub name: &'a str,
+    pub header: &'a TrcHeader,
+}
+
+/// Why a marker of the model cannot be used with the capture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LeftOut {
+    /// The capture has no point of that name.
+    Absent,
+    /// The capture has two points (or more) of that name (C3D), so a
+    /// rule using it would be ambiguous (E0314).
+    Repeated,
 }
 
 /// A marker of the model, in file order.
@@ -238,6 +271,7 @@ impl Model {
         self,
         file: FileId,
         stem: &str,
+        capture: Option<Capture>,
         diagnostics: &mut Vec<Diagnostic>,
     ) -> Option<ast::File> {
         let whole = Span::new(file, 0..0);
@@ -324,9 +358,32 @@ impl Model {
                     .with_help("import the model with its marker set: every joint's rule is drawn from the markers of its segment"),
             );
         }
+        // Against a capture, the markers it lacks (or repeats) are left
+        // out of every rule, and the skeleton is built from the others.
+        let left_out = match capture {
+            Some(capture) if !self.markers.is_empty() => {
+                let left_out = self.left_out(capture.header);
+                if let Some(d) = self.report_left_out(capture, &left_out) {
+                    diagnostics.push(d);
+                }
+                left_out
+            }
+            _ => HashMap::new(),
+        };
         if diagnostics.iter().any(Diagnostic::is_error) {
             return None;
         }
+        let mut left_on_segment: Vec<Vec<(&str, LeftOut)>> = vec![Vec::new(); self.segments.len()];
+        for (names, left) in on_segment.iter_mut().zip(&mut left_on_segment) {
+            names.retain(|m| match left_out.get(m) {
+                Some(&why) => {
+                    left.push((m, why));
+                    false
+                }
+                None => true,
+            });
+        }
+        let capture_name = capture.map(|c| c.name);
 
         // Joint names: Maya names, unique, not a marker's name.
         let mut taken: HashSet<String> = self.markers.iter().map(|m| m.name.clone()).collect();
@@ -350,12 +407,19 @@ impl Model {
                 None => roots.push(i),
             }
         }
-        let all_markers: Vec<&str> = self.markers.iter().map(|m| m.name.as_str()).collect();
+        let all_markers: Vec<&str> = self
+            .markers
+            .iter()
+            .map(|m| m.name.as_str())
+            .filter(|m| !left_out.contains_key(m))
+            .collect();
         let builder = Builder {
             model: &self,
             joint_names: &joint_names,
             kids: &kids,
             on_segment: &on_segment,
+            left_out: &left_on_segment,
+            capture: capture_name,
             all_markers: &all_markers,
         };
         let body: Vec<ast::Statement> = roots
@@ -367,17 +431,34 @@ impl Model {
         let markerset_name = format!("{skeleton_name}_markers");
         // A run of optional markers with the same status gets one comment
         // and a line of its own.
-        let mut previous: Option<&String> = None;
+        // A marker left out for the capture is marked the same way.
+        let status = |m: &Marker| -> Option<String> {
+            let left = left_out.get(m.name.as_str()).map(|why| {
+                let capture = capture_name.unwrap_or_default();
+                match why {
+                    LeftOut::Absent => format!("not in the capture `{capture}`: no rule uses them"),
+                    LeftOut::Repeated => {
+                        format!("twice in the capture `{capture}`: no rule uses them")
+                    }
+                }
+            });
+            match (&m.optional, left) {
+                (Some(optional), Some(left)) => Some(format!("{optional}; {left}")),
+                (optional, left) => left.or_else(|| optional.clone()),
+            }
+        };
+        let mut previous: Option<String> = None;
         let markers = self
             .markers
             .iter()
             .map(|m| {
-                let starts_run = m.optional.as_ref() != previous;
-                let comments = match &m.optional {
+                let status = status(m);
+                let starts_run = status != previous;
+                let comments = match &status {
                     Some(why) if starts_run => vec![comment(why.clone(), m.span)],
                     _ => Vec::new(),
                 };
-                previous = m.optional.as_ref();
+                previous = status;
                 ast::MarkerEntry {
                     comments,
                     name: name(&m.name, m.span),
@@ -421,11 +502,123 @@ impl Model {
     }
 }
 
+impl Model {
+    /// The model's markers the capture of `header` cannot give a rule:
+    /// absent from it, or the label of two of its points.
+    fn left_out(&self, header: &TrcHeader) -> HashMap<&str, LeftOut> {
+        let mut points: HashMap<&str, usize> = HashMap::new();
+        for column in &header.markers {
+            *points.entry(column.name.as_str()).or_default() += 1;
+        }
+        self.markers
+            .iter()
+            .filter_map(|m| match points.get(m.name.as_str()) {
+                Some(1) => None,
+                Some(_) => Some((m.name.as_str(), LeftOut::Repeated)),
+                None => Some((m.name.as_str(), LeftOut::Absent)),
+            })
+            .collect()
+    }
+
+    /// E0529 when the capture has none of the model's markers (a capture
+    /// of another protocol: nothing to build from), else W0313 naming the
+    /// markers left out, labelled at their elements in the model.
+    fn report_left_out(
+        &self,
+        capture: Capture,
+        left_out: &HashMap<&str, LeftOut>,
+    ) -> Option<Diagnostic> {
+        let header = capture.header;
+        let usable = self
+            .markers
+            .iter()
+            .filter(|m| !left_out.contains_key(m.name.as_str()))
+            .count();
+        if usable == 0 {
+            let mut d = Diagnostic::new(
+                &codes::CAPTURE_SHARES_NO_MODEL_MARKER,
+                format!(
+                    "the capture `{}` has none of the model's {}",
+                    header.file_name,
+                    crate::diagnostics::words::count(self.markers.len(), "marker")
+                ),
+            )
+            .with_primary(header.marker_row_span, "the capture's markers")
+            .with_secondary(
+                self.markerset_span.unwrap_or(self.markers[0].span),
+                "the model's markers",
+            );
+            if let Some(label) = prefixed_label(header, &self.markers) {
+                let prefix = &label[..=label.rfind(':').unwrap_or_default()];
+                d = d.with_note(format!(
+                    "the capture's labels carry the subject prefix `{prefix}`; a rule names a marker by its whole label (`\"{label}\"`)"
+                ));
+            }
+            return Some(d.with_help(
+                "import against a capture of the model's marker protocol, or without `--trc`",
+            ));
+        }
+        let left: Vec<(&Marker, LeftOut)> = self
+            .markers
+            .iter()
+            .filter_map(|m| left_out.get(m.name.as_str()).map(|&why| (m, why)))
+            .collect();
+        let (&(first, first_why), rest) = left.split_first()?;
+        let label = |why: LeftOut| match why {
+            LeftOut::Absent => "not in the capture",
+            LeftOut::Repeated => "two points of the capture",
+        };
+        let names: Vec<&str> = left.iter().map(|(m, _)| m.name.as_str()).collect();
+        let mut d = Diagnostic::new(
+            &codes::MODEL_MARKERS_NOT_IN_CAPTURE,
+            format!(
+                "{} of the model {} not usable in the capture `{}`",
+                crate::diagnostics::words::count(names.len(), "marker"),
+                if names.len() == 1 { "is" } else { "are" },
+                header.file_name
+            ),
+        )
+        .with_primary(first.span, label(first_why));
+        for &(marker, why) in rest {
+            d = d.with_secondary(marker.span, label(why));
+        }
+        d = d.with_note(format!(
+            "the rules use the other markers of each {}; the `.skel` names {} in comments",
+            self.segment_word,
+            suggest::list(&names)
+        ));
+        if left.iter().any(|&(_, why)| why == LeftOut::Repeated) {
+            d = d
+                .with_note("a label the capture gives two points cannot be used by a rule (E0314)");
+        }
+        Some(d.with_help(
+            "to use every marker, import against a trial that has them all (the static trial)",
+        ))
+    }
+}
+
+/// The first label of the capture that is a model's marker behind a
+/// subject prefix (`Justin:LFHD` for `LFHD`).
+fn prefixed_label<'h>(header: &'h TrcHeader, markers: &[Marker]) -> Option<&'h str> {
+    header.markers.iter().find_map(|column| {
+        let (_, rest) = column.name.split_at(column.name.rfind(':')? + 1);
+        markers
+            .iter()
+            .any(|m| m.name == rest)
+            .then_some(column.name.as_str())
+    })
+}
+
 struct Builder<'m> {
     model: &'m Model,
     joint_names: &'m [String],
     kids: &'m [Vec<usize>],
+    /// The markers of each segment that its rule may use.
     on_segment: &'m [Vec<&'m str>],
+    /// The markers of each segment left out for the capture, and why.
+    left_out: &'m [Vec<(&'m str, LeftOut)>],
+    /// The capture's name, when imported against one.
+    capture: Option<&'m str>,
     all_markers: &'m [&'m str],
 }
 
@@ -454,6 +647,12 @@ impl Builder<'_> {
                 span,
             ));
         }
+        comments.extend(self.left_out_comments(i));
+        let none = if self.left_out[i].is_empty() {
+            "has no markers"
+        } else {
+            "has none of its markers in the capture"
+        };
         let own = &self.on_segment[i];
         let (markers, todo): (Vec<String>, String) = match own.len() {
             1 => (
@@ -480,7 +679,7 @@ impl Builder<'_> {
                     // the rules never form a cycle).
                     (Some(p), Some(d)) => {
                         let comments_text = format!(
-                            "TODO: a starting point: `{}` has no markers; halfway between its parent and `{}`",
+                            "TODO: a starting point: `{}` {none}; halfway between its parent and `{}`",
                             segment.name, self.model.segments[d].name
                         );
                         comments.push(comment(comments_text, span));
@@ -489,15 +688,15 @@ impl Builder<'_> {
                     }
                     (None, _) if !below.is_empty() => (
                         below,
-                        format!("TODO: a starting point: `{}` has no markers; the average of the markers below it", segment.name),
+                        format!("TODO: a starting point: `{}` {none}; the average of the markers below it", segment.name),
                     ),
                     (Some(p), None) => (
                         vec![self.joint_names[p].clone()],
-                        format!("TODO: a starting point: `{}` has no markers; placed at its parent (offset it)", segment.name),
+                        format!("TODO: a starting point: `{}` {none}; placed at its parent (offset it)", segment.name),
                     ),
                     (None, _) => (
                         self.all_markers.iter().map(|m| m.to_string()).collect(),
-                        format!("TODO: a starting point: `{}` has no markers; the average of all markers", segment.name),
+                        format!("TODO: a starting point: `{}` {none}; the average of all markers", segment.name),
                     ),
                 }
             }
@@ -505,6 +704,41 @@ impl Builder<'_> {
         comments.push(comment(todo, span));
         let rule = rule(&markers, span);
         self.finish(i, comments, rule)
+    }
+
+    /// The comments naming the markers of segment `i` left out of its
+    /// rule for the capture: one for the absent ones, one for the repeated.
+    fn left_out_comments(&self, i: usize) -> Vec<ast::Comment> {
+        let segment = &self.model.segments[i];
+        let capture = self.capture.unwrap_or_default();
+        [
+            (LeftOut::Absent, "not in"),
+            (LeftOut::Repeated, "the label of two points of"),
+        ]
+        .into_iter()
+        .filter_map(|(kind, what)| {
+            let names: Vec<&str> = self.left_out[i]
+                .iter()
+                .filter(|(_, why)| *why == kind)
+                .map(|(m, _)| *m)
+                .collect();
+            let verb = match (names.len(), kind) {
+                (0, _) => return None,
+                (1, LeftOut::Absent) => "is",
+                (_, LeftOut::Absent) => "are",
+                (1, LeftOut::Repeated) => "is",
+                (_, LeftOut::Repeated) => "are each",
+            };
+            Some(comment(
+                format!(
+                    "{} of `{}` {verb} {what} the capture `{capture}`: left out of the rule",
+                    suggest::list(&names),
+                    segment.name
+                ),
+                segment.span,
+            ))
+        })
+        .collect()
     }
 
     /// The nearest segment below `i` (breadth first) with markers of its own.
