@@ -645,3 +645,22 @@ fn case_inputs_are_current() {
         );
     }
 }
+
+/// `skelc markers --format json` keys each point once: a repeated label
+/// is `LABEL#N` (N its point), and again `#N` when the capture already
+/// has a label spelt like that key.
+#[test]
+fn markers_json_keys_are_unique_whatever_the_labels() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let c3d = C3d::new(&["A", "B", "A", "A#3", "A"], sample(5, 2));
+    let path = dir.path().join("take.c3d");
+    std::fs::write(&path, c3d.bytes()).expect("write");
+    let (out, err, code) = skelc(&["markers", "--format", "json", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(
+        v["markers"],
+        serde_json::json!(["A", "B", "A#3#3", "A#3", "A#5"])
+    );
+    assert_eq!(v["missing"].as_object().expect("object").len(), 5);
+}

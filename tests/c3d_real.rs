@@ -219,3 +219,68 @@ fn markers_json_has_the_trc_keys_and_the_c3d_facts() {
     assert_eq!(v["frames"], 450);
     assert_eq!(v["missing"]["PV2"], 59);
 }
+
+/// The per-marker objects of `skelc markers --format json` of every real
+/// C3D have one key per point, even where labels repeat (two of the
+/// files): `markers[i]` keys point i's counts, which are the reference
+/// reader's. A repeated label is `LABEL#N` from its second point on.
+#[test]
+fn markers_json_keys_every_point_once_even_when_labels_repeat() {
+    let mut repeated = 0;
+    for (name, r) in references() {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+            .args(["markers", "--format", "json", "--keep-zeros"])
+            .arg(Path::new(DIR).join(&name))
+            .output()
+            .expect("run skelc");
+        assert_eq!(out.status.code(), Some(0), "{name}");
+        let v: Value = serde_json::from_slice(&out.stdout).expect("json");
+        let labels = r["labels"].as_array().expect("labels");
+        let keys: Vec<&str> = v["markers"]
+            .as_array()
+            .expect("markers")
+            .iter()
+            .map(|k| k.as_str().expect("a key"))
+            .collect();
+        assert_eq!(keys.len(), labels.len(), "{name}");
+        let mut seen = std::collections::HashSet::new();
+        for (i, (key, label)) in keys.iter().zip(labels).enumerate() {
+            let label = label.as_str().expect("label");
+            assert!(seen.insert(*key), "{name}: `{key}` twice");
+            if *key != label {
+                assert_eq!(*key, format!("{label}#{}", i + 1), "{name}");
+                repeated += 1;
+            }
+            for (field, reference) in [("missing", "missing"), ("zeros", "zero_xyz_valid")] {
+                assert_eq!(
+                    v[field][key], r[reference][i],
+                    "{name}: {field} of `{key}` (point {})",
+                    i + 1
+                );
+            }
+        }
+        // A `Value` keeps one entry per distinct key: as many as points.
+        for field in ["missing", "zeros", "empty", "nan"] {
+            let object = v[field].as_object().expect("an object");
+            assert_eq!(object.len(), labels.len(), "{name}: {field}");
+        }
+    }
+    // c3dorg_s16_giant (`100000` ten times, `100001` twice) and
+    // c3dorg_s28_dynamic (eight labels twice).
+    assert_eq!(repeated, 9 + 1 + 8);
+}
+
+/// The human table of a BTS file that repeats eight labels names each
+/// point as the JSON keys do.
+#[test]
+fn markers_table_names_repeated_labels_by_their_point() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(["markers"])
+        .arg(Path::new(DIR).join("c3dorg_s28_dynamic.C3D"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("run skelc");
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = String::from_utf8_lossy(&out.stdout).replace(DIR, "tests/data/c3d/");
+    insta::assert_snapshot!(stdout);
+}

@@ -71,23 +71,27 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
 /// `missing` (gaps of every encoding), `zeros` (exact (0, 0, 0) triples),
 /// `empty` and `nan` (gaps written so) are keyed by marker name in the
 /// capture's column order, like `markers`.
+///
+/// The markers are named by [`marker_keys`], so that every key of an
+/// object is unique even where a C3D capture repeats a label.
 fn json(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> String {
     let empty: Vec<u64> = summary.gaps.iter().map(|g| g.empty).collect();
     let nan: Vec<u64> = summary.gaps.iter().map(|g| g.nan).collect();
+    let keys = marker_keys(header);
     let document = Document {
         file: &header.file_name,
-        markers: header.markers.iter().map(|m| m.name.as_str()).collect(),
+        markers: keys.iter().map(String::as_str).collect(),
         frames: summary.frames,
         first_frame: summary.first_frame,
         last_frame: summary.last_frame,
         rate: header.data_rate,
         units: header.units.suffix(),
-        missing: PerMarker(header, &summary.missing),
-        zeros: PerMarker(header, &summary.zeros),
+        missing: PerMarker(&keys, &summary.missing),
+        zeros: PerMarker(&keys, &summary.zeros),
         first_time: summary.first_time,
         last_time: summary.last_time,
-        empty: PerMarker(header, &empty),
-        nan: PerMarker(header, &nan),
+        empty: PerMarker(&keys, &empty),
+        nan: PerMarker(&keys, &nan),
         keep_zeros,
         processor: header.c3d.as_ref().map(|c| c.processor.name()),
         storage: header.c3d.as_ref().map(|c| c.storage.name()),
@@ -122,14 +126,43 @@ struct Document<'a> {
     storage: Option<&'static str>,
 }
 
-/// A count per marker, serialized as an object in the capture's column
-/// order (a `serde_json::Map` would sort it by name).
-struct PerMarker<'a>(&'a TrcHeader, &'a [u64]);
+/// A count per marker, serialized as an object keyed by
+/// [`marker_keys`] in the capture's column order (a `serde_json::Map`
+/// would sort it by name).
+struct PerMarker<'a>(&'a [String], &'a [u64]);
 
 impl Serialize for PerMarker<'_> {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.collect_map(self.0.markers.iter().map(|m| m.name.as_str()).zip(self.1))
+        serializer.collect_map(self.0.iter().zip(self.1))
     }
+}
+
+/// One unique name per marker column, in column order: its label, except
+/// for a label already used by an earlier column (a C3D capture may
+/// repeat labels), which is written `LABEL#N`, N its 1-based point index
+/// (the `point N` of diagnostics). Without repeated labels the keys are
+/// the labels. `#N` is added again in the unlikely case that the capture
+/// has a label spelt like the key already.
+fn marker_keys(header: &TrcHeader) -> Vec<String> {
+    let labels: std::collections::HashSet<&str> =
+        header.markers.iter().map(|m| m.name.as_str()).collect();
+    let mut used: std::collections::HashSet<String> = std::collections::HashSet::new();
+    header
+        .markers
+        .iter()
+        .enumerate()
+        .map(|(index, marker)| {
+            let mut key = marker.name.clone();
+            if used.contains(&key) {
+                key = format!("{key}#{}", index + 1);
+                while used.contains(&key) || labels.contains(key.as_str()) {
+                    key = format!("{key}#{}", index + 1);
+                }
+            }
+            used.insert(key.clone());
+            key
+        })
+        .collect()
 }
 
 /// A table for people: the capture's facts, then one line per marker
@@ -163,10 +196,10 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
         ));
     }
     if !header.markers.is_empty() {
-        let width = header
-            .markers
+        let keys = marker_keys(header);
+        let width = keys
             .iter()
-            .map(|m| m.name.chars().count())
+            .map(|k| k.chars().count())
             .max()
             .unwrap_or(0)
             .max("marker".len());
@@ -181,8 +214,7 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
             "{:<width$}  {:>7}  {:>cell$}  {:>7}  {:>7}\n",
             "marker", "missing", empty, "NaN", "zeros"
         ));
-        let rows = header
-            .markers
+        let rows = keys
             .iter()
             .zip(&summary.missing)
             .zip(&summary.zeros)
@@ -195,7 +227,7 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
             };
             out.push_str(&format!(
                 "{:<width$}  {missing:>7}  {first:>cell$}  {:>7}  {zeros:>7}\n",
-                marker.name, gaps.nan
+                marker, gaps.nan
             ));
         }
         out.push('\n');
