@@ -664,3 +664,56 @@ fn markers_json_keys_are_unique_whatever_the_labels() {
     );
     assert_eq!(v["missing"].as_object().expect("object").len(), 5);
 }
+
+/// Every command that takes a capture reads a C3D by its content, named
+/// `.dat` or `.trc` as well, under `--trc` and its alias `--capture`
+/// (`--rest-trc` and `--rest-capture` for the static trial of
+/// `--animate`): `markers`, `import --trc`, `check`, `build`.
+#[test]
+fn a_c3d_named_dat_or_trc_is_read_as_c3d_by_every_command() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let real = std::fs::read(format!("{root}/tests/data/c3d/pycgm_59993_Frame_Static.c3d"))
+        .expect("the static trial");
+    std::fs::write(dir.path().join("static.dat"), &real).expect("write");
+    std::fs::write(dir.path().join("static.trc"), &real).expect("write");
+    let run = |args: &[&str]| {
+        let output = std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+            .current_dir(dir.path())
+            .args(args)
+            .env("NO_COLOR", "1")
+            .output()
+            .expect("run skelc");
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert_eq!(output.status.code(), Some(0), "{args:?}: {stderr}");
+        assert!(!stderr.contains("error"), "{args:?}: {stderr}");
+        String::from_utf8_lossy(&output.stdout).into_owned()
+    };
+    for name in ["static.dat", "static.trc"] {
+        let table = run(&["markers", name]);
+        assert!(table.contains("format   C3D, Intel processor, float data"), "{table}");
+    }
+    let model = format!("{root}/tests/data/vsk/pycgm_59993_Frame_SM.vsk");
+    run(&["import", &model, "--capture", "static.dat", "-o", "subject.skel"]);
+    run(&["import", &model, "--trc", "static.trc", "-o", "again.skel"]);
+    for flag in ["--trc", "--capture"] {
+        for name in ["static.dat", "static.trc"] {
+            run(&["check", "subject.skel", flag, name]);
+            let json = run(&["build", "subject.skel", flag, name, "--emit", "json"]);
+            assert!(json.contains("\"Pelvis\""), "{json}");
+        }
+    }
+    for flag in ["--rest-trc", "--rest-capture"] {
+        let mel = run(&[
+            "build",
+            "subject.skel",
+            "--capture",
+            "static.trc",
+            "--animate",
+            "1..20",
+            flag,
+            "static.dat",
+        ]);
+        assert!(mel.contains("20 keys per channel"), "{flag}");
+    }
+}

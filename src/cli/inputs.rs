@@ -205,13 +205,14 @@ pub fn read_capture_header(
     crate::capture::open(name, input, sources, options)
 }
 
-/// Opens a TRC capture for reading. `Err` (a failure to run) when it is
+/// Opens a capture (TRC or C3D: [`read_capture_header`] tells them
+/// apart by content) for reading. `Err` (a failure to run) when it is
 /// missing, unreadable or a directory, in plain words.
 pub fn open_capture(path: &Path) -> miette::Result<std::fs::File> {
     let name = path.display().to_string();
     if path.is_dir() {
         return Err(miette!(
-            help = "pass a .trc file",
+            help = "pass a .trc or .c3d file",
             "`{name}` is a directory, not a capture"
         ));
     }
