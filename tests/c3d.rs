@@ -673,8 +673,10 @@ fn markers_json_keys_are_unique_whatever_the_labels() {
 fn a_c3d_named_dat_or_trc_is_read_as_c3d_by_every_command() {
     let root = env!("CARGO_MANIFEST_DIR");
     let dir = tempfile::tempdir().expect("temp dir");
-    let real = std::fs::read(format!("{root}/tests/data/c3d/pycgm_59993_Frame_Static.c3d"))
-        .expect("the static trial");
+    let real = std::fs::read(format!(
+        "{root}/tests/data/c3d/pycgm_59993_Frame_Static.c3d"
+    ))
+    .expect("the static trial");
     std::fs::write(dir.path().join("static.dat"), &real).expect("write");
     std::fs::write(dir.path().join("static.trc"), &real).expect("write");
     let run = |args: &[&str]| {
@@ -691,10 +693,20 @@ fn a_c3d_named_dat_or_trc_is_read_as_c3d_by_every_command() {
     };
     for name in ["static.dat", "static.trc"] {
         let table = run(&["markers", name]);
-        assert!(table.contains("format   C3D, Intel processor, float data"), "{table}");
+        assert!(
+            table.contains("format   C3D, Intel processor, float data"),
+            "{table}"
+        );
     }
     let model = format!("{root}/tests/data/vsk/pycgm_59993_Frame_SM.vsk");
-    run(&["import", &model, "--capture", "static.dat", "-o", "subject.skel"]);
+    run(&[
+        "import",
+        &model,
+        "--capture",
+        "static.dat",
+        "-o",
+        "subject.skel",
+    ]);
     run(&["import", &model, "--trc", "static.trc", "-o", "again.skel"]);
     for flag in ["--trc", "--capture"] {
         for name in ["static.dat", "static.trc"] {

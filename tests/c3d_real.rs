@@ -253,7 +253,8 @@ fn markers_json_keys_every_point_once_even_when_labels_repeat() {
             }
             for (field, reference) in [("missing", "missing"), ("zeros", "zero_xyz_valid")] {
                 assert_eq!(
-                    v[field][key], r[reference][i],
+                    v[field][key],
+                    r[reference][i],
                     "{name}: {field} of `{key}` (point {})",
                     i + 1
                 );

@@ -135,7 +135,10 @@ fn an_unreadable_file_exits_2() {
         stderr.contains("`.` is a directory, not a capture"),
         "{stderr}"
     );
-    assert!(stderr.contains("help: pass a .trc or .c3d file"), "{stderr}");
+    assert!(
+        stderr.contains("help: pass a .trc or .c3d file"),
+        "{stderr}"
+    );
 }
 
 /// The keys of the object `key` in pretty-printed JSON, in the order
