@@ -313,3 +313,21 @@ fn a_panic_or_a_bad_request_is_answered_and_the_server_goes_on() {
     assert!(hover.error.is_none());
     client.shutdown();
 }
+
+#[test]
+fn the_project_file_names_the_capture_and_its_problems_are_diagnostics() {
+    let mut client = Client::start(
+        &[("capture.trc", CAPTURE), ("skelc.toml", "trc = \"capture.trc\"\n"), ("bad/skelc.toml", "trc = \"capture.trc\"\nfsp = 30\n")],
+        Value::Null,
+    );
+    let text = "skeleton s {\n    joint root = avg(A, Missing)\n}\n";
+    client.open("s.skel", text);
+    let published = client.diagnostics("s.skel");
+    client.open("bad/t.skel", "skeleton t {\n    joint root = A\n}\n");
+    let broken = client.diagnostics("bad/t.skel");
+    insta::assert_json_snapshot!(
+        "project_file",
+        client.redact(&json!({ "with the capture": published, "a broken project file": broken }))
+    );
+    client.shutdown();
+}

@@ -114,7 +114,7 @@ fn a_thousand_random_edits_on_the_std_files() {
         let name = format!("{}.skel", files[which].0);
         let text = &mut texts[which];
         let count = lines(text).len();
-        let mut pick = |random: &mut Lcg| {
+        let pick = |random: &mut Lcg| {
             // Mostly real lines, some past the end; characters past the line end too.
             let line = random.below(count + 2);
             let character = random.below(90);

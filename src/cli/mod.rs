@@ -17,6 +17,7 @@ pub mod inputs;
 mod lsp;
 mod markers;
 pub mod output;
+mod project;
 mod tree;
 
 use std::io::IsTerminal;
@@ -108,6 +109,7 @@ impl LintArgs {
         LintLevels {
             allowed: self.allow.clone(),
             deny_warnings: self.deny == Some(Deny::Warnings),
+            denied_by: None,
         }
     }
 }

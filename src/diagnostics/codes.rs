@@ -5,7 +5,7 @@
 //! `skelc explain CODE`, the SARIF rules and `docs/diagnostics.md` all come
 //! from this table. Ranges by stage: E00xx input text and limits, E01xx
 //! syntax, E02xx resolution and checking, E03xx capture, E04xx evaluation,
-//! E05xx XML, E06xx output; W00xx static lints, W03xx capture lints,
+//! E05xx XML, E06xx output, E07xx the project file; W00xx static lints, W03xx capture lints,
 //! W04xx runtime lints, W05xx XML lints.
 
 use super::Severity;
@@ -339,6 +339,9 @@ registry! {
     MODEL_NESTING_TOO_DEEP = "E0528" "model_nesting_too_deep" error,
         "the segment tree of a model is too deep",
         "skelc accepts segment trees up to 256 levels deep, like the joints of `.skel` and XML skeletons; a deeper tree is almost certainly a broken or hostile file.\n\nFix: check that this is the model you meant to import.";
+    CAPTURE_SHARES_NO_MODEL_MARKER = "E0529" "capture_shares_no_model_marker" error,
+        "the capture a model is imported against has none of its markers",
+        "`skelc import MODEL --trc CAPTURE` draws every joint's rule from the model's markers that the capture has. When the capture has none of them, it is a capture of another marker protocol (or of another subject whose labels carry the subject's prefix, `Justin:LFHD`), and there is nothing to build the skeleton from. Nothing is written.\n\nExample:\n\n    skelc import Nick01.vsk --trc cmu_dribble.c3d\n\nwhere the capture's labels are `Justin:LFHD`, `Justin:RFHD`, ... and the model's `ARIEL`, `LFHD`, ...\n\nFix: import against a capture of the model's protocol, or import without `--trc` and edit the rules.";
 
     // ---- E06xx: output ------------------------------------------------------
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
@@ -350,6 +353,29 @@ registry! {
     OUTPUT_FOLDER_MISSING = "E0603" "output_folder_missing" error,
         "the folder of the output path does not exist",
         "The output is written into a folder that does not exist (or whose name is taken by a file). skelc does not create folders; the message names the first folder of the path that is missing. It refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o rigs/human.mel\n\nwhere there is no folder `rigs`.\n\nFix: create the folder (`mkdir -p rigs`), or correct the path.";
+
+    // ---- E07xx: the project file (skelc.toml) ------------------------------
+    CONFIG_SYNTAX = "E0701" "config_syntax" error,
+        "the project file is not valid TOML",
+        "`skelc.toml` (the project file, found by walking up from the checked file's folder) could not be read as TOML: an unclosed string, a missing `=`, a key written twice. Its settings are not used; `check` still checks the files without them.\n\nExample:\n\n    trc = \"takes/calibration.trc\n\nFix: write each setting as `key = value` (`docs/config.md` lists the keys).";
+    UNKNOWN_CONFIG_KEY = "E0702" "unknown_config_key" error,
+        "the project file has a key skelc does not know",
+        "A key of `skelc.toml` is not one skelc reads. A misspelt key would otherwise be ignored silently, and its setting lost; the keys are `trc`, `allow`, `deny`, `scene-unit`, `maya-up`, `fps` and `keep-zeros` (written with `-`, like the command-line flags).\n\nExample:\n\n    keep_zeros = true\n\nFix: correct the key (the help names the closest one), or remove it.";
+    CONFIG_WRONG_TYPE = "E0703" "config_wrong_type" error,
+        "a value in the project file has the wrong type",
+        "A key of `skelc.toml` holds a value of another type than it takes: `trc`, `scene-unit` and `maya-up` take strings, `allow` and `deny` lists of strings, `fps` a whole number, `keep-zeros` `true` or `false`.\n\nExample:\n\n    deny = \"warnings\"\n\nFix: write the value in the type the key takes, here the list `deny = [\"warnings\"]`.";
+    INVALID_CONFIG_VALUE = "E0704" "invalid_config_value" error,
+        "a value in the project file is not one the key accepts",
+        "A key of `skelc.toml` has a value of the right type that it does not accept: a scene unit other than `mm`, `cm`, `m`; an up axis other than `y`, `z`; an `fps` that is not a whole number from 1 to 100000; a `deny` entry other than `warnings`; an empty `trc`.\n\nExample:\n\n    scene-unit = \"km\"\n\nFix: use one of the values the help lists.";
+    CONFIG_CAPTURE_MISSING = "E0705" "config_capture_missing" error,
+        "the capture named in the project file does not exist",
+        "`trc` in `skelc.toml` names a capture that is not there (or a folder). Paths in the project file are relative to the folder that holds it, not to the current folder or the checked file.\n\nExample: `rigs/skelc.toml` holding `trc = \"takes/calibration.trc\"` names `rigs/takes/calibration.trc`.\n\nFix: correct the path, or remove `trc` and pass `--trc CAPTURE`.";
+    CONFIG_UNKNOWN_LINT = "E0706" "config_unknown_lint" error,
+        "`allow` in the project file names no lint",
+        "An entry of `allow` in `skelc.toml` is not the name of a lint, so it would silence nothing. Lint names are the snake_case names in the brackets of a warning (`warning[W0001(unused_marker)]`); `skelc explain CODE` shows them too.\n\nExample:\n\n    allow = [\"unused_markers\"]\n\nFix: correct the name (the help names the closest lint).";
+    UNREADABLE_CONFIG = "E0707" "unreadable_config" error,
+        "the project file cannot be read as text",
+        "`skelc.toml` was found but could not be read: it is not UTF-8 text, it is larger than 1 MiB, or the system refused to read it. Its settings are not used.\n\nFix: save the file as UTF-8 text (ASCII is UTF-8), check its permissions, or remove it.";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
@@ -379,6 +405,9 @@ registry! {
     C3D_EMPTY_LABEL = "W0312" "c3d_empty_label" lint,
         "a point of the C3D capture has no label",
         "A point's entry in POINT:LABELS is blank (unnamed force-plate outputs, placeholders), or POINT:LABELS holds fewer labels than POINT:USED says there are points. skelc names such a point `point N` (its 1-based index); no rule can use it.\n\nFix: none needed; label the point in the capture to use it.";
+    MODEL_MARKERS_NOT_IN_CAPTURE = "W0313" "model_markers_not_in_capture" lint,
+        "markers of an imported model are not usable in the capture",
+        "`skelc import MODEL --trc CAPTURE` draws every joint's rule only from the model's markers that the capture has, once. A marker the capture lacks (the medial knee and ankle markers of a gait protocol are taken off after the static trial) or labels two points is left out of every rule; the `.skel` names it in a comment above its joint and in the marker set. A segment left with none of its markers is placed like a segment without markers (halfway between its parent and the segment below it, or at its parent).\n\nExample: an OpenSim gait model imported against its walking trial, which has `R.Thigh.Upper`, `R.Thigh.Front` and `R.Thigh.Rear` but not `R.Knee.Lat` and `R.Knee.Med`: `joint femur_r = avg(\"R.Thigh.Upper\", \"R.Thigh.Front\", \"R.Thigh.Rear\")`.\n\nFix: none needed; import against a trial that has every marker (the static trial) to use them all.";
 
     // ---- W04xx: runtime lints ----------------------------------------------
     ZERO_LENGTH_BONE = "W0401" "zero_length_bone" lint,

@@ -59,10 +59,21 @@ pub trait OpenFiles {
     fn text_of(&self, path: &Path) -> Option<String>;
 }
 
-/// Checks `text`, the document named `name` (its path).
-pub fn analyze(name: &str, text: &str, open: &dyn OpenFiles, settings: &Settings) -> Analysis {
+/// Checks `text`, the document named `name` (its path), with the
+/// project's settings over `client`'s (`None`: no project file and no
+/// capture, for a rename's look at the workspace).
+pub fn analyze(
+    name: &str,
+    text: &str,
+    open: &dyn OpenFiles,
+    client: Option<&super::project::ClientOptions>,
+) -> Analysis {
     let mut sources = SourceMap::new();
     let root = sources.add(name, text);
+    let (settings, project_problems) = match client {
+        Some(client) => super::project::settings_for(Some(Path::new(name)), client, &mut sources),
+        None => (Settings::default(), Vec::new()),
+    };
     let (ast, mut diagnostics) = if super::is_xml_name(name) {
         crate::xml::parse(root, text, None)
     } else {
@@ -89,8 +100,12 @@ pub fn analyze(name: &str, text: &str, open: &dyn OpenFiles, settings: &Settings
             Err(report) => capture_failure = Some(report.to_string()),
         }
     }
+    // As `skelc check`: the project file's problems first, then the
+    // file's, lint levels applied.
+    let mut all = project_problems;
+    all.extend(settings.levels.apply(diagnostics));
     Analysis {
-        diagnostics: settings.levels.apply(diagnostics),
+        diagnostics: all,
         sources,
         root,
         ast,

@@ -295,8 +295,12 @@ fn markdown(value: String, range: Option<Range>) -> Hover {
 fn hover(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<Option<Hover>, Failure> {
     let path = server.documents.by_uri.get(uri.as_str()).and_then(|d| d.path.clone());
     let capture = server.capture_facts(path.as_deref());
-    let keep_zeros = server.client.keep_zeros;
-    let capture_path = super::project::settings_for(path.as_deref(), &server.client).capture;
+    let (settings, _) = super::project::settings_for(
+        path.as_deref(),
+        &server.client,
+        &mut crate::source::SourceMap::new(),
+    );
+    let (capture_path, keep_zeros) = (settings.capture, settings.keep_zeros);
     let Some(document) = server.fresh(uri) else {
         return Ok(None);
     };
@@ -736,7 +740,6 @@ fn workspace_files(server: &mut Server<'_>) -> Vec<(Uri, String, Analysis)> {
         collect_skel_files(&root, 0, &mut paths);
     }
     let mut out = Vec::new();
-    let settings = super::analysis::Settings::default();
     let open: Vec<String> = server.documents.by_uri.keys().cloned().collect();
     for key in open {
         let Some(uri) = server.documents.by_uri.get(&key).map(|d| d.uri.clone()) else { continue };
@@ -745,14 +748,14 @@ fn workspace_files(server: &mut Server<'_>) -> Vec<(Uri, String, Analysis)> {
             if let Some(path) = &document.path {
                 paths.retain(|p| p != path);
             }
-            let analysis = super::analysis::analyze(&document.name(), &document.text, &server.documents, &settings);
+            let analysis = super::analysis::analyze(&document.name(), &document.text, &server.documents, None);
             out.push((document.uri.clone(), document.text.clone(), analysis));
         }
     }
     for path in paths {
         let Ok(text) = std::fs::read_to_string(&path) else { continue };
         let Some(uri) = super::uri::from_path(&path) else { continue };
-        let analysis = super::analysis::analyze(&path.display().to_string(), &text, &server.documents, &settings);
+        let analysis = super::analysis::analyze(&path.display().to_string(), &text, &server.documents, None);
         out.push((uri, text, analysis));
     }
     out

@@ -1,17 +1,18 @@
 //! What the project says about checking a document: the one place the
 //! server's capture and lint levels come from.
 //!
-//! Today that is the client's `initializationOptions` (`{"trc": PATH,
-//! "allow": [...], "deny": ["warnings"], "keepZeros": bool}`, a relative
-//! path against the workspace's root), the settings an editor's extension
-//! passes. The project file `skelc.toml` takes this place when it lands
-//! (`config::discover` from the document's folder), with these options
-//! as the fallback.
+//! The project file `skelc.toml` that applies to the document
+//! (`config::discover` from its folder, as `skelc check` finds it), and
+//! over it the client's `initializationOptions` (`{"trc": PATH, "allow":
+//! [...], "deny": ["warnings"], "keepZeros": bool}`, a relative path
+//! against the workspace's root), the settings an editor's extension
+//! passes, which win over the file as `skelc check`'s flags do.
 
 use std::path::{Path, PathBuf};
 
 use super::analysis::Settings;
-use crate::diagnostics::LintLevels;
+use crate::diagnostics::{Diagnostic, LintLevels};
+use crate::source::SourceMap;
 
 /// The client's options, read at `initialize`.
 #[derive(Debug, Clone, Default)]
@@ -55,14 +56,33 @@ impl ClientOptions {
     }
 }
 
-/// The settings for checking the document at `path`.
-pub fn settings_for(_path: Option<&Path>, client: &ClientOptions) -> Settings {
-    Settings {
-        capture: client.trc.clone(),
-        levels: LintLevels {
-            allowed: client.allow.clone(),
-            deny_warnings: client.deny_warnings,
+/// The settings for checking the document at `path`, and the problems of
+/// its project file (with labels in it, its text added to `sources`); a
+/// broken project file gives only the client's settings, as `check` goes
+/// on without it.
+pub fn settings_for(
+    path: Option<&Path>,
+    client: &ClientOptions,
+    sources: &mut SourceMap,
+) -> (Settings, Vec<Diagnostic>) {
+    let command_line = LintLevels {
+        allowed: client.allow.clone(),
+        deny_warnings: client.deny_warnings,
+        ..LintLevels::default()
+    };
+    let folder = path.filter(|p| p.is_absolute()).and_then(Path::parent);
+    let (project, problems) = match folder.map(|f| crate::config::discover(f, sources)) {
+        Some(Ok(project)) => (project, Vec::new()),
+        Some(Err(problems)) => (None, problems),
+        None => (None, Vec::new()),
+    };
+    let settings = Settings {
+        capture: client.trc.clone().or_else(|| project.as_ref().and_then(|p| p.trc.clone())),
+        levels: match &project {
+            Some(project) => project.merge_levels(command_line),
+            None => command_line,
         },
-        keep_zeros: client.keep_zeros,
-    }
+        keep_zeros: client.keep_zeros || project.as_ref().and_then(|p| p.keep_zeros) == Some(true),
+    };
+    (settings, problems)
 }

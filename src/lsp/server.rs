@@ -381,8 +381,8 @@ impl Server<'_> {
         let Some(document) = self.documents.by_uri.get(key) else {
             return;
         };
-        let settings = project::settings_for(document.path.as_deref(), &self.client);
-        let analysis = analysis::analyze(&document.name(), &document.text, &self.documents, &settings);
+        let analysis =
+            analysis::analyze(&document.name(), &document.text, &self.documents, Some(&self.client));
         let diagnostics = super::convert::diagnostics(&analysis, &document.index);
         let (uri, version) = (document.uri.clone(), document.version);
         if let Some(failure) = &analysis.capture_failure {
@@ -431,7 +431,8 @@ impl Server<'_> {
 
     /// The project's capture, read (or re-read when it changed on disk).
     pub fn capture_facts(&mut self, path: Option<&Path>) -> Option<std::rc::Rc<CaptureFacts>> {
-        let settings = project::settings_for(path, &self.client);
+        let (settings, _) =
+            project::settings_for(path, &self.client, &mut crate::source::SourceMap::new());
         let capture = settings.capture?;
         let metadata = std::fs::metadata(&capture).ok()?;
         let stamp = (metadata.len(), metadata.modified().ok());

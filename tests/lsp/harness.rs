@@ -1,3 +1,4 @@
+#![allow(dead_code)]
 //! An in-process client for the language server: `Connection::memory()`,
 //! the handshake, requests with their answers, and the notifications the
 //! server sends meanwhile.
