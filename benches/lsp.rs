@@ -50,7 +50,11 @@ fn start(debounce: Duration) -> Server {
         };
         skelc::lsp::serve(&server, options)
     });
-    let init = Request::new(RequestId::from(1), "initialize".into(), json!({ "capabilities": {} }));
+    let init = Request::new(
+        RequestId::from(1),
+        "initialize".into(),
+        json!({ "capabilities": {} }),
+    );
     client.sender.send(Message::Request(init)).expect("send");
     loop {
         if let Ok(Message::Response(_)) = client.receiver.recv() {
@@ -64,7 +68,10 @@ fn start(debounce: Duration) -> Server {
 fn notify(client: &Connection, method: &str, params: Value) {
     client
         .sender
-        .send(Message::Notification(Notification::new(method.into(), params)))
+        .send(Message::Notification(Notification::new(
+            method.into(),
+            params,
+        )))
         .expect("send");
 }
 
@@ -73,7 +80,8 @@ fn published(client: &Connection, version: i32) -> usize {
     loop {
         match client.receiver.recv().expect("the server runs") {
             Message::Notification(n)
-                if n.method == "textDocument/publishDiagnostics" && n.params["version"] == version =>
+                if n.method == "textDocument/publishDiagnostics"
+                    && n.params["version"] == version =>
             {
                 return n.params["diagnostics"].as_array().map_or(0, Vec::len);
             }
@@ -87,10 +95,18 @@ fn change_latency(path: &Path, text: &str, debounce: Duration) -> Duration {
     let server = start(debounce);
     let uri = skelc::lsp::uri::from_path(path).expect("a uri");
     let uri = uri.as_str();
-    notify(&server.client, "textDocument/didOpen", json!({
-        "textDocument": { "uri": uri, "languageId": "skel", "version": 1, "text": text }
-    }));
-    assert_eq!(published(&server.client, 1), 0, "the generated file checks clean");
+    notify(
+        &server.client,
+        "textDocument/didOpen",
+        json!({
+            "textDocument": { "uri": uri, "languageId": "skel", "version": 1, "text": text }
+        }),
+    );
+    assert_eq!(
+        published(&server.client, 1),
+        0,
+        "the generated file checks clean"
+    );
     let end = text.lines().count() as u32;
     let mut times = Vec::new();
     for run in 0..RUNS {
@@ -102,16 +118,24 @@ fn change_latency(path: &Path, text: &str, debounce: Duration) -> Duration {
             json!({ "range": { "start": { "line": end, "character": 0 }, "end": { "line": end + 1, "character": 0 } }, "text": "" })
         };
         let start = Instant::now();
-        notify(&server.client, "textDocument/didChange", json!({
-            "textDocument": { "uri": uri, "version": version },
-            "contentChanges": [change],
-        }));
+        notify(
+            &server.client,
+            "textDocument/didChange",
+            json!({
+                "textDocument": { "uri": uri, "version": version },
+                "contentChanges": [change],
+            }),
+        );
         let found = published(&server.client, version);
         times.push(start.elapsed());
         assert_eq!(found, 0);
     }
     let shutdown = Request::new(RequestId::from(2), "shutdown".into(), Value::Null);
-    server.client.sender.send(Message::Request(shutdown)).expect("send");
+    server
+        .client
+        .sender
+        .send(Message::Request(shutdown))
+        .expect("send");
     notify(&server.client, "exit", Value::Null);
     let _ = server.thread.join();
     median(times)
@@ -123,7 +147,12 @@ fn check_baseline(path: &Path) -> Duration {
         .map(|_| {
             let start = Instant::now();
             let compiled = skelc::cli::compile::compile_file(path, None).expect("readable");
-            let text = render(Format::Human, &compiled.diagnostics, &compiled.sources, false);
+            let text = render(
+                Format::Human,
+                &compiled.diagnostics,
+                &compiled.sources,
+                false,
+            );
             let elapsed = start.elapsed();
             assert!(text.is_empty(), "{text}");
             elapsed

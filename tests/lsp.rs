@@ -91,7 +91,10 @@ skeleton s : lab {
     assert_eq!(severities, [&json!(1), &json!(1), &json!(2)]);
     client.change_all("s.skel", 2, &text.replace("Q", "B").replace("Zed", "C"));
     let published = client.diagnostics("s.skel");
-    assert_eq!(published, json!({ "uri": client.uri("s.skel"), "diagnostics": [], "version": 2 }));
+    assert_eq!(
+        published,
+        json!({ "uri": client.uri("s.skel"), "diagnostics": [], "version": 2 })
+    );
     client.shutdown();
 }
 
@@ -146,15 +149,18 @@ fn go_to_definition_of_joints_markers_bases_and_files() {
     client.open("std_user.skel", std_use);
     let mut answers = Vec::new();
     for (name, text, needle, nth) in [
-        ("main.skel", MAIN, "left_knee", 0),      // a joint in a rule, inherited
-        ("main.skel", MAIN, "left_knee", 1),      // a joint after `under`
-        ("main.skel", MAIN, "legs", 0),           // `extends`
-        ("main.skel", MAIN, "base", 0),           // `use`
-        ("base.skel", BASE, "LKNE", 1),           // a marker, to its set
-        ("s.skel", ON_CAPTURE, "B", 0),           // a marker, to the capture's header
-        ("std_user.skel", std_use, "std/", 0),    // a std file: the binary's copy
+        ("main.skel", MAIN, "left_knee", 0), // a joint in a rule, inherited
+        ("main.skel", MAIN, "left_knee", 1), // a joint after `under`
+        ("main.skel", MAIN, "legs", 0),      // `extends`
+        ("main.skel", MAIN, "base", 0),      // `use`
+        ("base.skel", BASE, "LKNE", 1),      // a marker, to its set
+        ("s.skel", ON_CAPTURE, "B", 0),      // a marker, to the capture's header
+        ("std_user.skel", std_use, "std/", 0), // a std file: the binary's copy
     ] {
-        let answer = client.result("textDocument/definition", doc(&client, name, at(text, needle, nth, 1)));
+        let answer = client.result(
+            "textDocument/definition",
+            doc(&client, name, at(text, needle, nth, 1)),
+        );
         answers.push(json!({ "from": format!("{name}: {needle} #{nth}"), "to": answer }));
     }
     insta::assert_json_snapshot!("definition", client.redact(&Value::Array(answers)));
@@ -164,7 +170,10 @@ fn go_to_definition_of_joints_markers_bases_and_files() {
         std::fs::read_to_string(&copy).expect("readable"),
         skelc::std_skeletons::get("markersets").expect("shipped")
     );
-    assert!(std::fs::metadata(&copy).expect("metadata").permissions().readonly());
+    assert!(std::fs::metadata(&copy)
+        .expect("metadata")
+        .permissions()
+        .readonly());
     client.shutdown();
 }
 
@@ -181,7 +190,10 @@ fn hover_shows_joints_markers_and_diagnostic_codes() {
         ("s.skel", ON_CAPTURE, "B"),
         ("t.skel", broken, "Nope"),
     ] {
-        let answer = client.result("textDocument/hover", doc(&client, name, at(text, needle, 0, 1)));
+        let answer = client.result(
+            "textDocument/hover",
+            doc(&client, name, at(text, needle, 0, 1)),
+        );
         answers.push(json!({ "on": format!("{name}: {needle}"), "hover": answer }));
     }
     insta::assert_json_snapshot!("hover", client.redact(&Value::Array(answers)));
@@ -190,7 +202,10 @@ fn hover_shows_joints_markers_and_diagnostic_codes() {
 
 #[test]
 fn completion_of_names_functions_lints_and_units() {
-    let mut client = Client::start(&[("base.skel", BASE), ("capture.trc", CAPTURE)], json!({ "trc": "capture.trc" }));
+    let mut client = Client::start(
+        &[("base.skel", BASE), ("capture.trc", CAPTURE)],
+        json!({ "trc": "capture.trc" }),
+    );
     let text = "use \"base\"\n\nskeleton hero extends legs {\n    allow \n    joint foot = offset(left_knee, y = -40\n}\n";
     client.open("main.skel", text);
     let no_set = "skeleton s {\n    joint root = \n}\n";
@@ -200,13 +215,31 @@ fn completion_of_names_functions_lints_and_units() {
             .as_array()
             .expect("a list")
             .iter()
-            .map(|i| format!("{} ({})", i["label"].as_str().unwrap_or(""), i["detail"].as_str().unwrap_or("")))
+            .map(|i| {
+                format!(
+                    "{} ({})",
+                    i["label"].as_str().unwrap_or(""),
+                    i["detail"].as_str().unwrap_or("")
+                )
+            })
             .collect()
     };
-    let after_allow = client.result("textDocument/completion", doc(&client, "main.skel", at(text, "allow ", 0, 6)));
-    let in_rule = client.result("textDocument/completion", doc(&client, "main.skel", at(text, "offset(", 0, 7)));
-    let after_number = client.result("textDocument/completion", doc(&client, "main.skel", at(text, "-40", 0, 3)));
-    let capture_markers = client.result("textDocument/completion", doc(&client, "s.skel", at(no_set, "= ", 0, 2)));
+    let after_allow = client.result(
+        "textDocument/completion",
+        doc(&client, "main.skel", at(text, "allow ", 0, 6)),
+    );
+    let in_rule = client.result(
+        "textDocument/completion",
+        doc(&client, "main.skel", at(text, "offset(", 0, 7)),
+    );
+    let after_number = client.result(
+        "textDocument/completion",
+        doc(&client, "main.skel", at(text, "-40", 0, 3)),
+    );
+    let capture_markers = client.result(
+        "textDocument/completion",
+        doc(&client, "s.skel", at(no_set, "= ", 0, 2)),
+    );
     let collinear = in_rule
         .as_array()
         .expect("a list")
@@ -231,16 +264,22 @@ fn formatting_is_skelc_fmt_and_refuses_syntax_errors() {
     let mut client = Client::start(&[], Value::Null);
     let messy = "markerset lab {A B}\nskeleton s:lab{joint root=avg(A,B){joint knee=B}}\n";
     client.open("m.skel", messy);
-    let edits = client.result("textDocument/formatting", json!({
-        "textDocument": { "uri": client.uri("m.skel") },
-        "options": { "tabSize": 4, "insertSpaces": true },
-    }));
+    let edits = client.result(
+        "textDocument/formatting",
+        json!({
+            "textDocument": { "uri": client.uri("m.skel") },
+            "options": { "tabSize": 4, "insertSpaces": true },
+        }),
+    );
     insta::assert_json_snapshot!("formatting", edits);
     client.open("broken.skel", "skeleton s { joint = }\n");
-    let none = client.result("textDocument/formatting", json!({
-        "textDocument": { "uri": client.uri("broken.skel") },
-        "options": { "tabSize": 4, "insertSpaces": true },
-    }));
+    let none = client.result(
+        "textDocument/formatting",
+        json!({
+            "textDocument": { "uri": client.uri("broken.skel") },
+            "options": { "tabSize": 4, "insertSpaces": true },
+        }),
+    );
     assert_eq!(none, Value::Null);
     client.shutdown();
 }
@@ -248,9 +287,15 @@ fn formatting_is_skelc_fmt_and_refuses_syntax_errors() {
 #[test]
 fn rename_a_joint_across_the_files_that_use_it() {
     let user = "use \"../base\"\n\nskeleton other extends legs {\n    orient left_knee aim = right_knee\n}\n";
-    let unrelated = "markerset m { X }\nskeleton left_knee_free : m {\n    joint left_knee = X\n}\n";
+    let unrelated =
+        "markerset m { X }\nskeleton left_knee_free : m {\n    joint left_knee = X\n}\n";
     let mut client = Client::start(
-        &[("base.skel", BASE), ("main.skel", MAIN), ("sub/user.skel", user), ("unrelated.skel", unrelated)],
+        &[
+            ("base.skel", BASE),
+            ("main.skel", MAIN),
+            ("sub/user.skel", user),
+            ("unrelated.skel", unrelated),
+        ],
         Value::Null,
     );
     client.open("main.skel", MAIN);
@@ -289,7 +334,11 @@ fn a_panic_or_a_bad_request_is_answered_and_the_server_goes_on() {
     let panicked = client.request(PANIC_METHOD, Value::Null);
     let error = panicked.error.expect("an error answer");
     assert_eq!(error.code, -32603);
-    assert!(error.message.contains("failed inside skelc"), "{}", error.message);
+    assert!(
+        error.message.contains("failed inside skelc"),
+        "{}",
+        error.message
+    );
     let logged = client.next_notification("window/logMessage");
     assert_eq!(logged["type"], 1);
     let unknown = client.request("textDocument/nonsense", json!({}));
@@ -317,7 +366,11 @@ fn a_panic_or_a_bad_request_is_answered_and_the_server_goes_on() {
 #[test]
 fn the_project_file_names_the_capture_and_its_problems_are_diagnostics() {
     let mut client = Client::start(
-        &[("capture.trc", CAPTURE), ("skelc.toml", "trc = \"capture.trc\"\n"), ("bad/skelc.toml", "trc = \"capture.trc\"\nfsp = 30\n")],
+        &[
+            ("capture.trc", CAPTURE),
+            ("skelc.toml", "trc = \"capture.trc\"\n"),
+            ("bad/skelc.toml", "trc = \"capture.trc\"\nfsp = 30\n"),
+        ],
         Value::Null,
     );
     let text = "skeleton s {\n    joint root = avg(A, Missing)\n}\n";

@@ -18,7 +18,10 @@ struct Lcg(u64);
 
 impl Lcg {
     fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         self.0 >> 33
     }
     fn below(&mut self, n: usize) -> usize {
@@ -92,8 +95,29 @@ fn inside(text: &str, position: &Value) -> bool {
 }
 
 const PIECES: &[&str] = &[
-    "é", "😀", "\r\n", "\r", "\n", "{", "}", "(", ")", ",", "\"", "joint ", "x = ", "avg(", "LASI",
-    "1.5cm", " ", "//", "/*", "*/", "skeleton q {", "use \"std/human\"\n", "ß\u{301}",
+    "é",
+    "😀",
+    "\r\n",
+    "\r",
+    "\n",
+    "{",
+    "}",
+    "(",
+    ")",
+    ",",
+    "\"",
+    "joint ",
+    "x = ",
+    "avg(",
+    "LASI",
+    "1.5cm",
+    " ",
+    "//",
+    "/*",
+    "*/",
+    "skeleton q {",
+    "use \"std/human\"\n",
+    "ß\u{301}",
 ];
 
 #[test]
@@ -104,7 +128,11 @@ fn a_thousand_random_edits_on_the_std_files() {
     let mut texts: Vec<String> = Vec::new();
     for (name, text) in &files {
         // Some CRLF files too, and a multi-byte start.
-        let text = if name.len() % 2 == 0 { text.replace('\n', "\r\n") } else { format!("😀é{text}") };
+        let text = if name.len() % 2 == 0 {
+            text.replace('\n', "\r\n")
+        } else {
+            format!("😀é{text}")
+        };
         client.open(&format!("{name}.skel"), &text);
         let _ = client.diagnostics(&format!("{name}.skel"));
         texts.push(text);
@@ -121,12 +149,22 @@ fn a_thousand_random_edits_on_the_std_files() {
             (line, character)
         };
         let a = pick(&mut random);
-        let b = if random.below(3) == 0 { a } else { pick(&mut random) };
-        let (start, end) = if (a.0, a.1) <= (b.0, b.1) { (a, b) } else { (b, a) };
+        let b = if random.below(3) == 0 {
+            a
+        } else {
+            pick(&mut random)
+        };
+        let (start, end) = if (a.0, a.1) <= (b.0, b.1) {
+            (a, b)
+        } else {
+            (b, a)
+        };
         let inserted: String = if random.below(3) == 0 {
             String::new()
         } else {
-            (0..1 + random.below(3)).map(|_| PIECES[random.below(PIECES.len())]).collect()
+            (0..1 + random.below(3))
+                .map(|_| PIECES[random.below(PIECES.len())])
+                .collect()
         };
         let (from, to) = (offset(text, start.0, start.1), offset(text, end.0, end.1));
         let (from, to) = (from.min(to), to.max(from));
@@ -149,7 +187,10 @@ fn a_thousand_random_edits_on_the_std_files() {
         assert_eq!(published["version"], version);
         for d in published["diagnostics"].as_array().expect("a list") {
             for end in ["start", "end"] {
-                assert!(inside(text, &d["range"][end]), "edit {edit}: {d} outside the text {text:?}");
+                assert!(
+                    inside(text, &d["range"][end]),
+                    "edit {edit}: {d} outside the text {text:?}"
+                );
             }
         }
         if edit % 100 == 99 {
@@ -157,9 +198,18 @@ fn a_thousand_random_edits_on_the_std_files() {
             client.open(&twin, text);
             let fresh = client.diagnostics(&twin);
             let strip = |v: &Value| {
-                v["diagnostics"].as_array().expect("a list").iter().map(|d| (d["code"].clone(), d["range"].clone())).collect::<Vec<_>>()
+                v["diagnostics"]
+                    .as_array()
+                    .expect("a list")
+                    .iter()
+                    .map(|d| (d["code"].clone(), d["range"].clone()))
+                    .collect::<Vec<_>>()
             };
-            assert_eq!(strip(&fresh), strip(&published), "edit {edit}: the server's text is not the client's");
+            assert_eq!(
+                strip(&fresh),
+                strip(&published),
+                "edit {edit}: the server's text is not the client's"
+            );
         }
     }
     client.shutdown();

@@ -24,7 +24,11 @@ impl Session {
             .expect("start skelc lsp");
         let stdin = child.stdin.take().expect("stdin");
         let stdout = BufReader::new(child.stdout.take().expect("stdout"));
-        Session { child, stdin, stdout }
+        Session {
+            child,
+            stdin,
+            stdout,
+        }
     }
 
     fn send_raw(&mut self, body: &str) {
@@ -40,7 +44,10 @@ impl Session {
         let mut length = 0;
         loop {
             let mut line = String::new();
-            assert!(self.stdout.read_line(&mut line).expect("read") > 0, "the server closed stdout");
+            assert!(
+                self.stdout.read_line(&mut line).expect("read") > 0,
+                "the server closed stdout"
+            );
             let line = line.trim_end();
             if line.is_empty() {
                 break;
@@ -70,7 +77,9 @@ fn a_session_over_stdio_from_initialize_to_exit() {
     let dir = tempfile::tempdir().expect("a folder");
     let uri = skelc::lsp::uri::from_path(&dir.path().join("two.skel")).expect("a uri");
     let mut session = Session::start();
-    session.send(json!({"jsonrpc": "2.0", "id": 1, "method": "initialize", "params": {"capabilities": {}}}));
+    session.send(
+        json!({"jsonrpc": "2.0", "id": 1, "method": "initialize", "params": {"capabilities": {}}}),
+    );
     let answer = session.next();
     assert_eq!(answer["id"], 1);
     assert_eq!(answer["result"]["serverInfo"]["name"], "skelc");
@@ -80,17 +89,27 @@ fn a_session_over_stdio_from_initialize_to_exit() {
         "textDocument": {"uri": uri.as_str(), "languageId": "skel", "version": 1, "text": broken}}}));
     let published = session.next();
     assert_eq!(published["method"], "textDocument/publishDiagnostics");
-    let codes: Vec<&Value> = published["params"]["diagnostics"].as_array().expect("a list").iter().map(|d| &d["code"]).collect();
+    let codes: Vec<&Value> = published["params"]["diagnostics"]
+        .as_array()
+        .expect("a list")
+        .iter()
+        .map(|d| &d["code"])
+        .collect();
     assert_eq!(codes, [&json!("E0221"), &json!("E0221")]);
     let clean = broken.replace("Q", "A").replace("Zed", "A");
-    session.send(json!({"jsonrpc": "2.0", "method": "textDocument/didChange", "params": {
+    session.send(
+        json!({"jsonrpc": "2.0", "method": "textDocument/didChange", "params": {
         "textDocument": {"uri": uri.as_str(), "version": 2},
-        "contentChanges": [{"text": clean}]}}));
+        "contentChanges": [{"text": clean}]}}),
+    );
     let published = session.next();
     assert_eq!(published["params"]["version"], 2);
     assert_eq!(published["params"]["diagnostics"], json!([]));
     session.send(json!({"jsonrpc": "2.0", "id": 2, "method": "shutdown"}));
-    assert_eq!(session.next(), json!({"jsonrpc": "2.0", "id": 2, "result": null}));
+    assert_eq!(
+        session.next(),
+        json!({"jsonrpc": "2.0", "id": 2, "result": null})
+    );
     session.send(json!({"jsonrpc": "2.0", "method": "exit"}));
     let status = session.child.wait().expect("the server exits");
     assert_eq!(status.code(), Some(0));
@@ -102,11 +121,22 @@ fn malformed_json_rpc_is_answered_per_the_protocol_and_the_session_goes_on() {
     session.send_raw("{\"jsonrpc\": \"2.0\", \"id\": 1, \"method\": ");
     let parse_error = session.next();
     assert_eq!(parse_error["jsonrpc"], "2.0");
-    assert_eq!((parse_error["id"].clone(), parse_error["error"]["code"].clone()), (Value::Null, json!(-32700)));
+    assert_eq!(
+        (
+            parse_error["id"].clone(),
+            parse_error["error"]["code"].clone()
+        ),
+        (Value::Null, json!(-32700))
+    );
     session.send_raw("[1, 2, 3]");
     let invalid = session.next();
-    assert_eq!((invalid["id"].clone(), invalid["error"]["code"].clone()), (Value::Null, json!(-32600)));
-    session.send(json!({"jsonrpc": "2.0", "id": 1, "method": "initialize", "params": {"capabilities": {}}}));
+    assert_eq!(
+        (invalid["id"].clone(), invalid["error"]["code"].clone()),
+        (Value::Null, json!(-32600))
+    );
+    session.send(
+        json!({"jsonrpc": "2.0", "id": 1, "method": "initialize", "params": {"capabilities": {}}}),
+    );
     assert_eq!(session.next()["id"], 1);
     session.send(json!({"jsonrpc": "2.0", "method": "initialized", "params": {}}));
     session.send(json!({"jsonrpc": "2.0", "method": "exit"}));

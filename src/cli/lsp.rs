@@ -8,8 +8,8 @@ use super::Outcome;
 
 #[derive(Debug, Args)]
 pub struct LspArgs {
-    /// Talk over stdin and stdout (the only transport, and the default;
-    /// accepted because editors' clients pass it).
+    /// Talk over stdin and stdout (the default and only transport;
+    /// editors' clients pass it).
     #[arg(long)]
     pub stdio: bool,
 }

@@ -11,8 +11,8 @@ use lsp_types::request::{
     Request as _,
 };
 use lsp_types::{
-    CompletionItem, CompletionItemKind, CompletionParams, CompletionResponse, DocumentSymbol,
-    DocumentSymbolParams, DocumentSymbolResponse, DocumentFormattingParams,
+    CompletionItem, CompletionItemKind, CompletionParams, CompletionResponse,
+    DocumentFormattingParams, DocumentSymbol, DocumentSymbolParams, DocumentSymbolResponse,
     GotoDefinitionParams, GotoDefinitionResponse, Hover, HoverContents, HoverParams,
     InsertTextFormat, Location, MarkupContent, MarkupKind, Position, Range, RenameParams,
     SymbolKind, TextEdit, Uri, WorkspaceEdit,
@@ -31,7 +31,8 @@ use crate::syntax::ast;
 pub type Failure = (ErrorCode, String);
 
 fn params<P: DeserializeOwned>(value: Value) -> Result<P, Failure> {
-    serde_json::from_value(value).map_err(|e| (ErrorCode::InvalidParams, format!("invalid params: {e}")))
+    serde_json::from_value(value)
+        .map_err(|e| (ErrorCode::InvalidParams, format!("invalid params: {e}")))
 }
 
 fn json<T: serde::Serialize>(value: T) -> Result<Value, Failure> {
@@ -67,7 +68,12 @@ pub fn dispatch(server: &mut Server<'_>, method: &str, value: Value) -> Result<V
         Rename::METHOD => {
             let p: RenameParams = params(value)?;
             let at = p.text_document_position;
-            json(rename(server, &at.text_document.uri, at.position, &p.new_name)?)
+            json(rename(
+                server,
+                &at.text_document.uri,
+                at.position,
+                &p.new_name,
+            )?)
         }
         other => Err((
             ErrorCode::MethodNotFound,
@@ -120,7 +126,14 @@ fn symbols(document: &Document) -> DocumentSymbolResponse {
     fn joint(j: &ast::Joint, text: &str, range: &dyn Fn(Span) -> Range) -> DocumentSymbol {
         let children = j.children.iter().map(|c| joint(c, text, range)).collect();
         let rule = text.get(j.rule.span.range()).map(str::to_string);
-        symbol(&j.name.text, rule, SymbolKind::FIELD, range(j.span), range(j.name.span), children)
+        symbol(
+            &j.name.text,
+            rule,
+            SymbolKind::FIELD,
+            range(j.span),
+            range(j.name.span),
+            children,
+        )
     }
     let mut out = Vec::new();
     for item in &analysis.ast.items {
@@ -135,8 +148,18 @@ fn symbols(document: &Document) -> DocumentSymbolResponse {
                         symbol(&m.name.text, None, SymbolKind::CONSTANT, r, r, Vec::new())
                     })
                     .collect();
-                let detail = Some(crate::diagnostics::words::count(set.markers.len(), "marker"));
-                out.push(symbol(&set.name.text, detail, SymbolKind::ENUM, range(set.span), range(set.name.span), markers));
+                let detail = Some(crate::diagnostics::words::count(
+                    set.markers.len(),
+                    "marker",
+                ));
+                out.push(symbol(
+                    &set.name.text,
+                    detail,
+                    SymbolKind::ENUM,
+                    range(set.span),
+                    range(set.name.span),
+                    markers,
+                ));
             }
             ast::Item::Skeleton(s) => {
                 let joints = s
@@ -155,7 +178,14 @@ fn symbols(document: &Document) -> DocumentSymbolResponse {
                     detail.push(format!("extends {}", base.text));
                 }
                 let detail = (!detail.is_empty()).then(|| detail.join(" "));
-                out.push(symbol(&s.name.text, detail, SymbolKind::CLASS, range(s.span), range(s.name.span), joints));
+                out.push(symbol(
+                    &s.name.text,
+                    detail,
+                    SymbolKind::CLASS,
+                    range(s.span),
+                    range(s.name.span),
+                    joints,
+                ));
             }
         }
     }
@@ -214,7 +244,12 @@ enum Meaning<'a> {
     Marker(Option<&'a ast::MarkerSet>),
 }
 
-fn meaning<'a>(world: &World<'a>, root: &'a ast::File, skeleton: &'a ast::Skeleton, name: &str) -> Meaning<'a> {
+fn meaning<'a>(
+    world: &World<'a>,
+    root: &'a ast::File,
+    skeleton: &'a ast::Skeleton,
+    name: &str,
+) -> Meaning<'a> {
     match world.joint(root, skeleton, name) {
         Some((_, owner, joint)) => Meaning::Joint(owner, joint),
         None => Meaning::Marker(world.set_of(root, skeleton).map(|(_, set)| set)),
@@ -223,8 +258,16 @@ fn meaning<'a>(world: &World<'a>, root: &'a ast::File, skeleton: &'a ast::Skelet
 
 // ---- go to definition ------------------------------------------------------
 
-fn definition(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<Option<GotoDefinitionResponse>, Failure> {
-    let path = server.documents.by_uri.get(uri.as_str()).and_then(|d| d.path.clone());
+fn definition(
+    server: &mut Server<'_>,
+    uri: &Uri,
+    position: Position,
+) -> Result<Option<GotoDefinitionResponse>, Failure> {
+    let path = server
+        .documents
+        .by_uri
+        .get(uri.as_str())
+        .and_then(|d| d.path.clone());
     let capture = server.capture_facts(path.as_deref());
     let Some(document) = server.fresh(uri) else {
         return Ok(None);
@@ -247,7 +290,9 @@ fn definition(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<
                 .iter()
                 .find(|m| m.name.text == name.text)
                 .and_then(|m| context.location(m.name.span)),
-            Meaning::Marker(None) => capture.as_deref().and_then(|c| capture_column(c, &name.text)),
+            Meaning::Marker(None) => capture
+                .as_deref()
+                .and_then(|c| capture_column(c, &name.text)),
         },
         Found::MarkerDef { name, .. } => context.location(name.span),
         Found::Extends { name, .. } => world
@@ -293,7 +338,11 @@ fn markdown(value: String, range: Option<Range>) -> Hover {
 }
 
 fn hover(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<Option<Hover>, Failure> {
-    let path = server.documents.by_uri.get(uri.as_str()).and_then(|d| d.path.clone());
+    let path = server
+        .documents
+        .by_uri
+        .get(uri.as_str())
+        .and_then(|d| d.path.clone());
     let capture = server.capture_facts(path.as_deref());
     let (settings, _) = super::project::settings_for(
         path.as_deref(),
@@ -316,12 +365,26 @@ fn hover(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<Optio
         let about = match found {
             Found::JointDef { skeleton, joint } => {
                 range = context.location(joint.name.span).map(|l| l.range);
-                Some(joint_hover(&context, &world, skeleton, joint, capture_path.as_deref(), keep_zeros))
+                Some(joint_hover(
+                    &context,
+                    &world,
+                    skeleton,
+                    joint,
+                    capture_path.as_deref(),
+                    keep_zeros,
+                ))
             }
             Found::Reference { skeleton, name } => {
                 range = context.location(name.span).map(|l| l.range);
                 match meaning(&world, root, skeleton, &name.text) {
-                    Meaning::Joint(owner, joint) => Some(joint_hover(&context, &world, owner, joint, capture_path.as_deref(), keep_zeros)),
+                    Meaning::Joint(owner, joint) => Some(joint_hover(
+                        &context,
+                        &world,
+                        owner,
+                        joint,
+                        capture_path.as_deref(),
+                        keep_zeros,
+                    )),
                     Meaning::Marker(set) => Some(marker_hover(&name.text, set, capture.as_deref())),
                 }
             }
@@ -335,9 +398,13 @@ fn hover(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<Optio
                 .find(|(f, _)| *f == name.text)
                 .map(|(_, signature)| format!("```skel\n{signature}\n```")),
             Found::Extends { name, .. } => Some(format!("**skeleton** `{}`", name.text)),
-            Found::SetRef { name } => world
-                .markerset(&name.text)
-                .map(|(_, set)| format!("**marker set** `{}`: {}", set.name.text, crate::diagnostics::words::count(set.markers.len(), "marker"))),
+            Found::SetRef { name } => world.markerset(&name.text).map(|(_, set)| {
+                format!(
+                    "**marker set** `{}`: {}",
+                    set.name.text,
+                    crate::diagnostics::words::count(set.markers.len(), "marker")
+                )
+            }),
             Found::Use(u) => Some(format!("imports `{}`", u.path)),
         };
         sections.extend(about);
@@ -349,7 +416,10 @@ fn hover(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<Optio
 }
 
 fn code_text(code: &crate::diagnostics::Code) -> String {
-    format!("**{}** `{}`: {}\n\n{}", code.id, code.name, code.summary, code.explanation)
+    format!(
+        "**{}** `{}`: {}\n\n{}",
+        code.id, code.name, code.summary, code.explanation
+    )
 }
 
 /// The explanations of the codes of the diagnostics at `offset`.
@@ -398,7 +468,14 @@ fn joint_hover(
         .skeletons
         .iter()
         .find(|s| s.name == here)
-        .or_else(|| context.analysis.program.skeletons.iter().find(|s| s.joints.iter().any(|j| j.name == joint.name.text)));
+        .or_else(|| {
+            context
+                .analysis
+                .program
+                .skeletons
+                .iter()
+                .find(|s| s.joints.iter().any(|j| j.name == joint.name.text))
+        });
     let Some(ir) = resolved else {
         out.push_str("\n\nparent, orient and pose: the skeleton has errors, so it is not resolved");
         return out;
@@ -427,13 +504,19 @@ fn joint_hover(
 }
 
 /// The joint's position in the rest pose `skelc build` uses by default.
-fn rest_position(ir: &crate::resolve::ir::Skeleton, index: usize, capture: &Path, keep_zeros: bool) -> String {
+fn rest_position(
+    ir: &crate::resolve::ir::Skeleton,
+    index: usize,
+    capture: &Path,
+    keep_zeros: bool,
+) -> String {
     let mut sources = crate::source::SourceMap::new();
     let Ok(file) = crate::cli::inputs::open_capture(capture) else {
         return String::new();
     };
     let name = capture.display().to_string();
-    let Ok((reader, _)) = crate::cli::inputs::read_capture_header(&name, file, &mut sources, None) else {
+    let Ok((reader, _)) = crate::cli::inputs::read_capture_header(&name, file, &mut sources, None)
+    else {
         return String::new();
     };
     let reader = reader.keep_zeros(keep_zeros);
@@ -456,7 +539,11 @@ fn rest_position(ir: &crate::resolve::ir::Skeleton, index: usize, capture: &Path
     )
 }
 
-fn marker_hover(name: &str, set: Option<&ast::MarkerSet>, capture: Option<&CaptureFacts>) -> String {
+fn marker_hover(
+    name: &str,
+    set: Option<&ast::MarkerSet>,
+    capture: Option<&CaptureFacts>,
+) -> String {
     let mut out = match set {
         Some(set) => format!("**marker** `{name}` of the set `{}`", set.name.text),
         None => format!("**marker** `{name}` (the skeleton has no marker set)"),
@@ -500,8 +587,16 @@ fn item(label: &str, kind: CompletionItemKind, detail: Option<String>) -> Comple
     }
 }
 
-fn completion(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<Option<CompletionResponse>, Failure> {
-    let path = server.documents.by_uri.get(uri.as_str()).and_then(|d| d.path.clone());
+fn completion(
+    server: &mut Server<'_>,
+    uri: &Uri,
+    position: Position,
+) -> Result<Option<CompletionResponse>, Failure> {
+    let path = server
+        .documents
+        .by_uri
+        .get(uri.as_str())
+        .and_then(|d| d.path.clone());
     let capture = server.capture_facts(path.as_deref());
     let Some(document) = server.fresh(uri) else {
         return Ok(None);
@@ -525,7 +620,11 @@ fn completion(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<
     let mut items = Vec::new();
     if let Some(number) = trailing_number(before) {
         for unit in [ast::Unit::Mm, ast::Unit::Cm, ast::Unit::M] {
-            let mut i = item(unit.suffix(), CompletionItemKind::UNIT, Some(format!("{number}{}", unit.suffix())));
+            let mut i = item(
+                unit.suffix(),
+                CompletionItemKind::UNIT,
+                Some(format!("{number}{}", unit.suffix())),
+            );
             i.filter_text = Some(format!("{number}{}", unit.suffix()));
             items.push(i);
         }
@@ -535,7 +634,11 @@ fn completion(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<
         Some("allow") => {
             for code in crate::diagnostics::codes::ALL {
                 if let Some(lint) = code.lint {
-                    items.push(item(lint.name, CompletionItemKind::VALUE, Some(format!("{}: {}", code.id, code.summary))));
+                    items.push(item(
+                        lint.name,
+                        CompletionItemKind::VALUE,
+                        Some(format!("{}: {}", code.id, code.summary)),
+                    ));
                 }
             }
             return Ok(Some(CompletionResponse::Array(items)));
@@ -556,22 +659,38 @@ fn completion(server: &mut Server<'_>, uri: &Uri, position: Position) -> Result<
     };
     for joint in world.joints(root, skeleton) {
         let rule = context.slice(joint.rule.span).to_string();
-        items.push(item(&joint.name.text, CompletionItemKind::FIELD, Some(format!("joint = {rule}"))));
+        items.push(item(
+            &joint.name.text,
+            CompletionItemKind::FIELD,
+            Some(format!("joint = {rule}")),
+        ));
     }
     match world.set_of(root, skeleton) {
         Some((_, set)) => {
             for marker in &set.markers {
-                items.push(item(&marker.name.text, CompletionItemKind::CONSTANT, Some(format!("marker of `{}`", set.name.text))));
+                items.push(item(
+                    &marker.name.text,
+                    CompletionItemKind::CONSTANT,
+                    Some(format!("marker of `{}`", set.name.text)),
+                ));
             }
         }
         None => {
             for column in capture.iter().flat_map(|c| &c.header.markers) {
-                items.push(item(&column.name, CompletionItemKind::CONSTANT, Some("marker of the capture".into())));
+                items.push(item(
+                    &column.name,
+                    CompletionItemKind::CONSTANT,
+                    Some("marker of the capture".into()),
+                ));
             }
         }
     }
     for (function, signature) in crate::resolve::SIGNATURES {
-        let mut i = item(function, CompletionItemKind::FUNCTION, Some(signature.to_string()));
+        let mut i = item(
+            function,
+            CompletionItemKind::FUNCTION,
+            Some(signature.to_string()),
+        );
         i.insert_text = Some(snippet(signature));
         i.insert_text_format = Some(InsertTextFormat::SNIPPET);
         items.push(i);
@@ -608,7 +727,8 @@ fn trailing_number(before: &str) -> Option<&str> {
         .map(|(i, _)| i)?;
     let number = &before[start..];
     let word_before = before[..start].chars().next_back();
-    let digits = number.chars().any(|c| c.is_ascii_digit()) && number.ends_with(|c: char| c.is_ascii_digit());
+    let digits = number.chars().any(|c| c.is_ascii_digit())
+        && number.ends_with(|c: char| c.is_ascii_digit());
     let standalone = word_before.is_none_or(|c| !(c.is_alphanumeric() || c == '_' || c == '"'));
     (digits && standalone).then_some(number)
 }
@@ -624,7 +744,9 @@ fn format(document: &Document) -> Option<Vec<TextEdit>> {
     }
     let root = analysis.root;
     let syntax_error = analysis.diagnostics.iter().any(|d| {
-        d.is_error() && d.code.id.starts_with("E01") && d.primary().is_some_and(|l| l.span.file == root)
+        d.is_error()
+            && d.code.id.starts_with("E01")
+            && d.primary().is_some_and(|l| l.span.file == root)
     });
     if syntax_error {
         return None;
@@ -634,12 +756,23 @@ fn format(document: &Document) -> Option<Vec<TextEdit>> {
         return Some(Vec::new());
     }
     let end = document.index.position(&document.text, document.text.len());
-    Some(vec![TextEdit::new(Range::new(Position::new(0, 0), end), formatted)])
+    Some(vec![TextEdit::new(
+        Range::new(Position::new(0, 0), end),
+        formatted,
+    )])
 }
 
 // ---- rename ----------------------------------------------------------------
 
-fn rename(server: &mut Server<'_>, uri: &Uri, position: Position, new_name: &str) -> Result<Option<WorkspaceEdit>, Failure> {
+// `WorkspaceEdit::changes` is keyed by `Uri`, whose parsed form clippy
+// takes for interior mutability; its hash and equality are of the text.
+#[allow(clippy::mutable_key_type)]
+fn rename(
+    server: &mut Server<'_>,
+    uri: &Uri,
+    position: Position,
+    new_name: &str,
+) -> Result<Option<WorkspaceEdit>, Failure> {
     if !crate::syntax::is_plain_name(new_name) {
         return Err((
             ErrorCode::InvalidParams,
@@ -657,10 +790,20 @@ fn rename(server: &mut Server<'_>, uri: &Uri, position: Position, new_name: &str
     let offset = context.offset(position);
     let (owner, joint) = match navigate::find(root, offset) {
         Some(Found::JointDef { skeleton, joint }) => (skeleton, joint),
-        Some(Found::Reference { skeleton, name }) => match meaning(&world, root, skeleton, &name.text) {
-            Meaning::Joint(owner, joint) => (owner, joint),
-            Meaning::Marker(_) => return Err((ErrorCode::InvalidParams, format!("`{}` is a marker, not a joint: markers are named by the capture", name.text))),
-        },
+        Some(Found::Reference { skeleton, name }) => {
+            match meaning(&world, root, skeleton, &name.text) {
+                Meaning::Joint(owner, joint) => (owner, joint),
+                Meaning::Marker(_) => {
+                    return Err((
+                        ErrorCode::InvalidParams,
+                        format!(
+                            "`{}` is a marker, not a joint: markers are named by the capture",
+                            name.text
+                        ),
+                    ))
+                }
+            }
+        }
         _ => return Ok(None),
     };
     let old = joint.name.text.clone();
@@ -686,7 +829,9 @@ fn rename(server: &mut Server<'_>, uri: &Uri, position: Position, new_name: &str
         }
         let imported = analysis.imported_trees();
         let world = World {
-            files: std::iter::once(&analysis.ast).chain(imported.iter()).collect(),
+            files: std::iter::once(&analysis.ast)
+                .chain(imported.iter())
+                .collect(),
         };
         let index = LineIndex::new(&text);
         let mut edits: Vec<Range> = Vec::new();
@@ -715,7 +860,11 @@ fn rename(server: &mut Server<'_>, uri: &Uri, position: Position, new_name: &str
         }
         edits.dedup();
         if !edits.is_empty() {
-            changes.entry(file_uri).or_default().extend(edits.into_iter().map(|r| TextEdit::new(r, new_name.to_string())));
+            changes.entry(file_uri).or_default().extend(
+                edits
+                    .into_iter()
+                    .map(|r| TextEdit::new(r, new_name.to_string())),
+            );
         }
     }
     Ok(Some(WorkspaceEdit {
@@ -742,20 +891,28 @@ fn workspace_files(server: &mut Server<'_>) -> Vec<(Uri, String, Analysis)> {
     let mut out = Vec::new();
     let open: Vec<String> = server.documents.by_uri.keys().cloned().collect();
     for key in open {
-        let Some(uri) = server.documents.by_uri.get(&key).map(|d| d.uri.clone()) else { continue };
+        let Some(uri) = server.documents.by_uri.get(&key).map(|d| d.uri.clone()) else {
+            continue;
+        };
         server.fresh(&uri);
         if let Some(document) = server.documents.by_uri.get(&key) {
             if let Some(path) = &document.path {
                 paths.retain(|p| p != path);
             }
-            let analysis = super::analysis::analyze(&document.name(), &document.text, &server.documents, None);
+            let analysis =
+                super::analysis::analyze(&document.name(), &document.text, &server.documents, None);
             out.push((document.uri.clone(), document.text.clone(), analysis));
         }
     }
     for path in paths {
-        let Ok(text) = std::fs::read_to_string(&path) else { continue };
-        let Some(uri) = super::uri::from_path(&path) else { continue };
-        let analysis = super::analysis::analyze(&path.display().to_string(), &text, &server.documents, None);
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        let Some(uri) = super::uri::from_path(&path) else {
+            continue;
+        };
+        let analysis =
+            super::analysis::analyze(&path.display().to_string(), &text, &server.documents, None);
         out.push((uri, text, analysis));
     }
     out
@@ -765,11 +922,16 @@ fn collect_skel_files(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
     if depth > 8 || out.len() >= MAX_WORKSPACE_FILES {
         return;
     }
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut entries: Vec<_> = entries.flatten().map(|e| e.path()).collect();
     entries.sort();
     for path in entries {
-        let hidden = path.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with('.') || n == "target" || n == "node_modules");
+        let hidden = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| n.starts_with('.') || n == "target" || n == "node_modules");
         if hidden {
             continue;
         }

@@ -40,7 +40,9 @@ pub fn run_stdio() -> Result<bool, String> {
             .location()
             .map(|l| format!(" at {}:{}", l.file(), l.line()))
             .unwrap_or_default();
-        eprintln!("skelc lsp: a request panicked{location}; this is a bug in skelc, please report it");
+        eprintln!(
+            "skelc lsp: a request panicked{location}; this is a bug in skelc, please report it"
+        );
     }));
     let input = std::io::BufReader::new(std::io::stdin());
     let (connection, transport) = transport::connect(input, std::io::stdout());

@@ -66,10 +66,18 @@ pub fn find(file: &ast::File, offset: usize) -> Option<Found<'_>> {
 }
 
 fn in_skeleton(skeleton: &ast::Skeleton, offset: usize) -> Option<Found<'_>> {
-    if let Some(name) = skeleton.extends.as_ref().filter(|n| contains(n.span, offset)) {
+    if let Some(name) = skeleton
+        .extends
+        .as_ref()
+        .filter(|n| contains(n.span, offset))
+    {
         return Some(Found::Extends { skeleton, name });
     }
-    if let Some(name) = skeleton.markerset.as_ref().filter(|n| contains(n.span, offset)) {
+    if let Some(name) = skeleton
+        .markerset
+        .as_ref()
+        .filter(|n| contains(n.span, offset))
+    {
         return Some(Found::SetRef { name });
     }
     let reference = |name: &'_ ast::Name| contains(name.span, offset);
@@ -275,7 +283,11 @@ impl<'a> World<'a> {
         let mut out = vec![(file, skeleton)];
         let mut current = skeleton;
         while out.len() < MAX_BASES {
-            let Some(base) = current.extends.as_ref().and_then(|b| self.skeleton(&b.text)) else {
+            let Some(base) = current
+                .extends
+                .as_ref()
+                .and_then(|b| self.skeleton(&b.text))
+            else {
                 break;
             };
             if out.iter().any(|(_, s)| std::ptr::eq(*s, base.1)) {
@@ -332,6 +344,10 @@ impl<'a> World<'a> {
     pub fn skeleton_at(file: &'a ast::File, offset: usize) -> Option<&'a ast::Skeleton> {
         file.skeletons()
             .find(|s| contains(s.span, offset))
-            .or_else(|| file.skeletons().filter(|s| (s.span.start as usize) <= offset).last())
+            .or_else(|| {
+                file.skeletons()
+                    .filter(|s| (s.span.start as usize) <= offset)
+                    .last()
+            })
     }
 }

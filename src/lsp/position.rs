@@ -98,7 +98,10 @@ impl LineIndex {
     }
 
     pub fn range(&self, text: &str, bytes: std::ops::Range<usize>) -> Range {
-        Range::new(self.position(text, bytes.start), self.position(text, bytes.end))
+        Range::new(
+            self.position(text, bytes.start),
+            self.position(text, bytes.end),
+        )
     }
 
     /// The byte range of a protocol range; a reversed range is emptied at

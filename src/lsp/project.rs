@@ -41,7 +41,11 @@ impl ClientOptions {
             value
                 .get(key)
                 .and_then(|v| v.as_array())
-                .map(|a| a.iter().filter_map(|s| s.as_str().map(String::from)).collect())
+                .map(|a| {
+                    a.iter()
+                        .filter_map(|s| s.as_str().map(String::from))
+                        .collect()
+                })
                 .unwrap_or_default()
         };
         ClientOptions {
@@ -77,7 +81,10 @@ pub fn settings_for(
         None => (None, Vec::new()),
     };
     let settings = Settings {
-        capture: client.trc.clone().or_else(|| project.as_ref().and_then(|p| p.trc.clone())),
+        capture: client
+            .trc
+            .clone()
+            .or_else(|| project.as_ref().and_then(|p| p.trc.clone())),
         levels: match &project {
             Some(project) => project.merge_levels(command_line),
             None => command_line,

@@ -94,7 +94,12 @@ pub struct Server<'c> {
     shutdown: bool,
     /// The capture read for hover and completion, with its file's length
     /// and modification time when it was read.
-    capture: Option<(PathBuf, u64, Option<std::time::SystemTime>, std::rc::Rc<CaptureFacts>)>,
+    capture: Option<(
+        PathBuf,
+        u64,
+        Option<std::time::SystemTime>,
+        std::rc::Rc<CaptureFacts>,
+    )>,
     /// The last capture failure shown to the user, to show each once.
     shown_failure: Option<String>,
 }
@@ -109,7 +114,10 @@ pub fn serve(connection: &Connection, options: Options) -> Result<bool, String> 
         .map_err(|e| format!("no initialize request: {e}"))?;
     let params: InitializeParams = serde_json::from_value(params).unwrap_or_default();
     let roots = workspace_roots(&params);
-    let client = ClientOptions::from_json(params.initialization_options.as_ref(), roots.first().map(PathBuf::as_path));
+    let client = ClientOptions::from_json(
+        params.initialization_options.as_ref(),
+        roots.first().map(PathBuf::as_path),
+    );
     let result = serde_json::json!({
         "capabilities": capabilities(),
         "serverInfo": ServerInfo {
@@ -381,8 +389,12 @@ impl Server<'_> {
         let Some(document) = self.documents.by_uri.get(key) else {
             return;
         };
-        let analysis =
-            analysis::analyze(&document.name(), &document.text, &self.documents, Some(&self.client));
+        let analysis = analysis::analyze(
+            &document.name(),
+            &document.text,
+            &self.documents,
+            Some(&self.client),
+        );
         let diagnostics = super::convert::diagnostics(&analysis, &document.index);
         let (uri, version) = (document.uri.clone(), document.version);
         if let Some(failure) = &analysis.capture_failure {
@@ -409,9 +421,9 @@ impl Server<'_> {
             .iter()
             .filter(|(key, _)| !checked.contains(*key))
             .filter(|(_, d)| {
-                d.analysis.as_ref().is_none_or(|a| {
-                    a.loaded.iter().any(|l| l == &canonical || l == path)
-                })
+                d.analysis
+                    .as_ref()
+                    .is_none_or(|a| a.loaded.iter().any(|l| l == &canonical || l == path))
             })
             .map(|(key, _)| key.clone())
             .collect();

@@ -123,7 +123,10 @@ fn read_frame<R: BufRead>(input: &mut R) -> Frame {
     };
     if length > MAX_BODY_BYTES {
         // Drain it so the next frame starts where it should.
-        let _ = std::io::copy(&mut input.by_ref().take(length as u64), &mut std::io::sink());
+        let _ = std::io::copy(
+            &mut input.by_ref().take(length as u64),
+            &mut std::io::sink(),
+        );
         return Frame::Skipped(format!("a body of {length} bytes is too large"));
     }
     let mut body = vec![0; length];
@@ -137,7 +140,13 @@ fn read_frame<R: BufRead>(input: &mut R) -> Frame {
 fn parse(body: &[u8]) -> Result<Message, String> {
     let value: serde_json::Value = match serde_json::from_slice(body) {
         Ok(value) => value,
-        Err(e) => return Err(error_response(serde_json::Value::Null, -32700, &format!("parse error: {e}"))),
+        Err(e) => {
+            return Err(error_response(
+                serde_json::Value::Null,
+                -32700,
+                &format!("parse error: {e}"),
+            ))
+        }
     };
     let id = value.get("id").cloned().unwrap_or(serde_json::Value::Null);
     let shaped = value.is_object()
@@ -145,7 +154,11 @@ fn parse(body: &[u8]) -> Result<Message, String> {
             || value.get("result").is_some()
             || value.get("error").is_some());
     if !shaped {
-        return Err(error_response(id, -32600, "invalid request: not a JSON-RPC message"));
+        return Err(error_response(
+            id,
+            -32600,
+            "invalid request: not a JSON-RPC message",
+        ));
     }
     serde_json::from_value::<Message>(value)
         .map_err(|e| error_response(id, -32600, &format!("invalid request: {e}")))

@@ -96,7 +96,10 @@ impl Client {
     pub fn notify(&self, method: &str, params: Value) {
         self.connection
             .sender
-            .send(Message::Notification(Notification::new(method.into(), params)))
+            .send(Message::Notification(Notification::new(
+                method.into(),
+                params,
+            )))
             .expect("the server is running");
     }
 
@@ -105,14 +108,24 @@ impl Client {
         let id = RequestId::from(self.next_id);
         self.connection
             .sender
-            .send(Message::Request(Request::new(id.clone(), method.into(), params)))
+            .send(Message::Request(Request::new(
+                id.clone(),
+                method.into(),
+                params,
+            )))
             .expect("the server is running");
         loop {
             match self.connection.receiver.recv_timeout(WAIT) {
                 Ok(Message::Response(response)) if response.id == id => {
                     return match response.response_result {
-                        Ok(result) => Answer { result: Some(result), error: None },
-                        Err(error) => Answer { result: None, error: Some(error) },
+                        Ok(result) => Answer {
+                            result: Some(result),
+                            error: None,
+                        },
+                        Err(error) => Answer {
+                            result: None,
+                            error: Some(error),
+                        },
                     }
                 }
                 Ok(Message::Notification(n)) => self.pending.push_back(n),
