@@ -90,6 +90,10 @@ pub enum Emit {
     Json,
     /// A BVH motion file (with `--animate`).
     Bvh,
+    /// glTF 2.0: `.glb` binary when `-o` names one, else JSON (`.gltf`).
+    Gltf,
+    /// glTF 2.0, binary (`.glb`).
+    Glb,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -223,6 +227,13 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             "`--emit bvh` writes a motion, so it needs `--animate`"
         ));
     }
+    let gltf_form = match args.emit {
+        Emit::Gltf | Emit::Glb => Some(super::gltf::form(
+            args.emit == Emit::Glb,
+            args.output.as_deref(),
+        )?),
+        _ => None,
+    };
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds. The first pass reads the rest pose: from the static
     // trial of `--rest-trc` when there is one.
@@ -262,6 +273,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let rest_name = rest_path.display().to_string();
     // With `--rest-trc`, the movement trial's header is checked first (its
     // own problems, the markers it lacks), then the static trial's markers.
+    let mut motion_header = None;
     if let Some(motion_trc) = motion_trc {
         match super::inputs::read_capture_header(
             &trc_name,
@@ -276,6 +288,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                         .filter(|d| !eval::allowed_by(skeleton, d)),
                 );
                 diagnostics.extend(eval::check_capture(skeleton, reader.header()));
+                motion_header = Some(reader.header().clone());
             }
             Err(errors) => diagnostics.extend(errors),
         }
@@ -340,7 +353,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         }
     }
     let machine = args.format.is_machine_readable();
-    let text = if range.is_some() || args.orient.is_some() {
+    let text = if range.is_some() || args.orient.is_some() || gltf_form.is_some() {
         let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
         diagnostics.extend(warnings);
         let rest = match rest {
@@ -409,11 +422,36 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             prefix: prefix.clone(),
             orient_xyz: false,
         };
-        let text = match (args.emit, animation.motion.is_some()) {
-            (Emit::Mel, _) => emit::mel::mel_animated(&posed, &options, &animation),
-            (Emit::Json, true) => emit::json::animation_json(&posed, &prefix, &animation),
-            (Emit::Json, false) => emit::json::json(&posed, &prefix),
-            (Emit::Bvh, _) => emit::bvh::bvh(&posed, &prefix, &animation),
+        let text = match (args.emit, animation.motion.is_some(), gltf_form) {
+            (Emit::Gltf | Emit::Glb, _, Some(form)) => {
+                let header = motion_header.as_ref().unwrap_or(&trc_header);
+                let asset = super::gltf::build(
+                    skeleton,
+                    &posed,
+                    &prefix,
+                    &animation,
+                    header,
+                    form,
+                    &mut diagnostics,
+                )
+                .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+                let Some(asset) = asset else {
+                    return finish(&levels, args.format, diagnostics, &sources, None);
+                };
+                Ok(asset)
+            }
+            (Emit::Mel, _, _) => {
+                emit::mel::mel_animated(&posed, &options, &animation).map(String::into_bytes)
+            }
+            (Emit::Json, true, _) => {
+                emit::json::animation_json(&posed, &prefix, &animation).map(String::into_bytes)
+            }
+            (Emit::Json, false, _) | (Emit::Gltf | Emit::Glb, _, None) => {
+                emit::json::json(&posed, &prefix).map(String::into_bytes)
+            }
+            (Emit::Bvh, _, _) => {
+                emit::bvh::bvh(&posed, &prefix, &animation).map(String::into_bytes)
+            }
         }
         .map_err(|reason| miette!("cannot write the output: {reason}"))?;
         if let (Some(motion), false) = (animation.motion, machine) {
@@ -429,8 +467,9 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                     orient_xyz: false,
                 },
             ),
-            Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
+            Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb => emit::json::json(&posed, &prefix),
         }
+        .map(String::into_bytes)
         .map_err(|reason| miette!("cannot write the output: {reason}"))?
     };
     finish(
@@ -449,7 +488,7 @@ fn finish(
     format: Format,
     diagnostics: Vec<Diagnostic>,
     sources: &SourceMap,
-    output: Option<(String, Option<&Path>)>,
+    output: Option<(Vec<u8>, Option<&Path>)>,
 ) -> miette::Result<Outcome> {
     let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics_on(super::Stream::Stderr, format, &diagnostics, sources);
@@ -457,11 +496,11 @@ fn finish(
         return Ok(Outcome::ProblemsFound);
     }
     match output {
-        Some((text, Some(path))) => write_atomically(path, text.as_bytes())?,
+        Some((text, Some(path))) => write_atomically(path, &text)?,
         Some((text, None)) => {
             let mut stdout = std::io::stdout().lock();
             stdout
-                .write_all(text.as_bytes())
+                .write_all(&text)
                 .and_then(|()| stdout.flush())
                 .into_diagnostic()
                 .wrap_err("cannot write to stdout")?;

@@ -12,6 +12,7 @@ pub mod compile;
 mod completions;
 mod explain;
 mod fmt;
+mod gltf;
 mod import;
 pub mod inputs;
 mod markers;

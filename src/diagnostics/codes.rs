@@ -5,8 +5,8 @@
 //! `skelc explain CODE`, the SARIF rules and `docs/diagnostics.md` all come
 //! from this table. Ranges by stage: E00xx input text and limits, E01xx
 //! syntax, E02xx resolution and checking, E03xx capture, E04xx evaluation,
-//! E05xx XML, E06xx output; W00xx static lints, W03xx capture lints,
-//! W04xx runtime lints, W05xx XML lints.
+//! E05xx XML, E06xx output, E08xx glTF output; W00xx static lints, W03xx
+//! capture lints, W04xx runtime lints, W05xx XML lints, W08xx glTF lints.
 
 use super::Severity;
 
@@ -351,6 +351,17 @@ registry! {
         "the folder of the output path does not exist",
         "The output is written into a folder that does not exist (or whose name is taken by a file). skelc does not create folders; the message names the first folder of the path that is missing. It refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o rigs/human.mel\n\nwhere there is no folder `rigs`.\n\nFix: create the folder (`mkdir -p rigs`), or correct the path.";
 
+    // ---- E08xx: glTF output -------------------------------------------------
+    GLB_TO_TERMINAL = "E0801" "glb_to_terminal" error,
+        "a binary glTF would be written to a terminal",
+        "`--emit glb` writes the binary form of glTF, and without `-o` it goes to stdout. When stdout is a terminal, the bytes would only garble it, so skelc refuses before doing any work and writes nothing. Redirected to a file or a pipe, stdout is fine.\n\nExample:\n\n    skelc build human.skel --trc walk.trc --animate --emit glb\n\nFix: name the file (`-o walk.glb`), redirect stdout (`> walk.glb`), or write the text form (`--emit gltf`).";
+    GLB_NAMED_GLTF = "E0802" "glb_named_gltf" error,
+        "a binary glTF would be written to a `.gltf` file",
+        "`--emit glb` writes the binary form of glTF, but the output's name ends in `.gltf`, the extension of the text form: readers choose the parser by the extension, and would fail on it. skelc refuses before doing any work. (`--emit gltf` chooses the form by the extension: `-o take.glb` writes binary, any other name text.)\n\nExample:\n\n    skelc build human.skel --trc walk.trc --emit glb -o walk.gltf\n\nFix: name the file `walk.glb`, or write `--emit gltf`.";
+    KEY_TIMES_NOT_INCREASING = "E0803" "key_times_not_increasing" error,
+        "the key times of a glTF animation do not increase",
+        "glTF keys each frame at its time in seconds from the first animated frame, written as a 32-bit float, and requires every key to come strictly after the one before. In this capture the `Time` of a frame is not after the frame before's (time going backwards or repeating: a take stitched from several, a writer's bug), or two times are so close, so far from the first frame, that float32 cannot tell them apart (about 1 in 16 million of the time from the start).\n\nExample: a TRC whose rows 120 and 121 both have `Time` 1.19.\n\nFix: correct or resample the capture's time column, or animate a range without the problem (`--animate A..B`).";
+
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
         "a marker of the set is used by no joint",
@@ -414,6 +425,11 @@ registry! {
     UNUSED_ORIENT_UP = "W0413" "unused_orient_up" lint,
         "an `orient up` on a joint without an aim point is not used",
         "A joint's up point turns its Y axis toward it about its X axis, which points at its aim point. A leaf (a joint without children) has no default aim, so without `orient aim = ...` it has no X axis of its own: it keeps its parent's axes and turns with it, and its `up` says nothing.\n\nExample:\n\n    joint ankle = LANK {\n        orient up = LTOE\n    }\n\nFix: give the joint an aim too (`orient aim = LTOE, up = LHEE`), or remove the `up`; `allow unused_orient_up` to keep it.";
+
+    // ---- W08xx: glTF lints --------------------------------------------------
+    KEY_TIME_PRECISION = "W0801" "key_time_precision" lint,
+        "float32 moves some glTF key times by more than 1% of a frame step",
+        "glTF writes key times as 32-bit floats, which hold about 7 significant digits: the further a key is from the first animated frame, the coarser its time. In this take some keys move by more than 1% of the step to their neighbour, so the animation plays those frames slightly early or late (a long take at a high rate: at 100 Hz, after about 28 minutes; at 1000 Hz, after about 3).\n\nFix: animate a shorter range (`--animate A..B`), several takes as several files; or `allow key_time_precision` when the jitter does not matter.";
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 
 pub mod animation;
 pub mod bvh;
+pub mod gltf;
 pub mod json;
 pub mod mel;
 pub mod names;
