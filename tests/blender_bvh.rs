@@ -8,92 +8,18 @@
 //! installed" on stderr and passes, unless `SKELC_REQUIRE_BLENDER=1`
 //! (set by `.ci/run` once it has installed Blender) makes that a failure.
 
+mod blender_support;
 mod eval_support;
 
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 use std::time::Instant;
 
+use blender_support::{blender_heads, blender_or_skip, examples, skelc, vec3, STD};
 use eval_support::trc;
 use glam::{DMat3, DVec3};
 use serde_json::Value;
 
-const SKELC: &str = env!("CARGO_BIN_EXE_skelc");
 const TOLERANCE: f64 = 1e-3;
-
-/// `blender` on PATH, if any.
-fn blender() -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|dir| dir.join("blender"))
-        .find(|candidate| candidate.is_file())
-}
-
-/// Runs skelc in `dir`; stdout, after asserting success.
-fn skelc(dir: &Path, args: &[&str]) -> String {
-    let out = Command::new(SKELC)
-        .args(args)
-        .current_dir(dir)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("skelc runs");
-    assert!(
-        out.status.success(),
-        "skelc {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8")
-}
-
-/// The heads Blender reports, per scene frame, per bone name.
-type Heads = BTreeMap<i64, BTreeMap<String, DVec3>>;
-
-/// Blender imports `bvh` and reports the heads of scene frames `frames`.
-fn blender_heads(blender: &Path, bvh: &Path, frames: &[i64]) -> Heads {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/import_bvh.py");
-    let list: Vec<String> = frames.iter().map(i64::to_string).collect();
-    let out = Command::new(blender)
-        .args(["-b", "--factory-startup", "--python-exit-code", "1"])
-        .arg("--python")
-        .arg(&script)
-        .arg("--")
-        .arg(bvh)
-        .arg(list.join(","))
-        .output()
-        .expect("blender runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "blender failed on {}:\n{stdout}\n{}",
-        bvh.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let mut heads = Heads::new();
-    for line in stdout.lines() {
-        if let Some(json) = line.strip_prefix("SKELC_HEADS ") {
-            let value: Value = serde_json::from_str(json).expect("the script's JSON");
-            let bones = value["heads"]
-                .as_object()
-                .expect("heads")
-                .iter()
-                .map(|(name, v)| (name.clone(), vec3(v)))
-                .collect();
-            heads.insert(value["frame"].as_i64().expect("frame"), bones);
-        }
-    }
-    assert_eq!(
-        heads.keys().copied().collect::<Vec<_>>(),
-        frames,
-        "blender reported every frame asked:\n{stdout}"
-    );
-    heads
-}
-
-fn vec3(v: &Value) -> DVec3 {
-    let f = |i: usize| v[i].as_f64().expect("a number");
-    DVec3::new(f(0), f(1), f(2))
-}
 
 /// Builds `args` as JSON and as BVH in `dir`, has Blender import the BVH
 /// and compares every bone head of every frame with the JSON positions;
@@ -118,11 +44,12 @@ fn check(blender: &Path, dir: &Path, args: &[&str]) -> f64 {
     let frames = json["frames"].as_array().expect("frames");
     assert!(frames.len() >= 2, "{args:?}: a take, not a pose");
     // The BVH's first frame is Blender's scene frame 1.
-    let scene_frames: Vec<i64> = (1..=frames.len() as i64).collect();
-    let heads = blender_heads(blender, &bvh, &scene_frames);
+    let scene_frames: Vec<String> = (1..=frames.len()).map(|f| f.to_string()).collect();
+    let heads = blender_heads(blender, "import_bvh.py", &bvh, &scene_frames.join(","));
     let mut worst = 0.0_f64;
     for (t, frame) in frames.iter().enumerate() {
-        let bones = &heads[&(t as i64 + 1)];
+        let (scene_frame, bones) = &heads[t];
+        assert_eq!(*scene_frame, t as f64 + 1.0, "blender's frames in order");
         // One bone per joint: End Sites make no bone of their own.
         let mut names: Vec<&str> = bones.keys().map(String::as_str).collect();
         let mut expected_names = joints.clone();
@@ -144,46 +71,6 @@ fn check(blender: &Path, dir: &Path, args: &[&str]) -> f64 {
     eprintln!("blender: {args:?}: largest difference {worst:.3e}");
     worst
 }
-
-/// The std examples over short ranges of their own captures: (folder,
-/// skeleton, capture, rest frame, range).
-const STD: &[(&str, &str, &str, &str, &str)] = &[
-    (
-        "std-gait2354",
-        "human_gait2354.skel",
-        "osm_Gait2354_subject01_walk1.trc",
-        "41",
-        "41..71",
-    ),
-    (
-        "std-human",
-        "human.skel",
-        "nimble_WeirdFormatTests_markers.trc",
-        "60",
-        "100..130",
-    ),
-    (
-        "std-human",
-        "one_arm.skel",
-        "nimble_WeirdFormatTests_markers.trc",
-        "60",
-        "100..130",
-    ),
-    (
-        "std-pose2sim",
-        "human_pose2sim.skel",
-        "p2s_Standing_for_Scaling.trc",
-        "1",
-        "1..25",
-    ),
-    (
-        "std-rajagopal",
-        "human_rajagopal.skel",
-        "osm_Rajagopal_motion_capture_walk.trc",
-        "41",
-        "41..71",
-    ),
-];
 
 /// A hand-made body: hips with two children (the chest aims, the knee
 /// gives the up), moving through the capture volume while it turns about
@@ -223,16 +110,12 @@ fn body_capture() -> String {
 
 #[test]
 fn blender_imports_the_bvh_at_the_json_positions() {
-    let Some(blender) = blender() else {
-        if std::env::var("SKELC_REQUIRE_BLENDER").as_deref() == Ok("1") {
-            panic!("SKELC_REQUIRE_BLENDER=1 but `blender` is not on PATH");
-        }
-        eprintln!("skipped: blender not installed (the BVH is not checked by Blender's importer)");
+    let Some(blender) = blender_or_skip("the BVH is not checked by Blender's importer") else {
         return;
     };
     let started = Instant::now();
     let mut worst = 0.0_f64;
-    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let examples = examples();
     for &(dir, skel, capture, rest, range) in STD {
         let dir = examples.join(dir);
         let base = [

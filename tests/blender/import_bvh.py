@@ -18,11 +18,14 @@ conversion, in the BVH's units.
 """
 
 import builtins
-import json
+import os
 import sys
 
 import bpy
 from bpy_extras.io_utils import axis_conversion
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from heads import new_armature, report_heads  # noqa: E402
 
 # Debian's Blender 3.4 BVH importer opens the file with mode 'rU', which
 # Python 3.11 refuses ("invalid mode"); universal newlines are the default
@@ -60,19 +63,9 @@ def main():
     )
     if result != {"FINISHED"}:
         raise SystemExit(f"import failed: {result}")
-    armatures = [o for o in bpy.data.objects if o not in before and o.type == "ARMATURE"]
-    if len(armatures) != 1:
-        raise SystemExit(f"expected one new armature, got {armatures}")
-    armature = armatures[0]
+    armature = new_armature(before)
     back = axis_conversion(from_forward=AXIS_FORWARD, from_up=AXIS_UP).to_4x4().inverted()
-    scene = bpy.context.scene
-    for frame in frames:
-        scene.frame_set(frame)
-        heads = {}
-        for bone in armature.pose.bones:
-            head = back @ armature.matrix_world @ bone.head
-            heads[bone.name] = [head.x, head.y, head.z]
-        print("SKELC_HEADS " + json.dumps({"frame": frame, "heads": heads}), flush=True)
+    report_heads(armature, frames, lambda v: back @ v)
 
 
 main()
