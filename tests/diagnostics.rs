@@ -130,18 +130,54 @@ fn show_file(bytes: &[u8]) -> String {
     out
 }
 
+/// The name of the file that makes a case run with its stdout on a
+/// terminal (a pseudo-terminal), for the problems only a terminal has.
+const TERMINAL_STDOUT: &str = "stdout-is-a-terminal";
+
+/// A pseudo-terminal: its controlling side (kept open while the command
+/// runs) and the terminal, for a child's stdout.
+fn pseudo_terminal() -> (std::os::fd::OwnedFd, std::process::Stdio) {
+    use std::os::fd::FromRawFd;
+    let (mut controller, mut terminal) = (0, 0);
+    // SAFETY: openpty writes two new descriptors, which are then owned here.
+    let status = unsafe {
+        libc::openpty(
+            &mut controller,
+            &mut terminal,
+            std::ptr::null_mut(),
+            std::ptr::null(),
+            std::ptr::null(),
+        )
+    };
+    assert_eq!(status, 0, "openpty: {}", std::io::Error::last_os_error());
+    // SAFETY: both descriptors were just opened and belong to no one else.
+    unsafe {
+        (
+            std::os::fd::OwnedFd::from_raw_fd(controller),
+            std::process::Stdio::from(std::os::fd::OwnedFd::from_raw_fd(terminal)),
+        )
+    }
+}
+
 /// Runs one case and renders everything the snapshot shows.
 fn run_case(dir: &Path) -> String {
     let cmd = std::fs::read_to_string(dir.join("cmd"))
         .unwrap_or_else(|e| panic!("{}: cannot read `cmd`: {e}", dir.display()));
-    let output = Command::new(env!("CARGO_BIN_EXE_skelc"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_skelc"));
+    command
         .args(split_arguments(&cmd))
         .current_dir(dir)
         .env("NO_COLOR", "1")
         .env_remove("RUST_BACKTRACE")
-        .env_remove("RUST_LIB_BACKTRACE")
-        .output()
-        .expect("the skelc binary runs");
+        .env_remove("RUST_LIB_BACKTRACE");
+    // What skelc writes to the terminal is not read back: the cases with
+    // one expect it to write nothing there.
+    let _controller = dir.join(TERMINAL_STDOUT).is_file().then(|| {
+        let (controller, terminal) = pseudo_terminal();
+        command.stdout(terminal);
+        controller
+    });
+    let output = command.output().expect("the skelc binary runs");
     let mut shown = format!("$ skelc {}\n", cmd.trim());
     for file in input_files(dir) {
         let bytes = std::fs::read(dir.join(&file)).expect("readable input");

@@ -94,7 +94,7 @@ fn not_increasing(header: &TrcHeader, problem: &gltf::NotIncreasing) -> Diagnost
             header.file_name
         ),
     )
-    .with_primary(header.data_rate_span, "the capture's frames are keyed at their own times")
+    .with_primary(header.data_rate_span, "glTF keys each frame at its `Time`, not at this rate")
     .with_note(note)
     .with_help("correct the capture's time column, or animate a range without frame {b} (`--animate A..B`)".replace("{b}", &b.to_string()))
 }
@@ -111,7 +111,7 @@ fn key_time_precision(header: &TrcHeader, imprecise: &gltf::Imprecise) -> Diagno
     )
     .with_primary(
         header.data_rate_span,
-        "the capture's frames are keyed at their own times",
+        "glTF keys each frame at its `Time`, not at this rate",
     )
     .with_note(format!(
         "frame {frame}, {seconds} s from the first animated frame, moves by {:.0}% of its step",

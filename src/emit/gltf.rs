@@ -265,7 +265,7 @@ pub fn gltf(
         matrices.extend(columns);
     }
     finite(matrices.iter(), "the inverse bind matrices")?;
-    let matrices = buffer.accessor(&mut root, &matrices, json::accessor::Type::Mat4, false);
+    let matrices = buffer.accessor(&mut root, &matrices, json::accessor::Type::Mat4);
     let skin = root.push(json::Skin {
         name: Some(posed.name.clone()),
         inverse_bind_matrices: Some(matrices),
@@ -331,7 +331,7 @@ fn animation_of(
     use json::animation::{Channel, Interpolation, Property, Sampler, Target};
     let times: Vec<f32> = keys.seconds.iter().map(|&s| s as f32).collect();
     finite(times.iter(), "the key times")?;
-    let input = buffer.accessor(root, &times, json::accessor::Type::Scalar, true);
+    let input = buffer.accessor(root, &times, json::accessor::Type::Scalar);
     let mut samplers = Vec::new();
     let mut channels = Vec::new();
     let mut channel = |samplers: &mut Vec<Sampler>, output, node: usize, path| {
@@ -357,13 +357,13 @@ fn animation_of(
     for (j, rotations) in keys.rotations.iter().enumerate() {
         let values: Vec<f32> = rotations.iter().flatten().copied().collect();
         finite(values.iter(), "a rotation key")?;
-        let output = buffer.accessor(root, &values, json::accessor::Type::Vec4, true);
+        let output = buffer.accessor(root, &values, json::accessor::Type::Vec4);
         channel(&mut samplers, output, j, Property::Rotation);
     }
     if !keys.rotations.is_empty() {
         let values: Vec<f32> = keys.root.iter().flatten().copied().collect();
         finite(values.iter(), "a translation key")?;
-        let output = buffer.accessor(root, &values, json::accessor::Type::Vec3, true);
+        let output = buffer.accessor(root, &values, json::accessor::Type::Vec3);
         channel(&mut samplers, output, 0, Property::Translation);
     }
     root.push(json::Animation {
@@ -416,13 +416,12 @@ struct Buffer {
 impl Buffer {
     /// Appends `values` (floats, `kind`-sized elements) in a buffer view of
     /// their own and returns their accessor, with `min` and `max` of the
-    /// values written (per component) when `bounds`.
+    /// values written (per component).
     fn accessor(
         &mut self,
         root: &mut json::Root,
         values: &[f32],
         kind: json::accessor::Type,
-        bounds: bool,
     ) -> json::Index<json::Accessor> {
         let width = kind.multiplicity();
         let offset = self.bytes.len();
@@ -439,7 +438,7 @@ impl Buffer {
             extensions: None,
             extras: Default::default(),
         });
-        let (min, max) = if bounds && !values.is_empty() {
+        let (min, max) = if !values.is_empty() {
             let mut min = vec![f32::INFINITY; width];
             let mut max = vec![f32::NEG_INFINITY; width];
             for element in values.chunks(width) {
