@@ -547,7 +547,7 @@ mod tests {
         assert!(back.in_capture);
         assert_eq!(back.at.0, 3);
         // 1e-9 s apart at 1000 s: the same float32.
-        let collide = check_key_times(&keys(&[0.0, 1000.0, 1000.000_000_001])).expect_err("same");
+        let collide = check_key_times(&keys(&[0.0, 1000.0, 1000.0 + 1e-9])).expect_err("same");
         assert!(!collide.in_capture);
     }
 
@@ -559,6 +559,60 @@ mod tests {
             .expect("imprecise");
         assert!(found.keys >= 1);
         assert!(found.worst.2 > 0.01);
+    }
+
+    /// A parent whose world quaternion changes sign (the same rotation)
+    /// flips its child's local quaternion: the channel keeps one
+    /// hemisphere.
+    #[test]
+    fn each_channel_keeps_one_hemisphere() {
+        use crate::animate::motion::Motion;
+        use crate::animate::rest::Rest;
+        use crate::animate::{Rig, Up};
+        let rig = Rig {
+            parents: vec![None, Some(0)],
+            aims: vec![None, None],
+            ups: vec![Up::None, Up::None],
+            points: Vec::new(),
+        };
+        let rest = Rest {
+            positions: vec![DVec3::ZERO, DVec3::X],
+            frames: vec![DMat3::IDENTITY; 2],
+            offsets: vec![DVec3::ZERO, DVec3::X],
+            ups: vec![None, None],
+            demoted: Vec::new(),
+        };
+        let child = DQuat::from_rotation_z(0.3);
+        let motion = Motion {
+            numbers: vec![1, 2],
+            times: vec![0.5, 0.51],
+            world: vec![DQuat::IDENTITY, child, -DQuat::IDENTITY, child],
+            root: vec![DVec3::ZERO, DVec3::Y],
+            joints: 2,
+            degenerate: Vec::new(),
+            stretch: Vec::new(),
+            gaps: Vec::new(),
+            largest: None,
+        };
+        let animation = Animation {
+            rig: &rig,
+            rest: &rest,
+            rest_capture: None,
+            motion: Some(&motion),
+            fps: 24,
+            rate: 100.0,
+        };
+        let space = Space {
+            metres: 0.01,
+            z_up: false,
+        };
+        let keys = super::keys(&animation, space).expect("a motion");
+        assert_eq!(keys.seconds, vec![0.0, 0.51 - 0.5]);
+        let q = |v: [f32; 4]| DQuat::from_array(v.map(f64::from));
+        for channel in &keys.rotations {
+            assert!(q(channel[0]).dot(q(channel[1])) > 0.99, "{channel:?}");
+        }
+        assert_eq!(keys.root[1], [0.0, 0.01, 0.0]);
     }
 
     #[test]
