@@ -168,6 +168,24 @@ fn keep_zeros_of_the_file_and_of_the_flag() {
     assert!(!stderr.contains("marker_gap"), "the flag wins: {stderr}");
     let (_, _, stderr) = off.run(&["check", "rigs/legs.skel"]);
     assert!(stderr.contains("marker_gap"), "{stderr}");
+    let (_, _, stderr) = project.run(&["check", "rigs/legs.skel", "--no-keep-zeros"]);
+    assert!(
+        stderr.contains("marker_gap"),
+        "`--no-keep-zeros` wins: {stderr}"
+    );
+    let (_, _, stderr) =
+        project.run(&["check", "rigs/legs.skel", "--no-keep-zeros", "--keep-zeros"]);
+    assert!(
+        !stderr.contains("marker_gap"),
+        "the last flag wins: {stderr}"
+    );
+    let (code, _, stderr) = project.run(&["build", "rigs/legs.skel", "--no-keep-zeros"]);
+    assert!(code == 0 && stderr.contains("marker_gap"), "{stderr}");
+    let (code, _, stderr) = project.run(&["build", "rigs/legs.skel"]);
+    assert!(
+        code == 0 && !stderr.contains("marker_gap"),
+        "zeros kept: {stderr}"
+    );
 }
 
 #[test]

@@ -44,8 +44,12 @@ pub struct BuildArgs {
     #[arg(long, value_name = "A..B", conflicts_with_all = ["frame", "time"])]
     pub mean: Option<String>,
     /// Read an exact (0, 0, 0) marker as a position, not as a gap.
-    #[arg(long = "keep-zeros")]
+    #[arg(long = "keep-zeros", overrides_with = "no_keep_zeros")]
     pub keep_zeros: bool,
+    /// Read an exact (0, 0, 0) marker as a gap even when skelc.toml says
+    /// `keep-zeros = true`.
+    #[arg(long = "no-keep-zeros", overrides_with = "keep_zeros")]
+    pub no_keep_zeros: bool,
     /// What to write.
     #[arg(long, value_enum, default_value = "mel")]
     pub emit: Emit,

@@ -31,8 +31,12 @@ pub struct CheckArgs {
     #[arg(long, value_enum, default_value = "human")]
     pub format: Format,
     /// With --trc: read an exact (0, 0, 0) marker as a position, not as a gap.
-    #[arg(long = "keep-zeros")]
+    #[arg(long = "keep-zeros", overrides_with = "no_keep_zeros")]
     pub keep_zeros: bool,
+    /// Read an exact (0, 0, 0) marker as a gap even when skelc.toml says
+    /// `keep-zeros = true`.
+    #[arg(long = "no-keep-zeros", overrides_with = "keep_zeros")]
+    pub no_keep_zeros: bool,
     /// A rule table for XML joints without rules: FILE.skel[:SKELETON].
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
@@ -65,7 +69,7 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
             .trc
             .clone()
             .or_else(|| project.and_then(|p| p.trc.clone()));
-        let keep_zeros = args.keep_zeros || project.and_then(|p| p.keep_zeros) == Some(true);
+        let keep_zeros = super::project::keep_zeros(args.keep_zeros, args.no_keep_zeros, project);
         if let Some(trc) = &trc {
             found.extend(check_capture(
                 trc,

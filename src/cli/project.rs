@@ -113,11 +113,20 @@ impl BuildSettings {
             scene_unit,
             maya_up,
             fps: args.fps.or(project.and_then(|p| p.fps)).unwrap_or(24),
-            keep_zeros: args.keep_zeros || project.and_then(|p| p.keep_zeros) == Some(true),
+            keep_zeros: keep_zeros(args.keep_zeros, args.no_keep_zeros, project),
             levels: match project {
                 Some(project) => project.merge_levels(levels),
                 None => levels,
             },
         })
     }
+}
+
+/// `--keep-zeros` or `--no-keep-zeros` (the last one given wins), else
+/// `keep-zeros` of the project file, else zeros are gaps.
+pub fn keep_zeros(flag: bool, no_flag: bool, project: Option<&Project>) -> bool {
+    if flag || no_flag {
+        return flag;
+    }
+    project.and_then(|p| p.keep_zeros).unwrap_or(false)
 }
