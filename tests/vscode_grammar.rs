@@ -375,3 +375,33 @@ fn the_grammar_gives_every_scope_its_fixtures_assert() {
         "{text}"
     );
 }
+
+/// The client's logic (`extension.js`) with stand-ins for VS Code and
+/// `vscode-languageclient`: it starts `skelc lsp` with the binary of
+/// `skelc.path` and restarts it when that changes
+/// (`editors/vscode/tests/client.test.js`). Needs Node, which the grammar
+/// tool needs too: required under the same `SKELC_REQUIRE_TMGRAMMAR=1`.
+#[test]
+fn the_client_starts_skelc_lsp_with_the_configured_binary() {
+    let output = match Command::new("node")
+        .arg("tests/client.test.js")
+        .current_dir(extension())
+        .output()
+    {
+        Ok(output) => output,
+        Err(e) => {
+            assert!(
+                std::env::var("SKELC_REQUIRE_TMGRAMMAR").as_deref() != Ok("1"),
+                "SKELC_REQUIRE_TMGRAMMAR=1 but `node` does not run: {e}"
+            );
+            eprintln!("note: node not found; the client test was not run");
+            return;
+        }
+    };
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success() && stdout.contains("client.test.js: ok"),
+        "{stdout}{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
