@@ -78,6 +78,8 @@ pub struct BuildArgs {
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
     #[command(flatten)]
+    pub picture: super::picture::PictureArgs,
+    #[command(flatten)]
     pub lints: LintArgs,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
@@ -90,6 +92,8 @@ pub enum Emit {
     Json,
     /// A BVH motion file (with `--animate`).
     Bvh,
+    /// A picture of the pose (with `--animate`, a strip of poses).
+    Svg,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -217,6 +221,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         .as_deref()
         .map(super::animate::Range::parse)
         .transpose()?;
+    args.picture.check(args.emit == Emit::Svg, range.is_some())?;
     if args.emit == Emit::Bvh && range.is_none() {
         return Err(miette!(
             help = "add `--animate` (every frame) or `--animate A..B`",
@@ -409,7 +414,24 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             prefix: prefix.clone(),
             orient_xyz: false,
         };
+        let capture = super::picture::Capture {
+            path: &args.trc,
+            unit: args.capture_unit,
+            keep_zeros: args.keep_zeros,
+        };
         let text = match (args.emit, animation.motion.is_some()) {
+            (Emit::Svg, false) => {
+                let (text, warnings) =
+                    super::picture::still(&args.picture, skeleton, &posed, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text)
+            }
+            (Emit::Svg, true) => {
+                let (text, warnings) =
+                    super::picture::strip(&args.picture, skeleton, &posed, &animation, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text)
+            }
             (Emit::Mel, _) => emit::mel::mel_animated(&posed, &options, &animation),
             (Emit::Json, true) => emit::json::animation_json(&posed, &prefix, &animation),
             (Emit::Json, false) => emit::json::json(&posed, &prefix),
@@ -430,6 +452,17 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                 },
             ),
             Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
+            Emit::Svg => {
+                let capture = super::picture::Capture {
+                    path: &args.trc,
+                    unit: args.capture_unit,
+                    keep_zeros: args.keep_zeros,
+                };
+                let (text, warnings) =
+                    super::picture::still(&args.picture, skeleton, &posed, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text)
+            }
         }
         .map_err(|reason| miette!("cannot write the output: {reason}"))?
     };

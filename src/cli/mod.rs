@@ -15,6 +15,7 @@ mod fmt;
 mod import;
 pub mod inputs;
 mod markers;
+pub mod picture;
 pub mod output;
 mod tree;
 

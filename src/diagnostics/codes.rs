@@ -6,7 +6,7 @@
 //! from this table. Ranges by stage: E00xx input text and limits, E01xx
 //! syntax, E02xx resolution and checking, E03xx capture, E04xx evaluation,
 //! E05xx XML, E06xx output; W00xx static lints, W03xx capture lints,
-//! W04xx runtime lints, W05xx XML lints.
+//! W04xx runtime lints, W05xx XML lints, W08xx output lints.
 
 use super::Severity;
 
@@ -414,6 +414,11 @@ registry! {
     UNUSED_ORIENT_UP = "W0413" "unused_orient_up" lint,
         "an `orient up` on a joint without an aim point is not used",
         "A joint's up point turns its Y axis toward it about its X axis, which points at its aim point. A leaf (a joint without children) has no default aim, so without `orient aim = ...` it has no X axis of its own: it keeps its parent's axes and turns with it, and its `up` says nothing.\n\nExample:\n\n    joint ankle = LANK {\n        orient up = LTOE\n    }\n\nFix: give the joint an aim too (`orient aim = LTOE, up = LHEE`), or remove the `up`; `allow unused_orient_up` to keep it.";
+
+    // ---- W08xx: output lints ------------------------------------------------
+    PICTURE_FACING_UNKNOWN = "W0805" "picture_facing_unknown" lint,
+        "the picture cannot tell which way the character faces",
+        "`--emit svg` draws the character's own views: its left is the mean level direction from each right joint to its mirror partner on the left (sides as `unpaired_joint` reads them: `left_knee`/`right_knee`, `knee_l`/`knee_r`, `LeftKnee`/`RightKnee`, ...), its front is left x up, and the front view looks at its front, so that its left side is on the right of the picture. Here that direction is unknown: no sided joint has its partner, or in the drawn pose every left joint is straight above or below its partner (or the pairs point opposite ways). The picture then uses the scene's axes (+X the character's left, +Z its front in a Y-up scene, -Y in a Z-up scene) (without pairs, every joint also has the colour of joints without a side).\n\nExample:\n\n    skeleton spine { joint root = SACR { joint chest = CLAV { joint head = LFHD } } }\n\nFix: name mirror joints by a side convention, draw another pose (`--frame N`), or `allow picture_facing_unknown` for a character without sides.";
 }
 
 #[cfg(test)]

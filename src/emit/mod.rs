@@ -1,5 +1,5 @@
 //! The emit stage: a posed skeleton in, text out (MEL for Maya, JSON for
-//! pipelines).
+//! pipelines, BVH for motion, SVG pictures).
 //!
 //! Everything taken from an input file (names, doc comments, file names)
 //! passes through [`names`] before it reaches the output, so that no input
@@ -10,3 +10,4 @@ pub mod bvh;
 pub mod json;
 pub mod mel;
 pub mod names;
+pub mod svg;

@@ -1,4 +1,5 @@
-//! Making text from input files safe in MEL: names, comments, strings.
+//! Making text from input files safe in MEL (names, comments, strings)
+//! and in XML (the SVG's text and attributes).
 
 use crate::eval::PosedSkeleton;
 
@@ -148,6 +149,34 @@ pub fn comment_text(text: &str) -> String {
     out
 }
 
+/// Text from an input made safe as XML character data or inside a quoted
+/// attribute value: `&`, `<`, `>`, `"` and `'` become references, and the
+/// characters XML 1.0 cannot hold at all (control characters but tab and
+/// line breaks, lone surrogates cannot occur in a `str`, U+FFFE, U+FFFF)
+/// become U+FFFD, so that no name or file name can end an element or an
+/// attribute, or make the document ill-formed.
+pub fn xml_text(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            // Kept as references: a parser would fold them into spaces
+            // inside an attribute value.
+            '\t' => out.push_str("&#9;"),
+            '\n' => out.push_str("&#10;"),
+            '\r' => out.push_str("&#13;"),
+            c if c.is_control() && (c as u32) < 0x20 => out.push('\u{fffd}'),
+            '\u{fffe}' | '\u{ffff}' => out.push('\u{fffd}'),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
 /// A MEL string literal: quoted, with `"` and `\` escaped and line breaks
 /// written as escapes.
 pub fn mel_string(text: &str) -> String {
@@ -171,6 +200,17 @@ pub fn mel_string(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn xml_text_escapes_markup_and_drops_what_xml_cannot_hold() {
+        assert_eq!(
+            xml_text("a<b>&\"c'</text><script>"),
+            "a&lt;b&gt;&amp;&quot;c&apos;&lt;/text&gt;&lt;script&gt;"
+        );
+        assert_eq!(xml_text("x\u{0}y\u{1b}z\u{ffff}"), "x\u{fffd}y\u{fffd}z\u{fffd}");
+        assert_eq!(xml_text("a\tb\nc"), "a&#9;b&#10;c");
+        assert_eq!(xml_text("genou_gauche_é"), "genou_gauche_é");
+    }
 
     #[test]
     fn maya_names() {

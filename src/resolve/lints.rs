@@ -85,20 +85,41 @@ pub fn unused_markers(
 /// A side must be a whole word: `lower_back`, `rib`, `Lumbar`, `Leftover`,
 /// `cleft` and all-capital marker-like names (`LASI`, `ROOT`) have none.
 pub fn partner(name: &str) -> Option<String> {
+    sided(name).map(|(_, partner)| partner)
+}
+
+/// A side of the body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Side {
+    Left,
+    Right,
+}
+
+/// The side a joint's name says, by the conventions of [`partner`]; None
+/// for names without a side.
+pub fn side(name: &str) -> Option<Side> {
+    sided(name).map(|(side, _)| side)
+}
+
+/// The side of a sided name and its mirror partner.
+fn sided(name: &str) -> Option<(Side, String)> {
     sided_prefix(name)
         .or_else(|| sided_suffix(name))
         .or_else(|| side_letter(name))
 }
 
-/// The mirror spellings of a side, each way round.
-fn both_ways<'a>(pairs: &'a [(&'a str, &'a str)]) -> impl Iterator<Item = (&'a str, &'a str)> {
-    pairs
-        .iter()
-        .flat_map(|&(left, right)| [(left, right), (right, left)])
+/// The mirror spellings of a side, each way round, with the side the
+/// first spelling of each pair names (pairs are written left first).
+fn both_ways<'a>(
+    pairs: &'a [(&'a str, &'a str)],
+) -> impl Iterator<Item = (&'a str, &'a str, Side)> {
+    pairs.iter().flat_map(|&(left, right)| {
+        [(left, right, Side::Left), (right, left, Side::Right)]
+    })
 }
 
 /// `left_knee`, `l_knee`, `leftFoot`, `LeftArm`.
-fn sided_prefix(name: &str) -> Option<String> {
+fn sided_prefix(name: &str) -> Option<(Side, String)> {
     const WITH_UNDERSCORE: [(&str, &str); 5] = [
         ("left_", "right_"),
         ("Left_", "Right_"),
@@ -106,19 +127,19 @@ fn sided_prefix(name: &str) -> Option<String> {
         ("l_", "r_"),
         ("L_", "R_"),
     ];
-    for (from, to) in both_ways(&WITH_UNDERSCORE) {
+    for (from, to, side) in both_ways(&WITH_UNDERSCORE) {
         if let Some(rest) = name.strip_prefix(from) {
             if rest.starts_with(|c: char| c.is_ascii_alphanumeric()) {
-                return Some(format!("{to}{rest}"));
+                return Some((side, format!("{to}{rest}")));
             }
         }
     }
     // camelCase: the side word must be followed by a capital, which starts
     // the next word (`leftFoot`, not `leftover`).
-    for (from, to) in both_ways(&[("left", "right"), ("Left", "Right")]) {
+    for (from, to, side) in both_ways(&[("left", "right"), ("Left", "Right")]) {
         if let Some(rest) = name.strip_prefix(from) {
             if rest.starts_with(|c: char| c.is_ascii_uppercase()) {
-                return Some(format!("{to}{rest}"));
+                return Some((side, format!("{to}{rest}")));
             }
         }
     }
@@ -126,7 +147,7 @@ fn sided_prefix(name: &str) -> Option<String> {
 }
 
 /// `knee_l`, `knee_L`, `knee_left`, `footLeft`, `ShoulderRight`.
-fn sided_suffix(name: &str) -> Option<String> {
+fn sided_suffix(name: &str) -> Option<(Side, String)> {
     const WITH_UNDERSCORE: [(&str, &str); 5] = [
         ("_left", "_right"),
         ("_Left", "_Right"),
@@ -134,19 +155,19 @@ fn sided_suffix(name: &str) -> Option<String> {
         ("_l", "_r"),
         ("_L", "_R"),
     ];
-    for (from, to) in both_ways(&WITH_UNDERSCORE) {
+    for (from, to, side) in both_ways(&WITH_UNDERSCORE) {
         if let Some(rest) = name.strip_suffix(from) {
             if rest.ends_with(|c: char| c.is_ascii_alphanumeric()) {
-                return Some(format!("{rest}{to}"));
+                return Some((side, format!("{rest}{to}")));
             }
         }
     }
     // camelCase: `Left` after a lowercase letter or a digit ends the name
     // as a word of its own (`footLeft`, not `CLeft` or `cleft`).
-    for (from, to) in both_ways(&[("Left", "Right")]) {
+    for (from, to, side) in both_ways(&[("Left", "Right")]) {
         if let Some(rest) = name.strip_suffix(from) {
             if rest.ends_with(|c: char| c.is_ascii_lowercase() || c.is_ascii_digit()) {
-                return Some(format!("{rest}{to}"));
+                return Some((side, format!("{rest}{to}")));
             }
         }
     }
@@ -156,14 +177,14 @@ fn sided_suffix(name: &str) -> Option<String> {
 /// `LKnee`, `RShoulder`: one capital side letter, then a capitalized word
 /// (`Lumbar` and `Rib` are words; all-capital names such as `ROOT` or
 /// `LASI`, and `ROOTjoint`, are not sided words).
-fn side_letter(name: &str) -> Option<String> {
-    for (from, to) in both_ways(&[("L", "R")]) {
+fn side_letter(name: &str) -> Option<(Side, String)> {
+    for (from, to, side) in both_ways(&[("L", "R")]) {
         if let Some(rest) = name.strip_prefix(from) {
             let mut chars = rest.chars();
             let capital = chars.next().is_some_and(|c| c.is_ascii_uppercase());
             let then_lowercase = chars.next().is_some_and(|c| c.is_ascii_lowercase());
             if capital && then_lowercase {
-                return Some(format!("{to}{rest}"));
+                return Some((side, format!("{to}{rest}")));
             }
         }
     }
@@ -338,7 +359,7 @@ fn removal_leaves_unpaired(
 
 #[cfg(test)]
 mod tests {
-    use super::partner;
+    use super::{partner, side, Side};
 
     /// Every convention, both ways round.
     #[test]
@@ -373,6 +394,8 @@ mod tests {
         for (left, right) in pairs {
             assert_eq!(partner(left).as_deref(), Some(right), "{left}");
             assert_eq!(partner(right).as_deref(), Some(left), "{right}");
+            assert_eq!(side(left), Some(Side::Left), "{left}");
+            assert_eq!(side(right), Some(Side::Right), "{right}");
         }
     }
 
@@ -425,6 +448,7 @@ mod tests {
         ];
         for name in names {
             assert_eq!(partner(name), None, "{name}");
+            assert_eq!(side(name), None, "{name}");
         }
     }
 }
