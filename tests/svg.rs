@@ -139,8 +139,9 @@ fn check_front_view(
     what: &str,
 ) {
     let frame = bounds(tree, &format!("front-{pose}-frame"));
-    let canvas = tiny_skia::Rect::from_xywh(0.0, 0.0, pixmap.width() as f32, pixmap.height() as f32)
-        .expect("a canvas");
+    let canvas =
+        tiny_skia::Rect::from_xywh(0.0, 0.0, pixmap.width() as f32, pixmap.height() as f32)
+            .expect("a canvas");
     for group in ["bones", "joints"] {
         let b = bounds(tree, &format!("front-{pose}-{group}"));
         for (inner, outer, name) in [(b, frame, "its view"), (b, canvas, "the picture")] {
@@ -202,7 +203,12 @@ const STD: [(&str, &str, &str, &[&str]); 5] = [
     ),
 ];
 
-fn std_args<'a>(file: &'a str, capture: &'a str, pose: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
+fn std_args<'a>(
+    file: &'a str,
+    capture: &'a str,
+    pose: &[&'a str],
+    extra: &[&'a str],
+) -> Vec<&'a str> {
     let mut args = vec!["build", file, "--trc", capture];
     args.extend_from_slice(pose);
     args.extend_from_slice(&["--emit", "svg"]);
@@ -230,7 +236,13 @@ fn std_pictures_are_svg_with_the_left_side_on_the_right() {
             // The caption's text was drawn with the shipped font.
             match tree.node_by_id("caption") {
                 Some(usvg::Node::Text(text)) => {
-                    assert!(text.flattened().abs_bounding_box().map_or(0.0, |r| r.width()) > 100.0, "{name}")
+                    assert!(
+                        text.flattened()
+                            .abs_bounding_box()
+                            .map_or(0.0, |r| r.width())
+                            > 100.0,
+                        "{name}"
+                    )
                 }
                 other => panic!("{name}: the caption is {other:?}"),
             }
@@ -282,7 +294,9 @@ fn a_strip_draws_every_nth_frame() {
 
 /// The `d` of marker `name`'s cross in the view `id`.
 fn marker_cross(svg: &str, id: &str, name: &str) -> String {
-    let start = svg.find(&format!("<g id=\"{id}-markers\"")).expect("the markers");
+    let start = svg
+        .find(&format!("<g id=\"{id}-markers\""))
+        .expect("the markers");
     let view = &svg[start..];
     let end = view.find("</g>").expect("their end");
     view[..end]
@@ -392,7 +406,15 @@ fn names_from_the_inputs_are_escaped() {
     let dir = sandbox(&[("small.skel", SMALL), (file, &trc)]);
     let svg = picture(
         dir.path(),
-        &["build", "small.skel", "--trc", file, "--emit", "svg", "--labels"],
+        &[
+            "build",
+            "small.skel",
+            "--trc",
+            file,
+            "--emit",
+            "svg",
+            "--labels",
+        ],
     );
     let tree = parse(&svg);
     assert!(svg.contains("cap&amp;&lt;b&gt;&apos;&quot;.trc"));
@@ -411,10 +433,21 @@ fn names_from_the_inputs_are_escaped() {
 #[test]
 fn the_pictures_options_need_a_picture_and_a_strip_its_animation() {
     let cwd = Path::new(ROOT).join("examples/std-human");
-    let base = ["build", "human.skel", "--trc", "nimble_WeirdFormatTests_markers.trc"];
+    let base = [
+        "build",
+        "human.skel",
+        "--trc",
+        "nimble_WeirdFormatTests_markers.trc",
+    ];
     let cases: [(&[&str], &str); 4] = [
-        (&["--labels"], "`--labels` is an option of the picture, `--emit svg`"),
-        (&["--views", "top"], "`--views` is an option of the picture, `--emit svg`"),
+        (
+            &["--labels"],
+            "`--labels` is an option of the picture, `--emit svg`",
+        ),
+        (
+            &["--views", "top"],
+            "`--views` is an option of the picture, `--emit svg`",
+        ),
         (
             &["--emit", "svg", "--every", "3"],
             "`--every` chooses the poses of an animated picture, so it needs `--animate`",
@@ -488,9 +521,15 @@ fn docs_pictures_are_up_to_date() {
         let svg = picture(&cwd, &args);
         parse(&svg);
         // The page shows the picture and the command that draws it.
-        assert!(page.contains(&format!("](pictures/{name})")), "the page does not show {name}");
+        assert!(
+            page.contains(&format!("](pictures/{name})")),
+            "the page does not show {name}"
+        );
         let command = format!("$ skelc {} -o {name}", args.join(" "));
-        assert!(page.contains(&command), "the page does not show `{command}`");
+        assert!(
+            page.contains(&command),
+            "the page does not show `{command}`"
+        );
         let path = dir.join(name);
         if std::fs::read_to_string(&path).ok().as_deref() != Some(svg.as_str()) {
             if bless {

@@ -221,7 +221,8 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         .as_deref()
         .map(super::animate::Range::parse)
         .transpose()?;
-    args.picture.check(args.emit == Emit::Svg, range.is_some())?;
+    args.picture
+        .check(args.emit == Emit::Svg, range.is_some())?;
     if args.emit == Emit::Bvh && range.is_none() {
         return Err(miette!(
             help = "add `--animate` (every frame) or `--animate A..B`",

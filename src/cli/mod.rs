@@ -15,8 +15,8 @@ mod fmt;
 mod import;
 pub mod inputs;
 mod markers;
-pub mod picture;
 pub mod output;
+pub mod picture;
 mod tree;
 
 use std::io::IsTerminal;
@@ -39,8 +39,9 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    // Boxed: its options outweigh every other command's.
     /// Evaluate a skeleton on a capture and write the MEL that builds it.
-    Build(build::BuildArgs),
+    Build(Box<build::BuildArgs>),
     /// Run every static check (and capture checks with --trc).
     Check(check::CheckArgs),
     /// Translate an XML skeleton into .skel.
@@ -144,7 +145,7 @@ pub fn main() -> ExitCode {
 /// Dispatches a parsed command line. `Err` means the tool could not run.
 pub fn run(cli: Cli) -> miette::Result<Outcome> {
     match cli.command {
-        Command::Build(args) => build::run(args),
+        Command::Build(args) => build::run(*args),
         Command::Check(args) => check::run(args),
         Command::Import(args) => import::run(args),
         Command::Fmt(args) => fmt::run(args),

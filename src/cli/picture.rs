@@ -178,6 +178,9 @@ pub fn strip(
     Ok((text, facing_warning(skeleton, posed, facing)))
 }
 
+/// A pose of the strip: its Frame# and the animated skeleton's joints.
+pub type StripPose = (i64, Vec<DVec3>);
+
 /// The strip's frames: every `every`-th frame of the motion from its
 /// first (by default, the frames spread over at most
 /// [`DEFAULT_STRIP_POSES`]), each with the animated skeleton's joint
@@ -187,7 +190,7 @@ pub fn strip_frames(
     posed: &PosedSkeleton,
     animation: &Animation,
     every: Option<u64>,
-) -> miette::Result<(Vec<(i64, Vec<DVec3>)>, u64)> {
+) -> miette::Result<(Vec<StripPose>, u64)> {
     let Some(motion) = animation.motion else {
         return Ok((Vec::new(), 1));
     };

@@ -207,7 +207,10 @@ mod tests {
             xml_text("a<b>&\"c'</text><script>"),
             "a&lt;b&gt;&amp;&quot;c&apos;&lt;/text&gt;&lt;script&gt;"
         );
-        assert_eq!(xml_text("x\u{0}y\u{1b}z\u{ffff}"), "x\u{fffd}y\u{fffd}z\u{fffd}");
+        assert_eq!(
+            xml_text("x\u{0}y\u{1b}z\u{ffff}"),
+            "x\u{fffd}y\u{fffd}z\u{fffd}"
+        );
         assert_eq!(xml_text("a\tb\nc"), "a&#9;b&#10;c");
         assert_eq!(xml_text("genou_gauche_é"), "genou_gauche_é");
     }

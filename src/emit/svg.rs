@@ -337,18 +337,17 @@ pub fn svg(picture: &Picture) -> Result<String, String> {
 
     // The grid: column widths and row heights.
     let (columns, rows): (Vec<f64>, Vec<f64>) = if picture.strip {
-        let width = (0..extents.len())
-            .map(|i| content(i).0)
-            .fold(0.0, f64::max);
+        let width = (0..extents.len()).map(|i| content(i).0).fold(0.0, f64::max);
         (
             vec![width; picture.poses.len()],
             (0..extents.len()).map(|i| content(i).1).collect(),
         )
     } else {
-        let height = (0..extents.len())
-            .map(|i| content(i).1)
-            .fold(0.0, f64::max);
-        ((0..extents.len()).map(|i| content(i).0).collect(), vec![height])
+        let height = (0..extents.len()).map(|i| content(i).1).fold(0.0, f64::max);
+        (
+            (0..extents.len()).map(|i| content(i).0).collect(),
+            vec![height],
+        )
     };
     let grid_width = columns.iter().sum::<f64>() + GAP * (columns.len() as f64 - 1.0);
     let grid_height = rows.iter().sum::<f64>() + GAP * (rows.len() as f64 - 1.0);

@@ -113,9 +113,9 @@ fn sided(name: &str) -> Option<(Side, String)> {
 fn both_ways<'a>(
     pairs: &'a [(&'a str, &'a str)],
 ) -> impl Iterator<Item = (&'a str, &'a str, Side)> {
-    pairs.iter().flat_map(|&(left, right)| {
-        [(left, right, Side::Left), (right, left, Side::Right)]
-    })
+    pairs
+        .iter()
+        .flat_map(|&(left, right)| [(left, right, Side::Left), (right, left, Side::Right)])
 }
 
 /// `left_knee`, `l_knee`, `leftFoot`, `LeftArm`.
