@@ -726,3 +726,145 @@ fn px(value: f64) -> String {
     push_trimmed(&mut out, value, 2);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::{Chosen, PosedJoint, SceneSpace};
+    use crate::syntax::ast::{Axis, Unit};
+
+    /// A posed skeleton of `(name, parent, position)` in a Y-up scene.
+    fn posed(joints: &[(&str, Option<usize>, [f64; 3])]) -> PosedSkeleton {
+        PosedSkeleton {
+            name: "s".to_string(),
+            skeleton_file: "s.skel".to_string(),
+            capture_file: "c.trc".to_string(),
+            file_docs: Vec::new(),
+            docs: Vec::new(),
+            joints: joints
+                .iter()
+                .map(|&(name, parent, [x, y, z])| PosedJoint {
+                    name: name.to_string(),
+                    parent,
+                    position: DVec3::new(x, y, z),
+                    docs: Vec::new(),
+                    rule: String::new(),
+                    orient: [None, None],
+                })
+                .collect(),
+            pose: crate::eval::Pose::Frame {
+                number: 1,
+                time: 0.0,
+                chosen: Chosen::Requested,
+            },
+            space: SceneSpace {
+                capture_unit: Unit::Mm,
+                scene_unit: Unit::Cm,
+                capture_up: Axis::Y,
+                maya_up: MayaUp::Y,
+            },
+        }
+    }
+
+    /// A walker facing +X (its left on -Z), mid-stride: the ankles are
+    /// apart along the walk, the hips are not.
+    fn walker() -> PosedSkeleton {
+        posed(&[
+            ("root", None, [0.0, 100.0, 0.0]),
+            ("left_hip", Some(0), [0.0, 95.0, -10.0]),
+            ("left_ankle", Some(1), [30.0, 10.0, -12.0]),
+            ("right_hip", Some(0), [0.0, 95.0, 10.0]),
+            ("right_ankle", Some(3), [-30.0, 10.0, 12.0]),
+        ])
+    }
+
+    #[test]
+    fn the_hips_say_which_way_the_character_faces() {
+        let (axes, why) = axes(&walker());
+        assert_eq!(why, None);
+        assert!(axes.left.abs_diff_eq(-DVec3::Z, 1e-12), "{:?}", axes.left);
+        assert!(
+            axes.forward.abs_diff_eq(DVec3::X, 1e-12),
+            "{:?}",
+            axes.forward
+        );
+    }
+
+    #[test]
+    fn without_level_pairs_the_scene_axes_are_used() {
+        let spine = posed(&[
+            ("root", None, [0.0, 0.0, 0.0]),
+            ("head", Some(0), [0.0, 1.0, 0.0]),
+        ]);
+        assert_eq!(
+            axes(&spine),
+            (
+                Axes {
+                    left: DVec3::X,
+                    up: DVec3::Y,
+                    forward: DVec3::Z
+                },
+                Some(NoFacing::NoPairs)
+            )
+        );
+        let stacked = posed(&[
+            ("root", None, [0.0, 0.0, 0.0]),
+            ("left_a", Some(0), [5.0, 9.0, 0.0]),
+            ("right_a", Some(0), [5.0, 1.0, 0.0]),
+        ]);
+        assert_eq!(axes(&stacked).1, Some(NoFacing::NoLevelDirection));
+    }
+
+    #[test]
+    fn the_front_view_puts_the_left_side_on_the_right() {
+        let posed = walker();
+        let (axes, _) = axes(&posed);
+        let front = projection(View::Front, &axes);
+        let root = posed.joints[0].position;
+        let (left, _) = front.flat(posed.joints[1].position, root);
+        let (right, _) = front.flat(posed.joints[3].position, root);
+        assert!(left > 0.0 && right < 0.0);
+        // The side view looks at the left side: the front is on the left.
+        let side = projection(View::Side, &axes);
+        let (ahead, _) = side.flat(posed.joints[2].position, root);
+        assert!(ahead < 0.0, "{ahead}");
+    }
+
+    #[test]
+    fn the_picture_is_one_deterministic_svg_document() {
+        let posed = walker();
+        let (axes, _) = axes(&posed);
+        let picture = Picture {
+            posed: &posed,
+            caption: "frame 1".to_string(),
+            poses: vec![Pose {
+                label: "frame 1".to_string(),
+                joints: posed.joints.iter().map(|j| j.position).collect(),
+                markers: vec![("<M&>".to_string(), DVec3::new(0.0, 50.0, 0.0))],
+            }],
+            axes,
+            views: vec![View::Front, View::Side, View::Top],
+            labels: true,
+            strip: false,
+        };
+        let text = svg(&picture).expect("a picture");
+        assert_eq!(text, svg(&picture).expect("a picture"));
+        assert_eq!(text.matches("<svg ").count(), 1);
+        assert!(text.ends_with("</svg>\n"));
+        assert!(text.contains("<title>&lt;M&amp;&gt;</title>"));
+        assert!(!text.contains("-0 ") && !text.contains("NaN"));
+        let mut broken = picture.clone();
+        broken.poses[0].joints[1] = DVec3::NAN;
+        assert!(svg(&broken).is_err());
+    }
+
+    #[test]
+    fn scale_bars_have_round_lengths() {
+        assert_eq!(nice_length(43.0), 20.0);
+        assert_eq!(nice_length(50.0), 50.0);
+        assert_eq!(nice_length(9.99), 5.0);
+        assert_eq!(nice_length(0.3), 0.2);
+        assert_eq!(nice_length(0.0), 1.0);
+        assert_eq!(nice_length(f64::NAN), 1.0);
+    }
+}
