@@ -1,5 +1,5 @@
 //! `skelc build --emit svg`: every picture is SVG that usvg parses (and
-//! `xmllint` where it is installed), the pictures rasterise with resvg
+//! valid against the SVG 1.1 DTD, checked by `xmllint` where installed), the pictures rasterise with resvg
 //! (text in the DejaVu Sans shipped in `tests/data/fonts/`, loaded
 //! explicitly, no system fonts) with the bones inside the picture and the
 //! left side drawn in its colour on the right of the midline in the front
@@ -49,29 +49,51 @@ fn options() -> usvg::Options<'static> {
     options
 }
 
+/// The SVG 1.1 DTD of Debian's `w3c-sgml-lib` package.
+const SVG11_DTD: &str = "/usr/share/xml/w3c-sgml-lib/schema/dtd/REC-SVG11-20110816/svg11.dtd";
+
 /// Parses the SVG (usvg refuses what is not well-formed XML or not SVG),
-/// and checks it with xmllint too where the machine has it.
+/// and validates it against the SVG 1.1 DTD with xmllint where the
+/// machine has both (`.ci/run` installs them and sets
+/// `SKELC_REQUIRE_XMLLINT=1`, which makes their absence a failure).
 fn parse(svg: &str) -> usvg::Tree {
-    assert!(svg.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\""));
-    if let Ok(mut child) = Command::new("xmllint")
-        .args(["--noout", "-"])
+    assert!(svg.starts_with(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\""
+    ));
+    let required = std::env::var_os("SKELC_REQUIRE_XMLLINT").is_some_and(|v| v == "1");
+    let dtd = Path::new(SVG11_DTD).is_file();
+    let spawned = Command::new("xmllint")
+        .args(["--noout", "--nonet", "--dtdvalid", SVG11_DTD, "-"])
         .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
-        .spawn()
-    {
-        use std::io::Write as _;
-        child
-            .stdin
-            .take()
-            .expect("a stdin")
-            .write_all(svg.as_bytes())
-            .expect("xmllint reads");
-        let out = child.wait_with_output().expect("xmllint runs");
-        assert!(
-            out.status.success(),
-            "xmllint: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        .spawn();
+    match (spawned, dtd) {
+        (Ok(mut child), true) => {
+            use std::io::Write as _;
+            child
+                .stdin
+                .take()
+                .expect("a stdin")
+                .write_all(svg.as_bytes())
+                .expect("xmllint reads");
+            let out = child.wait_with_output().expect("xmllint runs");
+            assert!(
+                out.status.success(),
+                "xmllint: not valid SVG 1.1: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        (spawned, _) => {
+            if let Ok(mut child) = spawned {
+                let _ = child.kill();
+                let _ = child.wait();
+            }
+            assert!(
+                !required,
+                "SKELC_REQUIRE_XMLLINT=1, but xmllint or the SVG 1.1 DTD ({SVG11_DTD}) is missing"
+            );
+        }
     }
     usvg::Tree::from_str(svg, &options()).expect("usvg parses the picture")
 }
