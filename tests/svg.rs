@@ -247,6 +247,7 @@ fn std_pictures_are_svg_with_the_left_side_on_the_right() {
         for (layout, extra) in [
             ("plain", &[][..]),
             ("labels-top", &["--labels", "--views", "front,side,top"][..]),
+            ("z-up-metres", &["--maya-up", "z", "--scene-unit", "m"][..]),
         ] {
             let args = std_args(file, capture, pose, extra);
             let svg = picture(&cwd, &args);
@@ -269,8 +270,15 @@ fn std_pictures_are_svg_with_the_left_side_on_the_right() {
                 other => panic!("{name}: the caption is {other:?}"),
             }
             assert!(svg.contains(capture) && svg.contains(file));
-            assert_eq!(svg.contains("-labels\""), !extra.is_empty(), "{name}");
-            assert_eq!(svg.contains("id=\"top-1\""), !extra.is_empty(), "{name}");
+            let full = layout == "labels-top";
+            assert_eq!(svg.contains("-labels\""), full, "{name}");
+            assert_eq!(svg.contains("id=\"top-1\""), full, "{name}");
+            let unit = if layout == "z-up-metres" {
+                " m</text>"
+            } else {
+                " cm</text>"
+            };
+            assert!(svg.contains(unit), "{name}: the scale bar is not in{unit}");
         }
     }
 }

@@ -663,7 +663,7 @@ fn footer(out: &mut String, picture: &Picture, scale: f64, largest: f64, width: 
         c = px(x1 + 8.0),
         v = px(y + 4.0)
     );
-    let mut x = width - MARGIN - 250.0;
+    let mut x = width - MARGIN - 270.0;
     let _ = writeln!(out, r##"<g id="legend" font-size="11" fill="#333333">"##);
     for (fill, words) in [
         (LEFT_COLOUR, "left"),
@@ -679,7 +679,7 @@ fn footer(out: &mut String, picture: &Picture, scale: f64, largest: f64, width: 
             px(x + 8.0),
             px(y + 4.0)
         );
-        x += 62.0;
+        x += 68.0;
     }
     let _ = writeln!(
         out,
