@@ -89,6 +89,8 @@ pub struct BuildArgs {
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
     #[command(flatten)]
+    pub picture: super::picture::PictureArgs,
+    #[command(flatten)]
     pub lints: LintArgs,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
@@ -105,6 +107,8 @@ pub enum Emit {
     Gltf,
     /// glTF 2.0, binary (`.glb`).
     Glb,
+    /// A picture of the pose (with `--animate`, a strip of poses).
+    Svg,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -240,6 +244,8 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         .as_deref()
         .map(super::animate::Range::parse)
         .transpose()?;
+    args.picture
+        .check(args.emit == Emit::Svg, range.is_some())?;
     if args.emit == Emit::Bvh && range.is_none() {
         return Err(miette!(
             help = "add `--animate` (every frame) or `--animate A..B`",
@@ -438,6 +444,11 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             prefix: prefix.clone(),
             orient_xyz: false,
         };
+        let capture = super::picture::Capture {
+            path: &settings.trc,
+            unit: args.capture_unit,
+            keep_zeros: settings.keep_zeros,
+        };
         let text = match (args.emit, animation.motion.is_some(), gltf_form) {
             (Emit::Gltf | Emit::Glb, _, Some(form)) => {
                 let header = motion_header.as_ref().unwrap_or(&trc_header);
@@ -455,6 +466,18 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                     return finish(&levels, args.format, diagnostics, &sources, None);
                 };
                 Ok(asset)
+            }
+            (Emit::Svg, false, _) => {
+                let (text, warnings) =
+                    super::picture::still(&args.picture, skeleton, &posed, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text.into_bytes())
+            }
+            (Emit::Svg, true, _) => {
+                let (text, warnings) =
+                    super::picture::strip(&args.picture, skeleton, &posed, &animation, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text.into_bytes())
             }
             (Emit::Mel, _, _) => {
                 emit::mel::mel_animated(&posed, &options, &animation).map(String::into_bytes)
@@ -484,6 +507,17 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                 },
             ),
             Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb => emit::json::json(&posed, &prefix),
+            Emit::Svg => {
+                let capture = super::picture::Capture {
+                    path: &settings.trc,
+                    unit: args.capture_unit,
+                    keep_zeros: settings.keep_zeros,
+                };
+                let (text, warnings) =
+                    super::picture::still(&args.picture, skeleton, &posed, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text)
+            }
         }
         .map(String::into_bytes)
         .map_err(|reason| miette!("cannot write the output: {reason}"))?

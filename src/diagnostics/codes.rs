@@ -459,6 +459,9 @@ registry! {
     KEY_TIME_PRECISION = "W0801" "key_time_precision" lint,
         "float32 moves some glTF key times by more than 1% of a frame step",
         "glTF writes key times as 32-bit floats, which hold about 7 significant digits: the further a key is from the first animated frame, the coarser its time. In this take some keys move by more than 1% of the step to their neighbour, so the animation plays those frames slightly early or late (a long take at a high rate: at 100 Hz, after about 28 minutes; at 1000 Hz, after about 3).\n\nFix: animate a shorter range (`--animate A..B`), several takes as several files; or `allow key_time_precision` when the jitter does not matter.";
+    PICTURE_FACING_UNKNOWN = "W0805" "picture_facing_unknown" lint,
+        "the picture cannot tell which way the character faces",
+        "`--emit svg` draws the character's own views: its left is the mean level direction from each right joint to its mirror partner on the left (sides as `unpaired_joint` reads them: `left_knee`/`right_knee`, `knee_l`/`knee_r`, `LeftKnee`/`RightKnee`, ...), its front is left x up, and the front view looks at its front, so that its left side is on the right of the picture. Here that direction is unknown: no sided joint has its partner, or in the drawn pose every left joint is straight above or below its partner (or the pairs point opposite ways). The picture then uses the scene's axes (+X the character's left, +Z its front in a Y-up scene, -Y in a Z-up scene) (without pairs, every joint also has the colour of joints without a side).\n\nExample:\n\n    skeleton spine { joint root = SACR { joint chest = CLAV { joint head = LFHD } } }\n\nFix: name mirror joints by a side convention, draw another pose (`--frame N`), or `allow picture_facing_unknown` for a character without sides.";
 }
 
 #[cfg(test)]
