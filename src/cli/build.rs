@@ -44,8 +44,12 @@ pub struct BuildArgs {
     #[arg(long, value_name = "A..B", conflicts_with_all = ["frame", "time"])]
     pub mean: Option<String>,
     /// Read an exact (0, 0, 0) marker as a position, not as a gap.
-    #[arg(long = "keep-zeros")]
+    #[arg(long = "keep-zeros", overrides_with = "no_keep_zeros")]
     pub keep_zeros: bool,
+    /// Read an exact (0, 0, 0) marker as a gap even when skelc.toml says
+    /// `keep-zeros = true`.
+    #[arg(long = "no-keep-zeros", overrides_with = "keep_zeros")]
+    pub no_keep_zeros: bool,
     /// What to write.
     #[arg(long, value_enum, default_value = "mel")]
     pub emit: Emit,
@@ -85,6 +89,8 @@ pub struct BuildArgs {
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
     #[command(flatten)]
+    pub picture: super::picture::PictureArgs,
+    #[command(flatten)]
     pub lints: LintArgs,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
@@ -97,6 +103,12 @@ pub enum Emit {
     Json,
     /// A BVH motion file (with `--animate`).
     Bvh,
+    /// glTF 2.0: `.glb` binary when `-o` names one, else JSON (`.gltf`).
+    Gltf,
+    /// glTF 2.0, binary (`.glb`).
+    Glb,
+    /// A picture of the pose (with `--animate`, a strip of poses).
+    Svg,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -232,12 +244,21 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         .as_deref()
         .map(super::animate::Range::parse)
         .transpose()?;
+    args.picture
+        .check(args.emit == Emit::Svg, range.is_some())?;
     if args.emit == Emit::Bvh && range.is_none() {
         return Err(miette!(
             help = "add `--animate` (every frame) or `--animate A..B`",
             "`--emit bvh` writes a motion, so it needs `--animate`"
         ));
     }
+    let gltf_form = match args.emit {
+        Emit::Gltf | Emit::Glb => Some(super::gltf::form(
+            args.emit == Emit::Glb,
+            args.output.as_deref(),
+        )?),
+        _ => None,
+    };
     // Opened first: a missing capture cannot run (exit 2) whatever the
     // skeleton holds. The first pass reads the rest pose: from the static
     // trial of `--rest-trc` when there is one.
@@ -277,6 +298,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let rest_name = rest_path.display().to_string();
     // With `--rest-trc`, the movement trial's header is checked first (its
     // own problems, the markers it lacks), then the static trial's markers.
+    let mut motion_header = None;
     if let Some(motion_trc) = motion_trc {
         match super::inputs::read_capture_header(
             &trc_name,
@@ -291,6 +313,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                         .filter(|d| !eval::allowed_by(skeleton, d)),
                 );
                 diagnostics.extend(eval::check_capture(skeleton, reader.header()));
+                motion_header = Some(reader.header().clone());
             }
             Err(errors) => diagnostics.extend(errors),
         }
@@ -352,7 +375,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         }
     }
     let machine = args.format.is_machine_readable();
-    let text = if range.is_some() || args.orient.is_some() {
+    let text = if range.is_some() || args.orient.is_some() || gltf_form.is_some() {
         let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
         diagnostics.extend(warnings);
         let rest = match rest {
@@ -421,11 +444,53 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             prefix: prefix.clone(),
             orient_xyz: false,
         };
-        let text = match (args.emit, animation.motion.is_some()) {
-            (Emit::Mel, _) => emit::mel::mel_animated(&posed, &options, &animation),
-            (Emit::Json, true) => emit::json::animation_json(&posed, &prefix, &animation),
-            (Emit::Json, false) => emit::json::json(&posed, &prefix),
-            (Emit::Bvh, _) => emit::bvh::bvh(&posed, &prefix, &animation),
+        let capture = super::picture::Capture {
+            path: &settings.trc,
+            unit: args.capture_unit,
+            keep_zeros: settings.keep_zeros,
+        };
+        let text = match (args.emit, animation.motion.is_some(), gltf_form) {
+            (Emit::Gltf | Emit::Glb, _, Some(form)) => {
+                let header = motion_header.as_ref().unwrap_or(&trc_header);
+                let asset = super::gltf::build(
+                    skeleton,
+                    &posed,
+                    &prefix,
+                    &animation,
+                    header,
+                    form,
+                    &mut diagnostics,
+                )
+                .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+                let Some(asset) = asset else {
+                    return finish(&levels, args.format, diagnostics, &sources, None);
+                };
+                Ok(asset)
+            }
+            (Emit::Svg, false, _) => {
+                let (text, warnings) =
+                    super::picture::still(&args.picture, skeleton, &posed, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text.into_bytes())
+            }
+            (Emit::Svg, true, _) => {
+                let (text, warnings) =
+                    super::picture::strip(&args.picture, skeleton, &posed, &animation, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text.into_bytes())
+            }
+            (Emit::Mel, _, _) => {
+                emit::mel::mel_animated(&posed, &options, &animation).map(String::into_bytes)
+            }
+            (Emit::Json, true, _) => {
+                emit::json::animation_json(&posed, &prefix, &animation).map(String::into_bytes)
+            }
+            (Emit::Json, false, _) | (Emit::Gltf | Emit::Glb, _, None) => {
+                emit::json::json(&posed, &prefix).map(String::into_bytes)
+            }
+            (Emit::Bvh, _, _) => {
+                emit::bvh::bvh(&posed, &prefix, &animation).map(String::into_bytes)
+            }
         }
         .map_err(|reason| miette!("cannot write the output: {reason}"))?;
         if let (Some(motion), false) = (animation.motion, machine) {
@@ -441,8 +506,20 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                     orient_xyz: false,
                 },
             ),
-            Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
+            Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb => emit::json::json(&posed, &prefix),
+            Emit::Svg => {
+                let capture = super::picture::Capture {
+                    path: &settings.trc,
+                    unit: args.capture_unit,
+                    keep_zeros: settings.keep_zeros,
+                };
+                let (text, warnings) =
+                    super::picture::still(&args.picture, skeleton, &posed, capture)?;
+                diagnostics.extend(warnings);
+                Ok(text)
+            }
         }
+        .map(String::into_bytes)
         .map_err(|reason| miette!("cannot write the output: {reason}"))?
     };
     finish(
@@ -461,7 +538,7 @@ fn finish(
     format: Format,
     diagnostics: Vec<Diagnostic>,
     sources: &SourceMap,
-    output: Option<(String, Option<&Path>)>,
+    output: Option<(Vec<u8>, Option<&Path>)>,
 ) -> miette::Result<Outcome> {
     let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics_on(super::Stream::Stderr, format, &diagnostics, sources);
@@ -469,11 +546,11 @@ fn finish(
         return Ok(Outcome::ProblemsFound);
     }
     match output {
-        Some((text, Some(path))) => write_atomically(path, text.as_bytes())?,
+        Some((text, Some(path))) => write_atomically(path, &text)?,
         Some((text, None)) => {
             let mut stdout = std::io::stdout().lock();
             stdout
-                .write_all(text.as_bytes())
+                .write_all(&text)
                 .and_then(|()| stdout.flush())
                 .into_diagnostic()
                 .wrap_err("cannot write to stdout")?;
