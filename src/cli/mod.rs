@@ -18,8 +18,8 @@ pub mod inputs;
 mod lsp;
 mod markers;
 pub mod output;
-mod project;
 pub mod picture;
+mod project;
 mod tree;
 
 use std::io::IsTerminal;
