@@ -8,7 +8,8 @@ use miette::{miette, IntoDiagnostic, WrapErr};
 
 use super::compile::compile_file;
 use super::output::{check_output, write_atomically};
-use super::{LintArgs, Outcome};
+use super::template::{self, Template};
+use super::{batch, LintArgs, Outcome};
 use crate::diagnostics::render::Format;
 use crate::diagnostics::{codes, Diagnostic, LintLevels};
 use crate::emit;
@@ -21,13 +22,17 @@ use crate::syntax::ast::Unit;
 pub struct BuildArgs {
     /// The skeleton: a .skel or .xml file.
     pub file: PathBuf,
-    /// The marker capture (.trc or .c3d, recognised by its content).
-    #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
-    pub trc: PathBuf,
+    /// The marker captures (.trc or .c3d, recognised by their content):
+    /// several (`--trc takes/*.trc`, or `--trc` again) build one output per
+    /// capture, named by the template of `-o` (`out/{stem}.mel`).
+    #[arg(long, visible_alias = "capture", value_name = "CAPTURE", required = true, num_args = 1..)]
+    pub trc: Vec<PathBuf>,
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
     #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
     pub capture_unit: Option<SceneUnit>,
-    /// Write the output here (atomically) instead of to stdout.
+    /// Write the output here (atomically) instead of to stdout; a template
+    /// with `{stem}` (the capture's name), `{skeleton}` and `{ext}` names one
+    /// output per capture.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
     /// The skeleton to build, when the file has several.
@@ -90,6 +95,17 @@ pub enum Emit {
     Json,
     /// A BVH motion file (with `--animate`).
     Bvh,
+}
+
+impl Emit {
+    /// The extension of the files it writes: `{ext}` of an `-o` template.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Emit::Mel => "mel",
+            Emit::Json => "json",
+            Emit::Bvh => "bvh",
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -223,24 +239,17 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             "`--emit bvh` writes a motion, so it needs `--animate`"
         ));
     }
+    // The outputs' names, before anything is read: a wrong template or two
+    // captures that would write the same file stop the run here.
+    let template = args.output.as_deref().map(Template::parse).transpose()?;
+    let ext = args.emit.extension();
+    template::plan_outputs(template.as_ref(), &args.trc, args.skeleton.as_deref(), ext)?;
     // Opened first: a missing capture cannot run (exit 2) whatever the
-    // skeleton holds. The first pass reads the rest pose: from the static
-    // trial of `--rest-trc` when there is one.
-    let rest_path = args.rest_trc.as_ref().unwrap_or(&args.trc);
-    let trc = super::inputs::open_capture(rest_path)?;
-    let motion_trc = match &args.rest_trc {
-        Some(_) => Some(super::inputs::open_capture(&args.trc)?),
-        None => None,
-    };
-    let compiled = compile_file(&args.file, args.rules.as_deref())?;
-    if let Some(output) = &args.output {
-        let inputs = [&args.file, &args.trc]
-            .into_iter()
-            .chain(&args.rest_trc)
-            .chain(&compiled.inputs);
-        check_output(output, inputs)?;
+    // skeleton holds. Each capture opens its files again when it is built.
+    for capture in args.rest_trc.iter().chain(&args.trc) {
+        super::inputs::open_capture(capture)?;
     }
-    let mut sources = compiled.sources;
+    let compiled = compile_file(&args.file, args.rules.as_deref())?;
     let mut diagnostics = compiled.diagnostics;
     let file_name = args.file.display().to_string();
     let skeleton = if diagnostics.iter().any(Diagnostic::is_error) {
@@ -254,22 +263,148 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             }
         }
     };
+    let skeleton_name = skeleton.map(|s| s.name.as_str());
+    let outputs = template::plan_outputs(template.as_ref(), &args.trc, skeleton_name, ext)?;
+    // An output named after a skeleton that could not be chosen is not
+    // checked: the skeleton's problems are reported instead.
+    let named = skeleton.is_some() || !template.as_ref().is_some_and(Template::names_skeleton);
+    for output in outputs.iter().flatten().filter(|_| named) {
+        let inputs = args
+            .trc
+            .iter()
+            .chain([&args.file])
+            .chain(&args.rest_trc)
+            .chain(&compiled.inputs);
+        check_output(output, inputs)?;
+    }
     let Some(skeleton) = skeleton else {
-        return finish(&levels, args.format, diagnostics, &sources, None);
+        return finish(&levels, args.format, diagnostics, &compiled.sources, None);
     };
+    let plan = Plan {
+        args: &args,
+        skeleton,
+        file_docs: &compiled.program.file_docs,
+        pose,
+        prefix,
+        range,
+        progress: args.trc.len() == 1
+            && !args.format.is_machine_readable()
+            && std::io::IsTerminal::is_terminal(&std::io::stderr()),
+    };
+    match (args.trc.as_slice(), outputs.as_slice()) {
+        ([capture], [path]) => {
+            let built = build_capture(&plan, capture, compiled.sources);
+            for message in &built.messages {
+                eprintln!("{message}");
+            }
+            let bytes = built.output?;
+            diagnostics.extend(built.diagnostics);
+            finish(
+                &levels,
+                args.format,
+                diagnostics,
+                &built.sources,
+                bytes.map(|bytes| (bytes, path.as_deref())),
+            )
+        }
+        _ => {
+            let jobs: Vec<Job<'_>> = args
+                .trc
+                .iter()
+                .zip(&outputs)
+                .filter_map(|(capture, output)| {
+                    Some(Job {
+                        capture,
+                        output: output.as_deref()?,
+                    })
+                })
+                .collect();
+            batch::run(&plan, &levels, diagnostics, &compiled.sources, &jobs)
+        }
+    }
+}
 
-    let trc_name = args.trc.display().to_string();
+/// One capture of a batch and where its output goes.
+pub(super) struct Job<'a> {
+    pub capture: &'a Path,
+    pub output: &'a Path,
+}
+
+/// What every capture of a build shares: the command line, the skeleton
+/// (parsed and resolved once) and the options read from the arguments.
+pub(super) struct Plan<'a> {
+    pub args: &'a BuildArgs,
+    pub skeleton: &'a ir::Skeleton,
+    pub file_docs: &'a [String],
+    pub pose: PoseChoice,
+    pub prefix: String,
+    pub range: Option<super::animate::Range>,
+    /// Whether `--animate` may draw its own progress bar (one capture, on
+    /// a terminal; a batch has one bar for all its captures).
+    pub progress: bool,
+}
+
+/// One capture built.
+pub(super) struct Built {
+    /// Lines for people (`skelc: using frame 30 ...`), printed before the
+    /// diagnostics; none in the machine formats.
+    pub messages: Vec<String>,
+    /// The problems of the capture and of the skeleton against it, before
+    /// the lint levels.
+    pub diagnostics: Vec<Diagnostic>,
+    /// The skeleton's files and what the capture added.
+    pub sources: SourceMap,
+    /// The frames of the capture (the animated ones with `--animate`), when
+    /// its header could be read.
+    pub frames: Option<u64>,
+    /// The output, `None` when a problem stopped the build; `Err` when the
+    /// build could not run (an output that cannot be made).
+    pub output: miette::Result<Option<Vec<u8>>>,
+}
+
+/// Builds one capture against the plan's skeleton: the capture's checks,
+/// the pose, the animation when asked, and the output's bytes. Nothing is
+/// printed or written here, so that captures can be built side by side.
+pub(super) fn build_capture(plan: &Plan<'_>, capture: &Path, sources: SourceMap) -> Built {
+    let mut built = Built {
+        messages: Vec::new(),
+        diagnostics: Vec::new(),
+        sources,
+        frames: None,
+        output: Ok(None),
+    };
+    built.output = build_into(plan, capture, &mut built);
+    built
+}
+
+/// The steps of [`build_capture`]; `Ok(None)` when a problem (in
+/// `built.diagnostics`) stopped the build.
+fn build_into(
+    plan: &Plan<'_>,
+    capture: &Path,
+    built: &mut Built,
+) -> miette::Result<Option<Vec<u8>>> {
+    let args = plan.args;
+    let skeleton = plan.skeleton;
+    let diagnostics = &mut built.diagnostics;
+    let sources = &mut built.sources;
+    // The first pass reads the rest pose: from the static trial of
+    // `--rest-trc` when there is one.
+    let rest_path = args.rest_trc.as_deref().unwrap_or(capture);
+    let trc = super::inputs::open_capture(rest_path)?;
+    let motion_trc = match &args.rest_trc {
+        Some(_) => Some(super::inputs::open_capture(capture)?),
+        None => None,
+    };
+    let trc_name = capture.display().to_string();
     let rest_name = rest_path.display().to_string();
     // With `--rest-trc`, the movement trial's header is checked first (its
     // own problems, the markers it lacks), then the static trial's markers.
     if let Some(motion_trc) = motion_trc {
-        match super::inputs::read_capture_header(
-            &trc_name,
-            motion_trc,
-            &mut sources,
-            args.capture_unit,
-        ) {
+        match super::inputs::read_capture_header(&trc_name, motion_trc, sources, args.capture_unit)
+        {
             Ok((reader, warnings)) => {
+                built.frames = reader.header().declared_frames;
                 diagnostics.extend(
                     warnings
                         .into_iter()
@@ -280,31 +415,30 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             Err(errors) => diagnostics.extend(errors),
         }
         if diagnostics.iter().any(Diagnostic::is_error) {
-            return finish(&levels, args.format, diagnostics, &sources, None);
+            return Ok(None);
         }
     }
-    let reader = match super::inputs::read_capture_header(
-        &rest_name,
-        trc,
-        &mut sources,
-        args.capture_unit,
-    ) {
-        Ok((reader, warnings)) => {
-            // The capture's lints obey the skeleton's `allow`.
-            diagnostics.extend(
-                warnings
-                    .into_iter()
-                    .filter(|d| !eval::allowed_by(skeleton, d)),
-            );
-            reader.keep_zeros(args.keep_zeros)
-        }
-        Err(errors) => {
-            diagnostics.extend(errors);
-            return finish(&levels, args.format, diagnostics, &sources, None);
-        }
-    };
+    let reader =
+        match super::inputs::read_capture_header(&rest_name, trc, sources, args.capture_unit) {
+            Ok((reader, warnings)) => {
+                if args.rest_trc.is_none() {
+                    built.frames = reader.header().declared_frames;
+                }
+                // The capture's lints obey the skeleton's `allow`.
+                diagnostics.extend(
+                    warnings
+                        .into_iter()
+                        .filter(|d| !eval::allowed_by(skeleton, d)),
+                );
+                reader.keep_zeros(args.keep_zeros)
+            }
+            Err(errors) => {
+                diagnostics.extend(errors);
+                return Ok(None);
+            }
+        };
     let options = eval::Options {
-        pose,
+        pose: plan.pose,
         scene_unit: args.scene_unit.unit(),
         maya_up: match args.maya_up {
             MayaUp::Y => eval::MayaUp::Y,
@@ -315,19 +449,20 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     if args.rest_trc.is_some() {
         if let Some(d) = super::animate::rest_capture_lacks(skeleton, &trc_header, &trc_name) {
             diagnostics.push(d);
-            return finish(&levels, args.format, diagnostics, &sources, None);
+            return Ok(None);
         }
     }
-    let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, &mut sources, &options);
+    let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, sources, &options);
     diagnostics.extend(eval_diagnostics);
     let Some(mut posed) = posed else {
-        return finish(&levels, args.format, diagnostics, &sources, None);
+        return Ok(None);
     };
-    posed.file_docs = compiled.program.file_docs.clone();
+    posed.file_docs = plan.file_docs.to_vec();
     if args.rest_trc.is_some() {
         // The motion's capture; the rest pose's is named beside it.
         posed.capture_file = trc_name.clone();
     }
+    let machine = args.format.is_machine_readable();
     if let eval::Pose::Frame {
         chosen: eval::Chosen::FirstComplete | eval::Chosen::FirstPresent,
         ..
@@ -335,111 +470,124 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     {
         // Only for people: a program reading a machine format on stderr
         // must find nothing else there (the pose is in the output too).
-        if !args.format.is_machine_readable() {
-            eprintln!("skelc: using {}", posed.pose.explain());
+        if !machine {
+            built
+                .messages
+                .push(format!("skelc: using {}", posed.pose.explain()));
         }
     }
-    let machine = args.format.is_machine_readable();
-    let text = if range.is_some() || args.orient.is_some() {
-        let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
-        diagnostics.extend(warnings);
-        let rest = match rest {
-            Ok(rest) => rest,
+    if plan.range.is_none() && args.orient.is_none() {
+        return emit_static(plan, &posed).map(Some);
+    }
+    let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
+    diagnostics.extend(warnings);
+    let rest = match rest {
+        Ok(rest) => rest,
+        Err(errors) => {
+            diagnostics.extend(errors);
+            return Ok(None);
+        }
+    };
+    let mut animated = None;
+    if let Some(range) = plan.range {
+        // The gaps are reported over the animated frames instead of the
+        // frames read to reach the rest pose.
+        diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
+        let again = super::inputs::open_capture(capture)?;
+        let reader = match super::inputs::read_capture_header(
+            &trc_name,
+            again,
+            sources,
+            args.capture_unit,
+        ) {
+            // The header's warnings were reported by the first pass
+            // (or, with `--rest-trc`, before it).
+            Ok((reader, _)) => reader.keep_zeros(args.keep_zeros),
             Err(errors) => {
                 diagnostics.extend(errors);
-                return finish(&levels, args.format, diagnostics, &sources, None);
+                return Ok(None);
             }
         };
-        let mut animated = None;
-        if let Some(range) = range {
-            // The gaps are reported over the animated frames instead of
-            // the frames read to reach the rest pose.
-            diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
-            let again = super::inputs::open_capture(&args.trc)?;
-            let reader = match super::inputs::read_capture_header(
-                &trc_name,
-                again,
-                &mut sources,
-                args.capture_unit,
-            ) {
-                // The header's warnings were reported by the first pass
-                // (or, with `--rest-trc`, before it).
-                Ok((reader, _)) => reader.keep_zeros(args.keep_zeros),
-                Err(errors) => {
-                    diagnostics.extend(errors);
-                    return finish(&levels, args.format, diagnostics, &sources, None);
-                }
-            };
-            let result = super::animate::motion(
-                skeleton,
-                &rig,
-                &rest,
-                &posed,
-                reader,
-                &mut sources,
-                range,
-                args.emit == Emit::Bvh,
-                !machine && std::io::IsTerminal::is_terminal(&std::io::stderr()),
-            );
-            for lint in result.capture_lints {
-                let known = diagnostics
-                    .iter()
-                    .any(|d| d.code == lint.code && d.message == lint.message);
-                if !known {
-                    diagnostics.push(lint);
-                }
+        let result = super::animate::motion(
+            skeleton,
+            &rig,
+            &rest,
+            &posed,
+            reader,
+            sources,
+            range,
+            args.emit == Emit::Bvh,
+            plan.progress,
+        );
+        for lint in result.capture_lints {
+            let known = diagnostics
+                .iter()
+                .any(|d| d.code == lint.code && d.message == lint.message);
+            if !known {
+                diagnostics.push(lint);
             }
-            diagnostics.extend(result.diagnostics);
-            let Some(motion) = result.motion else {
-                return finish(&levels, args.format, diagnostics, &sources, None);
-            };
-            animated = Some((motion, result.rate));
         }
-        let animation = emit::animation::Animation {
-            rig: &rig,
-            rest: &rest,
-            rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
-            motion: animated.as_ref().map(|(m, _)| m),
-            fps: args.fps,
-            rate: animated.as_ref().map_or(0.0, |(_, r)| *r),
+        diagnostics.extend(result.diagnostics);
+        let Some(motion) = result.motion else {
+            return Ok(None);
         };
-        // The rest frames replace Maya's own `joint -e -oj` orientation:
-        // `mel_animated` writes jointOrient and ignores `orient_xyz`.
-        let options = emit::mel::MelOptions {
-            prefix: prefix.clone(),
-            orient_xyz: false,
-        };
-        let text = match (args.emit, animation.motion.is_some()) {
-            (Emit::Mel, _) => emit::mel::mel_animated(&posed, &options, &animation),
-            (Emit::Json, true) => emit::json::animation_json(&posed, &prefix, &animation),
-            (Emit::Json, false) => emit::json::json(&posed, &prefix),
-            (Emit::Bvh, _) => emit::bvh::bvh(&posed, &prefix, &animation),
-        }
-        .map_err(|reason| miette!("cannot write the output: {reason}"))?;
-        if let (Some(motion), false) = (animation.motion, machine) {
-            eprintln!("{}", super::animate::summary(&posed, motion));
-        }
-        text
-    } else {
-        match args.emit {
-            Emit::Mel => emit::mel::mel(
-                &posed,
-                &emit::mel::MelOptions {
-                    prefix,
-                    orient_xyz: false,
-                },
-            ),
-            Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
-        }
-        .map_err(|reason| miette!("cannot write the output: {reason}"))?
+        built.frames = Some(motion.frames() as u64);
+        animated = Some((motion, result.rate));
+    }
+    let animation = emit::animation::Animation {
+        rig: &rig,
+        rest: &rest,
+        rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
+        motion: animated.as_ref().map(|(m, _)| m),
+        fps: args.fps,
+        rate: animated.as_ref().map_or(0.0, |(_, r)| *r),
     };
-    finish(
-        &levels,
-        args.format,
-        diagnostics,
-        &sources,
-        Some((text, args.output.as_deref())),
-    )
+    let bytes = emit_animated(plan, &posed, &animation)?;
+    if let (Some(motion), false) = (animation.motion, machine) {
+        built.messages.push(super::animate::summary(&posed, motion));
+    }
+    Ok(Some(bytes))
+}
+
+/// The output of a build without `--animate` or `--orient`.
+fn emit_static(plan: &Plan<'_>, posed: &eval::PosedSkeleton) -> miette::Result<Vec<u8>> {
+    let prefix = plan.prefix.clone();
+    match plan.args.emit {
+        Emit::Mel => emit::mel::mel(
+            posed,
+            &emit::mel::MelOptions {
+                prefix,
+                orient_xyz: false,
+            },
+        ),
+        Emit::Json | Emit::Bvh => emit::json::json(posed, &prefix),
+    }
+    .map(String::into_bytes)
+    .map_err(|reason| miette!("cannot write the output: {reason}"))
+}
+
+/// The output of a build with rest frames (`--orient`) and, with
+/// `--animate`, a motion.
+fn emit_animated(
+    plan: &Plan<'_>,
+    posed: &eval::PosedSkeleton,
+    animation: &emit::animation::Animation<'_>,
+) -> miette::Result<Vec<u8>> {
+    let prefix = &plan.prefix;
+    // The rest frames replace Maya's own `joint -e -oj` orientation:
+    // `mel_animated` writes jointOrient and ignores `orient_xyz`.
+    let options = emit::mel::MelOptions {
+        prefix: prefix.clone(),
+        orient_xyz: false,
+    };
+    match (plan.args.emit, animation.motion.is_some()) {
+        (Emit::Mel, _) => emit::mel::mel_animated(posed, &options, animation),
+        (Emit::Json, true) => emit::json::animation_json(posed, prefix, animation),
+        (Emit::Json, false) => emit::json::json(posed, prefix),
+        (Emit::Bvh, _) => emit::bvh::bvh(posed, prefix, animation),
+    }
+    .map(String::into_bytes)
+    .map_err(|reason| miette!("cannot write the output: {reason}"))
 }
 
 /// Applies the lint levels, reports in `format` on stderr (stdout carries
@@ -449,7 +597,7 @@ fn finish(
     format: Format,
     diagnostics: Vec<Diagnostic>,
     sources: &SourceMap,
-    output: Option<(String, Option<&Path>)>,
+    output: Option<(Vec<u8>, Option<&Path>)>,
 ) -> miette::Result<Outcome> {
     let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics_on(super::Stream::Stderr, format, &diagnostics, sources);
@@ -457,11 +605,11 @@ fn finish(
         return Ok(Outcome::ProblemsFound);
     }
     match output {
-        Some((text, Some(path))) => write_atomically(path, text.as_bytes())?,
-        Some((text, None)) => {
+        Some((bytes, Some(path))) => write_atomically(path, &bytes)?,
+        Some((bytes, None)) => {
             let mut stdout = std::io::stdout().lock();
             stdout
-                .write_all(text.as_bytes())
+                .write_all(&bytes)
                 .and_then(|()| stdout.flush())
                 .into_diagnostic()
                 .wrap_err("cannot write to stdout")?;

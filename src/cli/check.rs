@@ -10,7 +10,7 @@ use clap::Args;
 use miette::miette;
 
 use super::{LintArgs, Outcome};
-use crate::diagnostics::render::Format;
+use crate::diagnostics::render::{self, CaptureRow, Format, Group};
 use crate::diagnostics::{Diagnostic, Tally};
 use crate::resolve::ir;
 use crate::source::SourceMap;
@@ -20,10 +20,11 @@ pub struct CheckArgs {
     /// The files to check (.skel or .xml).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Also check against this capture (.trc or .c3d, recognised by its
-    /// content).
-    #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
-    pub trc: Option<PathBuf>,
+    /// Also check against these captures (.trc or .c3d, recognised by
+    /// their content): `--trc a.trc --trc b.c3d`, or `--trc takes/*.trc`;
+    /// with several, each capture's problems are reported under its name.
+    #[arg(long, visible_alias = "capture", value_name = "CAPTURE", num_args = 1..)]
+    pub trc: Vec<PathBuf>,
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
     #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
     pub capture_unit: Option<super::build::SceneUnit>,
@@ -51,18 +52,101 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
         diagnostics.extend(found);
         programs.push(program);
     }
-    if let Some(trc) = &args.trc {
-        diagnostics.extend(check_capture(
+    let mut checked = Vec::with_capacity(args.trc.len());
+    for trc in &args.trc {
+        let (found, frames) = check_capture(
             trc,
             args.keep_zeros,
             args.capture_unit,
             &programs,
             &mut sources,
-        )?);
+        )?;
+        checked.push((trc.display().to_string(), found, frames));
     }
+    if checked.len() > 1 {
+        return Ok(report_per_capture(
+            args.format,
+            &levels,
+            diagnostics,
+            checked,
+            &sources,
+        ));
+    }
+    diagnostics.extend(checked.into_iter().flat_map(|(_, found, _)| found));
     let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics(args.format, &diagnostics, &sources);
     Ok(outcome(tally))
+}
+
+/// Reports a check against several captures: the files' own problems,
+/// then each capture's under its name (`==> walk.trc <==`) and a table, for
+/// people; one document whose diagnostics name their capture, for
+/// programs.
+fn report_per_capture(
+    format: Format,
+    levels: &crate::diagnostics::LintLevels,
+    file_diagnostics: Vec<Diagnostic>,
+    checked: Vec<(String, Vec<Diagnostic>, Option<u64>)>,
+    sources: &SourceMap,
+) -> Outcome {
+    let file_diagnostics = levels.apply(file_diagnostics);
+    let checked: Vec<(String, Vec<Diagnostic>, Option<u64>)> = checked
+        .into_iter()
+        .map(|(name, found, frames)| (name, levels.apply(found), frames))
+        .collect();
+    let rows: Vec<CaptureRow> = checked
+        .iter()
+        .map(|(name, found, frames)| {
+            let tally = Tally::of(found);
+            CaptureRow {
+                capture: name.clone(),
+                frames: *frames,
+                warnings: tally.warnings,
+                errors: tally.errors,
+                output: None,
+            }
+        })
+        .collect();
+    let mut tally = Tally::of(&file_diagnostics);
+    for row in &rows {
+        tally.errors += row.errors;
+        tally.warnings += row.warnings;
+    }
+    if format.is_machine_readable() {
+        let mut groups = vec![Group {
+            capture: None,
+            diagnostics: &file_diagnostics,
+            sources,
+        }];
+        groups.extend(checked.iter().map(|(name, found, _)| Group {
+            capture: Some(name.as_str()),
+            diagnostics: found,
+            sources,
+        }));
+        print!("{}", render::render_groups(format, &groups, &rows, false));
+        return outcome(tally);
+    }
+    let mut printed_any = false;
+    if !file_diagnostics.is_empty() {
+        super::print_diagnostics(format, &file_diagnostics, sources);
+        printed_any = true;
+    }
+    for (name, found, _) in &checked {
+        if found.is_empty() {
+            continue;
+        }
+        super::batch::print_heading(name, &mut printed_any);
+        super::print_diagnostics(format, found, sources);
+    }
+    eprint!("{}", super::batch::table(&rows));
+    let failed = rows.iter().filter(|row| row.errors > 0).count();
+    let checked = crate::diagnostics::words::count(rows.len() as u64, "capture");
+    match failed {
+        0 => eprintln!("skelc: checked {checked}"),
+        1 => eprintln!("skelc: checked {checked}; 1 has errors"),
+        n => eprintln!("skelc: checked {checked}; {n} have errors"),
+    }
+    outcome(tally)
 }
 
 /// Exit 1 when errors remain after the lint levels were applied.
@@ -77,13 +161,15 @@ fn outcome(tally: Tally) -> Outcome {
 /// Reads the whole capture (one row at a time) and returns its problems
 /// and those of the skeletons against it: everything `skelc build` would
 /// report that does not depend on a chosen frame.
+/// Also returns the capture's frames (rows read), when its header could be
+/// read.
 fn check_capture(
     path: &Path,
     keep_zeros: bool,
     unit: Option<super::build::SceneUnit>,
     programs: &[ir::Program],
     sources: &mut SourceMap,
-) -> miette::Result<Vec<Diagnostic>> {
+) -> miette::Result<(Vec<Diagnostic>, Option<u64>)> {
     let name = path.display().to_string();
     let file = super::inputs::open_capture(path)?;
     let (reader, mut diagnostics) =
@@ -97,7 +183,7 @@ fn check_capture(
                     "cannot read the header of the capture `{name}`"
                 ));
             }
-            Err(problems) => return Ok(problems),
+            Err(problems) => return Ok((problems, None)),
         };
     let header = reader.header().clone();
     let (summary, rows) = reader.keep_zeros(keep_zeros).summarize(sources);
@@ -110,7 +196,7 @@ fn check_capture(
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
     diagnostics.extend(pose_checks(path, keep_zeros, unit, programs, sources)?);
-    Ok(diagnostics)
+    Ok((diagnostics, Some(summary.frames)))
 }
 
 /// A diagnostic's code and primary place (file name and byte range).

@@ -6,6 +6,7 @@
 //! arguments, unreadable or unwritable files).
 
 pub mod animate;
+mod batch;
 mod build;
 mod check;
 pub mod compile;
@@ -16,6 +17,7 @@ mod import;
 pub mod inputs;
 mod markers;
 pub mod output;
+mod template;
 mod tree;
 
 use std::io::IsTerminal;

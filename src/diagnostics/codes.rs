@@ -350,6 +350,18 @@ registry! {
     OUTPUT_FOLDER_MISSING = "E0603" "output_folder_missing" error,
         "the folder of the output path does not exist",
         "The output is written into a folder that does not exist (or whose name is taken by a file). skelc does not create folders; the message names the first folder of the path that is missing. It refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o rigs/human.mel\n\nwhere there is no folder `rigs`.\n\nFix: create the folder (`mkdir -p rigs`), or correct the path.";
+    BATCH_OUTPUT_NOT_A_TEMPLATE = "E0610" "batch_output_not_a_template" error,
+        "several captures are built into one output",
+        "`skelc build` with several captures (`--trc takes/*.trc`) writes one output per capture, named by the template of `-o`: `{stem}` is the capture's file name without its extension, `{skeleton}` the skeleton's name, `{ext}` the extension of what `--emit` writes. Without `-o`, or with an `-o` that has no `{stem}`, every capture would be written to the same place, so skelc refuses before reading anything.\n\nExample:\n\n    skelc build rig.skel --trc takes/*.trc -o rig.mel\n\nFix: name the outputs by the capture, e.g. `-o out/{stem}.mel`.";
+    BATCH_OUTPUT_COLLISION = "E0611" "batch_output_collision" error,
+        "two captures of a batch would be written to the same output",
+        "The template of `-o` gives two captures the same output: two captures with the same file name in different folders (`a/walk.trc` and `b/walk.trc` with `-o out/{stem}.mel`), or a capture given twice. One output would replace the other, so skelc refuses before reading anything.\n\nFix: rename one of the captures, give each capture once, or build them in two runs with different `-o` folders.";
+    OUTPUT_UNKNOWN_PLACEHOLDER = "E0612" "output_unknown_placeholder" error,
+        "the output template names an unknown placeholder",
+        "The `-o` value of `skelc build` may hold the placeholders `{stem}` (the capture's file name without its extension), `{skeleton}` (the skeleton's name) and `{ext}` (the extension of what `--emit` writes: `mel`, `json`, `bvh`). Any other name in braces is refused before anything is read, with the closest placeholder when there is one.\n\nExample:\n\n    skelc build rig.skel --trc takes/*.trc -o out/{name}.mel\n\nFix: use one of the placeholders, or write a literal brace as `{{` or `}}`.";
+    OUTPUT_TEMPLATE_MALFORMED = "E0613" "output_template_malformed" error,
+        "the output template has a brace that opens or closes nothing",
+        "In the `-o` value of `skelc build`, `{` opens a placeholder that `}` closes. A `{` that is never closed, a `}` that closes nothing, or empty braces `{}` are refused before anything is read.\n\nExample:\n\n    skelc build rig.skel --trc takes/*.trc -o out/{stem.mel\n\nFix: close the placeholder (`{stem}`), or write a literal brace as `{{` or `}}`.";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,

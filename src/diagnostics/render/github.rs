@@ -16,15 +16,32 @@ use crate::source::SourceMap;
 /// Renders every diagnostic as one workflow-command line. Notes and the
 /// help follow the message on their own lines of the annotation.
 pub fn github(diagnostics: &[Diagnostic], sources: &SourceMap) -> String {
-    diagnostics.iter().map(|d| annotation(d, sources)).collect()
+    github_group(diagnostics, sources, None)
 }
 
-fn annotation(diagnostic: &Diagnostic, sources: &SourceMap) -> String {
+/// [`github`] for the diagnostics found against one capture of a run over
+/// several: the capture is named in each annotation's title.
+pub fn github_group(
+    diagnostics: &[Diagnostic],
+    sources: &SourceMap,
+    capture: Option<&str>,
+) -> String {
+    diagnostics
+        .iter()
+        .map(|d| annotation(d, sources, capture))
+        .collect()
+}
+
+fn annotation(diagnostic: &Diagnostic, sources: &SourceMap, capture: Option<&str>) -> String {
     let command = match diagnostic.severity {
         Severity::Error => "error",
         Severity::Warning => "warning",
     };
-    let mut properties = vec![("title", format!("skelc ({})", diagnostic.code.id))];
+    let title = match capture {
+        Some(capture) => format!("skelc ({}) {capture}", diagnostic.code.id),
+        None => format!("skelc ({})", diagnostic.code.id),
+    };
+    let mut properties = vec![("title", title)];
     if let Some(location) = diagnostic.primary().and_then(|l| locate(l, sources)) {
         properties.push(("file", location.file.to_string()));
         properties.push(("line", location.start.line.to_string()));

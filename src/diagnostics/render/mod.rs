@@ -13,6 +13,7 @@ mod quote;
 mod sarif;
 mod window;
 
+use std::borrow::Cow;
 use std::ops::Range;
 
 use codespan_reporting::diagnostic as cs;
@@ -76,6 +77,68 @@ pub fn render(
         Format::Json => json(diagnostics, sources),
         Format::Github => github(diagnostics, sources),
         Format::Sarif => sarif(diagnostics, sources),
+    }
+}
+
+/// The diagnostics of one part of a run over several captures (`skelc
+/// build --trc a.trc --trc b.c3d`, `skelc check --trc ...`): those of the
+/// skeleton files themselves (`capture: None`), or those found against one
+/// capture. Each group names its own map, since captures built in parallel
+/// each keep their snippets in a map of their own.
+#[derive(Clone, Copy)]
+pub struct Group<'a> {
+    pub capture: Option<&'a str>,
+    pub diagnostics: &'a [Diagnostic],
+    pub sources: &'a SourceMap,
+}
+
+/// One capture's line in the summary of a run over several captures: the
+/// table people read on stderr, and `captures` in `json` and `sarif`.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct CaptureRow {
+    /// The capture as named on the command line.
+    pub capture: String,
+    /// Its frames (rows), when its header could be read.
+    pub frames: Option<u64>,
+    pub warnings: usize,
+    pub errors: usize,
+    /// `build` only: the file written, or `null` when nothing was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub output: Option<Option<String>>,
+}
+
+/// Renders a run over several captures in a machine format, as one
+/// document: each diagnostic says which capture it was found against
+/// (`capture` in `json`, the result's `properties.capture` in `sarif`, the
+/// annotation's title in `github`), and `json` and `sarif` add the
+/// per-capture summary `captures`. The people formats are the groups one
+/// after the other (the CLI heads each with its capture).
+pub fn render_groups(
+    format: Format,
+    groups: &[Group<'_>],
+    captures: &[CaptureRow],
+    color: bool,
+) -> String {
+    let shortened: Vec<Cow<'_, [Diagnostic]>> = groups
+        .iter()
+        .map(|g| quote::shorten_quotes(g.diagnostics))
+        .collect();
+    let groups: Vec<Group<'_>> = groups
+        .iter()
+        .zip(&shortened)
+        .map(|(g, diagnostics)| Group { diagnostics, ..*g })
+        .collect();
+    match format {
+        Format::Json => json::json_groups(&groups, Some(captures)),
+        Format::Sarif => sarif::sarif_groups(&groups, Some(captures)),
+        Format::Github => groups
+            .iter()
+            .map(|g| github::github_group(g.diagnostics, g.sources, g.capture))
+            .collect(),
+        Format::Human | Format::Short => groups
+            .iter()
+            .map(|g| render(format, g.diagnostics, g.sources, color))
+            .collect(),
     }
 }
 

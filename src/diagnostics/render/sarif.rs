@@ -9,7 +9,7 @@
 
 use serde::Serialize;
 
-use super::{locate, Location};
+use super::{locate, CaptureRow, Group, Location};
 use crate::diagnostics::{codes, Code, Diagnostic, Label, Severity};
 use crate::source::SourceMap;
 
@@ -41,6 +41,21 @@ struct Run<'a> {
     tool: Tool,
     column_kind: &'static str,
     results: Vec<SarifResult<'a>>,
+    /// §3.8 property bag: in a run over several captures, `captures`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    properties: Option<RunProperties<'a>>,
+}
+
+/// The run's properties of a run over several captures.
+#[derive(Serialize)]
+struct RunProperties<'a> {
+    captures: &'a [CaptureRow],
+}
+
+/// The result's properties of a run over several captures.
+#[derive(Serialize)]
+struct ResultProperties<'a> {
+    capture: &'a str,
 }
 
 /// §3.18 tool.
@@ -95,6 +110,9 @@ struct SarifResult<'a> {
     locations: Vec<SarifLocation<'a>>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     related_locations: Vec<SarifLocation<'a>>,
+    /// §3.8 property bag: the capture the result was found against.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    properties: Option<ResultProperties<'a>>,
 }
 
 /// §3.28 location.
@@ -134,14 +152,36 @@ struct Region {
 
 /// Renders every diagnostic as one SARIF 2.1.0 log, followed by a newline.
 pub fn sarif(diagnostics: &[Diagnostic], sources: &SourceMap) -> String {
+    let group = Group {
+        capture: None,
+        diagnostics,
+        sources,
+    };
+    sarif_groups(&[group], None)
+}
+
+/// [`sarif`] over the groups of a run over several captures: still one
+/// run, each result naming its capture in its properties, and the run the
+/// per-capture summary in its own.
+pub fn sarif_groups(groups: &[Group<'_>], captures: Option<&[CaptureRow]>) -> String {
     let rules: Vec<&'static Code> = codes::ALL
         .iter()
         .copied()
-        .filter(|code| diagnostics.iter().any(|d| d.code.id == code.id))
+        .filter(|code| {
+            groups
+                .iter()
+                .flat_map(|g| g.diagnostics)
+                .any(|d| d.code.id == code.id)
+        })
         .collect();
-    let results = diagnostics
+    let results = groups
         .iter()
-        .map(|d| result(d, &rules, sources))
+        .flat_map(|group| {
+            group.diagnostics.iter().map(|d| SarifResult {
+                properties: group.capture.map(|capture| ResultProperties { capture }),
+                ..result(d, &rules, group.sources)
+            })
+        })
         .collect();
     let log = Log {
         schema: SCHEMA,
@@ -157,6 +197,7 @@ pub fn sarif(diagnostics: &[Diagnostic], sources: &SourceMap) -> String {
             },
             column_kind: "unicodeCodePoints",
             results,
+            properties: captures.map(|captures| RunProperties { captures }),
         }],
     };
     // Serializing plain structs of strings and numbers cannot fail.
@@ -230,6 +271,7 @@ fn result<'a>(diagnostic: &'a Diagnostic, rules: &[&Code], sources: &SourceMap) 
                 ..related
             })
             .collect(),
+        properties: None,
     }
 }
 
