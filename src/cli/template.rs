@@ -241,10 +241,16 @@ pub fn plan_outputs(
             let (a, b) = (&captures[first], &captures[later]);
             let same_capture = lexical(a) == lexical(b);
             let (message, help) = if same_capture {
-                (
-                    format!("the capture `{}` is given twice", b.display()),
-                    "give each capture once".to_string(),
-                )
+                let message = if a == b {
+                    format!("the capture `{}` is given twice", a.display())
+                } else {
+                    format!(
+                        "the capture `{}` is given twice (the second time as `{}`)",
+                        a.display(),
+                        b.display()
+                    )
+                };
+                (message, "give each capture once".to_string())
             } else {
                 (
                     format!(
@@ -364,7 +370,10 @@ mod tests {
         assert!(err.to_string().contains("`out/walk.mel`"), "{err}");
         let twice = [PathBuf::from("walk.trc"), PathBuf::from("./walk.trc")];
         let err = plan_outputs(Some(&stem), &twice, None, "mel").expect_err("twice");
-        assert_eq!(err.to_string(), "the capture `./walk.trc` is given twice");
+        assert_eq!(
+            err.to_string(),
+            "the capture `walk.trc` is given twice (the second time as `./walk.trc`)"
+        );
         let distinct = [PathBuf::from("walk.trc"), PathBuf::from("run.trc")];
         let planned = plan_outputs(Some(&stem), &distinct, None, "mel").expect("distinct");
         assert_eq!(
