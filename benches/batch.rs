@@ -9,7 +9,9 @@
 //!   compiling the skeleton once and starting one process);
 //! - one batch on two threads (`RAYON_NUM_THREADS=2`, the machine's cores).
 //!
-//! Each figure is the best of 3. The speed-up of the batch is the sum of
+//! Each figure (wall time, and the CPU time of the processes) is the best
+//! of 5 rounds (each round runs all three, so
+//! that other load weighs on them alike). The speed-up of the batch is the sum of
 //! the single runs over the batch's time. The outputs of the batch are
 //! checked to be the single runs', byte for byte.
 //!
@@ -151,15 +153,37 @@ fn skelc(dir: &Path, args: &[&str], threads: Option<usize>) {
     );
 }
 
-/// Best of 3 wall-clock runs, in seconds.
-fn best_of_3(mut run: impl FnMut()) -> f64 {
-    (0..3)
-        .map(|_| {
-            let start = Instant::now();
-            run();
-            start.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min)
+/// Rounds of measurements; the best of each figure is kept.
+const ROUNDS: usize = 5;
+
+/// The CPU time (user and system, seconds) of every child process
+/// waited for so far.
+fn children_cpu() -> f64 {
+    // SAFETY: `getrusage` fills the struct it is given and nothing else.
+    let usage = unsafe {
+        let mut usage: libc::rusage = std::mem::zeroed();
+        libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage);
+        usage
+    };
+    let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 / 1e6;
+    seconds(usage.ru_utime) + seconds(usage.ru_stime)
+}
+
+/// One run: its wall-clock time and the CPU time of the processes it ran,
+/// in seconds.
+fn timed(run: impl FnOnce()) -> [f64; 2] {
+    let cpu = children_cpu();
+    let start = Instant::now();
+    run();
+    [start.elapsed().as_secs_f64(), children_cpu() - cpu]
+}
+
+/// The machine's load average over the last minute (`/proc/loadavg`).
+fn load() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|l| l.split_whitespace().next().map(String::from))
+        .unwrap_or_else(|| "?".into())
 }
 
 fn main() {
@@ -187,7 +211,7 @@ fn main() {
         MARKERS.len()
     );
 
-    let singles = best_of_3(|| {
+    let singles = || {
         for (capture, name) in captures.iter().zip(&names) {
             let output = format!("single/{name}.bvh");
             skelc(
@@ -206,28 +230,49 @@ fn main() {
                 None,
             );
         }
-    });
+    };
     let batch = |threads: usize| {
         let mut args = vec!["build", "rig.skel", "--animate", "--emit", "bvh", "--trc"];
         args.extend(captures.iter().map(String::as_str));
         args.extend(["-o", "batch/{stem}.bvh"]);
-        best_of_3(|| skelc(&dir, &args, Some(threads)))
+        skelc(&dir, &args, Some(threads));
     };
-    let one_thread = batch(1);
-    let two_threads = batch(2);
+    // Rounds of the three, so that other load on the machine weighs on
+    // each figure alike; the best wall time and the least CPU time of each
+    // are kept.
+    let load_before = load();
+    let mut best = [[f64::INFINITY; 2]; 3];
+    for _ in 0..ROUNDS {
+        let runs = [timed(singles), timed(|| batch(1)), timed(|| batch(2))];
+        for (best, run) in best.iter_mut().zip(runs) {
+            best[0] = best[0].min(run[0]);
+            best[1] = best[1].min(run[1]);
+        }
+    }
+    let [singles, one_thread, two_threads] = best;
     for name in &names {
         let single = std::fs::read(dir.join(format!("single/{name}.bvh"))).expect("single output");
         let batched = std::fs::read(dir.join(format!("batch/{name}.bvh"))).expect("batch output");
         assert!(single == batched, "{name}: the batch's BVH differs");
     }
-    println!("sum of {CAPTURES} single runs:  {singles:7.3} s");
     println!(
-        "batch, 1 thread:           {one_thread:7.3} s  ({:.2}x the single runs)",
-        singles / one_thread
+        "load average (1 min) {load_before} before, {} after, on {} cores",
+        load(),
+        std::thread::available_parallelism().map_or(0, |n| n.get())
     );
+    println!("                           wall       CPU");
+    let line = |what: &str, [wall, cpu]: [f64; 2]| {
+        println!(
+            "{what:<26} {wall:7.3} s  {cpu:7.3} s   speed-up {:.2}x (wall), {:.2}x (CPU)",
+            singles[0] / wall,
+            singles[1] / cpu
+        );
+    };
+    line("sum of the single runs", singles);
+    line("batch, 1 thread", one_thread);
+    line("batch, 2 threads", two_threads);
     println!(
-        "batch, 2 threads:          {two_threads:7.3} s  ({:.2}x the single runs, {:.2}x one thread)",
-        singles / two_threads,
-        one_thread / two_threads
+        "2 threads against 1: {:.2}x (wall)",
+        one_thread[0] / two_threads[0]
     );
 }
