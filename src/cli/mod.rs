@@ -6,6 +6,7 @@
 //! arguments, unreadable or unwritable files).
 
 pub mod animate;
+mod batch;
 mod build;
 mod check;
 pub mod compile;
@@ -17,8 +18,9 @@ mod import;
 pub mod inputs;
 mod markers;
 pub mod output;
-mod project;
 pub mod picture;
+mod project;
+mod template;
 mod tree;
 
 use std::io::IsTerminal;
