@@ -245,3 +245,27 @@ mod tests {
         assert_eq!(map.get(id).line_column(9), (2, 3));
     }
 }
+
+/// A file's bytes that are not UTF-8, decoded for showing: the bad bytes
+/// became U+FFFD, and `bad` is the first one's range in `lossy` (it starts
+/// at the same offset as in the bytes).
+pub struct NotUtf8 {
+    pub lossy: String,
+    pub bad: std::ops::Range<usize>,
+}
+
+/// The text of a file's bytes, or what a diagnostic about them shows.
+pub fn decode_utf8(bytes: Vec<u8>) -> Result<String, NotUtf8> {
+    String::from_utf8(bytes).map_err(|err| {
+        let offset = err.utf8_error().valid_up_to();
+        let lossy = String::from_utf8_lossy(err.as_bytes()).into_owned();
+        let end = lossy[offset..]
+            .chars()
+            .next()
+            .map_or(offset, |c| offset + c.len_utf8());
+        NotUtf8 {
+            lossy,
+            bad: offset..end,
+        }
+    })
+}

@@ -138,7 +138,7 @@ pub fn add_text(
     bytes: Vec<u8>,
     sources: &mut SourceMap,
 ) -> Result<FileId, Diagnostic> {
-    match String::from_utf8(bytes) {
+    match crate::source::decode_utf8(bytes) {
         Ok(text) => {
             if let Some(nul) = text.find('\0') {
                 // NUL bytes are shown as the visible symbol for NUL; the file
@@ -157,20 +157,14 @@ pub fn add_text(
             }
             Ok(sources.add(name, text))
         }
-        Err(err) => {
-            let offset = err.utf8_error().valid_up_to();
-            let lossy = String::from_utf8_lossy(err.as_bytes()).into_owned();
-            // In the lossy text the bad byte became U+FFFD at the same offset.
-            let end = lossy[offset..]
-                .chars()
-                .next()
-                .map_or(offset, |c| offset + c.len_utf8());
+        Err(crate::source::NotUtf8 { lossy, bad }) => {
+            let offset = bad.start;
             let id = sources.add(name.clone(), lossy);
             Err(Diagnostic::new(
                 &codes::INVALID_UTF8,
                 format!("`{name}` is not valid UTF-8: invalid byte at byte offset {offset}"),
             )
-            .with_primary(Span::new(id, offset..end), "not UTF-8")
+            .with_primary(Span::new(id, bad), "not UTF-8")
             .with_help("re-save the file as UTF-8 (ASCII is valid UTF-8)"))
         }
     }

@@ -177,18 +177,14 @@ pub fn load(path: &Path, sources: &mut SourceMap) -> Result<Project, Vec<Diagnos
     };
     let bytes = read(path)
         .map_err(|reason| unreadable(reason, String::new(), 0..0, "this file", sources))?;
-    let text = match String::from_utf8(bytes) {
+    let text = match crate::source::decode_utf8(bytes) {
         Ok(text) => text,
-        Err(err) => {
-            // Shown with the bad byte as U+FFFD, at the same offset.
-            let offset = err.utf8_error().valid_up_to();
-            let lossy = String::from_utf8_lossy(err.as_bytes()).into_owned();
-            let end = lossy[offset..]
-                .chars()
-                .next()
-                .map_or(offset, |c| offset + c.len_utf8());
-            let reason = format!("it is not valid UTF-8 (invalid byte at byte offset {offset})");
-            return Err(unreadable(reason, lossy, offset..end, "not UTF-8", sources));
+        Err(crate::source::NotUtf8 { lossy, bad }) => {
+            let reason = format!(
+                "it is not valid UTF-8 (invalid byte at byte offset {})",
+                bad.start
+            );
+            return Err(unreadable(reason, lossy, bad, "not UTF-8", sources));
         }
     };
     let file = sources.add(name, text);
