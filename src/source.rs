@@ -226,26 +226,6 @@ impl<'a> codespan_reporting::files::Files<'a> for SourceMap {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn snippet_lines_are_numbered_as_in_the_original_file() {
-        let mut map = SourceMap::new();
-        let id = map.add_snippet("big.trc", "12\t0.1\t1\t2\t3\t4\n", 80_411);
-        assert_eq!(map.get(id).line_column(3), (80_412, 4));
-    }
-
-    #[test]
-    fn columns_count_characters_not_bytes() {
-        let mut map = SourceMap::new();
-        let id = map.add("a.skel", "é = x\nsecond");
-        assert_eq!(map.get(id).line_column(3), (1, 3));
-        assert_eq!(map.get(id).line_column(9), (2, 3));
-    }
-}
-
 /// A file's bytes that are not UTF-8, decoded for showing: the bad bytes
 /// became U+FFFD, and `bad` is the first one's range in `lossy` (it starts
 /// at the same offset as in the bytes).
@@ -268,4 +248,24 @@ pub fn decode_utf8(bytes: Vec<u8>) -> Result<String, NotUtf8> {
             bad: offset..end,
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snippet_lines_are_numbered_as_in_the_original_file() {
+        let mut map = SourceMap::new();
+        let id = map.add_snippet("big.trc", "12\t0.1\t1\t2\t3\t4\n", 80_411);
+        assert_eq!(map.get(id).line_column(3), (80_412, 4));
+    }
+
+    #[test]
+    fn columns_count_characters_not_bytes() {
+        let mut map = SourceMap::new();
+        let id = map.add("a.skel", "é = x\nsecond");
+        assert_eq!(map.get(id).line_column(3), (1, 3));
+        assert_eq!(map.get(id).line_column(9), (2, 3));
+    }
 }
