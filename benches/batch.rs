@@ -18,6 +18,9 @@
 //! Run: `cargo bench --bench batch`. The captures (about 100 MB) are
 //! generated once into the target's temporary folder.
 
+mod common;
+
+use common::Lcg;
 use std::fmt::Write as _;
 use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
@@ -54,19 +57,6 @@ skeleton walker : walker {
     }
 }
 ";
-
-/// A deterministic generator (64-bit LCG), seeded per capture.
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// The markers of a figure walking along x (Y up, mm) at time `t`: the
 /// legs swing, the body bobs, and every marker jitters by up to 1 mm.

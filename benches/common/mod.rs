@@ -12,10 +12,10 @@ pub const FRAMES: usize = 100_000;
 
 /// A deterministic generator (64-bit LCG): the file is the same on every
 /// machine and run.
-struct Lcg(u64);
+pub struct Lcg(pub u64);
 
 impl Lcg {
-    fn next(&mut self) -> f64 {
+    pub fn next(&mut self) -> f64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
