@@ -6,6 +6,7 @@
 //! arguments, unreadable or unwritable files).
 
 pub mod animate;
+mod batch;
 mod build;
 pub(crate) mod check;
 pub mod compile;
@@ -20,6 +21,7 @@ mod markers;
 pub mod output;
 pub mod picture;
 mod project;
+mod template;
 mod tree;
 
 use std::io::IsTerminal;

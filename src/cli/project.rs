@@ -67,8 +67,9 @@ pub fn group<'f>(files: &'f [PathBuf], sources: &mut SourceMap) -> Vec<Group<'f>
 /// `build`'s settings: each flag given, else the project file's key, else
 /// the default.
 pub struct BuildSettings {
-    /// `--trc`, else `trc`; no default (a build needs a capture).
-    pub trc: PathBuf,
+    /// The captures of `--trc`, else the one of `trc`; no default (a
+    /// build needs a capture).
+    pub trc: Vec<PathBuf>,
     pub scene_unit: crate::syntax::ast::Unit,
     pub maya_up: crate::eval::MayaUp,
     pub fps: u32,
@@ -84,17 +85,17 @@ impl BuildSettings {
         project: Option<&Project>,
     ) -> miette::Result<BuildSettings> {
         use super::build::{MayaUp, SceneUnit};
-        let trc = args
-            .trc
-            .clone()
-            .or_else(|| project.and_then(|p| p.trc.clone()))
-            .ok_or_else(|| {
-                miette::miette!(
+        let trc = match (&args.trc[..], project.and_then(|p| p.trc.clone())) {
+            ([], Some(trc)) => vec![trc],
+            ([], None) => {
+                return Err(miette::miette!(
                     help = "pass `--trc CAPTURE`, or write `trc = \"CAPTURE\"` in a `skelc.toml` \
                             in the skeleton's folder or one above it",
                     "`skelc build` needs a capture, and none is given"
-                )
-            })?;
+                ))
+            }
+            (given, _) => given.to_vec(),
+        };
         let scene_unit = match args.scene_unit {
             Some(unit) => unit.unit(),
             None => project

@@ -96,7 +96,7 @@ pub fn analyze(
             std::slice::from_ref(&program),
             &mut sources,
         ) {
-            Ok(found) => diagnostics.extend(found),
+            Ok((found, _frames)) => diagnostics.extend(found),
             Err(report) => capture_failure = Some(report.to_string()),
         }
     }
