@@ -1,0 +1,257 @@
+//! Hover: joints (rule, resolved parent, orient, rest pose), markers
+//! (set, capture column, frames and gaps), diagnostic codes and lints.
+
+use super::*;
+
+pub(super) fn markdown(value: String, range: Option<Range>) -> Hover {
+    Hover {
+        contents: HoverContents::Markup(MarkupContent {
+            kind: MarkupKind::Markdown,
+            value,
+        }),
+        range,
+    }
+}
+
+pub(super) fn hover(
+    server: &mut Server<'_>,
+    uri: &Uri,
+    position: Position,
+) -> Result<Option<Hover>, Failure> {
+    let path = server
+        .documents
+        .by_uri
+        .get(uri.as_str())
+        .and_then(|d| d.path.clone());
+    let capture = server.capture_facts(path.as_deref());
+    let (settings, _) = crate::lsp::project::settings_for(
+        path.as_deref(),
+        &server.client,
+        &mut crate::source::SourceMap::new(),
+    );
+    let (capture_path, keep_zeros) = (settings.capture, settings.keep_zeros);
+    let Some(document) = server.fresh(uri) else {
+        return Ok(None);
+    };
+    let Some(context) = Context::new(document) else {
+        return Ok(None);
+    };
+    let offset = context.offset(position);
+    let mut sections = diagnostic_explanations(&context, offset);
+    let world = context.world();
+    let root = &context.analysis.ast;
+    let mut range = None;
+    if let Some(found) = navigate::find(root, offset) {
+        let about = match found {
+            Found::JointDef { skeleton, joint } => {
+                range = context.location(joint.name.span).map(|l| l.range);
+                Some(joint_hover(
+                    &context,
+                    &world,
+                    skeleton,
+                    joint,
+                    capture_path.as_deref(),
+                    keep_zeros,
+                ))
+            }
+            Found::Reference { skeleton, name } => {
+                range = context.location(name.span).map(|l| l.range);
+                match meaning(&world, root, skeleton, &name.text) {
+                    Meaning::Joint(owner, joint) => Some(joint_hover(
+                        &context,
+                        &world,
+                        owner,
+                        joint,
+                        capture_path.as_deref(),
+                        keep_zeros,
+                    )),
+                    Meaning::Marker(set) => Some(marker_hover(&name.text, set, capture.as_deref())),
+                }
+            }
+            Found::MarkerDef { set, name } => {
+                range = context.location(name.span).map(|l| l.range);
+                Some(marker_hover(&name.text, Some(set), capture.as_deref()))
+            }
+            Found::Allow(lint) => crate::diagnostics::codes::lint_named(&lint.text).map(code_text),
+            Found::Function(name) => crate::resolve::SIGNATURES
+                .iter()
+                .find(|(f, _)| *f == name.text)
+                .map(|(_, signature)| format!("```skel\n{signature}\n```")),
+            Found::Extends { name, .. } => Some(format!("**skeleton** `{}`", name.text)),
+            Found::SetRef { name } => world.markerset(&name.text).map(|(_, set)| {
+                format!(
+                    "**marker set** `{}`: {}",
+                    set.name.text,
+                    crate::diagnostics::words::count(set.markers.len(), "marker")
+                )
+            }),
+            Found::Use(u) => Some(format!("imports `{}`", u.path)),
+        };
+        sections.extend(about);
+    }
+    if sections.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(markdown(sections.join("\n\n---\n\n"), range)))
+}
+
+pub(super) fn code_text(code: &crate::diagnostics::Code) -> String {
+    format!(
+        "**{}** `{}`: {}\n\n{}",
+        code.id, code.name, code.summary, code.explanation
+    )
+}
+
+/// The explanations of the codes of the diagnostics at `offset`.
+pub(super) fn diagnostic_explanations(context: &Context<'_>, offset: usize) -> Vec<String> {
+    let mut codes: Vec<&crate::diagnostics::Code> = Vec::new();
+    for d in &context.analysis.diagnostics {
+        let Some(label) = d.primary() else { continue };
+        let here = label.span.file == context.analysis.root
+            && (label.span.start as usize) <= offset
+            && offset <= label.span.end as usize;
+        if here && !codes.iter().any(|c| c.id == d.code.id) {
+            codes.push(d.code);
+        }
+    }
+    codes.into_iter().map(code_text).collect()
+}
+
+pub(super) fn joint_hover(
+    context: &Context<'_>,
+    world: &World<'_>,
+    skeleton: &ast::Skeleton,
+    joint: &ast::Joint,
+    capture: Option<&Path>,
+    keep_zeros: bool,
+) -> String {
+    let mut out = format!(
+        "**joint** `{}` of `{}`\n\n```skel\njoint {} = {}\n```",
+        joint.name.text,
+        skeleton.name.text,
+        joint.name.text,
+        context.slice(joint.rule.span)
+    );
+    for doc in &joint.docs {
+        out.push_str(&format!("\n\n{}", doc.trim()));
+    }
+    // The resolved skeleton, when the document's skeleton resolved
+    // (inherited joints are shown as the derived skeleton has them).
+    let here = World::skeleton_at(&context.analysis.ast, joint.span.start as usize)
+        .filter(|_| joint.span.file == context.analysis.root)
+        .map(|s| s.name.text.as_str())
+        .unwrap_or(skeleton.name.text.as_str());
+    let _ = world;
+    let resolved = context
+        .analysis
+        .program
+        .skeletons
+        .iter()
+        .find(|s| s.name == here)
+        .or_else(|| {
+            context
+                .analysis
+                .program
+                .skeletons
+                .iter()
+                .find(|s| s.joints.iter().any(|j| j.name == joint.name.text))
+        });
+    let Some(ir) = resolved else {
+        out.push_str("\n\nparent, orient and pose: the skeleton has errors, so it is not resolved");
+        return out;
+    };
+    let Some(index) = ir.joints.iter().position(|j| j.name == joint.name.text) else {
+        return out;
+    };
+    let resolved_joint = &ir.joints[index];
+    match resolved_joint.parent {
+        Some(parent) => out.push_str(&format!("\n\nparent: `{}`", ir.joint(parent).name)),
+        None => out.push_str("\n\nparent: none (the root joint)"),
+    }
+    let point = |p: &Option<crate::resolve::ir::Point>, default: &str| match p {
+        Some(p) => format!("`{}`", context.slice(p.span())),
+        None => default.to_string(),
+    };
+    out.push_str(&format!(
+        "\n\norient: aim = {}, up = {}",
+        point(&resolved_joint.orient.aim, "the first child (default)"),
+        point(&resolved_joint.orient.up, "the second child (default)")
+    ));
+    if let Some(capture) = capture {
+        out.push_str(&rest_position(ir, index, capture, keep_zeros));
+    }
+    out
+}
+
+/// The joint's position in the rest pose `skelc build` uses by default.
+pub(super) fn rest_position(
+    ir: &crate::resolve::ir::Skeleton,
+    index: usize,
+    capture: &Path,
+    keep_zeros: bool,
+) -> String {
+    let mut sources = crate::source::SourceMap::new();
+    let Ok(file) = crate::cli::inputs::open_capture(capture) else {
+        return String::new();
+    };
+    let name = capture.display().to_string();
+    let Ok((reader, _)) = crate::cli::inputs::read_capture_header(&name, file, &mut sources, None)
+    else {
+        return String::new();
+    };
+    let reader = reader.keep_zeros(keep_zeros);
+    let options = crate::eval::Options::default();
+    let (posed, _) = crate::eval::evaluate(ir, reader, &mut sources, &options);
+    let Some(posed) = posed else {
+        return "\n\nrest pose: cannot be evaluated on the capture (see its diagnostics)".into();
+    };
+    let Some(joint) = posed.joints.get(index) else {
+        return String::new();
+    };
+    let p = joint.position;
+    format!(
+        "\n\nrest pose, {}: ({:.2}, {:.2}, {:.2}) {} in Maya's axes",
+        posed.pose.describe(),
+        p.x,
+        p.y,
+        p.z,
+        options.scene_unit.suffix()
+    )
+}
+
+pub(super) fn marker_hover(
+    name: &str,
+    set: Option<&ast::MarkerSet>,
+    capture: Option<&CaptureFacts>,
+) -> String {
+    let mut out = match set {
+        Some(set) => format!("**marker** `{name}` of the set `{}`", set.name.text),
+        None => format!("**marker** `{name}` (the skeleton has no marker set)"),
+    };
+    if let Some(capture) = capture {
+        let file = capture.path.display();
+        match capture.header.marker_index(name) {
+            Some(i) => {
+                let frames = capture.summary.frames;
+                let missing = capture.summary.missing.get(i).copied().unwrap_or(0);
+                out.push_str(&format!(
+                    "\n\ncapture `{file}`: column {} of {}; present in {} of {}",
+                    i + 1,
+                    capture.header.markers.len(),
+                    frames.saturating_sub(missing),
+                    crate::diagnostics::words::count(frames, "frame")
+                ));
+                match capture.summary.gaps.get(i).filter(|g| g.frames() > 0) {
+                    Some(gaps) => out.push_str(&format!(
+                        "; gaps: {} ({})",
+                        gaps.describe_runs(),
+                        gaps.describe_encodings()
+                    )),
+                    None => out.push_str("; no gaps"),
+                }
+            }
+            None => out.push_str(&format!("\n\ncapture `{file}`: no such marker")),
+        }
+    }
+    out
+}
