@@ -47,7 +47,6 @@ pub(super) fn hover(
                 range = context.location(joint.name.span).map(|l| l.range);
                 Some(joint_hover(
                     &context,
-                    &world,
                     skeleton,
                     joint,
                     capture_path.as_deref(),
@@ -59,7 +58,6 @@ pub(super) fn hover(
                 match meaning(&world, root, skeleton, &name.text) {
                     Meaning::Joint(owner, joint) => Some(joint_hover(
                         &context,
-                        &world,
                         owner,
                         joint,
                         capture_path.as_deref(),
@@ -119,7 +117,6 @@ pub(super) fn diagnostic_explanations(context: &Context<'_>, offset: usize) -> V
 
 pub(super) fn joint_hover(
     context: &Context<'_>,
-    world: &World<'_>,
     skeleton: &ast::Skeleton,
     joint: &ast::Joint,
     capture: Option<&Path>,
@@ -132,8 +129,10 @@ pub(super) fn joint_hover(
         joint.name.text,
         context.slice(joint.rule.span)
     );
-    for doc in &joint.docs {
-        out.push_str(&format!("\n\n{}", doc.trim()));
+    // The doc comment's lines are one Markdown text, as written.
+    if !joint.docs.is_empty() {
+        let docs: Vec<&str> = joint.docs.iter().map(|doc| doc.trim()).collect();
+        out.push_str(&format!("\n\n{}", docs.join("\n")));
     }
     // The resolved skeleton, when the document's skeleton resolved
     // (inherited joints are shown as the derived skeleton has them).
@@ -141,7 +140,6 @@ pub(super) fn joint_hover(
         .filter(|_| joint.span.file == context.analysis.root)
         .map(|s| s.name.text.as_str())
         .unwrap_or(skeleton.name.text.as_str());
-    let _ = world;
     let resolved = context
         .analysis
         .program
