@@ -24,7 +24,9 @@ fn client() -> Option<PathBuf> {
 fn microsofts_lsp_client_runs_a_whole_session() {
     let Some(client) = client() else {
         if std::env::var("SKELC_REQUIRE_LSP_CLIENT").as_deref() == Ok("1") {
-            panic!("SKELC_REQUIRE_LSP_CLIENT=1 but vscode-languageserver-protocol is not installed");
+            panic!(
+                "SKELC_REQUIRE_LSP_CLIENT=1 but vscode-languageserver-protocol is not installed"
+            );
         }
         eprintln!("skipped: the LSP client library is not installed (run .ci/run to install it)");
         return;
@@ -76,9 +78,15 @@ fn microsofts_lsp_client_runs_a_whole_session() {
     assert!(!broken.is_empty(), "no diagnostics for the broken text");
     for d in broken {
         assert_eq!(d["severity"], 1, "{d}");
-        assert!(d["code"].as_str().is_some_and(|c| c.starts_with('E')), "{d}");
+        assert!(
+            d["code"].as_str().is_some_and(|c| c.starts_with('E')),
+            "{d}"
+        );
         for end in ["start", "end"] {
-            assert!(d["range"][end]["line"].as_u64().expect("a line") < lines, "{d}");
+            assert!(
+                d["range"][end]["line"].as_u64().expect("a line") < lines,
+                "{d}"
+            );
         }
     }
     assert_eq!(summary["repaired"], serde_json::json!([]));

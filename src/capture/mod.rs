@@ -12,6 +12,7 @@
 
 pub mod c3d;
 mod header;
+mod read_ahead;
 mod row;
 mod source;
 mod summary;
@@ -26,6 +27,7 @@ use crate::syntax::ast::Unit;
 
 pub use c3d::{C3dInfo, C3dOptions, C3dReader, Processor, Storage};
 pub use header::MAX_MARKERS;
+pub use read_ahead::read_ahead;
 pub use source::{open, CaptureReader, FrameSource, OpenOptions, Peeked};
 pub use summary::{CaptureSummary, MarkerGaps};
 
