@@ -900,55 +900,74 @@ fn animate_once(
             return Ok(());
         }
     };
-    let result = animate::motion(
-        skeleton,
-        &rig,
-        &rest,
-        posed,
-        reader,
-        sources,
-        animate::Range::All,
-        true,
-        false,
-    );
-    diagnostics.extend(result.diagnostics);
-    let Some(motion) = result.motion else {
-        return Ok(());
-    };
-    let animation = skelc::emit::animation::Animation {
-        rig: &rig,
-        rest: &rest,
-        rest_capture: None,
-        motion: Some(&motion),
-        fps: 24,
-        rate: result.rate,
-    };
     let options = skelc::emit::mel::MelOptions {
         prefix: "p_".into(),
         orient_xyz: true,
     };
-    match skelc::emit::mel::mel_animated(posed, &options, &animation) {
+    let oriented = skelc::emit::animation::Animation {
+        rig: &rig,
+        rest: &rest,
+        rest_capture: None,
+        animated: false,
+        fps: 24,
+        rate: 0.0,
+    };
+    match skelc::emit::mel::mel_animated(posed, &options, &oriented) {
         Ok(mel) => mels.push(mel),
         Err(reason) => diagnostics_free_failure(&reason)?,
     }
-    for text in [
-        skelc::emit::bvh::bvh(posed, "", &animation),
-        skelc::emit::json::animation_json(posed, "", &animation),
+    let animation = skelc::emit::animation::Animation {
+        animated: true,
+        rate: header.data_rate,
+        ..oriented
+    };
+    for (output, prefix) in [
+        (animate::Output::Mel, "p_"),
+        (animate::Output::Bvh, ""),
+        (animate::Output::Json, ""),
     ] {
-        match text {
-            Ok(text)
-                if text.split_whitespace().any(|t| {
-                    ["NaN", "inf", "-inf", "null"]
-                        .contains(&t.trim_matches(|c| c == ',' || c == ']'))
-                }) =>
-            {
-                return Err(Finding::new(
-                    "emit",
-                    "a non-finite number in an animated output".to_string(),
-                ));
-            }
-            Ok(_) => {}
-            Err(reason) => diagnostics_free_failure(&reason)?,
+        // Each output streams its own pass over the capture.
+        let Ok((reader, _)) = TrcReader::open("fuzz.trc", trc, sources) else {
+            return Ok(());
+        };
+        let mut text: Vec<u8> = Vec::new();
+        let spill = std::io::Cursor::new(Vec::new());
+        let mut sink = match animate::sink(output, posed, prefix, &animation, &mut text, spill) {
+            Ok(sink) => sink,
+            Err(reason) => return diagnostics_free_failure(&reason),
+        };
+        let result = animate::motion(
+            skeleton,
+            &rig,
+            &rest,
+            posed,
+            reader,
+            sources,
+            animate::Range::All,
+            false,
+            &mut *sink,
+        );
+        drop(sink);
+        if output == animate::Output::Mel {
+            diagnostics.extend(result.diagnostics);
+        }
+        if let Some(reason) = result.failure {
+            diagnostics_free_failure(&reason)?;
+        }
+        if result.summary.is_none() {
+            return Ok(());
+        }
+        let text = String::from_utf8_lossy(&text);
+        if text.split_whitespace().any(|t| {
+            ["NaN", "inf", "-inf", "null"].contains(&t.trim_matches(|c| c == ',' || c == ']'))
+        }) {
+            return Err(Finding::new(
+                "emit",
+                "a non-finite number in an animated output".to_string(),
+            ));
+        }
+        if output == animate::Output::Mel {
+            mels.push(text.into_owned());
         }
     }
     Ok(())

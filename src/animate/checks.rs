@@ -1,7 +1,7 @@
 //! The diagnostics of the animate stage: its plain problems and counts,
 //! given the joints' spans in the skeleton and the capture's header.
 
-use super::motion::{Motion, MotionProblem, Part};
+use super::motion::{MotionProblem, MotionSummary, Part};
 use super::rest::{Rest, RestProblem};
 use super::{Rig, Target};
 use crate::capture::TrcHeader;
@@ -283,9 +283,14 @@ pub fn motion_problems(cx: &Context, problems: &[MotionProblem], range: &str) ->
 }
 
 /// W0410 (frames that fell back), W0411 (stretched bones).
-pub fn motion_lints(cx: &Context, rest: &Rest, motion: &Motion, range: &str) -> Vec<Diagnostic> {
+pub fn motion_lints(
+    cx: &Context,
+    rest: &Rest,
+    motion: &MotionSummary,
+    range: &str,
+) -> Vec<Diagnostic> {
     let mut out = Vec::new();
-    let frames = motion.frames() as u64;
+    let frames = motion.frames;
     for (joint, degenerate) in motion.degenerate.iter().enumerate() {
         let (Some(first), n) = (degenerate.first, degenerate.frames) else {
             continue;
@@ -346,22 +351,48 @@ pub fn motion_lints(cx: &Context, rest: &Rest, motion: &Motion, range: &str) -> 
     out
 }
 
+/// The time steps of the animated frames, counted as they are read: the
+/// steps more than 1% off `1 / rate`, and the first of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeSteps {
+    step: f64,
+    previous: Option<(i64, f64)>,
+    count: u64,
+    first: Option<(i64, i64, f64)>,
+}
+
+impl TimeSteps {
+    pub fn new(rate: f64) -> TimeSteps {
+        TimeSteps {
+            step: 1.0 / rate,
+            previous: None,
+            count: 0,
+            first: None,
+        }
+    }
+
+    /// The next animated frame's Frame# and Time.
+    pub fn add(&mut self, number: i64, time: f64) {
+        if let Some((previous, before)) = self.previous {
+            let dt = time - before;
+            if (dt - self.step).abs() > 0.01 * self.step {
+                self.count += 1;
+                self.first.get_or_insert((previous, number, dt));
+            }
+        }
+        self.previous = Some((number, time));
+    }
+}
+
 /// W0412: a time step more than 1% off `1 / rate` (for BVH, which holds
 /// one frame time).
-pub fn irregular_rate(header: &TrcHeader, motion: &Motion) -> Option<Diagnostic> {
+pub fn irregular_rate(header: &TrcHeader, steps: &TimeSteps) -> Option<Diagnostic> {
     let step = 1.0 / header.data_rate;
     if !step.is_finite() || step <= 0.0 {
         return None;
     }
-    let mut count = 0u64;
-    let mut first: Option<(i64, i64, f64)> = None;
-    for t in 1..motion.frames() {
-        let dt = motion.times[t] - motion.times[t - 1];
-        if (dt - step).abs() > 0.01 * step {
-            count += 1;
-            first.get_or_insert((motion.numbers[t - 1], motion.numbers[t], dt));
-        }
-    }
+    let count = steps.count;
+    let first = steps.first;
     let (a, b, dt) = first?;
     // Rounded to a nanosecond: the difference of two times as written.
     let dt = (dt * 1e9).round() / 1e9;

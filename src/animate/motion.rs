@@ -1,31 +1,26 @@
-//! The frames of an animation: rule positions in, world frames `W_j(t)`
-//! out, then forward kinematics and Euler angles frame by frame.
+//! The frames of an animation, streamed: rule positions in, one frame at
+//! a time; world frames `W_j(t)`, forward kinematics and Euler angles
+//! out, one frame at a time.
 //!
-//! The rule positions of every animated frame are recorded (gap
-//! interpolation needs the frames after a gap), then [`Recorder::finish`]
-//! computes each joint's world rotation in every frame, parents first, and
-//! keeps only those (one quaternion per joint and frame) and the root's
-//! translation. The emitters walk the result with [`Frames`], which
-//! computes positions and Euler angles one frame at a time.
+//! A [`Solver`] takes the rule positions of every animated frame in order
+//! and hands each finished frame ([`Solved`]: every joint's world rotation
+//! and its position `F_j(t)`) to a consumer as soon as it can. A frame
+//! where every joint can be evaluated is finished at once. A frame where
+//! some joint cannot (a gap) waits, with the frames after it, until the
+//! next frame where every joint can be evaluated: the gap's rotations are
+//! interpolated between the frames around it, so only a gap's own frames
+//! are ever held (and, at the end of the take, the frames of a gap that
+//! never closes, which are held at the last evaluated value). Quaternion
+//! sign continuity needs only each joint's previous rotation, the
+//! summary ([`MotionSummary`]) only running counts and maxima.
+//! [`Poser`] turns a finished frame into Euler angles with continuity,
+//! which needs only the previous frame's angles.
 
 use glam::{DMat3, DQuat, DVec3};
 
 use super::math::{self, direction, frame_from, swing, Order};
 use super::rest::Rest;
 use super::{Rig, Target};
-
-/// Takes the rule positions of the animated frames, in order.
-#[derive(Debug)]
-pub struct Recorder<'a> {
-    rig: &'a Rig,
-    rest: &'a Rest,
-    numbers: Vec<i64>,
-    times: Vec<f64>,
-    /// Frame-major, one per joint; NaN where the rule cannot be evaluated.
-    positions: Vec<DVec3>,
-    /// Frame-major, one per [`Rig::points`].
-    points: Vec<DVec3>,
-}
 
 /// Which part of a joint's orientation could not be evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,199 +75,377 @@ pub struct Largest {
     pub frame: i64,
 }
 
-/// The animation: per frame, every joint's world rotation and the root's
-/// translation.
+/// What an animation measured over its frames (the motion itself went to
+/// the consumer frame by frame).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Motion {
-    pub numbers: Vec<i64>,
-    pub times: Vec<f64>,
-    /// Frame-major, one per joint; each joint's sign nearest its previous
-    /// frame's.
-    pub world: Vec<DQuat>,
-    /// `F_root(t)`.
-    pub root: Vec<DVec3>,
-    pub joints: usize,
+pub struct MotionSummary {
+    /// The frames solved (and handed to the consumer).
+    pub frames: u64,
+    /// The Time of the first frame.
+    pub first_time: Option<f64>,
     pub degenerate: Vec<Degenerate>,
     pub stretch: Vec<Stretch>,
     pub gaps: Vec<Gaps>,
     pub largest: Option<Largest>,
 }
 
-impl<'a> Recorder<'a> {
-    pub fn new(rig: &'a Rig, rest: &'a Rest) -> Recorder<'a> {
-        Recorder {
+/// One finished frame: what every consumer of the motion reads.
+#[derive(Debug, Clone, Copy)]
+pub struct Solved<'a> {
+    pub number: i64,
+    pub time: f64,
+    /// Per joint, the world rotation `W_j(t)`, each joint's sign nearest
+    /// its previous frame's.
+    pub world: &'a [DQuat],
+    /// Per joint, `F_j(t)`: `F_root = P_root` (interpolated in a gap),
+    /// `F_j = F_parent + W_parent O_j`.
+    pub positions: &'a [DVec3],
+}
+
+/// The frames waiting for the end of a gap (frame-major arrays).
+#[derive(Debug, Default)]
+struct Block {
+    numbers: Vec<i64>,
+    times: Vec<f64>,
+    /// One per joint; NaN where the rule cannot be evaluated.
+    positions: Vec<DVec3>,
+    /// One per [`Rig::points`].
+    points: Vec<DVec3>,
+}
+
+impl Block {
+    fn len(&self) -> usize {
+        self.numbers.len()
+    }
+
+    fn clear(&mut self) {
+        self.numbers.clear();
+        self.times.clear();
+        self.positions.clear();
+        self.points.clear();
+    }
+}
+
+/// Streams an animation: [`Solver::push`] each frame's rule positions,
+/// then [`Solver::finish`]; every finished frame goes to the consumer
+/// `out` in order.
+#[derive(Debug)]
+pub struct Solver<'a> {
+    rig: &'a Rig,
+    rest: &'a Rest,
+    /// One centimetre in scene units (the stretch threshold).
+    centimetre: f64,
+    block: Block,
+    /// Per joint, `R_parent^T R_j` (the root: `R_j`), once.
+    carry: Vec<DMat3>,
+    /// Per joint, the Time and local rotation of the last frame where it
+    /// was evaluated, before the block.
+    last_local: Vec<Option<(f64, DQuat)>>,
+    /// The Time and rule position of the root's last evaluated frame.
+    last_root: Option<(f64, DVec3)>,
+    /// Per joint, the world quaternion of the previous frame (sign
+    /// continuity).
+    previous: Vec<Option<DQuat>>,
+    /// Per joint, the part missing in its first frame that could not be
+    /// evaluated.
+    first_missing: Vec<Option<Part>>,
+    summary: MotionSummary,
+    // Scratch, per block: local rotations, world quaternions, the
+    // root's translation, positions of one frame.
+    local: Vec<Option<DQuat>>,
+    world: Vec<DQuat>,
+    root: Vec<DVec3>,
+    fk: Vec<DVec3>,
+}
+
+/// A consumer of finished frames; its error stops the stream.
+pub type Consumer<'c> = dyn FnMut(&Solved<'_>) -> Result<(), String> + 'c;
+
+impl<'a> Solver<'a> {
+    /// `centimetre` is one centimetre in scene units (for the stretch
+    /// threshold).
+    pub fn new(rig: &'a Rig, rest: &'a Rest, centimetre: f64) -> Solver<'a> {
+        let joints = rig.len();
+        let carry = (0..joints)
+            .map(|j| match rig.parents[j] {
+                Some(p) => rest.frames[p].transpose() * rest.frames[j],
+                None => rest.frames[j],
+            })
+            .collect();
+        Solver {
             rig,
             rest,
-            numbers: Vec::new(),
-            times: Vec::new(),
-            positions: Vec::new(),
-            points: Vec::new(),
+            centimetre,
+            block: Block::default(),
+            carry,
+            last_local: vec![None; joints],
+            last_root: None,
+            previous: vec![None; joints],
+            first_missing: vec![None; joints],
+            summary: MotionSummary {
+                frames: 0,
+                first_time: None,
+                degenerate: vec![Degenerate::default(); joints],
+                stretch: vec![Stretch::default(); joints],
+                gaps: vec![Gaps::default(); joints],
+                largest: None,
+            },
+            local: Vec::new(),
+            world: Vec::new(),
+            root: Vec::new(),
+            fk: vec![DVec3::ZERO; joints],
         }
     }
 
-    /// Records one frame: its Frame#, Time, and the rule positions of the
-    /// joints and of the rig's points (`None` where not evaluable).
+    /// Takes one frame: its Frame#, Time, and the rule positions of the
+    /// joints and of the rig's points (`None` where not evaluable). The
+    /// frames this one finishes go to `out`.
     pub fn push(
         &mut self,
         number: i64,
         time: f64,
         joints: &[Option<DVec3>],
         points: &[Option<DVec3>],
-    ) {
+        out: &mut Consumer<'_>,
+    ) -> Result<(), String> {
         let missing = DVec3::splat(f64::NAN);
-        self.numbers.push(number);
-        self.times.push(time);
-        for j in 0..self.rig.len() {
+        let rig = self.rig;
+        let block = &mut self.block;
+        let t = block.len();
+        block.numbers.push(number);
+        block.times.push(time);
+        for j in 0..rig.len() {
             let p = joints.get(j).copied().flatten().filter(|p| p.is_finite());
-            self.positions.push(p.unwrap_or(missing));
+            block.positions.push(p.unwrap_or(missing));
         }
-        for k in 0..self.rig.points.len() {
+        for k in 0..rig.points.len() {
             let p = points.get(k).copied().flatten().filter(|p| p.is_finite());
-            self.points.push(p.unwrap_or(missing));
+            block.points.push(p.unwrap_or(missing));
         }
+        self.summary.first_time.get_or_insert(time);
+        // Which joints this frame can evaluate (their parents' rotations
+        // aside): a frame where all can closes every gap before it.
+        let mut complete = true;
+        for j in 0..rig.len() {
+            if let Err(part) = self.evaluable(t, j) {
+                complete = false;
+                self.first_missing[j].get_or_insert(part);
+                let gaps = &mut self.summary.gaps[j];
+                gaps.frames += 1;
+                gaps.first.get_or_insert(number);
+            }
+        }
+        if complete {
+            self.solve_block(out)?;
+        }
+        Ok(())
     }
 
-    pub fn frames(&self) -> usize {
-        self.numbers.len()
+    /// Finishes the frames still held (a gap that runs to the end of the
+    /// take is held at its last value) and returns the summary.
+    pub fn finish(
+        mut self,
+        out: &mut Consumer<'_>,
+    ) -> Result<Result<MotionSummary, Vec<MotionProblem>>, String> {
+        if self.summary.frames == 0 && self.block.len() == 0 {
+            return Ok(Err(vec![MotionProblem::NoFrames]));
+        }
+        if self.block.len() > 0 {
+            // A joint evaluated in no frame: never before the block
+            // (nothing was finished, or it would have been evaluated in
+            // the frame that finished it) and nowhere in it.
+            let problems: Vec<MotionProblem> = (0..self.rig.len())
+                .filter(|&j| {
+                    self.last_local[j].is_none()
+                        && (0..self.block.len()).all(|t| self.evaluable(t, j).is_err())
+                })
+                .map(|j| MotionProblem::NeverEvaluable {
+                    joint: j,
+                    part: self.first_missing[j].unwrap_or(Part::Rule),
+                })
+                .collect();
+            if !problems.is_empty() {
+                return Ok(Err(problems));
+            }
+            self.solve_block(out)?;
+        }
+        Ok(Ok(self.summary))
     }
 
-    /// The world frames of every joint in every frame. `centimetre` is one
-    /// centimetre in scene units (for the stretch threshold).
-    pub fn finish(self, centimetre: f64) -> Result<Motion, Vec<MotionProblem>> {
-        let (rig, rest) = (self.rig, self.rest);
-        let n = self.numbers.len();
-        let joints = rig.len();
-        if n == 0 {
-            return Err(vec![MotionProblem::NoFrames]);
-        }
-        let position = |t: usize, j: usize| {
-            let p = self.positions[t * joints + j];
-            p.is_finite().then_some(p)
-        };
-        let target = |t: usize, target: Target| match target {
-            Target::Joint(j) => position(t, j),
+    fn position(&self, t: usize, j: usize) -> Option<DVec3> {
+        let p = self.block.positions[t * self.rig.len() + j];
+        p.is_finite().then_some(p)
+    }
+
+    fn target(&self, t: usize, target: Target) -> Option<DVec3> {
+        match target {
+            Target::Joint(j) => self.position(t, j),
             Target::Point(k) => {
-                let p = self.points[t * rig.points.len() + k];
+                let p = self.block.points[t * self.rig.points.len() + k];
                 p.is_finite().then_some(p)
             }
-        };
-        let mut world = vec![DQuat::IDENTITY; n * joints];
-        let mut degenerate = vec![Degenerate::default(); joints];
-        let mut gaps = vec![Gaps::default(); joints];
-        let mut problems = Vec::new();
-        let mut local: Vec<Option<DQuat>> = vec![None; n];
+        }
+    }
+
+    /// Whether joint `j` can be evaluated in frame `t` of the block (the
+    /// same order of checks as [`orient_in_frame`]).
+    fn evaluable(&self, t: usize, j: usize) -> Result<(), Part> {
+        self.position(t, j).ok_or(Part::Rule)?;
+        if let Some(aim) = self.rig.aims[j] {
+            self.target(t, aim).ok_or(Part::Aim(aim))?;
+            if let Some(up) = self.rest.ups[j] {
+                self.target(t, up).ok_or(Part::Up(up))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// World frames of every frame of the block, joint by joint, parents
+    /// first; gaps interpolated between the frames evaluated around them
+    /// (the last before the block, or within it). Then the summary's
+    /// measures and the consumer, frame by frame, and the block is
+    /// emptied.
+    fn solve_block(&mut self, out: &mut Consumer<'_>) -> Result<(), String> {
+        let (rig, rest) = (self.rig, self.rest);
+        let n = self.block.len();
+        let joints = rig.len();
+        let mut world = std::mem::take(&mut self.world);
+        let mut local = std::mem::take(&mut self.local);
+        let mut degenerate = std::mem::take(&mut self.summary.degenerate);
+        world.clear();
+        world.resize(n * joints, DQuat::IDENTITY);
         for j in 0..joints {
             let parent = rig.parents[j];
-            // `R_parent^T R_j`: the rest frame carried by the parent.
-            let carry = match parent {
-                Some(p) => rest.frames[p].transpose() * rest.frames[j],
-                None => rest.frames[j],
-            };
+            let carry = self.carry[j];
             let parent_world = |world: &[DQuat], t: usize| {
                 parent.map_or(DMat3::IDENTITY, |p| DMat3::from_quat(world[t * joints + p]))
             };
-            let mut first_missing = None;
-            for (t, slot) in local.iter_mut().enumerate() {
+            local.clear();
+            for t in 0..n {
                 let wp = parent_world(&world, t);
                 let c = wp * carry;
                 let evaluated = match rig.aims[j] {
-                    None => position(t, j).map(|_| c).ok_or(Part::Rule),
+                    None => self.position(t, j).map(|_| c).ok_or(Part::Rule),
                     Some(aim) => orient_in_frame(
                         c,
-                        position(t, j),
+                        self.position(t, j),
                         aim,
                         rest.ups[j],
-                        |x| target(t, x),
+                        |x| self.target(t, x),
                         &mut degenerate[j],
-                        self.numbers[t],
+                        self.block.numbers[t],
                     ),
                 };
-                *slot = match evaluated {
-                    Ok(w) => Some(math::quat(wp.transpose() * w)),
-                    Err(part) => {
-                        first_missing.get_or_insert(part);
-                        gaps[j].frames += 1;
-                        gaps[j].first.get_or_insert(self.numbers[t]);
-                        None
+                local.push(evaluated.ok().map(|w| math::quat(wp.transpose() * w)));
+            }
+            let before = self.last_local[j];
+            let mut previous = self.previous[j];
+            fill(
+                &local,
+                &self.block.times,
+                before,
+                math::slerp,
+                DQuat::IDENTITY,
+                |t, l| {
+                    let mut q = math::quat(parent_world(&world, t) * DMat3::from_quat(l));
+                    if previous.is_some_and(|p| p.dot(q) < 0.0) {
+                        q = -q;
                     }
+                    previous = Some(q);
+                    world[t * joints + j] = q;
+                },
+            );
+            self.previous[j] = previous;
+            if let Some(t) = (0..n).rev().find(|&t| local[t].is_some()) {
+                self.last_local[j] = local[t].map(|l| (self.block.times[t], l));
+            }
+        }
+        self.summary.degenerate = degenerate;
+        let mut root = std::mem::take(&mut self.root);
+        root.clear();
+        let rule: Vec<Option<DVec3>> = (0..n).map(|t| self.position(t, 0)).collect();
+        fill(
+            &rule,
+            &self.block.times,
+            self.last_root,
+            |a, b, s| a.lerp(b, s),
+            DVec3::ZERO,
+            |_, p| root.push(p),
+        );
+        if let Some(t) = (0..n).rev().find(|&t| rule[t].is_some()) {
+            self.last_root = rule[t].map(|p| (self.block.times[t], p));
+        }
+        let mut fk = std::mem::take(&mut self.fk);
+        let mut result = Ok(());
+        for t in 0..n {
+            let w = &world[t * joints..(t + 1) * joints];
+            for j in 0..joints {
+                fk[j] = match rig.parents[j] {
+                    None => root[t],
+                    Some(p) => fk[p] + DMat3::from_quat(w[p]) * rest.offsets[j],
                 };
             }
-            if local.iter().all(Option::is_none) {
-                problems.push(MotionProblem::NeverEvaluable {
-                    joint: j,
-                    part: first_missing.unwrap_or(Part::Rule),
-                });
-                continue;
-            }
-            let filled = fill_gaps(&local, &self.times);
-            let mut previous: Option<DQuat> = None;
-            for (t, l) in filled.into_iter().enumerate() {
-                let mut q = math::quat(parent_world(&world, t) * DMat3::from_quat(l));
-                if previous.is_some_and(|p| p.dot(q) < 0.0) {
-                    q = -q;
-                }
-                previous = Some(q);
-                world[t * joints + j] = q;
+            self.measure(t, &fk);
+            self.summary.frames += 1;
+            result = out(&Solved {
+                number: self.block.numbers[t],
+                time: self.block.times[t],
+                world: w,
+                positions: &fk,
+            });
+            if result.is_err() {
+                break;
             }
         }
-        if !problems.is_empty() {
-            return Err(problems);
-        }
-        let root_rule: Vec<Option<DVec3>> = (0..n).map(|t| position(t, 0)).collect();
-        let root = fill_translation(&root_rule, &self.times);
-        let mut motion = Motion {
-            numbers: self.numbers.clone(),
-            times: self.times.clone(),
-            world,
-            root,
-            joints,
-            degenerate,
-            stretch: vec![Stretch::default(); joints],
-            gaps,
-            largest: None,
-        };
-        self.measure(&mut motion, centimetre);
-        Ok(motion)
+        self.world = world;
+        self.local = local;
+        self.root = root;
+        self.fk = fk;
+        self.block.clear();
+        result
     }
 
-    /// The largest `|F - P|` and the stretched bones.
-    fn measure(&self, motion: &mut Motion, centimetre: f64) {
+    /// The largest `|F - P|` and the stretched bones, of frame `t` of the
+    /// block whose positions are `f`.
+    fn measure(&mut self, t: usize, f: &[DVec3]) {
         let (rig, rest) = (self.rig, self.rest);
-        let joints = rig.len();
-        let mut f = vec![DVec3::ZERO; joints];
-        for t in 0..motion.numbers.len() {
-            motion.positions_into(rig, rest, t, &mut f);
-            let frame = motion.numbers[t];
-            for (j, fj) in f.iter().enumerate() {
-                let Some(p) = Some(self.positions[t * joints + j]).filter(|p| p.is_finite()) else {
-                    continue;
-                };
-                let distance = fj.distance(p);
-                if motion.largest.is_none_or(|l| distance > l.distance) {
-                    motion.largest = Some(Largest {
-                        distance,
-                        joint: j,
-                        frame,
-                    });
-                }
-                let Some(parent) = rig.parents[j] else {
-                    continue;
-                };
-                let pp = self.positions[t * joints + parent];
-                if !pp.is_finite() {
-                    continue;
-                }
-                let length = p.distance(pp);
-                let rest_length = rest.offsets[j].length();
-                let departure = (length - rest_length).abs();
-                if departure > 0.2 * rest_length && departure > centimetre {
-                    let s = &mut motion.stretch[j];
-                    s.frames += 1;
-                    if s.worst
-                        .is_none_or(|(_, worst)| departure > (worst - rest_length).abs())
-                    {
-                        s.worst = Some((frame, length));
-                    }
+        let frame = self.block.numbers[t];
+        let summary = &mut self.summary;
+        for (j, fj) in f.iter().enumerate() {
+            let Some(p) = self
+                .block
+                .positions
+                .get(t * rig.len() + j)
+                .copied()
+                .filter(|p| p.is_finite())
+            else {
+                continue;
+            };
+            let distance = fj.distance(p);
+            if summary.largest.is_none_or(|l| distance > l.distance) {
+                summary.largest = Some(Largest {
+                    distance,
+                    joint: j,
+                    frame,
+                });
+            }
+            let Some(parent) = rig.parents[j] else {
+                continue;
+            };
+            let pp = self.block.positions[t * rig.len() + parent];
+            if !pp.is_finite() {
+                continue;
+            }
+            let length = p.distance(pp);
+            let rest_length = rest.offsets[j].length();
+            let departure = (length - rest_length).abs();
+            if departure > 0.2 * rest_length && departure > self.centimetre {
+                let s = &mut summary.stretch[j];
+                s.frames += 1;
+                if s.worst
+                    .is_none_or(|(_, worst)| departure > (worst - rest_length).abs())
+                {
+                    s.worst = Some((frame, length));
                 }
             }
         }
@@ -315,169 +488,141 @@ fn orient_in_frame(
     })
 }
 
-/// The frames of a gap, from the nearest evaluated frames before and after
-/// (slerp by time), held at the ends. At least one frame is `Some`.
-fn fill_gaps(local: &[Option<DQuat>], times: &[f64]) -> Vec<DQuat> {
-    fill(local, times, math::slerp, DQuat::IDENTITY)
-}
-
-fn fill_translation(rule: &[Option<DVec3>], times: &[f64]) -> Vec<DVec3> {
-    fill(rule, times, |a, b, s| a.lerp(b, s), DVec3::ZERO)
-}
-
+/// Fills the frames of a block where `values` is `None` from the nearest
+/// evaluated frames before (within the block, else `before`: the last
+/// evaluated frame before the block, its Time and value) and after
+/// (within the block), mixed by time; held at the ends. Calls `put` with
+/// each frame's value, in order.
 fn fill<T: Copy>(
     values: &[Option<T>],
     times: &[f64],
+    before: Option<(f64, T)>,
     mix: impl Fn(T, T, f64) -> T,
     none: T,
-) -> Vec<T> {
+    mut put: impl FnMut(usize, T),
+) {
     let n = values.len();
-    // The nearest evaluated frame at or after each frame.
-    let mut next: Vec<Option<usize>> = vec![None; n];
-    let mut after = None;
-    for t in (0..n).rev() {
-        if values[t].is_some() {
-            after = Some(t);
+    // The nearest evaluated frame at or after each frame, found going
+    // backwards: only needed where a frame is missing.
+    let mut next: Vec<Option<usize>> = Vec::new();
+    if values.iter().any(Option::is_none) {
+        next = vec![None; n];
+        let mut after = None;
+        for t in (0..n).rev() {
+            if values[t].is_some() {
+                after = Some(t);
+            }
+            next[t] = after;
         }
-        next[t] = after;
     }
-    let mut before: Option<usize> = None;
-    let mut out = Vec::with_capacity(n);
+    let mut before = before;
     for t in 0..n {
-        let value = match (values[t], before, next[t]) {
-            (Some(v), _, _) => {
-                before = Some(t);
+        let value = match values[t] {
+            Some(v) => {
+                before = Some((times[t], v));
                 v
             }
-            (None, Some(a), Some(b)) => {
-                let (ta, tb) = (times[a], times[b]);
-                let s = if tb > ta {
-                    ((times[t] - ta) / (tb - ta)).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                match (values[a], values[b]) {
-                    (Some(va), Some(vb)) => mix(va, vb, s),
-                    _ => none,
+            None => match (before, next[t].and_then(|b| Some((times[b], values[b]?)))) {
+                (Some((ta, va)), Some((tb, vb))) => {
+                    let s = if tb > ta {
+                        ((times[t] - ta) / (tb - ta)).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    mix(va, vb, s)
                 }
-            }
-            (None, Some(a), None) => values[a].unwrap_or(none),
-            (None, None, Some(b)) => values[b].unwrap_or(none),
-            (None, None, None) => none,
+                (Some((_, va)), None) => va,
+                (None, Some((_, vb))) => vb,
+                (None, None) => none,
+            },
         };
-        out.push(value);
-    }
-    out
-}
-
-impl Motion {
-    pub fn frames(&self) -> usize {
-        self.numbers.len()
-    }
-
-    /// `W_j(t)` as a matrix.
-    pub fn world(&self, t: usize, j: usize) -> DMat3 {
-        DMat3::from_quat(self.world[t * self.joints + j])
-    }
-
-    /// `F_j(t)` of every joint of frame `t`: `F_root = P_root`,
-    /// `F_j = F_parent + W_parent O_j`.
-    pub fn positions_into(&self, rig: &Rig, rest: &Rest, t: usize, out: &mut [DVec3]) {
-        for j in 0..self.joints.min(out.len()) {
-            out[j] = match rig.parents[j] {
-                None => self.root[t],
-                Some(p) => out[p] + self.world(t, p) * rest.offsets[j],
-            };
-        }
+        put(t, value);
     }
 }
 
-/// One frame of a [`Motion`] as the emitters need it.
-#[derive(Debug, Clone, PartialEq)]
+/// One frame of the motion as the emitters read it.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct FrameOut {
     pub number: i64,
     pub time: f64,
     /// `F_j(t)`.
     pub positions: Vec<DVec3>,
-    /// The world quaternion of `W_j(t)`.
+    /// The world quaternion of `W_j(t)` (each joint's sign nearest its
+    /// previous frame's).
     pub orientations: Vec<DQuat>,
     /// Maya's `Rot_j(t) = JO_j^T W_parent^T W_j`, XYZ, degrees (empty
-    /// unless asked for, see [`Frames::only`]).
+    /// unless asked for, see [`Angles`]).
     pub maya: Vec<[f64; 3]>,
     /// BVH's `D_parent^T D_j`, `D_j = W_j R_j^T`, as [x, y, z] degrees
     /// of the order ZXY (empty unless asked for).
     pub bvh: Vec<[f64; 3]>,
 }
 
-/// Walks a motion frame by frame, carrying Euler continuity.
-pub struct Frames<'a> {
-    motion: &'a Motion,
+/// Which Euler angles a consumer reads (each costs time per frame).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Angles {
+    pub maya: bool,
+    pub bvh: bool,
+}
+
+/// Turns finished frames into [`FrameOut`]s, carrying Euler continuity
+/// from one frame to the next.
+#[derive(Debug)]
+pub struct Poser<'a> {
     rig: &'a Rig,
-    rest: &'a Rest,
-    next: usize,
     maya: Vec<Option<[f64; 3]>>,
     bvh: Vec<Option<[f64; 3]>>,
     /// `JO_j^T` and `R_j^T`, once.
     orient_t: Vec<DMat3>,
     rest_t: Vec<DMat3>,
-    want_maya: bool,
-    want_bvh: bool,
+    angles: Angles,
+    world: Vec<DMat3>,
+    out: FrameOut,
 }
 
-impl<'a> Frames<'a> {
-    pub fn new(motion: &'a Motion, rig: &'a Rig, rest: &'a Rest) -> Frames<'a> {
-        let joints = motion.joints;
-        Frames {
-            motion,
+impl<'a> Poser<'a> {
+    pub fn new(rig: &'a Rig, rest: &'a Rest, angles: Angles) -> Poser<'a> {
+        let joints = rig.len();
+        Poser {
             rig,
-            rest,
-            next: 0,
             maya: vec![None; joints],
             bvh: vec![None; joints],
             orient_t: (0..joints)
                 .map(|j| rest.joint_orient(rig, j).transpose())
                 .collect(),
             rest_t: rest.frames.iter().map(|r| r.transpose()).collect(),
-            want_maya: true,
-            want_bvh: true,
+            angles,
+            world: Vec::with_capacity(joints),
+            out: FrameOut::default(),
         }
     }
 
-    /// Computes only the angles asked for; the others are left empty in
-    /// every [`FrameOut`].
-    pub fn only(mut self, maya: bool, bvh: bool) -> Frames<'a> {
-        self.want_maya = maya;
-        self.want_bvh = bvh;
-        self
-    }
-}
-
-impl Iterator for Frames<'_> {
-    type Item = FrameOut;
-
-    fn next(&mut self) -> Option<FrameOut> {
-        let t = self.next;
-        let motion = self.motion;
-        if t >= motion.frames() {
-            return None;
-        }
-        self.next += 1;
-        let joints = motion.joints;
-        let mut positions = vec![DVec3::ZERO; joints];
-        motion.positions_into(self.rig, self.rest, t, &mut positions);
-        let world: Vec<DMat3> = (0..joints).map(|j| motion.world(t, j)).collect();
-        let mut maya = Vec::with_capacity(joints);
-        let mut bvh = Vec::with_capacity(joints);
+    /// The next frame's positions, quaternions and the angles asked for.
+    pub fn pose(&mut self, frame: &Solved<'_>) -> &FrameOut {
+        let joints = self.rig.len();
+        self.world.clear();
+        self.world
+            .extend(frame.world.iter().map(|q| DMat3::from_quat(*q)));
+        let out = &mut self.out;
+        out.number = frame.number;
+        out.time = frame.time;
+        out.positions.clear();
+        out.positions.extend_from_slice(frame.positions);
+        out.orientations.clear();
+        out.orientations.extend_from_slice(frame.world);
+        out.maya.clear();
+        out.bvh.clear();
+        let world = &self.world;
         for j in 0..joints {
             let parent = self.rig.parents[j];
             let wp = parent.map_or(DMat3::IDENTITY, |p| world[p]);
-            if self.want_maya {
+            if self.angles.maya {
                 let rot = self.orient_t[j] * wp.transpose() * world[j];
                 let m = math::euler_near(Order::Xyz, rot, self.maya[j]);
                 self.maya[j] = Some(m);
-                maya.push(m.map(f64::to_degrees));
+                out.maya.push(m.map(f64::to_degrees));
             }
-            if self.want_bvh {
+            if self.angles.bvh {
                 let d = |k: usize| world[k] * self.rest_t[k];
                 let channel = match parent {
                     Some(p) => d(p).transpose() * d(j),
@@ -485,16 +630,9 @@ impl Iterator for Frames<'_> {
                 };
                 let b = math::euler_near(Order::Zxy, channel, self.bvh[j]);
                 self.bvh[j] = Some(b);
-                bvh.push(b.map(f64::to_degrees));
+                out.bvh.push(b.map(f64::to_degrees));
             }
         }
-        Some(FrameOut {
-            number: motion.numbers[t],
-            time: motion.times[t],
-            positions,
-            orientations: (0..joints).map(|j| motion.world[t * joints + j]).collect(),
-            maya,
-            bvh,
-        })
+        &self.out
     }
 }

@@ -5,11 +5,13 @@
 use miette::miette;
 
 use crate::animate::checks::{self, Context};
-use crate::animate::motion::{Motion, Recorder};
+use crate::animate::motion::{MotionSummary, Poser, Solved, Solver};
 use crate::animate::rest::{self, Rest};
 use crate::animate::{Orient, Rig};
 use crate::capture::{Frame, FrameSource};
 use crate::diagnostics::{codes, words, Diagnostic};
+use crate::emit;
+use crate::emit::animation::{Animation, MotionSink};
 use crate::eval::frames::{Evaluated, FrameEvaluator};
 use crate::eval::{self, MayaUp, PosedSkeleton};
 use crate::resolve::ir;
@@ -121,18 +123,66 @@ pub fn rest_frames(
     (rig, result, warnings)
 }
 
+/// The animated outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Output {
+    Mel,
+    Bvh,
+    Json,
+}
+
+/// The streaming writer of `output` for `posed` animated by `animation`,
+/// writing to `out`, with `spill` for what it must hold until the end
+/// (the BVH's frames, the MEL's keys). `Err` is the emitter's plain
+/// reason.
+pub fn sink<'a, W, S>(
+    output: Output,
+    posed: &PosedSkeleton,
+    prefix: &str,
+    animation: &Animation<'a>,
+    out: W,
+    spill: S,
+) -> Result<Box<dyn MotionSink + 'a>, String>
+where
+    W: std::io::Write + 'a,
+    S: std::io::Read + std::io::Write + std::io::Seek + 'a,
+{
+    Ok(match output {
+        Output::Mel => {
+            let options = emit::mel::MelOptions {
+                prefix: prefix.to_string(),
+                orient_xyz: false,
+            };
+            Box::new(emit::mel::MelWriter::new(
+                posed, &options, animation, out, spill,
+            )?)
+        }
+        Output::Bvh => Box::new(emit::bvh::BvhWriter::new(
+            posed, prefix, animation, out, spill,
+        )?),
+        Output::Json => Box::new(emit::json::JsonWriter::new(posed, prefix, animation, out)?),
+    })
+}
+
 /// What the motion pass gives.
 pub struct Animated {
-    pub motion: Option<Motion>,
+    /// What the motion measured, when it could be solved (and was handed
+    /// to the sink, which was finished).
+    pub summary: Option<MotionSummary>,
     pub diagnostics: Vec<Diagnostic>,
     /// The capture's lints of the whole file (W0301, W0302), some of which
     /// the rest pose's pass may have reported already.
     pub capture_lints: Vec<Diagnostic>,
-    pub rate: f64,
+    /// The sink's reason when it refused the motion (an emitter's last
+    /// guard, or a write that failed): the output is lost.
+    pub failure: Option<String>,
 }
 
-/// Streams the capture behind `reader`, evaluates every frame of `range`
-/// and records the motion.
+/// Streams the capture behind `reader`, evaluates every frame of `range`,
+/// solves the motion frame by frame and hands each frame to `sink`, whose
+/// `finish` is called when the motion is complete and the pass found no
+/// error. Memory stays flat whatever the number of frames: only a gap's
+/// frames are held (see [`Solver`]).
 #[allow(clippy::too_many_arguments)]
 pub fn motion<R: FrameSource>(
     skeleton: &ir::Skeleton,
@@ -142,18 +192,24 @@ pub fn motion<R: FrameSource>(
     mut reader: R,
     sources: &mut SourceMap,
     range: Range,
-    bvh: bool,
     progress: bool,
+    sink: &mut dyn MotionSink,
 ) -> Animated {
     let header = reader.header().clone();
     let mut evaluator = FrameEvaluator::new(skeleton, &rig.points, &header, posed.space);
-    let mut recorder = Recorder::new(rig, rest);
+    let centimetre = 10.0 / posed.space.scene_unit.in_mm();
+    let mut solver = Solver::new(rig, rest, centimetre);
+    let mut poser = Poser::new(rig, rest, sink.angles());
+    let mut failure: Option<String> = None;
+    let mut consume =
+        |solved: &Solved<'_>| -> Result<(), String> { sink.frame(poser.pose(solved)) };
     let mut frame = Frame::default();
     let mut evaluated = Evaluated::default();
     let mut diagnostics = Vec::new();
     let mut seen: Option<(i64, i64, f64, f64)> = None;
     // The gaps of the animated frames, for W0402 over the range.
     let mut gaps = crate::capture::CaptureSummary::new(header.markers.len());
+    let mut steps = checks::TimeSteps::new(header.data_rate);
     let mut rows = 0u64;
     let bar = progress.then(|| progress_bar(header.declared_frames));
     loop {
@@ -184,13 +240,21 @@ pub fn motion<R: FrameSource>(
         });
         if range.contains(frame.number) {
             gaps.add(&frame);
+            steps.add(frame.number, frame.time);
             evaluator.evaluate(&frame, &mut evaluated);
-            recorder.push(
-                frame.number,
-                frame.time,
-                &evaluated.joints,
-                &evaluated.points,
-            );
+            if failure.is_none() {
+                // After a refusal the frames are still read, for the
+                // capture's diagnostics, but no longer solved.
+                if let Err(reason) = solver.push(
+                    frame.number,
+                    frame.time,
+                    &evaluated.joints,
+                    &evaluated.points,
+                    &mut consume,
+                ) {
+                    failure = Some(reason);
+                }
+            }
         }
     }
     if let Some(bar) = bar {
@@ -241,35 +305,52 @@ pub fn motion<R: FrameSource>(
     }
     if diagnostics.iter().any(Diagnostic::is_error) {
         return Animated {
-            motion: None,
+            summary: None,
             diagnostics,
             capture_lints,
-            rate: header.data_rate,
+            failure: None,
         };
     }
-    let centimetre = 10.0 / posed.space.scene_unit.in_mm();
+    if let Some(reason) = failure {
+        return Animated {
+            summary: None,
+            diagnostics,
+            capture_lints,
+            failure: Some(reason),
+        };
+    }
     // `check_gaps` leaves out what the skeleton allows.
     let mut lints = eval::gap_warnings(skeleton, &header, &gaps, "animated");
-    let motion = match recorder.finish(centimetre) {
-        Ok(motion) => {
-            lints.extend(checks::motion_lints(&cx, rest, &motion, &described));
-            if bvh {
-                lints.extend(checks::irregular_rate(&header, &motion));
-            }
-            Some(motion)
+    let mut failure = None;
+    let summary = match solver.finish(&mut consume) {
+        Err(reason) => {
+            failure = Some(reason);
+            None
         }
-        Err(problems) => {
+        Ok(Ok(summary)) => {
+            lints.extend(checks::motion_lints(&cx, rest, &summary, &described));
+            if sink.angles().bvh {
+                lints.extend(checks::irregular_rate(&header, &steps));
+            }
+            Some(summary)
+        }
+        Ok(Err(problems)) => {
             diagnostics.extend(checks::motion_problems(&cx, &problems, &described));
             None
         }
     };
+    if summary.is_some() {
+        if let Err(reason) = sink.finish() {
+            failure = Some(reason);
+        }
+    }
     lints.retain(|d| !eval::allowed_by(skeleton, d));
     diagnostics.extend(lints);
     Animated {
-        motion,
+        summary,
         diagnostics,
         capture_lints,
-        rate: header.data_rate,
+        failure,
     }
 }
 
@@ -294,9 +375,9 @@ fn progress_bar(frames: Option<u64>) -> indicatif::ProgressBar {
 }
 
 /// The one summary line after an animated build.
-pub fn summary(posed: &PosedSkeleton, motion: &Motion) -> String {
+pub fn summary(posed: &PosedSkeleton, motion: &MotionSummary) -> String {
     let unit = posed.space.scene_unit.suffix();
-    let frames = words::count(motion.frames() as u64, "frame");
+    let frames = words::count(motion.frames, "frame");
     let joints = words::count(posed.joints.len() as u64, "joint");
     match motion.largest {
         Some(l) => format!(

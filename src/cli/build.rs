@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use miette::{miette, IntoDiagnostic, WrapErr};
 
 use super::compile::compile_file;
-use super::output::{check_output, write_atomically};
+use super::output::{check_output, write_atomically, Payload};
 use super::{LintArgs, Outcome};
 use crate::diagnostics::render::Format;
 use crate::diagnostics::{codes, Diagnostic, LintLevels};
@@ -350,76 +350,100 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
                 return finish(&levels, args.format, diagnostics, &sources, None);
             }
         };
-        let mut animated = None;
-        if let Some(range) = range {
-            // The gaps are reported over the animated frames instead of
-            // the frames read to reach the rest pose.
-            diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
-            let again = super::inputs::open_capture(&args.trc)?;
-            let reader = match super::inputs::read_capture_header(
-                &trc_name,
-                again,
-                &mut sources,
-                args.capture_unit,
-            ) {
-                // The header's warnings were reported by the first pass
-                // (or, with `--rest-trc`, before it).
-                Ok((reader, _)) => reader.keep_zeros(args.keep_zeros),
-                Err(errors) => {
-                    diagnostics.extend(errors);
-                    return finish(&levels, args.format, diagnostics, &sources, None);
-                }
-            };
-            let result = super::animate::motion(
-                skeleton,
-                &rig,
-                &rest,
-                &posed,
-                reader,
-                &mut sources,
-                range,
-                args.emit == Emit::Bvh,
-                !machine && std::io::IsTerminal::is_terminal(&std::io::stderr()),
-            );
-            for lint in result.capture_lints {
-                let known = diagnostics
-                    .iter()
-                    .any(|d| d.code == lint.code && d.message == lint.message);
-                if !known {
-                    diagnostics.push(lint);
-                }
-            }
-            diagnostics.extend(result.diagnostics);
-            let Some(motion) = result.motion else {
-                return finish(&levels, args.format, diagnostics, &sources, None);
-            };
-            animated = Some((motion, result.rate));
-        }
         let animation = emit::animation::Animation {
             rig: &rig,
             rest: &rest,
             rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
-            motion: animated.as_ref().map(|(m, _)| m),
+            animated: range.is_some(),
             fps: args.fps,
-            rate: animated.as_ref().map_or(0.0, |(_, r)| *r),
+            rate: 0.0,
         };
-        // The rest frames replace Maya's own `joint -e -oj` orientation:
-        // `mel_animated` writes jointOrient and ignores `orient_xyz`.
-        let options = emit::mel::MelOptions {
-            prefix: prefix.clone(),
-            orient_xyz: false,
+        let Some(range) = range else {
+            // `--orient` alone: the rest frames as jointOrient.
+            // The rest frames replace Maya's own `joint -e -oj`
+            // orientation: `mel_animated` ignores `orient_xyz`.
+            let options = emit::mel::MelOptions {
+                prefix: prefix.clone(),
+                orient_xyz: false,
+            };
+            let text = match args.emit {
+                Emit::Mel => emit::mel::mel_animated(&posed, &options, &animation),
+                Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
+            }
+            .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+            return finish(
+                &levels,
+                args.format,
+                diagnostics,
+                &sources,
+                Some((Payload::Text(text), args.output.as_deref())),
+            );
         };
-        let text = match (args.emit, animation.motion.is_some()) {
-            (Emit::Mel, _) => emit::mel::mel_animated(&posed, &options, &animation),
-            (Emit::Json, true) => emit::json::animation_json(&posed, &prefix, &animation),
-            (Emit::Json, false) => emit::json::json(&posed, &prefix),
-            (Emit::Bvh, _) => emit::bvh::bvh(&posed, &prefix, &animation),
+        // The gaps are reported over the animated frames instead of the
+        // frames read to reach the rest pose.
+        diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
+        let again = super::inputs::open_capture(&args.trc)?;
+        let reader = match super::inputs::read_capture_header(
+            &trc_name,
+            again,
+            &mut sources,
+            args.capture_unit,
+        ) {
+            // The header's warnings were reported by the first pass
+            // (or, with `--rest-trc`, before it).
+            Ok((reader, _)) => reader.keep_zeros(args.keep_zeros),
+            Err(errors) => {
+                diagnostics.extend(errors);
+                return finish(&levels, args.format, diagnostics, &sources, None);
+            }
+        };
+        let animation = emit::animation::Animation {
+            rate: crate::capture::FrameSource::header(&reader).data_rate,
+            ..animation
+        };
+        // The output is streamed into a temporary file while the capture
+        // is read, and written only if the build succeeds.
+        let mut spool = super::output::Spool::new(args.output.as_deref())?;
+        let scratch = spool.scratch()?;
+        let output = match args.emit {
+            Emit::Mel => super::animate::Output::Mel,
+            Emit::Bvh => super::animate::Output::Bvh,
+            Emit::Json => super::animate::Output::Json,
+        };
+        let out = std::io::BufWriter::with_capacity(1 << 16, spool.file());
+        let mut sink = super::animate::sink(output, &posed, &prefix, &animation, out, scratch)
+            .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+        let result = super::animate::motion(
+            skeleton,
+            &rig,
+            &rest,
+            &posed,
+            reader,
+            &mut sources,
+            range,
+            !machine && std::io::IsTerminal::is_terminal(&std::io::stderr()),
+            &mut *sink,
+        );
+        drop(sink);
+        for lint in result.capture_lints {
+            let known = diagnostics
+                .iter()
+                .any(|d| d.code == lint.code && d.message == lint.message);
+            if !known {
+                diagnostics.push(lint);
+            }
         }
-        .map_err(|reason| miette!("cannot write the output: {reason}"))?;
-        if let (Some(motion), false) = (animation.motion, machine) {
-            eprintln!("{}", super::animate::summary(&posed, motion));
+        diagnostics.extend(result.diagnostics);
+        if let Some(reason) = result.failure {
+            return Err(miette!("cannot write the output: {reason}"));
         }
-        text
+        let Some(summary) = result.summary else {
+            return finish(&levels, args.format, diagnostics, &sources, None);
+        };
+        if !machine {
+            eprintln!("{}", super::animate::summary(&posed, &summary));
+        }
+        Payload::Spool(spool)
     } else {
         match args.emit {
             Emit::Mel => emit::mel::mel(
@@ -431,6 +455,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             ),
             Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
         }
+        .map(Payload::Text)
         .map_err(|reason| miette!("cannot write the output: {reason}"))?
     };
     finish(
@@ -449,7 +474,7 @@ fn finish(
     format: Format,
     diagnostics: Vec<Diagnostic>,
     sources: &SourceMap,
-    output: Option<(String, Option<&Path>)>,
+    output: Option<(Payload, Option<&Path>)>,
 ) -> miette::Result<Outcome> {
     let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics_on(super::Stream::Stderr, format, &diagnostics, sources);
@@ -457,8 +482,9 @@ fn finish(
         return Ok(Outcome::ProblemsFound);
     }
     match output {
-        Some((text, Some(path))) => write_atomically(path, text.as_bytes())?,
-        Some((text, None)) => {
+        Some((Payload::Spool(spool), _)) => spool.commit()?,
+        Some((Payload::Text(text), Some(path))) => write_atomically(path, text.as_bytes())?,
+        Some((Payload::Text(text), None)) => {
             let mut stdout = std::io::stdout().lock();
             stdout
                 .write_all(text.as_bytes())

@@ -158,6 +158,115 @@ pub fn refuse_overwriting_inputs<P: AsRef<Path>>(
     Ok(())
 }
 
+/// What a command writes: a text made whole, or a [`Spool`] it streamed.
+pub enum Payload {
+    Text(String),
+    Spool(Spool),
+}
+
+/// An output streamed while the command runs, written for real only
+/// when it succeeds: to a temporary file beside `-o FILE` (renamed over it
+/// by [`Spool::commit`], like [`write_atomically`]), or, for stdout, to an
+/// anonymous temporary file copied to stdout at the end (so a failed run
+/// prints nothing, as before streaming). Dropping a spool removes it.
+pub struct Spool {
+    file: std::fs::File,
+    /// The named temporary file beside the target, and the target.
+    target: Option<(tempfile::TempPath, std::path::PathBuf)>,
+}
+
+impl Spool {
+    /// A spool for `output` (`None`: stdout).
+    pub fn new(output: Option<&Path>) -> miette::Result<Spool> {
+        match output {
+            Some(path) => {
+                check_output_path(path)?;
+                let temp = temporary_beside(path)?;
+                let (file, temp_path) = temp.into_parts();
+                Ok(Spool {
+                    file,
+                    target: Some((temp_path, path.to_path_buf())),
+                })
+            }
+            None => Ok(Spool {
+                file: tempfile::tempfile().map_err(|e| {
+                    miette!(
+                        help = "check that the temporary folder (TMPDIR) can be written to",
+                        "cannot buffer the output: {}",
+                        plain_io_error(&e)
+                    )
+                })?,
+                target: None,
+            }),
+        }
+    }
+
+    /// Another temporary file in the same place (for what an emitter
+    /// must hold until the end, like a BVH's frames).
+    pub fn scratch(&self) -> miette::Result<std::fs::File> {
+        let made = match &self.target {
+            Some((_, path)) => tempfile::tempfile_in(folder_of(path)),
+            None => tempfile::tempfile(),
+        };
+        made.map_err(|e| {
+            miette!(
+                help = "check that the output's folder (or TMPDIR, for stdout) can be written to",
+                "cannot create a temporary file for the output: {}",
+                plain_io_error(&e)
+            )
+        })
+    }
+
+    /// The file the output is written into.
+    pub fn file(&mut self) -> &mut std::fs::File {
+        &mut self.file
+    }
+
+    /// Writes the spooled output: renames it over the target (after
+    /// syncing it), or copies it to stdout.
+    pub fn commit(mut self) -> miette::Result<()> {
+        use std::io::Seek;
+        match self.target.take() {
+            Some((temp, path)) => {
+                let name = path.display();
+                check_output_path(&path)?;
+                self.file.sync_all().map_err(|e| cannot_write(&name, &e))?;
+                temp.persist(&path)
+                    .map_err(|e| cannot_write(&name, &e.error))?;
+                Ok(())
+            }
+            None => {
+                let mut stdout = std::io::stdout().lock();
+                self.file
+                    .seek(std::io::SeekFrom::Start(0))
+                    .and_then(|_| std::io::copy(&mut self.file, &mut stdout))
+                    .and_then(|_| stdout.flush())
+                    .map_err(|e| miette!("cannot write to stdout: {}", plain_io_error(&e)))
+            }
+        }
+    }
+}
+
+/// A named temporary file in the folder of `path`.
+fn temporary_beside(path: &Path) -> miette::Result<tempfile::NamedTempFile> {
+    let dir = folder_of(path);
+    tempfile::Builder::new()
+        .prefix(".skelc-")
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(|e| {
+            miette!(
+                help = format!(
+                    "check that the folder `{}` can be written to",
+                    dir.display()
+                ),
+                "cannot write `{}`: cannot create a file in its folder: {}",
+                path.display(),
+                plain_io_error(&e)
+            )
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

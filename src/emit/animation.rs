@@ -4,14 +4,14 @@
 
 use std::fmt::Write as _;
 
-use super::mel::coordinate;
 use super::names::{comment_text, mel_string, mel_variable};
 use crate::animate::math::{self, Order};
-use crate::animate::motion::{Frames, Motion};
+pub use crate::animate::motion::{Angles, FrameOut};
 use crate::animate::rest::Rest;
 use crate::animate::Rig;
 
-/// The animate stage's results for an emitter.
+/// The animate stage's results for an emitter: the rig and rest frames;
+/// the motion itself arrives frame by frame through [`MotionSink`].
 #[derive(Debug, Clone, Copy)]
 pub struct Animation<'a> {
     pub rig: &'a Rig,
@@ -19,8 +19,8 @@ pub struct Animation<'a> {
     /// The static trial the rest pose came from (`--rest-trc`), when it is
     /// not the motion's capture.
     pub rest_capture: Option<&'a str>,
-    /// `None` for a static build with `--orient` (jointOrient only).
-    pub motion: Option<&'a Motion>,
+    /// `false` for a static build with `--orient` (jointOrient only).
+    pub animated: bool,
     /// Maya's frames per second (`--fps`).
     pub fps: u32,
     /// The capture's `DataRate`.
@@ -28,11 +28,6 @@ pub struct Animation<'a> {
 }
 
 impl Animation<'_> {
-    /// The frames with positions, quaternions and Euler angles.
-    pub fn frames(&self) -> Option<Frames<'_>> {
-        self.motion.map(|m| Frames::new(m, self.rig, self.rest))
-    }
-
     /// `JO_j` as XYZ Euler degrees (each in (-180, 180], the middle one in
     /// [-90, 90]).
     pub fn joint_orient_degrees(&self, joint: usize) -> [f64; 3] {
@@ -40,14 +35,39 @@ impl Animation<'_> {
             .map(f64::to_degrees)
     }
 
-    /// A key time in scene frames: `1 + (time - first time) * fps`.
-    pub fn key_time(&self, time: f64) -> f64 {
-        let first = self
-            .motion
-            .and_then(|m| m.times.first().copied())
-            .unwrap_or(0.0);
+    /// A key time in scene frames: `1 + (time - first time) * fps`, where
+    /// `first` is the Time of the first animated frame.
+    pub fn key_time(&self, first: f64, time: f64) -> f64 {
         1.0 + (time - first) * f64::from(self.fps)
     }
+}
+
+/// The one interface between the streamed motion and an animated output.
+///
+/// The driver (`cli::animate`) solves the capture frame by frame and
+/// calls [`MotionSink::frame`] once per animated frame, in order, with
+/// the frame's positions `F_j(t)`, world quaternions and the Euler angles
+/// the sink asked for ([`MotionSink::angles`]), then
+/// [`MotionSink::finish`] once after the last frame. Nothing else of the
+/// motion is kept: a sink that needs all frames before it can write
+/// (a frame count in a header, one curve per channel) buffers what it
+/// needs itself, on disk when it grows with the frames (see the BVH and
+/// MEL writers). An `Err` (a plain reason) stops the stream; the output
+/// is then discarded. A sink is given its output writer when it is made,
+/// and writes the parts that do not depend on the motion there first.
+pub trait MotionSink {
+    /// The Euler angles the sink reads in [`FrameOut::maya`] and
+    /// [`FrameOut::bvh`] (the others stay empty).
+    fn angles(&self) -> Angles;
+    /// One animated frame.
+    fn frame(&mut self, frame: &FrameOut) -> Result<(), String>;
+    /// After the last frame: writes the rest of the output and flushes it.
+    fn finish(&mut self) -> Result<(), String>;
+}
+
+/// An I/O error of an output as a plain reason.
+pub(crate) fn io_reason(error: std::io::Error) -> String {
+    error.to_string()
 }
 
 /// An angle or quaternion component: 9 decimals (far more than 9
@@ -69,16 +89,109 @@ pub fn time(value: f64) -> String {
 /// point) dropped, `-0` written `0`: without a new allocation, since the
 /// motion writes millions of numbers.
 pub fn push_trimmed(out: &mut String, value: f64, decimals: usize) {
-    let start = out.len();
-    let _ = write!(out, "{value:.decimals$}");
-    if out[start..].contains('.') {
-        let kept = out.trim_end_matches('0').trim_end_matches('.').len();
-        out.truncate(kept);
+    push_fixed(out, value, decimals, true);
+}
+
+/// Appends `value` with exactly `decimals` decimals (`{value:.decimals$}`
+/// to the byte, `-0` written without its sign), trailing zeros dropped
+/// when `trim`.
+///
+/// The motion's outputs are millions of these numbers, and `format!` is
+/// the largest cost of writing them; this computes the digits from one
+/// multiplication where that is provably the correctly rounded result,
+/// and falls back to `format!` where it might not be: far from a half
+/// (|fraction - 0.5| larger than the product's rounding error), the
+/// rounding of the product is the rounding of the exact value.
+pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
+    const SCALES: [f64; 10] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
+    const POWERS: [u64; 10] = [
+        1,
+        10,
+        100,
+        1_000,
+        10_000,
+        100_000,
+        1_000_000,
+        10_000_000,
+        100_000_000,
+        1_000_000_000,
+    ];
+    let fast = (decimals < SCALES.len()).then(|| {
+        let scaled = value.abs() * SCALES[decimals];
+        // Below 2^52 every integer and the fraction are exact.
+        if scaled.is_nan() || scaled >= 4.5e15 {
+            return None;
+        }
+        let whole = scaled.floor();
+        let fraction = scaled - whole;
+        let ulp = f64::from_bits(scaled.to_bits() + 1) - scaled;
+        if (fraction - 0.5).abs() <= ulp {
+            return None;
+        }
+        Some(whole as u64 + u64::from(fraction > 0.5))
+    });
+    let Some(Some(n)) = fast else {
+        let start = out.len();
+        let _ = write!(out, "{value:.decimals$}");
+        if trim && out[start..].contains('.') {
+            let kept = out.trim_end_matches('0').trim_end_matches('.').len();
+            out.truncate(kept);
+        }
+        let text = &out[start..];
+        if text.starts_with('-') && text[1..].bytes().all(|b| b == b'0' || b == b'.') {
+            out.remove(start);
+        }
+        return;
+    };
+    if n != 0 && value < 0.0 {
+        out.push('-');
     }
-    if &out[start..] == "-0" {
-        out.truncate(start);
-        out.push('0');
+    let power = POWERS[decimals];
+    let (integer, mut fraction) = (n / power, n % power);
+    let mut digits = itoa(integer);
+    out.push_str(digits.text());
+    let mut width = decimals;
+    if trim {
+        while width > 0 && fraction % 10 == 0 {
+            fraction /= 10;
+            width -= 1;
+        }
     }
+    if width > 0 {
+        out.push('.');
+        digits = itoa(fraction);
+        for _ in digits.text().len()..width {
+            out.push('0');
+        }
+        out.push_str(digits.text());
+    }
+}
+
+/// The decimal digits of a `u64`, on the stack.
+struct Digits {
+    bytes: [u8; 20],
+    start: usize,
+}
+
+impl Digits {
+    fn text(&self) -> &str {
+        // Only ASCII digits are written.
+        std::str::from_utf8(&self.bytes[self.start..]).unwrap_or("0")
+    }
+}
+
+fn itoa(mut n: u64) -> Digits {
+    let mut bytes = [0u8; 20];
+    let mut start = bytes.len();
+    loop {
+        start -= 1;
+        bytes[start] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    Digits { bytes, start }
 }
 
 /// Maya's name of a time unit, for `currentUnit -q -time`.
@@ -114,7 +227,7 @@ pub fn mel_guards(out: &mut String, animation: &Animation) {
             mel_string("skelc: this skeleton was written for a scene in degrees, but the open scene's angle unit is not degrees: the joints will turn wrongly (set Preferences > Settings > Working Units > Angular to degrees)")
         ),
     );
-    if animation.motion.is_some() {
+    if animation.animated {
         let unit = maya_time_unit(animation.fps);
         let fps = animation.fps;
         note(
@@ -153,97 +266,300 @@ pub fn mel_joint_orient(out: &mut String, animation: &Animation, joint: usize, n
 /// Key pairs per line of a `setAttr ... .ktv` statement.
 const KEYS_PER_LINE: usize = 8;
 
-/// One animation curve per channel (the root's translation, every joint's
-/// rotation), then the playback range.
-pub fn mel_motion(out: &mut String, animation: &Animation, names: &[String]) -> Result<(), String> {
-    let Some(frames) = animation.frames().map(|f| f.only(true, false)) else {
-        return Ok(());
-    };
-    let joints = names.len();
-    // Per channel: root translate X, Y, Z, then per joint rotate X, Y, Z.
-    let mut channels: Vec<Vec<f64>> = vec![Vec::new(); 3 + 3 * joints];
-    let mut times: Vec<f64> = Vec::new();
-    for frame in frames {
-        times.push(animation.key_time(frame.time));
-        if let Some(root) = frame.positions.first() {
-            for (axis, channel) in channels.iter_mut().take(3).enumerate() {
-                channel.push(root[axis]);
-            }
+/// The keys of a MEL motion, kept until the end of the stream: Maya's
+/// curves hold one channel each with all its keys, while the motion
+/// arrives frame by frame.
+///
+/// The values go to `spill` (a temporary file beside the output, given by
+/// the driver) as exact `f64`s in blocks of frames, channel-major within
+/// a block; memory holds one block. At the end each curve reads its
+/// slice of every block back. Exact binary values, rather than their
+/// text, keep the output identical to the byte whatever the spill, and
+/// are a third of the text's size; one spill of fixed-size records,
+/// rather than a file per channel, stays within a few open files for any
+/// number of joints.
+pub struct MelCurves<S> {
+    spill: S,
+    /// Channels: the key time, the root's translate X, Y, Z, then per
+    /// joint rotate X, Y, Z.
+    channels: usize,
+    /// Frames per block.
+    block_frames: usize,
+    /// The block being filled, channel-major (`channels * block_frames`).
+    block: Vec<f64>,
+    /// Frames in the block being filled.
+    filled: usize,
+    /// Frames in every full block written.
+    written_blocks: usize,
+    frames: usize,
+    first_time: Option<f64>,
+}
+
+impl<S: std::io::Read + std::io::Write + std::io::Seek> MelCurves<S> {
+    pub fn new(joints: usize, spill: S) -> MelCurves<S> {
+        let channels = 4 + 3 * joints;
+        // About 2 MB of block, and at least 16 frames.
+        let block_frames = ((1 << 18) / channels).max(16);
+        MelCurves {
+            spill,
+            channels,
+            block_frames,
+            block: vec![0.0; channels * block_frames],
+            filled: 0,
+            written_blocks: 0,
+            frames: 0,
+            first_time: None,
         }
+    }
+
+    /// Keys one frame: the root's position and every joint's Maya
+    /// rotation (degrees).
+    pub fn push(&mut self, animation: &Animation, frame: &FrameOut) -> Result<(), String> {
+        let first = *self.first_time.get_or_insert(frame.time);
+        let root = frame.positions.first().copied().unwrap_or_default();
+        let time = animation.key_time(first, frame.time);
+        let (f, b) = (self.filled, self.block_frames);
+        let mut put = |channel: usize, value: f64| -> Result<(), String> {
+            if !value.is_finite() {
+                return Err("a key of the animation is not a finite number".to_string());
+            }
+            self.block[channel * b + f] = value;
+            Ok(())
+        };
+        put(0, time)?;
+        for axis in 0..3 {
+            put(1 + axis, root[axis])?;
+        }
+        let joints = (self.channels - 4) / 3;
         for (j, rotation) in frame.maya.iter().enumerate().take(joints) {
             for (axis, value) in rotation.iter().enumerate() {
-                channels[3 + 3 * j + axis].push(*value);
+                put(4 + 3 * j + axis, *value)?;
             }
         }
+        self.filled += 1;
+        self.frames += 1;
+        if self.filled == self.block_frames {
+            self.spill_block().map_err(io_reason)?;
+        }
+        Ok(())
     }
-    if channels.iter().flatten().any(|v| !v.is_finite()) || times.iter().any(|t| !t.is_finite()) {
-        return Err("a key of the animation is not a finite number".to_string());
+
+    fn spill_block(&mut self) -> std::io::Result<()> {
+        let mut bytes = Vec::with_capacity(self.block.len() * 8);
+        for v in &self.block {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        self.spill.write_all(&bytes)?;
+        self.written_blocks += 1;
+        self.filled = 0;
+        Ok(())
     }
-    let n = times.len();
-    out.push('\n');
-    note(
-        out,
-        &format!(
-            "the motion: {n} keys per channel, Maya's rotate order xyz, world rotation = parent * jointOrient * rotate"
-        ),
-    );
-    for (index, values) in channels.iter().enumerate() {
-        let (joint, attribute, kind, translation) = if index < 3 {
-            (
-                0,
-                ["translateX", "translateY", "translateZ"][index],
-                "animCurveTL",
-                true,
-            )
-        } else {
-            let j = (index - 3) / 3;
-            (
-                j,
-                ["rotateX", "rotateY", "rotateZ"][(index - 3) % 3],
-                "animCurveTA",
-                false,
-            )
-        };
-        let Some(name) = names.get(joint) else {
-            continue;
-        };
-        let curve = format!("{name}_{attribute}");
-        step(out, "{");
-        step(
-            out,
+
+    /// The keys of `channel` in frames `at..at + len` of block `block`.
+    fn read_keys(
+        &mut self,
+        block: usize,
+        channel: usize,
+        len: usize,
+        into: &mut Vec<f64>,
+    ) -> std::io::Result<()> {
+        use std::io::SeekFrom;
+        into.clear();
+        if block == self.written_blocks {
+            let b = self.block_frames;
+            into.extend_from_slice(&self.block[channel * b..channel * b + len]);
+            return Ok(());
+        }
+        let record = (self.channels * self.block_frames * 8) as u64;
+        let offset = block as u64 * record + (channel * self.block_frames * 8) as u64;
+        self.spill.seek(SeekFrom::Start(offset))?;
+        let mut bytes = vec![0u8; len * 8];
+        self.spill.read_exact(&mut bytes)?;
+        into.extend(
+            bytes
+                .chunks_exact(8)
+                .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))),
+        );
+        Ok(())
+    }
+
+    /// Writes one animation curve per channel (the root's translation,
+    /// every joint's rotation), then the playback range.
+    pub fn write<W: std::io::Write>(
+        &mut self,
+        out: &mut W,
+        names: &[String],
+    ) -> std::io::Result<()> {
+        let n = self.frames;
+        let mut text = String::new();
+        text.push('\n');
+        note(
+            &mut text,
             &format!(
-                "    string $c = `createNode {kind} -n {}`;",
-                mel_string(&curve)
+                "the motion: {n} keys per channel, Maya's rotate order xyz, world rotation = parent * jointOrient * rotate"
             ),
         );
-        let mut statement = format!(
-            "    setAttr -s {n} ($c + \".ktv[0:{}]\")",
-            n.saturating_sub(1)
-        );
-        for (k, (t, v)) in times.iter().zip(values).enumerate() {
-            if k % KEYS_PER_LINE == 0 && k > 0 {
-                step(out, &statement);
-                statement = "       ".to_string();
-            }
-            let value = if translation {
-                coordinate(*v)
+        out.write_all(text.as_bytes())?;
+        let blocks = self.written_blocks + usize::from(self.filled > 0);
+        let block_len = |this: &Self, b: usize| {
+            if b == this.written_blocks {
+                this.filled
             } else {
-                angle(*v)
+                this.block_frames
+            }
+        };
+        let (mut times, mut values) = (Vec::new(), Vec::new());
+        let mut last = 1.0;
+        for channel in 1..self.channels {
+            let (joint, attribute, kind, translation) = if channel < 4 {
+                (
+                    0,
+                    ["translateX", "translateY", "translateZ"][channel - 1],
+                    "animCurveTL",
+                    true,
+                )
+            } else {
+                let j = (channel - 4) / 3;
+                (
+                    j,
+                    ["rotateX", "rotateY", "rotateZ"][(channel - 4) % 3],
+                    "animCurveTA",
+                    false,
+                )
             };
-            let _ = write!(statement, " {} {}", time(*t), value);
+            let Some(name) = names.get(joint) else {
+                continue;
+            };
+            let mut text = String::new();
+            let curve = format!("{name}_{attribute}");
+            step(&mut text, "{");
+            step(
+                &mut text,
+                &format!(
+                    "    string $c = `createNode {kind} -n {}`;",
+                    mel_string(&curve)
+                ),
+            );
+            let mut statement = format!(
+                "    setAttr -s {n} ($c + \".ktv[0:{}]\")",
+                n.saturating_sub(1)
+            );
+            let mut k = 0;
+            for b in 0..blocks {
+                let len = block_len(self, b);
+                self.read_keys(b, 0, len, &mut times)?;
+                self.read_keys(b, channel, len, &mut values)?;
+                for (t, v) in times.iter().zip(&values) {
+                    if k % KEYS_PER_LINE == 0 && k > 0 {
+                        step(&mut text, &statement);
+                        statement.clear();
+                        statement.push_str("       ");
+                        out.write_all(text.as_bytes())?;
+                        text.clear();
+                    }
+                    statement.push(' ');
+                    push_trimmed(&mut statement, *t, 6);
+                    statement.push(' ');
+                    if translation {
+                        push_fixed(&mut statement, *v, super::mel::DECIMALS, false);
+                    } else {
+                        push_trimmed(&mut statement, *v, 9);
+                    }
+                    last = *t;
+                    k += 1;
+                }
+            }
+            statement.push(';');
+            step(&mut text, &statement);
+            step(
+                &mut text,
+                &format!(
+                    "    connectAttr -f ($c + \".output\") (${} + \".{attribute}\");",
+                    mel_variable(name)
+                ),
+            );
+            step(&mut text, "}");
+            out.write_all(text.as_bytes())?;
         }
-        statement.push(';');
-        step(out, &statement);
+        let mut text = String::new();
         step(
-            out,
-            &format!(
-                "    connectAttr -f ($c + \".output\") (${} + \".{attribute}\");",
-                mel_variable(name)
-            ),
+            &mut text,
+            &format!("playbackOptions -min 1 -max {};", time(last)),
         );
-        step(out, "}");
+        out.write_all(text.as_bytes())
     }
-    let last = times.last().copied().unwrap_or(1.0);
-    step(out, &format!("playbackOptions -min 1 -max {};", time(last)));
-    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `format!`'s text, with the trimming and `-0` rules of the outputs.
+    fn reference(value: f64, decimals: usize, trim: bool) -> String {
+        let mut text = format!("{value:.decimals$}");
+        if trim && text.contains('.') {
+            text = text.trim_end_matches('0').trim_end_matches('.').to_string();
+        }
+        if text.starts_with('-') && text[1..].bytes().all(|b| b == b'0' || b == b'.') {
+            text.remove(0);
+        }
+        text
+    }
+
+    #[test]
+    fn fixed_numbers_are_format_to_the_byte() {
+        let mut state = 0x5EEDu64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1e-10,
+            -1e-10,
+            0.0000005,
+            0.0000015,
+            0.0000025,
+            0.0000000005,
+            179.9999999995,
+            -180.0,
+            1e300,
+            -1e300,
+            4.5e6,
+            1e7,
+            123456.789,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            2.5e-7,
+        ];
+        for _ in 0..200_000 {
+            let scale = [1.0, 10.0, 360.0, 1e4, 1e7][(next() * 5.0) as usize % 5];
+            values.push((next() - 0.5) * 2.0 * scale);
+        }
+        // Exact ties and near-ties of 6 and 9 decimals.
+        for k in 0..2000 {
+            let k = f64::from(k);
+            values.push((k + 0.5) / 1e6);
+            values.push(-(k + 0.5) / 1e9);
+            values.push(f64::from_bits(((k + 0.5) / 1e6).to_bits() + 1));
+        }
+        for value in values {
+            for (decimals, trim) in [(6, false), (6, true), (9, true), (9, false)] {
+                let mut out = String::from("x");
+                push_fixed(&mut out, value, decimals, trim);
+                assert_eq!(
+                    &out[1..],
+                    reference(value, decimals, trim),
+                    "{value:e} {decimals} {trim}"
+                );
+            }
+        }
+    }
 }

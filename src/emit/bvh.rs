@@ -10,20 +10,116 @@
 //! being the identity) as Z, X, Y Euler degrees (`Rz · Rx · Ry`).
 
 use std::fmt::Write as _;
+use std::io::{Read, Seek, Write};
 
-use super::animation::{angle, push_trimmed, Animation};
-use super::mel::coordinate;
+use super::animation::{
+    angle, io_reason, push_fixed, push_trimmed, Angles, Animation, FrameOut, MotionSink,
+};
+use super::mel::{coordinate, DECIMALS};
 use super::names;
 use crate::eval::PosedSkeleton;
 
-/// The BVH text of `posed` animated by `animation`, joint names with
-/// `prefix`. `Err` (a plain reason) without a motion, or when a number
-/// is not finite.
-pub fn bvh(posed: &PosedSkeleton, prefix: &str, animation: &Animation) -> Result<String, String> {
+/// `--emit bvh`, streamed: the hierarchy is made when the writer is, the
+/// frames' lines go to `spill` as they come (BVH says `Frames: N` before
+/// them, and N is known only at the end), and [`MotionSink::finish`]
+/// writes the hierarchy, the frame count and the spilled lines to `out`.
+/// The spill is a temporary file beside the output, given by the driver.
+pub struct BvhWriter<W: Write, S: Write> {
+    out: W,
+    spill: std::io::BufWriter<S>,
+    hierarchy: String,
+    frame_time: String,
+    frames: u64,
+    line: String,
+}
+
+impl<W: Write, S: Read + Write + Seek> BvhWriter<W, S> {
+    /// `Err` (a plain reason) when a name is not a valid joint name or the
+    /// rate gives no frame time.
+    pub fn new(
+        posed: &PosedSkeleton,
+        prefix: &str,
+        animation: &Animation,
+        out: W,
+        spill: S,
+    ) -> Result<BvhWriter<W, S>, String> {
+        let hierarchy = hierarchy(posed, prefix, animation)?;
+        let frame_time = 1.0 / animation.rate;
+        if !frame_time.is_finite() {
+            return Err("the capture's rate gives no frame time".to_string());
+        }
+        Ok(BvhWriter {
+            out,
+            spill: std::io::BufWriter::with_capacity(1 << 16, spill),
+            hierarchy,
+            frame_time: angle(frame_time),
+            frames: 0,
+            line: String::new(),
+        })
+    }
+}
+
+impl<W: Write, S: Read + Write + Seek> MotionSink for BvhWriter<W, S> {
+    fn angles(&self) -> Angles {
+        Angles {
+            maya: false,
+            bvh: true,
+        }
+    }
+
+    fn frame(&mut self, frame: &FrameOut) -> Result<(), String> {
+        let root = frame.positions.first().copied().unwrap_or_default();
+        let finite = root.is_finite() && frame.bvh.iter().flatten().all(|v| v.is_finite());
+        if !finite {
+            return Err(format!(
+                "frame {} holds a number that is not finite",
+                frame.number
+            ));
+        }
+        let line = &mut self.line;
+        line.clear();
+        for (k, v) in [root.x, root.y, root.z].into_iter().enumerate() {
+            if k > 0 {
+                line.push(' ');
+            }
+            push_fixed(line, v, DECIMALS, false);
+        }
+        // Channels in the hierarchy's order, which is the joints' order.
+        for [x, y, z] in &frame.bvh {
+            for v in [z, x, y] {
+                line.push(' ');
+                push_trimmed(line, *v, 9);
+            }
+        }
+        line.push('\n');
+        self.frames += 1;
+        self.spill.write_all(line.as_bytes()).map_err(io_reason)
+    }
+
+    fn finish(&mut self) -> Result<(), String> {
+        let mut head = std::mem::take(&mut self.hierarchy);
+        let _ = writeln!(
+            head,
+            "MOTION\nFrames: {}\nFrame Time: {}",
+            self.frames, self.frame_time
+        );
+        self.out.write_all(head.as_bytes()).map_err(io_reason)?;
+        self.spill.flush().map_err(io_reason)?;
+        let spill = self.spill.get_mut();
+        spill
+            .seek(std::io::SeekFrom::Start(0))
+            .and_then(|_| std::io::copy(spill, &mut self.out))
+            .and_then(|_| self.out.flush())
+            .map_err(io_reason)
+    }
+}
+
+/// The `HIERARCHY` section of `posed`, joint names with `prefix`.
+fn hierarchy(posed: &PosedSkeleton, prefix: &str, animation: &Animation) -> Result<String, String> {
     let names = names::joint_names(posed, prefix)?;
-    let Some(frames) = animation.frames().map(|f| f.only(false, true)) else {
+    if !animation.animated {
         return Err("a BVH needs an animation (`--animate`)".to_string());
-    };
+    }
     let rest = animation.rest;
     let parents = &animation.rig.parents;
     let mut out = String::from("HIERARCHY\n");
@@ -84,36 +180,6 @@ pub fn bvh(posed: &PosedSkeleton, prefix: &str, animation: &Animation) -> Result
         for &c in children[j].iter().rev() {
             stack.push((Some(c), depth + 1));
         }
-    }
-    let count = animation.motion.map_or(0, |m| m.frames());
-    let frame_time = 1.0 / animation.rate;
-    if !frame_time.is_finite() {
-        return Err("the capture's rate gives no frame time".to_string());
-    }
-    let _ = writeln!(
-        out,
-        "MOTION\nFrames: {count}\nFrame Time: {}",
-        angle(frame_time)
-    );
-    // Channels in the hierarchy's order, which is the joints' order.
-    for frame in frames {
-        let mut line = String::new();
-        let root = frame.positions.first().copied().unwrap_or_default();
-        let _ = write!(line, "{}", vector(root));
-        for [x, y, z] in &frame.bvh {
-            for v in [z, x, y] {
-                line.push(' ');
-                push_trimmed(&mut line, *v, 9);
-            }
-        }
-        if line.contains("NaN") || line.contains("inf") {
-            return Err(format!(
-                "frame {} holds a number that is not finite",
-                frame.number
-            ));
-        }
-        out.push_str(&line);
-        out.push('\n');
     }
     Ok(out)
 }

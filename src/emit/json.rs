@@ -97,7 +97,91 @@ pub fn json(posed: &PosedSkeleton, prefix: &str) -> Result<String, String> {
 /// are `F_j(t)`, `orientations` the world quaternions (w last) and
 /// `rotations` Maya's rotate values in degrees. Numbers are written in
 /// full (shortest round-trip form).
-pub fn animation_json(
+///
+/// Streamed: the document up to its frames is written when the writer is
+/// made, each frame as it comes, and the closing brackets at
+/// [`MotionSink::finish`].
+pub struct JsonWriter<W: std::io::Write> {
+    out: W,
+    frames: u64,
+    text: String,
+}
+
+impl<W: std::io::Write> JsonWriter<W> {
+    /// Writes the document up to its frames to `out`. `Err` as for
+    /// [`json`], or when a number of the rest frames is not finite.
+    pub fn new(
+        posed: &PosedSkeleton,
+        prefix: &str,
+        animation: &super::animation::Animation,
+        mut out: W,
+    ) -> Result<JsonWriter<W>, String> {
+        let head = animation_head(posed, prefix, animation)?;
+        out.write_all(head.as_bytes())
+            .map_err(super::animation::io_reason)?;
+        Ok(JsonWriter {
+            out,
+            frames: 0,
+            text: String::new(),
+        })
+    }
+}
+
+impl<W: std::io::Write> super::animation::MotionSink for JsonWriter<W> {
+    fn angles(&self) -> super::animation::Angles {
+        super::animation::Angles {
+            maya: true,
+            bvh: false,
+        }
+    }
+
+    fn frame(&mut self, frame: &super::animation::FrameOut) -> Result<(), String> {
+        let v3 = |v: &glam::DVec3| [v.x, v.y, v.z];
+        let entry = AnimatedFrame {
+            frame: frame.number,
+            time: frame.time,
+            positions: frame.positions.iter().map(v3).collect(),
+            orientations: frame
+                .orientations
+                .iter()
+                .map(|q| [q.x, q.y, q.z, q.w])
+                .collect(),
+            rotations: frame.maya.clone(),
+        };
+        let frame_finite = entry
+            .positions
+            .iter()
+            .flatten()
+            .chain(entry.orientations.iter().flatten())
+            .chain(entry.rotations.iter().flatten())
+            .all(|v| v.is_finite())
+            && entry.time.is_finite();
+        if !frame_finite {
+            return Err(format!("a number of frame {} is not finite", entry.frame));
+        }
+        self.text.clear();
+        if self.frames > 0 {
+            self.text.push(',');
+        }
+        self.frames += 1;
+        // Writing into a String cannot fail but for a bug in serde_json.
+        let json = serde_json::to_string(&entry).map_err(|e| e.to_string())?;
+        self.text.push_str(&json);
+        self.out
+            .write_all(self.text.as_bytes())
+            .map_err(super::animation::io_reason)
+    }
+
+    fn finish(&mut self) -> Result<(), String> {
+        self.out
+            .write_all(b"]}\n")
+            .and_then(|()| self.out.flush())
+            .map_err(super::animation::io_reason)
+    }
+}
+
+/// The animated document up to the `[` of its frames.
+fn animation_head(
     posed: &PosedSkeleton,
     prefix: &str,
     animation: &super::animation::Animation,
@@ -169,39 +253,6 @@ pub fn animation_json(
         .ok_or("the JSON document does not end with its frames")?
         .to_string();
     text.push('[');
-    let frames = animation.frames().map(|f| f.only(true, false));
-    for (index, frame) in frames.into_iter().flatten().enumerate() {
-        let entry = AnimatedFrame {
-            frame: frame.number,
-            time: frame.time,
-            positions: frame.positions.iter().map(|p| v3(*p)).collect(),
-            orientations: frame
-                .orientations
-                .iter()
-                .map(|q| [q.x, q.y, q.z, q.w])
-                .collect(),
-            rotations: frame.maya,
-        };
-        let frame_finite = finite(
-            &mut entry
-                .positions
-                .iter()
-                .flatten()
-                .chain(entry.orientations.iter().flatten())
-                .chain(entry.rotations.iter().flatten())
-                .copied(),
-        ) && entry.time.is_finite();
-        if !frame_finite {
-            return Err(format!("a number of frame {} is not finite", entry.frame));
-        }
-        if index > 0 {
-            text.push(',');
-        }
-        // Writing into a String cannot fail but for a bug in serde_json.
-        let json = serde_json::to_string(&entry).map_err(|e| e.to_string())?;
-        text.push_str(&json);
-    }
-    text.push_str("]}\n");
     Ok(text)
 }
 

@@ -21,7 +21,7 @@
 
 use std::fmt::Write as _;
 
-use super::animation::{self, Animation};
+use super::animation::{self, Angles, Animation, FrameOut, MotionSink};
 use super::names::{self, comment_text, mel_string, mel_variable};
 use crate::eval::{MayaUp, PosedSkeleton};
 
@@ -46,42 +46,98 @@ const INDENT: &str = "    ";
 
 /// A coordinate as MEL and JSON print it: fixed precision, no `-0`.
 pub fn coordinate(value: f64) -> String {
-    let text = format!("{value:.DECIMALS$}");
-    if text
-        .trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        text.trim_start_matches('-').to_string()
-    } else {
-        text
-    }
+    let mut text = String::new();
+    animation::push_fixed(&mut text, value, DECIMALS, false);
+    text
 }
 
 /// The MEL script for `posed`. `Err` (a plain reason) when a name would
 /// not be a valid Maya name or a position is not finite; the eval stage
 /// and the resolver rule both out, so this is a last guard.
 pub fn mel(posed: &PosedSkeleton, options: &MelOptions) -> Result<String, String> {
-    script(posed, options, None)
+    let (mut head, tail) = script(posed, options, None)?;
+    head.push_str(&tail);
+    Ok(head)
 }
 
 /// The MEL script for `posed` with its rest frames written as each
-/// joint's jointOrient and, when `animation` holds a motion, its keys
-/// (`skelc build --orient`, `skelc build --animate`). `options.orient_xyz`
-/// is ignored: the jointOrient values are the orientation.
+/// joint's jointOrient, without keys (`skelc build --orient`).
+/// `options.orient_xyz` is ignored: the jointOrient values are the
+/// orientation.
 pub fn mel_animated(
     posed: &PosedSkeleton,
     options: &MelOptions,
     animation: &Animation,
 ) -> Result<String, String> {
-    script(posed, options, Some(animation))
+    let (mut head, tail) = script(posed, options, Some(animation))?;
+    head.push_str(&tail);
+    Ok(head)
 }
 
+/// `skelc build --animate --emit mel`, streamed: the script of
+/// [`mel_animated`] with one animation curve per channel before its end.
+/// The joints are written to `out` when it is made; the keys go to
+/// `spill` (see [`animation::MelCurves`]) and become curves at
+/// [`MotionSink::finish`].
+pub struct MelWriter<'a, W: std::io::Write, S> {
+    out: W,
+    curves: animation::MelCurves<S>,
+    names: Vec<String>,
+    tail: String,
+    animation: Animation<'a>,
+}
+
+impl<'a, W: std::io::Write, S: std::io::Read + std::io::Write + std::io::Seek> MelWriter<'a, W, S> {
+    /// Writes the script up to the motion to `out`. `Err` as for [`mel`].
+    pub fn new(
+        posed: &PosedSkeleton,
+        options: &MelOptions,
+        animation: &Animation<'a>,
+        mut out: W,
+        spill: S,
+    ) -> Result<MelWriter<'a, W, S>, String> {
+        let (head, tail) = script(posed, options, Some(animation))?;
+        out.write_all(head.as_bytes())
+            .map_err(animation::io_reason)?;
+        Ok(MelWriter {
+            out,
+            curves: animation::MelCurves::new(posed.joints.len(), spill),
+            names: names::joint_names(posed, &options.prefix)?,
+            tail,
+            animation: *animation,
+        })
+    }
+}
+
+impl<W: std::io::Write, S: std::io::Read + std::io::Write + std::io::Seek> MotionSink
+    for MelWriter<'_, W, S>
+{
+    fn angles(&self) -> Angles {
+        Angles {
+            maya: true,
+            bvh: false,
+        }
+    }
+
+    fn frame(&mut self, frame: &FrameOut) -> Result<(), String> {
+        self.curves.push(&self.animation, frame)
+    }
+
+    fn finish(&mut self) -> Result<(), String> {
+        self.curves
+            .write(&mut self.out, &self.names)
+            .and_then(|()| self.out.write_all(self.tail.as_bytes()))
+            .and_then(|()| self.out.flush())
+            .map_err(animation::io_reason)
+    }
+}
+
+/// The script in two parts: up to the motion (the joints), and after it.
 fn script(
     posed: &PosedSkeleton,
     options: &MelOptions,
     animation: Option<&Animation>,
-) -> Result<String, String> {
+) -> Result<(String, String), String> {
     let names_out = names::joint_names(posed, &options.prefix)?;
     let prefix = names::parse_prefix(&options.prefix)?;
     let mut out = String::new();
@@ -186,9 +242,9 @@ fn script(
             animation::mel_joint_orient(&mut out, animation, index, name);
         }
     }
-    if let Some(animation) = animation {
-        animation::mel_motion(&mut out, animation, &names_out)?;
-    } else if options.orient_xyz {
+    // The motion's curves go here (`MelWriter`).
+    let head = std::mem::take(&mut out);
+    if animation.is_none() && options.orient_xyz {
         if let Some(root) = names_out.first() {
             let up = match space.maya_up {
                 MayaUp::Y => "yup",
@@ -204,5 +260,5 @@ fn script(
     step(&mut out, "select -cl;");
     step(&mut out, "undoInfo -closeChunk;");
     out.push_str("}\n");
-    Ok(out)
+    Ok((head, out))
 }
