@@ -97,6 +97,8 @@ pub struct Solved<'a> {
     /// Per joint, the world rotation `W_j(t)`, each joint's sign nearest
     /// its previous frame's.
     pub world: &'a [DQuat],
+    /// The same rotations as matrices (`DMat3::from_quat` of `world`).
+    pub matrices: &'a [DMat3],
     /// Per joint, `F_j(t)`: `F_root = P_root` (interpolated in a gap),
     /// `F_j = F_parent + W_parent O_j`.
     pub positions: &'a [DVec3],
@@ -154,7 +156,9 @@ pub struct Solver<'a> {
     // root's translation, positions of one frame.
     local: Vec<Option<DQuat>>,
     world: Vec<DQuat>,
+    matrices: Vec<DMat3>,
     root: Vec<DVec3>,
+    rule: Vec<Option<DVec3>>,
     fk: Vec<DVec3>,
 }
 
@@ -192,6 +196,8 @@ impl<'a> Solver<'a> {
             },
             local: Vec::new(),
             world: Vec::new(),
+            matrices: Vec::new(),
+            rule: Vec::new(),
             root: Vec::new(),
             fk: vec![DVec3::ZERO; joints],
         }
@@ -314,15 +320,19 @@ impl<'a> Solver<'a> {
         let mut degenerate = std::mem::take(&mut self.summary.degenerate);
         world.clear();
         world.resize(n * joints, DQuat::IDENTITY);
+        let mut matrices = std::mem::take(&mut self.matrices);
+        matrices.clear();
+        matrices.resize(n * joints, DMat3::IDENTITY);
         for j in 0..joints {
             let parent = rig.parents[j];
             let carry = self.carry[j];
-            let parent_world = |world: &[DQuat], t: usize| {
-                parent.map_or(DMat3::IDENTITY, |p| DMat3::from_quat(world[t * joints + p]))
+            // `DMat3::from_quat` of the parent's world quaternion, made once.
+            let parent_world = |matrices: &[DMat3], t: usize| {
+                parent.map_or(DMat3::IDENTITY, |p| matrices[t * joints + p])
             };
             local.clear();
             for t in 0..n {
-                let wp = parent_world(&world, t);
+                let wp = parent_world(&matrices, t);
                 let c = wp * carry;
                 let evaluated = match rig.aims[j] {
                     None => self.position(t, j).map(|_| c).ok_or(Part::Rule),
@@ -347,12 +357,13 @@ impl<'a> Solver<'a> {
                 math::slerp,
                 DQuat::IDENTITY,
                 |t, l| {
-                    let mut q = math::quat(parent_world(&world, t) * DMat3::from_quat(l));
+                    let mut q = math::quat(parent_world(&matrices, t) * DMat3::from_quat(l));
                     if previous.is_some_and(|p| p.dot(q) < 0.0) {
                         q = -q;
                     }
                     previous = Some(q);
                     world[t * joints + j] = q;
+                    matrices[t * joints + j] = DMat3::from_quat(q);
                 },
             );
             self.previous[j] = previous;
@@ -363,7 +374,9 @@ impl<'a> Solver<'a> {
         self.summary.degenerate = degenerate;
         let mut root = std::mem::take(&mut self.root);
         root.clear();
-        let rule: Vec<Option<DVec3>> = (0..n).map(|t| self.position(t, 0)).collect();
+        let mut rule = std::mem::take(&mut self.rule);
+        rule.clear();
+        rule.extend((0..n).map(|t| self.position(t, 0)));
         fill(
             &rule,
             &self.block.times,
@@ -376,13 +389,15 @@ impl<'a> Solver<'a> {
             self.last_root = rule[t].map(|p| (self.block.times[t], p));
         }
         let mut fk = std::mem::take(&mut self.fk);
+        self.rule = rule;
         let mut result = Ok(());
         for t in 0..n {
             let w = &world[t * joints..(t + 1) * joints];
+            let m = &matrices[t * joints..(t + 1) * joints];
             for j in 0..joints {
                 fk[j] = match rig.parents[j] {
                     None => root[t],
-                    Some(p) => fk[p] + DMat3::from_quat(w[p]) * rest.offsets[j],
+                    Some(p) => fk[p] + m[p] * rest.offsets[j],
                 };
             }
             self.measure(t, &fk);
@@ -391,6 +406,7 @@ impl<'a> Solver<'a> {
                 number: self.block.numbers[t],
                 time: self.block.times[t],
                 world: w,
+                matrices: m,
                 positions: &fk,
             });
             if result.is_err() {
@@ -398,6 +414,7 @@ impl<'a> Solver<'a> {
             }
         }
         self.world = world;
+        self.matrices = matrices;
         self.local = local;
         self.root = root;
         self.fk = fk;
@@ -601,8 +618,7 @@ impl<'a> Poser<'a> {
     pub fn pose(&mut self, frame: &Solved<'_>) -> &FrameOut {
         let joints = self.rig.len();
         self.world.clear();
-        self.world
-            .extend(frame.world.iter().map(|q| DMat3::from_quat(*q)));
+        self.world.extend_from_slice(frame.matrices);
         let out = &mut self.out;
         out.number = frame.number;
         out.time = frame.time;

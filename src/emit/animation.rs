@@ -143,13 +143,8 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
         }
         return;
     };
-    if n != 0 && value < 0.0 {
-        out.push('-');
-    }
     let power = POWERS[decimals];
-    let (integer, mut fraction) = (n / power, n % power);
-    let mut digits = itoa(integer);
-    out.push_str(digits.text());
+    let (mut integer, mut fraction) = (n / power, n % power);
     let mut width = decimals;
     if trim {
         while width > 0 && fraction % 10 == 0 {
@@ -157,41 +152,33 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
             width -= 1;
         }
     }
+    // The text from its last byte: the fraction's `width` digits (zeros
+    // before its first), the point, the integer, the sign.
+    let mut bytes = [0u8; 32];
+    let mut at = bytes.len();
+    for _ in 0..width {
+        at -= 1;
+        bytes[at] = b'0' + (fraction % 10) as u8;
+        fraction /= 10;
+    }
     if width > 0 {
-        out.push('.');
-        digits = itoa(fraction);
-        for _ in digits.text().len()..width {
-            out.push('0');
-        }
-        out.push_str(digits.text());
+        at -= 1;
+        bytes[at] = b'.';
     }
-}
-
-/// The decimal digits of a `u64`, on the stack.
-struct Digits {
-    bytes: [u8; 20],
-    start: usize,
-}
-
-impl Digits {
-    fn text(&self) -> &str {
-        // Only ASCII digits are written.
-        std::str::from_utf8(&self.bytes[self.start..]).unwrap_or("0")
-    }
-}
-
-fn itoa(mut n: u64) -> Digits {
-    let mut bytes = [0u8; 20];
-    let mut start = bytes.len();
     loop {
-        start -= 1;
-        bytes[start] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
+        at -= 1;
+        bytes[at] = b'0' + (integer % 10) as u8;
+        integer /= 10;
+        if integer == 0 {
             break;
         }
     }
-    Digits { bytes, start }
+    if n != 0 && value < 0.0 {
+        at -= 1;
+        bytes[at] = b'-';
+    }
+    // Only ASCII digits, a point and a sign were written.
+    out.push_str(std::str::from_utf8(&bytes[at..]).unwrap_or("0"));
 }
 
 /// Maya's name of a time unit, for `currentUnit -q -time`.
