@@ -12,7 +12,8 @@
 //!
 //! The README's animated builds (`--animate ... --emit bvh`) write the
 //! committed `.bvh` files the same way, and must give no `degenerate_orient`
-//! and only the `bone_stretch` listed (with why).
+//! and no `bone_stretch`; so must every std skeleton animated over the
+//! whole of its own capture.
 //!
 //! After an intended change of the output, regenerate the committed `.mel`
 //! and `.bvh` files with `SKELC_BLESS=1 cargo test --test std_skeletons` and review
@@ -70,13 +71,9 @@ const EXAMPLES: &[Example] = &[
             Run {
                 mel: "human.bvh",
                 base: "human",
+                // LWRA has no gap in 60..110.
                 warnings: &[
                     "warning[W0302]: the capture's time column is labelled `Times` instead of `Time`",
-                    // A true stretch: `lerp(LASI, LKNE, 0.15)` follows the
-                    // thigh, so its distance from the root changes with hip
-                    // flexion (15.3 to 18.5 cm over the walk; see the
-                    // example's README). LWRA has no gap in 60..110.
-                    "warning[W0411]: the bone from `root` to `left_crotch` departs from its rest length by more than 20% in 3 frames of frames 60..110",
                 ],
             },
             Run {
@@ -84,7 +81,6 @@ const EXAMPLES: &[Example] = &[
                 base: "one_arm",
                 warnings: &[
                     "warning[W0302]: the capture's time column is labelled `Times` instead of `Time`",
-                    "warning[W0411]: the bone from `root` to `left_crotch` departs from its rest length by more than 20% in 3 frames of frames 60..110",
                 ],
             },
         ],
@@ -627,4 +623,36 @@ fn unused_marker_applies_to_sets_beside_the_skeleton_not_to_imported_ones() {
         stderr.contains("W0001") && stderr.contains("`LKNE`"),
         "{stderr}"
     );
+}
+
+#[test]
+fn every_std_skeleton_animates_its_whole_capture_without_degenerate_axes_or_stretch() {
+    let mut animated = 0;
+    for example in EXAMPLES {
+        let dir = example_dir(example);
+        for args in readme_builds(example) {
+            let Some(at) = args.iter().position(|a| a == "--animate") else {
+                continue;
+            };
+            // Every frame of the capture, not only the README's range.
+            let mut args = args.clone();
+            if args.get(at + 1).is_some_and(|v| v.contains("..")) {
+                args.remove(at + 1);
+            }
+            let out = skelc(&dir, &without_output(&args, &["--format", "short"]));
+            let stderr = text(&out.stderr);
+            assert_eq!(out.status.code(), Some(0), "{args:?}:\n{stderr}");
+            for lint in ["W0410", "W0411"] {
+                assert!(
+                    !stderr.contains(lint),
+                    "{}: {args:?} gives {lint}:\n{stderr}",
+                    example.dir
+                );
+            }
+            assert!(stderr.contains("skelc: animated"), "{stderr}");
+            animated += 1;
+        }
+    }
+    // Every std skeleton's example has an animated build.
+    assert_eq!(animated, 5);
 }

@@ -65,7 +65,13 @@ pub struct BuildArgs {
     pub animate: Option<String>,
     /// Take the rest pose of `--animate` from this static trial (the pose
     /// options then apply to it); the motion comes from `--trc`.
-    #[arg(long = "rest-trc", value_name = "CAPTURE", requires = "animate")]
+    /// A .trc or .c3d file, recognised by its content like `--trc`.
+    #[arg(
+        long = "rest-trc",
+        visible_alias = "rest-capture",
+        value_name = "CAPTURE",
+        requires = "animate"
+    )]
     pub rest_trc: Option<PathBuf>,
     /// Maya's frames per second for the keys of `--animate`.
     #[arg(long, value_name = "N", default_value_t = 24, value_parser = clap::value_parser!(u32).range(1..=100_000))]
