@@ -2,6 +2,8 @@
 //! rotations and BVH channels in closed form, within 1e-9), and the
 //! invariants of every std skeleton animated over its real capture.
 
+#[path = "c3d_support/mod.rs"]
+mod c3d_support;
 mod eval_support;
 mod mel_reader;
 
@@ -1042,5 +1044,72 @@ fn the_rest_pose_comes_from_a_separate_static_trial() {
             let moving = length(vec3(&frame["positions"][j]), vec3(&frame["positions"][p]));
             assert!((rest_length - moving).abs() < 1e-5, "bone of joint {j}");
         }
+    }
+}
+
+#[test]
+fn the_rest_trial_may_be_a_c3d_file() {
+    // The static trial of the test above, as a float C3D in metres: the
+    // same rest pose (to float32 precision) as from its TRC.
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trc");
+    let standing = data.join("p2s_Standing_for_Scaling.trc");
+    let balancing = data.join("p2s_BalancingTrial_0-100_filt_butterworth_LSTM.trc");
+    let text = std::fs::read_to_string(&standing).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let labels: Vec<&str> = lines[3]
+        .split('\t')
+        .skip(2)
+        .filter(|l| !l.trim().is_empty())
+        .collect();
+    let frames: Vec<Vec<Option<[f32; 3]>>> = lines[5..]
+        .iter()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let cells: Vec<f32> = l.split('\t').skip(2).map(|c| c.parse().unwrap()).collect();
+            cells.chunks(3).map(|c| Some([c[0], c[1], c[2]])).collect()
+        })
+        .collect();
+    assert_eq!(frames.len(), 25);
+    let mut c3d = c3d_support::C3d::new(&labels, frames);
+    c3d.units = Some("m".into());
+    c3d.rate = 60.0;
+    c3d.label_width = 16;
+    let dir = tempfile::tempdir().unwrap();
+    let static_c3d = dir.path().join("standing.c3d");
+    std::fs::write(&static_c3d, c3d.bytes()).unwrap();
+    let skeleton = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/std-pose2sim/human_pose2sim.skel");
+    let run = |flag: &str, rest: &Path| {
+        let (out, err, code) = skelc(
+            dir.path(),
+            &[
+                "build",
+                skeleton.to_str().unwrap(),
+                "--trc",
+                balancing.to_str().unwrap(),
+                flag,
+                rest.to_str().unwrap(),
+                "--frame",
+                "2",
+                "--animate",
+                "10..12",
+                "--emit",
+                "json",
+            ],
+        );
+        assert!(code == 0, "{flag} {rest:?}: {err}");
+        serde_json::from_str::<Value>(&out).unwrap()
+    };
+    let from_trc = run("--rest-trc", &standing);
+    let from_c3d = run("--rest-capture", &static_c3d);
+    assert_eq!(from_c3d["rest"]["trc"], static_c3d.to_str().unwrap());
+    let (a, b) = (
+        from_trc["joints"].as_array().unwrap(),
+        from_c3d["joints"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        let d = vec3(&x["position"]) - vec3(&y["position"]);
+        // Centimetres; float32 metres hold about 0.1 micrometre.
+        assert!(d.length() < 1e-3, "{} {d:?}", x["name"]);
     }
 }
