@@ -1077,7 +1077,8 @@ fn the_rest_trial_may_be_a_c3d_file() {
     let dir = tempfile::tempdir().unwrap();
     let static_c3d = dir.path().join("standing.c3d");
     std::fs::write(&static_c3d, c3d.bytes()).unwrap();
-    let skeleton = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/std-pose2sim/human_pose2sim.skel");
+    let skeleton =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/std-pose2sim/human_pose2sim.skel");
     let run = |flag: &str, rest: &Path| {
         let (out, err, code) = skelc(
             dir.path(),
