@@ -58,6 +58,35 @@ fn the_papers_tree_builds_the_same_in_form_a_and_form_b() {
 }
 
 #[test]
+fn the_papers_tree_animates_the_same_in_form_a_and_form_b() {
+    // Form A takes std/human's `orient up = STRN` of `back1` and `back2`
+    // with their rules; Form B writes it as `up="STRN"`. Without it the
+    // spine would swing only, carrying the pelvis's twist.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/xml");
+    let build = |file: &str| {
+        skelc(
+            &[
+                "build",
+                file,
+                "--trc",
+                CAPTURE,
+                "--frame",
+                "60",
+                "--animate",
+                "60..80",
+                "--emit",
+                "bvh",
+            ],
+            &dir,
+        )
+    };
+    let tree = skelc(&["tree", "paper_form_a.xml"], &dir);
+    let tree = String::from_utf8_lossy(&tree);
+    assert!(tree.contains("up = STRN"), "{tree}");
+    assert_eq!(build("paper_form_a.xml"), build("paper_form_b.xml"));
+}
+
+#[test]
 fn import_writes_a_form_b_joints_aim_and_up_as_orient() {
     let dir = std::env::temp_dir().join(format!("skelc-orient-import-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -82,6 +82,11 @@ pub struct RuleTable {
     /// The rule of every joint of the skeleton (inherited ones and
     /// `remap`s applied).
     rules: HashMap<String, ast::Expr>,
+    /// The `orient` of every joint of the skeleton that has one (in its
+    /// block or, for an inherited joint, at skeleton level), as a block
+    /// statement: a joint that takes its rule from the table takes its
+    /// orientation too, as a derived `.skel` skeleton would.
+    orients: HashMap<String, ast::Orient>,
 }
 
 /// Why a `--rules` argument names no usable rule table.
@@ -149,6 +154,7 @@ impl RuleTable {
         }
         chain.reverse();
         let mut rules = HashMap::new();
+        let mut orients = HashMap::new();
         let mut settings = Vec::new();
         let mut markerset = None;
         for skeleton in &chain {
@@ -157,13 +163,23 @@ impl RuleTable {
             }
             for statement in &skeleton.body {
                 match statement {
-                    ast::Statement::Joint(joint) => collect_rules(joint, &mut rules),
+                    ast::Statement::Joint(joint) => collect_rules(joint, &mut rules, &mut orients),
                     ast::Statement::Remap { name, rule, .. } => {
                         rules.insert(name.text.clone(), rule.clone());
                     }
-                    // A rule table gives rules; a Form A joint's orientation
-                    // is its own (Form B writes it as `aim`/`up`).
-                    ast::Statement::Orient(_) => {}
+                    // `orient NAME ...` for an inherited joint.
+                    ast::Statement::Orient(orient) => {
+                        if let Some(joint) = &orient.joint {
+                            orients.insert(
+                                joint.text.clone(),
+                                ast::Orient {
+                                    comments: Vec::new(),
+                                    joint: None,
+                                    ..orient.clone()
+                                },
+                            );
+                        }
+                    }
                     ast::Statement::Up { .. } => {
                         settings.retain(|s| !matches!(s, ast::Statement::Up { .. }));
                         settings.push(without_comments(statement));
@@ -205,6 +221,7 @@ impl RuleTable {
             markerset,
             settings,
             rules,
+            orients,
         })
     }
 
@@ -227,6 +244,7 @@ impl RuleTable {
             markerset: None,
             settings: Vec::new(),
             rules: HashMap::new(),
+            orients: HashMap::new(),
         });
         (table, diagnostics)
     }
@@ -240,12 +258,30 @@ impl RuleTable {
     pub fn rule(&self, joint: &str) -> Option<&ast::Expr> {
         self.rules.get(joint)
     }
+
+    /// The table's `orient` of `joint`, if it has one.
+    pub fn orient(&self, joint: &str) -> Option<&ast::Orient> {
+        self.orients.get(joint)
+    }
 }
 
-fn collect_rules(joint: &ast::Joint, rules: &mut HashMap<String, ast::Expr>) {
+fn collect_rules(
+    joint: &ast::Joint,
+    rules: &mut HashMap<String, ast::Expr>,
+    orients: &mut HashMap<String, ast::Orient>,
+) {
     rules.insert(joint.name.text.clone(), joint.rule.clone());
+    if let Some(orient) = &joint.orient {
+        orients.insert(
+            joint.name.text.clone(),
+            ast::Orient {
+                comments: Vec::new(),
+                ..(**orient).clone()
+            },
+        );
+    }
     for child in &joint.children {
-        collect_rules(child, rules);
+        collect_rules(child, rules, orients);
     }
 }
 
@@ -744,10 +780,23 @@ impl<'t> Reader<'t> {
             }
         };
         let rule = self.joint_rule(node, &name, form);
-        let orient = match form {
+        let own_orient = match form {
             Form::A => None,
-            Form::B => self.orient(node).map(Box::new),
+            Form::B => self.orient(node),
         };
+        // A joint that takes its rule from the table takes the table's
+        // `orient` too (its own `aim`/`up` attributes win): the table's
+        // rules and orientations were written together.
+        let rule_from_table = !node
+            .attributes()
+            .any(|a| RULE_ATTRIBUTES.contains(&a.name()) && a.namespace().is_none());
+        let orient = own_orient
+            .or_else(|| {
+                rule_from_table
+                    .then(|| self.rules.and_then(|t| t.orient(&name.text)).cloned())
+                    .flatten()
+            })
+            .map(Box::new);
         let mut children = Vec::new();
         let mut pending = Vec::new();
         self.joint_children(node, depth, form, &mut pending, &mut children);
