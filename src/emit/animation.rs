@@ -122,13 +122,15 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
         if scaled.is_nan() || scaled >= 4.5e15 {
             return None;
         }
-        let whole = scaled.floor();
-        let fraction = scaled - whole;
+        // `as` truncates, which for a non-negative value is `floor`
+        // (without a call into libm); both it and the fraction are exact.
+        let whole = scaled as u64;
+        let fraction = scaled - whole as f64;
         let ulp = f64::from_bits(scaled.to_bits() + 1) - scaled;
         if (fraction - 0.5).abs() <= ulp {
             return None;
         }
-        Some(whole as u64 + u64::from(fraction > 0.5))
+        Some(whole + u64::from(fraction > 0.5))
     });
     let Some(Some(n)) = fast else {
         let start = out.len();
@@ -154,24 +156,39 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
     }
     // The text from its last byte: the fraction's `width` digits (zeros
     // before its first), the point, the integer, the sign.
+    // Two digits at a time, from a table of "00" to "99".
+    const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+        2021222324252627282930313233343536373839\
+        4041424344454647484950515253545556575859\
+        6061626364656667686970717273747576777879\
+        8081828384858687888990919293949596979899";
     let mut bytes = [0u8; 32];
     let mut at = bytes.len();
-    for _ in 0..width {
+    let mut left = width;
+    while left >= 2 {
+        let pair = (fraction % 100) as usize * 2;
+        fraction /= 100;
+        at -= 2;
+        bytes[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+        left -= 2;
+    }
+    if left == 1 {
         at -= 1;
         bytes[at] = b'0' + (fraction % 10) as u8;
-        fraction /= 10;
     }
     if width > 0 {
         at -= 1;
         bytes[at] = b'.';
     }
-    loop {
+    while integer >= 10 {
+        let pair = (integer % 100) as usize * 2;
+        integer /= 100;
+        at -= 2;
+        bytes[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    }
+    if integer > 0 || at == bytes.len() || bytes[at] == b'.' {
         at -= 1;
-        bytes[at] = b'0' + (integer % 10) as u8;
-        integer /= 10;
-        if integer == 0 {
-            break;
-        }
+        bytes[at] = b'0' + integer as u8;
     }
     if n != 0 && value < 0.0 {
         at -= 1;
