@@ -8,10 +8,11 @@
 //! first child, the second child; an explicit `orient` point plugs in as a
 //! [`Target::Point`] evaluated beside the joints); [`rest`] builds the rest
 //! frames `R_j` and bone offsets `O_j` from the rest pose; a
-//! [`motion::Recorder`] takes the rule positions of every animated frame
-//! and, at the end, gives the world frames `W_j(t)` (swing-only and
-//! degenerate fallbacks, gaps interpolated) as a [`motion::Motion`], whose
-//! frames the emitters read one by one with forward kinematics and Euler
+//! [`motion::Solver`] takes the rule positions of the animated frames one
+//! at a time and hands each finished frame (world frames `W_j(t)` with the
+//! swing-only and degenerate fallbacks, gaps interpolated, forward
+//! kinematics) to a consumer as soon as it can, holding only a gap's
+//! frames; [`motion::Poser`] adds the Euler angles with
 //! continuity. Everything is in Maya's scene space. [`checks`] turns the
 //! plain problems of these steps into diagnostics.
 
