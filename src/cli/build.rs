@@ -1,14 +1,15 @@
 //! `skelc build`: compile a skeleton and a capture to MEL (or JSON).
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use miette::{miette, IntoDiagnostic, WrapErr};
+use miette::miette;
 
-use super::compile::compile_file;
-use super::output::{check_output, write_atomically, Payload};
-use super::{LintArgs, Outcome};
+use super::compile::compile_file_in;
+use super::output::{check_output, Payload};
+use super::template::{self, Template};
+use super::{batch, LintArgs, Outcome};
+use crate::capture::TrcHeader;
 use crate::diagnostics::render::Format;
 use crate::diagnostics::{codes, Diagnostic, LintLevels};
 use crate::emit;
@@ -21,13 +22,18 @@ use crate::syntax::ast::Unit;
 pub struct BuildArgs {
     /// The skeleton: a .skel or .xml file.
     pub file: PathBuf,
-    /// The marker capture (.trc or .c3d, recognised by its content).
-    #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
-    pub trc: PathBuf,
+    /// The marker captures (.trc or .c3d, recognised by their content):
+    /// several (`--trc takes/*.trc`, or `--trc` again) build one output per
+    /// capture, named by the template of `-o` (`out/{stem}.mel`); without
+    /// it, `trc` of skelc.toml.
+    #[arg(long, visible_alias = "capture", value_name = "CAPTURE", num_args = 1..)]
+    pub trc: Vec<PathBuf>,
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
     #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
     pub capture_unit: Option<SceneUnit>,
-    /// Write the output here (atomically) instead of to stdout.
+    /// Write the output here (atomically) instead of to stdout; a template
+    /// with `{stem}` (the capture's name), `{skeleton}` and `{ext}` names one
+    /// output per capture.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
     /// The skeleton to build, when the file has several.
@@ -43,17 +49,21 @@ pub struct BuildArgs {
     #[arg(long, value_name = "A..B", conflicts_with_all = ["frame", "time"])]
     pub mean: Option<String>,
     /// Read an exact (0, 0, 0) marker as a position, not as a gap.
-    #[arg(long = "keep-zeros")]
+    #[arg(long = "keep-zeros", overrides_with = "no_keep_zeros")]
     pub keep_zeros: bool,
+    /// Read an exact (0, 0, 0) marker as a gap even when skelc.toml says
+    /// `keep-zeros = true`.
+    #[arg(long = "no-keep-zeros", overrides_with = "keep_zeros")]
+    pub no_keep_zeros: bool,
     /// What to write.
     #[arg(long, value_enum, default_value = "mel")]
     pub emit: Emit,
-    /// Maya's scene unit.
-    #[arg(long = "scene-unit", value_enum, default_value = "cm")]
-    pub scene_unit: SceneUnit,
-    /// Maya's up axis.
-    #[arg(long = "maya-up", value_enum, default_value = "y")]
-    pub maya_up: MayaUp,
+    /// Maya's scene unit [default: cm, or `scene-unit` of skelc.toml].
+    #[arg(long = "scene-unit", value_enum)]
+    pub scene_unit: Option<SceneUnit>,
+    /// Maya's up axis [default: y, or `maya-up` of skelc.toml].
+    #[arg(long = "maya-up", value_enum)]
+    pub maya_up: Option<MayaUp>,
     /// Orient every joint: X toward its first child, Y toward its second
     /// (or the world up), written as each joint's jointOrient.
     #[arg(long, value_enum, value_name = "ORDER", num_args = 0..=1, default_missing_value = "xyz")]
@@ -65,7 +75,6 @@ pub struct BuildArgs {
     pub animate: Option<String>,
     /// Take the rest pose of `--animate` from this static trial (the pose
     /// options then apply to it); the motion comes from `--trc`.
-    /// A .trc or .c3d file, recognised by its content like `--trc`.
     #[arg(
         long = "rest-trc",
         visible_alias = "rest-capture",
@@ -73,9 +82,10 @@ pub struct BuildArgs {
         requires = "animate"
     )]
     pub rest_trc: Option<PathBuf>,
-    /// Maya's frames per second for the keys of `--animate`.
-    #[arg(long, value_name = "N", default_value_t = 24, value_parser = clap::value_parser!(u32).range(1..=100_000))]
-    pub fps: u32,
+    /// Maya's frames per second for the keys of `--animate` [default: 24,
+    /// or `fps` of skelc.toml].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub fps: Option<u32>,
     /// Prefix every joint name (several characters in one scene); `chr:`
     /// puts the joints in the Maya namespace `chr` (nested: `a:b:`).
     #[arg(long, value_name = "P")]
@@ -83,6 +93,8 @@ pub struct BuildArgs {
     /// A rule table for XML joints without rules: FILE.skel[:SKELETON].
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
+    #[command(flatten)]
+    pub picture: super::picture::PictureArgs,
     #[command(flatten)]
     pub lints: LintArgs,
     /// How to print diagnostics.
@@ -96,6 +108,26 @@ pub enum Emit {
     Json,
     /// A BVH motion file (with `--animate`).
     Bvh,
+    /// glTF 2.0: `.glb` binary when `-o` names one, else JSON (`.gltf`).
+    Gltf,
+    /// glTF 2.0, binary (`.glb`).
+    Glb,
+    /// A picture of the pose (with `--animate`, a strip of poses).
+    Svg,
+}
+
+impl Emit {
+    /// The extension of the files it writes: `{ext}` of an `-o` template.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Emit::Mel => "mel",
+            Emit::Json => "json",
+            Emit::Bvh => "bvh",
+            Emit::Gltf => "gltf",
+            Emit::Glb => "glb",
+            Emit::Svg => "svg",
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -218,35 +250,50 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         )
     })?;
     let levels = args.lints.checked_levels()?;
+    // The project file (skelc.toml) fills in what the flags leave out.
+    let mut sources = SourceMap::new();
+    let project = match super::project::for_file(&args.file, &mut sources) {
+        Ok(project) => project,
+        Err(problems) => return finish(&levels, args.format, problems, &sources, None),
+    };
+    let settings = super::project::BuildSettings::merge(&args, levels, project.as_ref())?;
+    let levels = settings.levels.clone();
     let range = args
         .animate
         .as_deref()
         .map(super::animate::Range::parse)
         .transpose()?;
+    args.picture
+        .check(args.emit == Emit::Svg, range.is_some())?;
     if args.emit == Emit::Bvh && range.is_none() {
         return Err(miette!(
             help = "add `--animate` (every frame) or `--animate A..B`",
             "`--emit bvh` writes a motion, so it needs `--animate`"
         ));
     }
-    // Opened first: a missing capture cannot run (exit 2) whatever the
-    // skeleton holds. The first pass reads the rest pose: from the static
-    // trial of `--rest-trc` when there is one.
-    let rest_path = args.rest_trc.as_ref().unwrap_or(&args.trc);
-    let trc = super::inputs::open_capture(rest_path)?;
-    let motion_trc = match &args.rest_trc {
-        Some(_) => Some(super::inputs::open_capture(&args.trc)?),
-        None => None,
+    let gltf_form = match args.emit {
+        Emit::Gltf | Emit::Glb => Some(super::gltf::form(
+            args.emit == Emit::Glb,
+            args.output.as_deref(),
+        )?),
+        _ => None,
     };
-    let compiled = compile_file(&args.file, args.rules.as_deref())?;
-    if let Some(output) = &args.output {
-        let inputs = [&args.file, &args.trc]
-            .into_iter()
-            .chain(&args.rest_trc)
-            .chain(&compiled.inputs);
-        check_output(output, inputs)?;
+    // The outputs' names, before anything is read: a wrong template or two
+    // captures that would write the same file stop the run here.
+    let template = args.output.as_deref().map(Template::parse).transpose()?;
+    let ext = args.emit.extension();
+    template::plan_outputs(
+        template.as_ref(),
+        &settings.trc,
+        args.skeleton.as_deref(),
+        ext,
+    )?;
+    // Opened first: a missing capture cannot run (exit 2) whatever the
+    // skeleton holds. Each capture opens its files again when it is built.
+    for capture in args.rest_trc.iter().chain(&settings.trc) {
+        super::inputs::open_capture(capture)?;
     }
-    let mut sources = compiled.sources;
+    let compiled = compile_file_in(&args.file, args.rules.as_deref(), sources)?;
     let mut diagnostics = compiled.diagnostics;
     let file_name = args.file.display().to_string();
     let skeleton = if diagnostics.iter().any(Diagnostic::is_error) {
@@ -260,80 +307,223 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             }
         }
     };
+    let skeleton_name = skeleton.map(|s| s.name.as_str());
+    let outputs = template::plan_outputs(template.as_ref(), &settings.trc, skeleton_name, ext)?;
+    // An output named after a skeleton that could not be chosen is not
+    // checked: the skeleton's problems are reported instead.
+    let named = skeleton.is_some() || !template.as_ref().is_some_and(Template::names_skeleton);
+    for output in outputs.iter().flatten().filter(|_| named) {
+        let inputs = settings
+            .trc
+            .iter()
+            .chain([&args.file])
+            .chain(&args.rest_trc)
+            .chain(&compiled.inputs);
+        check_output(output, inputs)?;
+    }
     let Some(skeleton) = skeleton else {
-        return finish(&levels, args.format, diagnostics, &sources, None);
+        return finish(&levels, args.format, diagnostics, &compiled.sources, None);
     };
+    let plan = Plan {
+        args: &args,
+        skeleton,
+        file_docs: &compiled.program.file_docs,
+        pose,
+        prefix,
+        range,
+        settings: &settings,
+        gltf_form,
+        progress: settings.trc.len() == 1
+            && !args.format.is_machine_readable()
+            && std::io::IsTerminal::is_terminal(&std::io::stderr()),
+    };
+    match (settings.trc.as_slice(), outputs.as_slice()) {
+        ([capture], [path]) => {
+            let built = build_capture(&plan, capture, path.as_deref(), compiled.sources);
+            for message in &built.messages {
+                eprintln!("{message}");
+            }
+            let bytes = built.output?;
+            diagnostics.extend(built.diagnostics);
+            finish(
+                &levels,
+                args.format,
+                diagnostics,
+                &built.sources,
+                bytes.map(|bytes| (bytes, path.as_deref())),
+            )
+        }
+        _ => {
+            let jobs: Vec<Job<'_>> = settings
+                .trc
+                .iter()
+                .zip(&outputs)
+                .filter_map(|(capture, output)| {
+                    Some(Job {
+                        capture,
+                        output: output.as_deref()?,
+                    })
+                })
+                .collect();
+            batch::run(&plan, &levels, diagnostics, &compiled.sources, &jobs)
+        }
+    }
+}
 
-    let trc_name = args.trc.display().to_string();
+/// One capture of a batch and where its output goes.
+pub(super) struct Job<'a> {
+    pub capture: &'a Path,
+    pub output: &'a Path,
+}
+
+/// What every capture of a build shares: the command line, the skeleton
+/// (parsed and resolved once) and the options read from the arguments.
+pub(super) struct Plan<'a> {
+    pub args: &'a BuildArgs,
+    pub skeleton: &'a ir::Skeleton,
+    pub file_docs: &'a [String],
+    pub pose: PoseChoice,
+    pub prefix: String,
+    pub range: Option<super::animate::Range>,
+    /// The flags merged with the project file's settings.
+    pub settings: &'a super::project::BuildSettings,
+    /// Which glTF form `--emit gltf|glb` writes.
+    pub gltf_form: Option<crate::emit::gltf::Form>,
+    /// Whether `--animate` may draw its own progress bar (one capture, on
+    /// a terminal; a batch has one bar for all its captures).
+    pub progress: bool,
+}
+
+/// One capture built.
+pub(super) struct Built {
+    /// Lines for people (`skelc: using frame 30 ...`), printed before the
+    /// diagnostics; none in the machine formats.
+    pub messages: Vec<String>,
+    /// The problems of the capture and of the skeleton against it, before
+    /// the lint levels.
+    pub diagnostics: Vec<Diagnostic>,
+    /// The skeleton's files and what the capture added.
+    pub sources: SourceMap,
+    /// The frames of the capture (the animated ones with `--animate`), when
+    /// its header could be read.
+    pub frames: Option<u64>,
+    /// The output, `None` when a problem stopped the build; `Err` when the
+    /// build could not run (an output that cannot be made). An animated
+    /// MEL, BVH or JSON is a [`Payload::Spool`]: streamed into a temporary
+    /// file beside the output (`None`: for stdout), which only
+    /// [`Payload::write`] puts in place and dropping it removes.
+    pub output: miette::Result<Option<Payload>>,
+}
+
+/// Builds one capture against the plan's skeleton: the capture's checks,
+/// the pose, the animation when asked, and the output (bytes, or a
+/// temporary file streamed beside `output`). Nothing is printed, and
+/// nothing written where it would be seen, so that captures can be built
+/// side by side.
+pub(super) fn build_capture(
+    plan: &Plan<'_>,
+    capture: &Path,
+    output: Option<&Path>,
+    sources: SourceMap,
+) -> Built {
+    let mut built = Built {
+        messages: Vec::new(),
+        diagnostics: Vec::new(),
+        sources,
+        frames: None,
+        output: Ok(None),
+    };
+    built.output = build_into(plan, capture, output, &mut built);
+    built
+}
+
+/// The steps of [`build_capture`]; `Ok(None)` when a problem (in
+/// `built.diagnostics`) stopped the build.
+fn build_into(
+    plan: &Plan<'_>,
+    capture: &Path,
+    output: Option<&Path>,
+    built: &mut Built,
+) -> miette::Result<Option<Payload>> {
+    let args = plan.args;
+    let skeleton = plan.skeleton;
+    let diagnostics = &mut built.diagnostics;
+    let sources = &mut built.sources;
+    // The first pass reads the rest pose: from the static trial of
+    // `--rest-trc` when there is one.
+    let rest_path = args.rest_trc.as_deref().unwrap_or(capture);
+    let trc = super::inputs::open_capture(rest_path)?;
+    let motion_trc = match &args.rest_trc {
+        Some(_) => Some(super::inputs::open_capture(capture)?),
+        None => None,
+    };
+    let settings = plan.settings;
+    let trc_name = capture.display().to_string();
     let rest_name = rest_path.display().to_string();
     // With `--rest-trc`, the movement trial's header is checked first (its
     // own problems, the markers it lacks), then the static trial's markers.
+    let mut motion_header = None;
     if let Some(motion_trc) = motion_trc {
-        match super::inputs::read_capture_header(
-            &trc_name,
-            motion_trc,
-            &mut sources,
-            args.capture_unit,
-        ) {
+        match super::inputs::read_capture_header(&trc_name, motion_trc, sources, args.capture_unit)
+        {
             Ok((reader, warnings)) => {
+                built.frames = reader.header().declared_frames;
                 diagnostics.extend(
                     warnings
                         .into_iter()
                         .filter(|d| !eval::allowed_by(skeleton, d)),
                 );
                 diagnostics.extend(eval::check_capture(skeleton, reader.header()));
+                motion_header = Some(reader.header().clone());
             }
             Err(errors) => diagnostics.extend(errors),
         }
         if diagnostics.iter().any(Diagnostic::is_error) {
-            return finish(&levels, args.format, diagnostics, &sources, None);
+            return Ok(None);
         }
     }
-    let reader = match super::inputs::read_capture_header(
-        &rest_name,
-        trc,
-        &mut sources,
-        args.capture_unit,
-    ) {
-        Ok((reader, warnings)) => {
-            // The capture's lints obey the skeleton's `allow`.
-            diagnostics.extend(
-                warnings
-                    .into_iter()
-                    .filter(|d| !eval::allowed_by(skeleton, d)),
-            );
-            reader.keep_zeros(args.keep_zeros)
-        }
-        Err(errors) => {
-            diagnostics.extend(errors);
-            return finish(&levels, args.format, diagnostics, &sources, None);
-        }
-    };
+    let reader =
+        match super::inputs::read_capture_header(&rest_name, trc, sources, args.capture_unit) {
+            Ok((reader, warnings)) => {
+                if args.rest_trc.is_none() {
+                    built.frames = reader.header().declared_frames;
+                }
+                // The capture's lints obey the skeleton's `allow`.
+                diagnostics.extend(
+                    warnings
+                        .into_iter()
+                        .filter(|d| !eval::allowed_by(skeleton, d)),
+                );
+                reader.keep_zeros(settings.keep_zeros)
+            }
+            Err(errors) => {
+                diagnostics.extend(errors);
+                return Ok(None);
+            }
+        };
     let options = eval::Options {
-        pose,
-        scene_unit: args.scene_unit.unit(),
-        maya_up: match args.maya_up {
-            MayaUp::Y => eval::MayaUp::Y,
-            MayaUp::Z => eval::MayaUp::Z,
-        },
+        pose: plan.pose,
+        scene_unit: settings.scene_unit,
+        maya_up: settings.maya_up,
     };
     let trc_header = reader.header().clone();
     if args.rest_trc.is_some() {
         if let Some(d) = super::animate::rest_capture_lacks(skeleton, &trc_header, &trc_name) {
             diagnostics.push(d);
-            return finish(&levels, args.format, diagnostics, &sources, None);
+            return Ok(None);
         }
     }
-    let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, &mut sources, &options);
+    let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, sources, &options);
     diagnostics.extend(eval_diagnostics);
     let Some(mut posed) = posed else {
-        return finish(&levels, args.format, diagnostics, &sources, None);
+        return Ok(None);
     };
-    posed.file_docs = compiled.program.file_docs.clone();
+    posed.file_docs = plan.file_docs.to_vec();
     if args.rest_trc.is_some() {
         // The motion's capture; the rest pose's is named beside it.
         posed.capture_file = trc_name.clone();
     }
+    let machine = args.format.is_machine_readable();
     if let eval::Pose::Frame {
         chosen: eval::Chosen::FirstComplete | eval::Chosen::FirstPresent,
         ..
@@ -341,136 +531,264 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     {
         // Only for people: a program reading a machine format on stderr
         // must find nothing else there (the pose is in the output too).
-        if !args.format.is_machine_readable() {
-            eprintln!("skelc: using {}", posed.pose.explain());
+        if !machine {
+            built
+                .messages
+                .push(format!("skelc: using {}", posed.pose.explain()));
         }
     }
-    let machine = args.format.is_machine_readable();
-    let text = if range.is_some() || args.orient.is_some() {
-        let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
-        diagnostics.extend(warnings);
-        let rest = match rest {
-            Ok(rest) => rest,
-            Err(errors) => {
-                diagnostics.extend(errors);
-                return finish(&levels, args.format, diagnostics, &sources, None);
-            }
-        };
-        let animation = emit::animation::Animation {
-            rig: &rig,
-            rest: &rest,
-            rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
-            animated: range.is_some(),
-            fps: args.fps,
-            rate: 0.0,
-        };
-        let Some(range) = range else {
-            // `--orient` alone: the rest frames as jointOrient.
-            // The rest frames replace Maya's own `joint -e -oj`
-            // orientation: `mel_animated` ignores `orient_xyz`.
-            let options = emit::mel::MelOptions {
-                prefix: prefix.clone(),
-                orient_xyz: false,
-            };
-            let text = match args.emit {
-                Emit::Mel => emit::mel::mel_animated(&posed, &options, &animation),
-                Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
-            }
-            .map_err(|reason| miette!("cannot write the output: {reason}"))?;
-            return finish(
-                &levels,
-                args.format,
-                diagnostics,
-                &sources,
-                Some((Payload::Text(text), args.output.as_deref())),
-            );
-        };
-        // The gaps are reported over the animated frames instead of the
-        // frames read to reach the rest pose.
-        diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
-        let again = super::inputs::open_capture(&args.trc)?;
-        let reader = match super::inputs::read_capture_header(
-            &trc_name,
-            again,
-            &mut sources,
-            args.capture_unit,
-        ) {
-            // The header's warnings were reported by the first pass
-            // (or, with `--rest-trc`, before it).
-            Ok((reader, _)) => reader.keep_zeros(args.keep_zeros),
-            Err(errors) => {
-                diagnostics.extend(errors);
-                return finish(&levels, args.format, diagnostics, &sources, None);
-            }
-        };
-        let animation = emit::animation::Animation {
-            rate: crate::capture::FrameSource::header(&reader).data_rate,
-            ..animation
-        };
-        // The output is streamed into a temporary file while the capture
-        // is read, and written only if the build succeeds.
-        let mut spool = super::output::Spool::new(args.output.as_deref())?;
-        let scratch = spool.scratch()?;
-        let output = match args.emit {
-            Emit::Mel => super::animate::Output::Mel,
-            Emit::Bvh => super::animate::Output::Bvh,
-            Emit::Json => super::animate::Output::Json,
-        };
-        let out = std::io::BufWriter::with_capacity(1 << 16, spool.file());
-        let mut sink = super::animate::sink(output, &posed, &prefix, &animation, out, scratch)
-            .map_err(|reason| miette!("cannot write the output: {reason}"))?;
-        let result = super::animate::motion(
-            skeleton,
-            &rig,
-            &rest,
-            &posed,
-            reader,
-            &mut sources,
-            range,
-            !machine && std::io::IsTerminal::is_terminal(&std::io::stderr()),
-            &mut *sink,
-        );
-        drop(sink);
-        for lint in result.capture_lints {
-            let known = diagnostics
-                .iter()
-                .any(|d| d.code == lint.code && d.message == lint.message);
-            if !known {
-                diagnostics.push(lint);
-            }
-        }
-        diagnostics.extend(result.diagnostics);
-        if let Some(reason) = result.failure {
-            return Err(miette!("cannot write the output: {reason}"));
-        }
-        let Some(summary) = result.summary else {
-            return finish(&levels, args.format, diagnostics, &sources, None);
-        };
-        if !machine {
-            eprintln!("{}", super::animate::summary(&posed, &summary));
-        }
-        Payload::Spool(spool)
-    } else {
-        match args.emit {
-            Emit::Mel => emit::mel::mel(
-                &posed,
-                &emit::mel::MelOptions {
-                    prefix,
-                    orient_xyz: false,
-                },
-            ),
-            Emit::Json | Emit::Bvh => emit::json::json(&posed, &prefix),
-        }
-        .map(Payload::Text)
-        .map_err(|reason| miette!("cannot write the output: {reason}"))?
+    let picture = super::picture::Capture {
+        path: capture,
+        unit: args.capture_unit,
+        keep_zeros: settings.keep_zeros,
     };
-    finish(
-        &levels,
-        args.format,
-        diagnostics,
-        &sources,
-        Some((text, args.output.as_deref())),
-    )
+    if plan.range.is_none() && args.orient.is_none() && plan.gltf_form.is_none() {
+        return emit_static(plan, &posed, picture, diagnostics).map(|b| Some(Payload::Bytes(b)));
+    }
+    let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
+    diagnostics.extend(warnings);
+    let rest = match rest {
+        Ok(rest) => rest,
+        Err(errors) => {
+            diagnostics.extend(errors);
+            return Ok(None);
+        }
+    };
+    let header = motion_header.as_ref().unwrap_or(&trc_header);
+    let animation = emit::animation::Animation {
+        rig: &rig,
+        rest: &rest,
+        rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
+        animated: plan.range.is_some(),
+        fps: settings.fps,
+        rate: header.data_rate,
+    };
+    let Some(range) = plan.range else {
+        // `--orient` (or glTF) without a motion.
+        return emit_oriented(plan, &posed, &animation, header, picture, diagnostics)
+            .map(|bytes| bytes.map(Payload::Bytes));
+    };
+    // The gaps are reported over the animated frames instead of the frames
+    // read to reach the rest pose.
+    diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
+    let again = super::inputs::open_capture(capture)?;
+    let reader =
+        match super::inputs::read_capture_header(&trc_name, again, sources, args.capture_unit) {
+            // The header's warnings were reported by the first pass (or, with
+            // `--rest-trc`, before it).
+            Ok((reader, _)) => reader.keep_zeros(settings.keep_zeros),
+            Err(errors) => {
+                diagnostics.extend(errors);
+                return Ok(None);
+            }
+        };
+    let animation = emit::animation::Animation {
+        rate: reader.header().data_rate,
+        ..animation
+    };
+    // The motion goes frame by frame to the output's sink: streamed into a
+    // temporary file (MEL, BVH, JSON), or collected compactly for an
+    // output that needs every frame before it can write (glTF's keys, a
+    // strip's drawn poses).
+    let mut sink = Sink::new(plan, &posed, &animation, output)?;
+    let result = super::animate::motion(
+        skeleton,
+        &rig,
+        &rest,
+        &posed,
+        reader,
+        sources,
+        range,
+        plan.progress,
+        sink.as_dyn(),
+    );
+    for lint in result.capture_lints {
+        let known = diagnostics
+            .iter()
+            .any(|d| d.code == lint.code && d.message == lint.message);
+        if !known {
+            diagnostics.push(lint);
+        }
+    }
+    diagnostics.extend(result.diagnostics);
+    if let Some(reason) = result.failure {
+        return Err(miette!("cannot write the output: {reason}"));
+    }
+    let Some(summary) = result.summary else {
+        return Ok(None);
+    };
+    built.frames = Some(summary.frames);
+    let payload = match sink {
+        Sink::Stream(writer, spool) => {
+            drop(writer);
+            Payload::Spool(spool)
+        }
+        Sink::Gltf(keys, form) => {
+            let Some(bytes) = super::gltf::build(
+                skeleton,
+                &posed,
+                &plan.prefix,
+                &animation,
+                Some(keys.into_keys()),
+                header,
+                form,
+                diagnostics,
+            )
+            .map_err(|reason| miette!("cannot write the output: {reason}"))?
+            else {
+                return Ok(None);
+            };
+            Payload::Bytes(bytes)
+        }
+        Sink::Strip(strip) => {
+            let poses = strip.into_poses()?;
+            let (text, warnings) =
+                super::picture::strip(&plan.args.picture, skeleton, &posed, poses, picture)?;
+            diagnostics.extend(warnings);
+            Payload::Bytes(text.into_bytes())
+        }
+    };
+    if !machine {
+        built
+            .messages
+            .push(super::animate::summary(&posed, &summary));
+    }
+    Ok(Some(payload))
+}
+
+/// Where an animated build's motion goes.
+enum Sink<'a> {
+    /// MEL, BVH or JSON, written as the frames come into the spool's
+    /// temporary file (the writer borrows the spool's file).
+    Stream(
+        Box<dyn emit::animation::MotionSink + 'a>,
+        super::output::Spool,
+    ),
+    /// glTF's float32 keys, and the form to write.
+    Gltf(emit::gltf::KeySink<'a>, emit::gltf::Form),
+    /// The drawn poses of an SVG strip.
+    Strip(super::picture::StripSink),
+}
+
+impl<'a> Sink<'a> {
+    fn new(
+        plan: &Plan<'_>,
+        posed: &eval::PosedSkeleton,
+        animation: &emit::animation::Animation<'a>,
+        output: Option<&Path>,
+    ) -> miette::Result<Sink<'a>> {
+        let stream = match (plan.args.emit, plan.gltf_form) {
+            (Emit::Gltf | Emit::Glb, Some(form)) => {
+                return Ok(Sink::Gltf(
+                    emit::gltf::KeySink::new(animation, emit::gltf::Space::of(posed)),
+                    form,
+                ));
+            }
+            (Emit::Svg, _) => {
+                return Ok(Sink::Strip(super::picture::StripSink::new(
+                    posed.joints.len(),
+                    plan.args.picture.every,
+                )?));
+            }
+            (Emit::Mel, _) => super::animate::Output::Mel,
+            (Emit::Bvh, _) => super::animate::Output::Bvh,
+            (Emit::Json | Emit::Gltf | Emit::Glb, _) => super::animate::Output::Json,
+        };
+        let spool = super::output::Spool::new(output)?;
+        let scratch = spool.scratch()?;
+        let out = std::io::BufWriter::with_capacity(1 << 16, spool.file()?);
+        let writer = super::animate::sink(stream, posed, &plan.prefix, animation, out, scratch)
+            .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+        Ok(Sink::Stream(writer, spool))
+    }
+
+    fn as_dyn(&mut self) -> &mut dyn emit::animation::MotionSink {
+        match self {
+            Sink::Stream(writer, _) => &mut **writer,
+            Sink::Gltf(keys, _) => keys,
+            Sink::Strip(strip) => strip,
+        }
+    }
+}
+
+/// The output of a build without `--animate` or `--orient`.
+fn emit_static(
+    plan: &Plan<'_>,
+    posed: &eval::PosedSkeleton,
+    capture: super::picture::Capture<'_>,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> miette::Result<Vec<u8>> {
+    let prefix = plan.prefix.clone();
+    match plan.args.emit {
+        Emit::Mel => emit::mel::mel(
+            posed,
+            &emit::mel::MelOptions {
+                prefix,
+                orient_xyz: false,
+            },
+        ),
+        Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb => emit::json::json(posed, &prefix),
+        Emit::Svg => {
+            let (text, warnings) =
+                super::picture::still(&plan.args.picture, plan.skeleton, posed, capture)?;
+            diagnostics.extend(warnings);
+            Ok(text)
+        }
+    }
+    .map(String::into_bytes)
+    .map_err(|reason| miette!("cannot write the output: {reason}"))
+}
+
+/// The output of a build with rest frames but no motion (`--orient`, a
+/// static glTF); `None` when a problem (in `diagnostics`) stopped it.
+fn emit_oriented(
+    plan: &Plan<'_>,
+    posed: &eval::PosedSkeleton,
+    animation: &emit::animation::Animation<'_>,
+    header: &TrcHeader,
+    capture: super::picture::Capture<'_>,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> miette::Result<Option<Vec<u8>>> {
+    let prefix = &plan.prefix;
+    // The rest frames replace Maya's own `joint -e -oj` orientation:
+    // `mel_animated` writes jointOrient and ignores `orient_xyz`.
+    let options = emit::mel::MelOptions {
+        prefix: prefix.clone(),
+        orient_xyz: false,
+    };
+    let skeleton = plan.skeleton;
+    match (plan.args.emit, plan.gltf_form) {
+        (Emit::Gltf | Emit::Glb, Some(form)) => {
+            return super::gltf::build(
+                skeleton,
+                posed,
+                prefix,
+                animation,
+                None,
+                header,
+                form,
+                diagnostics,
+            )
+            .map_err(|reason| miette!("cannot write the output: {reason}"));
+        }
+        (Emit::Svg, _) => super::picture::still(&plan.args.picture, skeleton, posed, capture).map(
+            |(text, warnings)| {
+                diagnostics.extend(warnings);
+                text
+            },
+        ),
+        (Emit::Mel, _) => wrap(emit::mel::mel_animated(posed, &options, animation)),
+        (Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb, _) => {
+            wrap(emit::json::json(posed, prefix))
+        }
+    }
+    .map(|text| Some(text.into_bytes()))
+}
+
+/// An emitter's failure (an output too large, a name it cannot write) as
+/// the build's error.
+fn wrap(text: Result<String, String>) -> miette::Result<String> {
+    text.map_err(|reason| miette!("cannot write the output: {reason}"))
 }
 
 /// Applies the lint levels, reports in `format` on stderr (stdout carries
@@ -488,16 +806,7 @@ fn finish(
         return Ok(Outcome::ProblemsFound);
     }
     match output {
-        Some((Payload::Spool(spool), _)) => spool.commit()?,
-        Some((Payload::Text(text), Some(path))) => write_atomically(path, text.as_bytes())?,
-        Some((Payload::Text(text), None)) => {
-            let mut stdout = std::io::stdout().lock();
-            stdout
-                .write_all(text.as_bytes())
-                .and_then(|()| stdout.flush())
-                .into_diagnostic()
-                .wrap_err("cannot write to stdout")?;
-        }
+        Some((payload, path)) => payload.write(path)?,
         None => return Ok(Outcome::ProblemsFound),
     }
     Ok(Outcome::Success)

@@ -10,7 +10,7 @@ use clap::Args;
 use miette::miette;
 
 use super::{LintArgs, Outcome};
-use crate::diagnostics::render::Format;
+use crate::diagnostics::render::{self, CaptureRow, Format, Group};
 use crate::diagnostics::{Diagnostic, Tally};
 use crate::resolve::ir;
 use crate::source::SourceMap;
@@ -20,10 +20,12 @@ pub struct CheckArgs {
     /// The files to check (.skel or .xml).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Also check against this capture (.trc or .c3d, recognised by its
-    /// content).
-    #[arg(long, visible_alias = "capture", value_name = "CAPTURE")]
-    pub trc: Option<PathBuf>,
+    /// Also check against these captures (.trc or .c3d, recognised by
+    /// their content): `--trc a.trc --trc b.c3d`, or `--trc takes/*.trc`;
+    /// with several, each capture's problems are reported under its name.
+    /// Wins over `trc` in skelc.toml.
+    #[arg(long, visible_alias = "capture", value_name = "CAPTURE", num_args = 1..)]
+    pub trc: Vec<PathBuf>,
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
     #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
     pub capture_unit: Option<super::build::SceneUnit>,
@@ -31,8 +33,12 @@ pub struct CheckArgs {
     #[arg(long, value_enum, default_value = "human")]
     pub format: Format,
     /// With --trc: read an exact (0, 0, 0) marker as a position, not as a gap.
-    #[arg(long = "keep-zeros")]
+    #[arg(long = "keep-zeros", overrides_with = "no_keep_zeros")]
     pub keep_zeros: bool,
+    /// Read an exact (0, 0, 0) marker as a gap even when skelc.toml says
+    /// `keep-zeros = true`.
+    #[arg(long = "no-keep-zeros", overrides_with = "keep_zeros")]
+    pub no_keep_zeros: bool,
     /// A rule table for XML joints without rules: FILE.skel[:SKELETON].
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
@@ -41,28 +47,117 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
-    let levels = args.lints.checked_levels()?;
+    let command_line = args.lints.checked_levels()?;
     let mut sources = SourceMap::new();
     let mut diagnostics = Vec::new();
-    let mut programs = Vec::new();
-    for path in &args.files {
-        let (_, _, program, found) =
-            super::compile::compile_into(path, args.rules.as_deref(), &mut sources)?;
-        diagnostics.extend(found);
-        programs.push(program);
+    // Each capture's problems, with the lint levels of the files checked
+    // against it already applied.
+    let mut checked: Vec<(String, Vec<Diagnostic>, Option<u64>)> = Vec::new();
+    // Files under different project files are checked with each one's
+    // settings; the flags win over every file.
+    for group in super::project::group(&args.files, &mut sources) {
+        diagnostics.extend(group.problems);
+        let project = group.project.as_ref();
+        let levels = match project {
+            Some(project) => project.merge_levels(command_line.clone()),
+            None => command_line.clone(),
+        };
+        let mut found = Vec::new();
+        let mut programs = Vec::new();
+        for path in group.files {
+            let (_, _, program, problems) =
+                super::compile::compile_into(path, args.rules.as_deref(), &mut sources)?;
+            found.extend(problems);
+            programs.push(program);
+        }
+        let captures = match (&args.trc[..], project.and_then(|p| p.trc.clone())) {
+            ([], Some(trc)) => vec![trc],
+            (given, _) => given.to_vec(),
+        };
+        let keep_zeros = super::project::keep_zeros(args.keep_zeros, args.no_keep_zeros, project);
+        for trc in &captures {
+            let (problems, frames) =
+                check_capture(trc, keep_zeros, args.capture_unit, &programs, &mut sources)?;
+            checked.push((trc.display().to_string(), levels.apply(problems), frames));
+        }
+        diagnostics.extend(levels.apply(found));
     }
-    if let Some(trc) = &args.trc {
-        diagnostics.extend(check_capture(
-            trc,
-            args.keep_zeros,
-            args.capture_unit,
-            &programs,
-            &mut sources,
-        )?);
+    if args.trc.len() > 1 {
+        return Ok(report_per_capture(
+            args.format,
+            diagnostics,
+            checked,
+            &sources,
+        ));
     }
-    let diagnostics = levels.apply(diagnostics);
+    diagnostics.extend(checked.into_iter().flat_map(|(_, found, _)| found));
     let tally = super::print_diagnostics(args.format, &diagnostics, &sources);
     Ok(outcome(tally))
+}
+
+/// Reports a check against several captures: the files' own problems,
+/// then each capture's under its name (`==> walk.trc <==`) and a table, for
+/// people; one document whose diagnostics name their capture, for
+/// programs.
+fn report_per_capture(
+    format: Format,
+    file_diagnostics: Vec<Diagnostic>,
+    checked: Vec<(String, Vec<Diagnostic>, Option<u64>)>,
+    sources: &SourceMap,
+) -> Outcome {
+    let rows: Vec<CaptureRow> = checked
+        .iter()
+        .map(|(name, found, frames)| {
+            let tally = Tally::of(found);
+            CaptureRow {
+                capture: name.clone(),
+                frames: *frames,
+                warnings: tally.warnings,
+                errors: tally.errors,
+                output: None,
+            }
+        })
+        .collect();
+    let mut tally = Tally::of(&file_diagnostics);
+    for row in &rows {
+        tally.errors += row.errors;
+        tally.warnings += row.warnings;
+    }
+    if format.is_machine_readable() {
+        let mut groups = vec![Group {
+            capture: None,
+            diagnostics: &file_diagnostics,
+            sources,
+        }];
+        groups.extend(checked.iter().map(|(name, found, _)| Group {
+            capture: Some(name.as_str()),
+            diagnostics: found,
+            sources,
+        }));
+        print!("{}", render::render_groups(format, &groups, &rows, false));
+        return outcome(tally);
+    }
+    let mut printed_any = false;
+    if !file_diagnostics.is_empty() {
+        super::print_diagnostics(format, &file_diagnostics, sources);
+        printed_any = true;
+    }
+    for (name, found, _) in &checked {
+        if found.is_empty() {
+            continue;
+        }
+        super::batch::print_heading(name, &mut printed_any);
+        super::print_diagnostics(format, found, sources);
+    }
+    eprint!("{}", super::batch::table(&rows));
+    let failed = rows.iter().filter(|row| row.errors > 0).count();
+    let checked = crate::diagnostics::words::count(rows.len() as u64, "capture");
+    match failed {
+        0 => eprintln!("skelc: checked {checked}"),
+        1 => eprintln!("skelc: checked {checked}; 1 has errors"),
+        n => eprintln!("skelc: checked {checked}; {n} have errors"),
+    }
+    outcome(tally)
 }
 
 /// Exit 1 when errors remain after the lint levels were applied.
@@ -77,13 +172,15 @@ fn outcome(tally: Tally) -> Outcome {
 /// Reads the whole capture (one row at a time) and returns its problems
 /// and those of the skeletons against it: everything `skelc build` would
 /// report that does not depend on a chosen frame.
+/// Also returns the capture's frames (rows read), when its header could be
+/// read.
 fn check_capture(
     path: &Path,
     keep_zeros: bool,
     unit: Option<super::build::SceneUnit>,
     programs: &[ir::Program],
     sources: &mut SourceMap,
-) -> miette::Result<Vec<Diagnostic>> {
+) -> miette::Result<(Vec<Diagnostic>, Option<u64>)> {
     let name = path.display().to_string();
     let file = super::inputs::open_capture(path)?;
     let (reader, mut diagnostics) =
@@ -97,7 +194,7 @@ fn check_capture(
                     "cannot read the header of the capture `{name}`"
                 ));
             }
-            Err(problems) => return Ok(problems),
+            Err(problems) => return Ok((problems, None)),
         };
     let header = reader.header().clone();
     let (summary, rows) = reader.keep_zeros(keep_zeros).summarize(sources);
@@ -110,7 +207,7 @@ fn check_capture(
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
     diagnostics.extend(pose_checks(path, keep_zeros, unit, programs, sources)?);
-    Ok(diagnostics)
+    Ok((diagnostics, Some(summary.frames)))
 }
 
 /// A diagnostic's code and primary place (file name and byte range).

@@ -6,16 +6,21 @@
 //! arguments, unreadable or unwritable files).
 
 pub mod animate;
+mod batch;
 mod build;
 mod check;
 pub mod compile;
 mod completions;
 mod explain;
 mod fmt;
+mod gltf;
 mod import;
 pub mod inputs;
 mod markers;
 pub mod output;
+pub mod picture;
+mod project;
+mod template;
 mod tree;
 
 use std::io::IsTerminal;
@@ -38,8 +43,9 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    // Boxed: its options outweigh every other command's.
     /// Evaluate a skeleton on a capture and write the MEL that builds it.
-    Build(build::BuildArgs),
+    Build(Box<build::BuildArgs>),
     /// Run every static check (and capture checks with --trc).
     Check(check::CheckArgs),
     /// Translate an XML skeleton into .skel.
@@ -105,6 +111,7 @@ impl LintArgs {
         LintLevels {
             allowed: self.allow.clone(),
             deny_warnings: self.deny == Some(Deny::Warnings),
+            denied_by: None,
         }
     }
 }
@@ -143,7 +150,7 @@ pub fn main() -> ExitCode {
 /// Dispatches a parsed command line. `Err` means the tool could not run.
 pub fn run(cli: Cli) -> miette::Result<Outcome> {
     match cli.command {
-        Command::Build(args) => build::run(args),
+        Command::Build(args) => build::run(*args),
         Command::Check(args) => check::run(args),
         Command::Import(args) => import::run(args),
         Command::Fmt(args) => fmt::run(args),

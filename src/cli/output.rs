@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use miette::miette;
+use miette::{miette, IntoDiagnostic, WrapErr};
 
 use super::inputs::plain_io_error;
 
@@ -158,10 +158,29 @@ pub fn refuse_overwriting_inputs<P: AsRef<Path>>(
     Ok(())
 }
 
-/// What a command writes: a text made whole, or a [`Spool`] it streamed.
+/// What a command writes: bytes made whole (a static build, a picture, a
+/// glTF asset), or a [`Spool`] it streamed (an animated MEL, BVH or JSON).
 pub enum Payload {
-    Text(String),
+    Bytes(Vec<u8>),
     Spool(Spool),
+}
+
+impl Payload {
+    /// Writes the payload to `output` (atomically), or to stdout.
+    pub fn write(self, output: Option<&Path>) -> miette::Result<()> {
+        match (self, output) {
+            (Payload::Spool(spool), _) => spool.commit(),
+            (Payload::Bytes(bytes), Some(path)) => write_atomically(path, &bytes),
+            (Payload::Bytes(bytes), None) => {
+                let mut stdout = std::io::stdout().lock();
+                stdout
+                    .write_all(&bytes)
+                    .and_then(|()| stdout.flush())
+                    .into_diagnostic()
+                    .wrap_err("cannot write to stdout")
+            }
+        }
+    }
 }
 
 /// An output streamed while the command runs, written for real only
@@ -217,9 +236,16 @@ impl Spool {
         })
     }
 
-    /// The file the output is written into.
-    pub fn file(&mut self) -> &mut std::fs::File {
-        &mut self.file
+    /// A handle on the file the output is written into (the same open
+    /// file, so that a writer can own it while the spool waits for
+    /// [`Spool::commit`]).
+    pub fn file(&self) -> miette::Result<std::fs::File> {
+        self.file.try_clone().map_err(|e| {
+            miette!(
+                "cannot write the output: cannot open its temporary file again: {}",
+                plain_io_error(&e)
+            )
+        })
     }
 
     /// Writes the spooled output: renames it over the target (after

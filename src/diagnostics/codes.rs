@@ -5,8 +5,9 @@
 //! `skelc explain CODE`, the SARIF rules and `docs/diagnostics.md` all come
 //! from this table. Ranges by stage: E00xx input text and limits, E01xx
 //! syntax, E02xx resolution and checking, E03xx capture, E04xx evaluation,
-//! E05xx XML, E06xx output; W00xx static lints, W03xx capture lints,
-//! W04xx runtime lints, W05xx XML lints.
+//! E05xx XML, E06xx output, E07xx the project file, E08xx glTF and SVG
+//! output; W00xx static lints, W03xx capture lints, W04xx runtime lints,
+//! W05xx XML lints, W06xx batch lints, W08xx glTF and SVG lints.
 
 use super::Severity;
 
@@ -339,6 +340,9 @@ registry! {
     MODEL_NESTING_TOO_DEEP = "E0528" "model_nesting_too_deep" error,
         "the segment tree of a model is too deep",
         "skelc accepts segment trees up to 256 levels deep, like the joints of `.skel` and XML skeletons; a deeper tree is almost certainly a broken or hostile file.\n\nFix: check that this is the model you meant to import.";
+    CAPTURE_SHARES_NO_MODEL_MARKER = "E0529" "capture_shares_no_model_marker" error,
+        "the capture a model is imported against has none of its markers",
+        "`skelc import MODEL --trc CAPTURE` draws every joint's rule from the model's markers that the capture has. When the capture has none of them, it is a capture of another marker protocol (or of another subject whose labels carry the subject's prefix, `Justin:LFHD`), and there is nothing to build the skeleton from. Nothing is written.\n\nExample:\n\n    skelc import Nick01.vsk --trc cmu_dribble.c3d\n\nwhere the capture's labels are `Justin:LFHD`, `Justin:RFHD`, ... and the model's `ARIEL`, `LFHD`, ...\n\nFix: import against a capture of the model's protocol, or import without `--trc` and edit the rules.";
 
     // ---- E06xx: output ------------------------------------------------------
     OUTPUT_IS_INPUT = "E0601" "output_is_input" error,
@@ -350,6 +354,51 @@ registry! {
     OUTPUT_FOLDER_MISSING = "E0603" "output_folder_missing" error,
         "the folder of the output path does not exist",
         "The output is written into a folder that does not exist (or whose name is taken by a file). skelc does not create folders; the message names the first folder of the path that is missing. It refuses before doing any work and writes nothing.\n\nExample:\n\n    skelc build human.skel --trc walk.trc -o rigs/human.mel\n\nwhere there is no folder `rigs`.\n\nFix: create the folder (`mkdir -p rigs`), or correct the path.";
+    BATCH_OUTPUT_NOT_A_TEMPLATE = "E0610" "batch_output_not_a_template" error,
+        "several captures are built into one output",
+        "`skelc build` with several captures (`--trc takes/*.trc`) writes one output per capture, named by the template of `-o`: `{stem}` is the capture's file name without its extension, `{skeleton}` the skeleton's name, `{ext}` the extension of what `--emit` writes. Without `-o`, or with an `-o` that has no `{stem}`, every capture would be written to the same place, so skelc refuses before reading anything.\n\nExample:\n\n    skelc build rig.skel --trc takes/*.trc -o rig.mel\n\nFix: name the outputs by the capture, e.g. `-o out/{stem}.mel`.";
+    BATCH_OUTPUT_COLLISION = "E0611" "batch_output_collision" error,
+        "two captures of a batch would be written to the same output",
+        "The template of `-o` gives two captures the same output: two captures with the same file name in different folders (`a/walk.trc` and `b/walk.trc` with `-o out/{stem}.mel`), or a capture given twice. One output would replace the other, so skelc refuses before reading anything.\n\nFix: rename one of the captures, give each capture once, or build them in two runs with different `-o` folders.";
+    OUTPUT_UNKNOWN_PLACEHOLDER = "E0612" "output_unknown_placeholder" error,
+        "the output template names an unknown placeholder",
+        "The `-o` value of `skelc build` may hold the placeholders `{stem}` (the capture's file name without its extension), `{skeleton}` (the skeleton's name) and `{ext}` (the extension of what `--emit` writes: `mel`, `json`, `bvh`). Any other name in braces is refused before anything is read, with the closest placeholder when there is one.\n\nExample:\n\n    skelc build rig.skel --trc takes/*.trc -o out/{name}.mel\n\nFix: use one of the placeholders, or write a literal brace as `{{` or `}}`.";
+    OUTPUT_TEMPLATE_MALFORMED = "E0613" "output_template_malformed" error,
+        "the output template has a brace that opens or closes nothing",
+        "In the `-o` value of `skelc build`, `{` opens a placeholder that `}` closes. A `{` that is never closed, a `}` that closes nothing, or empty braces `{}` are refused before anything is read.\n\nExample:\n\n    skelc build rig.skel --trc takes/*.trc -o out/{stem.mel\n\nFix: close the placeholder (`{stem}`), or write a literal brace as `{{` or `}}`.";
+
+    // ---- E07xx: the project file (skelc.toml) ------------------------------
+    CONFIG_SYNTAX = "E0701" "config_syntax" error,
+        "the project file is not valid TOML",
+        "`skelc.toml` (the project file, found by walking up from the checked file's folder) could not be read as TOML: an unclosed string, a missing `=`, a key written twice. Its settings are not used; `check` still checks the files without them.\n\nExample:\n\n    trc = \"takes/calibration.trc\n\nFix: write each setting as `key = value` (`docs/config.md` lists the keys).";
+    UNKNOWN_CONFIG_KEY = "E0702" "unknown_config_key" error,
+        "the project file has a key skelc does not know",
+        "A key of `skelc.toml` is not one skelc reads. A misspelt key would otherwise be ignored silently, and its setting lost; the keys are `trc`, `allow`, `deny`, `scene-unit`, `maya-up`, `fps` and `keep-zeros` (written with `-`, like the command-line flags).\n\nExample:\n\n    keep_zeros = true\n\nFix: correct the key (the help names the closest one), or remove it.";
+    CONFIG_WRONG_TYPE = "E0703" "config_wrong_type" error,
+        "a value in the project file has the wrong type",
+        "A key of `skelc.toml` holds a value of another type than it takes: `trc`, `scene-unit` and `maya-up` take strings, `allow` and `deny` lists of strings, `fps` a whole number, `keep-zeros` `true` or `false`.\n\nExample:\n\n    deny = \"warnings\"\n\nFix: write the value in the type the key takes, here the list `deny = [\"warnings\"]`.";
+    INVALID_CONFIG_VALUE = "E0704" "invalid_config_value" error,
+        "a value in the project file is not one the key accepts",
+        "A key of `skelc.toml` has a value of the right type that it does not accept: a scene unit other than `mm`, `cm`, `m`; an up axis other than `y`, `z`; an `fps` that is not a whole number from 1 to 100000; a `deny` entry other than `warnings`; an empty `trc`.\n\nExample:\n\n    scene-unit = \"km\"\n\nFix: use one of the values the help lists.";
+    CONFIG_CAPTURE_MISSING = "E0705" "config_capture_missing" error,
+        "the capture named in the project file does not exist",
+        "`trc` in `skelc.toml` names a capture that is not there (or a folder). Paths in the project file are relative to the folder that holds it, not to the current folder or the checked file.\n\nExample: `rigs/skelc.toml` holding `trc = \"takes/calibration.trc\"` names `rigs/takes/calibration.trc`.\n\nFix: correct the path, or remove `trc` and pass `--trc CAPTURE`.";
+    CONFIG_UNKNOWN_LINT = "E0706" "config_unknown_lint" error,
+        "`allow` in the project file names no lint",
+        "An entry of `allow` in `skelc.toml` is not the name of a lint, so it would silence nothing. Lint names are the snake_case names in the brackets of a warning (`warning[W0001(unused_marker)]`); `skelc explain CODE` shows them too.\n\nExample:\n\n    allow = [\"unused_markers\"]\n\nFix: correct the name (the help names the closest lint).";
+    UNREADABLE_CONFIG = "E0707" "unreadable_config" error,
+        "the project file cannot be read as text",
+        "`skelc.toml` was found but could not be read: it is not UTF-8 text, it is larger than 1 MiB, or the system refused to read it. Its settings are not used.\n\nFix: save the file as UTF-8 text (ASCII is UTF-8), check its permissions, or remove it.";
+    // ---- E08xx: glTF output -------------------------------------------------
+    GLB_TO_TERMINAL = "E0801" "glb_to_terminal" error,
+        "a binary glTF would be written to a terminal",
+        "`--emit glb` writes the binary form of glTF, and without `-o` it goes to stdout. When stdout is a terminal, the bytes would only garble it, so skelc refuses before doing any work and writes nothing. Redirected to a file or a pipe, stdout is fine.\n\nExample:\n\n    skelc build human.skel --trc walk.trc --animate --emit glb\n\nFix: name the file (`-o walk.glb`), redirect stdout (`> walk.glb`), or write the text form (`--emit gltf`).";
+    GLB_NAMED_GLTF = "E0802" "glb_named_gltf" error,
+        "a binary glTF would be written to a `.gltf` file",
+        "`--emit glb` writes the binary form of glTF, but the output's name ends in `.gltf`, the extension of the text form: readers choose the parser by the extension, and would fail on it. skelc refuses before doing any work. (`--emit gltf` chooses the form by the extension: `-o take.glb` writes binary, any other name text.)\n\nExample:\n\n    skelc build human.skel --trc walk.trc --emit glb -o walk.gltf\n\nFix: name the file `walk.glb`, or write `--emit gltf`.";
+    KEY_TIMES_NOT_INCREASING = "E0803" "key_times_not_increasing" error,
+        "the key times of a glTF animation do not increase",
+        "glTF keys each frame at its time in seconds from the first animated frame, written as a 32-bit float, and requires every key to come strictly after the one before. In this capture the `Time` of a frame is not after the frame before's (time going backwards or repeating: a take stitched from several, a writer's bug), or two times are so close, so far from the first frame, that float32 cannot tell them apart (about 1 in 16 million of the time from the start).\n\nExample: a TRC whose rows 120 and 121 both have `Time` 1.19.\n\nFix: correct or resample the capture's time column, or animate a range without the problem (`--animate A..B`).";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
@@ -379,6 +428,9 @@ registry! {
     C3D_EMPTY_LABEL = "W0312" "c3d_empty_label" lint,
         "a point of the C3D capture has no label",
         "A point's entry in POINT:LABELS is blank (unnamed force-plate outputs, placeholders), or POINT:LABELS holds fewer labels than POINT:USED says there are points. skelc names such a point `point N` (its 1-based index); no rule can use it.\n\nFix: none needed; label the point in the capture to use it.";
+    MODEL_MARKERS_NOT_IN_CAPTURE = "W0313" "model_markers_not_in_capture" lint,
+        "markers of an imported model are not usable in the capture",
+        "`skelc import MODEL --trc CAPTURE` draws every joint's rule only from the model's markers that the capture has, once. A marker the capture lacks (the medial knee and ankle markers of a gait protocol are taken off after the static trial) or labels two points is left out of every rule; the `.skel` names it in a comment above its joint and in the marker set. A segment left with none of its markers is placed like a segment without markers (halfway between its parent and the segment below it, or at its parent).\n\nExample: an OpenSim gait model imported against its walking trial, which has `R.Thigh.Upper`, `R.Thigh.Front` and `R.Thigh.Rear` but not `R.Knee.Lat` and `R.Knee.Med`: `joint femur_r = avg(\"R.Thigh.Upper\", \"R.Thigh.Front\", \"R.Thigh.Rear\")`.\n\nFix: none needed; import against a trial that has every marker (the static trial) to use them all.";
 
     // ---- W04xx: runtime lints ----------------------------------------------
     ZERO_LENGTH_BONE = "W0401" "zero_length_bone" lint,
@@ -414,6 +466,14 @@ registry! {
     UNUSED_ORIENT_UP = "W0413" "unused_orient_up" lint,
         "an `orient up` on a joint without an aim point is not used",
         "A joint's up point turns its Y axis toward it about its X axis, which points at its aim point. A leaf (a joint without children) has no default aim, so without `orient aim = ...` it has no X axis of its own: it keeps its parent's axes and turns with it, and its `up` says nothing.\n\nExample:\n\n    joint ankle = LANK {\n        orient up = LTOE\n    }\n\nFix: give the joint an aim too (`orient aim = LTOE, up = LHEE`), or remove the `up`; `allow unused_orient_up` to keep it.";
+
+    // ---- W08xx: glTF lints --------------------------------------------------
+    KEY_TIME_PRECISION = "W0801" "key_time_precision" lint,
+        "float32 moves some glTF key times by more than 1% of a frame step",
+        "glTF writes key times as 32-bit floats, which hold about 7 significant digits: the further a key is from the first animated frame, the coarser its time. In this take some keys move by more than 1% of the step to their neighbour, so the animation plays those frames slightly early or late (a long take at a high rate: at 100 Hz, after about 28 minutes; at 1000 Hz, after about 3).\n\nFix: animate a shorter range (`--animate A..B`), several takes as several files; or `allow key_time_precision` when the jitter does not matter.";
+    PICTURE_FACING_UNKNOWN = "W0805" "picture_facing_unknown" lint,
+        "the picture cannot tell which way the character faces",
+        "`--emit svg` draws the character's own views: its left is the mean level direction from each right joint to its mirror partner on the left (sides as `unpaired_joint` reads them: `left_knee`/`right_knee`, `knee_l`/`knee_r`, `LeftKnee`/`RightKnee`, ...), its front is left x up, and the front view looks at its front, so that its left side is on the right of the picture. Here that direction is unknown: no sided joint has its partner, or in the drawn pose every left joint is straight above or below its partner (or the pairs point opposite ways). The picture then uses the scene's axes (+X the character's left, +Z its front in a Y-up scene, -Y in a Z-up scene) (without pairs, every joint also has the colour of joints without a side).\n\nExample:\n\n    skeleton spine { joint root = SACR { joint chest = CLAV { joint head = LFHD } } }\n\nFix: name mirror joints by a side convention, draw another pose (`--frame N`), or `allow picture_facing_unknown` for a character without sides.";
 }
 
 #[cfg(test)]
