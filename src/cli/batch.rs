@@ -2,8 +2,10 @@
 //! out/{stem}.mel`): the skeleton is compiled once, then every capture is
 //! built on its own by [`build::build_capture`], side by side on all cores
 //! (rayon), each into a copy of the skeleton's source map, and written
-//! atomically as soon as it is done. A capture that fails writes nothing;
-//! the others are still written.
+//! atomically as soon as it is done: an animated MEL, BVH or JSON streams
+//! into its own temporary file beside its output while it is built, renamed
+//! over the output when the capture succeeds. A capture that fails writes
+//! nothing (its temporary file is removed); the others are still written.
 //!
 //! People see one progress bar for the batch (on a terminal only), then
 //! each capture's messages and diagnostics grouped under its name, in the
@@ -17,7 +19,6 @@ use std::path::PathBuf;
 use rayon::prelude::*;
 
 use super::build::{self, Job, Plan};
-use super::output::write_atomically;
 use super::{Outcome, Stream};
 use crate::diagnostics::render::{self, CaptureRow, Format, Group};
 use crate::diagnostics::{Diagnostic, LintLevels, Tally};
@@ -150,12 +151,12 @@ pub(super) fn run(
 
 /// Builds one capture and writes its output unless it has errors.
 fn build_one(plan: &Plan<'_>, levels: &LintLevels, sources: &SourceMap, job: &Job<'_>) -> Done {
-    let built = build::build_capture(plan, job.capture, sources.clone());
+    let built = build::build_capture(plan, job.capture, Some(job.output), sources.clone());
     let diagnostics = levels.apply(built.diagnostics);
     let errors = diagnostics.iter().any(Diagnostic::is_error);
     let (written, failure) = match built.output {
         Err(report) => (None, Some(report)),
-        Ok(Some(bytes)) if !errors => match write_atomically(job.output, &bytes) {
+        Ok(Some(payload)) if !errors => match payload.write(Some(job.output)) {
             Ok(()) => (Some(job.output.to_path_buf()), None),
             Err(report) => (None, Some(report)),
         },

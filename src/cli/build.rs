@@ -1,13 +1,12 @@
 //! `skelc build`: compile a skeleton and a capture to MEL (or JSON).
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use miette::{miette, IntoDiagnostic, WrapErr};
+use miette::miette;
 
 use super::compile::compile_file_in;
-use super::output::{check_output, write_atomically};
+use super::output::{check_output, Payload};
 use super::template::{self, Template};
 use super::{batch, LintArgs, Outcome};
 use crate::capture::TrcHeader;
@@ -340,7 +339,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     };
     match (settings.trc.as_slice(), outputs.as_slice()) {
         ([capture], [path]) => {
-            let built = build_capture(&plan, capture, compiled.sources);
+            let built = build_capture(&plan, capture, path.as_deref(), compiled.sources);
             for message in &built.messages {
                 eprintln!("{message}");
             }
@@ -409,14 +408,24 @@ pub(super) struct Built {
     /// its header could be read.
     pub frames: Option<u64>,
     /// The output, `None` when a problem stopped the build; `Err` when the
-    /// build could not run (an output that cannot be made).
-    pub output: miette::Result<Option<Vec<u8>>>,
+    /// build could not run (an output that cannot be made). An animated
+    /// MEL, BVH or JSON is a [`Payload::Spool`]: streamed into a temporary
+    /// file beside the output (`None`: for stdout), which only
+    /// [`Payload::write`] puts in place and dropping it removes.
+    pub output: miette::Result<Option<Payload>>,
 }
 
 /// Builds one capture against the plan's skeleton: the capture's checks,
-/// the pose, the animation when asked, and the output's bytes. Nothing is
-/// printed or written here, so that captures can be built side by side.
-pub(super) fn build_capture(plan: &Plan<'_>, capture: &Path, sources: SourceMap) -> Built {
+/// the pose, the animation when asked, and the output (bytes, or a
+/// temporary file streamed beside `output`). Nothing is printed, and
+/// nothing written where it would be seen, so that captures can be built
+/// side by side.
+pub(super) fn build_capture(
+    plan: &Plan<'_>,
+    capture: &Path,
+    output: Option<&Path>,
+    sources: SourceMap,
+) -> Built {
     let mut built = Built {
         messages: Vec::new(),
         diagnostics: Vec::new(),
@@ -424,7 +433,7 @@ pub(super) fn build_capture(plan: &Plan<'_>, capture: &Path, sources: SourceMap)
         frames: None,
         output: Ok(None),
     };
-    built.output = build_into(plan, capture, &mut built);
+    built.output = build_into(plan, capture, output, &mut built);
     built
 }
 
@@ -433,8 +442,9 @@ pub(super) fn build_capture(plan: &Plan<'_>, capture: &Path, sources: SourceMap)
 fn build_into(
     plan: &Plan<'_>,
     capture: &Path,
+    output: Option<&Path>,
     built: &mut Built,
-) -> miette::Result<Option<Vec<u8>>> {
+) -> miette::Result<Option<Payload>> {
     let args = plan.args;
     let skeleton = plan.skeleton;
     let diagnostics = &mut built.diagnostics;
@@ -533,7 +543,7 @@ fn build_into(
         keep_zeros: settings.keep_zeros,
     };
     if plan.range.is_none() && args.orient.is_none() && plan.gltf_form.is_none() {
-        return emit_static(plan, &posed, picture, diagnostics).map(Some);
+        return emit_static(plan, &posed, picture, diagnostics).map(|b| Some(Payload::Bytes(b)));
     }
     let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
     diagnostics.extend(warnings);
@@ -544,68 +554,161 @@ fn build_into(
             return Ok(None);
         }
     };
-    let mut animated = None;
-    if let Some(range) = plan.range {
-        // The gaps are reported over the animated frames instead of the
-        // frames read to reach the rest pose.
-        diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
-        let again = super::inputs::open_capture(capture)?;
-        let reader = match super::inputs::read_capture_header(
-            &trc_name,
-            again,
-            sources,
-            args.capture_unit,
-        ) {
-            // The header's warnings were reported by the first pass
-            // (or, with `--rest-trc`, before it).
+    let header = motion_header.as_ref().unwrap_or(&trc_header);
+    let animation = emit::animation::Animation {
+        rig: &rig,
+        rest: &rest,
+        rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
+        animated: plan.range.is_some(),
+        fps: settings.fps,
+        rate: header.data_rate,
+    };
+    let Some(range) = plan.range else {
+        // `--orient` (or glTF) without a motion.
+        return emit_oriented(plan, &posed, &animation, header, picture, diagnostics)
+            .map(|bytes| bytes.map(Payload::Bytes));
+    };
+    // The gaps are reported over the animated frames instead of the frames
+    // read to reach the rest pose.
+    diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
+    let again = super::inputs::open_capture(capture)?;
+    let reader =
+        match super::inputs::read_capture_header(&trc_name, again, sources, args.capture_unit) {
+            // The header's warnings were reported by the first pass (or, with
+            // `--rest-trc`, before it).
             Ok((reader, _)) => reader.keep_zeros(settings.keep_zeros),
             Err(errors) => {
                 diagnostics.extend(errors);
                 return Ok(None);
             }
         };
-        let result = super::animate::motion(
-            skeleton,
-            &rig,
-            &rest,
-            &posed,
-            reader,
-            sources,
-            range,
-            args.emit == Emit::Bvh,
-            plan.progress,
-        );
-        for lint in result.capture_lints {
-            let known = diagnostics
-                .iter()
-                .any(|d| d.code == lint.code && d.message == lint.message);
-            if !known {
-                diagnostics.push(lint);
-            }
-        }
-        diagnostics.extend(result.diagnostics);
-        let Some(motion) = result.motion else {
-            return Ok(None);
-        };
-        built.frames = Some(motion.frames() as u64);
-        animated = Some((motion, result.rate));
-    }
     let animation = emit::animation::Animation {
-        rig: &rig,
-        rest: &rest,
-        rest_capture: args.rest_trc.is_some().then_some(rest_name.as_str()),
-        motion: animated.as_ref().map(|(m, _)| m),
-        fps: settings.fps,
-        rate: animated.as_ref().map_or(0.0, |(_, r)| *r),
+        rate: reader.header().data_rate,
+        ..animation
     };
-    let header = motion_header.as_ref().unwrap_or(&trc_header);
-    let Some(bytes) = emit_animated(plan, &posed, &animation, header, picture, diagnostics)? else {
+    // The motion goes frame by frame to the output's sink: streamed into a
+    // temporary file (MEL, BVH, JSON), or collected compactly for an
+    // output that needs every frame before it can write (glTF's keys, a
+    // strip's drawn poses).
+    let mut sink = Sink::new(plan, &posed, &animation, output)?;
+    let result = super::animate::motion(
+        skeleton,
+        &rig,
+        &rest,
+        &posed,
+        reader,
+        sources,
+        range,
+        plan.progress,
+        sink.as_dyn(),
+    );
+    for lint in result.capture_lints {
+        let known = diagnostics
+            .iter()
+            .any(|d| d.code == lint.code && d.message == lint.message);
+        if !known {
+            diagnostics.push(lint);
+        }
+    }
+    diagnostics.extend(result.diagnostics);
+    if let Some(reason) = result.failure {
+        return Err(miette!("cannot write the output: {reason}"));
+    }
+    let Some(summary) = result.summary else {
         return Ok(None);
     };
-    if let (Some(motion), false) = (animation.motion, machine) {
-        built.messages.push(super::animate::summary(&posed, motion));
+    built.frames = Some(summary.frames);
+    let payload = match sink {
+        Sink::Stream(writer, spool) => {
+            drop(writer);
+            Payload::Spool(spool)
+        }
+        Sink::Gltf(keys, form) => {
+            let Some(bytes) = super::gltf::build(
+                skeleton,
+                &posed,
+                &plan.prefix,
+                &animation,
+                Some(keys.into_keys()),
+                header,
+                form,
+                diagnostics,
+            )
+            .map_err(|reason| miette!("cannot write the output: {reason}"))?
+            else {
+                return Ok(None);
+            };
+            Payload::Bytes(bytes)
+        }
+        Sink::Strip(strip) => {
+            let poses = strip.into_poses()?;
+            let (text, warnings) =
+                super::picture::strip(&plan.args.picture, skeleton, &posed, poses, picture)?;
+            diagnostics.extend(warnings);
+            Payload::Bytes(text.into_bytes())
+        }
+    };
+    if !machine {
+        built
+            .messages
+            .push(super::animate::summary(&posed, &summary));
     }
-    Ok(Some(bytes))
+    Ok(Some(payload))
+}
+
+/// Where an animated build's motion goes.
+enum Sink<'a> {
+    /// MEL, BVH or JSON, written as the frames come into the spool's
+    /// temporary file (the writer borrows the spool's file).
+    Stream(
+        Box<dyn emit::animation::MotionSink + 'a>,
+        super::output::Spool,
+    ),
+    /// glTF's float32 keys, and the form to write.
+    Gltf(emit::gltf::KeySink<'a>, emit::gltf::Form),
+    /// The drawn poses of an SVG strip.
+    Strip(super::picture::StripSink),
+}
+
+impl<'a> Sink<'a> {
+    fn new(
+        plan: &Plan<'_>,
+        posed: &eval::PosedSkeleton,
+        animation: &emit::animation::Animation<'a>,
+        output: Option<&Path>,
+    ) -> miette::Result<Sink<'a>> {
+        let stream = match (plan.args.emit, plan.gltf_form) {
+            (Emit::Gltf | Emit::Glb, Some(form)) => {
+                return Ok(Sink::Gltf(
+                    emit::gltf::KeySink::new(animation, emit::gltf::Space::of(posed)),
+                    form,
+                ));
+            }
+            (Emit::Svg, _) => {
+                return Ok(Sink::Strip(super::picture::StripSink::new(
+                    posed.joints.len(),
+                    plan.args.picture.every,
+                )?));
+            }
+            (Emit::Mel, _) => super::animate::Output::Mel,
+            (Emit::Bvh, _) => super::animate::Output::Bvh,
+            (Emit::Json | Emit::Gltf | Emit::Glb, _) => super::animate::Output::Json,
+        };
+        let spool = super::output::Spool::new(output)?;
+        let scratch = spool.scratch()?;
+        let out = std::io::BufWriter::with_capacity(1 << 16, spool.file()?);
+        let writer = super::animate::sink(stream, posed, &plan.prefix, animation, out, scratch)
+            .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+        Ok(Sink::Stream(writer, spool))
+    }
+
+    fn as_dyn(&mut self) -> &mut dyn emit::animation::MotionSink {
+        match self {
+            Sink::Stream(writer, _) => &mut **writer,
+            Sink::Gltf(keys, _) => keys,
+            Sink::Strip(strip) => strip,
+        }
+    }
 }
 
 /// The output of a build without `--animate` or `--orient`.
@@ -636,10 +739,9 @@ fn emit_static(
     .map_err(|reason| miette!("cannot write the output: {reason}"))
 }
 
-/// The output of a build with rest frames (`--orient`, glTF) and, with
-/// `--animate`, a motion; `None` when a problem (in `diagnostics`) stopped
-/// it.
-fn emit_animated(
+/// The output of a build with rest frames but no motion (`--orient`, a
+/// static glTF); `None` when a problem (in `diagnostics`) stopped it.
+fn emit_oriented(
     plan: &Plan<'_>,
     posed: &eval::PosedSkeleton,
     animation: &emit::animation::Animation<'_>,
@@ -655,37 +757,30 @@ fn emit_animated(
         orient_xyz: false,
     };
     let skeleton = plan.skeleton;
-    let picture = &plan.args.picture;
-    match (plan.args.emit, animation.motion.is_some(), plan.gltf_form) {
-        (Emit::Gltf | Emit::Glb, _, Some(form)) => {
+    match (plan.args.emit, plan.gltf_form) {
+        (Emit::Gltf | Emit::Glb, Some(form)) => {
             return super::gltf::build(
                 skeleton,
                 posed,
                 prefix,
                 animation,
+                None,
                 header,
                 form,
                 diagnostics,
             )
             .map_err(|reason| miette!("cannot write the output: {reason}"));
         }
-        (Emit::Svg, false, _) => {
-            super::picture::still(picture, skeleton, posed, capture).map(|(text, warnings)| {
+        (Emit::Svg, _) => super::picture::still(&plan.args.picture, skeleton, posed, capture).map(
+            |(text, warnings)| {
                 diagnostics.extend(warnings);
                 text
-            })
-        }
-        (Emit::Svg, true, _) => super::picture::strip(picture, skeleton, posed, animation, capture)
-            .map(|(text, warnings)| {
-                diagnostics.extend(warnings);
-                text
-            }),
-        (Emit::Mel, _, _) => wrap(emit::mel::mel_animated(posed, &options, animation)),
-        (Emit::Json, true, _) => wrap(emit::json::animation_json(posed, prefix, animation)),
-        (Emit::Json, false, _) | (Emit::Gltf | Emit::Glb, _, None) => {
+            },
+        ),
+        (Emit::Mel, _) => wrap(emit::mel::mel_animated(posed, &options, animation)),
+        (Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb, _) => {
             wrap(emit::json::json(posed, prefix))
         }
-        (Emit::Bvh, _, _) => wrap(emit::bvh::bvh(posed, prefix, animation)),
     }
     .map(|text| Some(text.into_bytes()))
 }
@@ -703,7 +798,7 @@ fn finish(
     format: Format,
     diagnostics: Vec<Diagnostic>,
     sources: &SourceMap,
-    output: Option<(Vec<u8>, Option<&Path>)>,
+    output: Option<(Payload, Option<&Path>)>,
 ) -> miette::Result<Outcome> {
     let diagnostics = levels.apply(diagnostics);
     let tally = super::print_diagnostics_on(super::Stream::Stderr, format, &diagnostics, sources);
@@ -711,15 +806,7 @@ fn finish(
         return Ok(Outcome::ProblemsFound);
     }
     match output {
-        Some((bytes, Some(path))) => write_atomically(path, &bytes)?,
-        Some((bytes, None)) => {
-            let mut stdout = std::io::stdout().lock();
-            stdout
-                .write_all(&bytes)
-                .and_then(|()| stdout.flush())
-                .into_diagnostic()
-                .wrap_err("cannot write to stdout")?;
-        }
+        Some((payload, path)) => payload.write(path)?,
         None => return Ok(Outcome::ProblemsFound),
     }
     Ok(Outcome::Success)

@@ -46,20 +46,21 @@ pub fn form(binary: bool, output: Option<&Path>) -> miette::Result<Form> {
     Ok(form)
 }
 
-/// The glTF asset of an animated (or, without a motion, static) build;
-/// the key times' problems join `diagnostics` (`header` is the motion's
-/// capture; the skeleton's `allow` applies). `Ok(None)` when an error
-/// stops the output.
+/// The glTF asset of an animated build (its motion's `keys`, collected by
+/// a [`gltf::KeySink`]) or, without keys, of a static one; the key times'
+/// problems join `diagnostics` (`header` is the motion's capture; the
+/// skeleton's `allow` applies). `Ok(None)` when an error stops the output.
+#[allow(clippy::too_many_arguments)]
 pub fn build(
     skeleton: &ir::Skeleton,
     posed: &PosedSkeleton,
     prefix: &str,
     animation: &Animation,
+    keys: Option<gltf::Keys>,
     header: &TrcHeader,
     form: Form,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Result<Option<Vec<u8>>, String> {
-    let keys = gltf::keys(animation, gltf::Space::of(posed));
     if let Some(keys) = &keys {
         match gltf::check_key_times(keys) {
             Ok(imprecise) => diagnostics.extend(

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use miette::miette;
+use miette::{miette, IntoDiagnostic, WrapErr};
 
 use super::inputs::plain_io_error;
 
@@ -156,6 +156,141 @@ pub fn refuse_overwriting_inputs<P: AsRef<Path>>(
         }
     }
     Ok(())
+}
+
+/// What a command writes: bytes made whole (a static build, a picture, a
+/// glTF asset), or a [`Spool`] it streamed (an animated MEL, BVH or JSON).
+pub enum Payload {
+    Bytes(Vec<u8>),
+    Spool(Spool),
+}
+
+impl Payload {
+    /// Writes the payload to `output` (atomically), or to stdout.
+    pub fn write(self, output: Option<&Path>) -> miette::Result<()> {
+        match (self, output) {
+            (Payload::Spool(spool), _) => spool.commit(),
+            (Payload::Bytes(bytes), Some(path)) => write_atomically(path, &bytes),
+            (Payload::Bytes(bytes), None) => {
+                let mut stdout = std::io::stdout().lock();
+                stdout
+                    .write_all(&bytes)
+                    .and_then(|()| stdout.flush())
+                    .into_diagnostic()
+                    .wrap_err("cannot write to stdout")
+            }
+        }
+    }
+}
+
+/// An output streamed while the command runs, written for real only
+/// when it succeeds: to a temporary file beside `-o FILE` (renamed over it
+/// by [`Spool::commit`], like [`write_atomically`]), or, for stdout, to an
+/// anonymous temporary file copied to stdout at the end (so a failed run
+/// prints nothing, as before streaming). Dropping a spool removes it.
+pub struct Spool {
+    file: std::fs::File,
+    /// The named temporary file beside the target, and the target.
+    target: Option<(tempfile::TempPath, std::path::PathBuf)>,
+}
+
+impl Spool {
+    /// A spool for `output` (`None`: stdout).
+    pub fn new(output: Option<&Path>) -> miette::Result<Spool> {
+        match output {
+            Some(path) => {
+                check_output_path(path)?;
+                let temp = temporary_beside(path)?;
+                let (file, temp_path) = temp.into_parts();
+                Ok(Spool {
+                    file,
+                    target: Some((temp_path, path.to_path_buf())),
+                })
+            }
+            None => Ok(Spool {
+                file: tempfile::tempfile().map_err(|e| {
+                    miette!(
+                        help = "check that the temporary folder (TMPDIR) can be written to",
+                        "cannot buffer the output: {}",
+                        plain_io_error(&e)
+                    )
+                })?,
+                target: None,
+            }),
+        }
+    }
+
+    /// Another temporary file in the same place (for what an emitter
+    /// must hold until the end, like a BVH's frames).
+    pub fn scratch(&self) -> miette::Result<std::fs::File> {
+        let made = match &self.target {
+            Some((_, path)) => tempfile::tempfile_in(folder_of(path)),
+            None => tempfile::tempfile(),
+        };
+        made.map_err(|e| {
+            miette!(
+                help = "check that the output's folder (or TMPDIR, for stdout) can be written to",
+                "cannot create a temporary file for the output: {}",
+                plain_io_error(&e)
+            )
+        })
+    }
+
+    /// A handle on the file the output is written into (the same open
+    /// file, so that a writer can own it while the spool waits for
+    /// [`Spool::commit`]).
+    pub fn file(&self) -> miette::Result<std::fs::File> {
+        self.file.try_clone().map_err(|e| {
+            miette!(
+                "cannot write the output: cannot open its temporary file again: {}",
+                plain_io_error(&e)
+            )
+        })
+    }
+
+    /// Writes the spooled output: renames it over the target (after
+    /// syncing it), or copies it to stdout.
+    pub fn commit(mut self) -> miette::Result<()> {
+        use std::io::Seek;
+        match self.target.take() {
+            Some((temp, path)) => {
+                let name = path.display();
+                check_output_path(&path)?;
+                self.file.sync_all().map_err(|e| cannot_write(&name, &e))?;
+                temp.persist(&path)
+                    .map_err(|e| cannot_write(&name, &e.error))?;
+                Ok(())
+            }
+            None => {
+                let mut stdout = std::io::stdout().lock();
+                self.file
+                    .seek(std::io::SeekFrom::Start(0))
+                    .and_then(|_| std::io::copy(&mut self.file, &mut stdout))
+                    .and_then(|_| stdout.flush())
+                    .map_err(|e| miette!("cannot write to stdout: {}", plain_io_error(&e)))
+            }
+        }
+    }
+}
+
+/// A named temporary file in the folder of `path`.
+fn temporary_beside(path: &Path) -> miette::Result<tempfile::NamedTempFile> {
+    let dir = folder_of(path);
+    tempfile::Builder::new()
+        .prefix(".skelc-")
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(|e| {
+            miette!(
+                help = format!(
+                    "check that the folder `{}` can be written to",
+                    dir.display()
+                ),
+                "cannot write `{}`: cannot create a file in its folder: {}",
+                path.display(),
+                plain_io_error(&e)
+            )
+        })
 }
 
 #[cfg(test)]

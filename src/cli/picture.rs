@@ -11,7 +11,7 @@ use miette::miette;
 use super::build::SceneUnit;
 use crate::capture::Frame;
 use crate::diagnostics::{codes, Diagnostic};
-use crate::emit::animation::Animation;
+use crate::emit::animation::{Angles, FrameOut, MotionSink};
 use crate::emit::svg::{self, NoFacing, Picture, Pose, View};
 use crate::eval::{self, PosedSkeleton, SceneSpace};
 use crate::resolve::ir;
@@ -133,17 +133,16 @@ pub fn still(
     Ok((text, facing_warning(skeleton, posed, facing)))
 }
 
-/// The strip of an animated build: the poses of [`strip_frames`], drawn
-/// in the rest pose's views.
+/// The strip of an animated build: the poses a [`StripSink`] kept
+/// (`frames`, one every `every` frames), drawn in the rest pose's views.
 pub fn strip(
     args: &PictureArgs,
     skeleton: &ir::Skeleton,
     posed: &PosedSkeleton,
-    animation: &Animation,
+    (frames, every): (Vec<StripPose>, u64),
     capture: Capture,
 ) -> miette::Result<(String, Vec<Diagnostic>)> {
     let (axes, facing) = svg::axes(posed);
-    let (frames, every) = strip_frames(posed, animation, args.every)?;
     let numbers: Vec<i64> = frames.iter().map(|(n, _)| *n).collect();
     let mut markers = markers(capture, posed.space, &Wanted::Frames(numbers.clone()))?;
     markers.resize(frames.len(), Vec::new());
@@ -181,38 +180,148 @@ pub fn strip(
 /// A pose of the strip: its Frame# and the animated skeleton's joints.
 pub type StripPose = (i64, Vec<DVec3>);
 
-/// The strip's frames: every `every`-th frame of the motion from its
-/// first (by default, the frames spread over at most
+/// The strip's frames, taken from the streamed motion: every `every`-th
+/// frame from the first (by default, the frames spread over at most
 /// [`DEFAULT_STRIP_POSES`]), each with the animated skeleton's joint
-/// positions, and the step used. Only these frames' positions are
-/// computed, from the motion's rotations (`Motion::positions_into`).
-pub fn strip_frames(
-    posed: &PosedSkeleton,
-    animation: &Animation,
+/// positions `F_j(t)`.
+///
+/// With `--every N` only the drawn frames are kept. Without it the step
+/// depends on the number of frames, known only at the end: each frame's
+/// positions are spilled to a temporary file (fixed-size records) and
+/// the drawn ones read back, so memory does not grow with the frames.
+pub struct StripSink {
     every: Option<u64>,
-) -> miette::Result<(Vec<StripPose>, u64)> {
-    let Some(motion) = animation.motion else {
-        return Ok((Vec::new(), 1));
-    };
-    let count = motion.frames() as u64;
-    let every = every.unwrap_or_else(|| count.div_ceil(DEFAULT_STRIP_POSES as u64).max(1));
-    let poses = count.div_ceil(every) as usize;
-    if poses > MAX_STRIP_POSES {
-        let enough = count.div_ceil(MAX_STRIP_POSES as u64);
-        return Err(miette!(
-            help = format!(
-                "pass `--every {enough}` or more, or a shorter `--animate A..B`"
-            ),
-            "a strip of every {every} of {count} frames would draw {poses} poses, and a picture holds at most {MAX_STRIP_POSES}"
-        ));
+    joints: usize,
+    /// The frames received.
+    count: u64,
+    /// With `every`: the drawn frames so far (at most [`MAX_STRIP_POSES`]).
+    kept: Vec<StripPose>,
+    /// Without `every`: every frame's Frame# and positions.
+    spill: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl StripSink {
+    /// A sink for a skeleton of `joints` joints and `--every`.
+    pub fn new(joints: usize, every: Option<u64>) -> miette::Result<StripSink> {
+        let spill = match every {
+            Some(_) => None,
+            None => Some(std::io::BufWriter::new(tempfile::tempfile().map_err(
+                |e| {
+                    miette!(
+                        help = "check that the temporary folder (TMPDIR) can be written to",
+                        "cannot create a temporary file for the picture: {}",
+                        super::inputs::plain_io_error(&e)
+                    )
+                },
+            )?)),
+        };
+        Ok(StripSink {
+            every,
+            joints,
+            count: 0,
+            kept: Vec::new(),
+            spill,
+        })
     }
-    let mut frames = Vec::with_capacity(poses);
-    for t in (0..motion.frames()).step_by(every as usize) {
-        let mut joints = vec![DVec3::ZERO; posed.joints.len()];
-        motion.positions_into(animation.rig, animation.rest, t, &mut joints);
-        frames.push((motion.numbers[t], joints));
+
+    /// The bytes of one spilled frame.
+    fn record(&self) -> u64 {
+        8 + 24 * self.joints as u64
     }
-    Ok((frames, every))
+
+    /// The drawn frames and the step; refuses a strip of more than
+    /// [`MAX_STRIP_POSES`] poses.
+    pub fn into_poses(self) -> miette::Result<(Vec<StripPose>, u64)> {
+        use std::io::{Read, Seek, SeekFrom};
+        let count = self.count;
+        if count == 0 {
+            return Ok((Vec::new(), 1));
+        }
+        let every = self
+            .every
+            .unwrap_or_else(|| count.div_ceil(DEFAULT_STRIP_POSES as u64).max(1));
+        let poses = count.div_ceil(every) as usize;
+        if poses > MAX_STRIP_POSES {
+            let enough = count.div_ceil(MAX_STRIP_POSES as u64);
+            return Err(miette!(
+                help = format!(
+                    "pass `--every {enough}` or more, or a shorter `--animate A..B`"
+                ),
+                "a strip of every {every} of {count} frames would draw {poses} poses, and a picture holds at most {MAX_STRIP_POSES}"
+            ));
+        }
+        let record = self.record();
+        let Some(spill) = self.spill else {
+            return Ok((self.kept, every));
+        };
+        let unreadable = |e: std::io::Error| {
+            miette!(
+                "cannot read back the picture's temporary file: {}",
+                super::inputs::plain_io_error(&e)
+            )
+        };
+        let mut file = spill.into_inner().map_err(|e| unreadable(e.into_error()))?;
+        let mut bytes = vec![0u8; record as usize];
+        let mut frames = Vec::with_capacity(poses);
+        for t in (0..count).step_by(every as usize) {
+            file.seek(SeekFrom::Start(t * record))
+                .and_then(|_| file.read_exact(&mut bytes))
+                .map_err(unreadable)?;
+            let number = |i: usize| -> [u8; 8] { bytes[i..i + 8].try_into().unwrap_or_default() };
+            let value = |i: usize| f64::from_le_bytes(number(i));
+            let joints = (0..self.joints)
+                .map(|j| {
+                    let at = 8 + 24 * j;
+                    DVec3::new(value(at), value(at + 8), value(at + 16))
+                })
+                .collect();
+            frames.push((i64::from_le_bytes(number(0)), joints));
+        }
+        Ok((frames, every))
+    }
+}
+
+impl MotionSink for StripSink {
+    fn angles(&self) -> Angles {
+        Angles::default()
+    }
+
+    fn frame(&mut self, frame: &FrameOut) -> Result<(), String> {
+        use std::io::Write;
+        let t = self.count;
+        let joints = self.joints;
+        self.count += 1;
+        match (&mut self.spill, self.every) {
+            (Some(spill), _) => {
+                let mut write = || -> std::io::Result<()> {
+                    spill.write_all(&frame.number.to_le_bytes())?;
+                    let positions = frame.positions.iter().copied();
+                    for p in positions.chain(std::iter::repeat(DVec3::ZERO)).take(joints) {
+                        for v in [p.x, p.y, p.z] {
+                            spill.write_all(&v.to_le_bytes())?;
+                        }
+                    }
+                    Ok(())
+                };
+                write().map_err(crate::emit::animation::io_reason)
+            }
+            (None, Some(every)) => {
+                if t % every == 0 && self.kept.len() < MAX_STRIP_POSES {
+                    self.kept.push((frame.number, frame.positions.clone()));
+                }
+                Ok(())
+            }
+            (None, None) => Ok(()),
+        }
+    }
+
+    fn finish(&mut self) -> Result<(), String> {
+        use std::io::Write;
+        match &mut self.spill {
+            Some(spill) => spill.flush().map_err(crate::emit::animation::io_reason),
+            None => Ok(()),
+        }
+    }
 }
 
 /// Which frames' markers to draw.
@@ -350,5 +459,58 @@ fn facing_warning(
         Vec::new()
     } else {
         vec![d]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(number: i64) -> FrameOut {
+        let x = number as f64;
+        FrameOut {
+            number,
+            time: x / 100.0,
+            positions: vec![
+                DVec3::new(x, -x, 0.1 * x),
+                DVec3::new(1.0 / (x + 1.0), 2.0, 3.0),
+            ],
+            orientations: Vec::new(),
+            maya: Vec::new(),
+            bvh: Vec::new(),
+        }
+    }
+
+    fn strip(every: Option<u64>, frames: i64) -> miette::Result<(Vec<StripPose>, u64)> {
+        let mut sink = StripSink::new(2, every)?;
+        for number in 10..10 + frames {
+            sink.frame(&frame(number)).map_err(|r| miette!("{r}"))?;
+        }
+        sink.finish().map_err(|r| miette!("{r}"))?;
+        sink.into_poses()
+    }
+
+    /// The spilled frames read back exactly (without `--every`), and the
+    /// kept ones (with it), at the same step from the first frame.
+    #[test]
+    fn a_strip_keeps_every_nth_frame_exactly() {
+        let (spilled, every) = strip(None, 25).expect("a strip");
+        assert_eq!(every, 3);
+        let numbers: Vec<i64> = spilled.iter().map(|(n, _)| *n).collect();
+        assert_eq!(numbers, vec![10, 13, 16, 19, 22, 25, 28, 31, 34]);
+        for (number, joints) in &spilled {
+            assert_eq!(joints, &frame(*number).positions);
+        }
+        let (kept, every) = strip(Some(3), 25).expect("a strip");
+        assert_eq!(every, 3);
+        assert_eq!(kept, spilled);
+        assert_eq!(strip(None, 0).expect("empty"), (Vec::new(), 1));
+    }
+
+    #[test]
+    fn a_strip_of_more_than_sixty_poses_is_refused_with_the_step_that_fits() {
+        let error = strip(Some(1), 61).expect_err("too many");
+        assert!(error.to_string().contains("would draw 61 poses"), "{error}");
+        assert!(strip(Some(1), 60).is_ok());
     }
 }

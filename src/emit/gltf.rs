@@ -25,7 +25,7 @@ use glam::{DMat3, DMat4, DQuat, DVec3};
 use gltf_json as json;
 use json::validation::{Checked, USize64};
 
-use super::animation::Animation;
+use super::animation::{Angles, Animation, FrameOut, MotionSink};
 use super::names;
 use crate::eval::{MayaUp, PosedSkeleton};
 
@@ -102,42 +102,75 @@ fn f32s4(q: DQuat) -> [f32; 4] {
     [q.x as f32, q.y as f32, q.z as f32, q.w as f32]
 }
 
-/// The keys of `animation`'s motion, `None` for a static build.
-///
-/// The one place the glTF emitter reads the motion, frame by frame.
-pub fn keys(animation: &Animation, space: Space) -> Option<Keys> {
-    let frames = animation.frames()?.only(false, false);
-    let parents = &animation.rig.parents;
-    let joints = parents.len();
-    let mut keys = Keys {
-        numbers: Vec::new(),
-        seconds: Vec::new(),
-        rotations: vec![Vec::new(); joints],
-        root: Vec::new(),
-    };
-    let mut previous: Vec<Option<DQuat>> = vec![None; joints];
-    let mut first_time = None;
-    for frame in frames {
-        let first = *first_time.get_or_insert(frame.time);
+/// The motion as [`Keys`], collected frame by frame: the one place the
+/// glTF emitter reads the motion. glTF states every accessor's `min` and
+/// `max` before its data, so the keys are kept (compact, float32) until
+/// the asset is written.
+#[derive(Debug)]
+pub struct KeySink<'a> {
+    parents: &'a [Option<usize>],
+    space: Space,
+    keys: Keys,
+    previous: Vec<Option<DQuat>>,
+    first_time: Option<f64>,
+}
+
+impl<'a> KeySink<'a> {
+    /// A sink for the motion of `animation`, in glTF's `space`.
+    pub fn new(animation: &Animation<'a>, space: Space) -> KeySink<'a> {
+        let parents = animation.rig.parents.as_slice();
+        let joints = parents.len();
+        KeySink {
+            parents,
+            space,
+            keys: Keys {
+                numbers: Vec::new(),
+                seconds: Vec::new(),
+                rotations: vec![Vec::new(); joints],
+                root: Vec::new(),
+            },
+            previous: vec![None; joints],
+            first_time: None,
+        }
+    }
+
+    /// The keys of every frame received.
+    pub fn into_keys(self) -> Keys {
+        self.keys
+    }
+}
+
+impl MotionSink for KeySink<'_> {
+    fn angles(&self) -> Angles {
+        Angles::default()
+    }
+
+    fn frame(&mut self, frame: &FrameOut) -> Result<(), String> {
+        let keys = &mut self.keys;
+        let first = *self.first_time.get_or_insert(frame.time);
         keys.numbers.push(frame.number);
         keys.seconds.push(frame.time - first);
-        for j in 0..joints {
+        for (j, parent) in self.parents.iter().enumerate() {
             let world = |k: usize| frame.orientations.get(k).copied().unwrap_or_default();
-            let local = match parents[j] {
-                Some(p) => world(p).conjugate() * world(j),
+            let local = match parent {
+                Some(p) => world(*p).conjugate() * world(j),
                 None => world(j),
             };
-            let mut q = space.rotation(local);
-            if previous[j].is_some_and(|p| p.dot(q) < 0.0) {
+            let mut q = self.space.rotation(local);
+            if self.previous[j].is_some_and(|p| p.dot(q) < 0.0) {
                 q = -q;
             }
-            previous[j] = Some(q);
+            self.previous[j] = Some(q);
             keys.rotations[j].push(f32s4(q));
         }
         let root = frame.positions.first().copied().unwrap_or_default();
-        keys.root.push(f32s3(space.point(root)));
+        keys.root.push(f32s3(self.space.point(root)));
+        Ok(())
     }
-    Some(keys)
+
+    fn finish(&mut self) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// A key time that float32 cannot hold in order: key `at` is not after the
@@ -566,7 +599,6 @@ mod tests {
     /// hemisphere.
     #[test]
     fn each_channel_keeps_one_hemisphere() {
-        use crate::animate::motion::Motion;
         use crate::animate::rest::Rest;
         use crate::animate::{Rig, Up};
         let rig = Rig {
@@ -583,22 +615,11 @@ mod tests {
             demoted: Vec::new(),
         };
         let child = DQuat::from_rotation_z(0.3);
-        let motion = Motion {
-            numbers: vec![1, 2],
-            times: vec![0.5, 0.51],
-            world: vec![DQuat::IDENTITY, child, -DQuat::IDENTITY, child],
-            root: vec![DVec3::ZERO, DVec3::Y],
-            joints: 2,
-            degenerate: Vec::new(),
-            stretch: Vec::new(),
-            gaps: Vec::new(),
-            largest: None,
-        };
         let animation = Animation {
             rig: &rig,
             rest: &rest,
             rest_capture: None,
-            motion: Some(&motion),
+            animated: true,
             fps: 24,
             rate: 100.0,
         };
@@ -606,7 +627,24 @@ mod tests {
             metres: 0.01,
             z_up: false,
         };
-        let keys = super::keys(&animation, space).expect("a motion");
+        let mut sink = KeySink::new(&animation, space);
+        let frames = [
+            (1, 0.5, [DQuat::IDENTITY, child], DVec3::ZERO),
+            (2, 0.51, [-DQuat::IDENTITY, child], DVec3::Y),
+        ];
+        for (number, time, world, root) in frames {
+            let frame = FrameOut {
+                number,
+                time,
+                positions: vec![root, root + DVec3::X],
+                orientations: world.to_vec(),
+                maya: Vec::new(),
+                bvh: Vec::new(),
+            };
+            sink.frame(&frame).expect("collected");
+        }
+        sink.finish().expect("finished");
+        let keys = sink.into_keys();
         assert_eq!(keys.seconds, vec![0.0, 0.51 - 0.5]);
         let q = |v: [f32; 4]| DQuat::from_array(v.map(f64::from));
         for channel in &keys.rotations {
