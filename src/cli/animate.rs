@@ -8,7 +8,7 @@ use crate::animate::checks::{self, Context};
 use crate::animate::motion::{MotionSummary, Poser, Solved, Solver};
 use crate::animate::rest::{self, Rest};
 use crate::animate::{Orient, Rig};
-use crate::capture::{Frame, FrameSource};
+use crate::capture::FrameSource;
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::emit;
 use crate::emit::animation::{Animation, MotionSink};
@@ -184,12 +184,12 @@ pub struct Animated {
 /// error. Memory stays flat whatever the number of frames: only a gap's
 /// frames are held (see [`Solver`]).
 #[allow(clippy::too_many_arguments)]
-pub fn motion<R: FrameSource>(
+pub fn motion<R: FrameSource + Send>(
     skeleton: &ir::Skeleton,
     rig: &Rig,
     rest: &Rest,
     posed: &PosedSkeleton,
-    mut reader: R,
+    reader: R,
     sources: &mut SourceMap,
     range: Range,
     progress: bool,
@@ -203,7 +203,6 @@ pub fn motion<R: FrameSource>(
     let mut failure: Option<String> = None;
     let mut consume =
         |solved: &Solved<'_>| -> Result<(), String> { sink.frame(poser.pose(solved)) };
-    let mut frame = Frame::default();
     let mut evaluated = Evaluated::default();
     let mut diagnostics = Vec::new();
     let mut seen: Option<(i64, i64, f64, f64)> = None;
@@ -212,20 +211,21 @@ pub fn motion<R: FrameSource>(
     let mut steps = checks::TimeSteps::new(header.data_rate);
     let mut rows = 0u64;
     let bar = progress.then(|| progress_bar(header.declared_frames));
-    loop {
-        if let Some(bar) = &bar {
-            if rows % 256 == 0 {
-                bar.set_position(rows);
-            }
-        }
-        match reader.next_frame(&mut frame, sources) {
-            Ok(true) => {}
-            Ok(false) => break,
+    // The capture is parsed on another core while this one solves and
+    // writes the frames before (`capture::read_ahead`).
+    let finish_warnings = crate::capture::read_ahead(reader, sources, |read| {
+        let frame = match read {
+            Ok(frame) => frame,
             Err(d) => {
                 // A malformed row is the capture's error; reading goes on
                 // so that every such row is reported.
                 diagnostics.push(d);
-                continue;
+                return;
+            }
+        };
+        if let Some(bar) = &bar {
+            if rows % 256 == 0 {
+                bar.set_position(rows);
             }
         }
         rows += 1;
@@ -239,9 +239,9 @@ pub fn motion<R: FrameSource>(
             ),
         });
         if range.contains(frame.number) {
-            gaps.add(&frame);
+            gaps.add(frame);
             steps.add(frame.number, frame.time);
-            evaluator.evaluate(&frame, &mut evaluated);
+            evaluator.evaluate(frame, &mut evaluated);
             if failure.is_none() {
                 // After a refusal the frames are still read, for the
                 // capture's diagnostics, but no longer solved.
@@ -256,15 +256,14 @@ pub fn motion<R: FrameSource>(
                 }
             }
         }
-    }
+    });
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
     // The capture's own lints over the whole file (the first pass may
     // have stopped at the rest pose); the caller drops those it already
     // reported.
-    let capture_lints: Vec<Diagnostic> = reader
-        .finish(sources)
+    let capture_lints: Vec<Diagnostic> = finish_warnings
         .into_iter()
         .filter(|d| !eval::allowed_by(skeleton, d))
         .collect();
