@@ -12,7 +12,8 @@
 # and npm are needed. The SARIF files are written to
 # target/sarif-cases/<case>.sarif and kept for inspection.
 #
-# A case's `cmd` is run in its directory with `--format sarif` added; `check`
+# A case's `cmd` is run in its directory with `--format sarif` (in place of
+# any `--format` it has); `check`
 # writes SARIF on stdout, `build` and `import` on stderr. A case where skelc cannot run
 # at all (exit 2) has no SARIF and is skipped with a line saying so. The
 # multitool's notes (advice such as "consider a snippet") are kept in
@@ -58,6 +59,15 @@ for dir in tests/diagnostics/*/; do
     # The cmd line splits at spaces, "..." keeping spaces (as in
     # tests/diagnostics.rs), which is how the shell reads it too.
     eval "args=($(cat "$dir/cmd"))"
+    # A case that shows another format (`--format short`) is validated in
+    # SARIF all the same: its `--format` pair gives way to ours.
+    for i in "${!args[@]}"; do
+        if [[ "${args[$i]}" == --format ]]; then
+            unset 'args[i]' "args[$((i + 1))]"
+            args=("${args[@]}")
+            break
+        fi
+    done
     sarif="$out/$case.sarif"
     set +e
     case "${args[0]}" in
