@@ -103,6 +103,62 @@ pub fn push_trimmed(out: &mut String, value: f64, decimals: usize) {
 /// (|fraction - 0.5| larger than the product's rounding error), the
 /// rounding of the product is the rounding of the exact value.
 pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
+    match fast_fixed(value, decimals, trim) {
+        // Only ASCII digits, a point and a sign were written.
+        Some(digits) => out.push_str(std::str::from_utf8(digits.text()).unwrap_or("0")),
+        None => {
+            let start = out.len();
+            let _ = write!(out, "{value:.decimals$}");
+            if trim && out[start..].contains('.') {
+                let kept = out.trim_end_matches('0').trim_end_matches('.').len();
+                out.truncate(kept);
+            }
+            let text = &out[start..];
+            if text.starts_with('-') && text[1..].bytes().all(|b| b == b'0' || b == b'.') {
+                out.remove(start);
+            }
+        }
+    }
+}
+
+/// [`push_fixed`] into bytes: the same text without a UTF-8 check of
+/// every number (the BVH's lines are millions of them).
+pub fn push_fixed_bytes(out: &mut Vec<u8>, value: f64, decimals: usize, trim: bool) {
+    match fast_fixed(value, decimals, trim) {
+        Some(digits) => {
+            // A fixed 32 bytes, copied inline (a copy of the number's own
+            // length is a call into memcpy for every number), cut back.
+            let len = out.len();
+            out.extend_from_slice(&digits.bytes[digits.at..digits.at + 32]);
+            out.truncate(len + digits.text().len());
+        }
+        None => {
+            let mut text = String::new();
+            push_fixed(&mut text, value, decimals, trim);
+            out.extend_from_slice(text.as_bytes());
+        }
+    }
+}
+
+/// A number's text, written from its last byte at [`Digits::END`] (the
+/// bytes after it are room for a fixed-size copy).
+struct Digits {
+    bytes: [u8; 64],
+    at: usize,
+    stop: usize,
+}
+
+impl Digits {
+    const END: usize = 32;
+
+    fn text(&self) -> &[u8] {
+        &self.bytes[self.at..self.stop]
+    }
+}
+
+/// The text of [`push_fixed`] from one multiplication, or `None` where
+/// only `format!` is exact.
+fn fast_fixed(value: f64, decimals: usize, trim: bool) -> Option<Digits> {
     const SCALES: [f64; 10] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
     const POWERS: [u64; 10] = [
         1,
@@ -132,61 +188,36 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
         }
         Some(whole + u64::from(fraction > 0.5))
     });
-    let Some(Some(n)) = fast else {
-        let start = out.len();
-        let _ = write!(out, "{value:.decimals$}");
-        if trim && out[start..].contains('.') {
-            let kept = out.trim_end_matches('0').trim_end_matches('.').len();
-            out.truncate(kept);
-        }
-        let text = &out[start..];
-        if text.starts_with('-') && text[1..].bytes().all(|b| b == b'0' || b == b'.') {
-            out.remove(start);
-        }
-        return;
-    };
+    let n = fast.flatten()?;
     let power = POWERS[decimals];
-    let (mut integer, mut fraction) = (n / power, n % power);
-    let mut width = decimals;
+    let (mut integer, fraction) = (n / power, n % power);
+    // The text from its last byte: the fraction's digits (trailing zeros
+    // dropped when `trim`), the point, the integer, the sign.
+    let mut bytes = [0u8; 64];
+    nine_digits(&mut bytes, fraction);
+    let point = Digits::END - decimals;
+    let mut stop = Digits::END;
     if trim {
-        while width > 0 && fraction % 10 == 0 {
-            fraction /= 10;
-            width -= 1;
+        while stop > point && bytes[stop - 1] == b'0' {
+            stop -= 1;
         }
     }
-    // The text from its last byte: the fraction's `width` digits (zeros
-    // before its first), the point, the integer, the sign.
-    // Two digits at a time, from a table of "00" to "99".
-    const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
-        2021222324252627282930313233343536373839\
-        4041424344454647484950515253545556575859\
-        6061626364656667686970717273747576777879\
-        8081828384858687888990919293949596979899";
-    let mut bytes = [0u8; 32];
-    let mut at = bytes.len();
-    let mut left = width;
-    while left >= 2 {
-        let pair = (fraction % 100) as usize * 2;
-        fraction /= 100;
-        at -= 2;
-        bytes[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
-        left -= 2;
-    }
-    if left == 1 {
-        at -= 1;
-        bytes[at] = b'0' + (fraction % 10) as u8;
-    }
-    if width > 0 {
+    let mut at = point;
+    if stop > point {
         at -= 1;
         bytes[at] = b'.';
     }
-    while integer >= 10 {
+    while integer >= 100 {
         let pair = (integer % 100) as usize * 2;
         integer /= 100;
         at -= 2;
         bytes[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
     }
-    if integer > 0 || at == bytes.len() || bytes[at] == b'.' {
+    if integer >= 10 {
+        let pair = integer as usize * 2;
+        at -= 2;
+        bytes[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    } else {
         at -= 1;
         bytes[at] = b'0' + integer as u8;
     }
@@ -194,8 +225,32 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
         at -= 1;
         bytes[at] = b'-';
     }
-    // Only ASCII digits, a point and a sign were written.
-    out.push_str(std::str::from_utf8(&bytes[at..]).unwrap_or("0"));
+    Some(Digits { bytes, at, stop })
+}
+
+/// "00" to "99": digits two at a time.
+const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+    2021222324252627282930313233343536373839\
+    4041424344454647484950515253545556575859\
+    6061626364656667686970717273747576777879\
+    8081828384858687888990919293949596979899";
+
+/// Writes the nine digits of `n` (< 10^9, zeros before it) into the nine
+/// bytes of `out` before [`Digits::END`], without a division: `n / 10^8` as a fixed-point
+/// number of 57 fraction bits, whose digits come out two at a time as its
+/// fraction is multiplied by 100. The constant is 2^57 / 10^8 rounded up;
+/// its error, times n < 10^9, stays under the step of every digit (checked
+/// for every n below 10^9 once, and by the tests on a sample).
+fn nine_digits(out: &mut [u8; 64], n: u64) {
+    const SHIFT: u32 = 57;
+    const MASK: u64 = (1 << SHIFT) - 1;
+    let mut y = n * 1_441_151_881;
+    out[Digits::END - 9] = b'0' + (y >> SHIFT) as u8;
+    for at in [24, 26, 28, 30] {
+        y = (y & MASK) * 100;
+        let pair = (y >> SHIFT) as usize * 2;
+        out[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    }
 }
 
 /// Maya's name of a time unit, for `currentUnit -q -time`.
@@ -511,6 +566,20 @@ mod tests {
     }
 
     #[test]
+    fn nine_digits_are_the_digits() {
+        let edges = (0..=9).flat_map(|k| {
+            let p = 10u64.pow(k);
+            [p.saturating_sub(1), p, p + 1]
+        });
+        let sample = (0..1_000_000_000u64).step_by(9_973);
+        for n in edges.filter(|&n| n < 1_000_000_000).chain(sample) {
+            let mut out = [0u8; 64];
+            nine_digits(&mut out, n);
+            assert_eq!(&out[23..32], format!("{n:09}").as_bytes(), "{n}");
+        }
+    }
+
+    #[test]
     fn fixed_numbers_are_format_to_the_byte() {
         let mut state = 0x5EEDu64;
         let mut next = || {
@@ -558,9 +627,13 @@ mod tests {
             for (decimals, trim) in [(6, false), (6, true), (9, true), (9, false)] {
                 let mut out = String::from("x");
                 push_fixed(&mut out, value, decimals, trim);
+                let expected = reference(value, decimals, trim);
+                assert_eq!(&out[1..], expected, "{value:e} {decimals} {trim}");
+                let mut bytes = b"x".to_vec();
+                push_fixed_bytes(&mut bytes, value, decimals, trim);
                 assert_eq!(
-                    &out[1..],
-                    reference(value, decimals, trim),
+                    &bytes[1..],
+                    expected.as_bytes(),
                     "{value:e} {decimals} {trim}"
                 );
             }
