@@ -44,20 +44,15 @@ pub fn swing(carried: DMat3, x: DVec3) -> DMat3 {
     let axis = from.cross(x);
     let w = 1.0 + from.dot(x);
     let q = DQuat::from_xyzw(axis.x, axis.y, axis.z, w);
-    let turn = if q.length() <= 1e-12 {
+    let length = q.length();
+    let turn = if length <= 1e-12 {
         DMat3::from_axis_angle(carried.z_axis.normalize(), std::f64::consts::PI)
     } else {
-        DMat3::from_quat(q.normalize())
+        DMat3::from_quat(q * length.recip())
     };
-    orthonormalize(turn * carried)
-}
-
-/// Re-orthonormalizes a rotation that rounding has moved off (Gram-Schmidt
-/// on X then Y; Z from their cross product).
-pub fn orthonormalize(m: DMat3) -> DMat3 {
-    let x = m.x_axis.normalize();
-    let y = (m.y_axis - m.y_axis.dot(x) * x).normalize();
-    DMat3::from_cols(x, y, x.cross(y))
+    // A product of two rotations, off by rounding only: its quaternion
+    // (`quat`, normalized) is what the motion keeps.
+    turn * carried
 }
 
 /// The unit quaternion of a rotation matrix.
@@ -131,7 +126,13 @@ pub fn euler_solutions(order: Order, m: DMat3) -> [[f64; 3]; 2] {
 /// `angle` plus a whole number of turns, nearest to `near`.
 fn nearest_turn(angle: f64, near: f64) -> f64 {
     let tau = std::f64::consts::TAU;
-    angle + ((near - angle) / tau).round() * tau
+    let turns = (near - angle) / tau;
+    // Nearly always within half a turn: `round` is a call into libm, and
+    // its 0 would add only `+ 0.0` (which makes a -0 angle 0, as before).
+    if turns.abs() < 0.5 {
+        return angle + 0.0;
+    }
+    angle + turns.round() * tau
 }
 
 /// The Euler angles (radians) of `m` in `order` nearest to `previous` (sum
@@ -152,6 +153,12 @@ pub fn euler_near(order: Order, m: DMat3, previous: Option<[f64; 3]>) -> [f64; 3
         (out, cost)
     };
     let (a, cost_a) = fit(principal);
+    // The two solutions are half a turn apart in two angles, so their
+    // costs add up to at least a full turn: under 3 (< pi), the first
+    // one is the nearer, and the second need not be fitted.
+    if cost_a < 3.0 {
+        return a;
+    }
     let (b, cost_b) = fit(other);
     if cost_b < cost_a {
         b
@@ -188,6 +195,39 @@ mod tests {
                     first[0]
                 };
                 assert!(middle.abs() <= std::f64::consts::FRAC_PI_2 + 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn the_nearer_solution_is_kept_without_fitting_both() {
+        // Against fitting both solutions, on rotations and previous
+        // angles all over the sphere (a fixed sequence).
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 14.0 - 7.0
+        };
+        for order in [Order::Xyz, Order::Zxy] {
+            for _ in 0..20_000 {
+                let m = from_euler(order, [next(), next(), next()]);
+                let previous = [next(), next(), next()];
+                let both = euler_solutions(order, m).map(|s| {
+                    let fitted: [f64; 3] = std::array::from_fn(|i| {
+                        let tau = std::f64::consts::TAU;
+                        s[i] + ((previous[i] - s[i]) / tau).round() * tau
+                    });
+                    let cost: f64 = (0..3).map(|i| (fitted[i] - previous[i]).abs()).sum();
+                    (fitted, cost)
+                });
+                let expected = if both[1].1 < both[0].1 {
+                    both[1].0
+                } else {
+                    both[0].0
+                };
+                assert_eq!(euler_near(order, m, Some(previous)), expected);
             }
         }
     }

@@ -104,6 +104,14 @@ pub struct Solved<'a> {
     pub positions: &'a [DVec3],
 }
 
+/// A joint evaluated in a frame: what a later gap interpolates from.
+#[derive(Debug, Clone, Copy)]
+struct Evaluation {
+    time: f64,
+    world: DMat3,
+    parent: DMat3,
+}
+
 /// The frames waiting for the end of a gap (frame-major arrays).
 #[derive(Debug, Default)]
 struct Block {
@@ -140,9 +148,12 @@ pub struct Solver<'a> {
     block: Block,
     /// Per joint, `R_parent^T R_j` (the root: `R_j`), once.
     carry: Vec<DMat3>,
-    /// Per joint, the Time and local rotation of the last frame where it
-    /// was evaluated, before the block.
-    last_local: Vec<Option<(f64, DQuat)>>,
+    /// Per joint, `|O_j|`, once.
+    bone_lengths: Vec<f64>,
+    /// Per joint, the last frame before the block where it was evaluated:
+    /// its Time, `W_j` and `W_parent`. A gap needs its local rotation,
+    /// made from these only when a gap comes.
+    last_evaluated: Vec<Option<Evaluation>>,
     /// The Time and rule position of the root's last evaluated frame.
     last_root: Option<(f64, DVec3)>,
     /// Per joint, the world quaternion of the previous frame (sign
@@ -154,6 +165,7 @@ pub struct Solver<'a> {
     summary: MotionSummary,
     // Scratch, per block: local rotations, world quaternions, the
     // root's translation, positions of one frame.
+    evaluated: Vec<Option<DMat3>>,
     local: Vec<Option<DQuat>>,
     world: Vec<DQuat>,
     matrices: Vec<DMat3>,
@@ -182,7 +194,8 @@ impl<'a> Solver<'a> {
             centimetre,
             block: Block::default(),
             carry,
-            last_local: vec![None; joints],
+            bone_lengths: rest.offsets.iter().map(|o| o.length()).collect(),
+            last_evaluated: vec![None; joints],
             last_root: None,
             previous: vec![None; joints],
             first_missing: vec![None; joints],
@@ -194,6 +207,7 @@ impl<'a> Solver<'a> {
                 gaps: vec![Gaps::default(); joints],
                 largest: None,
             },
+            evaluated: Vec::new(),
             local: Vec::new(),
             world: Vec::new(),
             matrices: Vec::new(),
@@ -262,7 +276,7 @@ impl<'a> Solver<'a> {
             // the frame that finished it) and nowhere in it.
             let problems: Vec<MotionProblem> = (0..self.rig.len())
                 .filter(|&j| {
-                    self.last_local[j].is_none()
+                    self.last_evaluated[j].is_none()
                         && (0..self.block.len()).all(|t| self.evaluable(t, j).is_err())
                 })
                 .map(|j| MotionProblem::NeverEvaluable {
@@ -316,6 +330,7 @@ impl<'a> Solver<'a> {
         let n = self.block.len();
         let joints = rig.len();
         let mut world = std::mem::take(&mut self.world);
+        let mut evaluated = std::mem::take(&mut self.evaluated);
         let mut local = std::mem::take(&mut self.local);
         let mut degenerate = std::mem::take(&mut self.summary.degenerate);
         world.clear();
@@ -330,11 +345,10 @@ impl<'a> Solver<'a> {
             let parent_world = |matrices: &[DMat3], t: usize| {
                 parent.map_or(DMat3::IDENTITY, |p| matrices[t * joints + p])
             };
-            local.clear();
+            evaluated.clear();
             for t in 0..n {
-                let wp = parent_world(&matrices, t);
-                let c = wp * carry;
-                let evaluated = match rig.aims[j] {
+                let c = parent_world(&matrices, t) * carry;
+                let w = match rig.aims[j] {
                     None => self.position(t, j).map(|_| c).ok_or(Part::Rule),
                     Some(aim) => orient_in_frame(
                         c,
@@ -346,29 +360,47 @@ impl<'a> Solver<'a> {
                         self.block.numbers[t],
                     ),
                 };
-                local.push(evaluated.ok().map(|w| math::quat(wp.transpose() * w)));
+                evaluated.push(w.ok());
             }
-            let before = self.last_local[j];
             let mut previous = self.previous[j];
-            fill(
-                &local,
-                &self.block.times,
-                before,
-                math::slerp,
-                DQuat::IDENTITY,
-                |t, l| {
-                    let mut q = math::quat(parent_world(&matrices, t) * DMat3::from_quat(l));
-                    if previous.is_some_and(|p| p.dot(q) < 0.0) {
-                        q = -q;
-                    }
-                    previous = Some(q);
+            if evaluated.iter().all(Option::is_some) {
+                // No gap: each frame's world rotation is its own.
+                for (t, w) in evaluated.iter().enumerate() {
+                    let q = settle(&mut previous, w.unwrap_or(DMat3::IDENTITY));
                     world[t * joints + j] = q;
                     matrices[t * joints + j] = DMat3::from_quat(q);
-                },
-            );
+                }
+            } else {
+                // A gap is filled in the parent's frame: local rotations
+                // `W_parent^T W_j`, interpolated, carried by the parent.
+                let local_of = |e: &Evaluation| math::quat(e.parent.transpose() * e.world);
+                local.clear();
+                local.extend(evaluated.iter().enumerate().map(|(t, w)| {
+                    w.map(|w| math::quat(parent_world(&matrices, t).transpose() * w))
+                }));
+                let before = self.last_evaluated[j].map(|e| (e.time, local_of(&e)));
+                fill(
+                    &local,
+                    &self.block.times,
+                    before,
+                    math::slerp,
+                    DQuat::IDENTITY,
+                    |t, l| {
+                        let w = evaluated[t]
+                            .unwrap_or_else(|| parent_world(&matrices, t) * DMat3::from_quat(l));
+                        let q = settle(&mut previous, w);
+                        world[t * joints + j] = q;
+                        matrices[t * joints + j] = DMat3::from_quat(q);
+                    },
+                );
+            }
             self.previous[j] = previous;
-            if let Some(t) = (0..n).rev().find(|&t| local[t].is_some()) {
-                self.last_local[j] = local[t].map(|l| (self.block.times[t], l));
+            if let Some(t) = (0..n).rev().find(|&t| evaluated[t].is_some()) {
+                self.last_evaluated[j] = evaluated[t].map(|world| Evaluation {
+                    time: self.block.times[t],
+                    world,
+                    parent: parent_world(&matrices, t),
+                });
             }
         }
         self.summary.degenerate = degenerate;
@@ -415,6 +447,7 @@ impl<'a> Solver<'a> {
         }
         self.world = world;
         self.matrices = matrices;
+        self.evaluated = evaluated;
         self.local = local;
         self.root = root;
         self.fk = fk;
@@ -425,7 +458,7 @@ impl<'a> Solver<'a> {
     /// The largest `|F - P|` and the stretched bones, of frame `t` of the
     /// block whose positions are `f`.
     fn measure(&mut self, t: usize, f: &[DVec3]) {
-        let (rig, rest) = (self.rig, self.rest);
+        let rig = self.rig;
         let frame = self.block.numbers[t];
         let summary = &mut self.summary;
         for (j, fj) in f.iter().enumerate() {
@@ -454,7 +487,7 @@ impl<'a> Solver<'a> {
                 continue;
             }
             let length = p.distance(pp);
-            let rest_length = rest.offsets[j].length();
+            let rest_length = self.bone_lengths[j];
             let departure = (length - rest_length).abs();
             if departure > 0.2 * rest_length && departure > self.centimetre {
                 let s = &mut summary.stretch[j];
@@ -467,6 +500,17 @@ impl<'a> Solver<'a> {
             }
         }
     }
+}
+
+/// The unit quaternion of the world rotation `w`, its sign the one nearest
+/// the joint's `previous` frame's (which it becomes).
+fn settle(previous: &mut Option<DQuat>, w: DMat3) -> DQuat {
+    let mut q = math::quat(w);
+    if previous.is_some_and(|p| p.dot(q) < 0.0) {
+        q = -q;
+    }
+    *previous = Some(q);
+    q
 }
 
 /// `W_j(t)` of a joint with an aim, or the part that is missing.
@@ -593,7 +637,8 @@ pub struct Poser<'a> {
     orient_t: Vec<DMat3>,
     rest_t: Vec<DMat3>,
     angles: Angles,
-    world: Vec<DMat3>,
+    /// `D_j = W_j R_j^T` of the frame.
+    bvh_world: Vec<DMat3>,
     out: FrameOut,
 }
 
@@ -609,7 +654,7 @@ impl<'a> Poser<'a> {
                 .collect(),
             rest_t: rest.frames.iter().map(|r| r.transpose()).collect(),
             angles,
-            world: Vec::with_capacity(joints),
+            bvh_world: Vec::with_capacity(joints),
             out: FrameOut::default(),
         }
     }
@@ -617,8 +662,6 @@ impl<'a> Poser<'a> {
     /// The next frame's positions, quaternions and the angles asked for.
     pub fn pose(&mut self, frame: &Solved<'_>) -> &FrameOut {
         let joints = self.rig.len();
-        self.world.clear();
-        self.world.extend_from_slice(frame.matrices);
         let out = &mut self.out;
         out.number = frame.number;
         out.time = frame.time;
@@ -628,7 +671,13 @@ impl<'a> Poser<'a> {
         out.orientations.extend_from_slice(frame.world);
         out.maya.clear();
         out.bvh.clear();
-        let world = &self.world;
+        let world = frame.matrices;
+        if self.angles.bvh {
+            // `D_j`, each needed by the joint and by its children.
+            self.bvh_world.clear();
+            self.bvh_world
+                .extend(world.iter().zip(&self.rest_t).map(|(w, r)| *w * *r));
+        }
         for j in 0..joints {
             let parent = self.rig.parents[j];
             let wp = parent.map_or(DMat3::IDENTITY, |p| world[p]);
@@ -639,10 +688,9 @@ impl<'a> Poser<'a> {
                 out.maya.push(m.map(f64::to_degrees));
             }
             if self.angles.bvh {
-                let d = |k: usize| world[k] * self.rest_t[k];
                 let channel = match parent {
-                    Some(p) => d(p).transpose() * d(j),
-                    None => d(j),
+                    Some(p) => self.bvh_world[p].transpose() * self.bvh_world[j],
+                    None => self.bvh_world[j],
                 };
                 let b = math::euler_near(Order::Zxy, channel, self.bvh[j]);
                 self.bvh[j] = Some(b);
