@@ -1114,3 +1114,58 @@ fn the_rest_trial_may_be_a_c3d_file() {
         assert!(d.length() < 1e-3, "{} {d:?}", x["name"]);
     }
 }
+
+#[test]
+fn the_bvh_counts_its_frames_whatever_the_capture_declares() {
+    // BVH says `Frames: N` before the frames: skelc writes the capture's
+    // declared count there and corrects it when the take held another,
+    // shorter or longer in digits.
+    let angles: Vec<(i64, f64, Option<f64>)> = (1..=12)
+        .map(|i| (i, (i - 1) as f64 * 0.01, Some(5.0 * i as f64)))
+        .collect();
+    let capture = arm_rows(&angles);
+    let declaring = |count: &str| {
+        let mut lines: Vec<String> = capture.lines().map(str::to_string).collect();
+        let mut cells: Vec<&str> = lines[2].split('\t').collect();
+        cells[2] = count;
+        lines[2] = cells.join("\t");
+        lines.join("\n") + "\n"
+    };
+    assert_eq!(
+        declaring("12"),
+        capture,
+        "the capture declares its 12 frames"
+    );
+    let right = Case::new(ARM, &capture).build(&["--emit", "bvh"]).0;
+    assert!(
+        right.contains("MOTION\nFrames: 12\nFrame Time: 0.01\n"),
+        "{right}"
+    );
+    assert_eq!(bvh_motion(&right).len(), 12);
+    for count in ["9", "11", "13", "0", "1000", "123456789"] {
+        let case = Case::new(ARM, &declaring(count));
+        let (out, _) = case.build(&["--emit", "bvh"]);
+        assert_eq!(out, right, "declared {count}");
+        case.build(&["--emit", "bvh", "-o", "arm.bvh"]);
+        let written = std::fs::read_to_string(case.dir.path().join("arm.bvh")).expect("bvh");
+        assert_eq!(written, right, "declared {count}, written to a file");
+    }
+    // A range's count is its own.
+    let case = Case::new(ARM, &capture);
+    let args = [
+        "build",
+        "s.skel",
+        "--trc",
+        "c.trc",
+        "--frame",
+        "1",
+        "--animate",
+        "3..7",
+        "--emit",
+        "bvh",
+    ];
+    let (part, err, code) = skelc(case.dir.path(), &args);
+    assert_eq!(code, 0, "{err}");
+    assert!(part.contains("Frames: 5\n"), "{part}");
+    assert_eq!(bvh_motion(&part).len(), 5);
+}

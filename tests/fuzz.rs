@@ -930,9 +930,12 @@ fn animate_once(
         let Ok((reader, _)) = TrcReader::open("fuzz.trc", trc, sources) else {
             return Ok(());
         };
-        let mut text: Vec<u8> = Vec::new();
+        let mut text = std::io::Cursor::new(Vec::new());
         let spill = std::io::Cursor::new(Vec::new());
-        let mut sink = match animate::sink(output, posed, prefix, &animation, &mut text, spill) {
+        let declared = header.declared_frames;
+        let mut sink = match animate::sink(
+            output, posed, prefix, &animation, &mut text, spill, declared,
+        ) {
             Ok(sink) => sink,
             Err(reason) => return diagnostics_free_failure(&reason),
         };
@@ -957,7 +960,7 @@ fn animate_once(
         if result.summary.is_none() {
             return Ok(());
         }
-        let text = String::from_utf8_lossy(&text);
+        let text = String::from_utf8_lossy(text.get_ref());
         if text.split_whitespace().any(|t| {
             ["NaN", "inf", "-inf", "null"].contains(&t.trim_matches(|c| c == ',' || c == ']'))
         }) {

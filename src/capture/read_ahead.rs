@@ -3,6 +3,10 @@
 //! writes the frames before them on another, so that a long take costs
 //! about the longer of the two instead of their sum.
 //!
+//! The reader's thread can also do what each frame needs before its
+//! consumer sees it (`prepare`: evaluating the skeleton's rules on it),
+//! which moves that work to the second core as well.
+//!
 //! Frames travel in batches that come back to the reader to be filled
 //! again, so memory stays flat: at most [`IN_FLIGHT`] batches of [`BATCH`]
 //! frames exist, however long the capture. The consumer sees the frames and
@@ -19,11 +23,13 @@ use crate::source::SourceMap;
 /// parsing, few enough that the first frames arrive at once.
 const BATCH: usize = 256;
 /// Batches in existence: one being read, one being consumed, one waiting.
-const IN_FLIGHT: usize = 3;
+const IN_FLIGHT: usize = 16;
 
 #[derive(Default)]
-struct Batch {
+struct Batch<P> {
     frames: Vec<Frame>,
+    /// What `prepare` made of each frame, beside it.
+    prepared: Vec<P>,
     /// How many of `frames` hold this batch's rows (the rest are buffers
     /// kept for the next fill).
     len: usize,
@@ -33,17 +39,25 @@ struct Batch {
     last: bool,
 }
 
-/// Reads every frame of `reader` on another thread and hands each, in
-/// order, to `each` (`Err` for a row the reader refused; reading goes on
-/// after it). Returns the reader's `finish` warnings. The reader borrows
-/// `sources` for the whole read, as `next_frame` would.
-pub fn read_ahead<R, F>(reader: R, sources: &mut SourceMap, mut each: F) -> Vec<Diagnostic>
+/// Reads every frame of `reader` on another thread, where `prepare` fills
+/// a `P` from each, and hands each frame with its `P`, in order, to `each`
+/// (`Err` for a row the reader refused; reading goes on after it). Returns
+/// the reader's `finish` warnings. The reader borrows `sources` for the
+/// whole read, as `next_frame` would.
+pub fn read_ahead<R, P, Prepare, F>(
+    reader: R,
+    sources: &mut SourceMap,
+    mut prepare: Prepare,
+    mut each: F,
+) -> Vec<Diagnostic>
 where
     R: FrameSource + Send,
-    F: FnMut(Result<&Frame, Diagnostic>),
+    P: Default + Send,
+    Prepare: FnMut(&Frame, &mut P) + Send,
+    F: FnMut(Result<(&Frame, &P), Diagnostic>),
 {
-    let (full_tx, full_rx) = mpsc::sync_channel::<Batch>(IN_FLIGHT);
-    let (empty_tx, empty_rx) = mpsc::channel::<Batch>();
+    let (full_tx, full_rx) = mpsc::sync_channel::<Batch<P>>(IN_FLIGHT);
+    let (empty_tx, empty_rx) = mpsc::channel::<Batch<P>>();
     for _ in 0..IN_FLIGHT {
         // Cannot fail: the receiver is alive until the reader ends.
         let _ = empty_tx.send(Batch::default());
@@ -58,9 +72,14 @@ where
                 while batch.len < BATCH && !batch.last {
                     if batch.frames.len() == batch.len {
                         batch.frames.push(Frame::default());
+                        batch.prepared.push(P::default());
                     }
-                    match reader.next_frame(&mut batch.frames[batch.len], sources) {
-                        Ok(true) => batch.len += 1,
+                    let frame = &mut batch.frames[batch.len];
+                    match reader.next_frame(frame, sources) {
+                        Ok(true) => {
+                            prepare(frame, &mut batch.prepared[batch.len]);
+                            batch.len += 1;
+                        }
                         Ok(false) => batch.last = true,
                         Err(problem) => batch.problems.push((batch.len, problem)),
                     }
@@ -75,11 +94,12 @@ where
         });
         for mut batch in full_rx.iter() {
             let mut problems = std::mem::take(&mut batch.problems).into_iter().peekable();
-            for (index, frame) in batch.frames[..batch.len].iter().enumerate() {
+            let frames = batch.frames[..batch.len].iter().zip(&batch.prepared);
+            for (index, (frame, prepared)) in frames.enumerate() {
                 while let Some((_, problem)) = problems.next_if(|(at, _)| *at == index) {
                     each(Err(problem));
                 }
-                each(Ok(frame));
+                each(Ok((frame, prepared)));
             }
             for (_, problem) in problems {
                 each(Err(problem));
@@ -150,9 +170,14 @@ mod tests {
         let (reader, _) =
             TrcReader::open("t.trc", text.as_bytes(), &mut sources).expect("a header");
         let mut seen = Vec::new();
-        let warnings = read_ahead(reader, &mut sources, |item| {
+        // The prepared value travels with its own frame.
+        let prepare = |frame: &Frame, doubled: &mut i64| *doubled = 2 * frame.number;
+        let warnings = read_ahead(reader, &mut sources, prepare, |item| {
             seen.push(match item {
-                Ok(frame) => format!("{} {:?}", frame.number, frame.positions),
+                Ok((frame, doubled)) => {
+                    assert_eq!(*doubled, 2 * frame.number);
+                    format!("{} {:?}", frame.number, frame.positions)
+                }
                 Err(problem) => problem.message,
             })
         });

@@ -5,10 +5,11 @@
 use miette::miette;
 
 use crate::animate::checks::{self, Context};
-use crate::animate::motion::{MotionSummary, Poser, Solved, Solver};
+use crate::animate::motion::{MotionSummary, Solver};
 use crate::animate::rest::{self, Rest};
+use crate::animate::write_behind::write_behind;
 use crate::animate::{Orient, Rig};
-use crate::capture::FrameSource;
+use crate::capture::{Frame, FrameSource};
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::emit;
 use crate::emit::animation::{Animation, MotionSink};
@@ -133,8 +134,8 @@ pub enum Output {
 
 /// The streaming writer of `output` for `posed` animated by `animation`,
 /// writing to `out`, with `spill` for what it must hold until the end
-/// (the BVH's frames, the MEL's keys). `Err` is the emitter's plain
-/// reason.
+/// (the MEL's keys; the BVH's frames when the capture's declared count,
+/// `declared`, is not the take's). `Err` is the emitter's plain reason.
 pub fn sink<'a, W, S>(
     output: Output,
     posed: &PosedSkeleton,
@@ -142,11 +143,13 @@ pub fn sink<'a, W, S>(
     animation: &Animation<'a>,
     out: W,
     spill: S,
-) -> Result<Box<dyn MotionSink + 'a>, String>
+    declared: Option<u64>,
+) -> Result<Box<dyn MotionSink + Send + 'a>, String>
 where
-    W: std::io::Write + 'a,
-    S: std::io::Read + std::io::Write + std::io::Seek + 'a,
+    W: emit::bvh::Rewritable + Send + 'a,
+    S: std::io::Read + std::io::Write + std::io::Seek + Send + 'a,
 {
+    let buffered = |out| std::io::BufWriter::with_capacity(1 << 16, out);
     Ok(match output {
         Output::Mel => {
             let options = emit::mel::MelOptions {
@@ -154,13 +157,22 @@ where
                 orient_xyz: false,
             };
             Box::new(emit::mel::MelWriter::new(
-                posed, &options, animation, out, spill,
+                posed,
+                &options,
+                animation,
+                buffered(out),
+                spill,
             )?)
         }
         Output::Bvh => Box::new(emit::bvh::BvhWriter::new(
-            posed, prefix, animation, out, spill,
+            posed, prefix, animation, out, spill, declared,
         )?),
-        Output::Json => Box::new(emit::json::JsonWriter::new(posed, prefix, animation, out)?),
+        Output::Json => Box::new(emit::json::JsonWriter::new(
+            posed,
+            prefix,
+            animation,
+            buffered(out),
+        )?),
     })
 }
 
@@ -193,17 +205,13 @@ pub fn motion<R: FrameSource + Send>(
     sources: &mut SourceMap,
     range: Range,
     progress: bool,
-    sink: &mut dyn MotionSink,
+    sink: &mut (dyn MotionSink + Send),
 ) -> Animated {
     let header = reader.header().clone();
     let mut evaluator = FrameEvaluator::new(skeleton, &rig.points, &header, posed.space);
     let centimetre = 10.0 / posed.space.scene_unit.in_mm();
-    let mut solver = Solver::new(rig, rest, centimetre);
-    let mut poser = Poser::new(rig, rest, sink.angles());
+    let solver = Solver::new(rig, rest, centimetre);
     let mut failure: Option<String> = None;
-    let mut consume =
-        |solved: &Solved<'_>| -> Result<(), String> { sink.frame(poser.pose(solved)) };
-    let mut evaluated = Evaluated::default();
     let mut diagnostics = Vec::new();
     let mut seen: Option<(i64, i64, f64, f64)> = None;
     // The gaps of the animated frames, for W0402 over the range.
@@ -211,51 +219,66 @@ pub fn motion<R: FrameSource + Send>(
     let mut steps = checks::TimeSteps::new(header.data_rate);
     let mut rows = 0u64;
     let bar = progress.then(|| progress_bar(header.declared_frames));
-    // The capture is parsed on another core while this one solves and
-    // writes the frames before (`capture::read_ahead`).
-    let finish_warnings = crate::capture::read_ahead(reader, sources, |read| {
-        let frame = match read {
-            Ok(frame) => frame,
-            Err(d) => {
-                // A malformed row is the capture's error; reading goes on
-                // so that every such row is reported.
-                diagnostics.push(d);
-                return;
+    let angles = sink.angles();
+    // Three threads: the capture is parsed, and the rules evaluated on its
+    // frames, on one (`capture::read_ahead`); this one solves; the angles
+    // and the output's text are made on a third (`write_behind`).
+    let ((finish_warnings, finished), written) = write_behind(rig, rest, sink, |consume| {
+        let mut solver = solver;
+        let prepare = |frame: &Frame, evaluated: &mut Evaluated| {
+            if range.contains(frame.number) {
+                gaps.add(frame);
+                steps.add(frame.number, frame.time);
+                evaluator.evaluate(frame, evaluated);
             }
         };
-        if let Some(bar) = &bar {
-            if rows % 256 == 0 {
-                bar.set_position(rows);
+        let finish_warnings = crate::capture::read_ahead(reader, sources, prepare, |read| {
+            let (frame, evaluated) = match read {
+                Ok(read) => read,
+                Err(d) => {
+                    // A malformed row is the capture's error; reading goes
+                    // on so that every such row is reported.
+                    diagnostics.push(d);
+                    return;
+                }
+            };
+            if let Some(bar) = &bar {
+                if rows % 256 == 0 {
+                    bar.set_position(rows);
+                }
             }
-        }
-        rows += 1;
-        seen = Some(match seen {
-            None => (frame.number, frame.number, frame.time, frame.time),
-            Some((a, b, ta, tb)) => (
-                a.min(frame.number),
-                b.max(frame.number),
-                ta.min(frame.time),
-                tb.max(frame.time),
-            ),
-        });
-        if range.contains(frame.number) {
-            gaps.add(frame);
-            steps.add(frame.number, frame.time);
-            evaluator.evaluate(frame, &mut evaluated);
-            if failure.is_none() {
-                // After a refusal the frames are still read, for the
-                // capture's diagnostics, but no longer solved.
+            rows += 1;
+            seen = Some(match seen {
+                None => (frame.number, frame.number, frame.time, frame.time),
+                Some((a, b, ta, tb)) => (
+                    a.min(frame.number),
+                    b.max(frame.number),
+                    ta.min(frame.time),
+                    tb.max(frame.time),
+                ),
+            });
+            // After a refusal the frames are still read, for the capture's
+            // diagnostics, but no longer solved.
+            if range.contains(frame.number) && failure.is_none() {
                 if let Err(reason) = solver.push(
                     frame.number,
                     frame.time,
                     &evaluated.joints,
                     &evaluated.points,
-                    &mut consume,
+                    consume,
                 ) {
                     failure = Some(reason);
                 }
             }
+        });
+        if let Some(outside) = range_outside(range, seen, &header, rows) {
+            diagnostics.push(outside);
         }
+        // The frames held for a gap are finished only when nothing stops
+        // the motion.
+        let finished = (failure.is_none() && !diagnostics.iter().any(Diagnostic::is_error))
+            .then(|| solver.finish(consume));
+        (finish_warnings, finished)
     });
     if let Some(bar) = bar {
         bar.finish_and_clear();
@@ -267,6 +290,17 @@ pub fn motion<R: FrameSource + Send>(
         .into_iter()
         .filter(|d| !eval::allowed_by(skeleton, d))
         .collect();
+    // The writer's own reason comes first: the solver's is only that the
+    // writer stopped.
+    let failure = written.err().or(failure);
+    if diagnostics.iter().any(Diagnostic::is_error) || failure.is_some() {
+        return Animated {
+            summary: None,
+            diagnostics,
+            capture_lints,
+            failure,
+        };
+    }
     let rest_pose = posed.pose.describe();
     let unit = posed.space.scene_unit.suffix();
     let cx = Context {
@@ -277,63 +311,23 @@ pub fn motion<R: FrameSource + Send>(
         unit,
     };
     let described = range.describe();
-    if let (Range::Frames { first, last }, Some((a, b, ta, tb))) = (range, seen) {
-        if first < a || last > b {
-            let mut d = Diagnostic::new(
-                &codes::ANIMATE_RANGE_OUTSIDE,
-                format!(
-                    "`--animate {first}..{last}` lies outside the capture `{}`",
-                    header.file_name
-                ),
-            );
-            d = match header.declared_frames_span {
-                Some(span) => d.with_primary(span, "the capture's frame count"),
-                None => d.with_primary(header.marker_row_span, "the capture's markers"),
-            };
-            diagnostics.push(
-                d.with_note(format!(
-                    "`{}` holds frames {a} to {b} (times {ta} s to {tb} s, {})",
-                    header.file_name,
-                    words::count(rows, "row")
-                ))
-                .with_help(format!(
-                    "give a range within {a}..{b}, or `--animate` alone for every frame"
-                )),
-            );
-        }
-    }
-    if diagnostics.iter().any(Diagnostic::is_error) {
-        return Animated {
-            summary: None,
-            diagnostics,
-            capture_lints,
-            failure: None,
-        };
-    }
-    if let Some(reason) = failure {
-        return Animated {
-            summary: None,
-            diagnostics,
-            capture_lints,
-            failure: Some(reason),
-        };
-    }
     // `check_gaps` leaves out what the skeleton allows.
     let mut lints = eval::gap_warnings(skeleton, &header, &gaps, "animated");
     let mut failure = None;
-    let summary = match solver.finish(&mut consume) {
-        Err(reason) => {
+    let summary = match finished {
+        None => None,
+        Some(Err(reason)) => {
             failure = Some(reason);
             None
         }
-        Ok(Ok(summary)) => {
+        Some(Ok(Ok(summary))) => {
             lints.extend(checks::motion_lints(&cx, rest, &summary, &described));
-            if sink.angles().bvh {
+            if angles.bvh {
                 lints.extend(checks::irregular_rate(&header, &steps));
             }
             Some(summary)
         }
-        Ok(Err(problems)) => {
+        Some(Ok(Err(problems))) => {
             diagnostics.extend(checks::motion_problems(&cx, &problems, &described));
             None
         }
@@ -351,6 +345,43 @@ pub fn motion<R: FrameSource + Send>(
         capture_lints,
         failure,
     }
+}
+
+/// E0412: `--animate A..B` outside the frames the capture holds (`seen`:
+/// the first and last Frame# and Time of its `rows` rows).
+fn range_outside(
+    range: Range,
+    seen: Option<(i64, i64, f64, f64)>,
+    header: &crate::capture::TrcHeader,
+    rows: u64,
+) -> Option<Diagnostic> {
+    let (Range::Frames { first, last }, Some((a, b, ta, tb))) = (range, seen) else {
+        return None;
+    };
+    if first >= a && last <= b {
+        return None;
+    }
+    let d = Diagnostic::new(
+        &codes::ANIMATE_RANGE_OUTSIDE,
+        format!(
+            "`--animate {first}..{last}` lies outside the capture `{}`",
+            header.file_name
+        ),
+    );
+    let d = match header.declared_frames_span {
+        Some(span) => d.with_primary(span, "the capture's frame count"),
+        None => d.with_primary(header.marker_row_span, "the capture's markers"),
+    };
+    Some(
+        d.with_note(format!(
+            "`{}` holds frames {a} to {b} (times {ta} s to {tb} s, {})",
+            header.file_name,
+            words::count(rows, "row")
+        ))
+        .with_help(format!(
+            "give a range within {a}..{b}, or `--animate` alone for every frame"
+        )),
+    )
 }
 
 /// A bar over the capture's declared frames (a counter without them), on

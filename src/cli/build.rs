@@ -590,7 +590,13 @@ fn build_into(
     // temporary file (MEL, BVH, JSON), or collected compactly for an
     // output that needs every frame before it can write (glTF's keys, a
     // strip's drawn poses).
-    let mut sink = Sink::new(plan, &posed, &animation, output)?;
+    // The frames the capture says the animated range holds (BVH writes the
+    // count before them).
+    let declared = match range {
+        super::animate::Range::All => reader.header().declared_frames,
+        super::animate::Range::Frames { first, last } => u64::try_from(last - first + 1).ok(),
+    };
+    let mut sink = Sink::new(plan, &posed, &animation, output, declared)?;
     let result = super::animate::motion(
         skeleton,
         &rig,
@@ -661,7 +667,7 @@ enum Sink<'a> {
     /// MEL, BVH or JSON, written as the frames come into the spool's
     /// temporary file (the writer borrows the spool's file).
     Stream(
-        Box<dyn emit::animation::MotionSink + 'a>,
+        Box<dyn emit::animation::MotionSink + Send + 'a>,
         super::output::Spool,
     ),
     /// glTF's float32 keys, and the form to write.
@@ -676,6 +682,7 @@ impl<'a> Sink<'a> {
         posed: &eval::PosedSkeleton,
         animation: &emit::animation::Animation<'a>,
         output: Option<&Path>,
+        declared: Option<u64>,
     ) -> miette::Result<Sink<'a>> {
         let stream = match (plan.args.emit, plan.gltf_form) {
             (Emit::Gltf | Emit::Glb, Some(form)) => {
@@ -696,13 +703,20 @@ impl<'a> Sink<'a> {
         };
         let spool = super::output::Spool::new(output)?;
         let scratch = spool.scratch()?;
-        let out = std::io::BufWriter::with_capacity(1 << 16, spool.file()?);
-        let writer = super::animate::sink(stream, posed, &plan.prefix, animation, out, scratch)
-            .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+        let writer = super::animate::sink(
+            stream,
+            posed,
+            &plan.prefix,
+            animation,
+            spool.file()?,
+            scratch,
+            declared,
+        )
+        .map_err(|reason| miette!("cannot write the output: {reason}"))?;
         Ok(Sink::Stream(writer, spool))
     }
 
-    fn as_dyn(&mut self) -> &mut dyn emit::animation::MotionSink {
+    fn as_dyn(&mut self) -> &mut (dyn emit::animation::MotionSink + Send) {
         match self {
             Sink::Stream(writer, _) => &mut **writer,
             Sink::Gltf(keys, _) => keys,

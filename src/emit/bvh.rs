@@ -13,53 +13,123 @@ use std::fmt::Write as _;
 use std::io::{Read, Seek, Write};
 
 use super::animation::{
-    angle, io_reason, push_fixed, push_trimmed, Angles, Animation, FrameOut, MotionSink,
+    angle, io_reason, push_fixed_bytes, Angles, Animation, FrameOut, MotionSink,
 };
 use super::mel::{coordinate, DECIMALS};
 use super::names;
 use crate::eval::PosedSkeleton;
 
-/// `--emit bvh`, streamed: the hierarchy is made when the writer is, the
-/// frames' lines go to `spill` as they come (BVH says `Frames: N` before
-/// them, and N is known only at the end), and [`MotionSink::finish`]
-/// writes the hierarchy, the frame count and the spilled lines to `out`.
-/// The spill is a temporary file beside the output, given by the driver.
-pub struct BvhWriter<W: Write, S: Write> {
-    out: W,
-    spill: std::io::BufWriter<S>,
-    hierarchy: String,
-    frame_time: String,
-    frames: u64,
-    line: String,
+/// An output a BVH is written into and can correct in place: `Frames: N`
+/// comes before the frames, so it is written from the count the capture
+/// declares, and rewritten at the end in the rare take that held another.
+pub trait Rewritable: Read + Write + Seek {
+    /// Cuts the output to `len` bytes (never longer than it is).
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()>;
 }
 
-impl<W: Write, S: Read + Write + Seek> BvhWriter<W, S> {
-    /// `Err` (a plain reason) when a name is not a valid joint name or the
-    /// rate gives no frame time.
+impl Rewritable for std::fs::File {
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()> {
+        self.set_len(len)
+    }
+}
+
+impl Rewritable for std::io::Cursor<Vec<u8>> {
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()> {
+        let len = usize::try_from(len).unwrap_or(usize::MAX);
+        self.get_mut().truncate(len);
+        Ok(())
+    }
+}
+
+impl<T: Rewritable + ?Sized> Rewritable for &mut T {
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()> {
+        (**self).truncate_to(len)
+    }
+}
+
+/// `--emit bvh`, streamed: the hierarchy and `Frames: N` (N the frames the
+/// capture declares) are written when the writer is made, each frame's
+/// line as it comes, all into `out`. When the take held another number of
+/// frames, [`MotionSink::finish`] rewrites the head with the true count,
+/// moving the frames through `spill` (a temporary file beside the output,
+/// given by the driver); otherwise `spill` is never touched.
+pub struct BvhWriter<W: Rewritable, S: Write> {
+    out: std::io::BufWriter<W>,
+    spill: S,
+    hierarchy: String,
+    frame_time: String,
+    /// The count written in the head, and the head's length in bytes.
+    declared: u64,
+    head_len: u64,
+    frames: u64,
+    line: Vec<u8>,
+}
+
+impl<W: Rewritable, S: Read + Write + Seek> BvhWriter<W, S> {
+    /// `declared` is the number of frames the capture says the take holds.
+    /// `Err` (a plain reason) when a name is not a valid joint name, the
+    /// rate gives no frame time, or the head cannot be written.
     pub fn new(
         posed: &PosedSkeleton,
         prefix: &str,
         animation: &Animation,
         out: W,
         spill: S,
+        declared: Option<u64>,
     ) -> Result<BvhWriter<W, S>, String> {
         let hierarchy = hierarchy(posed, prefix, animation)?;
         let frame_time = 1.0 / animation.rate;
         if !frame_time.is_finite() {
             return Err("the capture's rate gives no frame time".to_string());
         }
-        Ok(BvhWriter {
-            out,
-            spill: std::io::BufWriter::with_capacity(1 << 16, spill),
+        let mut writer = BvhWriter {
+            out: std::io::BufWriter::with_capacity(1 << 16, out),
+            spill,
             hierarchy,
             frame_time: angle(frame_time),
+            declared: declared.unwrap_or(0),
+            head_len: 0,
             frames: 0,
-            line: String::new(),
-        })
+            line: Vec::new(),
+        };
+        let head = writer.head(writer.declared);
+        writer.head_len = head.len() as u64;
+        writer.out.write_all(head.as_bytes()).map_err(io_reason)?;
+        Ok(writer)
+    }
+
+    /// The hierarchy, `MOTION`, `Frames: frames` and the frame time.
+    fn head(&self, frames: u64) -> String {
+        let mut head = self.hierarchy.clone();
+        let _ = writeln!(
+            head,
+            "MOTION\nFrames: {frames}\nFrame Time: {}",
+            self.frame_time
+        );
+        head
+    }
+
+    /// Writes the head with the true count in front of the frames already
+    /// written, through the spill.
+    fn rewrite_head(&mut self) -> std::io::Result<()> {
+        use std::io::SeekFrom;
+        let head = self.head(self.frames);
+        let out = self.out.get_mut();
+        out.seek(SeekFrom::Start(self.head_len))?;
+        self.spill.seek(SeekFrom::Start(0))?;
+        std::io::copy(out, &mut self.spill)?;
+        self.spill.flush()?;
+        out.seek(SeekFrom::Start(0))?;
+        out.write_all(head.as_bytes())?;
+        self.spill.seek(SeekFrom::Start(0))?;
+        std::io::copy(&mut self.spill, out)?;
+        let end = out.stream_position()?;
+        out.truncate_to(end)?;
+        out.flush()
     }
 }
 
-impl<W: Write, S: Read + Write + Seek> MotionSink for BvhWriter<W, S> {
+impl<W: Rewritable, S: Read + Write + Seek> MotionSink for BvhWriter<W, S> {
     fn angles(&self) -> Angles {
         Angles {
             maya: false,
@@ -80,37 +150,28 @@ impl<W: Write, S: Read + Write + Seek> MotionSink for BvhWriter<W, S> {
         line.clear();
         for (k, v) in [root.x, root.y, root.z].into_iter().enumerate() {
             if k > 0 {
-                line.push(' ');
+                line.push(b' ');
             }
-            push_fixed(line, v, DECIMALS, false);
+            push_fixed_bytes(line, v, DECIMALS, false);
         }
         // Channels in the hierarchy's order, which is the joints' order.
         for [x, y, z] in &frame.bvh {
             for v in [z, x, y] {
-                line.push(' ');
-                push_trimmed(line, *v, 9);
+                line.push(b' ');
+                push_fixed_bytes(line, *v, 9, true);
             }
         }
-        line.push('\n');
+        line.push(b'\n');
         self.frames += 1;
-        self.spill.write_all(line.as_bytes()).map_err(io_reason)
+        self.out.write_all(line).map_err(io_reason)
     }
 
     fn finish(&mut self) -> Result<(), String> {
-        let mut head = std::mem::take(&mut self.hierarchy);
-        let _ = writeln!(
-            head,
-            "MOTION\nFrames: {}\nFrame Time: {}",
-            self.frames, self.frame_time
-        );
-        self.out.write_all(head.as_bytes()).map_err(io_reason)?;
-        self.spill.flush().map_err(io_reason)?;
-        let spill = self.spill.get_mut();
-        spill
-            .seek(std::io::SeekFrom::Start(0))
-            .and_then(|_| std::io::copy(spill, &mut self.out))
-            .and_then(|_| self.out.flush())
-            .map_err(io_reason)
+        self.out.flush().map_err(io_reason)?;
+        if self.frames != self.declared {
+            self.rewrite_head().map_err(io_reason)?;
+        }
+        Ok(())
     }
 }
 
