@@ -21,7 +21,9 @@ use crate::emit::animation::MotionSink;
 /// Frames per batch: enough that the channel costs nothing beside a
 /// frame's angles and digits.
 const BATCH: usize = 256;
-/// Batches in existence: one being filled, one being written, one waiting.
+/// Batches in existence: one being filled, one being written, and enough
+/// waiting to ride out the scheduler (see `capture::read_ahead`; about
+/// 600 KB each for 20 joints).
 const IN_FLIGHT: usize = 16;
 
 /// Why the consumer refuses a frame once the writing thread has stopped
@@ -133,4 +135,107 @@ pub fn write_behind<T>(
         };
         (solved, written)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::animate::motion::{Angles, FrameOut};
+    use crate::animate::Up;
+
+    /// One joint at rest along X.
+    fn rig_and_rest() -> (Rig, Rest) {
+        let rig = Rig {
+            parents: vec![None],
+            aims: vec![None],
+            ups: vec![Up::None],
+            points: Vec::new(),
+        };
+        let rest = Rest {
+            positions: vec![DVec3::ZERO],
+            frames: vec![DMat3::IDENTITY],
+            offsets: vec![DVec3::ZERO],
+            ups: vec![None],
+            demoted: Vec::new(),
+        };
+        (rig, rest)
+    }
+
+    /// Keeps each frame's number and root position; refuses `refuse`.
+    struct Recorder {
+        seen: Vec<(i64, f64)>,
+        refuse: Option<i64>,
+    }
+
+    impl MotionSink for Recorder {
+        fn angles(&self) -> Angles {
+            Angles {
+                maya: true,
+                bvh: true,
+            }
+        }
+
+        fn frame(&mut self, frame: &FrameOut) -> Result<(), String> {
+            if Some(frame.number) == self.refuse {
+                return Err(format!("frame {} refused", frame.number));
+            }
+            assert_eq!(frame.maya.len(), 1);
+            self.seen.push((frame.number, frame.positions[0].x));
+            Ok(())
+        }
+
+        fn finish(&mut self) -> Result<(), String> {
+            Ok(())
+        }
+    }
+
+    /// Hands `frames` frames to the consumer until it refuses one;
+    /// returns how many it took.
+    fn solve(frames: i64) -> impl FnOnce(&mut Consumer<'_>) -> i64 {
+        move |consume| {
+            for number in 1..=frames {
+                let position = [DVec3::new(number as f64, 0.0, 0.0)];
+                let frame = Solved {
+                    number,
+                    time: number as f64 / 100.0,
+                    world: &[DQuat::IDENTITY],
+                    matrices: &[DMat3::IDENTITY],
+                    positions: &position,
+                };
+                if consume(&frame).is_err() {
+                    return number;
+                }
+            }
+            frames
+        }
+    }
+
+    #[test]
+    fn the_sink_sees_every_frame_in_order() {
+        let (rig, rest) = rig_and_rest();
+        for frames in [0, 1, BATCH as i64, 5 * BATCH as i64 * IN_FLIGHT as i64 + 7] {
+            let mut sink = Recorder {
+                seen: Vec::new(),
+                refuse: None,
+            };
+            let (taken, written) = write_behind(&rig, &rest, &mut sink, solve(frames));
+            assert_eq!((taken, written), (frames, Ok(())));
+            let expected: Vec<(i64, f64)> = (1..=frames).map(|n| (n, n as f64)).collect();
+            assert_eq!(sink.seen, expected);
+        }
+    }
+
+    #[test]
+    fn the_sinks_refusal_stops_the_solver_with_its_reason() {
+        let (rig, rest) = rig_and_rest();
+        let frames = 3 * BATCH as i64 * IN_FLIGHT as i64;
+        let mut sink = Recorder {
+            seen: Vec::new(),
+            refuse: Some(1000),
+        };
+        let (taken, written) = write_behind(&rig, &rest, &mut sink, solve(frames));
+        assert_eq!(written, Err("frame 1000 refused".to_string()));
+        assert!(taken < frames, "the solver was stopped ({taken})");
+        assert_eq!(sink.seen.len(), 999);
+    }
 }

@@ -22,7 +22,10 @@ use crate::source::SourceMap;
 /// Frames per batch: enough that the channel costs nothing beside a row's
 /// parsing, few enough that the first frames arrive at once.
 const BATCH: usize = 256;
-/// Batches in existence: one being read, one being consumed, one waiting.
+/// Batches in existence: one being read, one being consumed, and enough
+/// waiting that neither thread stalls when the other is briefly slower (with
+/// three threads on two cores, 3 in flight cost 15 % of the wall time of
+/// `build --animate`; about 600 KB each for 60 markers).
 const IN_FLIGHT: usize = 16;
 
 #[derive(Default)]
