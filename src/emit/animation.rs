@@ -103,6 +103,11 @@ pub fn push_trimmed(out: &mut String, value: f64, decimals: usize) {
 /// (|fraction - 0.5| larger than the product's rounding error), the
 /// rounding of the product is the rounding of the exact value.
 pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
+    if trim && value == 0.0 {
+        // A joint that does not turn: a third of a BVH's angles.
+        out.push('0');
+        return;
+    }
     match fast_fixed(value, decimals, trim) {
         // Only ASCII digits, a point and a sign were written.
         Some(digits) => out.push_str(std::str::from_utf8(digits.text()).unwrap_or("0")),
@@ -124,6 +129,10 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
 /// [`push_fixed`] into bytes: the same text without a UTF-8 check of
 /// every number (the BVH's lines are millions of them).
 pub fn push_fixed_bytes(out: &mut Vec<u8>, value: f64, decimals: usize, trim: bool) {
+    if trim && value == 0.0 {
+        out.push(b'0');
+        return;
+    }
     match fast_fixed(value, decimals, trim) {
         Some(digits) => {
             // A fixed 32 bytes, copied inline (a copy of the number's own
