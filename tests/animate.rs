@@ -46,6 +46,11 @@ impl Case {
     }
 
     fn build(&self, extra: &[&str]) -> (String, String) {
+        self.build_frames(None, extra)
+    }
+
+    /// `--animate RANGE` (every frame when `None`).
+    fn build_frames(&self, range: Option<&str>, extra: &[&str]) -> (String, String) {
         let mut args = vec![
             "build",
             "s.skel",
@@ -55,6 +60,7 @@ impl Case {
             "1",
             "--animate",
         ];
+        args.extend(range);
         args.extend(extra);
         let (out, err, code) = skelc(self.dir.path(), &args);
         assert_eq!(code, 0, "{err}");
@@ -1151,21 +1157,7 @@ fn the_bvh_counts_its_frames_whatever_the_capture_declares() {
         assert_eq!(written, right, "declared {count}, written to a file");
     }
     // A range's count is its own.
-    let case = Case::new(ARM, &capture);
-    let args = [
-        "build",
-        "s.skel",
-        "--trc",
-        "c.trc",
-        "--frame",
-        "1",
-        "--animate",
-        "3..7",
-        "--emit",
-        "bvh",
-    ];
-    let (part, err, code) = skelc(case.dir.path(), &args);
-    assert_eq!(code, 0, "{err}");
+    let (part, _) = Case::new(ARM, &capture).build_frames(Some("3..7"), &["--emit", "bvh"]);
     assert!(part.contains("Frames: 5\n"), "{part}");
     assert_eq!(bvh_motion(&part).len(), 5);
 }
