@@ -229,8 +229,10 @@ fn hierarchy(posed: &PosedSkeleton, prefix: &str, animation: &Animation) -> Resu
             let _ = writeln!(out, "{pad}\tCHANNELS 3 Zrotation Xrotation Yrotation");
         }
         if children[j].is_empty() {
-            let bone = parents[j].map_or(0.0, |p| (rest.positions[j] - rest.positions[p]).length());
-            let end = rest.frames[j].x_axis * (0.1 * bone);
+            let tenth = parents[j].map_or(0.0, |p| {
+                scaled_length(rest.positions[j] - rest.positions[p], 0.1)
+            });
+            let end = rest.frames[j].x_axis * tenth;
             let _ = writeln!(
                 out,
                 "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET {}\n{pad}\t}}",
@@ -243,4 +245,16 @@ fn hierarchy(posed: &PosedSkeleton, prefix: &str, animation: &Animation) -> Resu
         }
     }
     Ok(out)
+}
+
+/// `factor * |v|` without overflow (`factor <= 1`): a bone of finite
+/// coordinates near `f64::MAX` has a finite tenth of its length, whose
+/// square is not finite.
+fn scaled_length(v: glam::DVec3, factor: f64) -> f64 {
+    let plain = factor * v.length();
+    let largest = v.abs().max_element();
+    if plain.is_finite() || !largest.is_finite() || largest == 0.0 {
+        return plain;
+    }
+    factor * largest * (v / largest).length()
 }
