@@ -948,6 +948,7 @@ fn animate_once(
             sources,
             animate::Range::All,
             false,
+            output != animate::Output::Json,
             &mut *sink,
         );
         drop(sink);

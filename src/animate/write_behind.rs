@@ -74,17 +74,32 @@ impl Batch {
 }
 
 /// Runs `solve` with a consumer whose frames are posed (a [`Poser`] of
-/// `rig` and `rest`) and handed to `sink`, in order, on another thread.
-/// Returns what `solve` returned and the sink's first error, after which
-/// the consumer refuses every frame. The sink is not finished here.
+/// `rig` and `rest`) and handed to `sink`, in order, on another thread (on
+/// this one when not `behind`: a batch of captures already keeps every
+/// core busy). Returns what `solve` returned and the sink's first error,
+/// after which the consumer refuses every frame. The sink is not finished
+/// here.
 pub fn write_behind<T>(
     rig: &Rig,
     rest: &Rest,
     sink: &mut (dyn MotionSink + Send),
+    behind: bool,
     solve: impl FnOnce(&mut Consumer<'_>) -> T,
 ) -> (T, Result<(), String>) {
     let joints = rig.len();
     let angles = sink.angles();
+    if !behind {
+        let mut poser = Poser::new(rig, rest, angles);
+        let mut failed = None;
+        let solved = solve(&mut |frame: &Solved<'_>| {
+            let written = sink.frame(poser.pose(frame));
+            if let Err(reason) = &written {
+                failed.get_or_insert_with(|| reason.clone());
+            }
+            written
+        });
+        return (solved, failed.map_or(Ok(()), Err));
+    }
     let (full_tx, full_rx) = mpsc::sync_channel::<Batch>(IN_FLIGHT);
     let (empty_tx, empty_rx) = mpsc::channel::<Batch>();
     std::thread::scope(|scope| {
@@ -213,12 +228,13 @@ mod tests {
     #[test]
     fn the_sink_sees_every_frame_in_order() {
         let (rig, rest) = rig_and_rest();
-        for frames in [0, 1, BATCH as i64, 5 * BATCH as i64 * IN_FLIGHT as i64 + 7] {
+        let lengths = [0, 1, BATCH as i64, 5 * BATCH as i64 * IN_FLIGHT as i64 + 7];
+        for (frames, behind) in lengths.into_iter().flat_map(|n| [(n, true), (n, false)]) {
             let mut sink = Recorder {
                 seen: Vec::new(),
                 refuse: None,
             };
-            let (taken, written) = write_behind(&rig, &rest, &mut sink, solve(frames));
+            let (taken, written) = write_behind(&rig, &rest, &mut sink, behind, solve(frames));
             assert_eq!((taken, written), (frames, Ok(())));
             let expected: Vec<(i64, f64)> = (1..=frames).map(|n| (n, n as f64)).collect();
             assert_eq!(sink.seen, expected);
@@ -229,13 +245,15 @@ mod tests {
     fn the_sinks_refusal_stops_the_solver_with_its_reason() {
         let (rig, rest) = rig_and_rest();
         let frames = 3 * BATCH as i64 * IN_FLIGHT as i64;
-        let mut sink = Recorder {
-            seen: Vec::new(),
-            refuse: Some(1000),
-        };
-        let (taken, written) = write_behind(&rig, &rest, &mut sink, solve(frames));
-        assert_eq!(written, Err("frame 1000 refused".to_string()));
-        assert!(taken < frames, "the solver was stopped ({taken})");
-        assert_eq!(sink.seen.len(), 999);
+        for behind in [true, false] {
+            let mut sink = Recorder {
+                seen: Vec::new(),
+                refuse: Some(1000),
+            };
+            let (taken, written) = write_behind(&rig, &rest, &mut sink, behind, solve(frames));
+            assert_eq!(written, Err("frame 1000 refused".to_string()));
+            assert!(taken < frames, "the solver was stopped ({taken})");
+            assert_eq!(sink.seen.len(), 999);
+        }
     }
 }

@@ -42,14 +42,16 @@ struct Batch<P> {
     last: bool,
 }
 
-/// Reads every frame of `reader` on another thread, where `prepare` fills
-/// a `P` from each, and hands each frame with its `P`, in order, to `each`
-/// (`Err` for a row the reader refused; reading goes on after it). Returns
-/// the reader's `finish` warnings. The reader borrows `sources` for the
-/// whole read, as `next_frame` would.
+/// Reads every frame of `reader` on another thread (on this one when not
+/// `ahead`: a batch of captures already keeps every core busy), where
+/// `prepare` fills a `P` from each, and hands each frame with its `P`, in
+/// order, to `each` (`Err` for a row the reader refused; reading goes on
+/// after it). Returns the reader's `finish` warnings. The reader borrows
+/// `sources` for the whole read, as `next_frame` would.
 pub fn read_ahead<R, P, Prepare, F>(
     reader: R,
     sources: &mut SourceMap,
+    ahead: bool,
     mut prepare: Prepare,
     mut each: F,
 ) -> Vec<Diagnostic>
@@ -59,6 +61,21 @@ where
     Prepare: FnMut(&Frame, &mut P) + Send,
     F: FnMut(Result<(&Frame, &P), Diagnostic>),
 {
+    if !ahead {
+        let mut reader = reader;
+        let (mut frame, mut prepared) = (Frame::default(), P::default());
+        loop {
+            match reader.next_frame(&mut frame, sources) {
+                Ok(true) => {
+                    prepare(&frame, &mut prepared);
+                    each(Ok((&frame, &prepared)));
+                }
+                Ok(false) => break,
+                Err(problem) => each(Err(problem)),
+            }
+        }
+        return reader.finish(sources);
+    }
     let (full_tx, full_rx) = mpsc::sync_channel::<Batch<P>>(IN_FLIGHT);
     let (empty_tx, empty_rx) = mpsc::channel::<Batch<P>>();
     for _ in 0..IN_FLIGHT {
@@ -168,14 +185,14 @@ mod tests {
         seen
     }
 
-    fn ahead(text: &str) -> Vec<String> {
+    fn through(text: &str, ahead: bool) -> Vec<String> {
         let mut sources = SourceMap::new();
         let (reader, _) =
             TrcReader::open("t.trc", text.as_bytes(), &mut sources).expect("a header");
         let mut seen = Vec::new();
         // The prepared value travels with its own frame.
         let prepare = |frame: &Frame, doubled: &mut i64| *doubled = 2 * frame.number;
-        let warnings = read_ahead(reader, &mut sources, prepare, |item| {
+        let warnings = read_ahead(reader, &mut sources, ahead, prepare, |item| {
             seen.push(match item {
                 Ok((frame, doubled)) => {
                     assert_eq!(*doubled, 2 * frame.number);
@@ -199,7 +216,10 @@ mod tests {
                     let refused = expected.iter().filter(|s| s.contains("not a number"));
                     assert!(refused.count() >= rows / bad, "{expected:?}");
                 }
-                assert_eq!(ahead(&text), expected, "{rows} rows, every {bad}th bad");
+                for ahead in [true, false] {
+                    let seen = through(&text, ahead);
+                    assert_eq!(seen, expected, "{rows} rows, every {bad}th bad, {ahead}");
+                }
             }
         }
     }

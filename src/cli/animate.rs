@@ -194,7 +194,9 @@ pub struct Animated {
 /// solves the motion frame by frame and hands each frame to `sink`, whose
 /// `finish` is called when the motion is complete and the pass found no
 /// error. Memory stays flat whatever the number of frames: only a gap's
-/// frames are held (see [`Solver`]).
+/// frames are held (see [`Solver`]). With `threads`, the pass runs on
+/// three threads; without, on this one (a batch runs its captures side by
+/// side instead).
 #[allow(clippy::too_many_arguments)]
 pub fn motion<R: FrameSource + Send>(
     skeleton: &ir::Skeleton,
@@ -205,6 +207,7 @@ pub fn motion<R: FrameSource + Send>(
     sources: &mut SourceMap,
     range: Range,
     progress: bool,
+    threads: bool,
     sink: &mut (dyn MotionSink + Send),
 ) -> Animated {
     let header = reader.header().clone();
@@ -220,66 +223,68 @@ pub fn motion<R: FrameSource + Send>(
     let mut rows = 0u64;
     let bar = progress.then(|| progress_bar(header.declared_frames));
     let angles = sink.angles();
-    // Three threads: the capture is parsed, and the rules evaluated on its
-    // frames, on one (`capture::read_ahead`); this one solves; the angles
-    // and the output's text are made on a third (`write_behind`).
-    let ((finish_warnings, finished), written) = write_behind(rig, rest, sink, |consume| {
-        let mut solver = solver;
-        let prepare = |frame: &Frame, evaluated: &mut Evaluated| {
-            if range.contains(frame.number) {
-                gaps.add(frame);
-                steps.add(frame.number, frame.time);
-                evaluator.evaluate(frame, evaluated);
-            }
-        };
-        let finish_warnings = crate::capture::read_ahead(reader, sources, prepare, |read| {
-            let (frame, evaluated) = match read {
-                Ok(read) => read,
-                Err(d) => {
-                    // A malformed row is the capture's error; reading goes
-                    // on so that every such row is reported.
-                    diagnostics.push(d);
-                    return;
+    // With `threads`, three: the capture is parsed, and the rules evaluated
+    // on its frames, on one (`capture::read_ahead`); this one solves; the
+    // angles and the output's text are made on a third (`write_behind`).
+    let ((finish_warnings, finished), written) =
+        write_behind(rig, rest, sink, threads, |consume| {
+            let mut solver = solver;
+            let prepare = |frame: &Frame, evaluated: &mut Evaluated| {
+                if range.contains(frame.number) {
+                    gaps.add(frame);
+                    steps.add(frame.number, frame.time);
+                    evaluator.evaluate(frame, evaluated);
                 }
             };
-            if let Some(bar) = &bar {
-                if rows % 256 == 0 {
-                    bar.set_position(rows);
-                }
+            let finish_warnings =
+                crate::capture::read_ahead(reader, sources, threads, prepare, |read| {
+                    let (frame, evaluated) = match read {
+                        Ok(read) => read,
+                        Err(d) => {
+                            // A malformed row is the capture's error; reading goes
+                            // on so that every such row is reported.
+                            diagnostics.push(d);
+                            return;
+                        }
+                    };
+                    if let Some(bar) = &bar {
+                        if rows % 256 == 0 {
+                            bar.set_position(rows);
+                        }
+                    }
+                    rows += 1;
+                    seen = Some(match seen {
+                        None => (frame.number, frame.number, frame.time, frame.time),
+                        Some((a, b, ta, tb)) => (
+                            a.min(frame.number),
+                            b.max(frame.number),
+                            ta.min(frame.time),
+                            tb.max(frame.time),
+                        ),
+                    });
+                    // After a refusal the frames are still read, for the capture's
+                    // diagnostics, but no longer solved.
+                    if range.contains(frame.number) && failure.is_none() {
+                        if let Err(reason) = solver.push(
+                            frame.number,
+                            frame.time,
+                            &evaluated.joints,
+                            &evaluated.points,
+                            consume,
+                        ) {
+                            failure = Some(reason);
+                        }
+                    }
+                });
+            if let Some(outside) = range_outside(range, seen, &header, rows) {
+                diagnostics.push(outside);
             }
-            rows += 1;
-            seen = Some(match seen {
-                None => (frame.number, frame.number, frame.time, frame.time),
-                Some((a, b, ta, tb)) => (
-                    a.min(frame.number),
-                    b.max(frame.number),
-                    ta.min(frame.time),
-                    tb.max(frame.time),
-                ),
-            });
-            // After a refusal the frames are still read, for the capture's
-            // diagnostics, but no longer solved.
-            if range.contains(frame.number) && failure.is_none() {
-                if let Err(reason) = solver.push(
-                    frame.number,
-                    frame.time,
-                    &evaluated.joints,
-                    &evaluated.points,
-                    consume,
-                ) {
-                    failure = Some(reason);
-                }
-            }
+            // The frames held for a gap are finished only when nothing stops
+            // the motion.
+            let finished = (failure.is_none() && !diagnostics.iter().any(Diagnostic::is_error))
+                .then(|| solver.finish(consume));
+            (finish_warnings, finished)
         });
-        if let Some(outside) = range_outside(range, seen, &header, rows) {
-            diagnostics.push(outside);
-        }
-        // The frames held for a gap are finished only when nothing stops
-        // the motion.
-        let finished = (failure.is_none() && !diagnostics.iter().any(Diagnostic::is_error))
-            .then(|| solver.finish(consume));
-        (finish_warnings, finished)
-    });
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }

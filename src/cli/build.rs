@@ -336,6 +336,9 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         progress: settings.trc.len() == 1
             && !args.format.is_machine_readable()
             && std::io::IsTerminal::is_terminal(&std::io::stderr()),
+        // A batch on several cores keeps them busy with its captures; a
+        // capture's own threads would only share the cores with them.
+        motion_threads: settings.trc.len() == 1 || rayon::current_num_threads() < 2,
     };
     match (settings.trc.as_slice(), outputs.as_slice()) {
         ([capture], [path]) => {
@@ -392,6 +395,9 @@ pub(super) struct Plan<'a> {
     /// Whether `--animate` may draw its own progress bar (one capture, on
     /// a terminal; a batch has one bar for all its captures).
     pub progress: bool,
+    /// Whether `--animate` runs its pass on threads of its own (see
+    /// `animate::motion`).
+    pub motion_threads: bool,
 }
 
 /// One capture built.
@@ -606,6 +612,7 @@ fn build_into(
         sources,
         range,
         plan.progress,
+        plan.motion_threads,
         sink.as_dyn(),
     );
     for lint in result.capture_lints {
