@@ -2,6 +2,8 @@
 //! rotations and BVH channels in closed form, within 1e-9), and the
 //! invariants of every std skeleton animated over its real capture.
 
+#[path = "blender_support/mod.rs"]
+mod blender_support;
 #[path = "c3d_support/mod.rs"]
 mod c3d_support;
 mod eval_support;
@@ -10,6 +12,7 @@ mod mel_reader;
 use std::path::Path;
 use std::process::Command;
 
+use blender_support::STD;
 use eval_support::trc;
 use glam::{DMat3, DQuat, DVec3};
 use serde_json::Value;
@@ -505,55 +508,12 @@ fn a_static_orient_build_has_the_joints_of_an_animated_one() {
     );
 }
 
-/// Every std example, its rest frame as its README builds it.
-const STD: &[(&str, &str, &str, &str)] = &[
-    (
-        "std-gait2354",
-        "human_gait2354.skel",
-        "osm_Gait2354_subject01_walk1.trc",
-        "41",
-    ),
-    (
-        "std-human",
-        "human.skel",
-        "nimble_WeirdFormatTests_markers.trc",
-        "60",
-    ),
-    (
-        "std-human",
-        "one_arm.skel",
-        "nimble_WeirdFormatTests_markers.trc",
-        "60",
-    ),
-    (
-        "std-pose2sim",
-        "human_pose2sim.skel",
-        "p2s_Standing_for_Scaling.trc",
-        "1",
-    ),
-    (
-        "std-rajagopal",
-        "human_rajagopal.skel",
-        "osm_Rajagopal_motion_capture_walk.trc",
-        "41",
-    ),
-];
-
 #[test]
 fn std_skeletons_animate_their_captures_with_the_invariants() {
-    for &(dir, skel, capture, rest) in STD {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("examples")
-            .join(dir);
-        let base = [
-            "build",
-            skel,
-            "--trc",
-            capture,
-            "--frame",
-            rest,
-            "--animate",
-        ];
+    for take in STD {
+        let (dir, skel, rest) = (take.folder(), take.skel, take.rest);
+        let mut base = take.build();
+        base.push("--animate");
         let run = |emit: &str| {
             let mut args = base.to_vec();
             args.extend(["--emit", emit]);
@@ -911,38 +871,13 @@ fn the_bvh_rebuilds_the_json_positions() {
         }
         checked += 1;
     };
-    for &(dir, skel, capture, rest) in STD {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("examples")
-            .join(dir);
-        check(
-            &dir,
-            &[
-                "build",
-                skel,
-                "--trc",
-                capture,
-                "--frame",
-                rest,
-                "--animate",
-            ],
-        );
-        check(
-            &dir,
-            &[
-                "build",
-                skel,
-                "--trc",
-                capture,
-                "--frame",
-                rest,
-                "--animate",
-                "--maya-up",
-                "z",
-                "--scene-unit",
-                "m",
-            ],
-        );
+    for take in STD {
+        // Every frame, and the same Z up in metres.
+        let mut every = take.build();
+        every.push("--animate");
+        check(&take.folder(), &every);
+        every.extend(["--maya-up", "z", "--scene-unit", "m"]);
+        check(&take.folder(), &every);
     }
     let case = Case::new(
         ARM,

@@ -14,7 +14,7 @@ mod eval_support;
 use std::path::Path;
 use std::time::Instant;
 
-use blender_support::{blender_heads, blender_or_skip, examples, skelc, vec3, STD};
+use blender_support::{blender_heads, blender_or_skip, skelc, vec3, STD};
 use eval_support::trc;
 use glam::{DMat3, DVec3};
 use serde_json::Value;
@@ -115,38 +115,13 @@ fn blender_imports_the_bvh_at_the_json_positions() {
     };
     let started = Instant::now();
     let mut worst = 0.0_f64;
-    let examples = examples();
-    for &(dir, skel, capture, rest, range) in STD {
-        let dir = examples.join(dir);
-        let base = [
-            "build",
-            skel,
-            "--trc",
-            capture,
-            "--frame",
-            rest,
-            "--animate",
-            range,
-        ];
-        worst = worst.max(check(&blender, &dir, &base));
+    for take in STD {
+        worst = worst.max(check(&blender, &take.folder(), &take.animated()));
     }
     // A Z-up build in metres: other axes and a smaller unit.
-    let (dir, skel, capture, rest, range) = STD[1];
-    let z_up = [
-        "build",
-        skel,
-        "--trc",
-        capture,
-        "--frame",
-        rest,
-        "--animate",
-        range,
-        "--maya-up",
-        "z",
-        "--scene-unit",
-        "m",
-    ];
-    worst = worst.max(check(&blender, &examples.join(dir), &z_up));
+    let mut z_up = STD[1].animated();
+    z_up.extend(["--maya-up", "z", "--scene-unit", "m"]);
+    worst = worst.max(check(&blender, &STD[1].folder(), &z_up));
 
     let case = tempfile::tempdir().expect("temp dir");
     std::fs::write(case.path().join("s.skel"), BODY).expect("write");

@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use base64::Engine as _;
-use blender_support::{blender_heads, blender_or_skip, examples, skelc, skelc_bytes, vec3, STD};
+use blender_support::{blender_heads, blender_or_skip, skelc, skelc_bytes, vec3, STD};
 use glam::{DMat4, DQuat, DVec3};
 use serde_json::Value;
 
@@ -269,31 +269,17 @@ fn rest_world_matrices(asset: &Asset) -> Vec<DMat4> {
 /// one in metres and Z up, one in millimetres.
 fn builds() -> Vec<(PathBuf, Vec<&'static str>)> {
     let mut out = Vec::new();
-    for &(dir, skel, capture, rest, range) in STD {
-        let dir = examples().join(dir);
-        let base = vec!["build", skel, "--trc", capture, "--frame", rest];
-        out.push((dir.clone(), base.clone()));
-        let mut animated = base.clone();
-        animated.extend(["--animate", range]);
-        out.push((dir, animated));
+    for take in STD {
+        out.push((take.folder(), take.build()));
+        out.push((take.folder(), take.animated()));
     }
-    let (dir, skel, capture, rest, range) = STD[1];
-    let base = [
-        "build",
-        skel,
-        "--trc",
-        capture,
-        "--frame",
-        rest,
-        "--animate",
-        range,
-    ];
-    let mut z_up = base.to_vec();
+    let take = &STD[1];
+    let mut z_up = take.animated();
     z_up.extend(["--maya-up", "z", "--scene-unit", "m"]);
-    out.push((examples().join(dir), z_up));
-    let mut mm = base.to_vec();
+    out.push((take.folder(), z_up));
+    let mut mm = take.animated();
     mm.extend(["--scene-unit", "mm"]);
-    out.push((examples().join(dir), mm));
+    out.push((take.folder(), mm));
     out
 }
 

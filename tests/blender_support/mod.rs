@@ -108,44 +108,79 @@ pub fn vec3(v: &Value) -> DVec3 {
     DVec3::new(f(0), f(1), f(2))
 }
 
-/// The std examples over short ranges of their own captures: (folder,
-/// skeleton, capture, rest frame, range).
-pub const STD: &[(&str, &str, &str, &str, &str)] = &[
-    (
-        "std-gait2354",
-        "human_gait2354.skel",
-        "osm_Gait2354_subject01_walk1.trc",
-        "41",
-        "41..71",
-    ),
-    (
-        "std-human",
-        "human.skel",
-        "nimble_WeirdFormatTests_markers.trc",
-        "60",
-        "100..130",
-    ),
-    (
-        "std-human",
-        "one_arm.skel",
-        "nimble_WeirdFormatTests_markers.trc",
-        "60",
-        "100..130",
-    ),
-    (
-        "std-pose2sim",
-        "human_pose2sim.skel",
-        "p2s_Standing_for_Scaling.trc",
-        "1",
-        "1..25",
-    ),
-    (
-        "std-rajagopal",
-        "human_rajagopal.skel",
-        "osm_Rajagopal_motion_capture_walk.trc",
-        "41",
-        "41..71",
-    ),
+/// A std example's take: its folder, skeleton and capture, the rest
+/// frame its README builds from, and a short range of it to animate.
+pub struct Take {
+    pub dir: &'static str,
+    pub skel: &'static str,
+    pub capture: &'static str,
+    pub rest: &'static str,
+    pub range: &'static str,
+}
+
+impl Take {
+    /// The example's folder.
+    pub fn folder(&self) -> PathBuf {
+        examples().join(self.dir)
+    }
+
+    /// `build SKEL --trc CAPTURE --frame REST`.
+    pub fn build(&self) -> Vec<&'static str> {
+        vec![
+            "build",
+            self.skel,
+            "--trc",
+            self.capture,
+            "--frame",
+            self.rest,
+        ]
+    }
+
+    /// The same, `--animate RANGE`.
+    pub fn animated(&self) -> Vec<&'static str> {
+        let mut args = self.build();
+        args.extend(["--animate", self.range]);
+        args
+    }
+}
+
+/// Every std example.
+pub const STD: &[Take] = &[
+    Take {
+        dir: "std-gait2354",
+        skel: "human_gait2354.skel",
+        capture: "osm_Gait2354_subject01_walk1.trc",
+        rest: "41",
+        range: "41..71",
+    },
+    Take {
+        dir: "std-human",
+        skel: "human.skel",
+        capture: "nimble_WeirdFormatTests_markers.trc",
+        rest: "60",
+        range: "100..130",
+    },
+    Take {
+        dir: "std-human",
+        skel: "one_arm.skel",
+        capture: "nimble_WeirdFormatTests_markers.trc",
+        rest: "60",
+        range: "100..130",
+    },
+    Take {
+        dir: "std-pose2sim",
+        skel: "human_pose2sim.skel",
+        capture: "p2s_Standing_for_Scaling.trc",
+        rest: "1",
+        range: "1..25",
+    },
+    Take {
+        dir: "std-rajagopal",
+        skel: "human_rajagopal.skel",
+        capture: "osm_Rajagopal_motion_capture_walk.trc",
+        rest: "41",
+        range: "41..71",
+    },
 ];
 
 /// The examples' folder.
