@@ -21,20 +21,13 @@ pub(super) fn completion(
     uri: &Uri,
     position: Position,
 ) -> Result<Option<CompletionResponse>, Failure> {
-    let path = server
-        .documents
-        .by_uri
-        .get(uri.as_str())
-        .and_then(|d| d.path.clone());
+    let path = file_of(server, uri);
     let capture = server.capture_facts(path.as_deref());
-    let Some(document) = server.fresh(uri) else {
-        return Ok(None);
-    };
-    let Some(context) = Context::new(document) else {
+    let Some(context) = context(server, uri) else {
         return Ok(None);
     };
     let offset = context.offset(position);
-    let text = document.text.as_str();
+    let text = context.document.text.as_str();
     let line_start = text[..offset].rfind(['\n', '\r']).map_or(0, |i| i + 1);
     let before = &text[line_start..offset];
     let words: Vec<&str> = before.split_whitespace().collect();

@@ -8,16 +8,9 @@ pub(super) fn definition(
     uri: &Uri,
     position: Position,
 ) -> Result<Option<GotoDefinitionResponse>, Failure> {
-    let path = server
-        .documents
-        .by_uri
-        .get(uri.as_str())
-        .and_then(|d| d.path.clone());
+    let path = file_of(server, uri);
     let capture = server.capture_facts(path.as_deref());
-    let Some(document) = server.fresh(uri) else {
-        return Ok(None);
-    };
-    let Some(context) = Context::new(document) else {
+    let Some(context) = context(server, uri) else {
         return Ok(None);
     };
     let world = context.world();

@@ -18,11 +18,7 @@ pub(super) fn hover(
     uri: &Uri,
     position: Position,
 ) -> Result<Option<Hover>, Failure> {
-    let path = server
-        .documents
-        .by_uri
-        .get(uri.as_str())
-        .and_then(|d| d.path.clone());
+    let path = file_of(server, uri);
     let capture = server.capture_facts(path.as_deref());
     let (settings, _) = crate::lsp::project::settings_for(
         path.as_deref(),
@@ -30,10 +26,7 @@ pub(super) fn hover(
         &mut crate::source::SourceMap::new(),
     );
     let (capture_path, keep_zeros) = (settings.capture, settings.keep_zeros);
-    let Some(document) = server.fresh(uri) else {
-        return Ok(None);
-    };
-    let Some(context) = Context::new(document) else {
+    let Some(context) = context(server, uri) else {
         return Ok(None);
     };
     let offset = context.offset(position);

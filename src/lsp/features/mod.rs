@@ -103,6 +103,21 @@ fn document<'s>(server: &'s mut Server<'_>, uri: &Uri) -> Result<Option<&'s Docu
     Ok(server.fresh(uri))
 }
 
+/// The file behind an open document (`None` for an unsaved one).
+fn file_of(server: &Server<'_>, uri: &Uri) -> Option<PathBuf> {
+    server
+        .documents
+        .by_uri
+        .get(uri.as_str())
+        .and_then(|d| d.path.clone())
+}
+
+/// The open document behind `uri`, checked, with its imports' trees;
+/// `None` for a document the editor never opened or that has no analysis.
+fn context<'s>(server: &'s mut Server<'_>, uri: &Uri) -> Option<Context<'s>> {
+    server.fresh(uri).and_then(Context::new)
+}
+
 fn analysis_of(document: &Document) -> Option<&Analysis> {
     document.analysis.as_ref()
 }
