@@ -283,28 +283,28 @@ fn std_pictures_are_svg_with_the_left_side_on_the_right() {
     }
 }
 
+/// The std human's strip, in its example's folder: six poses.
+const HUMAN_STRIP: &[&str] = &[
+    "build",
+    "human.skel",
+    "--trc",
+    "nimble_WeirdFormatTests_markers.trc",
+    "--frame",
+    "60",
+    "--animate",
+    "60..110",
+    "--every",
+    "10",
+    "--emit",
+    "svg",
+];
+
 /// A strip of the animated human: six poses, each with its front view
 /// right way round, and the markers of each frame.
 #[test]
 fn a_strip_draws_every_nth_frame() {
     let cwd = Path::new(ROOT).join("examples/std-human");
-    let svg = picture(
-        &cwd,
-        &[
-            "build",
-            "human.skel",
-            "--trc",
-            "nimble_WeirdFormatTests_markers.trc",
-            "--frame",
-            "60",
-            "--animate",
-            "60..110",
-            "--every",
-            "10",
-            "--emit",
-            "svg",
-        ],
-    );
+    let svg = picture(&cwd, HUMAN_STRIP);
     let tree = parse(&svg);
     let pixmap = render(&tree, "human-strip");
     for pose in 1..=6 {
@@ -518,24 +518,7 @@ fn doc_pictures() -> Vec<(&'static str, &'static str, Vec<&'static str>)> {
         };
         out.push((name, folder, std_args(file, capture, pose, extra)));
     }
-    out.push((
-        "human_strip.svg",
-        "std-human",
-        vec![
-            "build",
-            "human.skel",
-            "--trc",
-            "nimble_WeirdFormatTests_markers.trc",
-            "--frame",
-            "60",
-            "--animate",
-            "60..110",
-            "--every",
-            "10",
-            "--emit",
-            "svg",
-        ],
-    ));
+    out.push(("human_strip.svg", "std-human", HUMAN_STRIP.to_vec()));
     out
 }
 
