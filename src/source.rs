@@ -234,6 +234,21 @@ pub struct NotUtf8 {
     pub bad: std::ops::Range<usize>,
 }
 
+/// An I/O error in plain words, without the OS error number.
+pub fn plain_io_error(err: &std::io::Error) -> String {
+    match err.kind() {
+        std::io::ErrorKind::NotFound => "no such file".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        _ => {
+            let text = err.to_string();
+            match text.find(" (os error") {
+                Some(i) => text[..i].to_string(),
+                None => text,
+            }
+        }
+    }
+}
+
 /// The text of a file's bytes, or what a diagnostic about them shows.
 pub fn decode_utf8(bytes: Vec<u8>) -> Result<String, NotUtf8> {
     String::from_utf8(bytes).map_err(|err| {

@@ -282,20 +282,7 @@ impl Loader for FsLoader {
     }
 }
 
-/// An I/O error in plain words, without the OS error number.
-pub fn plain_io_error(err: &std::io::Error) -> String {
-    match err.kind() {
-        std::io::ErrorKind::NotFound => "no such file".into(),
-        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
-        _ => {
-            let text = err.to_string();
-            match text.find(" (os error") {
-                Some(i) => text[..i].to_string(),
-                None => text,
-            }
-        }
-    }
-}
+pub use crate::source::plain_io_error;
 
 #[cfg(test)]
 mod tests {

@@ -24,22 +24,8 @@ pub fn write_atomically_with(
     // Checked again here, not only before the work: the folder may have
     // gone, or the file become a folder, while the command ran.
     check_output_path(path)?;
-    let dir = folder_of(path);
     let name = path.display();
-    let mut temp = tempfile::Builder::new()
-        .prefix(".skelc-")
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(|e| {
-            miette!(
-                help = format!(
-                    "check that the folder `{}` can be written to",
-                    dir.display()
-                ),
-                "cannot write `{name}`: cannot create a file in its folder: {}",
-                plain_io_error(&e)
-            )
-        })?;
+    let mut temp = temporary_beside(path)?;
     write(temp.as_file_mut())
         .and_then(|()| temp.as_file_mut().sync_all())
         .map_err(|e| cannot_write(&name, &e))?;

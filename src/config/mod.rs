@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 
 use crate::diagnostics::{codes, Diagnostic, LintLevels};
 use crate::eval::MayaUp;
-use crate::source::{FileId, SourceMap, Span};
+use crate::source::{plain_io_error, FileId, SourceMap, Span};
 use crate::syntax::ast::Unit;
 
 pub use parse::{parse, KEYS};
@@ -213,20 +213,6 @@ fn read(path: &Path) -> Result<Vec<u8>, String> {
         ));
     }
     std::fs::read(path).map_err(|e| plain_io_error(&e))
-}
-
-fn plain_io_error(err: &std::io::Error) -> String {
-    match err.kind() {
-        std::io::ErrorKind::NotFound => "no such file".into(),
-        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
-        _ => {
-            let text = err.to_string();
-            match text.find(" (os error") {
-                Some(i) => text[..i].to_string(),
-                None => text,
-            }
-        }
-    }
 }
 
 /// E0705 when the file's `trc` names no file.
