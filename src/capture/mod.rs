@@ -175,6 +175,9 @@ pub struct TrcReader<R: BufRead> {
     at_end: bool,
     /// Read exact (0, 0, 0) triples as data (`--keep-zeros`).
     keep_zeros: bool,
+    /// Per marker, whether its positions are converted (see
+    /// [`TrcReader::read_only`]); `None` converts every marker.
+    read: Option<Vec<bool>>,
     history: RowHistory,
     warnings: Vec<Diagnostic>,
 }
@@ -337,6 +340,7 @@ impl<R: BufRead> TrcReader<R> {
             pending_row: parsed.line5_is_data,
             at_end: false,
             keep_zeros: false,
+            read: None,
             history: RowHistory::default(),
             warnings: Vec::new(),
         };
@@ -353,6 +357,21 @@ impl<R: BufRead> TrcReader<R> {
     pub fn keep_zeros(mut self, keep: bool) -> TrcReader<R> {
         self.keep_zeros = keep;
         self
+    }
+
+    /// Converts only the positions of `markers` (header indices) from now
+    /// on: the others' cells are still checked, so a row is refused as it
+    /// would be read whole, but their positions are left `None` with no
+    /// gap. A build needs only its skeleton's markers, and converting a
+    /// number costs several times checking it.
+    pub fn read_only(&mut self, markers: &[usize]) {
+        let mut read = vec![false; self.header.markers.len()];
+        for &marker in markers {
+            if let Some(slot) = read.get_mut(marker) {
+                *slot = true;
+            }
+        }
+        self.read = Some(read);
     }
 
     /// Whether exact (0, 0, 0) triples are read as data.
@@ -424,7 +443,9 @@ impl<R: BufRead> TrcReader<R> {
             }
             let markers = self.header.markers.len();
             frame.line = line_index + 1;
-            if let Err(problem) = row::parse_row(&self.line, markers, self.keep_zeros, frame) {
+            let read = self.read.as_deref();
+            if let Err(problem) = row::parse_row(&self.line, markers, self.keep_zeros, read, frame)
+            {
                 self.history.failed_rows += 1;
                 return Err(self.row_diagnostic(problem, line_index, sources));
             }

@@ -6,6 +6,12 @@
 //! `benches/trc_read.rs`), and only cells that do not parse cleanly up to
 //! their TAB (padding, empties, `NaN`, junk) take the slower path that
 //! finds the field's end and trims it.
+//!
+//! A consumer that needs only some markers (a build needs the skeleton's)
+//! has the others checked but not converted: a plain decimal is only
+//! scanned, which costs a fraction of its conversion, and anything else
+//! takes the full path, so a row is refused exactly as it would be read
+//! whole.
 
 use std::ops::Range;
 
@@ -76,6 +82,31 @@ impl<'a> Cursor<'a> {
         }
     }
 
+    /// Passes over the next cell as [`Cursor::next_value`] would read it,
+    /// without converting it: `Err` with its range where it is not a
+    /// number. Only a plain decimal (`-12.345`) is scanned; anything else
+    /// is read.
+    #[inline]
+    fn skip_value(&mut self) -> Result<(), Range<usize>> {
+        if let Some(used) = self.line.get(self.pos..).and_then(plain_decimal) {
+            match self.line.get(self.pos + used) {
+                None => {
+                    self.done = true;
+                    return Ok(());
+                }
+                Some(b'\t') => {
+                    self.pos += used + 1;
+                    return Ok(());
+                }
+                Some(_) => {}
+            }
+        }
+        match self.next_value() {
+            Cell::Bad(range) => Err(range),
+            _ => Ok(()),
+        }
+    }
+
     #[inline]
     fn next_value(&mut self) -> Cell {
         if self.done {
@@ -114,6 +145,34 @@ impl<'a> Cursor<'a> {
     }
 }
 
+/// The length of the plain decimal at the start of `text`: an optional
+/// `-`, 1 to 64 digits, then optionally `.` and at least one digit; `None`
+/// when `text` does not start with one. Such a number is finite (64 digits
+/// are far below `f64::MAX`), so `fast-float2` reads it as a value.
+#[inline]
+fn plain_decimal(text: &[u8]) -> Option<usize> {
+    let start = usize::from(text.first() == Some(&b'-'));
+    let digits = |from: usize| {
+        text.get(from..)
+            .unwrap_or(b"")
+            .iter()
+            .take_while(|b| b.is_ascii_digit())
+            .count()
+    };
+    let whole = digits(start);
+    if whole == 0 || whole > 64 {
+        return None;
+    }
+    let end = start + whole;
+    if text.get(end) != Some(&b'.') {
+        return Some(end);
+    }
+    match digits(end + 1) {
+        0 => None,
+        fraction => Some(end + 1 + fraction),
+    }
+}
+
 #[inline]
 fn classify(value: f64, range: Range<usize>) -> Cell {
     if value.is_finite() {
@@ -137,11 +196,14 @@ fn parse_frame_number(text: &[u8]) -> Option<i64> {
 }
 
 /// Parses `line` (line end removed) into `frame`, reusing its buffers.
-/// An exact (0, 0, 0) triple is a gap unless `keep_zeros` is set.
+/// An exact (0, 0, 0) triple is a gap unless `keep_zeros` is set. With
+/// `read`, only the markers it marks are converted; the others' cells are
+/// checked, and they are left `None` with no gap.
 pub(crate) fn parse_row(
     line: &[u8],
     markers: usize,
     keep_zeros: bool,
+    read: Option<&[bool]>,
     frame: &mut Frame,
 ) -> Result<(), RowProblem> {
     let mut cursor = Cursor {
@@ -175,6 +237,17 @@ pub(crate) fn parse_row(
     frame.gaps.clear();
     frame.gaps.reserve(markers);
     for marker in 0..markers {
+        if read.is_some_and(|read| !read.get(marker).copied().unwrap_or(false)) {
+            for axis in 0..3 {
+                cursor.skip_value().map_err(|range| RowProblem::BadCell {
+                    column: 2 + 3 * marker + axis,
+                    range,
+                })?;
+            }
+            frame.positions.push(None);
+            frame.gaps.push(None);
+            continue;
+        }
         let mut xyz = [0.0; 3];
         // The encoding of a gap: an empty cell wins over NaN, since a row
         // cut short or a blank cell is the stronger sign of no data.
@@ -229,7 +302,7 @@ mod tests {
 
     fn row(line: &str, markers: usize) -> Result<Frame, RowProblem> {
         let mut frame = Frame::default();
-        parse_row(line.as_bytes(), markers, false, &mut frame).map(|()| frame)
+        parse_row(line.as_bytes(), markers, false, None, &mut frame).map(|()| frame)
     }
 
     #[test]
@@ -260,7 +333,7 @@ mod tests {
         assert_eq!(frame.positions[3], Some(DVec3::new(4.0, 5.0, 6.0)));
         assert_eq!(frame.positions[0], None);
         let mut kept = Frame::default();
-        parse_row(line.as_bytes(), 5, true, &mut kept).unwrap();
+        parse_row(line.as_bytes(), 5, true, None, &mut kept).unwrap();
         assert_eq!(kept.positions[0], Some(DVec3::ZERO));
         assert_eq!(kept.gaps[0], None);
         // A marker with one zero coordinate is a position.
@@ -312,6 +385,80 @@ mod tests {
         assert!(matches!(
             row("1\t\t1\t2\t3", 1),
             Err(RowProblem::BadCell { column: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn unread_markers_are_left_empty_but_their_cells_still_checked() {
+        let read = [true, false, true];
+        let mut frame = Frame::default();
+        let line = b"1\t0\t1\t2\t3\t-4.5\t5\t6\t7\t8\t9";
+        parse_row(line, 3, false, Some(&read), &mut frame).unwrap();
+        assert_eq!(
+            frame.positions,
+            vec![
+                Some(DVec3::new(1.0, 2.0, 3.0)),
+                None,
+                Some(DVec3::new(7.0, 8.0, 9.0))
+            ]
+        );
+        assert_eq!(frame.gaps, vec![None, None, None]);
+        // Each cell text in the unread marker's middle column, and at the
+        // row's end: refused exactly as a whole read refuses it, with the
+        // same column and range.
+        let long = format!("{}.5", "9".repeat(400));
+        let cells = [
+            "5",
+            "-5",
+            "12.345",
+            "-0.000",
+            "007",
+            " 5 ",
+            "\t",
+            "",
+            "NaN",
+            "nan",
+            "1e3",
+            "-2.73E-01",
+            "-",
+            ".",
+            "-.",
+            "1.",
+            ".5",
+            "-.5",
+            "1.2.3",
+            "--1",
+            "1-2",
+            "+5",
+            "inf",
+            "-inf",
+            "0x10",
+            "1,5",
+            "5x",
+            "1 2",
+            "\u{0}",
+            &long,
+        ];
+        for cell in cells {
+            for rest in ["\t6\t7\t8\t9", ""] {
+                let line = format!("1\t0\t1\t2\t3\t4\t{cell}{rest}");
+                let mut whole = Frame::default();
+                let expected = parse_row(line.as_bytes(), 3, false, None, &mut whole);
+                let mut some = Frame::default();
+                let got = parse_row(line.as_bytes(), 3, false, Some(&read), &mut some);
+                assert_eq!(got, expected, "{cell:?} then {rest:?}");
+                if got.is_ok() {
+                    assert_eq!(some.positions[0], whole.positions[0], "{cell:?}");
+                    assert_eq!(some.positions[2], whole.positions[2], "{cell:?}");
+                    assert_eq!(some.gaps[2], whole.gaps[2], "{cell:?}");
+                }
+            }
+        }
+        // Extra values after the last marker are refused whatever is read.
+        let over = b"1\t0\t1\t2\t3\t4\t5\t6\t7\t8\t9\t10";
+        assert!(matches!(
+            parse_row(over, 3, false, Some(&[false, false, false]), &mut frame),
+            Err(RowProblem::TooLong { values: 12, .. })
         ));
     }
 

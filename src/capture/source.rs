@@ -21,6 +21,10 @@ pub trait FrameSource {
         frame: &mut Frame,
         sources: &mut SourceMap,
     ) -> Result<bool, Diagnostic>;
+    /// From now on the consumer reads only the positions of `markers`
+    /// (header indices): the source may leave the others `None` with no
+    /// gap, but still refuses a row as it would when reading it whole.
+    fn read_only(&mut self, markers: &[usize]);
     /// The warnings that need the whole capture; call after the last frame.
     fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic>
     where
@@ -38,6 +42,9 @@ impl<R: BufRead> FrameSource for TrcReader<R> {
     ) -> Result<bool, Diagnostic> {
         TrcReader::next_frame(self, frame, sources)
     }
+    fn read_only(&mut self, markers: &[usize]) {
+        TrcReader::read_only(self, markers);
+    }
     fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
         TrcReader::finish(self, sources)
     }
@@ -54,6 +61,9 @@ impl<R: BufRead> FrameSource for C3dReader<R> {
     ) -> Result<bool, Diagnostic> {
         C3dReader::next_frame(self, frame, sources)
     }
+    /// A C3D's positions are binary numbers: converting them costs no more
+    /// than passing over them, so every marker is read.
+    fn read_only(&mut self, _markers: &[usize]) {}
     fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
         C3dReader::finish(self, sources)
     }
@@ -263,6 +273,12 @@ impl<R: BufRead> FrameSource for CaptureReader<R> {
         sources: &mut SourceMap,
     ) -> Result<bool, Diagnostic> {
         CaptureReader::next_frame(self, frame, sources)
+    }
+    fn read_only(&mut self, markers: &[usize]) {
+        match self {
+            CaptureReader::Trc(r) => r.read_only(markers),
+            CaptureReader::C3d(r) => r.read_only(markers),
+        }
     }
     fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
         CaptureReader::finish(self, sources)

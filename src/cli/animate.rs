@@ -203,7 +203,7 @@ pub fn motion<R: FrameSource + Send>(
     rig: &Rig,
     rest: &Rest,
     posed: &PosedSkeleton,
-    reader: R,
+    mut reader: R,
     sources: &mut SourceMap,
     range: Range,
     progress: bool,
@@ -212,6 +212,8 @@ pub fn motion<R: FrameSource + Send>(
 ) -> Animated {
     let header = reader.header().clone();
     let mut evaluator = FrameEvaluator::new(skeleton, &rig.points, &header, posed.space);
+    // The gaps counted below, and their warnings, are of these markers only.
+    reader.read_only(evaluator.markers());
     let centimetre = 10.0 / posed.space.scene_unit.in_mm();
     let solver = Solver::new(rig, rest, centimetre);
     let mut failure: Option<String> = None;

@@ -18,7 +18,7 @@ pub struct FrameEvaluator {
     joints: Vec<Rule>,
     points: Vec<Rule>,
     eval_order: Vec<usize>,
-    /// The capture column of each slot.
+    /// The capture column of each slot: the only markers it reads.
     columns: Vec<usize>,
     cells: Vec<Option<DVec3>>,
     capture_positions: Vec<Option<DVec3>>,
@@ -76,6 +76,12 @@ impl FrameEvaluator {
             up: skeleton.up.index(),
             space,
         }
+    }
+
+    /// The markers (header indices) its rules read: a reader need convert
+    /// no others.
+    pub fn markers(&self) -> &[usize] {
+        &self.columns
     }
 
     /// Evaluates `frame` into `out`.

@@ -54,8 +54,9 @@ pub struct Picked {
 }
 
 impl<R: FrameSource> Scan<R> {
-    pub fn new(reader: R, columns: Vec<usize>) -> Scan<R> {
+    pub fn new(mut reader: R, columns: Vec<usize>) -> Scan<R> {
         let n = columns.len();
+        reader.read_only(&columns);
         Scan {
             reader: Some(reader),
             frame: Frame::default(),
