@@ -19,15 +19,20 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> miette::Result<()> {
 /// the target is untouched.
 pub fn write_atomically_with(
     path: &Path,
-    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+    write: impl FnOnce(&mut WriteBack) -> std::io::Result<()>,
 ) -> miette::Result<()> {
     // Checked again here, not only before the work: the folder may have
     // gone, or the file become a folder, while the command ran.
     check_output_path(path)?;
     let name = path.display();
-    let mut temp = temporary_beside(path)?;
-    write(temp.as_file_mut())
-        .and_then(|()| temp.as_file_mut().sync_all())
+    let temp = temporary_beside(path)?;
+    temp.as_file()
+        .try_clone()
+        .and_then(|file| {
+            let mut out = WriteBack::new(file, Some(temp.path()));
+            write(&mut out)?;
+            out.file.sync_all()
+        })
         .map_err(|e| cannot_write(&name, &e))?;
     temp.persist(path)
         .map_err(|e| cannot_write(&name, &e.error))?;
@@ -224,14 +229,17 @@ impl Spool {
 
     /// A handle on the file the output is written into (the same open
     /// file, so that a writer can own it while the spool waits for
-    /// [`Spool::commit`]).
-    pub fn file(&self) -> miette::Result<std::fs::File> {
-        self.file.try_clone().map_err(|e| {
+    /// [`Spool::commit`]). What a spool for stdout holds is copied, never
+    /// synced, so it is not written back.
+    pub fn file(&self) -> miette::Result<WriteBack> {
+        let file = self.file.try_clone().map_err(|e| {
             miette!(
                 "cannot write the output: cannot open its temporary file again: {}",
                 plain_io_error(&e)
             )
-        })
+        })?;
+        let path = self.target.as_ref().map(|(temp, _)| temp.as_ref());
+        Ok(WriteBack::new(file, path))
     }
 
     /// Writes the spooled output: renames it over the target (after
@@ -256,6 +264,104 @@ impl Spool {
                     .map_err(|e| miette!("cannot write to stdout: {}", plain_io_error(&e)))
             }
         }
+    }
+}
+
+/// An output file being written, whose data is synced to disk as it
+/// grows, on a thread of its own, so that the sync before the rename waits
+/// for the last stretch only: syncing a 56 MB BVH written whole took 60 to
+/// 100 ms after a 0.7 s build, all of it after the work was done (starting
+/// the write-back of each stretch with `sync_file_range` left 60 ms: most
+/// of a sync is the file system's commit, which only a sync does).
+pub struct WriteBack {
+    file: std::fs::File,
+    /// The file's path, for the syncing thread's own handle; `None`: no
+    /// syncing (a spool for stdout is copied, never synced).
+    path: Option<std::path::PathBuf>,
+    /// Bytes written since the last sync was asked for.
+    unsynced: u64,
+    /// Wakes the syncing thread (made at the first full stretch).
+    syncer: Option<std::sync::mpsc::SyncSender<()>>,
+}
+
+impl WriteBack {
+    /// The bytes between syncs: a sync costs about 10 ms of the disk's
+    /// time whatever its size, and the last stretch is what is left to wait
+    /// for.
+    const STRETCH: u64 = 8 << 20;
+
+    /// A writer of `file`, whose path is `path` (`None`: never synced).
+    fn new(file: std::fs::File, path: Option<&Path>) -> WriteBack {
+        WriteBack {
+            file,
+            path: path.map(Path::to_path_buf),
+            unsynced: 0,
+            syncer: None,
+        }
+    }
+
+    /// Asks the syncing thread for a sync, making it first; a sync already
+    /// waiting covers this one. Only a hint: the thread syncs through its
+    /// own handle, so the final sync still sees any error of the disk, and
+    /// where the thread cannot be made the final sync does all the work.
+    fn ask_for_sync(&mut self) {
+        if self.syncer.is_none() {
+            let Some(path) = self.path.take() else {
+                return;
+            };
+            let (wake, woken) = std::sync::mpsc::sync_channel::<()>(1);
+            let made = std::thread::Builder::new()
+                .name("skelc-sync".to_string())
+                .spawn(move || {
+                    let Ok(file) = std::fs::OpenOptions::new().write(true).open(path) else {
+                        return;
+                    };
+                    while woken.recv().is_ok() {
+                        let _ = file.sync_data();
+                    }
+                });
+            if made.is_err() {
+                return;
+            }
+            self.syncer = Some(wake);
+        }
+        if let Some(wake) = &self.syncer {
+            let _ = wake.try_send(());
+        }
+    }
+}
+
+impl Write for WriteBack {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        let written = self.file.write(bytes)?;
+        self.unsynced += written as u64;
+        if self.unsynced >= WriteBack::STRETCH {
+            self.unsynced = 0;
+            self.ask_for_sync();
+        }
+        Ok(written)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl std::io::Read for WriteBack {
+    fn read(&mut self, bytes: &mut [u8]) -> std::io::Result<usize> {
+        self.file.read(bytes)
+    }
+}
+
+impl std::io::Seek for WriteBack {
+    fn seek(&mut self, to: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.file.seek(to)
+    }
+}
+
+impl crate::emit::bvh::Rewritable for WriteBack {
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()> {
+        self.file.set_len(len)
     }
 }
 
@@ -333,5 +439,35 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&target).expect("read"), "new\n");
         let leftovers = std::fs::read_dir(dir.path()).expect("list").count();
         assert_eq!(leftovers, 1, "no temporary files are left behind");
+    }
+
+    /// Several stretches, written in pieces of odd sizes, with a seek back
+    /// into the middle (as a BVH's head is rewritten): the file is what was
+    /// written, whether or not the syncing thread ran.
+    #[test]
+    fn outputs_synced_as_they_grow_hold_exactly_what_was_written() {
+        use std::io::{Seek, SeekFrom};
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let target = dir.path().join("out.bvh");
+        let mut expected: Vec<u8> = (0..(2 * WriteBack::STRETCH + 12_345))
+            .map(|i| (i % 251) as u8)
+            .collect();
+        let spool = Spool::new(Some(&target)).expect("a spool");
+        let mut out = spool.file().expect("its file");
+        for piece in expected.chunks(65_521) {
+            out.write_all(piece).expect("written");
+        }
+        out.seek(SeekFrom::Start(1_000)).expect("sought");
+        out.write_all(b"HEAD").expect("written");
+        expected[1_000..1_004].copy_from_slice(b"HEAD");
+        out.flush().expect("flushed");
+        drop(out);
+        spool.commit().expect("committed");
+        assert!(std::fs::read(&target).expect("read") == expected);
+        let whole = dir.path().join("whole.json");
+        write_atomically(&whole, &expected).expect("written");
+        assert!(std::fs::read(&whole).expect("read") == expected);
+        let leftovers = std::fs::read_dir(dir.path()).expect("list").count();
+        assert_eq!(leftovers, 2, "no temporary files are left behind");
     }
 }
