@@ -20,6 +20,7 @@ pub mod checks;
 pub mod math;
 pub mod motion;
 pub mod rest;
+pub mod stages;
 pub mod write_behind;
 
 use crate::resolve::ir;

@@ -27,7 +27,7 @@ use crate::syntax::ast::Unit;
 
 pub use c3d::{C3dInfo, C3dOptions, C3dReader, Processor, Storage};
 pub use header::MAX_MARKERS;
-pub use read_ahead::read_ahead;
+pub use read_ahead::FrameBatch;
 pub use source::{open, CaptureReader, FrameSource, OpenOptions, Peeked};
 pub use summary::{CaptureSummary, MarkerGaps};
 

@@ -1,35 +1,25 @@
-//! Reading a capture on a thread of its own, ahead of whoever consumes its
-//! frames: `build --animate` parses rows on one core while it solves and
-//! writes the frames before them on another, so that a long take costs
-//! about the longer of the two instead of their sum.
+//! Reading a capture ahead of whoever consumes its frames, in batches:
+//! `build --animate` reads and evaluates a batch of frames while the
+//! frames before it are solved and written (`animate::stages` shares the
+//! stages between the cores).
 //!
-//! The reader's thread can also do what each frame needs before its
-//! consumer sees it (`prepare`: evaluating the skeleton's rules on it),
-//! which moves that work to the second core as well.
-//!
-//! Frames travel in batches that come back to the reader to be filled
-//! again, so memory stays flat: at most [`IN_FLIGHT`] batches of [`BATCH`]
-//! frames exist, however long the capture. The consumer sees the frames and
-//! the rows' errors in the order the reader met them, exactly as if it had
-//! called `next_frame` itself.
-
-use std::sync::mpsc;
+//! A batch is filled again and again, so memory stays flat however long
+//! the capture. Its consumer sees the frames and the rows' errors in the
+//! order the reader met them, exactly as if it had called `next_frame`
+//! itself.
 
 use super::{Frame, FrameSource};
 use crate::diagnostics::Diagnostic;
 use crate::source::SourceMap;
 
-/// Frames per batch: enough that the channel costs nothing beside a row's
-/// parsing, few enough that the first frames arrive at once.
-const BATCH: usize = 256;
-/// Batches in existence: one being read, one being consumed, and enough
-/// waiting that neither thread stalls when the other is briefly slower (with
-/// three threads on two cores, 3 in flight cost 15 % of the wall time of
-/// `build --animate`; about 600 KB each for 60 markers).
-const IN_FLIGHT: usize = 16;
+/// Frames per batch: enough that handing a batch on costs nothing beside
+/// a row's parsing, few enough that the first frames arrive at once.
+pub const BATCH: usize = 256;
 
+/// Frames read from a capture, each with what `prepare` made of it (see
+/// [`FrameBatch::fill`]), and the rows' errors among them.
 #[derive(Default)]
-struct Batch<P> {
+pub struct FrameBatch<P> {
     frames: Vec<Frame>,
     /// What `prepare` made of each frame, beside it.
     prepared: Vec<P>,
@@ -42,103 +32,53 @@ struct Batch<P> {
     last: bool,
 }
 
-/// Reads every frame of `reader` on another thread (on this one when not
-/// `ahead`: a batch of captures already keeps every core busy), where
-/// `prepare` fills a `P` from each, and hands each frame with its `P`, in
-/// order, to `each` (`Err` for a row the reader refused; reading goes on
-/// after it). Returns the reader's `finish` warnings. The reader borrows
-/// `sources` for the whole read, as `next_frame` would.
-pub fn read_ahead<R, P, Prepare, F>(
-    reader: R,
-    sources: &mut SourceMap,
-    ahead: bool,
-    mut prepare: Prepare,
-    mut each: F,
-) -> Vec<Diagnostic>
-where
-    R: FrameSource + Send,
-    P: Default + Send,
-    Prepare: FnMut(&Frame, &mut P) + Send,
-    F: FnMut(Result<(&Frame, &P), Diagnostic>),
-{
-    if !ahead {
-        let mut reader = reader;
-        let (mut frame, mut prepared) = (Frame::default(), P::default());
-        loop {
-            match reader.next_frame(&mut frame, sources) {
+impl<P: Default> FrameBatch<P> {
+    /// Reads the next [`BATCH`] frames of `reader` into the batch (or the
+    /// rest of them), with `prepare` filling a `P` from each (what each
+    /// frame needs before its consumer sees it: evaluating the skeleton's
+    /// rules on it, say). Returns whether the capture ended.
+    pub fn fill<R: FrameSource>(
+        &mut self,
+        reader: &mut R,
+        sources: &mut SourceMap,
+        mut prepare: impl FnMut(&Frame, &mut P),
+    ) -> bool {
+        self.len = 0;
+        self.problems.clear();
+        self.last = false;
+        while self.len < BATCH && !self.last {
+            if self.frames.len() == self.len {
+                self.frames.push(Frame::default());
+                self.prepared.push(P::default());
+            }
+            let frame = &mut self.frames[self.len];
+            match reader.next_frame(frame, sources) {
                 Ok(true) => {
-                    prepare(&frame, &mut prepared);
-                    each(Ok((&frame, &prepared)));
+                    prepare(frame, &mut self.prepared[self.len]);
+                    self.len += 1;
                 }
-                Ok(false) => break,
-                Err(problem) => each(Err(problem)),
+                Ok(false) => self.last = true,
+                Err(problem) => self.problems.push((self.len, problem)),
             }
         }
-        return reader.finish(sources);
+        self.last
     }
-    let (full_tx, full_rx) = mpsc::sync_channel::<Batch<P>>(IN_FLIGHT);
-    let (empty_tx, empty_rx) = mpsc::channel::<Batch<P>>();
-    for _ in 0..IN_FLIGHT {
-        // Cannot fail: the receiver is alive until the reader ends.
-        let _ = empty_tx.send(Batch::default());
-    }
-    std::thread::scope(|scope| {
-        let reading = scope.spawn(move || {
-            let mut reader = reader;
-            // The consumer stops sending batches back only when it is gone.
-            while let Ok(mut batch) = empty_rx.recv() {
-                batch.len = 0;
-                batch.problems.clear();
-                while batch.len < BATCH && !batch.last {
-                    if batch.frames.len() == batch.len {
-                        batch.frames.push(Frame::default());
-                        batch.prepared.push(P::default());
-                    }
-                    let frame = &mut batch.frames[batch.len];
-                    match reader.next_frame(frame, sources) {
-                        Ok(true) => {
-                            prepare(frame, &mut batch.prepared[batch.len]);
-                            batch.len += 1;
-                        }
-                        Ok(false) => batch.last = true,
-                        Err(problem) => batch.problems.push((batch.len, problem)),
-                    }
-                }
-                let last = batch.last;
-                if full_tx.send(batch).is_err() || last {
-                    break;
-                }
-            }
-            drop(full_tx);
-            reader.finish(sources)
-        });
-        for mut batch in full_rx.iter() {
-            let mut problems = std::mem::take(&mut batch.problems).into_iter().peekable();
-            let frames = batch.frames[..batch.len].iter().zip(&batch.prepared);
-            for (index, (frame, prepared)) in frames.enumerate() {
-                while let Some((_, problem)) = problems.next_if(|(at, _)| *at == index) {
-                    each(Err(problem));
-                }
-                each(Ok((frame, prepared)));
-            }
-            for (_, problem) in problems {
+
+    /// Hands each frame with its `P`, in order, to `each` (`Err` for a row
+    /// the reader refused, where it met it).
+    pub fn for_each(&mut self, mut each: impl FnMut(Result<(&Frame, &P), Diagnostic>)) {
+        let mut problems = std::mem::take(&mut self.problems).into_iter().peekable();
+        let frames = self.frames[..self.len].iter().zip(&self.prepared);
+        for (index, (frame, prepared)) in frames.enumerate() {
+            while let Some((_, problem)) = problems.next_if(|(at, _)| *at == index) {
                 each(Err(problem));
             }
-            if batch.last {
-                break;
-            }
-            // The reader may have stopped; then the batch is dropped.
-            let _ = empty_tx.send(batch);
+            each(Ok((frame, prepared)));
         }
-        drop(empty_tx);
-        match reading.join() {
-            Ok(warnings) => warnings,
-            // A panic of the reader is a bug of skelc's, not of the input:
-            // it goes on to the caller's panic handling as it would have
-            // without the thread.
-            Err(panic) => std::panic::resume_unwind(panic),
+        for (_, problem) in problems {
+            each(Err(problem));
         }
-    })
+    }
 }
 
 #[cfg(test)]
@@ -185,29 +125,36 @@ mod tests {
         seen
     }
 
-    fn through(text: &str, ahead: bool) -> Vec<String> {
+    fn through(text: &str) -> Vec<String> {
         let mut sources = SourceMap::new();
-        let (reader, _) =
+        let (mut reader, _) =
             TrcReader::open("t.trc", text.as_bytes(), &mut sources).expect("a header");
         let mut seen = Vec::new();
         // The prepared value travels with its own frame.
         let prepare = |frame: &Frame, doubled: &mut i64| *doubled = 2 * frame.number;
-        let warnings = read_ahead(reader, &mut sources, ahead, prepare, |item| {
-            seen.push(match item {
-                Ok((frame, doubled)) => {
-                    assert_eq!(*doubled, 2 * frame.number);
-                    format!("{} {:?}", frame.number, frame.positions)
-                }
-                Err(problem) => problem.message,
-            })
-        });
-        seen.extend(warnings.into_iter().map(|d| d.message));
+        let mut batch = FrameBatch::default();
+        loop {
+            let last = batch.fill(&mut reader, &mut sources, prepare);
+            batch.for_each(|item| {
+                seen.push(match item {
+                    Ok((frame, doubled)) => {
+                        assert_eq!(*doubled, 2 * frame.number);
+                        format!("{} {:?}", frame.number, frame.positions)
+                    }
+                    Err(problem) => problem.message,
+                })
+            });
+            if last {
+                break;
+            }
+        }
+        seen.extend(reader.finish(&mut sources).into_iter().map(|d| d.message));
         seen
     }
 
     #[test]
     fn the_consumer_sees_what_reading_in_place_gives() {
-        for rows in [0, 1, BATCH - 1, BATCH, BATCH + 1, 3 * BATCH * IN_FLIGHT + 5] {
+        for rows in [0, 1, BATCH - 1, BATCH, BATCH + 1, 3 * BATCH + 5] {
             for bad in [7, BATCH, usize::MAX] {
                 let text = trc(rows, bad);
                 let expected = direct(&text);
@@ -216,10 +163,7 @@ mod tests {
                     let refused = expected.iter().filter(|s| s.contains("not a number"));
                     assert!(refused.count() >= rows / bad, "{expected:?}");
                 }
-                for ahead in [true, false] {
-                    let seen = through(&text, ahead);
-                    assert_eq!(seen, expected, "{rows} rows, every {bad}th bad, {ahead}");
-                }
+                assert_eq!(through(&text), expected, "{rows} rows, every {bad}th bad");
             }
         }
     }

@@ -2,14 +2,17 @@
 //! the posed skeleton (the rest pose) and a second streaming pass over the
 //! capture, whose rule positions the eval stage computes frame by frame.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use miette::miette;
 
 use crate::animate::checks::{self, Context};
-use crate::animate::motion::{MotionSummary, Solver};
+use crate::animate::motion::{MotionSummary, Poser, Solved, Solver};
 use crate::animate::rest::{self, Rest};
-use crate::animate::write_behind::write_behind;
+use crate::animate::stages;
+use crate::animate::write_behind::SolvedBatch;
 use crate::animate::{Orient, Rig};
-use crate::capture::{Frame, FrameSource};
+use crate::capture::{Frame, FrameBatch, FrameSource};
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::emit;
 use crate::emit::animation::{Animation, MotionSink};
@@ -190,13 +193,32 @@ pub struct Animated {
     pub failure: Option<String>,
 }
 
+/// Why the solver stops handing frames on once the writer has failed (the
+/// writer's own reason is the one reported).
+const STOPPED: &str = "the output stopped taking frames";
+
+/// The solver's consumer: each solved frame goes into `batch`, on its way
+/// to the writer, unless the writer has `stopped`.
+fn keep<'b>(
+    batch: &'b mut SolvedBatch,
+    stopped: &'b AtomicBool,
+) -> impl FnMut(&Solved<'_>) -> Result<(), String> + 'b {
+    move |frame| {
+        if stopped.load(Ordering::Relaxed) {
+            return Err(STOPPED.to_string());
+        }
+        batch.push(frame);
+        Ok(())
+    }
+}
+
 /// Streams the capture behind `reader`, evaluates every frame of `range`,
 /// solves the motion frame by frame and hands each frame to `sink`, whose
 /// `finish` is called when the motion is complete and the pass found no
 /// error. Memory stays flat whatever the number of frames: only a gap's
-/// frames are held (see [`Solver`]). With `threads`, the pass runs on
-/// three threads; without, on this one (a batch runs its captures side by
-/// side instead).
+/// frames are held (see [`Solver`]). With `threads`, the pass's stages
+/// share two workers (three with three cores); without, they take turns on
+/// this thread (a batch runs its captures side by side instead).
 #[allow(clippy::too_many_arguments)]
 pub fn motion<R: FrameSource + Send>(
     skeleton: &ir::Skeleton,
@@ -215,7 +237,7 @@ pub fn motion<R: FrameSource + Send>(
     // The gaps counted below, and their warnings, are of these markers only.
     reader.read_only(evaluator.markers());
     let centimetre = 10.0 / posed.space.scene_unit.in_mm();
-    let solver = Solver::new(rig, rest, centimetre);
+    let mut solver = Some(Solver::new(rig, rest, centimetre));
     let mut failure: Option<String> = None;
     let mut diagnostics = Vec::new();
     let mut seen: Option<(i64, i64, f64, f64)> = None;
@@ -225,68 +247,103 @@ pub fn motion<R: FrameSource + Send>(
     let mut rows = 0u64;
     let bar = progress.then(|| progress_bar(header.declared_frames));
     let angles = sink.angles();
-    // With `threads`, three: the capture is parsed, and the rules evaluated
-    // on its frames, on one (`capture::read_ahead`); this one solves; the
-    // angles and the output's text are made on a third (`write_behind`).
-    let ((finish_warnings, finished), written) =
-        write_behind(rig, rest, sink, threads, |consume| {
-            let mut solver = solver;
-            let prepare = |frame: &Frame, evaluated: &mut Evaluated| {
+    let joints = rig.len();
+    let mut poser = Poser::new(rig, rest, angles);
+    // The writer's first error; after it the solver refuses every frame.
+    let mut written: Result<(), String> = Ok(());
+    let writer_stopped = AtomicBool::new(false);
+    let mut finished = None;
+    // Three stages: the capture is parsed and the rules evaluated on its
+    // frames; the frames are solved; their angles and the output's text
+    // are made. Whichever worker is free takes the next stage; more
+    // workers than stages would only wait.
+    let workers = match threads {
+        true => std::thread::available_parallelism().map_or(2, |n| n.get().clamp(2, 3)),
+        false => 1,
+    };
+    stages::run(
+        workers,
+        |batch: &mut FrameBatch<Evaluated>| {
+            batch.fill(&mut reader, sources, |frame: &Frame, evaluated| {
                 if range.contains(frame.number) {
                     gaps.add(frame);
                     steps.add(frame.number, frame.time);
                     evaluator.evaluate(frame, evaluated);
                 }
+            })
+        },
+        |read: Option<&mut FrameBatch<Evaluated>>, out: &mut SolvedBatch| {
+            out.clear(joints);
+            let mut consume = keep(out, &writer_stopped);
+            let Some(read) = read else {
+                // After the last frame.
+                if let Some(outside) = range_outside(range, seen, &header, rows) {
+                    diagnostics.push(outside);
+                }
+                // The frames held for a gap are finished only when nothing
+                // stops the motion.
+                if failure.is_none() && !diagnostics.iter().any(Diagnostic::is_error) {
+                    finished = solver.take().map(|solver| solver.finish(&mut consume));
+                }
+                return;
             };
-            let finish_warnings =
-                crate::capture::read_ahead(reader, sources, threads, prepare, |read| {
-                    let (frame, evaluated) = match read {
-                        Ok(read) => read,
-                        Err(d) => {
-                            // A malformed row is the capture's error; reading goes
-                            // on so that every such row is reported.
-                            diagnostics.push(d);
-                            return;
-                        }
-                    };
-                    if let Some(bar) = &bar {
-                        if rows % 256 == 0 {
-                            bar.set_position(rows);
-                        }
+            let Some(solver) = solver.as_mut() else {
+                return;
+            };
+            read.for_each(|read| {
+                let (frame, evaluated) = match read {
+                    Ok(read) => read,
+                    Err(d) => {
+                        // A malformed row is the capture's error; reading goes
+                        // on so that every such row is reported.
+                        diagnostics.push(d);
+                        return;
                     }
-                    rows += 1;
-                    seen = Some(match seen {
-                        None => (frame.number, frame.number, frame.time, frame.time),
-                        Some((a, b, ta, tb)) => (
-                            a.min(frame.number),
-                            b.max(frame.number),
-                            ta.min(frame.time),
-                            tb.max(frame.time),
-                        ),
-                    });
-                    // After a refusal the frames are still read, for the capture's
-                    // diagnostics, but no longer solved.
-                    if range.contains(frame.number) && failure.is_none() {
-                        if let Err(reason) = solver.push(
-                            frame.number,
-                            frame.time,
-                            &evaluated.joints,
-                            &evaluated.points,
-                            consume,
-                        ) {
-                            failure = Some(reason);
-                        }
+                };
+                if let Some(bar) = &bar {
+                    if rows % 256 == 0 {
+                        bar.set_position(rows);
                     }
+                }
+                rows += 1;
+                seen = Some(match seen {
+                    None => (frame.number, frame.number, frame.time, frame.time),
+                    Some((a, b, ta, tb)) => (
+                        a.min(frame.number),
+                        b.max(frame.number),
+                        ta.min(frame.time),
+                        tb.max(frame.time),
+                    ),
                 });
-            if let Some(outside) = range_outside(range, seen, &header, rows) {
-                diagnostics.push(outside);
+                // After a refusal the frames are still read, for the capture's
+                // diagnostics, but no longer solved.
+                if range.contains(frame.number) && failure.is_none() {
+                    if let Err(reason) = solver.push(
+                        frame.number,
+                        frame.time,
+                        &evaluated.joints,
+                        &evaluated.points,
+                        &mut consume,
+                    ) {
+                        failure = Some(reason);
+                    }
+                }
+            });
+        },
+        |out: &mut SolvedBatch| {
+            if writer_stopped.load(Ordering::Relaxed) {
+                return;
             }
-            // The frames held for a gap are finished only when nothing stops
-            // the motion.
-            let finished = (failure.is_none() && !diagnostics.iter().any(Diagnostic::is_error))
-                .then(|| solver.finish(consume));
-            (finish_warnings, finished)
-        });
+            for frame in out.frames() {
+                if let Err(reason) = sink.frame(poser.pose(&frame)) {
+                    writer_stopped.store(true, Ordering::Relaxed);
+                    written = Err(reason);
+                    return;
+                }
+            }
+        },
+    );
+    let finish_warnings = reader.finish(sources);
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
