@@ -108,9 +108,10 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: usize, trim: bool) {
         out.push('0');
         return;
     }
-    match fast_fixed(value, decimals, trim) {
+    let mut bytes = [0u8; FIXED_ROOM];
+    match write_fixed(&mut bytes, value, decimals, trim) {
         // Only ASCII digits, a point and a sign were written.
-        Some(digits) => out.push_str(std::str::from_utf8(digits.text()).unwrap_or("0")),
+        Some(len) => out.push_str(std::str::from_utf8(&bytes[..len]).unwrap_or("0")),
         None => {
             let start = out.len();
             let _ = write!(out, "{value:.decimals$}");
@@ -133,15 +134,17 @@ pub fn push_fixed_bytes(out: &mut Vec<u8>, value: f64, decimals: usize, trim: bo
         out.push(b'0');
         return;
     }
-    match fast_fixed(value, decimals, trim) {
-        Some(digits) => {
-            // A fixed 32 bytes, copied inline (a copy of the number's own
-            // length is a call into memcpy for every number), cut back.
-            let len = out.len();
-            out.extend_from_slice(&digits.bytes[digits.at..digits.at + 32]);
-            out.truncate(len + digits.text().len());
-        }
+    // The digits are written where they stay, into room made at the end
+    // of the line and cut back to the number's length.
+    let start = out.len();
+    out.extend_from_slice(&[0u8; FIXED_ROOM]);
+    let room = out
+        .get_mut(start..start + FIXED_ROOM)
+        .and_then(|room| <&mut [u8; FIXED_ROOM]>::try_from(room).ok());
+    match room.and_then(|room| write_fixed(room, value, decimals, trim)) {
+        Some(len) => out.truncate(start + len),
         None => {
+            out.truncate(start);
             let mut text = String::new();
             push_fixed(&mut text, value, decimals, trim);
             out.extend_from_slice(text.as_bytes());
@@ -149,25 +152,40 @@ pub fn push_fixed_bytes(out: &mut Vec<u8>, value: f64, decimals: usize, trim: bo
     }
 }
 
-/// A number's text, written from its last byte at [`Digits::END`] (the
-/// bytes after it are room for a fixed-size copy).
-struct Digits {
-    bytes: [u8; 64],
-    at: usize,
-    stop: usize,
-}
+/// The bytes a number of [`write_fixed`] may take: a sign, 16 integer
+/// digits (the scaled value is below 2^52), the point and 9 decimals, and
+/// room for the nine digits always written.
+const FIXED_ROOM: usize = 32;
 
-impl Digits {
-    const END: usize = 32;
-
-    fn text(&self) -> &[u8] {
-        &self.bytes[self.at..self.stop]
+/// Writes the text of [`push_fixed`] at the start of `out` from one
+/// multiplication and returns its length, or `None` where only `format!`
+/// is exact: for 0 to 9 decimals, each made apart ([`fixed`]), so that
+/// its divisions by `10^decimals` are by a constant (a multiply, not a
+/// division instruction).
+fn write_fixed(
+    out: &mut [u8; FIXED_ROOM],
+    value: f64,
+    decimals: usize,
+    trim: bool,
+) -> Option<usize> {
+    match decimals {
+        0 => fixed::<0>(out, value, trim),
+        1 => fixed::<1>(out, value, trim),
+        2 => fixed::<2>(out, value, trim),
+        3 => fixed::<3>(out, value, trim),
+        4 => fixed::<4>(out, value, trim),
+        5 => fixed::<5>(out, value, trim),
+        6 => fixed::<6>(out, value, trim),
+        7 => fixed::<7>(out, value, trim),
+        8 => fixed::<8>(out, value, trim),
+        9 => fixed::<9>(out, value, trim),
+        _ => None,
     }
 }
 
-/// The text of [`push_fixed`] from one multiplication, or `None` where
-/// only `format!` is exact.
-fn fast_fixed(value: f64, decimals: usize, trim: bool) -> Option<Digits> {
+/// [`write_fixed`] with `D` decimals (at most 9).
+#[inline(always)]
+fn fixed<const D: usize>(out: &mut [u8; FIXED_ROOM], value: f64, trim: bool) -> Option<usize> {
     const SCALES: [f64; 10] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
     const POWERS: [u64; 10] = [
         1,
@@ -181,60 +199,79 @@ fn fast_fixed(value: f64, decimals: usize, trim: bool) -> Option<Digits> {
         100_000_000,
         1_000_000_000,
     ];
-    let fast = (decimals < SCALES.len()).then(|| {
-        let scaled = value.abs() * SCALES[decimals];
-        // Below 2^52 every integer and the fraction are exact.
-        if scaled.is_nan() || scaled >= 4.5e15 {
-            return None;
-        }
-        // `as` truncates, which for a non-negative value is `floor`
-        // (without a call into libm); both it and the fraction are exact.
-        let whole = scaled as u64;
-        let fraction = scaled - whole as f64;
-        let ulp = f64::from_bits(scaled.to_bits() + 1) - scaled;
-        if (fraction - 0.5).abs() <= ulp {
-            return None;
-        }
-        Some(whole + u64::from(fraction > 0.5))
-    });
-    let n = fast.flatten()?;
-    let power = POWERS[decimals];
-    let (mut integer, fraction) = (n / power, n % power);
-    // The text from its last byte: the fraction's digits (trailing zeros
-    // dropped when `trim`), the point, the integer, the sign.
-    let mut bytes = [0u8; 64];
-    nine_digits(&mut bytes, fraction);
-    let point = Digits::END - decimals;
-    let mut stop = Digits::END;
-    if trim {
-        while stop > point && bytes[stop - 1] == b'0' {
-            stop -= 1;
-        }
+    let scaled = value.abs() * SCALES[D];
+    // Below 2^52 every integer and the fraction are exact.
+    if scaled.is_nan() || scaled >= 4.5e15 {
+        return None;
     }
-    let mut at = point;
-    if stop > point {
-        at -= 1;
-        bytes[at] = b'.';
+    // `as` truncates, which for a non-negative value is `floor` (without a
+    // call into libm); both it and the fraction are exact.
+    let whole = scaled as u64;
+    let fraction = scaled - whole as f64;
+    let ulp = f64::from_bits(scaled.to_bits() + 1) - scaled;
+    if (fraction - 0.5).abs() <= ulp {
+        return None;
     }
-    while integer >= 100 {
-        let pair = (integer % 100) as usize * 2;
-        integer /= 100;
-        at -= 2;
-        bytes[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
-    }
-    if integer >= 10 {
+    let n = whole + u64::from(fraction > 0.5);
+    let (integer, fraction) = (n / POWERS[D], n % POWERS[D]);
+    let sign = usize::from(n != 0 && value < 0.0);
+    out[0] = b'-';
+    let point = if integer < 100 {
+        // One or two digits (most angles), without a branch on which: the
+        // byte after a single digit is the point's, written below.
         let pair = integer as usize * 2;
-        at -= 2;
-        bytes[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+        let two = integer >= 10;
+        out[sign] = if two { PAIRS[pair] } else { PAIRS[pair + 1] };
+        out[sign + 1] = PAIRS[pair + 1];
+        sign + 1 + usize::from(two)
     } else {
-        at -= 1;
-        bytes[at] = b'0' + integer as u8;
+        let point = sign + integer.ilog10() as usize + 1;
+        let (mut integer, mut at) = (integer, point);
+        while integer >= 100 {
+            let pair = (integer % 100) as usize * 2;
+            integer /= 100;
+            at -= 2;
+            out[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+        }
+        if integer >= 10 {
+            let pair = integer as usize * 2;
+            out[at - 2..at].copy_from_slice(&PAIRS[pair..pair + 2]);
+        } else {
+            out[at - 1] = b'0' + integer as u8;
+        }
+        point
+    };
+    // The decimals are the first of nine digits (zeros follow them, cut
+    // off with the room).
+    out[point] = b'.';
+    nine_digits(&mut out[point + 1..], fraction * POWERS[9 - D]);
+    let kept = if trim {
+        D - trailing_zeros(fraction, D)
+    } else {
+        D
+    };
+    Some(if kept == 0 { point } else { point + 1 + kept })
+}
+
+/// How many of the last of `decimals` digits of `fraction` are zeros (all
+/// of them for 0).
+#[inline(always)]
+fn trailing_zeros(mut fraction: u64, decimals: usize) -> usize {
+    if fraction == 0 {
+        return decimals;
     }
-    if n != 0 && value < 0.0 {
-        at -= 1;
-        bytes[at] = b'-';
+    // Nine times in ten: the last digit is not.
+    if fraction % 10 != 0 {
+        return 0;
     }
-    Some(Digits { bytes, at, stop })
+    let mut zeros = 0;
+    for (power, count) in [(100_000_000, 8), (10_000, 4), (100, 2), (10, 1)] {
+        if fraction % power == 0 {
+            fraction /= power;
+            zeros += count;
+        }
+    }
+    zeros
 }
 
 /// "00" to "99": digits two at a time.
@@ -244,18 +281,22 @@ const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
     6061626364656667686970717273747576777879\
     8081828384858687888990919293949596979899";
 
-/// Writes the nine digits of `n` (< 10^9, zeros before it) into the nine
-/// bytes of `out` before [`Digits::END`], without a division: `n / 10^8` as a fixed-point
+/// Writes the nine digits of `n` (< 10^9, zeros before it) into the first
+/// nine bytes of `out`, without a division: `n / 10^8` as a fixed-point
 /// number of 57 fraction bits, whose digits come out two at a time as its
 /// fraction is multiplied by 100. The constant is 2^57 / 10^8 rounded up;
 /// its error, times n < 10^9, stays under the step of every digit (checked
 /// for every n below 10^9 once, and by the tests on a sample).
-fn nine_digits(out: &mut [u8; 64], n: u64) {
+#[inline(always)]
+fn nine_digits(out: &mut [u8], n: u64) {
     const SHIFT: u32 = 57;
     const MASK: u64 = (1 << SHIFT) - 1;
+    let Some(out) = out.get_mut(..9) else {
+        return;
+    };
     let mut y = n * 1_441_151_881;
-    out[Digits::END - 9] = b'0' + (y >> SHIFT) as u8;
-    for at in [24, 26, 28, 30] {
+    out[0] = b'0' + (y >> SHIFT) as u8;
+    for at in [1, 3, 5, 7] {
         y = (y & MASK) * 100;
         let pair = (y >> SHIFT) as usize * 2;
         out[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
@@ -582,9 +623,9 @@ mod tests {
         });
         let sample = (0..1_000_000_000u64).step_by(9_973);
         for n in edges.filter(|&n| n < 1_000_000_000).chain(sample) {
-            let mut out = [0u8; 64];
+            let mut out = [0u8; 9];
             nine_digits(&mut out, n);
-            assert_eq!(&out[23..32], format!("{n:09}").as_bytes(), "{n}");
+            assert_eq!(&out, format!("{n:09}").as_bytes(), "{n}");
         }
     }
 
@@ -632,8 +673,16 @@ mod tests {
             values.push(-(k + 0.5) / 1e9);
             values.push(f64::from_bits(((k + 0.5) / 1e6).to_bits() + 1));
         }
+        // Around the integer widths written apart (one or two digits, more).
+        for edge in [1.0, 10.0, 100.0, 1000.0] {
+            for delta in [-1e-3, -1e-10, 0.0, 1e-10, 1e-3] {
+                values.push(edge + delta);
+                values.push(-(edge + delta));
+            }
+        }
         for value in values {
-            for (decimals, trim) in [(6, false), (6, true), (9, true), (9, false)] {
+            let every = (0..=9).flat_map(|decimals| [(decimals, false), (decimals, true)]);
+            for (decimals, trim) in every {
                 let mut out = String::from("x");
                 push_fixed(&mut out, value, decimals, trim);
                 let expected = reference(value, decimals, trim);
