@@ -1,9 +1,14 @@
 //! `build --animate` of the std human on a generated capture of 100,000
 //! frames x 60 markers, against `skelc markers` on the same file, in the
-//! same run (best of 3 wall-clock runs each, the skelc binary as a
-//! process): BVH, MEL and JSON as ratios to `markers`, and the peak memory
-//! of each (max RSS of a child process, from `wait4`), also on a capture
-//! ten times shorter, to show it does not grow with the frames.
+//! same run (the skelc binary as a process): BVH, MEL and JSON as ratios
+//! to `markers`, and the peak memory of each (max RSS of a child process,
+//! from `wait4`), also on a capture ten times shorter, to show it does not
+//! grow with the frames.
+//!
+//! The commands run in rounds, each round every command once, so that a
+//! machine that slows down for a while slows all of them alike: the table
+//! gives each command's best round and the median over the rounds of its
+//! ratio to that round's `markers`.
 //!
 //! The capture is the std human's own walking trial
 //! (`examples/std-human/nimble_WeirdFormatTests_markers.trc`, frames 60 to
@@ -163,39 +168,46 @@ fn main() {
     );
     // Warm the page cache.
     run(&commands(&big, &dir)[0].1);
-    let mut best = Vec::new();
-    for (name, args) in commands(&big, &dir) {
-        let mut time = f64::INFINITY;
-        let mut peak: f64 = 0.0;
-        for _ in 0..3 {
-            let (t, p) = run(&args);
-            time = time.min(t);
-            peak = peak.max(p);
+    const ROUNDS: usize = 7;
+    let measured = commands(&big, &dir);
+    // Per command: its wall time in each round, and its peak RSS.
+    let mut times = vec![Vec::new(); measured.len()];
+    let mut peaks = vec![0.0f64; measured.len()];
+    for _ in 0..ROUNDS {
+        for (k, (_, args)) in measured.iter().enumerate() {
+            let (t, p) = run(args);
+            times[k].push(t);
+            peaks[k] = peaks[k].max(p);
         }
-        let size = match name {
-            "markers" => 0.0,
-            emit => std::fs::metadata(dir.join(format!("walk.{emit}")))
-                .map_or(0.0, |m| m.len() as f64 / 1e6),
-        };
-        best.push((name, time, peak, size));
     }
-    let markers = best[0].1;
-    println!("| command | wall (best of 3) | / markers | peak RSS | output |");
-    println!("|---|---|---|---|---|");
-    for (name, time, peak, size) in &best {
+    let median = |mut values: Vec<f64>| {
+        values.sort_by(f64::total_cmp);
+        values[values.len() / 2]
+    };
+    let best = |values: &[f64]| values.iter().copied().fold(f64::INFINITY, f64::min);
+    let markers = best(&times[0]);
+    println!(
+        "| command | wall (best of {ROUNDS}) | best / best markers | median of the rounds' ratios | peak RSS | output |"
+    );
+    println!("|---|---|---|---|---|---|");
+    for (k, (name, _)) in measured.iter().enumerate() {
         let label = if *name == "markers" {
             "`skelc markers`".to_string()
         } else {
             format!("`build --animate --emit {name}`")
         };
+        let ratios: Vec<f64> = times[k].iter().zip(&times[0]).map(|(t, m)| t / m).collect();
+        let size = match *name {
+            "markers" => String::new(),
+            emit => std::fs::metadata(dir.join(format!("walk.{emit}")))
+                .map_or(String::new(), |m| format!("{:.1} MB", m.len() as f64 / 1e6)),
+        };
         println!(
-            "| {label} | {time:.3} s | {:.2} | {peak:.1} MB | {} |",
-            time / markers,
-            if *size > 0.0 {
-                format!("{size:.1} MB")
-            } else {
-                String::new()
-            }
+            "| {label} | {:.3} s | {:.2} | {:.2} | {:.1} MB | {size} |",
+            best(&times[k]),
+            best(&times[k]) / markers,
+            median(ratios),
+            peaks[k],
         );
     }
     let small_peaks: Vec<String> = commands(&small, &dir)
