@@ -1096,3 +1096,114 @@ fn the_bvh_counts_its_frames_whatever_the_capture_declares() {
     assert!(part.contains("Frames: 5\n"), "{part}");
     assert_eq!(bvh_motion(&part).len(), 5);
 }
+
+/// A sink that keeps each frame's number and refuses `refuse`.
+struct Recorder {
+    seen: Vec<i64>,
+    refuse: Option<i64>,
+}
+
+impl skelc::emit::animation::MotionSink for Recorder {
+    fn angles(&self) -> skelc::emit::animation::Angles {
+        skelc::emit::animation::Angles {
+            maya: true,
+            bvh: true,
+        }
+    }
+
+    fn frame(&mut self, frame: &skelc::emit::animation::FrameOut) -> Result<(), String> {
+        if Some(frame.number) == self.refuse {
+            return Err(format!("frame {} refused", frame.number));
+        }
+        self.seen.push(frame.number);
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// The motion pass in-process, on one worker and on several: every frame
+/// reaches the sink once, in order, a gap's frames included; and when the
+/// sink refuses a frame, the pass stops with the sink's own reason, the
+/// sink having seen every frame before it and none after.
+#[test]
+fn the_pass_hands_every_frame_on_in_order_and_stops_at_the_sinks_refusal() {
+    use skelc::capture::TrcReader;
+    use skelc::cli::animate::{motion, rest_frames, Range};
+    let mut fixture = eval_support::Fixture::new();
+    let skeleton = fixture.skeleton(
+        skelc::syntax::ast::Axis::Y,
+        vec![
+            ("shoulder", None, fixture.m("S")),
+            ("elbow", Some(0), fixture.m("E")),
+            ("wrist", Some(1), fixture.m("W")),
+        ],
+    );
+    let frames = 5_000i64;
+    // The elbow bends slowly; the wrist is a gap in frames 1000 to 1099.
+    let angles: Vec<(i64, f64, Option<f64>)> = (1..=frames)
+        .map(|n| {
+            let theta = (n as f64 * 0.01).sin() * 60.0;
+            (
+                n,
+                (n - 1) as f64 / 100.0,
+                (!(1000..1100).contains(&n)).then_some(theta),
+            )
+        })
+        .collect();
+    let text = arm_rows(&angles);
+    let options = skelc::eval::Options::default();
+    let (posed, found) = fixture.run(&skeleton, "arm.trc", &text, &options);
+    let posed = posed.unwrap_or_else(|| panic!("the arm is posed: {found:?}"));
+    for (refuse, threads) in [
+        (None, false),
+        (None, true),
+        (Some(3000), false),
+        (Some(3000), true),
+    ] {
+        let mut sources = skelc::source::SourceMap::new();
+        let (reader, _) = TrcReader::open("arm.trc", text.as_bytes(), &mut sources)
+            .unwrap_or_else(|d| panic!("the capture opens: {d:?}"));
+        let (rig, rest, _) = rest_frames(&skeleton, &posed, reader.header());
+        let rest = rest.unwrap_or_else(|d| panic!("rest frames: {d:?}"));
+        let mut sink = Recorder {
+            seen: Vec::new(),
+            refuse,
+        };
+        let animated = motion(
+            &skeleton,
+            &rig,
+            &rest,
+            &posed,
+            reader,
+            &mut sources,
+            Range::All,
+            false,
+            threads,
+            &mut sink,
+        );
+        let what = format!("refusing {refuse:?}, threads {threads}");
+        match refuse {
+            None => {
+                assert_eq!(animated.failure, None, "{what}");
+                assert_eq!(
+                    animated.summary.map(|s| s.frames),
+                    Some(frames as u64),
+                    "{what}"
+                );
+                assert_eq!(sink.seen, (1..=frames).collect::<Vec<_>>(), "{what}");
+            }
+            Some(refused) => {
+                assert_eq!(
+                    animated.failure,
+                    Some(format!("frame {refused} refused")),
+                    "{what}"
+                );
+                assert!(animated.summary.is_none(), "{what}");
+                assert_eq!(sink.seen, (1..refused).collect::<Vec<_>>(), "{what}");
+            }
+        }
+    }
+}

@@ -287,9 +287,6 @@ pub fn motion<R: FrameSource + Send>(
                 }
                 return;
             };
-            let Some(solver) = solver.as_mut() else {
-                return;
-            };
             read.for_each(|read| {
                 let (frame, evaluated) = match read {
                     Ok(read) => read,
@@ -317,7 +314,8 @@ pub fn motion<R: FrameSource + Send>(
                 });
                 // After a refusal the frames are still read, for the capture's
                 // diagnostics, but no longer solved.
-                if range.contains(frame.number) && failure.is_none() {
+                let solver = solver.as_mut().filter(|_| failure.is_none());
+                if let Some(solver) = solver.filter(|_| range.contains(frame.number)) {
                     if let Err(reason) = solver.push(
                         frame.number,
                         frame.time,
