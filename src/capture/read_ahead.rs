@@ -33,7 +33,7 @@ pub struct FrameBatch<P> {
 }
 
 impl<P: Default> FrameBatch<P> {
-    /// Reads the next [`BATCH`] frames of `reader` into the batch (or the
+    /// Reads the next `BATCH` (256) frames of `reader` into the batch (or the
     /// rest of them), with `prepare` filling a `P` from each (what each
     /// frame needs before its consumer sees it: evaluating the skeleton's
     /// rules on it, say). Returns whether the capture ended.
