@@ -11,7 +11,6 @@ use super::motion::Solved;
 /// flat however long the take.
 #[derive(Debug, Default)]
 pub struct SolvedBatch {
-    joints: usize,
     numbers: Vec<i64>,
     times: Vec<f64>,
     world: Vec<DQuat>,
@@ -28,9 +27,7 @@ impl SolvedBatch {
         self.numbers.is_empty()
     }
 
-    /// Empties the batch for frames of `joints` joints.
-    pub fn clear(&mut self, joints: usize) {
-        self.joints = joints;
+    pub fn clear(&mut self) {
         self.numbers.clear();
         self.times.clear();
         self.world.clear();
@@ -38,7 +35,7 @@ impl SolvedBatch {
         self.positions.clear();
     }
 
-    /// Keeps a copy of `frame` (of the batch's number of joints).
+    /// Keeps a copy of `frame` (every frame of a batch has as many joints).
     pub fn push(&mut self, frame: &Solved<'_>) {
         self.numbers.push(frame.number);
         self.times.push(frame.time);
@@ -49,7 +46,7 @@ impl SolvedBatch {
 
     /// The frames, in the order they were pushed.
     pub fn frames(&self) -> impl Iterator<Item = Solved<'_>> {
-        let joints = self.joints;
+        let joints = self.world.len().checked_div(self.len()).unwrap_or(0);
         (0..self.len()).map(move |index| {
             let of = index * joints..(index + 1) * joints;
             Solved {
@@ -71,7 +68,7 @@ mod tests {
     fn a_batch_gives_back_the_frames_pushed_into_it() {
         let mut batch = SolvedBatch::default();
         for round in 0..2 {
-            batch.clear(2);
+            batch.clear();
             assert!(batch.is_empty());
             for number in 1..=5 {
                 let x = f64::from(number * 10 + round);

@@ -247,7 +247,6 @@ pub fn motion<R: FrameSource + Send>(
     let mut rows = 0u64;
     let bar = progress.then(|| progress_bar(header.declared_frames));
     let angles = sink.angles();
-    let joints = rig.len();
     let mut poser = Poser::new(rig, rest, angles);
     // The writer's first error; after it the solver refuses every frame.
     let mut written: Result<(), String> = Ok(());
@@ -273,7 +272,7 @@ pub fn motion<R: FrameSource + Send>(
             })
         },
         |read: Option<&mut FrameBatch<Evaluated>>, out: &mut SolvedBatch| {
-            out.clear(joints);
+            out.clear();
             let mut consume = keep(out, &writer_stopped);
             let Some(read) = read else {
                 // After the last frame.
