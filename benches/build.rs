@@ -106,6 +106,7 @@ fn skeleton(sources: &mut SourceMap) -> Skeleton {
         joints,
         eval_order: (0..n as u32).map(JointId).collect(),
         allowed_lints: Vec::new(),
+        params: Vec::new(),
     }
 }
 

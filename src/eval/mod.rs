@@ -10,6 +10,7 @@
 //! unit and up axis ([`SceneSpace`]).
 
 pub mod frames;
+pub mod params;
 mod pose;
 mod protocols;
 pub mod rules;

@@ -461,6 +461,7 @@ mod tests {
             eval_order: (0..built.len() as u32).map(JointId).collect(),
             joints: built,
             allowed_lints: Vec::new(),
+            params: Vec::new(),
         }
     }
 

@@ -48,6 +48,10 @@ pub struct Skeleton {
     pub eval_order: Vec<JointId>,
     /// Lints allowed by `allow NAME` in this skeleton or its bases.
     pub allowed_lints: Vec<String>,
+    /// The subject parameters (`param NAME: TYPE [= DEFAULT]`), inherited
+    /// ones first, each once (a re-declaration in a derived skeleton
+    /// replaces the base's default in place).
+    pub params: Vec<Param>,
 }
 
 impl Skeleton {
@@ -72,6 +76,50 @@ impl Skeleton {
             }
         }
         out
+    }
+}
+
+/// Index of a parameter in [`Skeleton::params`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ParamId(pub u32);
+
+impl ParamId {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A subject parameter: `param NAME: Length|Number [= DEFAULT]`. Its value
+/// comes from outside the skeleton (`--param`, `--params FILE`, the
+/// project file), resolved at the edge into `eval::params::ParamValues`,
+/// else from its default.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Param {
+    pub name: String,
+    pub name_span: Span,
+    pub ty: ParamType,
+    /// The span of the default's expression; `None` when the parameter has
+    /// no default (it must then be given a value).
+    pub default_span: Option<Span>,
+}
+
+/// The type a parameter is declared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ParamType {
+    /// In millimetres once given (a value needs its unit on the command
+    /// line; Vicon files give millimetres).
+    Length,
+    /// A plain number; angles are Numbers in radians.
+    Number,
+}
+
+impl ParamType {
+    /// The type as the language writes it.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            ParamType::Length => "Length",
+            ParamType::Number => "Number",
+        }
     }
 }
 

@@ -923,5 +923,6 @@ fn build_ir(
             .map(|j| ir::JointId(j as u32))
             .collect(),
         allowed_lints,
+        params: Vec::new(),
     })
 }

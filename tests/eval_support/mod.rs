@@ -132,6 +132,7 @@ impl Fixture {
             joints: built,
             eval_order: order,
             allowed_lints: Vec::new(),
+            params: Vec::new(),
         }
     }
 
