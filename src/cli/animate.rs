@@ -524,3 +524,56 @@ pub fn rest_capture_lacks(
         )),
     )
 }
+
+/// Which keys of an animated output must come in order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyKind {
+    /// glTF's key times: seconds as float32 (E0803).
+    GltfKeyTimes,
+    /// USD's time codes: `1 + (t - t0) * fps` at 6 decimals (E0810).
+    UsdTimeCodes,
+}
+
+/// E0803 or E0810: the keys of the animated output do not increase at
+/// `problem.at` (`header` is the motion's capture).
+pub fn times_not_increasing(
+    header: &crate::capture::TrcHeader,
+    problem: &emit::animation::NotIncreasing,
+    kind: KeyKind,
+) -> Diagnostic {
+    let (code, keys, label, same) = match kind {
+        KeyKind::GltfKeyTimes => (
+            &codes::KEY_TIMES_NOT_INCREASING,
+            "glTF key times",
+            "glTF keys each frame at its `Time`, not at this rate",
+            "the same float32 time",
+        ),
+        KeyKind::UsdTimeCodes => (
+            &codes::TIME_CODES_NOT_INCREASING,
+            "USD time codes",
+            "USD keys each frame at a time code from its `Time`, not from this rate",
+            "the same time code at 6 decimals",
+        ),
+    };
+    let (a, ta) = problem.before;
+    let (b, tb) = problem.at;
+    let note = if problem.in_capture {
+        format!(
+            "frame {b} is at {tb} s from the first animated frame, frame {a} before it at {ta} s"
+        )
+    } else {
+        format!("frame {a} at {ta} s and frame {b} at {tb} s from the first animated frame are {same}")
+    };
+    Diagnostic::new(
+        code,
+        format!(
+            "the times of the capture `{}` do not increase at frame {b}, but {keys} must",
+            header.file_name
+        ),
+    )
+    .with_primary(header.data_rate_span, label)
+    .with_note(note)
+    .with_help(format!(
+        "correct the capture's time column, or animate a range without frame {b} (`--animate A..B`)"
+    ))
+}

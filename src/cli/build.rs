@@ -114,6 +114,9 @@ pub enum Emit {
     Glb,
     /// A picture of the pose (with `--animate`, a strip of poses).
     Svg,
+    /// OpenUSD text (UsdSkel): the skeleton and, with `--animate`, its
+    /// motion.
+    Usda,
 }
 
 impl Emit {
@@ -126,6 +129,7 @@ impl Emit {
             Emit::Gltf => "gltf",
             Emit::Glb => "glb",
             Emit::Svg => "svg",
+            Emit::Usda => "usda",
         }
     }
 }
@@ -548,7 +552,9 @@ fn build_into(
         unit: args.capture_unit,
         keep_zeros: settings.keep_zeros,
     };
-    if plan.range.is_none() && args.orient.is_none() && plan.gltf_form.is_none() {
+    // glTF and USD always hold the rest frames.
+    let rest_frames = plan.gltf_form.is_some() || args.emit == Emit::Usda;
+    if plan.range.is_none() && args.orient.is_none() && !rest_frames {
         return emit_static(plan, &posed, picture, diagnostics).map(|b| Some(Payload::Bytes(b)));
     }
     let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
@@ -653,6 +659,18 @@ fn build_into(
             };
             Payload::Bytes(bytes)
         }
+        Sink::Usd(writer, spool) => {
+            if let Some(problem) = writer.not_increasing() {
+                diagnostics.push(super::animate::times_not_increasing(
+                    header,
+                    &problem,
+                    super::animate::KeyKind::UsdTimeCodes,
+                ));
+                return Ok(None);
+            }
+            drop(writer);
+            Payload::Spool(spool)
+        }
         Sink::Strip(strip) => {
             let poses = strip.into_poses()?;
             let (text, warnings) =
@@ -679,6 +697,13 @@ enum Sink<'a> {
     ),
     /// glTF's float32 keys, and the form to write.
     Gltf(emit::gltf::KeySink<'a>, emit::gltf::Form),
+    /// A USD layer, written as the frames come into the spool's temporary
+    /// file (its translations through a second one), which can refuse the
+    /// capture's times.
+    Usd(
+        Box<emit::usd::UsdWriter<super::output::WriteBack, std::fs::File>>,
+        super::output::Spool,
+    ),
     /// The drawn poses of an SVG strip.
     Strip(super::picture::StripSink),
 }
@@ -704,6 +729,18 @@ impl<'a> Sink<'a> {
                     plan.args.picture.every,
                 )?));
             }
+            (Emit::Usda, _) => {
+                let spool = super::output::Spool::new(output)?;
+                let writer = emit::usd::UsdWriter::new(
+                    posed,
+                    &plan.prefix,
+                    animation,
+                    spool.file()?,
+                    spool.scratch()?,
+                )
+                .map_err(|reason| miette!("cannot write the output: {reason}"))?;
+                return Ok(Sink::Usd(Box::new(writer), spool));
+            }
             (Emit::Mel, _) => super::animate::Output::Mel,
             (Emit::Bvh, _) => super::animate::Output::Bvh,
             (Emit::Json | Emit::Gltf | Emit::Glb, _) => super::animate::Output::Json,
@@ -727,6 +764,7 @@ impl<'a> Sink<'a> {
         match self {
             Sink::Stream(writer, _) => &mut **writer,
             Sink::Gltf(keys, _) => keys,
+            Sink::Usd(writer, _) => &mut **writer,
             Sink::Strip(strip) => strip,
         }
     }
@@ -748,7 +786,9 @@ fn emit_static(
                 orient_xyz: false,
             },
         ),
-        Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb => emit::json::json(posed, &prefix),
+        Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb | Emit::Usda => {
+            emit::json::json(posed, &prefix)
+        }
         Emit::Svg => {
             let (text, warnings) =
                 super::picture::still(&plan.args.picture, plan.skeleton, posed, capture)?;
@@ -799,6 +839,7 @@ fn emit_oriented(
             },
         ),
         (Emit::Mel, _) => wrap(emit::mel::mel_animated(posed, &options, animation)),
+        (Emit::Usda, _) => wrap(emit::usd::usda(posed, prefix, animation)),
         (Emit::Json | Emit::Bvh | Emit::Gltf | Emit::Glb, _) => {
             wrap(emit::json::json(posed, prefix))
         }

@@ -1,6 +1,6 @@
 //! `skelc build --emit gltf|glb`: which of glTF's two files to write
 //! (E0801, E0802, before any work), the key times' diagnostics (E0803,
-//! W0801), and the asset itself through `emit::gltf`.
+//! through `cli::animate::times_not_increasing`, and W0801), and the asset itself through `emit::gltf`.
 
 use std::io::IsTerminal;
 use std::path::Path;
@@ -69,35 +69,16 @@ pub fn build(
                     .filter(|d| !eval::allowed_by(skeleton, d)),
             ),
             Err(problem) => {
-                diagnostics.push(not_increasing(header, &problem));
+                diagnostics.push(super::animate::times_not_increasing(
+                    header,
+                    &problem,
+                    super::animate::KeyKind::GltfKeyTimes,
+                ));
                 return Ok(None);
             }
         }
     }
     gltf::gltf(posed, prefix, animation, keys.as_ref(), form).map(Some)
-}
-
-/// E0803.
-fn not_increasing(header: &TrcHeader, problem: &gltf::NotIncreasing) -> Diagnostic {
-    let (a, ta) = problem.before;
-    let (b, tb) = problem.at;
-    let note = if problem.in_capture {
-        format!(
-            "frame {b} is at {tb} s from the first animated frame, frame {a} before it at {ta} s"
-        )
-    } else {
-        format!("frame {a} at {ta} s and frame {b} at {tb} s from the first animated frame are the same float32 time")
-    };
-    Diagnostic::new(
-        &codes::KEY_TIMES_NOT_INCREASING,
-        format!(
-            "the times of the capture `{}` do not increase at frame {b}, but glTF key times must",
-            header.file_name
-        ),
-    )
-    .with_primary(header.data_rate_span, "glTF keys each frame at its `Time`, not at this rate")
-    .with_note(note)
-    .with_help("correct the capture's time column, or animate a range without frame {b} (`--animate A..B`)".replace("{b}", &b.to_string()))
 }
 
 /// W0801.

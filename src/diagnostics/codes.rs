@@ -5,8 +5,8 @@
 //! `skelc explain CODE`, the SARIF rules and `docs/diagnostics.md` all come
 //! from this table. Ranges by stage: E00xx input text and limits, E01xx
 //! syntax, E02xx resolution and checking, E03xx capture, E04xx evaluation,
-//! E05xx XML, E06xx output, E07xx the project file, E08xx glTF and SVG
-//! output; W00xx static lints, W03xx capture lints, W04xx runtime lints,
+//! E05xx XML, E06xx output, E07xx the project file, E08xx glTF, SVG and
+//! USD output; W00xx static lints, W03xx capture lints, W04xx runtime lints,
 //! W05xx XML lints, W06xx batch lints, W08xx glTF and SVG lints.
 
 use super::Severity;
@@ -399,6 +399,10 @@ registry! {
     KEY_TIMES_NOT_INCREASING = "E0803" "key_times_not_increasing" error,
         "the key times of a glTF animation do not increase",
         "glTF keys each frame at its time in seconds from the first animated frame, written as a 32-bit float, and requires every key to come strictly after the one before. In this capture the `Time` of a frame is not after the frame before's (time going backwards or repeating: a take stitched from several, a writer's bug), or two times are so close, so far from the first frame, that float32 cannot tell them apart (about 1 in 16 million of the time from the start).\n\nExample: a TRC whose rows 120 and 121 both have `Time` 1.19.\n\nFix: correct or resample the capture's time column, or animate a range without the problem (`--animate A..B`).";
+    // ---- E081x: USD output --------------------------------------------------
+    TIME_CODES_NOT_INCREASING = "E0810" "time_codes_not_increasing" error,
+        "the time codes of a USD animation do not increase",
+        "`--emit usda` keys each frame at the time code `1 + (t - t0) x fps`, where `t` is the frame's `Time` and `t0` the first animated frame's (the MEL's key times), written with 6 decimals, and USD's time samples must each come strictly after the one before. In this capture the `Time` of a frame is not after the frame before's (time going backwards or repeating: a take stitched from several, a writer's bug), or two frames are so close that their time codes are the same at 6 decimals.\n\nExample: a TRC whose rows 120 and 121 both have `Time` 1.19.\n\nFix: correct or resample the capture's time column, or animate a range without the problem (`--animate A..B`).";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,

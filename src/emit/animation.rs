@@ -65,6 +65,19 @@ pub trait MotionSink {
     fn finish(&mut self) -> Result<(), String>;
 }
 
+/// A key that its output cannot hold in order: key `at` is not after the
+/// key before it (glTF's float32 seconds, USD's time codes as written).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NotIncreasing {
+    /// Frame# and seconds from the first animated frame of the key before,
+    /// and of this one.
+    pub before: (i64, f64),
+    pub at: (i64, f64),
+    /// Whether the capture's times themselves do not increase (else only
+    /// their written values collide).
+    pub in_capture: bool,
+}
+
 /// An I/O error of an output as a plain reason.
 pub(crate) fn io_reason(error: std::io::Error) -> String {
     error.to_string()

@@ -173,17 +173,7 @@ impl MotionSink for KeySink<'_> {
     }
 }
 
-/// A key time that float32 cannot hold in order: key `at` is not after the
-/// key before it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NotIncreasing {
-    /// Frame# and seconds of the key before, and of this one.
-    pub before: (i64, f64),
-    pub at: (i64, f64),
-    /// Whether the capture's times themselves do not increase (else only
-    /// their float32 values collide).
-    pub in_capture: bool,
-}
+pub use super::animation::NotIncreasing;
 
 /// Key times that float32 moves by more than 1% of their step.
 #[derive(Debug, Clone, Copy, PartialEq)]

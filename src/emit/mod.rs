@@ -1,5 +1,6 @@
 //! The emit stage: a posed skeleton in, text out (MEL for Maya, JSON for
-//! pipelines, BVH for motion, SVG pictures).
+//! pipelines, BVH for motion, glTF for engines, OpenUSD for studio
+//! pipelines, SVG pictures).
 //!
 //! Everything taken from an input file (names, doc comments, file names)
 //! passes through [`names`] before it reaches the output, so that no input
@@ -12,3 +13,4 @@ pub mod json;
 pub mod mel;
 pub mod names;
 pub mod svg;
+pub mod usd;

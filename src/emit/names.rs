@@ -1,5 +1,6 @@
-//! Making text from input files safe in MEL (names, comments, strings)
-//! and in XML (the SVG's text and attributes).
+//! Making text from input files safe in MEL (names, comments, strings),
+//! in XML (the SVG's text and attributes) and in USD's text format (prim
+//! and joint names, strings).
 
 use crate::eval::PosedSkeleton;
 
@@ -197,6 +198,60 @@ pub fn mel_string(text: &str) -> String {
     out
 }
 
+/// Whether `name` is a USD identifier, as prim names and the parts of a
+/// joint path must be: an ASCII letter or `_`, then letters, digits and
+/// `_` (USD also takes Unicode identifiers; skelc writes ASCII ones, which
+/// every reader of every version takes).
+pub fn is_usd_identifier(name: &str) -> bool {
+    is_maya_name(name)
+}
+
+/// A USD identifier made from `name`: every character that cannot be in
+/// one becomes `_`, and a name that starts with a digit (or is empty) gets
+/// a `_` in front. The original name is kept beside it in the file where
+/// they differ.
+pub fn usd_identifier(name: &str) -> String {
+    let mut out: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if !out.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        out.insert(0, '_');
+    }
+    out
+}
+
+/// A string of USD's text format (`.usda`): quoted, with `"` and `\`
+/// escaped and every control character written as an escape (`\n`,
+/// `\x1b`; U+FFFD for those above ASCII), so that no input can end the
+/// string or the line it is on.
+/// `multiline` writes a triple-quoted string whose line breaks are kept
+/// (a layer's `doc`); it cannot hold `"""`, since every `"` is escaped.
+pub fn usd_string(text: &str, multiline: bool) -> String {
+    let quote = if multiline { "\"\"\"" } else { "\"" };
+    let mut out = String::with_capacity(text.len() + 6);
+    out.push_str(quote);
+    for c in text.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' if multiline => out.push('\n'),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            // Two hex digits: the reader takes at most two after `\x`. A
+            // byte above 0x7f would not be UTF-8 once read.
+            c if c.is_control() && (c as u32) < 0x80 => {
+                out.push_str(&format!("\\x{:02x}", c as u32));
+            }
+            c if c.is_control() => out.push('\u{fffd}'),
+            c => out.push(c),
+        }
+    }
+    out.push_str(quote);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -282,5 +337,21 @@ mod tests {
             "\"a\\\"; delete; \\\"\\\\\""
         );
         assert_eq!(mel_string("x\ny"), "\"x\\ny\"");
+    }
+
+    #[test]
+    fn usd_names_and_strings_are_safe() {
+        assert!(is_usd_identifier("left_knee"));
+        assert!(!is_usd_identifier("chr:root"));
+        assert_eq!(usd_identifier("chr:root"), "chr_root");
+        assert_eq!(usd_identifier("2j"), "_2j");
+        assert_eq!(usd_identifier(""), "_");
+        assert_eq!(usd_identifier("kné"), "kn_");
+        assert_eq!(
+            usd_string("a\"b\\c\nd\u{1b}e", false),
+            "\"a\\\"b\\\\c\\nd\\x1be\""
+        );
+        assert_eq!(usd_string("a\nb\"", true), "\"\"\"a\nb\\\"\"\"\"");
+        assert!(!usd_string("x\"\"\"y", true)[3..].trim_end_matches('"').contains("\"\"\""));
     }
 }
