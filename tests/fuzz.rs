@@ -916,11 +916,16 @@ fn animate_once(
         Ok(mel) => mels.push(mel),
         Err(reason) => diagnostics_free_failure(&reason)?,
     }
+    match skelc::emit::usd::usda(posed, "chr:", &oriented) {
+        Ok(text) => check_usda(&text)?,
+        Err(reason) => diagnostics_free_failure(&reason)?,
+    }
     let animation = skelc::emit::animation::Animation {
         animated: true,
         rate: header.data_rate,
         ..oriented
     };
+    usda_once(skeleton, posed, &rig, &rest, &animation, trc, sources)?;
     for (output, prefix) in [
         (animate::Output::Mel, "p_"),
         (animate::Output::Bvh, ""),
@@ -972,6 +977,114 @@ fn animate_once(
         }
         if output == animate::Output::Mel {
             mels.push(text.into_owned());
+        }
+    }
+    Ok(())
+}
+
+/// `build --animate --emit usda` in-process: the writer may refuse only
+/// the capture's times (E0810), and a layer it finishes is well formed.
+fn usda_once(
+    skeleton: &skelc::resolve::ir::Skeleton,
+    posed: &skelc::eval::PosedSkeleton,
+    rig: &skelc::animate::Rig,
+    rest: &skelc::animate::rest::Rest,
+    animation: &skelc::emit::animation::Animation,
+    trc: &[u8],
+    sources: &mut SourceMap,
+) -> Result<(), Finding> {
+    let Ok((reader, _)) = TrcReader::open("fuzz.trc", trc, sources) else {
+        return Ok(());
+    };
+    let mut text = std::io::Cursor::new(Vec::new());
+    let spill = std::io::Cursor::new(Vec::new());
+    let mut writer =
+        match skelc::emit::usd::UsdWriter::new(posed, "chr:", animation, &mut text, spill) {
+            Ok(writer) => writer,
+            Err(reason) => return diagnostics_free_failure(&reason),
+        };
+    let result = skelc::cli::animate::motion(
+        skeleton,
+        rig,
+        rest,
+        posed,
+        reader,
+        sources,
+        skelc::cli::animate::Range::All,
+        false,
+        true,
+        &mut writer,
+    );
+    if let Some(reason) = result.failure {
+        diagnostics_free_failure(&reason)?;
+    }
+    let refused = writer.not_increasing().is_some();
+    drop(writer);
+    if result.summary.is_some() && !refused {
+        check_usda(&String::from_utf8_lossy(text.get_ref()))?;
+    }
+    Ok(())
+}
+
+/// A `.usda` layer's text, character by character: every string closed on
+/// its line (a triple-quoted one where it ends), brackets matched outside
+/// strings, and no non-finite number outside them.
+fn check_usda(text: &str) -> Result<(), Finding> {
+    let bad = |why: &str| Err(Finding::new("usda", why.to_string()));
+    let chars: Vec<char> = text.chars().collect();
+    let mut open = Vec::new();
+    let mut code = String::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c == '"' {
+            let triple = chars[i..].starts_with(&['"', '"', '"']);
+            i += if triple { 3 } else { 1 };
+            loop {
+                match chars.get(i) {
+                    None => return bad("a string left open"),
+                    Some('\\') => i += 1,
+                    Some('\n') if !triple => return bad("a line break inside a string"),
+                    Some('"') if !triple || chars[i..].starts_with(&['"', '"', '"']) => {
+                        i += if triple { 2 } else { 0 };
+                        break;
+                    }
+                    Some(c) if c.is_control() && *c != '\n' => {
+                        return bad("a control character inside a string")
+                    }
+                    _ => {}
+                }
+                i += 1;
+            }
+            code.push(' ');
+        } else if c == '#' && !chars[..i].is_empty() {
+            return bad("a `#` comment outside a string");
+        } else {
+            match c {
+                '(' | '[' | '{' => open.push(c),
+                ')' | ']' | '}' => {
+                    let opened = open.pop();
+                    let expected = [('(', ')'), ('[', ']'), ('{', '}')]
+                        .iter()
+                        .any(|&(o, e)| opened == Some(o) && e == c);
+                    if !expected {
+                        return bad("a bracket that closes nothing open");
+                    }
+                }
+                _ => {}
+            }
+            code.push(c);
+        }
+        i += 1;
+    }
+    if !open.is_empty() {
+        return bad("brackets left open");
+    }
+    for word in code.split(|c: char| !(c.is_alphanumeric() || c == '.' || c == '-')) {
+        let lower = word.to_ascii_lowercase();
+        let lower = lower.trim_start_matches(['-', '+']);
+        if ["nan", "inf", "infinity"].contains(&lower) {
+            return Err(Finding::new("nan", format!("`{word}` in the USD layer")));
         }
     }
     Ok(())
@@ -1318,4 +1431,21 @@ fn generated_skel_inputs_reach_the_formatter() {
         })
         .count();
     assert!(clean > 0, "no generated skeleton parsed cleanly");
+}
+
+/// The USD check of the build target refuses what breaks a layer.
+#[test]
+fn the_usda_check_refuses_broken_layers() {
+    assert!(
+        check_usda("#usda 1.0\ndef SkelRoot \"a\"\n{\n    doc = \"\"\"x\ny\"\"\"\n}\n").is_ok()
+    );
+    for bad in [
+        "#usda 1.0\ndef SkelRoot \"a\n\"\n{\n}\n",
+        "#usda 1.0\ndef SkelRoot \"a\"\n{\n",
+        "#usda 1.0\ndef SkelRoot \"a\" }\n",
+        "#usda 1.0\nx = [(nan, 1)]\n",
+        "#usda 1.0\nx = \"a\u{1b}\"\n",
+    ] {
+        assert!(check_usda(bad).is_err(), "{bad:?}");
+    }
 }

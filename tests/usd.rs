@@ -85,7 +85,15 @@ fn builds(arm: &Path) -> Vec<(PathBuf, Vec<&'static str>)> {
     let mut mm = take.animated();
     mm.extend(["--scene-unit", "mm"]);
     out.push((take.folder(), mm));
-    let gap = vec!["build", "arm.skel", "--trc", "arm.trc", "--frame", "1", "--animate"];
+    let gap = vec![
+        "build",
+        "arm.skel",
+        "--trc",
+        "arm.trc",
+        "--frame",
+        "1",
+        "--animate",
+    ];
     out.push((arm.to_path_buf(), gap));
     out
 }
@@ -152,8 +160,15 @@ fn pixars_library_validates_every_layer_and_places_the_joints_at_the_json_positi
         .filter_map(|l| l.strip_prefix("SKELC_USD "))
         .map(|j| serde_json::from_str(j).expect("the script's JSON"))
         .collect();
-    assert_eq!(reports.len(), manifest.len(), "a report per layer:\n{stdout}");
-    let samples: u64 = reports.iter().map(|r| r["samples"].as_u64().expect("samples")).sum();
+    assert_eq!(
+        reports.len(),
+        manifest.len(),
+        "a report per layer:\n{stdout}"
+    );
+    let samples: u64 = reports
+        .iter()
+        .map(|r| r["samples"].as_u64().expect("samples"))
+        .sum();
     let worst = reports
         .iter()
         .map(|r| r["worst"].as_f64().expect("worst"))
@@ -218,7 +233,8 @@ fn tokens(text: &str) -> Result<Vec<Token>, String> {
                             Some('t') => value.push('\t'),
                             Some('x') => {
                                 let hex: String = chars[i + 1..i + 3].iter().collect();
-                                let byte = u8::from_str_radix(&hex, 16).map_err(|e| e.to_string())?;
+                                let byte =
+                                    u8::from_str_radix(&hex, 16).map_err(|e| e.to_string())?;
                                 value.push(char::from(byte));
                                 i += 2;
                             }
@@ -233,7 +249,10 @@ fn tokens(text: &str) -> Result<Vec<Token>, String> {
                 out.push(Token::Str(value));
             }
             '<' => {
-                let end = chars[i..].iter().position(|&c| c == '>').ok_or("a path left open")?;
+                let end = chars[i..]
+                    .iter()
+                    .position(|&c| c == '>')
+                    .ok_or("a path left open")?;
                 out.push(Token::Path(chars[i + 1..i + end].iter().collect()));
                 i += end;
             }
@@ -256,8 +275,7 @@ fn tokens(text: &str) -> Result<Vec<Token>, String> {
             c if c.is_whitespace() => {}
             _ => {
                 let start = i;
-                while i < chars.len()
-                    && (chars[i].is_alphanumeric() || "_.:-+".contains(chars[i]))
+                while i < chars.len() && (chars[i].is_alphanumeric() || "_.:-+".contains(chars[i]))
                 {
                     // A time sample's key ends at its `:`.
                     if chars[i] == ':' && chars[start].is_ascii_digit() {
@@ -295,7 +313,6 @@ struct Layer {
     root: String,
 }
 
-
 /// Reads a layer: `Err` where it is not well formed, or where an array of
 /// joints or of samples holds something else.
 fn read(text: &str) -> Result<Layer, String> {
@@ -309,18 +326,14 @@ fn read(text: &str) -> Result<Layer, String> {
     while i < tokens.len() {
         let next = |k: usize| tokens.get(i + k);
         match (&tokens[i], next(1), next(2)) {
-            (Token::Word(w), Some(Token::Str(key)), Some(Token::Punct('=')))
-                if w == "string" =>
-            {
+            (Token::Word(w), Some(Token::Str(key)), Some(Token::Punct('='))) if w == "string" => {
                 if let Some(Token::Str(value)) = next(3) {
                     if in_renamed {
                         layer.renamed.insert(key.clone(), value.clone());
                     }
                 }
             }
-            (Token::Word(w), Some(Token::Word(key)), Some(Token::Punct('=')))
-                if w == "string" =>
-            {
+            (Token::Word(w), Some(Token::Word(key)), Some(Token::Punct('='))) if w == "string" => {
                 if let Some(Token::Str(value)) = next(3) {
                     layer.custom.insert(key.clone(), value.clone());
                 }
@@ -339,9 +352,7 @@ fn read(text: &str) -> Result<Layer, String> {
             {
                 layer.root = name.clone();
             }
-            (Token::Word(w), Some(Token::Punct('=')), Some(Token::Punct('[')))
-                if w == "joints" =>
-            {
+            (Token::Word(w), Some(Token::Punct('=')), Some(Token::Punct('['))) if w == "joints" => {
                 let mut names = Vec::new();
                 let mut k = i + 3;
                 while let Some(token) = tokens.get(k) {
@@ -364,8 +375,13 @@ fn read(text: &str) -> Result<Layer, String> {
                 loop {
                     match (tokens.get(k), tokens.get(k + 1), tokens.get(k + 2)) {
                         (Some(Token::Punct('}')), _, _) => break,
-                        (Some(Token::Word(code)), Some(Token::Punct(':')), Some(Token::Punct('['))) => {
-                            let code: f64 = code.parse().map_err(|_| format!("time code `{code}`"))?;
+                        (
+                            Some(Token::Word(code)),
+                            Some(Token::Punct(':')),
+                            Some(Token::Punct('[')),
+                        ) => {
+                            let code: f64 =
+                                code.parse().map_err(|_| format!("time code `{code}`"))?;
                             k += 3;
                             let mut values = 0;
                             let mut depth = 0;
@@ -377,7 +393,8 @@ fn read(text: &str) -> Result<Layer, String> {
                                     }
                                     Some(Token::Punct(')')) => depth -= 1,
                                     Some(Token::Punct(']')) if depth == 0 => break,
-                                    Some(Token::Word(n)) if n.parse::<f64>().is_ok_and(f64::is_finite) => {}
+                                    Some(Token::Word(n))
+                                        if n.parse::<f64>().is_ok_and(f64::is_finite) => {}
                                     Some(Token::Punct(',')) => {}
                                     other => return Err(format!("{other:?} in a sample")),
                                 }
@@ -435,9 +452,17 @@ fn check_layer(layer: &Layer, joints: usize, frames: Option<usize>, what: &str) 
     assert_eq!(layer.joints[1], layer.joints[0], "{what}: the same joints");
     let rotations = &layer.samples["rotations"];
     let translations = &layer.samples["translations"];
-    assert_eq!(rotations.len(), frames, "{what}: a rotation sample per frame");
+    assert_eq!(
+        rotations.len(),
+        frames,
+        "{what}: a rotation sample per frame"
+    );
     let codes = |s: &[(f64, usize)]| s.iter().map(|(c, _)| *c).collect::<Vec<_>>();
-    assert_eq!(codes(rotations), codes(translations), "{what}: the same codes");
+    assert_eq!(
+        codes(rotations),
+        codes(translations),
+        "{what}: the same codes"
+    );
     assert_eq!(rotations[0].0, 1.0, "{what}: the first key at 1");
     for pair in rotations.windows(2) {
         assert!(pair[1].0 > pair[0].0, "{what}: increasing codes");
@@ -477,7 +502,15 @@ fn the_edge_cases_are_well_formed_layers() {
     check_layer(&still, joints, None, "static");
 
     let arm = arm_folder(WITH_GAP);
-    let gap = ["build", "arm.skel", "--trc", "arm.trc", "--frame", "1", "--animate"];
+    let gap = [
+        "build",
+        "arm.skel",
+        "--trc",
+        "arm.trc",
+        "--frame",
+        "1",
+        "--animate",
+    ];
     let (text, layer_gap) = layer(arm.path(), &gap);
     check_layer(&layer_gap, 3, Some(4), "a capture with a gap");
     // 100 Hz at 24 fps: 0.24 of a time code per frame.
@@ -494,12 +527,24 @@ fn names_file_names_and_docs_from_the_inputs_read_back_as_they_were() {
     std::fs::write(dir.path().join("arm.skel"), skel).expect("write");
     let capture = "we\"ird\\ }{ take.trc";
     std::fs::write(dir.path().join(capture), arm_capture(WITH_GAP)).expect("write");
-    let args = ["build", "arm.skel", "--trc", capture, "--frame", "1", "--animate"];
+    let args = [
+        "build",
+        "arm.skel",
+        "--trc",
+        capture,
+        "--frame",
+        "1",
+        "--animate",
+    ];
     let (_, read) = layer(dir.path(), &args);
     check_layer(&read, 3, Some(4), "hostile names");
     assert_eq!(read.custom["capture"], capture);
     assert!(read.doc.ends_with(doc), "{}", read.doc);
-    assert!(read.doc.contains(&format!("capture: {capture}\n")), "{}", read.doc);
+    assert!(
+        read.doc.contains(&format!("capture: {capture}\n")),
+        "{}",
+        read.doc
+    );
 }
 
 #[test]
@@ -508,7 +553,10 @@ fn the_reader_refuses_what_is_not_well_formed() {
         ("#usda 1.0\n(\n doc = \"open\n)\n", "line break"),
         ("#usda 1.0\ndef X \"a\" {\n", "left open"),
         ("#usda 1.0\ndef X \"a\" { ) }\n", "closes nothing"),
-        ("#usda 1.0\nx.timeSamples = { 1: [(NaN)], }\n", "in a sample"),
+        (
+            "#usda 1.0\nx.timeSamples = { 1: [(NaN)], }\n",
+            "in a sample",
+        ),
     ] {
         let error = read(bad).expect_err(bad);
         assert!(error.contains(why), "{bad}: {error}");
@@ -538,8 +586,18 @@ fn a_batch_writes_one_layer_per_capture() {
     std::fs::copy(arm.path().join("arm.trc"), arm.path().join("again.trc")).expect("copy");
     std::fs::create_dir(arm.path().join("out")).expect("mkdir");
     let args = [
-        "build", "arm.skel", "--trc", "arm.trc", "again.trc", "--frame", "1", "--animate",
-        "--emit", "usda", "-o", "out/{stem}.usda",
+        "build",
+        "arm.skel",
+        "--trc",
+        "arm.trc",
+        "again.trc",
+        "--frame",
+        "1",
+        "--animate",
+        "--emit",
+        "usda",
+        "-o",
+        "out/{stem}.usda",
     ];
     skelc(arm.path(), &args);
     for stem in ["arm", "again"] {

@@ -562,7 +562,9 @@ pub fn times_not_increasing(
             "frame {b} is at {tb} s from the first animated frame, frame {a} before it at {ta} s"
         )
     } else {
-        format!("frame {a} at {ta} s and frame {b} at {tb} s from the first animated frame are {same}")
+        format!(
+            "frame {a} at {ta} s and frame {b} at {tb} s from the first animated frame are {same}"
+        )
     };
     Diagnostic::new(
         code,

@@ -352,6 +352,8 @@ mod tests {
             "\"a\\\"b\\\\c\\nd\\x1be\""
         );
         assert_eq!(usd_string("a\nb\"", true), "\"\"\"a\nb\\\"\"\"\"");
-        assert!(!usd_string("x\"\"\"y", true)[3..].trim_end_matches('"').contains("\"\"\""));
+        assert!(!usd_string("x\"\"\"y", true)[3..]
+            .trim_end_matches('"')
+            .contains("\"\"\""));
     }
 }

@@ -101,7 +101,11 @@ impl Layer {
         let mut out = String::from("#usda 1.0\n(\n");
         provenance(&mut out, posed, prefix, animation);
         let _ = writeln!(out, "    defaultPrim = {}", usd_string(&root_name, false));
-        let _ = writeln!(out, "    doc = {}", usd_string(&doc(posed, animation), true));
+        let _ = writeln!(
+            out,
+            "    doc = {}",
+            usd_string(&doc(posed, animation), true)
+        );
         let mut end_room = None;
         if motion {
             out.push_str("    endTimeCode = ");
@@ -160,13 +164,19 @@ impl Layer {
             let world = matrix(rest.frames[j], rest.positions[j]);
             let own = matrix(rotation, translation);
             if world.is_none() || own.is_none() {
-                return Err(format!("a number of the rest of joint `{name}` is not finite"));
+                return Err(format!(
+                    "a number of the rest of joint `{name}` is not finite"
+                ));
             }
             bind.extend(world);
             local.extend(own);
         }
         value_array(&mut out, "        uniform matrix4d[] bindTransforms", &bind);
-        value_array(&mut out, "        uniform matrix4d[] restTransforms", &local);
+        value_array(
+            &mut out,
+            "        uniform matrix4d[] restTransforms",
+            &local,
+        );
         if !motion {
             return Ok(Layer {
                 head: out,
@@ -179,7 +189,10 @@ impl Layer {
             out,
             "        rel skel:animationSource = <{skeleton_path}/{ANIMATION_PRIM}>\n"
         );
-        let _ = writeln!(out, "        def SkelAnimation \"{ANIMATION_PRIM}\"\n        {{");
+        let _ = writeln!(
+            out,
+            "        def SkelAnimation \"{ANIMATION_PRIM}\"\n        {{"
+        );
         token_array(&mut out, "            uniform token[] joints", &paths);
         let ones = vec!["(1, 1, 1)".to_string(); names.len()];
         value_array(&mut out, "            half3[] scales", &ones);
@@ -187,7 +200,8 @@ impl Layer {
         Ok(Layer {
             head: out,
             end_room,
-            middle: "            }\n            float3[] translations.timeSamples = {\n".to_string(),
+            middle: "            }\n            float3[] translations.timeSamples = {\n"
+                .to_string(),
             tail: "            }\n        }\n    }\n}\n".to_string(),
         })
     }
@@ -229,10 +243,7 @@ fn provenance(out: &mut String, posed: &PosedSkeleton, prefix: &str, animation: 
             ),
         ),
         ("capture", posed.capture_file.clone()),
-        (
-            "generator",
-            format!("skelc {}", env!("CARGO_PKG_VERSION")),
-        ),
+        ("generator", format!("skelc {}", env!("CARGO_PKG_VERSION"))),
         ("pose", posed.pose.explain()),
     ];
     if !prefix.is_empty() {
@@ -246,7 +257,11 @@ fn provenance(out: &mut String, posed: &PosedSkeleton, prefix: &str, animation: 
     entries.push(("units", space.describe_units()));
     out.push_str("    customLayerData = {\n        dictionary skelc = {\n");
     for (key, value) in entries {
-        let _ = writeln!(out, "            string {key} = {}", usd_string(&value, false));
+        let _ = writeln!(
+            out,
+            "            string {key} = {}",
+            usd_string(&value, false)
+        );
     }
     out.push_str("        }\n    }\n");
 }
