@@ -1,6 +1,6 @@
 //! `build --animate` of the std human on a generated capture of 100,000
 //! frames x 60 markers, against `skelc markers` on the same file, in the
-//! same run (the skelc binary as a process): BVH, MEL and JSON as ratios
+//! same run (the skelc binary as a process): BVH, MEL, JSON and USD as ratios
 //! to `markers`, and the peak memory of each (max RSS of a child process,
 //! from `wait4`), also on a capture ten times shorter, to show it does not
 //! grow with the frames.
@@ -128,6 +128,7 @@ fn commands(capture: &Path, dir: &Path) -> Vec<(&'static str, Vec<String>)> {
         ("bvh", build("bvh")),
         ("mel", build("mel")),
         ("json", build("json")),
+        ("usda", build("usda")),
     ]
 }
 
@@ -219,7 +220,7 @@ fn main() {
         FRAMES / 10,
         small_peaks.join(", ")
     );
-    for emit in ["bvh", "mel", "json"] {
+    for emit in ["bvh", "mel", "json", "usda"] {
         let _ = std::fs::remove_file(dir.join(format!("walk.{emit}")));
     }
 }
