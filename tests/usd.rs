@@ -17,7 +17,6 @@
 //!   snapshotted.
 
 mod blender_support;
-#[allow(dead_code)]
 mod eval_support;
 
 use std::collections::BTreeMap;
