@@ -282,6 +282,9 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         )?),
         _ => None,
     };
+    if args.emit == Emit::Usda {
+        super::usd::check_name(args.output.as_deref())?;
+    }
     // The outputs' names, before anything is read: a wrong template or two
     // captures that would write the same file stop the run here.
     let template = args.output.as_deref().map(Template::parse).transpose()?;

@@ -23,6 +23,7 @@ pub mod picture;
 mod project;
 mod template;
 mod tree;
+mod usd;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;

@@ -403,6 +403,9 @@ registry! {
     TIME_CODES_NOT_INCREASING = "E0810" "time_codes_not_increasing" error,
         "the time codes of a USD animation do not increase",
         "`--emit usda` keys each frame at the time code `1 + (t - t0) x fps`, where `t` is the frame's `Time` and `t0` the first animated frame's (the MEL's key times), written with 6 decimals, and USD's time samples must each come strictly after the one before. In this capture the `Time` of a frame is not after the frame before's (time going backwards or repeating: a take stitched from several, a writer's bug), or two frames are so close that their time codes are the same at 6 decimals.\n\nExample: a TRC whose rows 120 and 121 both have `Time` 1.19.\n\nFix: correct or resample the capture's time column, or animate a range without the problem (`--animate A..B`).";
+    USDA_NAMED_BINARY = "E0811" "usda_named_binary" error,
+        "a USD text layer would be written to a `.usdc` or `.usdz` file",
+        "`--emit usda` writes USD's text format, but the output's name ends in `.usdc` (USD's binary format) or `.usdz` (a zipped package): USD chooses the reader by the extension, and would fail on text. skelc refuses before doing any work. `.usda` is the text format's own extension; `.usd` holds either, and readers look at the content.\n\nExample:\n\n    skelc build human.skel --trc walk.trc --animate --emit usda -o walk.usdc\n\nFix: name the file `walk.usda` (or `walk.usd`); convert it to binary with USD's own `usdcat walk.usda -o walk.usdc` when a binary layer is wanted.";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
