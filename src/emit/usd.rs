@@ -12,10 +12,10 @@
 //! (parents before children), `bindTransforms` the rest world matrices
 //! `[R_j | P⁰_j]` and `restTransforms` the local ones `[JO_j | O_j]` (the
 //! root: `[R_root | P⁰_root]`), the rest frames of the MEL's jointOrient
-//! and of the glTF nodes. A joint name that is not a USD identifier (a
-//! `--prefix` with a Maya namespace, `chr:root`) is written as one
-//! (`chr_root`) and its own name kept in the skeleton's `customData`
-//! (`skelcJointNames`).
+//! and of the glTF nodes, and `jointNames` skelc's names of the joints. A
+//! joint name that is not a USD identifier (a `--prefix` with a Maya
+//! namespace, `chr:root`) is written as one in the paths (`chr_root`) and
+//! its own name kept in the skeleton's `customData` (`skelcJointNames`).
 //!
 //! With a motion, a `SkelAnimation` child bound by `skel:animationSource`:
 //! per key, at the MEL's key time `1 + (t - t0) * fps`, `rotations` holds
@@ -154,6 +154,9 @@ impl Layer {
         }
         out.push_str("    )\n    {\n");
         token_array(&mut out, "        uniform token[] joints", &paths);
+        // The schema's own names for applications that need one unique
+        // name per joint: skelc's, as the MEL names the joints.
+        token_array(&mut out, "        uniform token[] jointNames", &names);
         let mut bind = Vec::with_capacity(names.len());
         let mut local = Vec::with_capacity(names.len());
         for (j, name) in names.iter().enumerate() {

@@ -131,6 +131,8 @@ def check(entry):
     expected_names = [j["name"] for j in build["joints"]]
     if names != expected_names:
         fail(what, f"joints {names}, the JSON's {expected_names}")
+    if list(skeleton.GetJointNamesAttr().Get()) != expected_names:
+        fail(what, f"jointNames {skeleton.GetJointNamesAttr().Get()}, the JSON's {expected_names}")
 
     cache = UsdSkel.Cache()
     query = cache.GetSkelQuery(skeleton)
