@@ -82,6 +82,8 @@ struct Layer {
 }
 
 impl Layer {
+    /// The layer of `posed` with the rest frames of `animation`, with the
+    /// opening of its motion when `motion`.
     fn new(
         posed: &PosedSkeleton,
         prefix: &str,
@@ -90,96 +92,15 @@ impl Layer {
     ) -> Result<Layer, String> {
         let names = names::joint_names(posed, prefix)?;
         let parents = &animation.rig.parents;
-        let rest = animation.rest;
-        if parents.len() != names.len() || rest.frames.len() != names.len() {
+        if parents.len() != names.len() || animation.rest.frames.len() != names.len() {
             return Err("the rest frames do not match the joints".to_string());
         }
         let paths = joint_paths(&names, parents);
         let root_name = usd_identifier(&format!("{prefix}{}", posed.name));
-        let skeleton_path = format!("/{root_name}/{SKELETON_PRIM}");
-
-        let mut out = String::from("#usda 1.0\n(\n");
-        provenance(&mut out, posed, prefix, animation);
-        let _ = writeln!(out, "    defaultPrim = {}", usd_string(&root_name, false));
-        let _ = writeln!(
-            out,
-            "    doc = {}",
-            usd_string(&doc(posed, animation), true)
-        );
-        let mut end_room = None;
-        if motion {
-            out.push_str("    endTimeCode = ");
-            end_room = Some(out.len());
-            out.push_str(&" ".repeat(END_ROOM));
-            out.push('\n');
-            let _ = writeln!(out, "    framesPerSecond = {}", animation.fps);
-        }
-        let metres = posed.space.scene_unit.in_mm() / 1000.0;
-        let _ = writeln!(out, "    metersPerUnit = {metres}");
-        if motion {
-            out.push_str("    startTimeCode = 1\n");
-            let _ = writeln!(out, "    timeCodesPerSecond = {}", animation.fps);
-        }
-        let up = match posed.space.maya_up {
-            MayaUp::Y => "Y",
-            MayaUp::Z => "Z",
-        };
-        let _ = writeln!(out, "    upAxis = \"{up}\"\n)\n");
-
+        let mut out = String::from("#usda 1.0\n");
+        let end_room = metadata(&mut out, posed, prefix, animation, &root_name, motion);
         let _ = writeln!(out, "def SkelRoot {}\n{{", usd_string(&root_name, false));
-        let _ = writeln!(
-            out,
-            "    def Skeleton \"{SKELETON_PRIM}\" (\n        prepend apiSchemas = [\"SkelBindingAPI\"]"
-        );
-        let renamed: Vec<(&String, &String)> = paths
-            .iter()
-            .zip(&names)
-            .filter_map(|(path, name)| {
-                let own = path.rsplit('/').next().unwrap_or(path);
-                (own != name.as_str()).then_some((path, name))
-            })
-            .collect();
-        if !renamed.is_empty() {
-            out.push_str("        customData = {\n            dictionary skelcJointNames = {\n");
-            for (path, name) in renamed {
-                let own = path.rsplit('/').next().unwrap_or(path);
-                let _ = writeln!(
-                    out,
-                    "                string {} = {}",
-                    usd_string(own, false),
-                    usd_string(name, false)
-                );
-            }
-            out.push_str("            }\n        }\n");
-        }
-        out.push_str("    )\n    {\n");
-        token_array(&mut out, "        uniform token[] joints", &paths);
-        // The schema's own names for applications that need one unique
-        // name per joint: skelc's, as the MEL names the joints.
-        token_array(&mut out, "        uniform token[] jointNames", &names);
-        let mut bind = Vec::with_capacity(names.len());
-        let mut local = Vec::with_capacity(names.len());
-        for (j, name) in names.iter().enumerate() {
-            let (rotation, translation) = match parents[j] {
-                Some(_) => (rest.joint_orient(animation.rig, j), rest.offsets[j]),
-                None => (rest.frames[j], rest.positions[j]),
-            };
-            let world = matrix(rest.frames[j], rest.positions[j]);
-            let own = matrix(rotation, translation);
-            if world.is_none() || own.is_none() {
-                return Err(format!(
-                    "a number of the rest of joint `{name}` is not finite"
-                ));
-            }
-            bind.extend(world);
-            local.extend(own);
-        }
-        value_array(&mut out, "        uniform matrix4d[] bindTransforms", &bind);
-        value_array(
-            &mut out,
-            "        uniform matrix4d[] restTransforms",
-            &local,
-        );
+        skeleton(&mut out, animation, &names, &paths)?;
         if !motion {
             return Ok(Layer {
                 head: out,
@@ -190,7 +111,7 @@ impl Layer {
         }
         let _ = writeln!(
             out,
-            "        rel skel:animationSource = <{skeleton_path}/{ANIMATION_PRIM}>\n"
+            "        rel skel:animationSource = </{root_name}/{SKELETON_PRIM}/{ANIMATION_PRIM}>\n"
         );
         let _ = writeln!(
             out,
@@ -208,6 +129,105 @@ impl Layer {
             tail: "            }\n        }\n    }\n}\n".to_string(),
         })
     }
+}
+
+/// The layer's metadata, `( ... )`; with a `motion`, where the room of
+/// `endTimeCode` starts in `out`.
+fn metadata(
+    out: &mut String,
+    posed: &PosedSkeleton,
+    prefix: &str,
+    animation: &Animation,
+    root_name: &str,
+    motion: bool,
+) -> Option<usize> {
+    out.push_str("(\n");
+    provenance(out, posed, prefix, animation);
+    let _ = writeln!(out, "    defaultPrim = {}", usd_string(root_name, false));
+    let _ = writeln!(
+        out,
+        "    doc = {}",
+        usd_string(&doc(posed, animation), true)
+    );
+    let mut end_room = None;
+    if motion {
+        out.push_str("    endTimeCode = ");
+        end_room = Some(out.len());
+        out.push_str(&" ".repeat(END_ROOM));
+        out.push('\n');
+        let _ = writeln!(out, "    framesPerSecond = {}", animation.fps);
+    }
+    let metres = posed.space.scene_unit.in_mm() / 1000.0;
+    let _ = writeln!(out, "    metersPerUnit = {metres}");
+    if motion {
+        out.push_str("    startTimeCode = 1\n");
+        let _ = writeln!(out, "    timeCodesPerSecond = {}", animation.fps);
+    }
+    let up = match posed.space.maya_up {
+        MayaUp::Y => "Y",
+        MayaUp::Z => "Z",
+    };
+    let _ = writeln!(out, "    upAxis = \"{up}\"\n)\n");
+    end_room
+}
+
+/// The `Skeleton` prim up to its end: the renamed joints, `joints`,
+/// `jointNames`, `bindTransforms` and `restTransforms`.
+fn skeleton(
+    out: &mut String,
+    animation: &Animation,
+    names: &[String],
+    paths: &[String],
+) -> Result<(), String> {
+    let _ = writeln!(
+        out,
+        "    def Skeleton \"{SKELETON_PRIM}\" (\n        prepend apiSchemas = [\"SkelBindingAPI\"]"
+    );
+    let renamed: Vec<(&str, &String)> = paths
+        .iter()
+        .zip(names)
+        .map(|(path, name)| (path.rsplit('/').next().unwrap_or(path), name))
+        .filter(|(own, name)| own != name)
+        .collect();
+    if !renamed.is_empty() {
+        out.push_str("        customData = {\n            dictionary skelcJointNames = {\n");
+        for (own, name) in renamed {
+            let _ = writeln!(
+                out,
+                "                string {} = {}",
+                usd_string(own, false),
+                usd_string(name, false)
+            );
+        }
+        out.push_str("            }\n        }\n");
+    }
+    out.push_str("    )\n    {\n");
+    token_array(out, "        uniform token[] joints", paths);
+    // The schema's own names for applications that need one unique name
+    // per joint: skelc's, as the MEL names the joints.
+    token_array(out, "        uniform token[] jointNames", names);
+    let (rig, rest) = (animation.rig, animation.rest);
+    let mut bind = Vec::with_capacity(names.len());
+    let mut local = Vec::with_capacity(names.len());
+    for (j, name) in names.iter().enumerate() {
+        let (rotation, translation) = match rig.parents[j] {
+            Some(_) => (rest.joint_orient(rig, j), rest.offsets[j]),
+            None => (rest.frames[j], rest.positions[j]),
+        };
+        let (Some(world), Some(own)) = (
+            matrix(rest.frames[j], rest.positions[j]),
+            matrix(rotation, translation),
+        ) else {
+            return Err(format!(
+                "a number of the rest of joint `{name}` is not finite"
+            ));
+        };
+        bind.push(world);
+        local.push(own);
+    }
+    value_array(out, "        uniform matrix4d[] bindTransforms", &bind);
+    value_array(out, "        uniform matrix4d[] restTransforms", &local);
+    Ok(())
 }
 
 /// Each joint's path in the skeleton (`root/pelvis/left_hip`), its own
