@@ -168,13 +168,18 @@ fn pixars_library_validates_every_layer_and_places_the_joints_at_the_json_positi
         .iter()
         .map(|r| r["samples"].as_u64().expect("samples"))
         .sum();
-    let worst = reports
+    let (worst, worst_what) = reports
         .iter()
-        .map(|r| r["worst"].as_f64().expect("worst"))
-        .fold(0.0, f64::max);
+        .map(|r| {
+            (
+                r["worst"].as_f64().expect("worst"),
+                r["what"].as_str().expect("what"),
+            )
+        })
+        .fold((0.0, ""), |a, b| if b.0 > a.0 { b } else { a });
     assert!(samples > 0, "the animated layers have time samples");
     eprintln!(
-        "usd-core: {} layers valid, {samples} time codes, largest |USD - JSON| {worst:.3e} scene units",
+        "usd-core: {} layers valid, {samples} time codes, largest |USD - JSON| {worst:.3e} scene units ({worst_what})",
         reports.len()
     );
 }
