@@ -612,3 +612,29 @@ fn a_batch_writes_one_layer_per_capture() {
         assert_eq!(read.custom["capture"], format!("{stem}.trc"));
     }
 }
+
+#[test]
+fn a_rest_pose_from_a_static_trial_is_named_in_the_provenance() {
+    let arm = arm_folder(WITH_GAP);
+    std::fs::copy(arm.path().join("arm.trc"), arm.path().join("static.trc")).expect("copy");
+    let args = [
+        "build",
+        "arm.skel",
+        "--trc",
+        "arm.trc",
+        "--rest-trc",
+        "static.trc",
+        "--frame",
+        "1",
+        "--animate",
+    ];
+    let (_, read) = layer(arm.path(), &args);
+    check_layer(&read, 3, Some(4), "--rest-trc");
+    assert_eq!(read.custom["restCapture"], "static.trc");
+    assert_eq!(read.custom["capture"], "arm.trc");
+    assert!(
+        read.doc.contains("rest pose capture: static.trc\n"),
+        "{}",
+        read.doc
+    );
+}
