@@ -365,24 +365,43 @@ impl crate::emit::bvh::Rewritable for WriteBack {
     }
 }
 
-/// A named temporary file in the folder of `path`.
+/// A named temporary file in the folder of `path`, to be renamed over it,
+/// with the mode the output must end with: that of the file it replaces,
+/// or for a new file the one the umask gives any new file (0644 under
+/// 0022). The temporary file's own default, 0600, would otherwise become
+/// the output's, and colleagues could no longer read it.
 fn temporary_beside(path: &Path) -> miette::Result<tempfile::NamedTempFile> {
     let dir = folder_of(path);
-    tempfile::Builder::new()
-        .prefix(".skelc-")
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(|e| {
-            miette!(
-                help = format!(
-                    "check that the folder `{}` can be written to",
-                    dir.display()
-                ),
-                "cannot write `{}`: cannot create a file in its folder: {}",
-                path.display(),
-                plain_io_error(&e)
-            )
-        })
+    let cannot_create = |e: std::io::Error| {
+        miette!(
+            help = format!(
+                "check that the folder `{}` can be written to",
+                dir.display()
+            ),
+            "cannot write `{}`: cannot create a file in its folder: {}",
+            path.display(),
+            plain_io_error(&e)
+        )
+    };
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".skelc-").suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        // Asked for at creation, so that the umask applies as it does to
+        // any file a program creates.
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let temp = builder.tempfile_in(dir).map_err(cannot_create)?;
+    // A file being replaced keeps its mode exactly, whatever the umask.
+    if let Ok(replaced) = std::fs::metadata(path) {
+        if replaced.is_file() {
+            temp.as_file()
+                .set_permissions(replaced.permissions())
+                .map_err(|e| cannot_write(&path.display(), &e))?;
+        }
+    }
+    Ok(temp)
 }
 
 #[cfg(test)]
