@@ -184,11 +184,15 @@ fn hover_shows_joints_markers_and_diagnostic_codes() {
     let _ = client.diagnostics("s.skel");
     let broken = "markerset lab { A }\nskeleton t : lab {\n    joint root = Nope\n}\n";
     client.open("t.skel", broken);
+    let misspelt = "markerset lab { LKNE RKNE }\nskeleton u : lab {\n    joint root = LKNEE\n}\n";
+    client.open("u.skel", misspelt);
     let mut answers = Vec::new();
     for (name, text, needle) in [
         ("s.skel", ON_CAPTURE, "knee"),
         ("s.skel", ON_CAPTURE, "B"),
         ("t.skel", broken, "Nope"),
+        ("u.skel", misspelt, "LKNEE"),
+        ("u.skel", misspelt, "RKNE"),
     ] {
         let answer = client.result(
             "textDocument/hover",
@@ -196,6 +200,17 @@ fn hover_shows_joints_markers_and_diagnostic_codes() {
         );
         answers.push(json!({ "on": format!("{name}: {needle}"), "hover": answer }));
     }
+    // A misspelt marker is said to be unknown, with the one it resembles,
+    // never "marker of the set".
+    let misspelt_hover = answers[3]["hover"]["contents"]["value"]
+        .as_str()
+        .unwrap_or("");
+    assert!(
+        misspelt_hover.contains("**unknown name** `LKNEE`")
+            && misspelt_hover.contains("did you mean `LKNE`?")
+            && !misspelt_hover.contains("**marker** `LKNEE`"),
+        "{misspelt_hover}"
+    );
     insta::assert_json_snapshot!("hover", client.redact(&Value::Array(answers)));
     client.shutdown();
 }

@@ -216,7 +216,23 @@ pub(super) fn marker_hover(
     capture: Option<&CaptureFacts>,
 ) -> String {
     let mut out = match set {
-        Some(set) => format!("**marker** `{name}` of the set `{}`", set.name.text),
+        Some(set) if set.markers.iter().any(|m| m.name.text == name) => {
+            format!("**marker** `{name}` of the set `{}`", set.name.text)
+        }
+        // A name that is no joint and not in the set is what E0221 or
+        // E0222 reports: said the same way, with the set's closest markers.
+        Some(set) => {
+            let mut unknown = format!(
+                "**unknown name** `{name}`: neither a joint nor a marker of the set `{}`",
+                set.name.text
+            );
+            let markers = set.markers.iter().map(|m| m.name.text.as_str());
+            let close = crate::resolve::suggest::suggest(name, markers);
+            if let Some(help) = crate::resolve::suggest::did_you_mean(&close) {
+                unknown.push_str(&format!("\n\n{help}"));
+            }
+            unknown
+        }
         None => format!("**marker** `{name}` (the skeleton has no marker set)"),
     };
     if let Some(capture) = capture {
