@@ -129,14 +129,24 @@ fn import_model(args: ImportArgs) -> miette::Result<Outcome> {
         name: &capture_name,
         header,
     });
-    let (ast, diagnostics) = match super::inputs::read_source(&args.file, &mut sources)? {
+    // An OpenSim model whose free text is in Windows-1252 is read, with
+    // a warning per place (`import::decode`).
+    let mut decoded = None;
+    let read = super::inputs::read_source_rereading(&args.file, &mut sources, |bytes| {
+        let text = crate::import::decode::decode(bytes)?;
+        Some(std::mem::take(&mut decoded.insert(text).text))
+    })?;
+    let (ast, diagnostics) = match read {
         Ok(file) => {
             let text = sources.text(file).to_string();
             let stem = args
                 .file
                 .file_stem()
                 .map_or_else(|| "model".into(), |s| s.to_string_lossy());
-            crate::import::parse_against(file, &text, &stem, capture)
+            let mut diagnostics = decoded.map_or_else(Vec::new, |d| d.warnings(file));
+            let (ast, read) = crate::import::parse_against(file, &text, &stem, capture);
+            diagnostics.extend(read);
+            (ast, diagnostics)
         }
         Err(diagnostic) => (None, vec![diagnostic]),
     };

@@ -67,6 +67,18 @@ pub fn read_source(
     path: &Path,
     sources: &mut SourceMap,
 ) -> miette::Result<Result<FileId, Diagnostic>> {
+    read_source_rereading(path, sources, |_| None)
+}
+
+/// Like [`read_source`], for a format that can read some bytes that are
+/// not UTF-8 (an OpenSim model's free text, `import::decode`): `reread`
+/// gets the bytes of a file that is not valid UTF-8 and returns its text,
+/// or `None` to refuse it (E0001) like any other.
+pub fn read_source_rereading(
+    path: &Path,
+    sources: &mut SourceMap,
+    reread: impl FnOnce(&[u8]) -> Option<String>,
+) -> miette::Result<Result<FileId, Diagnostic>> {
     if let Some(name) = std_file(path) {
         let text = crate::std_skeletons::get(name).unwrap_or_default();
         return Ok(Ok(sources.add(format!("std/{name}"), text)));
@@ -96,6 +108,11 @@ pub fn read_source(
         .with_help("check that this is the skeleton file you meant to pass")));
     }
     let bytes = std::fs::read(path).map_err(|e| cannot_read(&name, &e))?;
+    if std::str::from_utf8(&bytes).is_err() {
+        if let Some(text) = reread(&bytes) {
+            return Ok(Ok(sources.add(name, text)));
+        }
+    }
     Ok(add_text(name, bytes, sources))
 }
 

@@ -77,7 +77,7 @@ registry! {
     // ---- E00xx: input text and limits ------------------------------------
     INVALID_UTF8 = "E0001" "invalid_utf8" error,
         "the file is not valid UTF-8",
-        "The file contains bytes that are not valid UTF-8. skelc reads `.skel`, `.xml` and `.trc` files as UTF-8 text (ASCII is valid UTF-8).\n\nThe diagnostic gives the byte offset of the first invalid byte. Files saved by some Windows tools are in Windows-1252 or UTF-16.\n\nFix: re-save the file as UTF-8.";
+        "The file contains bytes that are not valid UTF-8. skelc reads `.skel`, `.xml` and `.trc` files as UTF-8 text (ASCII is valid UTF-8).\n\nThe diagnostic gives the byte offset of the first invalid byte. Files saved by some Windows tools are in Windows-1252 or UTF-16. (In an OpenSim model, such bytes in free text only, such as `<publications>`, are read as Windows-1252 with the warning W0530.)\n\nFix: re-save the file as UTF-8.";
     FILE_TOO_LARGE = "E0002" "file_too_large" error,
         "the file is larger than skelc accepts for its kind",
         "skelc refuses `.skel` and `.xml` files above a fixed size limit so that a wrong or hostile input cannot exhaust memory. Captures (`.trc`) are streamed and have no such limit.\n\nFix: check that the right file was passed; skeleton definitions are small.";
@@ -473,6 +473,11 @@ registry! {
     UNUSED_ORIENT_UP = "W0413" "unused_orient_up" lint,
         "an `orient up` on a joint without an aim point is not used",
         "A joint's up point turns its Y axis toward it about its X axis, which points at its aim point. A leaf (a joint without children) has no default aim, so without `orient aim = ...` it has no X axis of its own: it keeps its parent's axes and turns with it, and its `up` says nothing.\n\nExample:\n\n    joint ankle = LANK {\n        orient up = LTOE\n    }\n\nFix: give the joint an aim too (`orient aim = LTOE, up = LHEE`), or remove the `up`; `allow unused_orient_up` to keep it.";
+
+    // ---- W05xx: XML lints ---------------------------------------------------
+    WINDOWS_1252_TEXT = "W0530" "windows_1252_text" lint,
+        "an OpenSim model's free text holds bytes that are not UTF-8, read as Windows-1252",
+        "An `.osim` file is UTF-8, but editors and lab tools on Windows often write its free text in Windows-1252, where `é` is the one byte 0xE9. Where such a byte lies in free text, which no joint, body or marker is read from (the text of `<credits>` and `<publications>`, and comments), skelc reads it as its Windows-1252 character and imports the model. Anywhere else (a name, a number, a tag) the file is refused as not UTF-8 (E0001).\n\nExample:\n\n    <publications>Ren\\xE9 Descartes</publications>\n\nFix: re-save the model as UTF-8; or `allow windows_1252_text`.";
 
     // ---- W08xx: glTF lints --------------------------------------------------
     KEY_TIME_PRECISION = "W0801" "key_time_precision" lint,

@@ -8,6 +8,7 @@
 //! Spans point at the elements of the model file, so that a later stage's
 //! diagnostic about a joint or a marker shows where it came from.
 
+pub mod decode;
 pub mod osim;
 pub mod vsk;
 

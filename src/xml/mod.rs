@@ -328,12 +328,18 @@ pub fn document(file: FileId, text: &str) -> Result<roxmltree::Document<'_>, Dia
         table_mismatch_reported: false,
         element_names: Default::default(),
     };
-    let options = roxmltree::ParsingOptions {
+    roxmltree::Document::parse_with_options(text, parsing_options())
+        .map_err(|error| reader.xml_error(&error))
+}
+
+/// The front end's rules for roxmltree: no DTD, so no entity is expanded
+/// or fetched; at most [`MAX_NODES`] nodes.
+pub fn parsing_options<'input>() -> roxmltree::ParsingOptions<'input> {
+    roxmltree::ParsingOptions {
         allow_dtd: false,
         nodes_limit: MAX_NODES,
         ..roxmltree::ParsingOptions::default()
-    };
-    roxmltree::Document::parse_with_options(text, options).map_err(|error| reader.xml_error(&error))
+    }
 }
 
 struct Reader<'t> {
@@ -367,12 +373,7 @@ impl<'t> Reader<'t> {
     }
 
     fn read(&mut self) -> ast::File {
-        let options = roxmltree::ParsingOptions {
-            allow_dtd: false,
-            nodes_limit: MAX_NODES,
-            ..roxmltree::ParsingOptions::default()
-        };
-        let document = match roxmltree::Document::parse_with_options(self.text, options) {
+        let document = match roxmltree::Document::parse_with_options(self.text, parsing_options()) {
             Ok(document) => document,
             Err(error) => {
                 let diagnostic = self.xml_error(&error);
