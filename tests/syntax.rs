@@ -185,6 +185,46 @@ fn orient_statements_parse_in_blocks_and_at_skeleton_level() {
     );
 }
 
+/// `aim` and `up` may come in either order; a part given twice is E0227 at
+/// the second, which is dropped (not a syntax error at its `,`).
+#[test]
+fn orient_parts_come_in_either_order_and_a_repeated_one_is_reported() {
+    let text = "skeleton s {\n    joint root = A {\n        orient up = C, aim = B, aim = D\n        joint knee = B\n    }\n}\n";
+    let (file, diagnostics, sources) = parse("o.skel", text);
+    let found: Vec<(&str, &str, String)> = diagnostics
+        .iter()
+        .map(|d| {
+            let primary = d.primary().expect("a primary label");
+            (
+                d.code.id,
+                d.message.as_str(),
+                sources.slice(primary.span).to_string(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        found,
+        [(
+            "E0227",
+            "`aim` is given twice in this `orient`",
+            "aim = D".to_string()
+        )]
+    );
+    let skeleton = file.skeletons().next().expect("a skeleton");
+    let ast::Statement::Joint(root) = &skeleton.body[0] else {
+        panic!("no root")
+    };
+    let orient = root.orient.as_ref().expect("the orient is kept");
+    assert!(matches!(
+        orient.aim.as_ref().map(|e| &e.kind),
+        Some(ast::ExprKind::Name(n)) if n.text == "B"
+    ));
+    assert!(matches!(
+        orient.up.as_ref().map(|e| &e.kind),
+        Some(ast::ExprKind::Name(n)) if n.text == "C"
+    ));
+}
+
 #[test]
 fn every_construct_parses_to_its_tree() {
     let text = fixture("every_construct.skel");

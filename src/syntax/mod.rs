@@ -743,11 +743,34 @@ impl<'t> Parser<'t> {
             up: None,
             span,
         };
+        // Where `aim` and `up` were first given, to report a second one.
+        let (mut aim_at, mut up_at): (Option<Span>, Option<Span>) = (None, None);
         for part in lower::code(pair) {
             let rule = part.as_rule();
             match rule {
                 Rule::name => orient.joint = Some(self.name(offset, part)),
                 Rule::orient_aim | Rule::orient_up => {
+                    let (word, first) = match rule {
+                        Rule::orient_aim => ("aim", &mut aim_at),
+                        _ => ("up", &mut up_at),
+                    };
+                    let here =
+                        self.span(offset + part.as_span().start()..offset + lower::code_end(&part));
+                    if let Some(first) = *first {
+                        self.diagnostics.push(
+                            Diagnostic::new(
+                                &crate::diagnostics::codes::DUPLICATE_SETTING,
+                                format!("`{word}` is given twice in this `orient`"),
+                            )
+                            .with_primary(here, "given again here")
+                            .with_secondary(first, "first given here")
+                            .with_help(format!(
+                                "keep one `{word}`: an `orient` takes one `aim` and one `up`"
+                            )),
+                        );
+                        continue;
+                    }
+                    *first = Some(here);
                     let expr = lower::code(part).find(|p| p.as_rule() == Rule::expr)?;
                     let expr = self.expr(offset, expr, 0).unwrap_or_else(|()| {
                         self.poisoned_rule_in(span_range(span, self.base), false)
