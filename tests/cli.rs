@@ -171,6 +171,46 @@ fn tree_of_a_misspelt_skeleton_is_e0223_and_suggests_the_name() {
     assert!(err.contains("help: did you mean `s`?"), "{err}");
 }
 
+/// `build` of a file with several skeletons and no `--skeleton` is what
+/// docs/diagnostics.md says: a diagnostic about the file (E0223), exit 1,
+/// in every format, and nothing written; `--skeleton` builds one.
+#[test]
+fn build_of_several_skeletons_without_skeleton_is_e0223_and_exits_1() {
+    let dir = fixtures();
+    let two = "markerset lab { LASI RASI }\n\
+               skeleton left : lab {\n    joint root = avg(LASI, RASI)\n}\n\
+               skeleton right : lab {\n    joint root = avg(RASI, LASI)\n}\n";
+    std::fs::write(dir.path().join("two.skel"), two).expect("write");
+    let build = |extra: &[&str]| {
+        let mut args = vec!["build", "two.skel", "--trc", "cap.trc", "-o", "out.mel"];
+        args.extend_from_slice(extra);
+        skelc(dir.path(), &args)
+    };
+    let output = build(&[]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let err = stderr(&output);
+    assert!(
+        err.contains("error[E0223]: `two.skel` has 2 skeletons: which one to build is unclear"),
+        "{err}"
+    );
+    assert!(err.contains("help: pass `--skeleton NAME`"), "{err}");
+    assert!(!dir.path().join("out.mel").exists());
+    let output = build(&["--format", "json"]);
+    assert_eq!(output.status.code(), Some(1));
+    let report: serde_json::Value =
+        serde_json::from_str(&stderr(&output)).expect("the JSON report alone");
+    let codes: Vec<&str> = report["diagnostics"]
+        .as_array()
+        .expect("a list")
+        .iter()
+        .filter_map(|d| d["code"].as_str())
+        .collect();
+    assert_eq!(codes, ["E0223"]);
+    let output = build(&["--skeleton", "right"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    assert!(dir.path().join("out.mel").exists());
+}
+
 #[test]
 fn machine_formats_go_to_stdout_and_human_ones_to_stderr() {
     let dir = fixtures();
