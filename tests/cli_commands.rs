@@ -345,3 +345,45 @@ fn import_refuses_an_output_that_is_a_folder_or_in_a_missing_one() {
     assert_eq!(code, 0, "{stderr}");
     assert!(dir.path().join("rigs/lab.skel").is_file());
 }
+
+/// The help of `import` and `markers` names every format they take, and a
+/// capture that is neither format says both were tried.
+#[test]
+fn help_names_every_format_taken_and_a_non_capture_mentions_c3d() {
+    let dir = folder_with(&[
+        ("notes.md", "# Lab notes\n\nNot a capture.\n"),
+        ("rig.skel", "skeleton s {\n    joint root = LASI\n}\n"),
+    ]);
+    let help = |command: &str| {
+        let (code, stdout, _, _) = run(dir.path(), &[command, "--help"], "");
+        assert_eq!(code, 0);
+        // The summary line names them as well as the argument's help.
+        let summary = stdout.lines().next().unwrap_or("").to_string();
+        (summary, stdout)
+    };
+    let (summary, import) = help("import");
+    for format in ["XML", ".vsk", ".vst", ".osim", ".trc", ".c3d"] {
+        assert!(import.contains(format), "`{format}` in: {import}");
+    }
+    for format in ["XML", ".vsk", ".vst", ".osim"] {
+        assert!(summary.contains(format), "`{format}` in: {summary}");
+    }
+    let (summary, markers) = help("markers");
+    for format in [".trc", ".c3d"] {
+        assert!(summary.contains(format), "`{format}` in: {summary}");
+        assert!(markers.contains(format), "`{format}` in: {markers}");
+    }
+    for args in [
+        &["build", "rig.skel", "--trc", "notes.md"][..],
+        &["check", "rig.skel", "--trc", "notes.md"],
+        &["markers", "notes.md"],
+    ] {
+        let (code, _, stderr, _) = run(dir.path(), args, "");
+        assert_eq!(code, 1, "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("error[E0301]: `notes.md` is not a TRC or C3D capture")
+                && stderr.contains("or a `.c3d`"),
+            "{args:?}: {stderr}"
+        );
+    }
+}

@@ -197,11 +197,15 @@ pub(crate) fn parse(
         let span = first.map_or(Span::new(file, 0..0), |t| t.span(file));
         return Err(vec![Diagnostic::new(
             &codes::NOT_A_TRC,
-            format!("`{file_name}` is not a TRC capture: it does not start with `PathFileType`"),
+            // Only a file that does not look like a C3D comes here, so
+            // both formats are ruled out.
+            format!(
+                "`{file_name}` is not a TRC or C3D capture: it does not start with `PathFileType`, nor with a C3D header"
+            ),
         )
         .with_primary(span, "expected `PathFileType` here")
         .with_help(
-            "pass a `.trc` marker capture (its first line is `PathFileType 4 (X/Y/Z) NAME`)",
+            "pass a marker capture: a `.trc` (its first line is `PathFileType 4 (X/Y/Z) NAME`) or a `.c3d`",
         )]);
     }
     let path_type = tokens1.get(1).and_then(|t| t.text.parse::<i64>().ok());

@@ -35,7 +35,7 @@ use crate::diagnostics::{Diagnostic, LintLevels, Tally};
 use crate::source::SourceMap;
 
 /// skelc: compile character skeletons (.skel, .xml) and motion captures
-/// (.trc) into Maya MEL.
+/// (.trc, .c3d) into Maya MEL, BVH, JSON, glTF and SVG.
 #[derive(Debug, Parser)]
 #[command(name = "skelc", version, about, max_term_width = 100)]
 pub struct Cli {
@@ -50,7 +50,7 @@ pub enum Command {
     Build(Box<build::BuildArgs>),
     /// Run every static check (and capture checks with --trc).
     Check(check::CheckArgs),
-    /// Translate an XML skeleton into .skel.
+    /// Translate an XML skeleton, a Vicon .vsk/.vst subject or an OpenSim .osim model into .skel.
     Import(import::ImportArgs),
     /// Format .skel files canonically.
     Fmt(fmt::FmtArgs),
@@ -58,7 +58,7 @@ pub enum Command {
     Explain(explain::ExplainArgs),
     /// Print the resolved joint tree of a skeleton.
     Tree(tree::TreeArgs),
-    /// Show what a TRC capture holds: markers, frames, rate, units, gaps.
+    /// Show what a capture (.trc or .c3d) holds: markers, frames, rate, units, gaps.
     Markers(markers::MarkersArgs),
     /// Print the shell completion script (bash, zsh, fish, powershell).
     Completions(completions::CompletionsArgs),

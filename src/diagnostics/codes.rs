@@ -202,8 +202,8 @@ registry! {
 
     // ---- E03xx: capture (TRC) ---------------------------------------------
     NOT_A_TRC = "E0301" "not_a_trc" error,
-        "the file is not a TRC capture",
-        "A TRC file starts with `PathFileType`, then the header keys, the marker names and the data rows.\n\nFix: pass a `.trc` marker capture.";
+        "the file is not a TRC or C3D capture",
+        "A TRC file starts with `PathFileType`, then the header keys, the marker names and the data rows; a C3D file starts with its header block (the number of its parameter block, then the byte 0x50). skelc recognises a capture by its content: this file is neither.\n\nFix: pass a `.trc` or `.c3d` marker capture.";
     COMMA_SEPARATED_TRC = "E0302" "comma_separated_trc" error,
         "the TRC file is comma-separated",
         "TRC files are TAB-separated. This one was re-saved as CSV (every delimiter is a comma), which skelc does not read, because the marker columns cannot be recovered reliably.\n\nFix: export the capture again as TRC from the original tool, or replace the commas with TABs.";
