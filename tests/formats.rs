@@ -375,3 +375,99 @@ fn no_format_prints_a_whole_long_header_line() {
         }
     }
 }
+
+/// A user's rig built on the std human, and a warning whose label lies in
+/// `std/human` (a rule's marker) with a secondary label in
+/// `std/markersets` (which `std/human` uses in turn).
+fn std_fixtures(with_user_file: bool) -> (SourceMap, Vec<Diagnostic>, usize, usize) {
+    let mut sources = SourceMap::new();
+    if with_user_file {
+        sources.add(
+            "rigs/walker.skel",
+            "use \"std/human\"\n\nskeleton walker extends human {}\n",
+        );
+    }
+    let human_text = skelc::std_skeletons::get("human").expect("shipped");
+    let sets_text = skelc::std_skeletons::get("markersets").expect("shipped");
+    let human = sources.add("std/human", human_text);
+    let sets = sources.add("std/markersets", sets_text);
+    let marker = find(human, human_text, "LPSI", 0);
+    let set = find(sets, sets_text, "plug_in_gait", 0);
+    let line_of = |text: &str, span: Span| text[..span.start as usize].matches('\n').count() + 1;
+    let diagnostics = vec![Diagnostic::new(
+        &codes::MARKER_GAP,
+        "marker `LPSI` has gaps in 3 of the 281 frames of `walk.trc`",
+    )
+    .with_primary(marker, "missing in 3 frames")
+    .with_secondary(set, "the marker set")];
+    (
+        sources,
+        diagnostics,
+        line_of(human_text, marker),
+        line_of(sets_text, set),
+    )
+}
+
+/// GitHub and SARIF annotations are read against the user's repository,
+/// which holds no `std/...` file: a label in one points at the `use` that
+/// brings it in (directly or through another std file), and the message
+/// names the std file and line; with no file of the user's, at no file.
+#[test]
+fn github_and_sarif_never_point_at_std_files() {
+    let (sources, diagnostics, human_line, sets_line) = std_fixtures(true);
+    let github = render(Format::Github, &diagnostics, &sources, false);
+    assert!(!github.contains("file=std"), "{github}");
+    assert!(
+        github.contains("file=rigs/walker.skel,line=1,col=5,endLine=1,endColumn=16::"),
+        "{github}"
+    );
+    let std_place = format!("in `std/human` (shipped inside skelc) at line {human_line}, column");
+    assert!(github.contains(&std_place), "{github}");
+
+    let log: Value = serde_json::from_str(&render(Format::Sarif, &diagnostics, &sources, false))
+        .expect("valid JSON");
+    check_sarif_structure(&log);
+    let result = &log["runs"][0]["results"][0];
+    let text = result["message"]["text"].as_str().expect("a message");
+    assert!(text.contains(&std_place), "{text}");
+    let primary = &result["locations"][0];
+    assert_eq!(
+        primary["physicalLocation"]["artifactLocation"]["uri"],
+        "rigs/walker.skel"
+    );
+    assert_eq!(primary["physicalLocation"]["region"]["startColumn"], 5);
+    assert_eq!(primary["physicalLocation"]["region"]["endColumn"], 16);
+    let related = &result["relatedLocations"][0];
+    assert_eq!(
+        related["physicalLocation"]["artifactLocation"]["uri"],
+        "rigs/walker.skel"
+    );
+    let related_text = related["message"]["text"].as_str().expect("a message");
+    assert!(
+        related_text.starts_with(&format!(
+            "in `std/markersets` (shipped inside skelc) at line {sets_line}, column"
+        )) && related_text.ends_with(": the marker set"),
+        "{related_text}"
+    );
+    // JSON, for programs rather than repositories, keeps the real place.
+    let json = render(Format::Json, &diagnostics, &sources, false);
+    assert!(json.contains("\"file\": \"std/human\""), "{json}");
+
+    let (sources, diagnostics, human_line, _) = std_fixtures(false);
+    let github = render(Format::Github, &diagnostics, &sources, false);
+    assert!(
+        github.starts_with("::warning title=skelc (W0402)::marker `LPSI`"),
+        "{github}"
+    );
+    assert!(
+        github.contains(&format!(
+            "in `std/human` (shipped inside skelc) at line {human_line}"
+        )),
+        "{github}"
+    );
+    let log: Value = serde_json::from_str(&render(Format::Sarif, &diagnostics, &sources, false))
+        .expect("valid JSON");
+    let result = &log["runs"][0]["results"][0];
+    assert_eq!(result["locations"], serde_json::json!([]));
+    assert!(result.get("relatedLocations").is_none(), "{result}");
+}

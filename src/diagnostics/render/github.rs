@@ -9,7 +9,7 @@
 //! in the message `%`, `\r` and `\n` are percent-encoded; in properties
 //! `:` and `,` are too.
 
-use super::locate;
+use super::RepositoryLabel;
 use crate::diagnostics::{Diagnostic, Severity};
 use crate::source::SourceMap;
 
@@ -42,7 +42,10 @@ fn annotation(diagnostic: &Diagnostic, sources: &SourceMap, capture: Option<&str
         None => format!("skelc ({})", diagnostic.code.id),
     };
     let mut properties = vec![("title", title)];
-    if let Some(location) = diagnostic.primary().and_then(|l| locate(l, sources)) {
+    let primary = diagnostic
+        .primary()
+        .and_then(|l| Some((l, RepositoryLabel::of(l, sources)?)));
+    if let Some(location) = primary.as_ref().and_then(|(_, place)| place.location) {
         properties.push(("file", location.file.to_string()));
         properties.push(("line", location.start.line.to_string()));
         properties.push(("col", location.start.column.to_string()));
@@ -54,6 +57,10 @@ fn annotation(diagnostic: &Diagnostic, sources: &SourceMap, capture: Option<&str
         .map(|(key, value)| format!("{key}={}", escape_property(&value)))
         .collect();
     let mut message = diagnostic.message.clone();
+    if let Some(note) = primary.and_then(|(label, place)| place.std_note(label)) {
+        message.push_str("\nnote: ");
+        message.push_str(&note);
+    }
     for note in &diagnostic.notes {
         message.push_str("\nnote: ");
         message.push_str(note);

@@ -301,6 +301,112 @@ pub fn locate<'a>(label: &Label, sources: &'a SourceMap) -> Option<Location<'a>>
     })
 }
 
+/// Where the formats read against the user's repository (GitHub
+/// annotations, SARIF) put a label. A std file is shipped inside skelc, in
+/// no repository, so an annotation on `std/human` would point at nothing:
+/// a label there is put on the `use` that brings the std file in, in the
+/// user's file (through the std files that use it in turn), or nowhere
+/// when no file of the user's uses it (a std file checked on its own), and
+/// its real place is said in words.
+pub(super) struct RepositoryLabel<'a> {
+    /// Where to point; `None`: at no file.
+    pub location: Option<Location<'a>>,
+    /// For a label in a std file, where it really is, in words: "in
+    /// `std/human` (shipped inside skelc) at line 30, column 22".
+    pub std_place: Option<String>,
+}
+
+impl RepositoryLabel<'_> {
+    /// A label's repository place; `None` when the label names a file the
+    /// map does not hold.
+    pub(super) fn of<'a>(label: &Label, sources: &'a SourceMap) -> Option<RepositoryLabel<'a>> {
+        let at = locate(label, sources)?;
+        if !is_shipped_std(at.file) {
+            return Some(RepositoryLabel {
+                location: Some(at),
+                std_place: None,
+            });
+        }
+        Some(RepositoryLabel {
+            location: std_use_site(at.file, sources),
+            std_place: Some(format!(
+                "in `{}` (shipped inside skelc) at line {}, column {}",
+                at.file, at.start.line, at.start.column
+            )),
+        })
+    }
+
+    /// The note that names the std place of a label (and what the label
+    /// says there), for the message; `None` for a label in the user's files.
+    pub(super) fn std_note(&self, label: &Label) -> Option<String> {
+        let mut note = self.std_place.clone()?;
+        if !label.message.is_empty() {
+            note.push_str(": ");
+            note.push_str(&label.message);
+        }
+        Some(note)
+    }
+}
+
+/// Whether a file of the map is a std file shipped inside skelc (named
+/// `std/NAME` by `use` and on the command line alike).
+fn is_shipped_std(name: &str) -> bool {
+    name.strip_prefix("std/")
+        .is_some_and(|n| crate::std_skeletons::get(n.strip_suffix(".skel").unwrap_or(n)).is_some())
+}
+
+/// The `"std/NAME"` of the first `use` in a file of the user's that brings
+/// the std file `std_file` in, directly or through std files that use it.
+fn std_use_site<'a>(std_file: &str, sources: &'a SourceMap) -> Option<Location<'a>> {
+    let mut wanted = vec![std_file.to_string()];
+    let mut next = 0;
+    while let Some(target) = wanted.get(next).cloned() {
+        next += 1;
+        for id in 0..sources.len() {
+            let file = sources.get(FileId(id as u32));
+            let Some(range) = use_of(&file.text, &target) else {
+                continue;
+            };
+            if !is_shipped_std(&file.name) {
+                let position = |byte: usize| {
+                    let (line, column) = file.line_column(byte);
+                    Position { line, column }
+                };
+                return Some(Location {
+                    file: &file.name,
+                    start: position(range.start),
+                    end: position(range.end),
+                });
+            }
+            if !wanted.contains(&file.name) {
+                wanted.push(file.name.clone());
+            }
+        }
+    }
+    None
+}
+
+/// The byte range of the quoted path of the first `use "PATH"` of `text`
+/// naming the std file `std_file` (`std/NAME`, also written
+/// `std/NAME.skel`).
+fn use_of(text: &str, std_file: &str) -> Option<Range<usize>> {
+    let quoted = format!("\"{std_file}");
+    text.match_indices(&quoted).find_map(|(start, _)| {
+        let after = &text[start + quoted.len()..];
+        let close = if after.starts_with('"') {
+            1
+        } else if after.starts_with(".skel\"") {
+            ".skel\"".len()
+        } else {
+            return None;
+        };
+        text[..start]
+            .trim_end()
+            .ends_with("use")
+            .then(|| start..start + quoted.len() + close)
+    })
+}
+
 /// The span's byte range clamped into its file and onto character
 /// boundaries; `None` when the map does not hold the file.
 fn byte_range(span: Span, sources: &SourceMap) -> Option<Range<usize>> {

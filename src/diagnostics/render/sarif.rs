@@ -7,9 +7,11 @@
 //! location, secondary labels are its related locations. Columns count
 //! Unicode code points (`columnKind`), like every other format of skelc.
 
+use std::borrow::Cow;
+
 use serde::Serialize;
 
-use super::{locate, CaptureRow, Group, Location};
+use super::{CaptureRow, Group, RepositoryLabel};
 use crate::diagnostics::{codes, Code, Diagnostic, Label, Severity};
 use crate::source::SourceMap;
 
@@ -123,7 +125,7 @@ struct SarifLocation<'a> {
     id: Option<usize>,
     physical_location: PhysicalLocation,
     #[serde(skip_serializing_if = "Option::is_none")]
-    message: Option<Text<&'a str>>,
+    message: Option<Text<Cow<'a, str>>>,
 }
 
 /// §3.29 physicalLocation.
@@ -238,32 +240,38 @@ fn rule(code: &'static Code) -> Rule {
 }
 
 fn result<'a>(diagnostic: &'a Diagnostic, rules: &[&Code], sources: &SourceMap) -> SarifResult<'a> {
+    // Labels in std files point at the `use` of them, their real place
+    // said in the message (`RepositoryLabel`).
+    let placed: Vec<(&'a Label, RepositoryLabel)> = diagnostic
+        .labels
+        .iter()
+        .filter_map(|label| Some((label, RepositoryLabel::of(label, sources)?)))
+        .collect();
     let mut text = diagnostic.message.clone();
-    for note in &diagnostic.notes {
+    let std_notes = placed.iter().filter_map(|(label, at)| at.std_note(label));
+    for note in std_notes.chain(diagnostic.notes.iter().cloned()) {
         text.push_str("\nnote: ");
-        text.push_str(note);
+        text.push_str(&note);
     }
     if let Some(help) = &diagnostic.help {
         text.push_str("\nhelp: ");
         text.push_str(help);
     }
-    let place = |label: &'a Label| Some(location(label, locate(label, sources)?));
+    let place = |(label, at): &(&'a Label, RepositoryLabel)| location(label, at);
     SarifResult {
         rule_id: diagnostic.code.id,
         rule_index: rules.iter().position(|code| code.id == diagnostic.code.id),
         level: level(diagnostic.severity),
         message: Text { text },
-        locations: diagnostic
-            .labels
+        locations: placed
             .iter()
-            .filter(|l| l.primary)
+            .filter(|(l, _)| l.primary)
             .take(1)
             .filter_map(place)
             .collect(),
-        related_locations: diagnostic
-            .labels
+        related_locations: placed
             .iter()
-            .filter(|l| !l.primary)
+            .filter(|(l, _)| !l.primary)
             .filter_map(place)
             .enumerate()
             .map(|(id, related)| SarifLocation {
@@ -275,24 +283,29 @@ fn result<'a>(diagnostic: &'a Diagnostic, rules: &[&Code], sources: &SourceMap) 
     }
 }
 
-fn location<'a>(label: &'a Label, at: Location) -> SarifLocation<'a> {
-    SarifLocation {
+/// The SARIF location of a label, at its repository place (`None`: at no
+/// file); a label moved from a std file says its real place first.
+fn location<'a>(label: &'a Label, at: &RepositoryLabel) -> Option<SarifLocation<'a>> {
+    let location = at.location?;
+    let message = match at.std_note(label) {
+        Some(note) => Some(Cow::Owned(note)),
+        None => (!label.message.is_empty()).then_some(Cow::Borrowed(label.message.as_str())),
+    };
+    Some(SarifLocation {
         id: None,
         physical_location: PhysicalLocation {
             artifact_location: ArtifactLocation {
-                uri: file_uri(at.file),
+                uri: file_uri(location.file),
             },
             region: Region {
-                start_line: at.start.line,
-                start_column: at.start.column,
-                end_line: at.end.line,
-                end_column: at.end.column,
+                start_line: location.start.line,
+                start_column: location.start.column,
+                end_line: location.end.line,
+                end_column: location.end.column,
             },
         },
-        message: (!label.message.is_empty()).then_some(Text {
-            text: label.message.as_str(),
-        }),
-    }
+        message: message.map(|text| Text { text }),
+    })
 }
 
 /// A file name as a URI reference: relative names stay relative (code
