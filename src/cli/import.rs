@@ -133,8 +133,15 @@ fn import_model(args: ImportArgs) -> miette::Result<Outcome> {
     // a warning per place (`import::decode`).
     let mut decoded = None;
     let read = super::inputs::read_source_rereading(&args.file, &mut sources, |bytes| {
-        let text = crate::import::decode::decode(bytes)?;
-        Some(std::mem::take(&mut decoded.insert(text).text))
+        use crate::import::decode::{decode, Refused};
+        match decode(bytes) {
+            Ok(text) => Ok(std::mem::take(&mut decoded.insert(text).text)),
+            Err(Refused::OutsideFreeText { offset }) => Err(Some((
+                offset,
+                "an OpenSim model is read as Windows-1252 only in free text (`<credits>`, `<publications>`, comments), not here".to_string(),
+            ))),
+            Err(Refused::Plain) => Err(None),
+        }
     })?;
     let (ast, diagnostics) = match read {
         Ok(file) => {

@@ -67,17 +67,19 @@ pub fn read_source(
     path: &Path,
     sources: &mut SourceMap,
 ) -> miette::Result<Result<FileId, Diagnostic>> {
-    read_source_rereading(path, sources, |_| None)
+    read_source_rereading(path, sources, |_| Err(None))
 }
 
 /// Like [`read_source`], for a format that can read some bytes that are
 /// not UTF-8 (an OpenSim model's free text, `import::decode`): `reread`
-/// gets the bytes of a file that is not valid UTF-8 and returns its text,
-/// or `None` to refuse it (E0001) like any other.
+/// gets the bytes of a file that is not valid UTF-8 and returns its text;
+/// or refuses it (E0001) like any other (`Err(None)`), or naming the byte
+/// at an offset with a note (`Err(Some((offset, note)))`), when the first
+/// bytes that are not UTF-8 would have been read.
 pub fn read_source_rereading(
     path: &Path,
     sources: &mut SourceMap,
-    reread: impl FnOnce(&[u8]) -> Option<String>,
+    reread: impl FnOnce(&[u8]) -> Result<String, Option<(usize, String)>>,
 ) -> miette::Result<Result<FileId, Diagnostic>> {
     if let Some(name) = std_file(path) {
         let text = crate::std_skeletons::get(name).unwrap_or_default();
@@ -109,8 +111,24 @@ pub fn read_source_rereading(
     }
     let bytes = std::fs::read(path).map_err(|e| cannot_read(&name, &e))?;
     if std::str::from_utf8(&bytes).is_err() {
-        if let Some(text) = reread(&bytes) {
-            return Ok(Ok(sources.add(name, text)));
+        match reread(&bytes) {
+            Ok(text) => return Ok(Ok(sources.add(name, text))),
+            Err(Some((offset, note))) => {
+                let lossy = String::from_utf8_lossy(&bytes).into_owned();
+                // The byte's place in the lossy text: after the lossy text
+                // of the bytes before it.
+                let start = String::from_utf8_lossy(bytes.get(..offset).unwrap_or(&bytes)).len();
+                if lossy.is_char_boundary(start) {
+                    let end = lossy[start..]
+                        .chars()
+                        .next()
+                        .map_or(start, |c| start + c.len_utf8());
+                    return Ok(Err(
+                        not_utf8(name, lossy, offset, start..end, sources).with_note(note)
+                    ));
+                }
+            }
+            Err(None) => {}
         }
     }
     Ok(add_text(name, bytes, sources))
@@ -174,17 +192,30 @@ pub fn add_text(
             }
             Ok(sources.add(name, text))
         }
+        // The valid text before the first bad byte is the same in the
+        // lossy text, so its offset there is the byte offset of the file.
         Err(crate::source::NotUtf8 { lossy, bad }) => {
-            let offset = bad.start;
-            let id = sources.add(name.clone(), lossy);
-            Err(Diagnostic::new(
-                &codes::INVALID_UTF8,
-                format!("`{name}` is not valid UTF-8: invalid byte at byte offset {offset}"),
-            )
-            .with_primary(Span::new(id, bad), "not UTF-8")
-            .with_help("re-save the file as UTF-8 (ASCII is valid UTF-8)"))
+            Err(not_utf8(name, lossy, bad.start, bad, sources))
         }
     }
+}
+
+/// E0001 for the byte at `offset` of the file `name`, which is `bad` in its
+/// `lossy` text.
+fn not_utf8(
+    name: String,
+    lossy: String,
+    offset: usize,
+    bad: std::ops::Range<usize>,
+    sources: &mut SourceMap,
+) -> Diagnostic {
+    let id = sources.add(name.clone(), lossy);
+    Diagnostic::new(
+        &codes::INVALID_UTF8,
+        format!("`{name}` is not valid UTF-8: invalid byte at byte offset {offset}"),
+    )
+    .with_primary(Span::new(id, bad), "not UTF-8")
+    .with_help("re-save the file as UTF-8 (ASCII is valid UTF-8)")
 }
 
 /// The read buffer of a capture: large enough that a 190 MB capture is

@@ -46,26 +46,38 @@ pub struct RereadByte {
     pub range: Range<usize>,
 }
 
+/// Why a model that is not valid UTF-8 is refused (E0001).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Refused {
+    /// Not an OpenSim model, not XML, a NUL byte, or a byte that has no
+    /// Windows-1252 character: refused as any file that is not UTF-8.
+    Plain,
+    /// The first byte that is not UTF-8 and lies outside free text, at this
+    /// offset of the file (bytes before it, in free text, would be read).
+    OutsideFreeText { offset: usize },
+}
+
 /// The text of `bytes`, an OpenSim model that is not valid UTF-8, when
 /// every byte that is not UTF-8 lies in free text: read as Windows-1252
-/// there. `None` (refused as not UTF-8) when any lies elsewhere, when a byte
-/// has no Windows-1252 character, or when the file is not an OpenSim model
-/// or not XML at all (whose reader then says so about the UTF-8 text).
-pub fn decode(bytes: &[u8]) -> Option<Decoded> {
+/// there.
+pub fn decode(bytes: &[u8]) -> Result<Decoded, Refused> {
     if bytes.contains(&0) {
-        return None;
+        return Err(Refused::Plain);
     }
-    let (text, reread) = read_as_windows_1252(bytes)?;
+    let (text, reread) = read_as_windows_1252(bytes).ok_or(Refused::Plain)?;
     if reread.is_empty() || super::detect(&text) != Some(super::Kind::OpenSim) {
-        return None;
+        return Err(Refused::Plain);
     }
-    let free_texts = free_texts(&text)?;
+    let free_texts = free_texts(&text).ok_or(Refused::Plain)?;
     // Bytes in the same free text make one place, labelled together.
     let mut places: Vec<(usize, Reread)> = Vec::new();
     for byte in reread {
-        let holder = free_texts.iter().position(|(_, range)| {
-            range.start <= byte.range.start && byte.range.end <= range.end
-        })?;
+        let holder = free_texts
+            .iter()
+            .position(|(_, range)| range.start <= byte.range.start && byte.range.end <= range.end)
+            .ok_or(Refused::OutsideFreeText {
+                offset: byte.offset,
+            })?;
         match places.last_mut() {
             Some((last, place)) if *last == holder => place.bytes.push(byte),
             _ => places.push((
@@ -77,7 +89,7 @@ pub fn decode(bytes: &[u8]) -> Option<Decoded> {
             )),
         }
     }
-    Some(Decoded {
+    Ok(Decoded {
         text,
         places: places.into_iter().map(|(_, place)| place).collect(),
     })
@@ -270,14 +282,29 @@ mod tests {
 
     #[test]
     fn a_byte_in_a_name_or_outside_free_text_is_still_refused() {
+        // The first byte outside free text is named, even after one inside.
+        let in_a_name: &[u8] = b"<OpenSimDocument><Model name=\"a\"><credits>Ren\xe9</credits><MarkerSet><objects><Marker name=\"L\xe9\"/></objects></MarkerSet></Model></OpenSimDocument>";
+        let offset = in_a_name
+            .iter()
+            .rposition(|b| *b == 0xE9)
+            .expect("the byte");
+        assert_eq!(decode(in_a_name), Err(Refused::OutsideFreeText { offset }));
+        assert_eq!(
+            decode(b"<OpenSimDocument><Model name=\"a\xe9\"><publications>x</publications></Model></OpenSimDocument>"),
+            Err(Refused::OutsideFreeText { offset: 31 })
+        );
         for model in [
-            &b"<OpenSimDocument><Model name=\"a\xe9\"><publications>x</publications></Model></OpenSimDocument>"[..],
-            b"<OpenSimDocument><Model name=\"a\"><MarkerSet><objects><Marker name=\"L\xe9\"/></objects></MarkerSet></Model></OpenSimDocument>",
-            b"<OpenSimDocument><Model name=\"a\"><credits>\x81</credits></Model></OpenSimDocument>",
+            &b"<OpenSimDocument><Model name=\"a\"><credits>\x81</credits></Model></OpenSimDocument>"[..],
             b"<KinematicModel><credits>Ren\xe9</credits></KinematicModel>",
             b"<OpenSimDocument><Model><publications>Ren\xe9</publications>\0</Model></OpenSimDocument>",
+            b"<OpenSimDocument><Model><publications>Ren\xe9</publications>",
         ] {
-            assert_eq!(decode(model), None, "{}", String::from_utf8_lossy(model));
+            assert_eq!(
+                decode(model),
+                Err(Refused::Plain),
+                "{}",
+                String::from_utf8_lossy(model)
+            );
         }
     }
 }
