@@ -135,7 +135,7 @@ fn mode_of(path: &std::path::Path) -> u32 {
         & 0o7777
 }
 
-/// Every way skelc writes a file: a static build, an animated build
+/// Every way skelc writes a file: a static build, animated builds
 /// (streamed into a spool), a batch, a picture, an import and `fmt`.
 /// `fmt` rewrites its source, whose mode is `source_mode`.
 fn write_every_kind_of_output(dir: &std::path::Path, umask: u32, source_mode: u32) {
@@ -151,6 +151,7 @@ fn write_every_kind_of_output(dir: &std::path::Path, umask: u32, source_mode: u3
     build(&["-o", "static.mel"]);
     build(&["--animate", "--emit", "bvh", "-o", "animated.bvh"]);
     build(&["--emit", "svg", "-o", "picture.svg"]);
+    build(&["--animate", "--emit", "usda", "-o", "animated.usda"]);
     let second = dir.join("second.trc");
     std::fs::copy(&trc, &second).expect("copy the capture");
     let batch = [
@@ -182,9 +183,10 @@ fn write_every_kind_of_output(dir: &std::path::Path, umask: u32, source_mode: u3
     );
 }
 
-const OUTPUTS: [&str; 6] = [
+const OUTPUTS: [&str; 7] = [
     "static.mel",
     "animated.bvh",
+    "animated.usda",
     "picture.svg",
     "batch-capture.json",
     "batch-second.json",
