@@ -456,5 +456,35 @@ fn params_and_lets_complete_hover_with_their_values_and_go_to_their_declarations
         );
     }
     insta::assert_json_snapshot!("params_and_lets", client.redact(&Value::Array(answers)));
+    // Renaming a parameter renames its declaration and its uses.
+    let edit = client.result(
+        "textDocument/rename",
+        json!({
+            "textDocument": { "uri": client.uri("c.skel") },
+            "position": at(CENTRES, "Half", 1, 1),
+            "newName": "HalfWidth",
+        }),
+    );
+    let edits = edit["changes"][client.uri("c.skel")]
+        .as_array()
+        .expect("edits of c.skel")
+        .clone();
+    let mut renamed = CENTRES.to_string();
+    let index = skelc::lsp::position::LineIndex::new(CENTRES);
+    let mut offsets: Vec<(usize, usize)> = edits
+        .iter()
+        .map(|e| {
+            let offset = |p: &Value| {
+                let p: lsp_types::Position = serde_json::from_value(p.clone()).expect("a position");
+                index.offset(CENTRES, p)
+            };
+            (offset(&e["range"]["start"]), offset(&e["range"]["end"]))
+        })
+        .collect();
+    offsets.sort_unstable();
+    for (start, end) in offsets.into_iter().rev() {
+        renamed.replace_range(start..end, "HalfWidth");
+    }
+    assert_eq!(renamed, CENTRES.replace("Half", "HalfWidth"));
     client.shutdown();
 }

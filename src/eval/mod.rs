@@ -588,7 +588,8 @@ fn foreign_capture(
 /// that marker from every rule.
 fn shadowed_markers(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
     if skeleton.markerset.is_some() {
-        // With a set, a name that is both is E0207 already.
+        // With a set, a name that is both is E0207 (a joint) or E0233 (a
+        // `let` or parameter) already.
         return Vec::new();
     }
     let mut out = Vec::new();
@@ -616,6 +617,37 @@ fn shadowed_markers(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnost
                 "rename the joint (joints are usually named in words, e.g. `left_knee`), or give the skeleton a marker set (`skeleton NAME : SET`)",
             ),
         );
+    }
+    // A `let` or parameter named like a capture marker hides it from every
+    // rule: names share one scope (E0233, as with a marker set).
+    let values = skeleton
+        .lets
+        .iter()
+        .map(|l| ("`let`", &l.name, l.name_span))
+        .chain(
+            skeleton
+                .params
+                .iter()
+                .map(|p| ("parameter", &p.name, p.name_span)),
+        );
+    for (what, name, span) in values {
+        let Some(column) = header.marker_index(name) else {
+            continue;
+        };
+        let mut d = Diagnostic::new(
+            &codes::NAME_CLASH,
+            format!(
+                "`{name}` is both a {what} and a marker of the capture `{}`",
+                header.file_name
+            ),
+        )
+        .with_primary(span, format!("the {what}"));
+        if let Some(marker) = header.markers.get(column) {
+            d = d.with_secondary(marker.span, "the capture's marker of that name");
+        }
+        out.push(d.with_help(
+            "joints, `let`s, parameters and markers share one scope: rename the one of the skeleton",
+        ));
     }
     out
 }

@@ -26,20 +26,15 @@ pub(super) fn rename(
     let world = context.world();
     let root = &context.analysis.ast;
     let offset = context.offset(position);
-    let (owner, joint) = match navigate::find(root, offset) {
-        Some(Found::JointDef { skeleton, joint }) => (skeleton, joint),
+    // What is renamed: a joint, or a `let` or parameter, with the
+    // skeleton that declares it.
+    let (owner, old, declared_at, is_value) = match navigate::find(root, offset) {
+        Some(Found::JointDef { skeleton, joint }) => (skeleton, &joint.name, joint.span, false),
+        Some(Found::ValueDef { skeleton, decl }) => (skeleton, decl.name(), decl.name().span, true),
         Some(Found::Reference { skeleton, name }) => {
             match meaning(&world, root, skeleton, &name.text) {
-                Meaning::Joint(owner, joint) => (owner, joint),
-                Meaning::Value(..) => {
-                    return Err((
-                        ErrorCode::InvalidParams,
-                        format!(
-                        "renaming the `let` or parameter `{}` is not supported: rename it by hand",
-                        name.text
-                    ),
-                    ))
-                }
+                Meaning::Joint(owner, joint) => (owner, &joint.name, joint.span, false),
+                Meaning::Value(owner, decl) => (owner, decl.name(), decl.name().span, true),
                 Meaning::Marker(_) => {
                     return Err((
                         ErrorCode::InvalidParams,
@@ -53,13 +48,18 @@ pub(super) fn rename(
         }
         _ => return Ok(None),
     };
-    let old = joint.name.text.clone();
+    let what = if is_value {
+        "a `let` or parameter"
+    } else {
+        "a joint"
+    };
+    let old = old.text.clone();
     let owner_name = owner.name.text.clone();
-    let defining_file = context.analysis.sources.name(joint.span.file).to_string();
+    let defining_file = context.analysis.sources.name(declared_at.file).to_string();
     if defining_file.starts_with("std/") {
         return Err((
             ErrorCode::InvalidParams,
-            format!("`{old}` is a joint of `{defining_file}`, which ships with skelc and cannot be renamed"),
+            format!("`{old}` is {what} of `{defining_file}`, which ships with skelc and cannot be renamed"),
         ));
     }
     let defining_key = canonical(&defining_file);
@@ -88,18 +88,31 @@ pub(super) fn rename(
             if !chain.iter().any(|(_, s)| s.name.text == owner_name) {
                 continue;
             }
-            for j in navigate::own_joints(skeleton) {
-                if j.name.text == old && skeleton.name.text == owner_name {
-                    edits.push(index.range(&text, j.name.span.range()));
+            if is_value {
+                // The declaration, and a derived skeleton's declaration
+                // of the same parameter or `let` again.
+                for d in navigate::Declaration::of(skeleton) {
+                    if d.name().text == old {
+                        edits.push(index.range(&text, d.name().span.range()));
+                    }
+                }
+            } else {
+                for j in navigate::own_joints(skeleton) {
+                    if j.name.text == old && skeleton.name.text == owner_name {
+                        edits.push(index.range(&text, j.name.span.range()));
+                    }
                 }
             }
             for name in navigate::references(skeleton) {
                 if name.text != old {
                     continue;
                 }
-                let means_it = world
-                    .joint(root, skeleton, &old)
-                    .is_some_and(|(_, s, _)| s.name.text == owner_name);
+                let joint = world.joint(root, skeleton, &old);
+                let means_it = if is_value {
+                    joint.is_none() && world.value(root, skeleton, &old).is_some()
+                } else {
+                    joint.is_some_and(|(_, s, _)| s.name.text == owner_name)
+                };
                 if means_it {
                     edits.push(index.range(&text, name.span.range()));
                 }
