@@ -753,57 +753,15 @@ pub fn evaluate<R: FrameSource>(
     };
 
     let up = skeleton.up.index();
-    let per_mm = 1.0 / unit.in_mm();
-    let mut positions: Vec<Option<DVec3>> = vec![None; skeleton.joints.len()];
-    let mut failures: Vec<(Subject, Failure)> = Vec::new();
-    // Joints and defaults in dependency order: a default that uses points
-    // is evaluated once, here, on the pose; a `let` is compiled into its
-    // uses.
-    for step in &skeleton.order {
-        let compiler = needed.compiler(skeleton, unit, &values);
-        let evaluator = Evaluator {
-            cells: &picked.cells,
-            joints: &positions,
-            up,
-        };
-        match *step {
-            ir::Step::Let(_) => {}
-            ir::Step::Param(id) => {
-                let i = id.index();
-                let Some(default) = skeleton.params.get(i).and_then(|p| p.default.as_ref()) else {
-                    continue;
-                };
-                if given(params, i).is_some() {
-                    continue;
-                }
-                let value = match compiler.value(default) {
-                    rules::Compiled::Length(l) => evaluator.length(&l).map(|v| v / per_mm),
-                    rules::Compiled::Number(n) => evaluator.number(&n),
-                    _ => Err(Failure::Upstream),
-                };
-                match value {
-                    Ok(v) if v.is_finite() => values[i] = v,
-                    Ok(_) => diagnostics.push(non_finite_default(skeleton, id, &picked)),
-                    Err(Failure::Upstream) => {}
-                    Err(failure) => failures.push((Subject::Param(id), failure)),
-                }
-            }
-            ir::Step::Joint(id) => {
-                let Some(joint) = skeleton.joints.get(id.index()) else {
-                    continue;
-                };
-                match evaluator.point(&compiler.point(&joint.rule)) {
-                    Ok(p) => {
-                        if let Some(slot) = positions.get_mut(id.index()) {
-                            *slot = Some(p);
-                        }
-                    }
-                    Err(Failure::Upstream) => {}
-                    Err(failure) => failures.push((Subject::Joint(id), failure)),
-                }
-            }
-        }
-    }
+    let (positions, mut failures) = in_order(
+        skeleton,
+        &needed,
+        unit,
+        &picked,
+        params,
+        &mut values,
+        &mut diagnostics,
+    );
     let rules = needed.compile(skeleton, unit, &values);
     // The `orient` points must be evaluable in the rest pose too: a missing
     // marker there is the joint's E0402, like one of its rule.
@@ -963,6 +921,72 @@ pub fn evaluate<R: FrameSource>(
         params: params::used(skeleton, params, &values),
     };
     (Some(posed), diagnostics)
+}
+
+/// The joints and the parameter defaults of `skeleton` on the pose, in
+/// dependency order: a default is evaluated once, here (into `values`,
+/// millimetres or numbers), before the joints that use it; a `let` is
+/// compiled into its uses. Returns the joints' positions (`None` where a
+/// rule failed) and the failures.
+fn in_order(
+    skeleton: &ir::Skeleton,
+    needed: &Needed,
+    unit: Unit,
+    picked: &pose::Picked,
+    params: &ParamValues,
+    values: &mut [f64],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> (Vec<Option<DVec3>>, Vec<(Subject, Failure)>) {
+    let up = skeleton.up.index();
+    let per_mm = 1.0 / unit.in_mm();
+    let mut positions: Vec<Option<DVec3>> = vec![None; skeleton.joints.len()];
+    let mut failures: Vec<(Subject, Failure)> = Vec::new();
+    for step in &skeleton.order {
+        let compiler = needed.compiler(skeleton, unit, values);
+        let evaluator = Evaluator {
+            cells: &picked.cells,
+            joints: &positions,
+            up,
+        };
+        match *step {
+            ir::Step::Let(_) => {}
+            ir::Step::Param(id) => {
+                let i = id.index();
+                let Some(default) = skeleton.params.get(i).and_then(|p| p.default.as_ref()) else {
+                    continue;
+                };
+                if given(params, i).is_some() {
+                    continue;
+                }
+                let value = match compiler.value(default) {
+                    rules::Compiled::Length(l) => evaluator.length(&l).map(|v| v / per_mm),
+                    rules::Compiled::Number(n) => evaluator.number(&n),
+                    _ => Err(Failure::Upstream),
+                };
+                match value {
+                    Ok(v) if v.is_finite() => values[i] = v,
+                    Ok(_) => diagnostics.push(non_finite_default(skeleton, id, picked)),
+                    Err(Failure::Upstream) => {}
+                    Err(failure) => failures.push((Subject::Param(id), failure)),
+                }
+            }
+            ir::Step::Joint(id) => {
+                let Some(joint) = skeleton.joints.get(id.index()) else {
+                    continue;
+                };
+                match evaluator.point(&compiler.point(&joint.rule)) {
+                    Ok(p) => {
+                        if let Some(slot) = positions.get_mut(id.index()) {
+                            *slot = Some(p);
+                        }
+                    }
+                    Err(Failure::Upstream) => {}
+                    Err(failure) => failures.push((Subject::Joint(id), failure)),
+                }
+            }
+        }
+    }
+    (positions, failures)
 }
 
 /// The pose sanity lints ([`sanity`]) of the evaluated pose.
