@@ -605,6 +605,7 @@ mod tests {
                 capture_up: Axis::Y,
                 maya_up: MayaUp::Y,
             },
+            params: Vec::new(),
         };
         let rig = Rig {
             parents: vec![None, Some(0)],
