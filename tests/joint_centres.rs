@@ -527,3 +527,39 @@ fn a_degenerate_frame_in_one_capture_frame_is_a_gap_of_the_animation() {
     let bvh = std::fs::read_to_string(dir.path().join("a.bvh")).expect("the BVH");
     assert!(bvh.contains("Frames: 10"), "{bvh}");
 }
+
+#[test]
+fn a_derived_skeleton_inherits_params_and_lets_and_may_change_a_default() {
+    let text = "skeleton base {\n    up = y\n    param Width: Length = 10mm\n    let shift = Width * 2\n    joint o = O {\n        joint a = offset(O, x = shift)\n    }\n}\n\nskeleton wide extends base {\n    param Width: Length = 25mm\n    joint b = offset(O, y = shift) under o\n}\n";
+    let mut sources = SourceMap::new();
+    let file = sources.add("derived.skel", text);
+    let (ast, errors) = syntax::parse(file, text);
+    assert!(errors.is_empty(), "{errors:?}");
+    let (program, diagnostics) = resolve::resolve(&ast, &mut sources, &mut NoFiles);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let wide = program
+        .skeletons
+        .iter()
+        .find(|s| s.name == "wide")
+        .expect("the derived skeleton");
+    assert_eq!(wide.params.len(), 1);
+    assert_eq!(wide.lets.len(), 1);
+    let trc = capture(&["O"], &[vec![O]]);
+    let (reader, _) = TrcReader::open("c.trc", trc.as_bytes(), &mut sources).expect("opens");
+    let options = Options {
+        pose: PoseChoice::Frame(1),
+        scene_unit: Unit::Mm,
+        maya_up: MayaUp::Y,
+    };
+    let (posed, found) = skelc::eval::evaluate(
+        wide,
+        reader,
+        &mut sources,
+        &options,
+        &ParamValues::defaults(1),
+    );
+    let posed = posed.unwrap_or_else(|| panic!("{found:?}"));
+    let o = DVec3::from(O);
+    close(joint(&posed, "a"), o + DVec3::new(50.0, 0.0, 0.0), 1e-12);
+    close(joint(&posed, "b"), o + DVec3::new(0.0, 50.0, 0.0), 1e-12);
+}
