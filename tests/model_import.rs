@@ -70,17 +70,22 @@ fn import_with(model: &str, extra: &[&str]) -> (tempfile::TempDir, PathBuf, Stri
 fn builds(skel: &Path, capture: &str, dir: &Path) -> String {
     let mel = dir.join("out.mel");
     let capture = data(capture);
-    let output = skelc(
-        &[
-            "build",
-            skel.to_str().unwrap(),
-            "--trc",
-            capture.to_str().unwrap(),
-            "-o",
-            mel.to_str().unwrap(),
-        ],
-        dir,
-    );
+    // A Vicon model's import declares the subject's parameters: the
+    // subject's `.vsk` gives them (a template's measurements too).
+    let subject = data("vsk/pycgm_59993_Frame_SM.vsk");
+    let mut args = vec![
+        "build",
+        skel.to_str().unwrap(),
+        "--trc",
+        capture.to_str().unwrap(),
+        "-o",
+        mel.to_str().unwrap(),
+    ];
+    let declares = std::fs::read_to_string(skel).is_ok_and(|text| text.contains("    param "));
+    if declares {
+        args.extend(["--params", subject.to_str().unwrap()]);
+    }
+    let output = skelc(&args, dir);
     assert!(
         output.status.success(),
         "build {}: {}",

@@ -96,6 +96,8 @@ pub struct BuildArgs {
     #[command(flatten)]
     pub picture: super::picture::PictureArgs,
     #[command(flatten)]
+    pub params: super::params::ParamArgs,
+    #[command(flatten)]
     pub lints: LintArgs,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
@@ -300,8 +302,8 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     for capture in args.rest_trc.iter().chain(&settings.trc) {
         super::inputs::open_capture(capture)?;
     }
-    let compiled = compile_file_in(&args.file, args.rules.as_deref(), sources)?;
-    let mut diagnostics = compiled.diagnostics;
+    let mut compiled = compile_file_in(&args.file, args.rules.as_deref(), sources)?;
+    let mut diagnostics = std::mem::take(&mut compiled.diagnostics);
     let file_name = args.file.display().to_string();
     let skeleton = if diagnostics.iter().any(Diagnostic::is_error) {
         None
@@ -331,6 +333,23 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     let Some(skeleton) = skeleton else {
         return finish(&levels, args.format, diagnostics, &compiled.sources, None);
     };
+    let params = {
+        let inputs = super::params::read(&args.params, project.as_ref(), &mut compiled.sources)?;
+        let gathered = inputs.values(&skeleton.params);
+        diagnostics.extend(inputs.diagnostics.iter().cloned());
+        diagnostics.extend(inputs.unknown_flags([skeleton]));
+        diagnostics.extend(gathered.diagnostics);
+        if diagnostics.iter().any(Diagnostic::is_error) {
+            return finish(&levels, args.format, diagnostics, &compiled.sources, None);
+        }
+        if let Some(note) = gathered
+            .unmeasured
+            .filter(|_| !args.format.is_machine_readable())
+        {
+            eprintln!("{note}");
+        }
+        gathered.values
+    };
     let plan = Plan {
         args: &args,
         skeleton,
@@ -346,6 +365,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         // A batch on several cores keeps them busy with its captures; a
         // capture's own threads would only share the cores with them.
         motion_threads: settings.trc.len() == 1 || rayon::current_num_threads() < 2,
+        params,
     };
     match (settings.trc.as_slice(), outputs.as_slice()) {
         ([capture], [path]) => {
@@ -405,6 +425,9 @@ pub(super) struct Plan<'a> {
     /// Whether `--animate` runs its pass on threads of its own (see
     /// `animate::motion`).
     pub motion_threads: bool,
+    /// The skeleton's parameter values from the flags and files
+    /// (`cli::params`).
+    pub params: crate::eval::params::ParamValues,
 }
 
 /// One capture built.
@@ -486,9 +509,7 @@ fn build_into(
                         .into_iter()
                         .filter(|d| !eval::allowed_by(skeleton, d)),
                 );
-                // The parameters' values come from the edge; until then, the defaults.
-                let params = eval::params::ParamValues::defaults(skeleton.params.len());
-                diagnostics.extend(eval::check_capture(skeleton, reader.header(), &params));
+                diagnostics.extend(eval::check_capture(skeleton, reader.header(), &plan.params));
                 motion_header = Some(reader.header().clone());
             }
             Err(errors) => diagnostics.extend(errors),
@@ -528,9 +549,8 @@ fn build_into(
             return Ok(None);
         }
     }
-    // The parameters' values come from the edge; until then, the defaults.
-    let params = eval::params::ParamValues::defaults(skeleton.params.len());
-    let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, sources, &options, &params);
+    let (posed, eval_diagnostics) =
+        eval::evaluate(skeleton, reader, sources, &options, &plan.params);
     diagnostics.extend(eval_diagnostics);
     let Some(mut posed) = posed else {
         return Ok(None);

@@ -12,6 +12,7 @@ use miette::miette;
 use super::{LintArgs, Outcome};
 use crate::diagnostics::render::{self, CaptureRow, Format, Group};
 use crate::diagnostics::{Diagnostic, Tally};
+use crate::eval::params::ParamValues;
 use crate::resolve::ir;
 use crate::source::SourceMap;
 
@@ -43,6 +44,8 @@ pub struct CheckArgs {
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
     #[command(flatten)]
+    pub params: super::params::ParamArgs,
+    #[command(flatten)]
     pub lints: LintArgs,
 }
 
@@ -70,14 +73,24 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
             found.extend(problems);
             programs.push(program);
         }
+        let resolved = !found.iter().any(Diagnostic::is_error);
+        let (param_values, problems) =
+            super::params::for_programs(&args.params, project, &programs, resolved, &mut sources)?;
+        found.extend(problems);
         let captures = match (&args.trc[..], project.and_then(|p| p.trc.clone())) {
             ([], Some(trc)) => vec![trc],
             (given, _) => given.to_vec(),
         };
         let keep_zeros = super::project::keep_zeros(args.keep_zeros, args.no_keep_zeros, project);
         for trc in &captures {
-            let (problems, frames) =
-                check_capture(trc, keep_zeros, args.capture_unit, &programs, &mut sources)?;
+            let (problems, frames) = check_capture(
+                trc,
+                keep_zeros,
+                args.capture_unit,
+                &programs,
+                &param_values,
+                &mut sources,
+            )?;
             checked.push((trc.display().to_string(), levels.apply(problems), frames));
         }
         diagnostics.extend(levels.apply(found));
@@ -179,6 +192,7 @@ pub(crate) fn check_capture(
     keep_zeros: bool,
     unit: Option<super::build::SceneUnit>,
     programs: &[ir::Program],
+    params: &[Vec<ParamValues>],
     sources: &mut SourceMap,
 ) -> miette::Result<(Vec<Diagnostic>, Option<u64>)> {
     let name = path.display().to_string();
@@ -205,9 +219,35 @@ pub(crate) fn check_capture(
     if !skeletons.is_empty() {
         diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
-    diagnostics.extend(capture_checks(&header, &summary, programs, sources));
-    diagnostics.extend(pose_checks(path, keep_zeros, unit, programs, sources)?);
+    diagnostics.extend(capture_checks(&header, &summary, programs, params, sources));
+    diagnostics.extend(pose_checks(
+        path, keep_zeros, unit, programs, params, sources,
+    )?);
     Ok((diagnostics, Some(summary.frames)))
+}
+
+/// Every resolved skeleton of `programs` with its parameters' values:
+/// `params` holds one list per program, one entry per skeleton (as
+/// `cli::params::for_programs` gathers them); every default where it has
+/// none (the language server's files without a project file's values).
+fn with_params<'p>(
+    programs: &'p [ir::Program],
+    params: &'p [Vec<ParamValues>],
+) -> impl Iterator<Item = (&'p ir::Skeleton, std::borrow::Cow<'p, ParamValues>)> {
+    programs.iter().enumerate().flat_map(move |(p, program)| {
+        program
+            .skeletons
+            .iter()
+            .enumerate()
+            .map(move |(k, skeleton)| {
+                let given = params.get(p).and_then(|values| values.get(k));
+                let values = match given {
+                    Some(values) => std::borrow::Cow::Borrowed(values),
+                    None => std::borrow::Cow::Owned(ParamValues::defaults(skeleton.params.len())),
+                };
+                (skeleton, values)
+            })
+    })
 }
 
 /// A diagnostic's code and primary place (file name and byte range).
@@ -224,20 +264,19 @@ fn pose_checks(
     keep_zeros: bool,
     unit: Option<super::build::SceneUnit>,
     programs: &[ir::Program],
+    params: &[Vec<ParamValues>],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
     let name = path.display().to_string();
     let mut seen: Vec<Place> = Vec::new();
     let mut found = Vec::new();
-    for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
+    for (skeleton, params) in with_params(programs, params) {
         let file = super::inputs::open_capture(path)?;
         // The header's problems were reported by the first reading.
         let Ok((reader, _)) = super::inputs::read_capture_header(&name, file, sources, unit) else {
             continue;
         };
         let reader = reader.keep_zeros(keep_zeros);
-        // The parameters' values come from the edge; until then, the defaults.
-        let params = crate::eval::params::ParamValues::defaults(skeleton.params.len());
         for diagnostic in crate::eval::first_frame_sanity(skeleton, reader, sources, &params) {
             // One cause, one warning: the key is the code and the primary
             // place (`up = y` of a base that two skeletons inherit, the
@@ -273,6 +312,7 @@ fn capture_checks(
     header: &crate::capture::TrcHeader,
     summary: &crate::capture::CaptureSummary,
     programs: &[ir::Program],
+    params: &[Vec<ParamValues>],
     sources: &SourceMap,
 ) -> Vec<Diagnostic> {
     let place = |d: &Diagnostic| {
@@ -288,9 +328,7 @@ fn capture_checks(
     };
     let mut seen = Vec::new();
     let mut found = Vec::new();
-    for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
-        // The parameters' values come from the edge; until then, the defaults.
-        let params = crate::eval::params::ParamValues::defaults(skeleton.params.len());
+    for (skeleton, params) in with_params(programs, params) {
         let mut found_here = crate::eval::check_capture(skeleton, header, &params);
         // Against a capture of another protocol (E0407), the gaps of the
         // few markers it shares are noise beside the one cause.

@@ -19,6 +19,7 @@ pub mod inputs;
 mod lsp;
 mod markers;
 pub mod output;
+pub mod params;
 pub mod picture;
 mod project;
 mod template;

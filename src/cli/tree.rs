@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::Outcome;
+use crate::diagnostics::Diagnostic;
 use crate::resolve::{ir, print};
 
 #[derive(Debug, Args)]
@@ -14,10 +15,29 @@ pub struct TreeArgs {
     /// The skeleton to show, when the file has several.
     #[arg(long, value_name = "NAME")]
     pub skeleton: Option<String>,
+    #[command(flatten)]
+    pub params: super::params::ParamArgs,
 }
 
 pub fn run(args: TreeArgs) -> miette::Result<Outcome> {
-    let compiled = super::compile::compile_file(&args.file, None)?;
+    let mut compiled = super::compile::compile_file(&args.file, None)?;
+    // The parameters' values and their sources, from the flags and the
+    // project file, as `build` gathers them.
+    let project = super::project::for_file(&args.file, &mut compiled.sources);
+    let (project, mut problems) = match project {
+        Ok(project) => (project, Vec::new()),
+        Err(problems) => (None, problems),
+    };
+    let resolved = !compiled.diagnostics.iter().any(Diagnostic::is_error);
+    let (param_values, found) = super::params::for_programs(
+        &args.params,
+        project.as_ref(),
+        std::slice::from_ref(&compiled.program),
+        resolved,
+        &mut compiled.sources,
+    )?;
+    problems.extend(found);
+    compiled.diagnostics.extend(problems);
     let tally = super::report(&compiled.diagnostics, &compiled.sources);
     if tally.errors > 0 {
         return Ok(Outcome::ProblemsFound);
@@ -41,14 +61,23 @@ pub fn run(args: TreeArgs) -> miette::Result<Outcome> {
             "there is no skeleton to show"
         ));
     }
-    // The parameters' values come from the edge; until then, the defaults.
     let text: Vec<String> = chosen
         .iter()
         .map(|s| {
-            render(
-                s,
-                &crate::eval::params::ParamValues::defaults(s.params.len()),
-            )
+            // The values gathered for this skeleton (the program's
+            // skeletons have distinct names).
+            let index = compiled
+                .program
+                .skeletons
+                .iter()
+                .position(|k| k.name == s.name);
+            match index.and_then(|i| param_values.first()?.get(i)) {
+                Some(values) => render(s, values),
+                None => render(
+                    s,
+                    &crate::eval::params::ParamValues::defaults(s.params.len()),
+                ),
+            }
         })
         .collect();
     print!("{}", text.join("\n"));

@@ -63,6 +63,38 @@ pub struct Project {
     pub fps: Option<u32>,
     /// `keep-zeros`: read an exact (0, 0, 0) marker as a position.
     pub keep_zeros: Option<bool>,
+    /// `params = "FILE"`: the subject's parameter file (a Vicon `.vsk` or
+    /// a Nexus `.mp`), resolved relative to the folder of the `skelc.toml`.
+    pub params_file: Option<PathBuf>,
+    /// Where `params`'s path is written.
+    pub params_file_span: Option<Span>,
+    /// `[params]`: values of the skeleton's parameters, in file order
+    /// (TOML holds one value a key, so a file has either this table or
+    /// `params = "FILE"`).
+    pub params: Vec<TableParam>,
+}
+
+/// One entry of the project file's `[params]` table, checked against the
+/// skeleton's parameters by the command that builds it (one project file
+/// serves several skeletons, so a name no skeleton declares is not an
+/// error here).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableParam {
+    pub name: String,
+    pub name_span: Span,
+    pub value: TableValue,
+    pub value_span: Span,
+}
+
+/// A `[params]` value as TOML typed it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TableValue {
+    /// A TOML number (integer or float), as written.
+    Number(String),
+    /// A TOML string, e.g. `"940mm"`.
+    Text(String),
+    /// Any other TOML value: its type in words (`a boolean`).
+    Other(&'static str),
 }
 
 impl Project {
@@ -193,6 +225,7 @@ pub fn load(path: &Path, sources: &mut SourceMap) -> Result<Project, Vec<Diagnos
     // syntax error is the one cause to report.
     if !problems.iter().any(|d| d.code == &codes::CONFIG_SYNTAX) {
         problems.extend(missing_capture(&project, sources));
+        problems.extend(missing_params_file(&project, sources));
     }
     // In the file's order, as a reader goes through it.
     problems.sort_by_key(|d| d.primary().map(|l| l.span.start));
@@ -239,6 +272,32 @@ fn missing_capture(project: &Project, sources: &SourceMap) -> Option<Diagnostic>
     }
     Some(diagnostic.with_help(
         "correct the path, or remove `trc` from the project file and pass `--trc CAPTURE`",
+    ))
+}
+
+/// E0721 when the file's `params` names no file.
+fn missing_params_file(project: &Project, sources: &SourceMap) -> Option<Diagnostic> {
+    let (path, span) = (project.params_file.as_ref()?, project.params_file_span?);
+    let what = match std::fs::metadata(path) {
+        Ok(m) if m.is_dir() => "is a folder, not a file",
+        Ok(_) => return None,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => "does not exist",
+        // Unreadable for another reason: reading it says why.
+        Err(_) => return None,
+    };
+    let written = sources.slice(span).trim_matches(['"', '\'']).to_string();
+    let mut diagnostic = Diagnostic::new(
+        &codes::CONFIG_PARAMS_FILE_MISSING,
+        format!("the parameter file `{written}` of the project file {what}"),
+    )
+    .with_primary(span, format!("`{}` {what}", path.display()));
+    if path.display().to_string() != written {
+        diagnostic = diagnostic.with_note(format!(
+            "paths in `{FILE_NAME}` are relative to the folder that holds it"
+        ));
+    }
+    Some(diagnostic.with_help(
+        "correct the path, or remove `params` from the project file and pass `--params FILE`",
     ))
 }
 

@@ -7,7 +7,7 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-use super::Project;
+use super::{Project, TableParam, TableValue};
 use crate::diagnostics::{codes, Diagnostic};
 use crate::eval::MayaUp;
 use crate::resolve::suggest;
@@ -23,6 +23,7 @@ pub const KEYS: &[&str] = &[
     "maya-up",
     "fps",
     "keep-zeros",
+    "params",
 ];
 
 /// The frame rates `--fps` accepts.
@@ -63,6 +64,9 @@ pub(super) fn parse_all(path: &Path, file: FileId, text: &str) -> (Project, Vec<
         maya_up: None,
         fps: None,
         keep_zeros: None,
+        params_file: None,
+        params_file_span: None,
+        params: Vec::new(),
     };
     // The table is sorted by key; diagnostics follow the file's order.
     let mut entries: Vec<_> = table.get_ref().iter().collect();
@@ -167,7 +171,54 @@ impl Reader {
                     self.wrong_type(key, value, "`true` or `false`", other, "keep-zeros = true")
                 }
             },
+            "params" => self.params(project, key, value),
             unknown => self.unknown_key(unknown, key.span()),
+        }
+    }
+
+    /// `params = "FILE"` (a subject file) or a `[params]` table of values.
+    fn params(
+        &mut self,
+        project: &mut Project,
+        key: &Spanned<std::borrow::Cow<'_, str>>,
+        value: &Spanned<DeValue<'_>>,
+    ) {
+        match value.get_ref() {
+            DeValue::String(text) if text.trim().is_empty() => self.problems.push(
+                Diagnostic::new(&codes::INVALID_CONFIG_VALUE, "`params` is empty")
+                    .with_primary(self.span(value.span()), "no path")
+                    .with_help("name the subject file, e.g. `params = \"subject.vsk\"`, or remove `params`"),
+            ),
+            DeValue::String(text) => {
+                let folder = project.path.parent().unwrap_or(Path::new(""));
+                project.params_file = Some(folder.join(text.as_ref()));
+                project.params_file_span = Some(self.span(value.span()));
+            }
+            DeValue::Table(table) => {
+                let mut entries: Vec<_> = table.iter().collect();
+                entries.sort_by_key(|(name, _)| name.span().start);
+                for (name, item) in entries {
+                    let typed = match item.get_ref() {
+                        DeValue::Integer(n) => TableValue::Number(n.to_string()),
+                        DeValue::Float(f) => TableValue::Number(f.as_str().to_string()),
+                        DeValue::String(text) => TableValue::Text(text.to_string()),
+                        other => TableValue::Other(type_name(other)),
+                    };
+                    project.params.push(TableParam {
+                        name: name.get_ref().to_string(),
+                        name_span: self.span(name.span()),
+                        value: typed,
+                        value_span: self.span(item.span()),
+                    });
+                }
+            }
+            other => self.wrong_type(
+                key,
+                value,
+                "a string (the subject's `.vsk` or `.mp` file) or a table of values",
+                other,
+                "params = \"subject.vsk\"",
+            ),
         }
     }
 

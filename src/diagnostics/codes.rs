@@ -111,7 +111,7 @@ registry! {
     // ---- E02xx: resolution and checking -----------------------------------
     UNRESOLVED_IMPORT = "E0201" "unresolved_import" error,
         "a `use` names a file that does not exist",
-        "`use \"std/NAME\"` loads a skeleton file shipped inside skelc (`std/human`, `std/markersets`, `std/opensim_gait`, `std/pose2sim`, `std/rajagopal`); any other path is relative to the importing file. The named file could not be found or read, and what it would define is missing for the rest of the file.\n\nExample:\n\n    use \"std/marker_sets\"\n\nFix: correct the path (here `std/markersets`; skelc suggests close std names), or create the file beside the importing one.";
+        "`use \"std/NAME\"` loads a skeleton file shipped inside skelc (`std/cgm`, `std/human`, `std/markersets`, `std/opensim_gait`, `std/pose2sim`, `std/rajagopal`); any other path is relative to the importing file. The named file could not be found or read, and what it would define is missing for the rest of the file.\n\nExample:\n\n    use \"std/marker_sets\"\n\nFix: correct the path (here `std/markersets`; skelc suggests close std names), or create the file beside the importing one.";
     IMPORT_CYCLE = "E0202" "import_cycle" error,
         "files import each other in a cycle",
         "A file imports itself through a chain of `use` items (`a.skel -> b.skel -> a.skel`); the chain is drawn in the message, with a label on every `use` in it. Imports must form a tree, so that each file's definitions come from one place.\n\nExample: `a.skel` has `use \"b.skel\"` and `b.skel` has `use \"a.skel\"`.\n\nFix: move the shared definitions into a third file that both import.";
@@ -403,10 +403,10 @@ registry! {
         "`skelc.toml` (the project file, found by walking up from the checked file's folder) could not be read as TOML: an unclosed string, a missing `=`, a key written twice. Its settings are not used; `check` still checks the files without them.\n\nExample:\n\n    trc = \"takes/calibration.trc\n\nFix: write each setting as `key = value` (`docs/config.md` lists the keys).";
     UNKNOWN_CONFIG_KEY = "E0702" "unknown_config_key" error,
         "the project file has a key skelc does not know",
-        "A key of `skelc.toml` is not one skelc reads. A misspelt key would otherwise be ignored silently, and its setting lost; the keys are `trc`, `allow`, `deny`, `scene-unit`, `maya-up`, `fps` and `keep-zeros` (written with `-`, like the command-line flags).\n\nExample:\n\n    keep_zeros = true\n\nFix: correct the key (the help names the closest one), or remove it.";
+        "A key of `skelc.toml` is not one skelc reads. A misspelt key would otherwise be ignored silently, and its setting lost; the keys are `trc`, `allow`, `deny`, `scene-unit`, `maya-up`, `fps`, `keep-zeros` and `params` (written with `-`, like the command-line flags).\n\nExample:\n\n    keep_zeros = true\n\nFix: correct the key (the help names the closest one), or remove it.";
     CONFIG_WRONG_TYPE = "E0703" "config_wrong_type" error,
         "a value in the project file has the wrong type",
-        "A key of `skelc.toml` holds a value of another type than it takes: `trc`, `scene-unit` and `maya-up` take strings, `allow` and `deny` lists of strings, `fps` a whole number, `keep-zeros` `true` or `false`.\n\nExample:\n\n    deny = \"warnings\"\n\nFix: write the value in the type the key takes, here the list `deny = [\"warnings\"]`.";
+        "A key of `skelc.toml` holds a value of another type than it takes: `trc`, `scene-unit` and `maya-up` take strings, `allow` and `deny` lists of strings, `fps` a whole number, `keep-zeros` `true` or `false`, `params` a string (a subject file) or a table (`[params]`).\n\nExample:\n\n    deny = \"warnings\"\n\nFix: write the value in the type the key takes, here the list `deny = [\"warnings\"]`.";
     INVALID_CONFIG_VALUE = "E0704" "invalid_config_value" error,
         "a value in the project file is not one the key accepts",
         "A key of `skelc.toml` has a value of the right type that it does not accept: a scene unit other than `mm`, `cm`, `m`; an up axis other than `y`, `z`; an `fps` that is not a whole number from 1 to 100000; a `deny` entry other than `warnings`; an empty `trc`.\n\nExample:\n\n    scene-unit = \"km\"\n\nFix: use one of the values the help lists.";
@@ -419,6 +419,24 @@ registry! {
     UNREADABLE_CONFIG = "E0707" "unreadable_config" error,
         "the project file cannot be read as text",
         "`skelc.toml` was found but could not be read: it is not UTF-8 text, it is larger than 1 MiB, or the system refused to read it. Its settings are not used.\n\nFix: save the file as UTF-8 text (ASCII is UTF-8), check its permissions, or remove it.";
+    PARAMS_FILE_MALFORMED = "E0716" "params_file_malformed" error,
+        "a parameter file cannot be read as a Vicon subject or a Nexus `.mp` file",
+        "`--params FILE` and the project file's `params = \"FILE\"` read a subject's measurements from a Vicon subject file (`.vsk`: XML whose root element is `KinematicModel`, the values in `Parameters/StaticParameter` and `Parameters/Parameter`) or a Vicon Nexus `.mp` file (one `$NAME = VALUE` a line). This file is neither, or a line of the `.mp` file is not of that form. The label shows where.\n\nExample (an `.mp` file):\n\n    LeftLegLength 940\n\nFix: write the line as `$LeftLegLength = 940`, or pass the subject's `.vsk`.";
+    PARAM_NOT_A_NUMBER = "E0717" "param_not_a_number" error,
+        "a parameter's value is not a number",
+        "A parameter the skeleton declares (`param NAME: Length` or `: Number`) is given a value that is not a number: in a `.vsk` or `.mp` file, in the project file's `[params]` table, or on the command line (`--param NAME=VALUE`). Entries for parameters the skeleton does not declare are not read, so only a value the build would use is reported.\n\nExample (`--param LeftLegLength=tall`):\n\n    error[E0717]: the value of `LeftLegLength` is not a number: `tall`\n\nFix: write the measurement as a number (with its unit on the command line and in `[params]`: `940mm`).";
+    PARAM_OUT_OF_RANGE = "E0718" "param_out_of_range" error,
+        "a parameter's value is not finite or far too large",
+        "A parameter's value is infinite, not a number (`NaN`), or larger in magnitude than 1e6 (a kilometre, for a Length in millimetres). No subject measurement is that large, and such a value would only turn every joint that uses it into nonsense or overflow.\n\nExample (a `.vsk`):\n\n    <StaticParameter NAME=\"LeftLegLength\" VALUE=\"1e400\"/>\n\nFix: correct the measurement.";
+    UNKNOWN_PARAM = "E0719" "unknown_param" error,
+        "`--param` names a parameter the skeleton does not declare",
+        "`--param NAME=VALUE` gives a value to the parameter NAME, and the skeleton declares no parameter of that name. A misspelt name would otherwise leave the parameter at its default, unnoticed. (Entries of a `.vsk`, a `.mp` file or the project file's `[params]` that the skeleton does not declare are ignored: a subject file holds many values a skeleton does not use.)\n\nExample:\n\n    skelc build std/cgm --skeleton cgm --param LeftLegLenght=940mm ...\n\nFix: correct the name (the help names the closest parameter); `skelc tree` lists the skeleton's parameters.";
+    PARAM_UNIT = "E0720" "param_unit" error,
+        "a parameter's value has no unit, or one its type does not take",
+        "A Length parameter takes a length with its unit (`940mm`, `94cm`, `0.94m`), on the command line and in the project file's `[params]` table, so that a value in the wrong unit cannot pass for millimetres. A Number takes a plain number, or an angle in degrees (`28.6deg`), which skelc turns into radians. (Vicon files give millimetres and radians, and need no unit.)\n\nExample:\n\n    skelc build std/cgm --skeleton cgm --param LeftLegLength=940 ...\n\nFix: add the unit, here `--param LeftLegLength=940mm`.";
+    CONFIG_PARAMS_FILE_MISSING = "E0721" "config_params_file_missing" error,
+        "the parameter file named in the project file does not exist",
+        "`params = \"FILE\"` in `skelc.toml` names a subject file (`.vsk` or `.mp`) that is not there (or a folder). Paths in the project file are relative to the folder that holds it.\n\nExample: `rigs/skelc.toml` holding `params = \"subjects/59993.vsk\"` names `rigs/subjects/59993.vsk`.\n\nFix: correct the path, or remove `params` and pass `--params FILE`.";
     // ---- E08xx: glTF output -------------------------------------------------
     GLB_TO_TERMINAL = "E0801" "glb_to_terminal" error,
         "a binary glTF would be written to a terminal",

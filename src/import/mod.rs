@@ -10,6 +10,7 @@
 
 pub mod decode;
 pub mod osim;
+pub mod params;
 pub mod vsk;
 
 use std::collections::{HashMap, HashSet};
@@ -162,6 +163,8 @@ pub struct Model {
     pub markerset_span: Option<Span>,
     /// What the file calls a segment: `segment` (Vicon) or `body` (OpenSim).
     pub segment_word: &'static str,
+    /// A Vicon subject's static parameters, written as `param` lines.
+    pub params: Vec<params::StaticParameter>,
 }
 
 /// The span of an element's start tag name (`<Segment`).
@@ -423,10 +426,13 @@ impl Model {
             capture: capture_name,
             all_markers: &all_markers,
         };
-        let body: Vec<ast::Statement> = roots
-            .iter()
-            .map(|&r| ast::Statement::Joint(builder.joint(r, None)))
-            .collect();
+        // The subject's measurements first, then the joints.
+        let mut body = params::statements(file, &self.params, &taken);
+        body.extend(
+            roots
+                .iter()
+                .map(|&r| ast::Statement::Joint(builder.joint(r, None))),
+        );
 
         let skeleton_name = maya_name(stem);
         let markerset_name = format!("{skeleton_name}_markers");

@@ -29,6 +29,7 @@ pub fn read(
         segment_word: "segment",
         ..Model::default()
     };
+    model.params = super::params::static_parameters(file, root);
     let Some(skeleton) = child(root, "Skeleton") else {
         diagnostics.push(missing(
             file,

@@ -22,6 +22,9 @@ pub struct Settings {
     pub capture: Option<PathBuf>,
     pub levels: LintLevels,
     pub keep_zeros: bool,
+    /// The project file, for its subject parameters (`params`,
+    /// `[params]`), which the capture checks evaluate with.
+    pub project: Option<crate::config::Project>,
 }
 
 /// A document after the front end (and the capture checks).
@@ -89,11 +92,23 @@ pub fn analyze(
     let skeleton_files = sources.len();
     let mut capture_failure = None;
     if let Some(capture) = &settings.capture {
+        // The project file's parameter values, as `skelc check` takes them;
+        // a parameter file that cannot be read leaves the defaults.
+        let params = crate::cli::params::for_programs(
+            &crate::cli::params::ParamArgs::default(),
+            settings.project.as_ref(),
+            std::slice::from_ref(&program),
+            false,
+            &mut sources,
+        );
+        let (params, problems) = params.unwrap_or_default();
+        diagnostics.extend(problems);
         match crate::cli::check::check_capture(
             capture,
             settings.keep_zeros,
             None,
             std::slice::from_ref(&program),
+            &params,
             &mut sources,
         ) {
             Ok((found, _frames)) => diagnostics.extend(found),

@@ -1,0 +1,3 @@
+$LeftLegLength = 940
+$RightLegLength 935
+$LeftKneeWidth = 105

@@ -1,0 +1,2 @@
+$Bodymass = 65
+$LeftLegLength = 1e400
