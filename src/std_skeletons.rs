@@ -4,6 +4,9 @@
 /// Every std file: its name after `std/`, and its text.
 pub static FILES: &[(&str, &str)] = &[
     ("human", include_str!("../std-skeletons/human.skel")),
+    // After `human`: a capture of Plug-in Gait markers is pointed to the
+    // std human first (`eval::protocols`), which needs no measurements.
+    ("cgm", include_str!("../std-skeletons/cgm.skel")),
     (
         "markersets",
         include_str!("../std-skeletons/markersets.skel"),

@@ -181,6 +181,16 @@ pub const STD: &[Take] = &[
         rest: "41",
         range: "41..71",
     },
+    // The Conventional Gait Model at Vicon's joint centres, on the static
+    // trial of its subject (whose `.vsk` the folder's `skelc.toml` names):
+    // Z up, and the only take whose joints are inside the body.
+    Take {
+        dir: "std-cgm",
+        skel: "cgm.skel",
+        capture: "pycgm_59993_Frame_Static.c3d",
+        rest: "1",
+        range: "1..100",
+    },
 ];
 
 /// The examples' folder.
