@@ -146,6 +146,15 @@ pub fn for_programs(
                 .collect()
         })
         .collect();
+    // Skeletons that share a parameter (a base and the skeleton that
+    // extends it) read the same value from the same place: one problem.
+    let mut seen = Vec::new();
+    problems.retain(|d| {
+        let key = (d.code.id, d.message.clone(), d.primary().map(|l| l.span));
+        let first = !seen.contains(&key);
+        seen.push(key);
+        first
+    });
     Ok((values, problems))
 }
 
