@@ -17,6 +17,10 @@
 //! (`LLatFoot`, which the human does not use, left out): a real motion at
 //! a realistic size, written once into the target's temporary folder.
 //!
+//! The std `cgm` (`std/cgm --skeleton cgm`, with the shared subject's
+//! `.vsk`) runs on the same capture, which holds every Plug-in Gait marker
+//! it needs (`LWRA` included; it uses no `UPA` or `FRM`), as BVH.
+//!
 //! Run: `cargo bench --bench animate`.
 
 use std::fs::File;
@@ -123,12 +127,39 @@ fn commands(capture: &Path, dir: &Path) -> Vec<(&'static str, Vec<String>)> {
             dir.join(format!("walk.{emit}")).display().to_string(),
         ]
     };
+    // The Conventional Gait Model at Vicon's joint centres, with the
+    // shared subject's measurements: frames, chords and the hip regression
+    // on every frame.
+    let vsk = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/vsk/pycgm_59993_Frame_SM.vsk")
+        .display()
+        .to_string();
+    let cgm = [
+        "build",
+        "std/cgm",
+        "--skeleton",
+        "cgm",
+        "--params",
+        &vsk,
+        "--trc",
+        &capture,
+        "--frame",
+        "1",
+        "--animate",
+        "--emit",
+        "bvh",
+        "-o",
+        &dir.join("walk.cgm").display().to_string(),
+    ]
+    .map(str::to_string)
+    .to_vec();
     vec![
         ("markers", vec!["markers".to_string(), capture.clone()]),
         ("bvh", build("bvh")),
         ("mel", build("mel")),
         ("json", build("json")),
         ("usda", build("usda")),
+        ("cgm", cgm),
     ]
 }
 
@@ -192,10 +223,12 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|");
     for (k, (name, _)) in measured.iter().enumerate() {
-        let label = if *name == "markers" {
-            "`skelc markers`".to_string()
-        } else {
-            format!("`build --animate --emit {name}`")
+        let label = match *name {
+            "markers" => "`skelc markers`".to_string(),
+            "cgm" => {
+                "`build std/cgm --skeleton cgm --params ...vsk --animate --emit bvh`".to_string()
+            }
+            emit => format!("`build --animate --emit {emit}`"),
         };
         let ratios: Vec<f64> = times[k].iter().zip(&times[0]).map(|(t, m)| t / m).collect();
         let size = match *name {
@@ -220,7 +253,7 @@ fn main() {
         FRAMES / 10,
         small_peaks.join(", ")
     );
-    for emit in ["bvh", "mel", "json", "usda"] {
+    for emit in ["bvh", "mel", "json", "usda", "cgm"] {
         let _ = std::fs::remove_file(dir.join(format!("walk.{emit}")));
     }
 }

@@ -8,6 +8,9 @@
 //! - the release `skelc check FILE` binary, as process wall time (start,
 //!   read, parse, resolve, render, exit).
 //!
+//! Also `skelc check std/cgm`, the std file of the joint-centre language
+//! (target: under 20 ms).
+//!
 //! Run with `cargo bench --bench check`. Prints the figures and the 20k/10k
 //! ratios (2.0 is linear). The target (issue 2): `skelc check` under 100 ms
 //! for 10,000 joints, growing no worse than linearly. Figures go to
@@ -172,5 +175,22 @@ fn main() {
             );
         }
     }
+    // The std Conventional Gait Model: a small file, but every form of the
+    // joint-centre language (`param`, `let`, `frame`, `local`, `chord`).
+    let cgm = best(|| {
+        let start = Instant::now();
+        let output = Command::new(&binary)
+            .args(["check", "std/cgm"])
+            .output()
+            .expect("run skelc");
+        let elapsed = start.elapsed();
+        assert!(
+            output.status.success(),
+            "skelc check std/cgm failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        elapsed
+    });
+    let _ = writeln!(report, "`skelc check std/cgm`: {}", ms(cgm));
     print!("{report}");
 }
