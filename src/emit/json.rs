@@ -253,6 +253,7 @@ fn animation_head(
                 trc: trc.to_string(),
             },
         },
+        params: param_entries(posed),
         joints,
         frames: Vec::new(),
     };
@@ -296,6 +297,9 @@ struct AnimatedDocument<'a> {
     rate: f64,
     fps: u32,
     rest: RestField,
+    /// The parameter values used (absent for a skeleton without any).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    params: Vec<ParamEntry>,
     joints: Vec<AnimatedJoint>,
     frames: Vec<AnimatedFrame>,
 }
