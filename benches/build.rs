@@ -101,6 +101,7 @@ fn skeleton(sources: &mut SourceMap) -> Skeleton {
         name_span: span,
         docs: Vec::new(),
         up: Axis::Y,
+        up_auto: false,
         up_span: None,
         markerset: None,
         joints,

@@ -16,6 +16,14 @@ pub static FILES: &[(&str, &str)] = &[
     ("rajagopal", include_str!("../std-skeletons/rajagopal.skel")),
 ];
 
+/// The name after `std/` of a std file named `std/NAME` (or
+/// `std/NAME.skel`), as a path or as a source's name; None for any other.
+pub fn std_name(source: &str) -> Option<&'static str> {
+    let name = source.strip_prefix("std/")?;
+    let name = name.strip_suffix(".skel").unwrap_or(name);
+    FILES.iter().map(|(n, _)| *n).find(|n| *n == name)
+}
+
 /// The text of `std/NAME`, if skelc ships it.
 pub fn get(name: &str) -> Option<&'static str> {
     FILES

@@ -64,6 +64,10 @@ pub struct BuildArgs {
     /// Maya's up axis [default: y, or `maya-up` of skelc.toml].
     #[arg(long = "maya-up", value_enum)]
     pub maya_up: Option<MayaUp>,
+    /// The capture's vertical axis, over the skeleton's `up` [default: the
+    /// skeleton's `up`, or `capture-up` of skelc.toml].
+    #[arg(long = "capture-up", value_enum, value_name = "AXIS")]
+    pub capture_up: Option<CaptureAxis>,
     /// Orient every joint: X toward its first child, Y toward its second
     /// (or the world up), written as each joint's jointOrient.
     #[arg(long, value_enum, value_name = "ORDER", num_args = 0..=1, default_missing_value = "xyz")]
@@ -145,6 +149,25 @@ pub enum SceneUnit {
 pub enum MayaUp {
     Y,
     Z,
+}
+
+/// An axis of the capture (`--capture-up`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CaptureAxis {
+    X,
+    Y,
+    Z,
+}
+
+impl CaptureAxis {
+    pub(crate) fn axis(self) -> crate::syntax::ast::Axis {
+        use crate::syntax::ast::Axis;
+        match self {
+            CaptureAxis::X => Axis::X,
+            CaptureAxis::Y => Axis::Y,
+            CaptureAxis::Z => Axis::Z,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -518,6 +541,7 @@ fn build_into(
         pose: plan.pose,
         scene_unit: settings.scene_unit,
         maya_up: settings.maya_up,
+        capture_up: settings.capture_up,
     };
     let trc_header = reader.header().clone();
     if args.rest_trc.is_some() {
@@ -550,6 +574,12 @@ fn build_into(
                 .push(format!("skelc: using {}", posed.pose.explain()));
         }
     }
+    if let (Some(found), false) = (&posed.found_up, machine) {
+        built
+            .messages
+            .push(format!("skelc: {}", found.explain(&posed.pose)));
+    }
+
     let picture = super::picture::Capture {
         path: capture,
         unit: args.capture_unit,

@@ -29,6 +29,10 @@ pub struct CheckArgs {
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
     #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
     pub capture_unit: Option<super::build::SceneUnit>,
+    /// The capture's vertical axis, over the skeleton's `up` [default: the
+    /// skeleton's `up`, or `capture-up` of skelc.toml].
+    #[arg(long = "capture-up", value_enum, value_name = "AXIS")]
+    pub capture_up: Option<super::build::CaptureAxis>,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
     pub format: Format,
@@ -75,9 +79,16 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
             (given, _) => given.to_vec(),
         };
         let keep_zeros = super::project::keep_zeros(args.keep_zeros, args.no_keep_zeros, project);
+        let capture_up = super::project::capture_up(args.capture_up, project);
         for trc in &captures {
-            let (problems, frames) =
-                check_capture(trc, keep_zeros, args.capture_unit, &programs, &mut sources)?;
+            let (problems, frames) = check_capture(
+                trc,
+                keep_zeros,
+                args.capture_unit,
+                capture_up,
+                &programs,
+                &mut sources,
+            )?;
             checked.push((trc.display().to_string(), levels.apply(problems), frames));
         }
         diagnostics.extend(levels.apply(found));
@@ -178,6 +189,7 @@ pub(crate) fn check_capture(
     path: &Path,
     keep_zeros: bool,
     unit: Option<super::build::SceneUnit>,
+    capture_up: Option<crate::eval::CaptureUp>,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<(Vec<Diagnostic>, Option<u64>)> {
@@ -206,8 +218,20 @@ pub(crate) fn check_capture(
         diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
-    diagnostics.extend(pose_checks(path, keep_zeros, unit, programs, sources)?);
+    let reading = Reading {
+        keep_zeros,
+        unit,
+        capture_up,
+    };
+    diagnostics.extend(pose_checks(path, &reading, programs, sources)?);
     Ok((diagnostics, Some(summary.frames)))
+}
+
+/// How the capture is read for the pose checks.
+struct Reading {
+    keep_zeros: bool,
+    unit: Option<super::build::SceneUnit>,
+    capture_up: Option<crate::eval::CaptureUp>,
 }
 
 /// A diagnostic's code and primary place (file name and byte range).
@@ -221,8 +245,7 @@ type Place = (&'static str, Option<(String, u32, u32)>);
 /// file name, as in [`capture_checks`]).
 fn pose_checks(
     path: &Path,
-    keep_zeros: bool,
-    unit: Option<super::build::SceneUnit>,
+    reading: &Reading,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
@@ -232,11 +255,15 @@ fn pose_checks(
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
         let file = super::inputs::open_capture(path)?;
         // The header's problems were reported by the first reading.
-        let Ok((reader, _)) = super::inputs::read_capture_header(&name, file, sources, unit) else {
+        let Ok((reader, _)) =
+            super::inputs::read_capture_header(&name, file, sources, reading.unit)
+        else {
             continue;
         };
-        let reader = reader.keep_zeros(keep_zeros);
-        for diagnostic in crate::eval::first_frame_sanity(skeleton, reader, sources) {
+        let reader = reader.keep_zeros(reading.keep_zeros);
+        for diagnostic in
+            crate::eval::first_frame_sanity(skeleton, reader, sources, reading.capture_up)
+        {
             // One cause, one warning: the key is the code and the primary
             // place (`up = y` of a base that two skeletons inherit, the
             // capture's `Units`), not the message, which names the

@@ -20,13 +20,7 @@ pub const STDIN_NAME: &str = "<stdin>";
 /// (or `std/NAME.skel`) is the file shipped inside skelc when skelc ships
 /// `NAME`, whatever the current folder holds. Returns `NAME`.
 pub fn std_file(path: &Path) -> Option<&'static str> {
-    let text = path.to_str()?;
-    let name = text.strip_prefix("std/")?;
-    let name = name.strip_suffix(".skel").unwrap_or(name);
-    crate::std_skeletons::FILES
-        .iter()
-        .map(|(n, _)| *n)
-        .find(|n| *n == name)
+    crate::std_skeletons::std_name(path.to_str()?)
 }
 
 /// The failure to run for `std/NAME` that skelc does not ship (and that is

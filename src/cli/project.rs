@@ -72,6 +72,8 @@ pub struct BuildSettings {
     pub trc: Vec<PathBuf>,
     pub scene_unit: crate::syntax::ast::Unit,
     pub maya_up: crate::eval::MayaUp,
+    /// `--capture-up`, else `capture-up`; None: the skeleton's `up`.
+    pub capture_up: Option<crate::eval::CaptureUp>,
     pub fps: u32,
     pub keep_zeros: bool,
     /// The command line's lint levels with the file's `allow` and `deny`.
@@ -113,6 +115,7 @@ impl BuildSettings {
             trc,
             scene_unit,
             maya_up,
+            capture_up: capture_up(args.capture_up, project),
             fps: args.fps.or(project.and_then(|p| p.fps)).unwrap_or(24),
             keep_zeros: keep_zeros(args.keep_zeros, args.no_keep_zeros, project),
             levels: match project {
@@ -120,6 +123,20 @@ impl BuildSettings {
                 None => levels,
             },
         })
+    }
+}
+
+/// `--capture-up AXIS`, else `capture-up` of the project file.
+pub fn capture_up(
+    flag: Option<super::build::CaptureAxis>,
+    project: Option<&Project>,
+) -> Option<crate::eval::CaptureUp> {
+    match flag {
+        Some(axis) => Some(crate::eval::CaptureUp {
+            axis: axis.axis(),
+            key: None,
+        }),
+        None => project.and_then(|p| p.capture_up),
     }
 }
 

@@ -82,7 +82,11 @@ pub fn render(skeleton: &ir::Skeleton) -> String {
     }
     out.push_str(&format!(
         " (up = {}, {})\n",
-        skeleton.up.letter(),
+        if skeleton.up_auto {
+            "auto"
+        } else {
+            skeleton.up.letter()
+        },
         crate::diagnostics::words::count(skeleton.joints.len(), "joint")
     ));
     // (joint, prefix of its children's lines, whether it is a last child)

@@ -25,7 +25,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use crate::diagnostics::{codes, Diagnostic, LintLevels};
-use crate::eval::MayaUp;
+use crate::eval::{CaptureUp, MayaUp};
 use crate::source::{plain_io_error, FileId, SourceMap, Span};
 use crate::syntax::ast::Unit;
 
@@ -58,6 +58,9 @@ pub struct Project {
     pub scene_unit: Option<Unit>,
     /// `maya-up`: Maya's up axis for `build`.
     pub maya_up: Option<MayaUp>,
+    /// `capture-up`: the capture's vertical axis for `build` and `check`,
+    /// over the skeleton's `up`.
+    pub capture_up: Option<CaptureUp>,
     /// `fps`: Maya's frames per second for `build --animate` (a whole
     /// number from 1 to 100000, as `--fps` takes).
     pub fps: Option<u32>,

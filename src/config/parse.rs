@@ -9,10 +9,10 @@ use toml::Spanned;
 
 use super::Project;
 use crate::diagnostics::{codes, Diagnostic};
-use crate::eval::MayaUp;
+use crate::eval::{CaptureUp, MayaUp};
 use crate::resolve::suggest;
 use crate::source::{FileId, Span};
-use crate::syntax::ast::Unit;
+use crate::syntax::ast::{Axis, Unit};
 
 /// Every key of `skelc.toml`, in the order the documentation lists them.
 pub const KEYS: &[&str] = &[
@@ -21,6 +21,7 @@ pub const KEYS: &[&str] = &[
     "deny",
     "scene-unit",
     "maya-up",
+    "capture-up",
     "fps",
     "keep-zeros",
 ];
@@ -61,6 +62,7 @@ pub(super) fn parse_all(path: &Path, file: FileId, text: &str) -> (Project, Vec<
         deny: Vec::new(),
         scene_unit: None,
         maya_up: None,
+        capture_up: None,
         fps: None,
         keep_zeros: None,
     };
@@ -159,6 +161,14 @@ impl Reader {
             "maya-up" => {
                 let choices = [("y", MayaUp::Y), ("z", MayaUp::Z)];
                 project.maya_up = self.choice(key, value, "Maya up axis", &choices, "y");
+            }
+            "capture-up" => {
+                let choices = [("x", Axis::X), ("y", Axis::Y), ("z", Axis::Z)];
+                let axis = self.choice(key, value, "capture axis", &choices, "z");
+                project.capture_up = axis.map(|axis| CaptureUp {
+                    axis,
+                    key: Some(self.span(value.span())),
+                });
             }
             "fps" => project.fps = self.fps(key, value),
             "keep-zeros" => match value.get_ref() {

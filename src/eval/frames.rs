@@ -37,7 +37,8 @@ pub struct Evaluated {
 
 impl FrameEvaluator {
     /// Compiles the rules of `skeleton` and the `points` for the capture
-    /// of `header`.
+    /// of `header`, along the vertical axis `space` says (the one the rest
+    /// pose settled, which `up = auto` or `--capture-up` may have changed).
     pub fn new(
         skeleton: &ir::Skeleton,
         points: &[ir::Point],
@@ -60,7 +61,7 @@ impl FrameEvaluator {
         let compiler = Compiler {
             slots: &slots,
             per_mm: 1.0 / header.units.in_mm(),
-            up: skeleton.up.index(),
+            up: space.capture_up.index(),
         };
         FrameEvaluator {
             joints: skeleton
@@ -73,7 +74,7 @@ impl FrameEvaluator {
             cells: vec![None; columns.len()],
             columns,
             capture_positions: vec![None; skeleton.joints.len()],
-            up: skeleton.up.index(),
+            up: space.capture_up.index(),
             space,
         }
     }

@@ -22,13 +22,14 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
+pub use sanity::CaptureUp;
 pub use space::{MayaUp, SceneSpace};
 
 use crate::capture::{CaptureSummary, GapKind, MarkerGaps, TrcHeader};
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::resolve::{ir, suggest};
 use crate::source::{SourceMap, Span};
-use crate::syntax::ast::Unit;
+use crate::syntax::ast::{Axis, Unit};
 use rules::{Compiler, Evaluator, Failure, MissingUse, Rule};
 
 /// Which pose of the capture to build the skeleton in.
@@ -53,6 +54,9 @@ pub struct Options {
     /// Maya's scene unit (centimetres unless the scene says otherwise).
     pub scene_unit: Unit,
     pub maya_up: MayaUp,
+    /// The capture's vertical axis, when the command line or the project
+    /// file says it: it wins over the skeleton's `up`.
+    pub capture_up: Option<CaptureUp>,
 }
 
 impl Default for Options {
@@ -61,6 +65,39 @@ impl Default for Options {
             pose: PoseChoice::FirstComplete,
             scene_unit: Unit::Cm,
             maya_up: MayaUp::Y,
+            capture_up: None,
+        }
+    }
+}
+
+/// What `up = auto` found in the rest pose.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FoundUp {
+    /// The pose stands along `axis`: from the joint `from` (the root) up
+    /// to the joint `to`.
+    Along {
+        axis: Axis,
+        from: String,
+        to: String,
+    },
+    /// The pose does not say (no spine, or one upside down): the default
+    /// `y` is kept; `why` in words.
+    CannotTell { why: String },
+}
+
+impl FoundUp {
+    /// The finding in words, with the flag that overrides it, for the
+    /// build's line on stderr.
+    pub fn explain(&self, pose: &Pose) -> String {
+        match self {
+            FoundUp::Along { axis, from, to } => format!(
+                "the capture stands along `{}` in {}, from `{from}` up to `{to}` (`--capture-up AXIS` says otherwise)",
+                axis.letter(),
+                pose.describe()
+            ),
+            FoundUp::CannotTell { why } => format!(
+                "cannot tell which axis the capture stands along ({why}), so its vertical is `y`; `--capture-up AXIS` says it"
+            ),
         }
     }
 }
@@ -147,6 +184,9 @@ pub struct PosedSkeleton {
     pub joints: Vec<PosedJoint>,
     pub pose: Pose,
     pub space: SceneSpace,
+    /// What `up = auto` found (None when the skeleton gives its axis, or
+    /// the build was told it).
+    pub found_up: Option<FoundUp>,
 }
 
 /// One joint with its position.
@@ -579,6 +619,81 @@ pub fn evaluate<R: FrameSource>(
     sources: &mut SourceMap,
     options: &Options,
 ) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
+    match options.capture_up {
+        Some(given) => evaluate_standing(
+            &skeleton.standing_along(given.axis),
+            reader,
+            sources,
+            options,
+        ),
+        None => evaluate_standing(skeleton, reader, sources, options),
+    }
+}
+
+/// The rule positions of every joint in one pose's cells (in the
+/// capture's units and axes; None where a joint cannot be evaluated),
+/// and the joints that failed on their own (not through a joint they use).
+fn evaluate_joints(
+    skeleton: &ir::Skeleton,
+    rules: &[Rule],
+    cells: &rules::Cells,
+) -> (Vec<Option<DVec3>>, Vec<(ir::JointId, Failure)>) {
+    let up = skeleton.up.index();
+    let mut positions: Vec<Option<DVec3>> = vec![None; skeleton.joints.len()];
+    let mut failures: Vec<(ir::JointId, Failure)> = Vec::new();
+    for &id in &skeleton.eval_order {
+        let Some(rule) = rules.get(id.index()) else {
+            continue;
+        };
+        let evaluator = Evaluator {
+            cells,
+            joints: &positions,
+            up,
+        };
+        match evaluator.point(rule) {
+            Ok(p) => {
+                if let Some(slot) = positions.get_mut(id.index()) {
+                    *slot = Some(p);
+                }
+            }
+            Err(Failure::Upstream) => {}
+            Err(failure) => failures.push((id, failure)),
+        }
+    }
+    (positions, failures)
+}
+
+/// `up = auto`: the axis the rest pose stands along, from the root up its
+/// spine ([`sanity::spine`]). The joints that give it (the root, the head)
+/// seldom depend on `up`, so the pose evaluated with the default `y` says.
+fn find_up(skeleton: &ir::Skeleton, positions: &[Option<DVec3>]) -> FoundUp {
+    let Some(spine) = sanity::spine(skeleton, positions) else {
+        return FoundUp::CannotTell {
+            why: "the skeleton has no spine from its root, or it has no length in this pose"
+                .to_string(),
+        };
+    };
+    let from = skeleton.joint(skeleton.root()).name.clone();
+    let to = skeleton.joint(spine.end).name.clone();
+    match spine.stands_along() {
+        (axis, true) => FoundUp::Along { axis, from, to },
+        (axis, false) => FoundUp::CannotTell {
+            why: format!(
+                "from `{from}` to `{to}` the pose runs down `{}`",
+                axis.letter()
+            ),
+        },
+    }
+}
+
+/// [`evaluate`] once the vertical axis is the skeleton's `up` (or is to
+/// be found, for `up = auto`).
+fn evaluate_standing<R: FrameSource>(
+    skeleton: &ir::Skeleton,
+    reader: R,
+    sources: &mut SourceMap,
+    options: &Options,
+) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
     let header = reader.header().clone();
     let mut diagnostics = check_capture(skeleton, &header);
     if diagnostics.iter().any(Diagnostic::is_error) {
@@ -622,28 +737,22 @@ pub fn evaluate<R: FrameSource>(
         }
     };
 
-    let up = skeleton.up.index();
-    let mut positions: Vec<Option<DVec3>> = vec![None; skeleton.joints.len()];
-    let mut failures: Vec<(ir::JointId, Failure)> = Vec::new();
-    for &id in &skeleton.eval_order {
-        let Some(rule) = rules.get(id.index()) else {
-            continue;
-        };
-        let evaluator = Evaluator {
-            cells: &picked.cells,
-            joints: &positions,
-            up,
-        };
-        match evaluator.point(rule) {
-            Ok(p) => {
-                if let Some(slot) = positions.get_mut(id.index()) {
-                    *slot = Some(p);
-                }
-            }
-            Err(Failure::Upstream) => {}
-            Err(failure) => failures.push((id, failure)),
+    let found_up = skeleton.up_auto.then(|| {
+        find_up(
+            skeleton,
+            &evaluate_joints(skeleton, &rules, &picked.cells).0,
+        )
+    });
+    let standing;
+    let (skeleton, rules) = match &found_up {
+        Some(FoundUp::Along { axis, .. }) if *axis != skeleton.up => {
+            standing = skeleton.standing_along(*axis);
+            (&standing, needed.compile(&standing, header.units))
         }
-    }
+        _ => (skeleton, rules),
+    };
+    let up = skeleton.up.index();
+    let (positions, mut failures) = evaluate_joints(skeleton, &rules, &picked.cells);
     // The `orient` points must be evaluable in the rest pose too: a missing
     // marker there is the joint's E0402, like one of its rule.
     let orient_compiler = Compiler {
@@ -776,7 +885,13 @@ pub fn evaluate<R: FrameSource>(
         "read",
     ));
     lints.extend(origin_lints(&rules, &needed, &picked));
-    lints.extend(pose_sanity(skeleton, &needed, &header, &picked, &positions));
+    let facts = SanityFacts {
+        capture_up: options.capture_up,
+        editable: crate::std_skeletons::std_name(sources.name(skeleton.name_span.file)).is_none(),
+    };
+    lints.extend(pose_sanity(
+        skeleton, &needed, &header, &picked, &positions, &facts,
+    ));
     if let Some(finish) = scan.finish.take() {
         // The capture's own lints (W0301, W0302) obey the skeleton's
         // `allow` too: they are reported for this build of it.
@@ -794,8 +909,15 @@ pub fn evaluate<R: FrameSource>(
         joints,
         pose: picked.pose,
         space,
+        found_up,
     };
     (Some(posed), diagnostics)
+}
+
+/// What the pose sanity lints know of the build besides the pose.
+struct SanityFacts {
+    capture_up: Option<CaptureUp>,
+    editable: bool,
 }
 
 /// The pose sanity lints ([`sanity`]) of the evaluated pose.
@@ -805,6 +927,7 @@ fn pose_sanity(
     header: &TrcHeader,
     picked: &pose::Picked,
     positions: &[Option<DVec3>],
+    build: &SanityFacts,
 ) -> Vec<Diagnostic> {
     let Some(evaluated) = positions.iter().copied().collect::<Option<Vec<DVec3>>>() else {
         return Vec::new();
@@ -826,6 +949,8 @@ fn pose_sanity(
     let pose = picked.pose.describe();
     let facts = sanity::PoseFacts {
         skeleton,
+        capture_up: build.capture_up,
+        editable: build.editable,
         positions: &evaluated,
         unit: header.units,
         units_span: header.units_span,
@@ -844,8 +969,13 @@ pub fn first_frame_sanity<R: FrameSource>(
     skeleton: &ir::Skeleton,
     reader: R,
     sources: &mut SourceMap,
+    capture_up: Option<CaptureUp>,
 ) -> Vec<Diagnostic> {
-    let (posed, diagnostics) = evaluate(skeleton, reader, sources, &Options::default());
+    let options = Options {
+        capture_up,
+        ..Options::default()
+    };
+    let (posed, diagnostics) = evaluate(skeleton, reader, sources, &options);
     if posed.is_none() {
         return Vec::new();
     }

@@ -143,6 +143,7 @@ impl Compiler<'_> {
             ir::Length::Component { point, axis, .. } => {
                 Length::Component(Box::new(self.point(point)), axis.index())
             }
+            ir::Length::Up { point, .. } => Length::Component(Box::new(self.point(point)), self.up),
         }
     }
 }

@@ -2,11 +2,15 @@
 //! without errors but is probably not what the capture holds.
 //!
 //! - `up_axis_mismatch` (W0405): the pose does not stand along the
-//!   skeleton's `up` axis.
+//!   capture's vertical axis (the skeleton's `up`, or `--capture-up`).
 //! - `implausible_scale` (W0406): the skeleton is implausibly small or
 //!   large in the capture's declared unit.
 //! - `collinear_outside` (W0407): a `collinear` point lies outside the
-//!   segment between its two points by more than the segment's length.
+//!   segment between its two points by more than the segment's length
+//!   (not reported beside W0405, which explains it: heights are measured
+//!   along the wrong axis).
+//!
+//! [`spine`] is also the measure `up = auto` finds the vertical with.
 //!
 //! [`pose_lints`] is a pure function of the resolved skeleton and its
 //! joint positions (in the capture's units and axes), so that `build` (on
@@ -51,9 +55,35 @@ pub static CODES: [&codes::Code; 3] = [
     &codes::COLLINEAR_OUTSIDE,
 ];
 
+/// The capture's vertical axis said outside the skeleton, which wins over
+/// its `up`: `--capture-up AXIS`, or `capture-up = "AXIS"` in the project
+/// file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CaptureUp {
+    pub axis: Axis,
+    /// The value of `capture-up` in the project file; None for the flag.
+    pub key: Option<Span>,
+}
+
+impl CaptureUp {
+    /// Where it was said, in words: `--capture-up z`.
+    pub fn describe(&self) -> String {
+        match self.key {
+            Some(_) => format!("`capture-up = \"{}\"` in `skelc.toml`", self.axis.letter()),
+            None => format!("`--capture-up {}`", self.axis.letter()),
+        }
+    }
+}
+
 /// What the lints look at: a skeleton in one pose.
 pub struct PoseFacts<'a> {
+    /// The skeleton, its `up` the vertical axis the pose was evaluated with.
     pub skeleton: &'a ir::Skeleton,
+    /// Set when that axis came from `--capture-up` or the project file.
+    pub capture_up: Option<CaptureUp>,
+    /// Whether the skeleton's file is the user's (not a std file), so that
+    /// a help may propose an edit of its `up`.
+    pub editable: bool,
     /// Every joint's position, in the order of `skeleton.joints`, in the
     /// capture's units and axes.
     pub positions: &'a [DVec3],
@@ -75,8 +105,31 @@ pub type PointIn<'a> = dyn Fn(&ir::Point) -> Option<DVec3> + 'a;
 pub fn pose_lints(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     out.extend(implausible_scale(facts));
-    out.extend(up_axis_mismatch(facts));
-    out.extend(collinear_outside(facts, point));
+    let collinears = collinear_outside(facts, point);
+    match up_axis_mismatch(facts) {
+        // A wrong vertical puts `collinear` heights on the wrong axis: one
+        // diagnostic for the one cause, naming the rules it threw off.
+        Some(mut mismatch) => {
+            if !collinears.is_empty() && !super::allowed_by(facts.skeleton, &mismatch) {
+                let joints: Vec<&str> = collinears.iter().map(|(j, _)| j.as_str()).collect();
+                mismatch = mismatch.with_note(format!(
+                    "`collinear` measures heights along `{}` too, which puts {} outside {}",
+                    facts.skeleton.up.letter(),
+                    crate::resolve::suggest::list(&joints),
+                    if joints.len() == 1 {
+                        "its segment"
+                    } else {
+                        "their segments"
+                    }
+                ));
+                out.push(mismatch);
+            } else {
+                out.push(mismatch);
+                out.extend(collinears.into_iter().map(|(_, d)| d));
+            }
+        }
+        None => out.extend(collinears.into_iter().map(|(_, d)| d)),
+    }
     out
 }
 
@@ -213,69 +266,151 @@ pub fn spine_end(skeleton: &ir::Skeleton) -> Option<(ir::JointId, usize)> {
     }
 }
 
+/// What a pose says about which way is up: the direction from the root
+/// to the end of the spine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spine {
+    pub end: ir::JointId,
+    /// From the root to `end`, in the capture's units and axes.
+    pub rise: DVec3,
+    /// `end` is the end of a spine of [`MIN_SPINE_BONES`] or more bones;
+    /// otherwise it is the highest joint above the root (see [`spine`]).
+    pub long: bool,
+}
+
+impl Spine {
+    /// The axis the spine runs closest to, and whether it runs up it (the
+    /// head above the root) rather than down.
+    pub fn stands_along(&self) -> (Axis, bool) {
+        let rise = self.rise;
+        let closest = [Axis::X, Axis::Y, Axis::Z]
+            .into_iter()
+            .max_by(|a, b| rise[a.index()].abs().total_cmp(&rise[b.index()].abs()))
+            .unwrap_or(Axis::Y);
+        (closest, rise[closest.index()] > 0.0)
+    }
+}
+
+/// The spine of the skeleton in this pose: from the root to the end of
+/// [`spine_end`]; when that spine has fewer than [`MIN_SPINE_BONES`] bones
+/// (an imported Vicon subject: `Pelvis` -> `Thorax`, with `Head` beside
+/// it), to the highest joint above the root instead: the unsided one
+/// farthest from it (sided joints are left out, so that arms in a T-pose do
+/// not mislead it). None when there is none, when a joint it needs has no
+/// position, or when the spine is shorter than [`MIN_SPINE_FRACTION`] of
+/// the skeleton's size and so says nothing.
+pub fn spine(skeleton: &ir::Skeleton, positions: &[Option<DVec3>]) -> Option<Spine> {
+    let at = |id: ir::JointId| positions.get(id.index()).copied().flatten();
+    let root = at(skeleton.root())?;
+    let (end, bones) = spine_end(skeleton)?;
+    let (end, long) = if bones >= MIN_SPINE_BONES {
+        (end, true)
+    } else {
+        let highest = (1..skeleton.joints.len())
+            .map(|i| ir::JointId(i as u32))
+            .filter(|&id| lints::partner(&skeleton.joint(id).name).is_none())
+            .filter_map(|id| Some((id, at(id)?.distance(root))))
+            .max_by(|a, b| a.1.total_cmp(&b.1))?;
+        (highest.0, false)
+    };
+    let rise = at(end)? - root;
+    let known: Vec<DVec3> = positions.iter().copied().flatten().collect();
+    let length = rise.length();
+    (length.is_finite() && length > MIN_SPINE_FRACTION * size(&known)).then_some(Spine {
+        end,
+        rise,
+        long,
+    })
+}
+
 fn up_axis_mismatch(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
     let skeleton = facts.skeleton;
-    let (end, bones) = spine_end(skeleton)?;
-    if bones < MIN_SPINE_BONES {
-        return None;
-    }
-    let root = facts.positions.get(skeleton.root().index())?;
-    let top = facts.positions.get(end.index())?;
-    let spine = *top - *root;
-    let length = spine.length();
-    if !(length.is_finite() && length > MIN_SPINE_FRACTION * size(facts.positions)) {
-        return None;
-    }
+    let positions: Vec<Option<DVec3>> = facts.positions.iter().copied().map(Some).collect();
+    let spine = spine(skeleton, &positions)?;
+    let rise = spine.rise;
     let up = skeleton.up;
-    if spine[up.index()] / length >= MAX_TILT_DEGREES.to_radians().cos() {
+    if rise[up.index()] / rise.length() >= MAX_TILT_DEGREES.to_radians().cos() {
         return None;
     }
-    let axes = [Axis::X, Axis::Y, Axis::Z];
-    let closest = axes
-        .into_iter()
-        .max_by(|a, b| spine[a.index()].abs().total_cmp(&spine[b.index()].abs()))
-        .unwrap_or(up);
-    let upward = spine[closest.index()] > 0.0;
+    let (closest, upward) = spine.stands_along();
     let suggested = if upward {
         closest.letter().to_string()
     } else {
         format!("-{}", closest.letter())
     };
     let unit = facts.unit.suffix();
-    let end_name = &skeleton.joint(end).name;
+    let end_name = &skeleton.joint(spine.end).name;
     let root_name = &skeleton.joint(skeleton.root()).name;
     let mut d = Diagnostic::new(
         &codes::UP_AXIS_MISMATCH,
-        format!(
-            "the skeleton `{}` has `up = {}`, but its pose in {} of `{}` stands along `{suggested}`",
-            skeleton.name,
-            up.letter(),
-            facts.pose,
-            facts.capture
-        ),
+        match facts.capture_up {
+            Some(given) => format!(
+                "the capture's vertical axis is `{}` ({}), but the pose of the skeleton `{}` in {} of `{}` stands along `{suggested}`",
+                up.letter(),
+                given.describe(),
+                skeleton.name,
+                facts.pose,
+                facts.capture
+            ),
+            None => format!(
+                "the skeleton `{}` has `up = {}`, but its pose in {} of `{}` stands along `{suggested}`",
+                skeleton.name,
+                up.letter(),
+                facts.pose,
+                facts.capture
+            ),
+        },
     );
-    d = match skeleton.up_span {
-        Some(span) => d.with_primary(span, format!("`up = {}` is set here", up.letter())),
-        None => d.with_primary(
+    d = match (facts.capture_up, skeleton.up_span) {
+        (Some(CaptureUp { key: Some(key), .. }), _) => d.with_primary(
+            key,
+            format!("`capture-up = \"{}\"` is set here", up.letter()),
+        ),
+        (Some(CaptureUp { key: None, .. }), _) => d.with_primary(
+            skeleton.name_span,
+            format!("built with `--capture-up {}`", up.letter()),
+        ),
+        (None, Some(span)) => d.with_primary(span, format!("`up = {}` is set here", up.letter())),
+        (None, None) => d.with_primary(
             skeleton.name_span,
             format!("`{}` sets no `up`, so it is `y`", skeleton.name),
         ),
     };
+    let end_words = if spine.long {
+        format!("`{end_name}`, the end of the spine from `{root_name}`")
+    } else {
+        format!("`{end_name}`, the highest joint above `{root_name}`")
+    };
     d = d
-        .with_secondary(
-            skeleton.joint(end).name_span,
-            format!("`{end_name}`, the end of the spine from `{root_name}`"),
-        )
+        .with_secondary(skeleton.joint(spine.end).name_span, end_words)
         .with_note(format!(
             "from `{root_name}` to `{end_name}` the pose moves {} along x, {} along y and {} along z ({unit})",
-            amount(spine.x),
-            amount(spine.y),
-            amount(spine.z)
+            amount(rise.x),
+            amount(rise.y),
+            amount(rise.z)
         ));
     Some(if upward {
+        // The flag and the project key say the lab's axis without an edit
+        // of a file the user may not own (a std skeleton).
+        let say = match facts.capture_up {
+            Some(CaptureUp { key: Some(_), .. }) => {
+                format!("write `capture-up = \"{suggested}\"` in `skelc.toml`")
+            }
+            Some(CaptureUp { key: None, .. }) => format!("build with `--capture-up {suggested}`"),
+            None => format!(
+                "build with `--capture-up {suggested}`, or write `capture-up = \"{suggested}\"` in `skelc.toml`"
+            ),
+        };
+        let edit = if facts.editable && facts.capture_up.is_none() {
+            format!(
+                ", or write `up = {suggested}` (or `up = auto`) in the skeleton `{}`",
+                skeleton.name
+            )
+        } else {
+            String::new()
+        };
         d.with_help(format!(
-            "write `up = {suggested}` in the skeleton `{}`",
-            skeleton.name
+            "the capture stands along `{suggested}`: {say}{edit}"
         ))
     } else {
         d.with_help(format!(
@@ -321,7 +456,8 @@ fn used_collinears<'r>(rule: &'r ir::Point, point: &PointIn<'_>, out: &mut Vec<&
     }
 }
 
-fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<Diagnostic> {
+/// The `collinear_outside` warnings, each with its joint's name.
+fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<(String, Diagnostic)> {
     let skeleton = facts.skeleton;
     let up = skeleton.up.index();
     let per_mm = 1.0 / facts.unit.in_mm();
@@ -334,6 +470,7 @@ fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<Diagnost
             ir::Height::Length(ir::Length::Component { point: p, axis, .. }) => {
                 point(p).map(|p| p[axis.index()])
             }
+            ir::Height::Length(ir::Length::Up { point: p, .. }) => point(p).map(|p| p[up]),
         }
     };
     let mut out = Vec::new();
@@ -360,14 +497,17 @@ fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<Diagnost
             if outside <= MAX_OUTSIDE_SEGMENTS {
                 continue;
             }
-            out.push(collinear_diagnostic(
-                facts,
-                joint,
-                *span,
-                [a, b].map(|p| print::rule(skeleton, p)),
-                print::rule(skeleton, beyond),
-                outside,
-                [pa[up], pb[up], h],
+            out.push((
+                joint.name.clone(),
+                collinear_diagnostic(
+                    facts,
+                    joint,
+                    *span,
+                    [a, b].map(|p| print::rule(skeleton, p)),
+                    print::rule(skeleton, beyond),
+                    outside,
+                    [pa[up], pb[up], h],
+                ),
             ));
         }
     }
@@ -456,6 +596,7 @@ mod tests {
             name_span: span(),
             docs: Vec::new(),
             up,
+            up_auto: false,
             up_span: None,
             markerset: None,
             eval_order: (0..built.len() as u32).map(JointId).collect(),
@@ -487,6 +628,8 @@ mod tests {
     fn lints_of(skeleton: &Skeleton, positions: &[DVec3], unit: Unit) -> Vec<&'static str> {
         let facts = PoseFacts {
             skeleton,
+            capture_up: None,
+            editable: true,
             positions,
             unit,
             units_span: span(),

@@ -188,7 +188,7 @@ impl Printer {
         match statement {
             ast::Statement::Up { comments, axis, .. } => {
                 self.comments(comments, 1, blank);
-                self.line(1, &format!("up = {}", axis.letter()));
+                self.line(1, &format!("up = {}", axis.word()));
             }
             ast::Statement::Allow { comments, lint, .. } => {
                 self.comments(comments, 1, blank);

@@ -22,6 +22,8 @@ pub struct Settings {
     pub capture: Option<PathBuf>,
     pub levels: LintLevels,
     pub keep_zeros: bool,
+    /// `capture-up` of the project file.
+    pub capture_up: Option<crate::eval::CaptureUp>,
 }
 
 /// A document after the front end (and the capture checks).
@@ -93,6 +95,7 @@ pub fn analyze(
             capture,
             settings.keep_zeros,
             None,
+            settings.capture_up,
             std::slice::from_ref(&program),
             &mut sources,
         ) {

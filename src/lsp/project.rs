@@ -90,6 +90,7 @@ pub fn settings_for(
             None => command_line,
         },
         keep_zeros: client.keep_zeros || project.as_ref().and_then(|p| p.keep_zeros) == Some(true),
+        capture_up: project.as_ref().and_then(|p| p.capture_up),
     };
     (settings, problems)
 }

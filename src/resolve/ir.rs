@@ -37,8 +37,12 @@ pub struct Skeleton {
     pub name_span: Span,
     /// `///` lines before the skeleton.
     pub docs: Vec<String>,
-    /// The capture's vertical axis (`up = ...`, default `y`).
+    /// The capture's vertical axis (`up = ...`, default `y`); with
+    /// `up = auto`, `y` until `eval` finds the axis the rest pose stands
+    /// along (see [`Skeleton::standing_along`]).
     pub up: Axis,
+    /// `up = auto`: `up` is the default, to be found from the rest pose.
+    pub up_auto: bool,
     /// Where `up` was set (in this skeleton or the base it inherits it
     /// from); None when it is the default `y`.
     pub up_span: Option<Span>,
@@ -55,6 +59,17 @@ pub struct Skeleton {
 }
 
 impl Skeleton {
+    /// This skeleton with `up` the capture's vertical axis as the build
+    /// found it (`--capture-up`, the project file, or the axis of `up =
+    /// auto`): what every stage after the rest pose evaluates with.
+    pub fn standing_along(&self, up: Axis) -> Skeleton {
+        Skeleton {
+            up,
+            up_auto: false,
+            ..self.clone()
+        }
+    }
+
     pub fn joint(&self, id: JointId) -> &Joint {
         &self.joints[id.index()]
     }
@@ -281,23 +296,28 @@ pub enum Length {
     /// A literal, stored in millimetres; `eval` converts it to the
     /// capture's unit.
     Literal { millimetres: f64, span: Span },
-    /// `P.x`, `P.y`, `P.z`, or `P.up` (already resolved to an axis).
+    /// `P.x`, `P.y`, `P.z`.
     Component {
         point: Box<Point>,
         axis: Axis,
         span: Span,
     },
+    /// `P.up`: along the skeleton's `up`, which `--capture-up` or `up =
+    /// auto` may settle only when the skeleton is built on a capture.
+    Up { point: Box<Point>, span: Span },
 }
 
 impl Length {
     pub fn span(&self) -> Span {
         match self {
-            Length::Literal { span, .. } | Length::Component { span, .. } => *span,
+            Length::Literal { span, .. }
+            | Length::Component { span, .. }
+            | Length::Up { span, .. } => *span,
         }
     }
 
     fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
-        if let Length::Component { point, .. } = self {
+        if let Length::Component { point, .. } | Length::Up { point, .. } = self {
             point.visit(f);
         }
     }

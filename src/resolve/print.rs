@@ -3,7 +3,7 @@
 use super::ir::{Height, Length, Point, Skeleton};
 
 /// The rule of a joint in `.skel` syntax. Lengths are written in
-/// millimetres (the IR keeps no unit), `.up` as the axis it resolved to.
+/// millimetres (the IR keeps no unit), `.up` as written.
 pub fn rule(skeleton: &Skeleton, point: &Point) -> String {
     let mut out = String::new();
     write_point(skeleton, point, &mut out);
@@ -84,7 +84,11 @@ fn write_point(skeleton: &Skeleton, point: &Point, out: &mut String) {
 fn write_length(skeleton: &Skeleton, length: &Length, out: &mut String) {
     match length {
         Length::Literal { millimetres, .. } => out.push_str(&format!("{millimetres}mm")),
-        Length::Component { point, axis, .. } => {
+        Length::Component { point, .. } | Length::Up { point, .. } => {
+            let axis = match length {
+                Length::Component { axis, .. } => axis.letter(),
+                _ => "up",
+            };
             let needs_parens = !matches!(**point, Point::Marker { .. } | Point::Joint { .. });
             if needs_parens {
                 out.push('(');
@@ -94,7 +98,7 @@ fn write_length(skeleton: &Skeleton, length: &Length, out: &mut String) {
                 out.push(')');
             }
             out.push('.');
-            out.push_str(axis.letter());
+            out.push_str(axis);
         }
     }
 }

@@ -9,7 +9,7 @@ use super::suggest;
 use super::MarkerSetInfo;
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::source::Span;
-use crate::syntax::ast::{self, Axis, Component, ExprKind};
+use crate::syntax::ast::{self, Component, ExprKind};
 
 /// Rules nested deeper than this are refused rather than walked, so that a
 /// generated `a else b else ...` of thousands of links cannot overflow the
@@ -38,7 +38,6 @@ pub struct Names<'n> {
     pub removed: &'n HashMap<&'n str, (Span, &'n str)>,
     /// The skeleton's marker set, if it declares one.
     pub set: Option<&'n MarkerSetInfo<'n>>,
-    pub up: Axis,
 }
 
 /// The three types of rule values.
@@ -161,15 +160,15 @@ impl<'n, 'd> Checker<'n, 'd> {
             ExprKind::Component {
                 point, component, ..
             } => {
-                let inner = self.point(point, depth)?;
-                let axis = match component {
-                    Component::Axis(axis) => *axis,
-                    Component::Up => self.names.up,
-                };
-                Some(Value::Length(Length::Component {
-                    point: Box::new(inner),
-                    axis,
-                    span: expr.span,
+                let point = Box::new(self.point(point, depth)?);
+                let span = expr.span;
+                Some(Value::Length(match component {
+                    Component::Axis(axis) => Length::Component {
+                        point,
+                        axis: *axis,
+                        span,
+                    },
+                    Component::Up => Length::Up { point, span },
                 }))
             }
             ExprKind::Else { first, fallback } => {

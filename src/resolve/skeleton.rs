@@ -10,7 +10,7 @@ use super::scope::Scope;
 use super::{lints, order, suggest};
 use crate::diagnostics::{codes, Diagnostic, Severity};
 use crate::source::Span;
-use crate::syntax::ast::{self, Axis};
+use crate::syntax::ast::{self, Axis, UpAxis};
 
 /// Names every Maya scene already has.
 const RESERVED_MAYA_NAMES: [&str; 8] = [
@@ -49,7 +49,7 @@ struct DraftJoint<'a> {
 pub struct Built<'a> {
     /// Live joints in depth-first pre-order.
     joints: Vec<DraftJoint<'a>>,
-    up: Axis,
+    up: UpAxis,
     /// Where `up` was set, if it was.
     up_span: Option<Span>,
     set: Option<&'a str>,
@@ -67,7 +67,7 @@ impl Built<'_> {
     pub fn broken() -> Self {
         Built {
             joints: Vec::new(),
-            up: Axis::Y,
+            up: UpAxis::Axis(Axis::Y),
             up_span: None,
             set: None,
             allows: Vec::new(),
@@ -97,7 +97,7 @@ pub fn resolve<'a>(
     let mut import_poisoned = false;
 
     // Settings.
-    let mut up: Option<(Axis, Span)> = None;
+    let mut up: Option<(UpAxis, Span)> = None;
     let mut allows: Vec<String> = base.map(|b| b.allows.clone()).unwrap_or_default();
     for statement in &skeleton.body {
         match statement {
@@ -122,7 +122,7 @@ pub fn resolve<'a>(
     }
     let (up, up_span) = match up {
         Some((axis, span)) => (axis, Some(span)),
-        None => base.map_or((Axis::Y, None), |b| (b.up, b.up_span)),
+        None => base.map_or((UpAxis::Axis(Axis::Y), None), |b| (b.up, b.up_span)),
     };
     let set_name: Option<&'a str> = match &skeleton.markerset {
         Some(set) => {
@@ -294,7 +294,6 @@ pub fn resolve<'a>(
             joints: &names,
             removed: &removed,
             set,
-            up,
         },
         &mut errors,
         &mut warnings,
@@ -884,7 +883,7 @@ fn build_ir(
     joints: &[DraftJoint<'_>],
     (rules, orients): (Vec<Option<ir::Point>>, Vec<Option<ir::Orient>>),
     eval_order: Vec<usize>,
-    (up, up_span): (Axis, Option<Span>),
+    (up, up_span): (UpAxis, Option<Span>),
     set: Option<&str>,
     allows: &[String],
 ) -> Option<ir::Skeleton> {
@@ -914,7 +913,12 @@ fn build_ir(
         name: skeleton.name.text.clone(),
         name_span: skeleton.name.span,
         docs: skeleton.docs.clone(),
-        up,
+        // Until `eval` finds the axis of `up = auto`, it is the default.
+        up: match up {
+            UpAxis::Axis(axis) => axis,
+            UpAxis::Auto => Axis::Y,
+        },
+        up_auto: up == UpAxis::Auto,
         up_span,
         markerset: set.map(String::from),
         joints: ir_joints,

@@ -104,10 +104,10 @@ pub struct Skeleton {
 /// One statement of a skeleton body.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Statement {
-    /// `up = x | y | z`.
+    /// `up = x | y | z | auto`.
     Up {
         comments: Vec<Comment>,
-        axis: Axis,
+        axis: UpAxis,
         axis_span: Span,
         span: Span,
     },
@@ -206,6 +206,24 @@ impl Axis {
             Axis::X => "x",
             Axis::Y => "y",
             Axis::Z => "z",
+        }
+    }
+}
+
+/// What `up = ...` says: an axis, or `auto` (the axis the rest pose
+/// stands along, found when the skeleton is built on a capture).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum UpAxis {
+    Axis(Axis),
+    Auto,
+}
+
+impl UpAxis {
+    /// The word written after `up =`.
+    pub fn word(self) -> &'static str {
+        match self {
+            UpAxis::Axis(axis) => axis.letter(),
+            UpAxis::Auto => "auto",
         }
     }
 }

@@ -48,7 +48,7 @@ fn words(rule: Rule) -> &'static str {
         | Rule::call
         | Rule::primary => "a rule",
         Rule::component => "a coordinate (`x`, `y`, `z` or `up`)",
-        Rule::axis => "an axis (`x`, `y` or `z`)",
+        Rule::axis => "an axis (`x`, `y`, `z` or `auto`)",
         Rule::name | Rule::ident | Rule::ident_char | Rule::keyword => "a name",
         Rule::string | Rule::string_inner | Rule::string_char | Rule::escape => "a string",
         Rule::number_lit | Rule::number => "a number",

@@ -902,9 +902,10 @@ impl<'t> Parser<'t> {
                 let axis_span =
                     self.span(offset + axis.as_span().start()..offset + axis.as_span().end());
                 let axis = match axis.as_str() {
-                    "x" => ast::Axis::X,
-                    "z" => ast::Axis::Z,
-                    _ => ast::Axis::Y,
+                    "x" => ast::UpAxis::Axis(ast::Axis::X),
+                    "z" => ast::UpAxis::Axis(ast::Axis::Z),
+                    "auto" => ast::UpAxis::Auto,
+                    _ => ast::UpAxis::Axis(ast::Axis::Y),
                 };
                 Some(ast::Statement::Up {
                     comments,

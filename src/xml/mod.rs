@@ -554,9 +554,10 @@ impl<'t> Reader<'t> {
                 "markerset" => markerset = self.whole_name(&attribute, &value, "marker set"),
                 "up" => {
                     let axis = match value.text.trim() {
-                        "x" => Some(ast::Axis::X),
-                        "y" => Some(ast::Axis::Y),
-                        "z" => Some(ast::Axis::Z),
+                        "x" => Some(ast::UpAxis::Axis(ast::Axis::X)),
+                        "y" => Some(ast::UpAxis::Axis(ast::Axis::Y)),
+                        "z" => Some(ast::UpAxis::Axis(ast::Axis::Z)),
+                        "auto" => Some(ast::UpAxis::Auto),
                         _ => None,
                     };
                     let span = self.span(attribute.range_value());
@@ -572,7 +573,7 @@ impl<'t> Reader<'t> {
                                 &codes::INVALID_XML_ATTRIBUTE_VALUE,
                                 format!("`{}` is not an axis", value.text),
                             )
-                            .with_primary(span, "expected `x`, `y` or `z`")
+                            .with_primary(span, "expected `x`, `y`, `z` or `auto`")
                             .with_help("write `up=\"y\"` when the capture's vertical axis is Y"),
                         ),
                     }

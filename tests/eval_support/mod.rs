@@ -127,6 +127,7 @@ impl Fixture {
             name_span: self.span(),
             docs: Vec::new(),
             up,
+            up_auto: false,
             up_span: None,
             markerset: None,
             joints: built,
