@@ -143,7 +143,7 @@ fn std_paths_are_files_wherever_a_file_is_taken() {
     );
     assert_eq!((code, stderr.as_str()), (0, ""), "{shown}");
     assert!(
-        stdout.starts_with("skeleton one_arm : plug_in_gait (up = y, "),
+        stdout.starts_with("skeleton one_arm : plug_in_gait (up = auto, "),
         "{stdout}"
     );
     insta::assert_snapshot!("tree_std_human", shown);

@@ -77,7 +77,7 @@ fn the_example_of_the_language_reference_parses_to_its_tree() {
     assert!(matches!(
         human.body[0],
         ast::Statement::Up {
-            axis: ast::Axis::Y,
+            axis: ast::UpAxis::Axis(ast::Axis::Y),
             ..
         }
     ));
@@ -276,7 +276,7 @@ fn every_construct_parses_to_its_tree() {
     assert!(matches!(
         human.body[0],
         ast::Statement::Up {
-            axis: ast::Axis::Z,
+            axis: ast::UpAxis::Axis(ast::Axis::Z),
             ..
         }
     ));

@@ -148,7 +148,7 @@ fn form_b_reads_the_skeleton_attributes_and_uses() {
     assert!(skeleton.body.iter().any(|s| matches!(
         s,
         ast::Statement::Up {
-            axis: ast::Axis::Y,
+            axis: ast::UpAxis::Axis(ast::Axis::Y),
             ..
         }
     )));

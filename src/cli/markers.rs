@@ -8,7 +8,8 @@ use miette::{IntoDiagnostic, WrapErr};
 use serde::Serialize;
 
 use super::Outcome;
-use crate::capture::{CaptureSummary, TrcHeader};
+use crate::capture::{CaptureSummary, Frame, FrameSource, TrcHeader};
+use crate::eval::sanity::{closest_axis, MarkerEnds};
 use crate::source::SourceMap;
 
 #[derive(Debug, Args)]
@@ -53,7 +54,10 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
         return Ok(Outcome::ProblemsFound);
     }
     let text = match args.format {
-        MarkersFormat::Human => human(&header, &summary, args.keep_zeros),
+        MarkersFormat::Human => {
+            let up = standing_axis(&args, &header, &mut sources)?;
+            human(&header, &summary, args.keep_zeros, &up)
+        }
         MarkersFormat::Json => json(&header, &summary, args.keep_zeros),
     };
     let mut stdout = std::io::stdout().lock();
@@ -63,6 +67,43 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
         .into_diagnostic()
         .wrap_err("cannot write to standard output")?;
     Ok(Outcome::Success)
+}
+
+/// The axis the capture stands along, in words: from its first frame
+/// with every head and foot marker ([`MarkerEnds`], by their names), or
+/// why it cannot tell. Reads the capture again, up to that frame.
+fn standing_axis(
+    args: &MarkersArgs,
+    header: &TrcHeader,
+    sources: &mut SourceMap,
+) -> miette::Result<String> {
+    let ends = MarkerEnds::of(header.markers.iter().map(|m| m.name.as_str()));
+    if !ends.any() {
+        return Ok("cannot tell (no head and foot markers, by their names)".to_string());
+    }
+    let name = args.capture.display().to_string();
+    let file = super::inputs::open_capture(&args.capture)?;
+    // The header's problems were reported by the first reading.
+    if let Ok((reader, _)) =
+        super::inputs::read_capture_header(&name, file, sources, args.capture_unit)
+    {
+        let mut reader = reader.keep_zeros(args.keep_zeros);
+        let needed: Vec<usize> = ends.head.iter().chain(&ends.feet).copied().collect();
+        reader.read_only(&needed);
+        let mut frame = Frame::default();
+        while let Ok(true) = reader.next_frame(&mut frame, sources) {
+            if let Some(rise) = ends.rise(&frame.positions) {
+                let (axis, upward) = closest_axis(rise);
+                let sign = if upward { "" } else { "-" };
+                return Ok(format!(
+                    "{sign}{} (the head above the feet in frame {})",
+                    axis.letter(),
+                    frame.number
+                ));
+            }
+        }
+    }
+    Ok("cannot tell (no frame has every head and foot marker)".to_string())
 }
 
 /// The JSON form: `{"file", "markers", "frames", "first_frame",
@@ -168,7 +209,7 @@ fn marker_keys(header: &TrcHeader) -> Vec<String> {
 /// A table for people: the capture's facts, then one line per marker
 /// with its gaps (all encodings), and how many are written as empty
 /// cells, NaN and (0, 0, 0).
-fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> String {
+fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool, up: &str) -> String {
     let mut out = String::new();
     let range = match (summary.first_frame, summary.last_frame) {
         (Some(first), Some(last)) => format!(" (Frame# {first} to {last})"),
@@ -188,6 +229,7 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
     out.push_str(&format!("rate     {} Hz\n", header.data_rate));
     out.push_str(&format!("units    {}\n", header.units.suffix()));
     out.push_str(&format!("markers  {}\n", header.markers.len()));
+    out.push_str(&format!("up       {up}\n"));
     if let Some(c3d) = &header.c3d {
         out.push_str(&format!(
             "format   C3D, {} processor, {} data\n",

@@ -282,29 +282,99 @@ impl Spine {
     /// The axis the spine runs closest to, and whether it runs up it (the
     /// head above the root) rather than down.
     pub fn stands_along(&self) -> (Axis, bool) {
-        let rise = self.rise;
-        let closest = [Axis::X, Axis::Y, Axis::Z]
-            .into_iter()
-            .max_by(|a, b| rise[a.index()].abs().total_cmp(&rise[b.index()].abs()))
-            .unwrap_or(Axis::Y);
-        (closest, rise[closest.index()] > 0.0)
+        closest_axis(self.rise)
+    }
+}
+
+/// The axis a direction runs closest to, and whether it runs up it.
+pub fn closest_axis(direction: DVec3) -> (Axis, bool) {
+    let closest = [Axis::X, Axis::Y, Axis::Z]
+        .into_iter()
+        .max_by(|a, b| {
+            direction[a.index()]
+                .abs()
+                .total_cmp(&direction[b.index()].abs())
+        })
+        .unwrap_or(Axis::Y);
+    (closest, direction[closest.index()] > 0.0)
+}
+
+/// A capture's markers that say which way is up without a skeleton, by
+/// their names (after a `SUBJECT:` prefix, any case): the head (`*FHD`,
+/// `*BHD`, `C7`, `Nose`, names with `head`) above the feet (names with
+/// `toe`, `heel` or `ankle`, `*HEE`, `*ANK`). Column indices.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MarkerEnds {
+    pub head: Vec<usize>,
+    pub feet: Vec<usize>,
+}
+
+impl MarkerEnds {
+    pub fn of<'n>(names: impl IntoIterator<Item = &'n str>) -> MarkerEnds {
+        let mut ends = MarkerEnds::default();
+        for (index, name) in names.into_iter().enumerate() {
+            let base = name.rsplit(':').next().unwrap_or(name).to_ascii_lowercase();
+            let head = base.contains("head")
+                || base.ends_with("fhd")
+                || base.ends_with("bhd")
+                || base == "c7"
+                || base == "nose";
+            let foot = ["toe", "heel", "ankle"].iter().any(|w| base.contains(w))
+                || base.ends_with("hee")
+                || base.ends_with("ank");
+            if head {
+                ends.head.push(index);
+            } else if foot {
+                ends.feet.push(index);
+            }
+        }
+        ends
+    }
+
+    /// Whether the names give both ends.
+    pub fn any(&self) -> bool {
+        !self.head.is_empty() && !self.feet.is_empty()
+    }
+
+    /// From the feet's mean to the head's in a frame where every one of
+    /// them is present; None otherwise.
+    pub fn rise(&self, positions: &[Option<DVec3>]) -> Option<DVec3> {
+        let mean = |markers: &[usize]| -> Option<DVec3> {
+            let mut sum = DVec3::ZERO;
+            for &m in markers {
+                sum += positions.get(m).copied().flatten()?;
+            }
+            Some(sum / markers.len().max(1) as f64)
+        };
+        let rise = mean(&self.head)? - mean(&self.feet)?;
+        (rise.is_finite() && rise.length() > 0.0).then_some(rise)
     }
 }
 
 /// The spine of the skeleton in this pose: from the root to the end of
 /// [`spine_end`]; when that spine has fewer than [`MIN_SPINE_BONES`] bones
-/// (an imported Vicon subject: `Pelvis` -> `Thorax`, with `Head` beside
-/// it), to the highest joint above the root instead: the unsided one
-/// farthest from it (sided joints are left out, so that arms in a T-pose do
-/// not mislead it). None when there is none, when a joint it needs has no
+/// and the skeleton has limbs on both sides (an imported Vicon subject:
+/// `Pelvis` -> `Thorax`, with `Head` beside it), to the highest joint
+/// above the root instead: the unsided one farthest from it (sided joints
+/// are left out, so that arms in a T-pose do not mislead it; a skeleton
+/// without both sides may be a leg or an arm, whose far end says nothing
+/// about up). None when there is none, when a joint it needs has no
 /// position, or when the spine is shorter than [`MIN_SPINE_FRACTION`] of
 /// the skeleton's size and so says nothing.
 pub fn spine(skeleton: &ir::Skeleton, positions: &[Option<DVec3>]) -> Option<Spine> {
     let at = |id: ir::JointId| positions.get(id.index()).copied().flatten();
     let root = at(skeleton.root())?;
     let (end, bones) = spine_end(skeleton)?;
+    let sides = |side: lints::Side| {
+        skeleton
+            .joints
+            .iter()
+            .any(|j| lints::side(&j.name) == Some(side))
+    };
     let (end, long) = if bones >= MIN_SPINE_BONES {
         (end, true)
+    } else if !(sides(lints::Side::Left) && sides(lints::Side::Right)) {
+        return None;
     } else {
         let highest = (1..skeleton.joints.len())
             .map(|i| ir::JointId(i as u32))

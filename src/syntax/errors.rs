@@ -406,8 +406,8 @@ impl Parser<'_> {
             ));
         }
         if previous_text == "="
-            && expected.contains(&"an axis (`x`, `y` or `z`)")
-            && ["X", "Y", "Z"].contains(&found_text)
+            && expected.contains(&"an axis (`x`, `y`, `z` or `auto`)")
+            && ["X", "Y", "Z", "AUTO", "Auto"].contains(&found_text)
         {
             return Some(format!(
                 "axes are written in lowercase: `up = {}`",
