@@ -130,6 +130,7 @@ fn build_mean(path: &Path, frames: usize) -> f64 {
         },
         scene_unit: Unit::Cm,
         maya_up: MayaUp::Y,
+        capture_up: None,
     };
     let (posed, diagnostics) = eval::evaluate(&skeleton, reader, &mut sources, &options);
     let posed = posed.unwrap_or_else(|| panic!("the bench build failed: {diagnostics:?}"));

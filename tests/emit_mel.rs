@@ -49,6 +49,7 @@ fn hostile() -> (Fixture, PosedSkeleton) {
         pose: PoseChoice::FirstComplete,
         scene_unit: Unit::Cm,
         maya_up: MayaUp::Y,
+        capture_up: None,
     };
     let capture_name = "cap\"ture\n select -all; delete;\r\n.trc";
     let (posed, diagnostics) = fx.run(&skeleton, capture_name, &text, &options);
@@ -208,6 +209,7 @@ fn json_mean_and_orient_z_up() {
         pose: PoseChoice::Mean { first: 1, last: 2 },
         scene_unit: Unit::Cm,
         maya_up: MayaUp::Z,
+        capture_up: None,
     };
     let (posed, diagnostics) = fx.run(&skeleton, "cap.trc", &text, &options);
     let posed = posed.unwrap_or_else(|| panic!("{}", fx.render(&diagnostics)));

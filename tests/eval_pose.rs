@@ -13,6 +13,7 @@ fn options(pose: PoseChoice) -> Options {
         pose,
         scene_unit: Unit::Mm,
         maya_up: MayaUp::Y,
+        capture_up: None,
     }
 }
 

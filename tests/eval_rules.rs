@@ -12,6 +12,7 @@ fn identity(pose: skelc::eval::PoseChoice, scene_unit: Unit) -> Options {
         pose,
         scene_unit,
         maya_up: MayaUp::Y,
+        capture_up: None,
     }
 }
 
@@ -167,6 +168,7 @@ fn scene_unit_and_maya_up() {
             pose: skelc::eval::PoseChoice::FirstComplete,
             scene_unit,
             maya_up,
+            capture_up: None,
         };
         let (posed, diagnostics) = fx.run(&skeleton, "test.trc", &text, &options);
         let posed = posed.unwrap_or_else(|| panic!("{}", fx.render(&diagnostics)));
@@ -178,6 +180,7 @@ fn scene_unit_and_maya_up() {
         pose: skelc::eval::PoseChoice::FirstComplete,
         scene_unit: Unit::Cm,
         maya_up: MayaUp::Z,
+        capture_up: None,
     };
     let (posed, _) = fx.run(&skeleton, "test.trc", &text, &options);
     assert_close(
@@ -215,6 +218,7 @@ fn collinear_follows_the_up_axis() {
         pose: skelc::eval::PoseChoice::FirstComplete,
         scene_unit: Unit::Mm,
         maya_up: MayaUp::Z,
+        capture_up: None,
     };
     let (posed, diagnostics) = fx.run(&skeleton, "test.trc", &text, &options);
     let posed = posed.unwrap_or_else(|| panic!("{}", fx.render(&diagnostics)));
