@@ -358,7 +358,8 @@ impl MarkerEnds {
 /// above the root instead: the unsided one farthest from it (sided joints
 /// are left out, so that arms in a T-pose do not mislead it; a skeleton
 /// without both sides may be a leg or an arm, whose far end says nothing
-/// about up). None when there is none, when a joint it needs has no
+/// about up; nor does one with a single unsided joint besides the root).
+/// None when there is none, when a joint it needs has no
 /// position, or when the spine is shorter than [`MIN_SPINE_FRACTION`] of
 /// the skeleton's size and so says nothing.
 pub fn spine(skeleton: &ir::Skeleton, positions: &[Option<DVec3>]) -> Option<Spine> {
@@ -376,9 +377,17 @@ pub fn spine(skeleton: &ir::Skeleton, positions: &[Option<DVec3>]) -> Option<Spi
     } else if !(sides(lints::Side::Left) && sides(lints::Side::Right)) {
         return None;
     } else {
-        let highest = (1..skeleton.joints.len())
+        let unsided: Vec<ir::JointId> = (1..skeleton.joints.len())
             .map(|i| ir::JointId(i as u32))
             .filter(|&id| lints::partner(&skeleton.joint(id).name).is_none())
+            .collect();
+        // One unsided joint besides the root may be anything (a hand, a
+        // tail); a trunk has two or more (the thorax and the head).
+        if unsided.len() < 2 {
+            return None;
+        }
+        let highest = unsided
+            .into_iter()
             .filter_map(|id| Some((id, at(id)?.distance(root))))
             .max_by(|a, b| a.1.total_cmp(&b.1))?;
         (highest.0, false)
@@ -403,6 +412,10 @@ fn up_axis_mismatch(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
         return None;
     }
     let (closest, upward) = spine.stands_along();
+    if !(upward || spine.long) {
+        // The highest joint of a one-bone spine below the root is no head.
+        return None;
+    }
     let suggested = if upward {
         closest.letter().to_string()
     } else {
