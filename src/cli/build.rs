@@ -98,6 +98,8 @@ pub struct BuildArgs {
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
     #[command(flatten)]
+    pub place: super::place::PlaceArgs,
+    #[command(flatten)]
     pub picture: super::picture::PictureArgs,
     #[command(flatten)]
     pub lints: LintArgs,
@@ -292,6 +294,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         .transpose()?;
     args.picture
         .check(args.emit == Emit::Svg, range.is_some())?;
+    super::place::check(&args.place, settings.maya_up)?;
     if args.emit == Emit::Bvh && range.is_none() {
         return Err(miette!(
             help = "add `--animate` (every frame) or `--animate A..B`",
@@ -556,6 +559,12 @@ fn build_into(
         return Ok(None);
     };
     posed.file_docs = plan.file_docs.to_vec();
+    if super::place::asked(&args.place) {
+        if let Err(d) = super::place::place(&args.place, skeleton, &mut posed) {
+            diagnostics.push(d);
+            return Ok(None);
+        }
+    }
     if args.rest_trc.is_some() {
         // The motion's capture; the rest pose's is named beside it.
         posed.capture_file = trc_name.clone();

@@ -20,6 +20,7 @@ mod lsp;
 mod markers;
 pub mod output;
 pub mod picture;
+mod place;
 mod project;
 mod template;
 mod tree;

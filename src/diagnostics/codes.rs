@@ -282,6 +282,9 @@ registry! {
     REST_CAPTURE_LACKS_MARKERS = "E0415" "rest_capture_lacks_markers" error,
         "the rest capture lacks markers the skeleton needs",
         "`--rest-trc FILE` takes the rest pose (bone lengths, joint axes) from a separate static trial, and `--trc` gives the motion. Every marker the skeleton's rules and `orient` points use must be in both captures; the static trial lacks the ones listed.\n\nFix: use a static trial of the same marker protocol, or drop `--rest-trc` to take the rest pose from the movement trial (`--frame N`).";
+    CANNOT_FACE = "E0440" "cannot_face" error,
+        "`--face` cannot tell which way the character faces",
+        "`--face +z` turns the character about the vertical so that it faces +Z, in the rest pose and every frame alike. Which way it faces now comes from its left and right joints, as the pictures of `--emit svg` find it: the mean level direction from each right joint to its left partner (the tops of the sided chains, hips and shoulders, when there are such pairs) is its left, and its front is left x up (Maya's convention: a character facing +Z has its left on +X).\n\nA skeleton without a mirror pair (`left_knee` and `right_knee`, `knee_l` and `knee_r`, `LeftKnee` and `RightKnee`), or whose pairs are stacked one above the other in the rest pose, does not say which way it faces.\n\nFix: name mirror joints by a side convention; for a pose where the pairs are not side by side, take the rest pose from a standing frame (`--frame N`); or build without `--face`.";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,

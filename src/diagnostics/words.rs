@@ -45,6 +45,12 @@ pub fn part_of(part: u64, whole: u64, noun: &str) -> String {
 /// `seconds(0.3)` is `0.3`, `seconds(1.0 / 60.0)` is `0.016667`,
 /// `seconds(2.0)` is `2`.
 pub fn seconds(t: f64) -> String {
+    decimals(t)
+}
+
+/// A figure for people: at most six decimals, trailing zeros dropped
+/// (`1.5`, `-2`, `0.016667`), as [`seconds`] writes times.
+pub fn decimals(t: f64) -> String {
     if !t.is_finite() {
         return t.to_string();
     }

@@ -22,7 +22,27 @@ struct Document<'a> {
     frame: FrameField,
     unit: &'static str,
     up: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    placement: Option<PlacementField>,
     joints: Vec<JointEntry>,
+}
+
+/// `placement`, with `--place` or `--face`: the turn about Maya's up axis
+/// (degrees) and then the move (scene units) applied to every position.
+#[derive(Serialize)]
+struct PlacementField {
+    turn: f64,
+    offset: [f64; 3],
+}
+
+impl PlacementField {
+    fn of(posed: &PosedSkeleton) -> Option<PlacementField> {
+        let p = posed.space.placement;
+        (!p.is_identity()).then(|| PlacementField {
+            turn: p.turn_degrees,
+            offset: p.offset.to_array(),
+        })
+    }
 }
 
 #[derive(Serialize)]
@@ -71,6 +91,7 @@ pub fn json(posed: &PosedSkeleton, prefix: &str) -> Result<String, String> {
         },
         unit: posed.space.scene_unit.suffix(),
         up: posed.space.maya_up.letter(),
+        placement: PlacementField::of(posed),
         joints,
     };
     let mut text = serde_json::to_string_pretty(&document).map_err(|e| e.to_string())?;
@@ -205,6 +226,7 @@ fn animation_head(
         skeleton: &posed.name,
         unit: posed.space.scene_unit.suffix(),
         up: posed.space.maya_up.letter(),
+        placement: PlacementField::of(posed),
         rate: animation.rate,
         fps: animation.fps,
         rest: match (posed.pose, animation.rest_capture) {
@@ -261,6 +283,8 @@ struct AnimatedDocument<'a> {
     skeleton: &'a str,
     unit: &'static str,
     up: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    placement: Option<PlacementField>,
     rate: f64,
     fps: u32,
     rest: RestField,

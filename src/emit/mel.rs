@@ -169,6 +169,9 @@ fn script(
             space.describe_rotation()
         ),
     );
+    if let Some(placed) = space.describe_placement() {
+        line(&mut out, &format!("placed: {placed}"));
+    }
     if !options.prefix.is_empty() {
         line(&mut out, &format!("prefix: {}", options.prefix));
     }

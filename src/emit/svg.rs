@@ -762,6 +762,7 @@ mod tests {
                 scene_unit: Unit::Cm,
                 capture_up: Axis::Y,
                 maya_up: MayaUp::Y,
+                placement: Default::default(),
             },
             found_up: None,
         }

@@ -23,7 +23,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 pub use sanity::CaptureUp;
-pub use space::{MayaUp, SceneSpace};
+pub use space::{MayaUp, Placement, SceneSpace};
 
 use crate::capture::{CaptureSummary, GapKind, MarkerGaps, TrcHeader};
 use crate::diagnostics::{codes, words, Diagnostic};
@@ -187,6 +187,22 @@ pub struct PosedSkeleton {
     /// What `up = auto` found (None when the skeleton gives its axis, or
     /// the build was told it).
     pub found_up: Option<FoundUp>,
+}
+
+impl PosedSkeleton {
+    /// Moves the pose by `placement` (`--place`, `--face`), and keeps it in
+    /// [`PosedSkeleton::space`], so that every frame evaluated in this
+    /// space (`frames::FrameEvaluator`) is placed alike.
+    pub fn place(&mut self, placement: Placement) {
+        let up = self.space.maya_up;
+        for joint in &mut self.joints {
+            joint.position = placement.apply(joint.position, up);
+            for point in joint.orient.iter_mut().flatten() {
+                *point = placement.apply(*point, up);
+            }
+        }
+        self.space.placement = placement;
+    }
 }
 
 /// One joint with its position.
@@ -801,6 +817,7 @@ fn evaluate_standing<R: FrameSource>(
         scene_unit: options.scene_unit,
         capture_up: skeleton.up,
         maya_up: options.maya_up,
+        placement: Placement::default(),
     };
     let mut joints = Vec::with_capacity(skeleton.joints.len());
     let mut lints = Vec::new();

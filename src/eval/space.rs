@@ -26,6 +26,80 @@ impl MayaUp {
             MayaUp::Z => Axis::Z,
         }
     }
+
+    /// Maya's up axis as a unit vector.
+    pub fn vector(self) -> DVec3 {
+        match self {
+            MayaUp::Y => DVec3::Y,
+            MayaUp::Z => DVec3::Z,
+        }
+    }
+}
+
+/// Where the rigger wants the character (`--place origin`, `--face +z`):
+/// one rigid motion of the scene after the turn onto Maya's axes, a turn
+/// about Maya's up axis and then a move, the same for the rest pose and
+/// every frame. The identity when neither is asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Placement {
+    /// About Maya's up axis, right-handed, in degrees.
+    pub turn_degrees: f64,
+    /// In scene units, after the turn.
+    pub offset: DVec3,
+}
+
+impl Placement {
+    /// The placement that turns the horizontal direction `facing` onto
+    /// `wanted` (both about `up`; None: no turn), then, with `origin`, moves
+    /// the turned `root` over the origin and the lowest of the turned
+    /// `joints` onto the floor (height 0).
+    pub fn new(
+        joints: &[DVec3],
+        root: DVec3,
+        up: MayaUp,
+        facing: Option<(DVec3, DVec3)>,
+        origin: bool,
+    ) -> Placement {
+        let axis = up.vector();
+        let level = |v: DVec3| v - axis * v.dot(axis);
+        let turn_degrees = match facing {
+            Some((facing, wanted)) => {
+                let (from, to) = (level(facing), level(wanted));
+                from.cross(to).dot(axis).atan2(from.dot(to)).to_degrees()
+            }
+            None => 0.0,
+        };
+        let turned = Placement {
+            turn_degrees,
+            offset: DVec3::ZERO,
+        };
+        let offset = if origin {
+            let lowest = joints
+                .iter()
+                .map(|p| turned.apply(*p, up).dot(axis))
+                .fold(f64::INFINITY, f64::min);
+            let lowest = if lowest.is_finite() { lowest } else { 0.0 };
+            -level(turned.apply(root, up)) - axis * lowest
+        } else {
+            DVec3::ZERO
+        };
+        Placement {
+            turn_degrees,
+            offset,
+        }
+    }
+
+    pub fn is_identity(&self) -> bool {
+        self.turn_degrees == 0.0 && self.offset == DVec3::ZERO
+    }
+
+    /// Places a scene point.
+    pub fn apply(&self, p: DVec3, up: MayaUp) -> DVec3 {
+        if self.is_identity() {
+            return p;
+        }
+        glam::DQuat::from_axis_angle(up.vector(), self.turn_degrees.to_radians()) * p + self.offset
+    }
 }
 
 /// How capture coordinates become Maya scene coordinates: a scale (units)
@@ -38,6 +112,8 @@ pub struct SceneSpace {
     pub scene_unit: Unit,
     pub capture_up: Axis,
     pub maya_up: MayaUp,
+    /// `--place` and `--face`, after the turn onto Maya's axes.
+    pub placement: Placement,
 }
 
 impl SceneSpace {
@@ -49,7 +125,8 @@ impl SceneSpace {
     /// Maps a point in capture units and axes to scene units and axes.
     pub fn to_scene(&self, p: DVec3) -> DVec3 {
         let [x, y, z] = self.rotation().map(|(sign, from)| sign * p[from]);
-        DVec3::new(x, y, z) * self.scale()
+        self.placement
+            .apply(DVec3::new(x, y, z) * self.scale(), self.maya_up)
     }
 
     /// For each Maya axis (X, Y, Z): the sign and the capture axis it takes.
@@ -87,6 +164,25 @@ impl SceneSpace {
         }
     }
 
+    /// The placement in words, for the outputs' headers: `turned 90
+    /// degrees about Y, then moved by (1.5, 0, -2) cm`; None without one.
+    pub fn describe_placement(&self) -> Option<String> {
+        let p = self.placement;
+        if p.is_identity() {
+            return None;
+        }
+        let o = p.offset;
+        Some(format!(
+            "turned {} degrees about {}, then moved by ({}, {}, {}) {}",
+            crate::diagnostics::words::decimals(p.turn_degrees),
+            self.maya_up.letter().to_uppercase(),
+            crate::diagnostics::words::decimals(o.x),
+            crate::diagnostics::words::decimals(o.y),
+            crate::diagnostics::words::decimals(o.z),
+            self.scene_unit.suffix()
+        ))
+    }
+
     /// The mapping in words, for the MEL header:
     /// `Maya (X, Y, Z) = capture (x, z, -y)`.
     pub fn describe_rotation(&self) -> String {
@@ -116,6 +212,7 @@ mod tests {
             scene_unit: Unit::Mm,
             capture_up,
             maya_up,
+            placement: Placement::default(),
         }
     }
 
