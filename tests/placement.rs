@@ -215,3 +215,67 @@ fn face_refuses_the_vertical_and_a_skeleton_without_sides() {
     assert_eq!(code, 1, "{stderr}");
     assert!(stderr.contains("E0440"), "{stderr}");
 }
+
+/// An arm whose bones change length through the take (mm): from the root
+/// at (0, 1000, 0), the elbow 300, 310, 290, 400 and 305 away, the hand
+/// 250, 260, 240, 255 and 500 from the elbow, in frames 1 to 5.
+const ARM_TRC: &str = "PathFileType\t4\t(X/Y/Z)\tarm.trc
+DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames
+100\t100\t5\t3\tmm\t100\t1\t5
+Frame#\tTime\tA\t\t\tB\t\t\tC\t\t
+\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3
+1\t0\t0\t1000\t0\t0\t1300\t0\t0\t1550\t0
+2\t0.01\t0\t1000\t0\t310\t1000\t0\t310\t1260\t0
+3\t0.02\t0\t1000\t0\t0\t1290\t0\t0\t1290\t240
+4\t0.03\t0\t1000\t0\t0\t1400\t0\t0\t1655\t0
+5\t0.04\t0\t1000\t0\t0\t1305\t0\t0\t1805\t0
+";
+
+const ARM: &str = "skeleton arm {
+    joint root = A {
+        joint elbow = B {
+            joint hand = C
+        }
+    }
+}
+";
+
+/// `--rest-lengths median` against the medians worked out by hand: over
+/// frames 1..5, 305 mm and 255 mm; over 1..4 (an even count: the mean of
+/// the middle two), 305 mm and 252.5 mm. The rest directions stay frame
+/// 1's (straight up), the root stays where it was.
+#[test]
+fn rest_lengths_median_takes_each_bones_median_over_the_animated_frames() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(dir.path().join("arm.trc"), ARM_TRC).expect("written");
+    std::fs::write(dir.path().join("arm.skel"), ARM).expect("written");
+    let skeleton = dir.path().join("arm.skel").display().to_string();
+    let capture = dir.path().join("arm.trc").display().to_string();
+    let build = |extra: &[&str]| {
+        let base = ["build", &skeleton, "--trc", &capture, "--emit", "json"];
+        let (code, json, stderr) = skelc(&[&base[..], extra].concat());
+        assert_eq!(code, 0, "{stderr}");
+        let document: Value = serde_json::from_str(&json).expect("JSON");
+        rest(&document)
+    };
+    let at = |y: f64| DVec3::new(0.0, y, 0.0);
+    let close = |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).all(|(a, b)| a.distance(*b) < 1e-9);
+    let pose = build(&["--animate", "--rest-lengths", "pose"]);
+    assert!(close(&pose, &[at(100.0), at(130.0), at(155.0)]), "{pose:?}");
+    let all = build(&["--animate", "--rest-lengths", "median"]);
+    assert!(close(&all, &[at(100.0), at(130.5), at(156.0)]), "{all:?}");
+    let even = build(&["--animate", "1..4", "--rest-lengths", "median"]);
+    assert!(
+        close(&even, &[at(100.0), at(130.5), at(155.75)]),
+        "{even:?}"
+    );
+    let (code, _, stderr) = skelc(&[
+        "build",
+        &skeleton,
+        "--trc",
+        &capture,
+        "--rest-lengths",
+        "median",
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+}

@@ -138,3 +138,127 @@ fn without_up(x: DVec3, world_up: DVec3, parent_y: Option<DVec3>) -> DMat3 {
     .find_map(|u| frame_from(x, u))
     .unwrap_or(DMat3::IDENTITY)
 }
+
+/// Every bone's rule length over the frames of a motion, for
+/// `--rest-lengths median` (markerless captures, whose static frames are
+/// noisy). It holds one length per bone and frame: unlike the motion pass,
+/// it grows with the frames.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoneLengths {
+    parents: Vec<Option<usize>>,
+    /// Per joint, the lengths of the bone from its parent.
+    lengths: Vec<Vec<f64>>,
+}
+
+impl BoneLengths {
+    pub fn new(parents: &[Option<usize>]) -> BoneLengths {
+        BoneLengths {
+            parents: parents.to_vec(),
+            lengths: vec![Vec::new(); parents.len()],
+        }
+    }
+
+    /// Adds a frame's rule positions (None where a joint cannot be
+    /// evaluated there: its bones are left out of that frame).
+    pub fn add(&mut self, positions: &[Option<DVec3>]) {
+        for (joint, parent) in self.parents.iter().enumerate() {
+            let ends = parent
+                .and_then(|p| Some((positions.get(p).copied()??, positions.get(joint).copied()??)));
+            if let (Some((from, to)), Some(lengths)) = (ends, self.lengths.get_mut(joint)) {
+                let length = from.distance(to);
+                if length.is_finite() {
+                    lengths.push(length);
+                }
+            }
+        }
+    }
+
+    /// Each bone's median length (the mean of the two middle ones for an
+    /// even count); None for the root and for a bone never evaluated.
+    pub fn medians(&self) -> Vec<Option<f64>> {
+        self.lengths
+            .iter()
+            .map(|lengths| {
+                let mut sorted = lengths.clone();
+                sorted.sort_by(f64::total_cmp);
+                let n = sorted.len();
+                match n {
+                    0 => None,
+                    _ if n % 2 == 1 => sorted.get(n / 2).copied(),
+                    _ => Some((sorted[n / 2 - 1] + sorted[n / 2]) / 2.0),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The rest pose with each bone given `lengths` (None: its own), its
+/// direction kept: joints in pre-order, every parent before its children.
+/// Returns each joint's new position.
+pub fn with_lengths(
+    positions: &[DVec3],
+    parents: &[Option<usize>],
+    lengths: &[Option<f64>],
+) -> Vec<DVec3> {
+    let mut out = positions.to_vec();
+    for joint in 0..positions.len() {
+        let Some(parent) = parents.get(joint).copied().flatten() else {
+            continue;
+        };
+        let bone = positions[joint] - positions[parent];
+        let length = lengths.get(joint).copied().flatten();
+        let bone = match (length, bone.try_normalize()) {
+            (Some(length), Some(direction)) => direction * length,
+            _ => bone,
+        };
+        out[joint] = out[parent] + bone;
+    }
+    out
+}
+
+#[cfg(test)]
+mod length_tests {
+    use super::*;
+
+    #[test]
+    fn medians_of_odd_and_even_counts() {
+        let mut lengths = BoneLengths::new(&[None, Some(0), Some(1)]);
+        let at = |y: f64, z: f64| {
+            vec![
+                Some(DVec3::ZERO),
+                Some(DVec3::Y * y),
+                Some(DVec3::Y * y + DVec3::Z * z),
+            ]
+        };
+        lengths.add(&at(1.0, 4.0));
+        lengths.add(&at(3.0, 1.0));
+        lengths.add(&at(2.0, 2.0));
+        let mut gap = at(10.0, 3.0);
+        gap[2] = None;
+        lengths.add(&gap);
+        // Bone 1: 1, 3, 2, 10 -> (2 + 3) / 2; bone 2: 4, 1, 2 -> 2.
+        assert_eq!(lengths.medians(), [None, Some(2.5), Some(2.0)]);
+    }
+
+    #[test]
+    fn new_lengths_keep_the_directions() {
+        let positions = [
+            DVec3::ZERO,
+            DVec3::new(0.0, 2.0, 0.0),
+            DVec3::new(3.0, 2.0, 0.0),
+        ];
+        let moved = with_lengths(
+            &positions,
+            &[None, Some(0), Some(1)],
+            &[None, Some(1.0), Some(6.0)],
+        );
+        assert_eq!(
+            moved,
+            [
+                DVec3::ZERO,
+                DVec3::new(0.0, 1.0, 0.0),
+                DVec3::new(6.0, 1.0, 0.0)
+            ]
+        );
+    }
+}

@@ -197,6 +197,42 @@ pub struct Animated {
 /// writer's own reason is the one reported).
 const STOPPED: &str = "the output stopped taking frames";
 
+/// `--rest-lengths median`: gives every bone of the rest pose its median
+/// rule length over the frames of `range` of the capture behind `reader`
+/// (its direction kept, and each joint's `orient` points moved with it, so
+/// that the rest frames keep their axes). The motion pass reports the
+/// capture's problems; this reading says nothing.
+pub fn median_rest_lengths<R: FrameSource>(
+    skeleton: &ir::Skeleton,
+    posed: &mut PosedSkeleton,
+    mut reader: R,
+    range: Range,
+) {
+    let header = reader.header().clone();
+    let mut evaluator = FrameEvaluator::new(skeleton, &[], &header, posed.space);
+    reader.read_only(evaluator.markers());
+    let parents: Vec<Option<usize>> = posed.joints.iter().map(|j| j.parent).collect();
+    let mut lengths = rest::BoneLengths::new(&parents);
+    let mut frame = Frame::default();
+    let mut evaluated = Evaluated::default();
+    let mut scratch = SourceMap::new();
+    while let Ok(true) = reader.next_frame(&mut frame, &mut scratch) {
+        if range.contains(frame.number) {
+            evaluator.evaluate(&frame, &mut evaluated);
+            lengths.add(&evaluated.joints);
+        }
+    }
+    let positions: Vec<glam::DVec3> = posed.joints.iter().map(|j| j.position).collect();
+    let moved = rest::with_lengths(&positions, &parents, &lengths.medians());
+    for ((joint, old), new) in posed.joints.iter_mut().zip(&positions).zip(moved) {
+        let shift = new - *old;
+        joint.position = new;
+        for point in joint.orient.iter_mut().flatten() {
+            *point += shift;
+        }
+    }
+}
+
 /// The solver's consumer: each solved frame goes into `batch`, on its way
 /// to the writer, unless the writer has `stopped`.
 fn keep<'b>(

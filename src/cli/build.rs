@@ -90,6 +90,16 @@ pub struct BuildArgs {
     /// or `fps` of skelc.toml].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub fps: Option<u32>,
+    /// Each bone's rest length with `--animate`: the rest pose's, or the
+    /// median over the animated frames (for markerless captures, whose
+    /// static frames are noisy); the rest directions are the rest pose's.
+    #[arg(
+        long = "rest-lengths",
+        value_enum,
+        value_name = "FROM",
+        requires = "animate"
+    )]
+    pub rest_lengths: Option<RestLengths>,
     /// Prefix every joint name (several characters in one scene); `chr:`
     /// puts the joints in the Maya namespace `chr` (nested: `a:b:`).
     #[arg(long, value_name = "P")]
@@ -151,6 +161,15 @@ pub enum SceneUnit {
 pub enum MayaUp {
     Y,
     Z,
+}
+
+/// Where the rest pose's bone lengths come from (`--rest-lengths`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RestLengths {
+    /// The rest pose's own.
+    Pose,
+    /// Each bone's median rule length over the animated frames.
+    Median,
 }
 
 /// An axis of the capture (`--capture-up`).
@@ -598,6 +617,17 @@ fn build_into(
     let rest_frames = plan.gltf_form.is_some() || args.emit == Emit::Usda;
     if plan.range.is_none() && args.orient.is_none() && !rest_frames {
         return emit_static(plan, &posed, picture, diagnostics).map(|b| Some(Payload::Bytes(b)));
+    }
+    if let (Some(range), Some(RestLengths::Median)) = (plan.range, args.rest_lengths) {
+        let again = super::inputs::open_capture(capture)?;
+        // The motion pass reports the header's problems.
+        let mut scratch = SourceMap::new();
+        if let Ok((reader, _)) =
+            super::inputs::read_capture_header(&trc_name, again, &mut scratch, args.capture_unit)
+        {
+            let reader = reader.keep_zeros(settings.keep_zeros);
+            super::animate::median_rest_lengths(skeleton, &mut posed, reader, range);
+        }
     }
     let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
     diagnostics.extend(warnings);
