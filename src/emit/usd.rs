@@ -269,6 +269,9 @@ fn provenance(out: &mut String, posed: &PosedSkeleton, prefix: &str, animation: 
         ("generator", format!("skelc {}", env!("CARGO_PKG_VERSION"))),
         ("pose", posed.pose.explain()),
     ];
+    if let Some(placed) = space.describe_placement() {
+        entries.insert(3, ("placement", placed));
+    }
     if !prefix.is_empty() {
         entries.push(("prefix", prefix.to_string()));
     }
@@ -306,6 +309,9 @@ fn doc(posed: &PosedSkeleton, animation: &Animation) -> String {
     }
     lines.push(format!("pose: {}", posed.pose.explain()));
     lines.push(format!("units: {}", space.describe_units()));
+    if let Some(placed) = space.describe_placement() {
+        lines.push(format!("placed: {placed}"));
+    }
     lines.extend(posed.file_docs.iter().chain(&posed.docs).cloned());
     lines.join("\n")
 }
@@ -604,7 +610,9 @@ mod tests {
                 scene_unit: Unit::Cm,
                 capture_up: Axis::Y,
                 maya_up: MayaUp::Y,
+                placement: Default::default(),
             },
+            found_up: None,
         };
         let rig = Rig {
             parents: vec![None, Some(0)],
