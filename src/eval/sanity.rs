@@ -435,6 +435,15 @@ fn up_axis_mismatch(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
                 facts.pose,
                 facts.capture
             ),
+            // `up = auto` that found no axis (the pose is upside down):
+            // the default `y` was kept.
+            None if skeleton.up_auto => format!(
+                "the skeleton `{}` has `up = auto`, but its pose in {} of `{}` stands along `{suggested}`, so it kept `{}`",
+                skeleton.name,
+                facts.pose,
+                facts.capture,
+                up.letter()
+            ),
             None => format!(
                 "the skeleton `{}` has `up = {}`, but its pose in {} of `{}` stands along `{suggested}`",
                 skeleton.name,
@@ -453,6 +462,7 @@ fn up_axis_mismatch(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
             skeleton.name_span,
             format!("built with `--capture-up {}`", up.letter()),
         ),
+        (None, Some(span)) if skeleton.up_auto => d.with_primary(span, "`up = auto` is set here"),
         (None, Some(span)) => d.with_primary(span, format!("`up = {}` is set here", up.letter())),
         (None, None) => d.with_primary(
             skeleton.name_span,
