@@ -101,6 +101,7 @@ fn skeleton(sources: &mut SourceMap) -> Skeleton {
         name_span: span,
         docs: Vec::new(),
         up: Axis::Y,
+        up_auto: false,
         up_span: None,
         markerset: None,
         joints,
@@ -133,6 +134,7 @@ fn build_mean(path: &Path, frames: usize) -> f64 {
         },
         scene_unit: Unit::Cm,
         maya_up: MayaUp::Y,
+        capture_up: None,
     };
     let params = eval::params::ParamValues::defaults(skeleton.params.len());
     let (posed, diagnostics) = eval::evaluate(&skeleton, reader, &mut sources, &options, &params);

@@ -67,6 +67,7 @@ fn build_frames(
         pose: PoseChoice::Frame(frame),
         scene_unit: Unit::Mm,
         maya_up: MayaUp::Y,
+        capture_up: None,
     };
     let params = params.unwrap_or_else(|| ParamValues::defaults(skeleton.params.len()));
     let (posed, diagnostics) =
@@ -550,6 +551,7 @@ fn a_derived_skeleton_inherits_params_and_lets_and_may_change_a_default() {
         pose: PoseChoice::Frame(1),
         scene_unit: Unit::Mm,
         maya_up: MayaUp::Y,
+        capture_up: None,
     };
     let (posed, found) = skelc::eval::evaluate(
         wide,

@@ -22,6 +22,8 @@ struct Document<'a> {
     frame: FrameField,
     unit: &'static str,
     up: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    placement: Option<PlacementField>,
     /// The parameter values used (absent for a skeleton without any).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     params: Vec<ParamEntry>,
@@ -54,6 +56,24 @@ fn param_entries(posed: &PosedSkeleton) -> Vec<ParamEntry> {
             source: p.source_text(),
         })
         .collect()
+}
+
+/// `placement`, with `--place` or `--face`: the turn about Maya's up axis
+/// (degrees) and then the move (scene units) applied to every position.
+#[derive(Serialize)]
+struct PlacementField {
+    turn: f64,
+    offset: [f64; 3],
+}
+
+impl PlacementField {
+    fn of(posed: &PosedSkeleton) -> Option<PlacementField> {
+        let p = posed.space.placement;
+        (!p.is_identity()).then(|| PlacementField {
+            turn: p.turn_degrees,
+            offset: p.offset.to_array(),
+        })
+    }
 }
 
 #[derive(Serialize)]
@@ -102,6 +122,7 @@ pub fn json(posed: &PosedSkeleton, prefix: &str) -> Result<String, String> {
         },
         unit: posed.space.scene_unit.suffix(),
         up: posed.space.maya_up.letter(),
+        placement: PlacementField::of(posed),
         params: param_entries(posed),
         joints,
     };
@@ -237,6 +258,7 @@ fn animation_head(
         skeleton: &posed.name,
         unit: posed.space.scene_unit.suffix(),
         up: posed.space.maya_up.letter(),
+        placement: PlacementField::of(posed),
         rate: animation.rate,
         fps: animation.fps,
         rest: match (posed.pose, animation.rest_capture) {
@@ -294,6 +316,8 @@ struct AnimatedDocument<'a> {
     skeleton: &'a str,
     unit: &'static str,
     up: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    placement: Option<PlacementField>,
     rate: f64,
     fps: u32,
     rest: RestField,

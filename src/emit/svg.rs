@@ -762,8 +762,10 @@ mod tests {
                 scene_unit: Unit::Cm,
                 capture_up: Axis::Y,
                 maya_up: MayaUp::Y,
+                placement: Default::default(),
             },
             params: Vec::new(),
+            found_up: None,
         }
     }
 
