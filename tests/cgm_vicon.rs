@@ -97,6 +97,8 @@ fn errors(name: &str) -> Vec<(&'static str, &'static str, f64, usize)> {
         pose: PoseChoice::Frame(1),
         scene_unit: Unit::Mm,
         maya_up: MayaUp::Z,
+        // `up = auto` finds the trial's Z: no rotation into Maya's Z up.
+        capture_up: None,
     };
     let (posed, problems) = eval::evaluate(
         skeleton,

@@ -21,6 +21,7 @@ mod markers;
 pub mod output;
 pub mod params;
 pub mod picture;
+mod place;
 mod project;
 mod template;
 mod tree;

@@ -121,7 +121,11 @@ pub fn render(skeleton: &ir::Skeleton, params: &crate::eval::params::ParamValues
     }
     out.push_str(&format!(
         " (up = {}, {})\n",
-        skeleton.up.letter(),
+        if skeleton.up_auto {
+            "auto"
+        } else {
+            skeleton.up.letter()
+        },
         crate::diagnostics::words::count(skeleton.joints.len(), "joint")
     ));
     let known = crate::eval::params::constant_values(skeleton, params);

@@ -40,6 +40,8 @@ impl FrameEvaluator {
     /// Compiles the rules of `skeleton` and the `points` for the capture
     /// of `header`, with the parameter values the rest pose used (a
     /// default is evaluated once, on the rest pose, not per frame).
+    /// Along the vertical axis `space` says (the one the rest
+    /// pose settled, which `up = auto` or `--capture-up` may have changed).
     pub fn new(
         skeleton: &ir::Skeleton,
         points: &[ir::Point],
@@ -73,7 +75,7 @@ impl FrameEvaluator {
         let compiler = Compiler {
             slots: &slots,
             per_mm: 1.0 / header.units.in_mm(),
-            up: skeleton.up.index(),
+            up: space.capture_up.index(),
             lets: &skeleton.lets,
             params: &values,
         };
@@ -88,7 +90,7 @@ impl FrameEvaluator {
             cells: vec![None; columns.len()],
             columns,
             capture_positions: vec![None; skeleton.joints.len()],
-            up: skeleton.up.index(),
+            up: space.capture_up.index(),
             space,
         }
     }

@@ -327,6 +327,7 @@ impl Compiler<'_> {
             ir::Length::Component { point, axis, .. } => {
                 Length::Component(Box::new(self.point(point)), axis.index())
             }
+            ir::Length::Up { point, .. } => Length::Component(Box::new(self.point(point)), self.up),
             ir::Length::Param { param, .. } => Length::Literal(self.param(*param) * self.per_mm),
             ir::Length::Let { id, span } => match self.let_value(*id) {
                 Some(ir::Value::Length(l)) => self.length(l),

@@ -22,6 +22,8 @@ pub struct Settings {
     pub capture: Option<PathBuf>,
     pub levels: LintLevels,
     pub keep_zeros: bool,
+    /// `capture-up` of the project file.
+    pub capture_up: Option<crate::eval::CaptureUp>,
     /// The project file, for its subject parameters (`params`,
     /// `[params]`), which the capture checks evaluate with.
     pub project: Option<crate::config::Project>,
@@ -107,6 +109,7 @@ pub fn analyze(
             capture,
             settings.keep_zeros,
             None,
+            settings.capture_up,
             std::slice::from_ref(&program),
             &params,
             &mut sources,

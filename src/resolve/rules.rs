@@ -63,7 +63,6 @@ pub struct Names<'n> {
     pub removed: &'n HashMap<&'n str, (Span, &'n str)>,
     /// The skeleton's marker set, if it declares one.
     pub set: Option<&'n MarkerSetInfo<'n>>,
-    pub up: Axis,
     /// The `let`s, by name.
     pub lets: &'n HashMap<&'n str, usize>,
     /// The parameters, by name, with their types.
@@ -346,10 +345,18 @@ impl<'n, 'd> Checker<'n, 'd> {
         let value = self.value(inner, depth)?;
         let axis = match component {
             Component::Axis(axis) => Some(axis),
-            Component::Up => Some(self.names.up),
+            // Settled by eval (`--capture-up`, `up = auto`); a frame has
+            // no `.up`.
+            Component::Up => Some(Axis::Y),
             Component::Origin => None,
         };
         match (value, axis) {
+            (Value::Point(point), Some(_)) if component == Component::Up => {
+                Some(Value::Length(Length::Up {
+                    point: Box::new(point),
+                    span,
+                }))
+            }
             (Value::Point(point), Some(axis)) => Some(Value::Length(Length::Component {
                 point: Box::new(point),
                 axis,
