@@ -349,7 +349,7 @@ impl Inputs<'_> {
                 diagnostics.push(
                     problem
                         .diagnostic(param, &text, &shown, &fix)
-                        .with_primary(entry.value_span, problem.label(param.ty)),
+                        .with_primary(entry.value_span, problem.label()),
                 );
                 None
             }
@@ -415,12 +415,8 @@ impl ValueProblem {
                 ),
             )
             .with_help(match param.ty {
-                ParamType::Length => {
-                    format!("write a length with its unit, e.g. `{name}` = `940mm`")
-                }
-                ParamType::Number => {
-                    format!("write a number, or an angle in degrees (`28.6deg`), for `{name}`")
-                }
+                ParamType::Length => "write a length with its unit, e.g. `940mm`",
+                ParamType::Number => "write a number, or an angle in degrees, e.g. `28.6deg`",
             }),
             ValueProblem::OutOfRange => files::out_of_range(name, text),
             ValueProblem::NoUnit => Diagnostic::new(
@@ -442,13 +438,13 @@ impl ValueProblem {
     }
 
     /// The label on a value written in a file.
-    fn label(self, ty: ParamType) -> &'static str {
-        match (self, ty) {
-            (ValueProblem::NotANumber, _) => "not a number",
-            (ValueProblem::OutOfRange, _) => "out of range",
-            (ValueProblem::NoUnit, _) => "a Length needs its unit",
-            (ValueProblem::LengthForNumber, _) => "a length, for a Number",
-            (ValueProblem::AngleForLength, _) => "an angle, for a Length",
+    fn label(self) -> &'static str {
+        match self {
+            ValueProblem::NotANumber => "not a number",
+            ValueProblem::OutOfRange => "out of range",
+            ValueProblem::NoUnit => "a Length needs its unit",
+            ValueProblem::LengthForNumber => "a length, for a Number",
+            ValueProblem::AngleForLength => "an angle, for a Length",
         }
     }
 }
