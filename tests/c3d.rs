@@ -708,10 +708,20 @@ fn a_c3d_named_dat_or_trc_is_read_as_c3d_by_every_command() {
         "subject.skel",
     ]);
     run(&["import", &model, "--trc", "static.trc", "-o", "again.skel"]);
+    // The import declares the subject's parameters: its `.vsk` gives them.
     for flag in ["--trc", "--capture"] {
         for name in ["static.dat", "static.trc"] {
             run(&["check", "subject.skel", flag, name]);
-            let json = run(&["build", "subject.skel", flag, name, "--emit", "json"]);
+            let json = run(&[
+                "build",
+                "subject.skel",
+                flag,
+                name,
+                "--params",
+                &model,
+                "--emit",
+                "json",
+            ]);
             assert!(json.contains("\"Pelvis\""), "{json}");
         }
     }
@@ -721,6 +731,8 @@ fn a_c3d_named_dat_or_trc_is_read_as_c3d_by_every_command() {
             "subject.skel",
             "--capture",
             "static.trc",
+            "--params",
+            &model,
             "--animate",
             "1..20",
             flag,
