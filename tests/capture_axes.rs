@@ -255,9 +255,20 @@ fn an_imported_vicon_subject_does_not_lie_on_its_back_silently() {
         .collect();
     let dir = folder_with(&[("subject.skel", &y_up)]);
     let c3d = capture(VICON_STATIC);
+    // The import declares the subject's parameters: its `.vsk` gives them.
+    let vsk = data("vsk/pycgm_59993_Frame_SM.vsk").display().to_string();
     let (code, _, stderr) = skelc(
         dir.path(),
-        &["check", "subject.skel", "--trc", &c3d, "--deny", "warnings"],
+        &[
+            "check",
+            "subject.skel",
+            "--trc",
+            &c3d,
+            "--params",
+            &vsk,
+            "--deny",
+            "warnings",
+        ],
     );
     assert_eq!(code, 1, "{stderr}");
     assert!(
@@ -272,6 +283,8 @@ fn an_imported_vicon_subject_does_not_lie_on_its_back_silently() {
             "subject.skel",
             "--trc",
             &c3d,
+            "--params",
+            &vsk,
             "--deny",
             "warnings",
             "--capture-up",
