@@ -8,10 +8,14 @@
 //! Spans point at the elements of the model file, so that a later stage's
 //! diagnostic about a joint or a marker shows where it came from.
 
+pub mod centres;
+pub mod geometry;
 pub mod osim;
 pub mod vsk;
 
 use std::collections::{HashMap, HashSet};
+
+use glam::DVec3;
 
 use crate::capture::TrcHeader;
 use crate::diagnostics::{codes, Diagnostic};
@@ -74,6 +78,20 @@ pub fn parse_against(
     stem: &str,
     capture: Option<Capture>,
 ) -> (Option<ast::File>, Vec<Diagnostic>) {
+    let (model, mut diagnostics) = read(file, text);
+    let Some(model) = model else {
+        return (None, diagnostics);
+    };
+    let ast = model.into_ast(file, stem, capture, &mut diagnostics);
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return (None, diagnostics);
+    }
+    (ast, diagnostics)
+}
+
+/// Reads a model file of either kind into its [`Model`] (markers, segment
+/// tree and geometry); `None` when an error leaves no model.
+pub fn read(file: FileId, text: &str) -> (Option<Model>, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
     let document = match crate::xml::document(file, text) {
         Ok(document) => document,
@@ -98,14 +116,7 @@ pub fn parse_against(
             None
         }
     };
-    let Some(model) = model else {
-        return (None, diagnostics);
-    };
-    let ast = model.into_ast(file, stem, capture, &mut diagnostics);
-    if diagnostics.iter().any(Diagnostic::is_error) {
-        return (None, diagnostics);
-    }
-    (ast, diagnostics)
+    (model, diagnostics)
 }
 
 /// The capture a model is imported against: its header's markers decide
@@ -138,6 +149,8 @@ pub struct Marker {
     pub optional: Option<String>,
     /// The segment it is attached to and where that is said.
     pub segment: Option<(String, Span)>,
+    /// Where it sits in its segment's frame (mm), when the model says.
+    pub position: Option<DVec3>,
 }
 
 /// A segment (Vicon) or body (OpenSim).
@@ -147,6 +160,35 @@ pub struct Segment {
     pub span: Span,
     /// The index of the parent segment; `None` for a root.
     pub parent: Option<usize>,
+    /// The joint that attaches it to its parent (or to the world), where
+    /// the model places it.
+    pub joint: Option<SegmentJoint>,
+}
+
+/// A segment's joint as the model places it. Its centre is the origin of
+/// the joint's child frame: fixed in the segment, and fixed in the parent
+/// too when the joint only turns.
+#[derive(Debug, Clone, Default)]
+pub struct SegmentJoint {
+    /// The joint's name in the model (`hip_r`, `Pelvis_LeftFemur`).
+    pub name: String,
+    /// The centre in the segment's own frame (mm).
+    pub in_child: Option<DVec3>,
+    /// The centre in the parent segment's frame (mm), where it is fixed
+    /// there.
+    pub in_parent: Option<DVec3>,
+    /// Why the centre moves in the parent (a comment's words), when it does.
+    pub moves: Option<String>,
+    /// The segment's frame in its parent's at the model's rest pose (Vicon:
+    /// every joint at its template's mean), where the model says.
+    pub rest: Option<geometry::Transform>,
+}
+
+/// Three numbers separated by white space (`"0 -0.42506489 0"`).
+pub fn three_numbers(text: &str) -> Option<DVec3> {
+    let mut numbers = text.split_whitespace().map(|t| t.parse::<f64>().ok());
+    let v = DVec3::new(numbers.next()??, numbers.next()??, numbers.next()??);
+    (numbers.next().is_none() && v.is_finite()).then_some(v)
 }
 
 /// What a model file holds for a skeleton: its markers and its segment

@@ -7,8 +7,11 @@
 
 use std::collections::HashMap;
 
+use glam::DVec3;
+
 use super::{
-    child, child_text, children, element_span, missing, nameless, text_span, Marker, Model, Segment,
+    child, child_text, children, element_span, missing, nameless, text_span, Marker, Model,
+    Segment, SegmentJoint,
 };
 use crate::diagnostics::{codes, Diagnostic};
 use crate::resolve::suggest;
@@ -85,9 +88,12 @@ pub fn read(
             name: name.to_string(),
             span: super::attribute_span(file, *body, "name"),
             parent: None,
+            joint: None,
         });
     }
     let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
+    let unit = millimetres_per_unit(model_node);
+    let mut geometry: Vec<Option<SegmentJoint>> = vec![None; model.segments.len()];
     // Each body's parent: (parent body or None for the ground, where said).
     let mut parents: Vec<Option<(Option<usize>, Span)>> = vec![None; model.segments.len()];
     let mut link = |joint: &str,
@@ -155,6 +161,14 @@ pub fn read(
         let (parent_body, parent_span) = frame_body(file, joint, &parent, parent_node);
         let (child_body, child_span) = frame_body(file, joint, &child_frame, child_node);
         let joint_name = joint.attribute("name").unwrap_or("").trim();
+        if let Some(&c) = index.get(child_body.as_str()) {
+            geometry[c] = Some(joint_geometry(
+                joint,
+                offset_translation(joint, &child_frame),
+                offset_translation(joint, &parent),
+                unit,
+            ));
+        }
         link(
             joint_name,
             &child_body,
@@ -175,6 +189,12 @@ pub fn read(
         };
         let name = names[i].clone();
         let joint_name = joint.attribute("name").unwrap_or("").trim();
+        geometry[i] = Some(joint_geometry(
+            joint,
+            vector(joint, "location"),
+            vector(joint, "location_in_parent"),
+            unit,
+        ));
         link(
             joint_name,
             &name,
@@ -184,8 +204,9 @@ pub fn read(
             diagnostics,
         );
     }
-    for (i, parent) in parents.iter().enumerate() {
+    for (i, (parent, joint)) in parents.iter().zip(geometry).enumerate() {
         model.segments[i].parent = parent.and_then(|(p, _)| p);
+        model.segments[i].joint = joint;
     }
     // A loop never reaches the ground; a chain deeper than the joints of
     // a skeleton may nest is refused before it is walked again.
@@ -256,6 +277,7 @@ pub fn read(
             span: super::attribute_span(file, marker, "name"),
             optional: None,
             segment,
+            position: vector(marker, "location").map(|p| p * unit),
         });
     }
     Some(model)
@@ -277,4 +299,117 @@ fn frame_body(file: FileId, joint: Node, frame: &str, node: Node) -> (String, Sp
         );
     }
     (last_component(frame).to_string(), text_span(file, node))
+}
+
+/// Millimetres per unit of the model's lengths (`length_units`; OpenSim's
+/// default is metres).
+fn millimetres_per_unit(model: Node) -> f64 {
+    match child_text(model, "length_units").map(|(text, _)| text.to_ascii_lowercase()) {
+        Some(unit) if unit == "millimeters" || unit == "millimetres" || unit == "mm" => 1.0,
+        Some(unit) if unit == "centimeters" || unit == "centimetres" || unit == "cm" => 10.0,
+        _ => 1000.0,
+    }
+}
+
+/// Three numbers, as a child element's text (`<location>0 -0.42 0</location>`).
+fn vector(node: Node, name: &str) -> Option<DVec3> {
+    let (text, _) = child_text(node, name)?;
+    super::three_numbers(&text)
+}
+
+/// The translation of the joint's `PhysicalOffsetFrame` that a socket
+/// names, or zero when the socket names a body itself (its origin).
+fn offset_translation(joint: Node, frame: &str) -> Option<DVec3> {
+    let offset = child(joint, "frames").and_then(|frames| {
+        frames
+            .children()
+            .filter(Node::is_element)
+            .find(|f| f.attribute("name").map(str::trim) == Some(last_component(frame)))
+    });
+    match offset {
+        Some(offset) => vector(offset, "translation"),
+        None => Some(DVec3::ZERO),
+    }
+}
+
+/// Where a joint's centre is: the origin of its child frame, given in the
+/// child body (`child`) and in the parent body (`parent`), both in the
+/// file's unit. The centre is fixed in the parent only when the joint has
+/// no translation: a pin, weld, ball, universal or gimbal joint, or a
+/// `CustomJoint` whose three translations are the constant 0 (the gait
+/// models' knees translate with the knee angle).
+fn joint_geometry(
+    joint: Node,
+    child: Option<DVec3>,
+    parent: Option<DVec3>,
+    unit: f64,
+) -> SegmentJoint {
+    let kind = joint.tag_name().name();
+    let moves = match kind {
+        "PinJoint" | "WeldJoint" | "BallJoint" | "UniversalJoint" | "GimbalJoint" => None,
+        "CustomJoint" => custom_translation(joint),
+        other => Some(format!("a `{other}` translates")),
+    };
+    SegmentJoint {
+        name: joint.attribute("name").unwrap_or("").trim().to_string(),
+        in_child: child.map(|c| c * unit),
+        in_parent: parent.filter(|_| moves.is_none()).map(|p| p * unit),
+        moves,
+        rest: None,
+    }
+}
+
+/// Why a `CustomJoint`'s centre moves in its parent (its translations
+/// follow coordinates, or are not the constant 0), or `None` when they
+/// are all the constant 0.
+fn custom_translation(joint: Node) -> Option<String> {
+    let spatial = child(joint, "SpatialTransform");
+    let mut coordinates = Vec::new();
+    let mut constant_offset = false;
+    for axis in spatial
+        .into_iter()
+        .flat_map(|s| children(s, "TransformAxis"))
+        .filter(|a| {
+            a.attribute("name")
+                .is_some_and(|n| n.starts_with("translation"))
+        })
+    {
+        let function = child(axis, "function").and_then(|f| f.children().find(Node::is_element));
+        if function.is_some_and(is_zero) {
+            continue;
+        }
+        match child_text(axis, "coordinates") {
+            Some((names, _)) if !names.is_empty() => {
+                for name in names.split_whitespace() {
+                    if !coordinates.iter().any(|c| c == name) {
+                        coordinates.push(name.to_string());
+                    }
+                }
+            }
+            _ => constant_offset = true,
+        }
+    }
+    if !coordinates.is_empty() {
+        let names: Vec<String> = coordinates.iter().map(|c| format!("`{c}`")).collect();
+        return Some(format!("its translations follow {}", names.join(" and ")));
+    }
+    constant_offset.then(|| "it has a constant translation after its rotations".to_string())
+}
+
+/// Whether an OpenSim function is the constant 0 (a `Constant` of value
+/// 0, or a `MultiplierFunction` of one, or by the scale 0).
+fn is_zero(function: Node) -> bool {
+    let number = |name: &str| {
+        child_text(function, name).and_then(|(text, _)| text.trim().parse::<f64>().ok())
+    };
+    match function.tag_name().name() {
+        "Constant" => number("value") == Some(0.0),
+        "MultiplierFunction" => {
+            number("scale") == Some(0.0)
+                || child(function, "function")
+                    .and_then(|f| f.children().find(Node::is_element))
+                    .is_some_and(is_zero)
+        }
+        _ => false,
+    }
 }
