@@ -172,6 +172,7 @@ fn judge(python: &Path, model: &Path, out: &Path, poses: usize) -> (PathBuf, Pat
     let json = out.join(format!("{stem}.json"));
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/opensim/judge.py");
     let run = Command::new(python)
+        .current_dir(out)
         .arg(&script)
         .args([model.as_os_str(), trc.as_os_str(), json.as_os_str()])
         .args([poses.to_string(), "2126".to_string()])

@@ -203,6 +203,8 @@ pub struct Model {
     pub markerset_span: Option<Span>,
     /// What the file calls a segment: `segment` (Vicon) or `body` (OpenSim).
     pub segment_word: &'static str,
+    /// The vertical axis of the format's world: OpenSim's Y, Vicon's Z.
+    pub up: Option<ast::Axis>,
 }
 
 /// The span of an element's start tag name (`<Segment`).
@@ -455,19 +457,69 @@ impl Model {
             .map(|m| m.name.as_str())
             .filter(|m| !left_out.contains_key(m))
             .collect();
+        let mut heights = vec![0; self.segments.len()];
+        for i in 0..self.segments.len() {
+            // Each segment raises its ancestors' heights (a tree without
+            // loops: the readers refused those).
+            let (mut at, mut height) = (i, 0);
+            while let Some(p) = self.segments[at].parent {
+                height += 1;
+                heights[p] = heights[p].max(height);
+                at = p;
+            }
+        }
         let builder = Builder {
             model: &self,
             joint_names: &joint_names,
             kids: &kids,
+            heights: &heights,
             on_segment: &on_segment,
             left_out: &left_on_segment,
             capture: capture_name,
             all_markers: &all_markers,
+            extrapolates: std::cell::Cell::new(false),
         };
-        let body: Vec<ast::Statement> = roots
+        let joints: Vec<ast::Statement> = roots
             .iter()
             .map(|&r| ast::Statement::Joint(builder.joint(r, None)))
             .collect();
+        let mut body = Vec::new();
+        if let Some(axis) = self.up {
+            let format = if axis == ast::Axis::Y {
+                "OpenSim"
+            } else {
+                "Vicon"
+            };
+            body.push(ast::Statement::Up {
+                comments: vec![comment(
+                    format!("{format}'s world is {} up", axis.letter()),
+                    whole,
+                )],
+                axis,
+                axis_span: whole,
+                span: whole,
+            });
+        }
+        if let Some((joint, partner)) = joint_names.iter().find_map(|j| {
+            Some((
+                j,
+                crate::resolve::lints::partner(j).filter(|p| !joint_names.contains(p))?,
+            ))
+        }) {
+            body.push(allow(
+                "unpaired_joint",
+                format!("the model has one side only: `{joint}` has no `{partner}`"),
+                whole,
+            ));
+        }
+        if builder.extrapolates.get() {
+            body.push(allow(
+                "lerp_fraction",
+                "a segment without markers at the end of a chain is placed beyond its parent, along the parent's bone".to_string(),
+                whole,
+            ));
+        }
+        body.extend(joints);
 
         let skeleton_name = maya_name(stem);
         let markerset_name = format!("{skeleton_name}_markers");
@@ -655,6 +707,9 @@ struct Builder<'m> {
     model: &'m Model,
     joint_names: &'m [String],
     kids: &'m [Vec<usize>],
+    /// The height of each segment's subtree (a leaf's is 0): the child
+    /// that continues a chain is the tallest.
+    heights: &'m [usize],
     /// The markers of each segment that its rule may use.
     on_segment: &'m [Vec<&'m str>],
     /// The markers of each segment left out for the capture, and why.
@@ -662,6 +717,8 @@ struct Builder<'m> {
     /// The capture's name, when imported against one.
     capture: Option<&'m str>,
     all_markers: &'m [&'m str],
+    /// Whether a joint is placed beyond its parent by a `lerp` past 1.
+    extrapolates: std::cell::Cell<bool>,
 }
 
 impl Builder<'_> {
@@ -725,17 +782,21 @@ impl Builder<'_> {
                             segment.name, self.model.segments[d].name
                         );
                         comments.push(comment(comments_text, span));
-                        let rule = lerp(&self.joint_names[p], &self.joint_names[d], span);
+                        let rule = lerp(&self.joint_names[p], &self.joint_names[d], 0.5, span);
                         return self.finish(i, comments, rule);
                     }
                     (None, _) if !below.is_empty() => (
                         below,
                         format!("TODO: a starting point: `{}` {none}; the average of the markers below it", segment.name),
                     ),
-                    (Some(p), None) => (
-                        vec![self.joint_names[p].clone()],
-                        format!("TODO: a starting point: `{}` {none}; placed at its parent (offset it)", segment.name),
-                    ),
+                    (Some(p), None) => {
+                        let (rule, why) = self.beyond(i, p, span);
+                        comments.push(comment(
+                            format!("TODO: a starting point: `{}` {none}; {why}", segment.name),
+                            span,
+                        ));
+                        return self.finish(i, comments, rule);
+                    }
                     (None, _) => (
                         self.all_markers.iter().map(|m| m.to_string()).collect(),
                         format!("TODO: a starting point: `{}` {none}; the average of all markers", segment.name),
@@ -783,6 +844,68 @@ impl Builder<'_> {
         .collect()
     }
 
+    /// The rule of a segment `i` without markers at the end of a chain,
+    /// beyond its parent `p` so that the bone has a length, and the words
+    /// saying where: along the parent's bone (`lerp` from the grandparent
+    /// through the parent) by the model's own offset where the model gives
+    /// both bones' lengths, else by half the parent's bone; for a parent
+    /// that is a root, the model's offset in the world's axes (else 100 mm
+    /// up).
+    fn beyond(&self, i: usize, p: usize, span: Span) -> (ast::Expr, String) {
+        let segments = &self.model.segments;
+        let joint = |s: usize| segments[s].joint.as_ref();
+        // The segment's centre from its parent's, in the parent's frame.
+        let bone = joint(i)
+            .and_then(|j| j.in_parent)
+            .zip(joint(p).and_then(|j| j.in_child))
+            .map(|(end, start)| end - start);
+        let Some(g) = segments[p].parent else {
+            let (offset, why) = match bone.filter(|b| b.length() > 0.0) {
+                Some(bone) => (
+                    bone,
+                    "offset from its parent as in the model, in the world's axes",
+                ),
+                None => {
+                    let mut up = DVec3::ZERO;
+                    up[self.model.up.unwrap_or(ast::Axis::Y).index()] = 100.0;
+                    (up, "100 mm above its parent (the model gives no offset)")
+                }
+            };
+            return (
+                offset_rule(&self.joint_names[p], offset, span),
+                why.to_string(),
+            );
+        };
+        let parent_bone = joint(p)
+            .and_then(|j| j.in_parent)
+            .zip(joint(g).and_then(|j| j.in_child))
+            .map(|(end, start)| (end - start).length());
+        self.extrapolates.set(true);
+        let (t, why) = match (bone.map(DVec3::length), parent_bone) {
+            (Some(length), Some(parent)) if length > 0.0 && parent > 0.0 => (
+                1.0 + length / parent,
+                format!(
+                    "beyond `{}` along its bone from `{}`, by the model's {} mm",
+                    segments[p].name,
+                    segments[g].name,
+                    geometry::millimetres((length * 10.0).round() / 10.0)
+                ),
+            ),
+            _ => (
+                1.5,
+                format!(
+                    "beyond `{}` along its bone from `{}`, by half that bone (the model gives no offset)",
+                    segments[p].name, segments[g].name
+                ),
+            ),
+        };
+        let t = (t * 1e4).round() / 1e4;
+        (
+            lerp(&self.joint_names[g], &self.joint_names[p], t, span),
+            why,
+        )
+    }
+
     /// The nearest segment below `i` (breadth first) with markers of its own.
     fn nearest_with_markers(&self, i: usize) -> Option<usize> {
         let mut queue: std::collections::VecDeque<usize> = self.kids[i].iter().copied().collect();
@@ -799,10 +922,11 @@ impl Builder<'_> {
     fn finish(&self, i: usize, comments: Vec<ast::Comment>, rule: ast::Expr) -> ast::Joint {
         let span = self.model.segments[i].span;
         let joint_name = &self.joint_names[i];
-        let children: Vec<ast::Joint> = self.kids[i]
-            .iter()
-            .map(|&k| self.joint(k, Some(i)))
-            .collect();
+        // The child that continues the chain comes first (it is the one
+        // the segment aims at): a side branch such as a patella never leads.
+        let mut kids = self.kids[i].clone();
+        kids.sort_by_key(|&k| std::cmp::Reverse(self.heights[k]));
+        let children: Vec<ast::Joint> = kids.iter().map(|&k| self.joint(k, Some(i))).collect();
         ast::Joint {
             comments,
             docs: Vec::new(),
@@ -818,8 +942,55 @@ impl Builder<'_> {
     }
 }
 
-/// `lerp(A, B, 0.5)`: halfway from joint `a` to joint `b`.
-fn lerp(a: &str, b: &str, span: Span) -> ast::Expr {
+/// `allow LINT` with a comment saying why.
+fn allow(lint: &str, why: String, span: Span) -> ast::Statement {
+    ast::Statement::Allow {
+        comments: vec![comment(why, span)],
+        lint: name(lint, span),
+        span,
+    }
+}
+
+/// `offset(P, x = .., y = .., z = ..)`: joint `base` moved by `by` (mm,
+/// the components that are not 0).
+fn offset_rule(base: &str, by: DVec3, span: Span) -> ast::Expr {
+    let mut args = vec![ast::Arg {
+        name: None,
+        value: ast::Expr {
+            kind: ast::ExprKind::Name(name(base, span)),
+            span,
+        },
+        span,
+    }];
+    for (axis, value) in ["x", "y", "z"].into_iter().zip(by.to_array()) {
+        let text = geometry::millimetres(value);
+        if text == "0" {
+            continue;
+        }
+        args.push(ast::Arg {
+            name: Some(name(axis, span)),
+            value: ast::Expr {
+                kind: ast::ExprKind::Length {
+                    value: text.parse().unwrap_or(value),
+                    text,
+                    unit: ast::Unit::Mm,
+                },
+                span,
+            },
+            span,
+        });
+    }
+    ast::Expr {
+        kind: ast::ExprKind::Call {
+            function: name("offset", span),
+            args,
+        },
+        span,
+    }
+}
+
+/// `lerp(A, B, T)`: from joint `a` toward joint `b` by the fraction `t`.
+fn lerp(a: &str, b: &str, t: f64, span: Span) -> ast::Expr {
     let arg = |kind: ast::ExprKind| ast::Arg {
         name: None,
         value: ast::Expr { kind, span },
@@ -832,8 +1003,8 @@ fn lerp(a: &str, b: &str, span: Span) -> ast::Expr {
                 arg(ast::ExprKind::Name(name(a, span))),
                 arg(ast::ExprKind::Name(name(b, span))),
                 arg(ast::ExprKind::Number {
-                    value: 0.5,
-                    text: "0.5".to_string(),
+                    value: t,
+                    text: format!("{t}"),
                 }),
             ],
         },

@@ -52,6 +52,7 @@ pub fn read(
             (m, v) => format!("the OpenSim model `{m}` (Version {v})"),
         },
         segment_word: "body",
+        up: Some(crate::syntax::ast::Axis::Y),
         ..Model::default()
     };
     let Some(bodyset) = child(model_node, "BodySet") else {

@@ -33,6 +33,7 @@ pub fn read(
             (None, None) => "a Vicon model".to_string(),
         },
         segment_word: "segment",
+        up: Some(crate::syntax::ast::Axis::Z),
         ..Model::default()
     };
     let Some(skeleton) = child(root, "Skeleton") else {

@@ -21,6 +21,8 @@ import opensim
 def main():
     model_path, trc_path, json_path = sys.argv[1:4]
     poses, seed = int(sys.argv[4]), int(sys.argv[5])
+    # Nothing written beside the model or in the working folder.
+    opensim.Logger.removeFileSink()
     opensim.Logger.setLevelString("error")
     model = opensim.Model(model_path)
     state = model.initSystem()
