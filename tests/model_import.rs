@@ -193,16 +193,20 @@ fn the_full_opensim_3_model_lacks_markers_of_the_walking_trial() {
 }
 
 /// Every vendored model imports and checks (the tests above, through
-/// `import`), and every one with a capture of its protocol in
-/// `tests/data/` builds on it, imported against it (`--trc`). A model
-/// vendored later must be added here.
+/// `import`), a two-sided complete one with `--deny warnings`, and every
+/// one with a capture of its protocol in `tests/data/` builds and animates
+/// on it, imported against it (`--trc`), with no joint on its first child
+/// (E0410) and no orientation left undefined (`degenerate_orient`). A
+/// model vendored later must be added here.
 #[test]
 fn every_vendored_model_with_a_capture_of_its_protocol_builds_on_it() {
-    let table: &[(&str, Option<&str>)] = &[
+    // (model, capture, two-sided and complete)
+    let table: &[(&str, Option<&str>, bool)] = &[
         // The same subject's static trial (Nexus 1.8.5).
         (
             "vsk/pycgm_59993_Frame_SM.vsk",
             Some("c3d/pycgm_59993_Frame_Static.c3d"),
+            true,
         ),
         // CGM1 is Plug-in Gait's lower body; the static trial above has
         // its markers, not the knee alignment devices (KAD) and medial
@@ -210,19 +214,26 @@ fn every_vendored_model_with_a_capture_of_its_protocol_builds_on_it() {
         (
             "vsk/pycgm2_LowerLimb_CGM1_KADmed.vst",
             Some("c3d/pycgm_59993_Frame_Static.c3d"),
+            true,
         ),
         // A Vicon Blade 53-marker set (ARIEL, LFSH, LIEL, LMWT, ...): no
         // capture of it is public in the shared data. The CMU take of
         // the same repository is another set and its labels carry the
         // prefix `Justin:`, so importing against it is E0529 (see
         // `tests/diagnostics/E0529-*` and the test below).
-        ("vsk/nimble_Nick01.vsk", None),
-        ("osim/osm_arm26.osim", Some("trc/osm_arm26_elbow_flex.trc")),
+        ("vsk/nimble_Nick01.vsk", None, true),
+        // One arm: `allow unpaired_joint`.
+        (
+            "osim/osm_arm26.osim",
+            Some("trc/osm_arm26_elbow_flex.trc"),
+            false,
+        ),
         // The walking trial lacks the 8 medial markers of the static one
         // (which is not public with it).
         (
             "osim/osc_subject01_v30000.osim",
             Some("trc/osm_Gait2354_subject01_walk1.trc"),
+            true,
         ),
     ];
     let mut vendored: Vec<String> = ["vsk", "osim"]
@@ -239,18 +250,62 @@ fn every_vendored_model_with_a_capture_of_its_protocol_builds_on_it() {
         })
         .collect();
     vendored.sort();
-    let mut listed: Vec<String> = table.iter().map(|(m, _)| m.to_string()).collect();
+    let mut listed: Vec<String> = table.iter().map(|(m, _, _)| m.to_string()).collect();
     listed.sort();
     assert_eq!(vendored, listed, "every vendored model is in the table");
-    for (model, capture) in table {
+    for &(model, capture, complete) in table {
+        let (dir, skel, _) = import(model);
+        if complete {
+            let check = skelc(
+                &["check", skel.to_str().unwrap(), "--deny", "warnings"],
+                dir.path(),
+            );
+            assert!(
+                check.status.success(),
+                "check --deny warnings {model}: {}",
+                String::from_utf8_lossy(&check.stderr)
+            );
+        }
         let Some(capture) = capture else {
-            import(model);
             continue;
         };
         let path = data(capture);
         let (dir, skel, text) = import_with(model, &["--trc", path.to_str().unwrap()]);
         assert!(text.contains("joint "), "{model}: {text}");
         builds(&skel, capture, dir.path());
+        animates(&skel, capture, dir.path());
+    }
+}
+
+/// `build --animate` on the capture: no joint coincides with its first
+/// child and every orientation is defined.
+fn animates(skel: &Path, capture: &str, dir: &Path) {
+    let mel = dir.join("animated.mel");
+    let capture = data(capture);
+    let output = skelc(
+        &[
+            "build",
+            skel.to_str().unwrap(),
+            "--trc",
+            capture.to_str().unwrap(),
+            "--animate",
+            "-o",
+            mel.to_str().unwrap(),
+        ],
+        dir,
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        output.status.success(),
+        "build --animate {}: {stderr}",
+        skel.display()
+    );
+    for problem in ["E0410", "degenerate_orient"] {
+        assert!(
+            !stderr.contains(problem),
+            "build --animate {}: {stderr}",
+            skel.display()
+        );
     }
 }
 
