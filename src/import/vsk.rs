@@ -197,7 +197,7 @@ impl Parameters {
     }
 
     /// One number of a position: a literal, or a parameter's name with an
-    /// optional sign (`-HipWidth`).
+    /// optional sign (`-HipWidth`), perhaps in single quotes.
     fn number(&self, token: &str) -> Option<f64> {
         if let Ok(value) = token.parse::<f64>() {
             return value.is_finite().then_some(value);
@@ -206,6 +206,11 @@ impl Parameters {
             Some(name) => (-1.0, name),
             None => (1.0, token.strip_prefix('+').unwrap_or(token)),
         };
+        // Nexus 2 templates quote some names (`'L_Femur_LKAX_x'`).
+        let name = name
+            .strip_prefix('\'')
+            .and_then(|n| n.strip_suffix('\''))
+            .unwrap_or(name);
         self.values.get(name).map(|v| sign * v)
     }
 
