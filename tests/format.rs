@@ -73,6 +73,59 @@ fn orient_statements_format_canonically() {
 }
 
 #[test]
+fn the_joint_centre_forms_format_canonically_and_keep_the_axes_order() {
+    let text = fixture("joint_centres.skel");
+    let formatted = check_properties("joint_centres.skel", &text);
+    assert_eq!(formatted, text, "the fixture is written as fmt prints it");
+    // The order of a frame's axes is their meaning: never reordered.
+    let swapped = text.replace(
+        "y = LASI - RASI, x = avg(LASI, RASI) - (SACR else avg(LPSI, RPSI))",
+        "x = avg(LASI, RASI) - (SACR else avg(LPSI, RPSI)), y = LASI - RASI",
+    );
+    assert_ne!(swapped, text);
+    assert_eq!(check_properties("the swapped frame", &swapped), swapped);
+    // Spacing is canonical; parentheses are kept as written.
+    let messy = "skeleton s{param  L:Length=2*(a.x+3mm)\nlet v=-(LASI-RASI)*2/ L joint a=LASI+v*1}";
+    let formatted = check_properties("the messy params", messy);
+    assert_eq!(
+        formatted,
+        "skeleton s {\n    param L: Length = 2 * (a.x + 3mm)\n    let v = -(LASI - RASI) * 2 / L\n\n    joint a = LASI + v * 1\n}\n"
+    );
+}
+
+#[test]
+fn a_tree_built_by_a_program_gets_the_parentheses_its_precedence_needs() {
+    let (file, _) = parse("skeleton s { joint a = (a + b) * -(c - d) - (e else f).x }");
+    fn strip(expr: &mut ast::Expr) {
+        for child in expr.children_mut() {
+            strip(child);
+        }
+        if let ast::ExprKind::Paren { inner } = &mut expr.kind {
+            let inner = std::mem::replace(
+                inner.as_mut(),
+                ast::Expr {
+                    kind: ast::ExprKind::Error { names: Vec::new() },
+                    span: expr.span,
+                },
+            );
+            *expr = inner;
+        }
+    }
+    let mut file = file;
+    if let ast::Item::Skeleton(s) = &mut file.items[0] {
+        if let ast::Statement::Joint(j) = &mut s.body[0] {
+            strip(&mut j.rule);
+            assert_eq!(
+                skelc::format::expr(&j.rule),
+                "(a + b) * -(c - d) - (e else f).x"
+            );
+            return;
+        }
+    }
+    panic!("no joint");
+}
+
+#[test]
 fn the_language_reference_example_is_already_formatted() {
     let text = fixture("human_and_one_arm.skel");
     assert_eq!(check_properties("the example", &text), text);

@@ -620,3 +620,163 @@ fn a_head_continued_on_the_next_line_still_parses() {
     let (_, diagnostics, _) = parse("lines.skel", text);
     assert!(diagnostics.is_empty(), "{diagnostics:#?}");
 }
+
+// ---- the joint-centre language: `param`, `let`, arithmetic -------------------
+
+/// An expression with every node in parentheses, to show the tree's shape:
+/// `(a + (b * c))`; `-x` is `(neg x)`, `(x)` written is `[x]`.
+fn shape(expr: &ast::Expr) -> String {
+    match &expr.kind {
+        ast::ExprKind::Name(n) => n.text.clone(),
+        ast::ExprKind::Number { text, .. } => text.clone(),
+        ast::ExprKind::Length { text, unit, .. } => format!("{text}{}", unit.suffix()),
+        ast::ExprKind::Degrees { value, .. } => format!("{value}deg"),
+        ast::ExprKind::Call { function, args } => {
+            let args: Vec<String> = args
+                .iter()
+                .map(|a| match &a.name {
+                    Some(n) => format!("{}={}", n.text, shape(&a.value)),
+                    None => shape(&a.value),
+                })
+                .collect();
+            format!("{}({})", function.text, args.join(","))
+        }
+        ast::ExprKind::Component {
+            point, component, ..
+        } => format!("{}.{}", shape(point), component.word()),
+        ast::ExprKind::Else { first, fallback } => {
+            format!("({} else {})", shape(first), shape(fallback))
+        }
+        ast::ExprKind::Binary {
+            op, left, right, ..
+        } => format!("({} {} {})", shape(left), op.symbol(), shape(right)),
+        ast::ExprKind::Negate { operand } => format!("(neg {})", shape(operand)),
+        ast::ExprKind::Paren { inner } => format!("[{}]", shape(inner)),
+        ast::ExprKind::Error { .. } => "ERROR".to_string(),
+    }
+}
+
+/// The shape of a lone rule.
+fn rule_shape(rule: &str) -> String {
+    let text = format!("skeleton s {{\n    joint a = {rule}\n}}\n");
+    let (file, diagnostics, _) = parse("rule.skel", &text);
+    assert!(diagnostics.is_empty(), "{rule}: {diagnostics:?}");
+    shape(&joints(skeletons(&file)[0])[0].rule)
+}
+
+#[test]
+fn products_bind_tighter_than_sums_and_both_fold_left() {
+    assert_eq!(rule_shape("a + b * c"), "(a + (b * c))");
+    assert_eq!(rule_shape("a * b + c"), "((a * b) + c)");
+    assert_eq!(rule_shape("a - b - c"), "((a - b) - c)");
+    assert_eq!(rule_shape("a / b / c"), "((a / b) / c)");
+    assert_eq!(rule_shape("a - b * c / d + e"), "((a - ((b * c) / d)) + e)");
+    assert_eq!(rule_shape("(a + b) * c"), "([(a + b)] * c)");
+    // `else` binds loosest of all.
+    assert_eq!(rule_shape("a + b else c * d"), "((a + b) else (c * d))");
+}
+
+#[test]
+fn unary_minus_binds_tightest_and_a_minus_after_an_operand_is_binary() {
+    assert_eq!(rule_shape("-a * b"), "((neg a) * b)");
+    assert_eq!(rule_shape("- x"), "(neg x)");
+    assert_eq!(rule_shape("--x"), "(neg (neg x))");
+    // Components bind tighter still: `-P.x` is `-(P.x)`.
+    assert_eq!(rule_shape("-P.x"), "(neg P.x)");
+    // A rigger's subtractions, however they are spaced.
+    assert_eq!(rule_shape("LASI - RASI"), "(LASI - RASI)");
+    assert_eq!(rule_shape("LASI-RASI"), "(LASI - RASI)");
+    assert_eq!(rule_shape("a -3"), "(a - 3)");
+    assert_eq!(rule_shape("a-3mm"), "(a - 3mm)");
+    assert_eq!(rule_shape("a - -3"), "(a - -3)");
+    // A `-` before a digit where an operand starts is the number's sign.
+    assert_eq!(rule_shape("f(-3)"), "f(-3)");
+    assert_eq!(rule_shape("offset(p, y = -20mm)"), "offset(p,y=-20mm)");
+    assert_eq!(rule_shape("-3 * a"), "(-3 * a)");
+    assert_eq!(rule_shape("- 3"), "(neg 3)");
+}
+
+#[test]
+fn degrees_origin_and_parenthesised_fallbacks_parse() {
+    assert_eq!(rule_shape("lerp(a, b, 28.6deg)"), "lerp(a,b,28.6deg)");
+    assert_eq!(rule_shape("-90deg"), "-90deg");
+    assert_eq!(rule_shape("f.origin"), "f.origin");
+    assert_eq!(
+        rule_shape("frame(origin = a, y = b - a, x = c - a).origin"),
+        "frame(origin=a,y=(b - a),x=(c - a)).origin"
+    );
+    assert_eq!(rule_shape("(a else b).x"), "[(a else b)].x");
+    assert_eq!(rule_shape("avg((a else b), c)"), "avg([(a else b)],c)");
+    assert_eq!(
+        rule_shape("(SACR else avg(LPSI, RPSI)) + v"),
+        "([(SACR else avg(LPSI,RPSI))] + v)"
+    );
+    assert_eq!(
+        rule_shape("a else (b - c) else d"),
+        "(a else ([(b - c)] else d))"
+    );
+}
+
+#[test]
+fn params_and_lets_are_statements_of_the_skeleton_body() {
+    let text = "skeleton s {\n    /// measured\n    param LegLength: Length\n    param Theta: Number = 28.6deg\n    let half = LegLength / 2\n    joint a = M\n}\n";
+    let (file, diagnostics, sources) = parse("p.skel", text);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let body = &skeletons(&file)[0].body;
+    let ast::Statement::Param(leg) = &body[0] else {
+        panic!("{:?}", body[0])
+    };
+    assert_eq!(leg.name.text, "LegLength");
+    assert_eq!(leg.ty, ast::ParamType::Length);
+    assert_eq!(sources.slice(leg.ty_span), "Length");
+    assert_eq!(leg.docs, ["measured"]);
+    assert!(leg.default.is_none());
+    let ast::Statement::Param(theta) = &body[1] else {
+        panic!("{:?}", body[1])
+    };
+    assert_eq!(theta.ty, ast::ParamType::Number);
+    assert_eq!(
+        theta.default.as_ref().map(shape).as_deref(),
+        Some("28.6deg")
+    );
+    let ast::Statement::Let(half) = &body[2] else {
+        panic!("{:?}", body[2])
+    };
+    assert_eq!(half.name.text, "half");
+    assert_eq!(shape(&half.value), "(LegLength / 2)");
+    assert_eq!(sources.slice(half.span), "let half = LegLength / 2");
+    assert!(matches!(body[3], ast::Statement::Joint(_)));
+    // `param` and `let` are keywords now: a marker so named is a string.
+    assert!(!syntax::is_plain_name("param") && !syntax::is_plain_name("let"));
+}
+
+#[test]
+fn broken_params_lets_and_operators_are_reported_in_words() {
+    insta::assert_snapshot!(
+        "joint_centre_syntax_errors",
+        rendered(
+            "skeleton s {\n    param Leg: Angle\n    let = 3\n    joint a = b +\n    joint c = (d\n    joint e = f * * g\n    joint h = M {\n        let x = 1\n    }\n}\n"
+        )
+    );
+}
+
+#[test]
+fn a_hundred_thousand_deep_expression_is_refused_without_recursion() {
+    let parens = format!(
+        "skeleton s {{ joint a = {}b{} }}",
+        "(".repeat(100_000),
+        ")".repeat(100_000)
+    );
+    assert_eq!(codes_of(&parens), ["E0003"]);
+    let minus = format!("skeleton s {{ joint a = {}b }}", "- ".repeat(100_000));
+    assert_eq!(codes_of(&minus), ["E0003"]);
+    let sum = format!("skeleton s {{ joint a = b{} }}", " + b".repeat(100_000));
+    assert_eq!(codes_of(&sum), ["E0003"]);
+    let deep = skelc::syntax::MAX_NESTING;
+    let at_limit = format!(
+        "skeleton s {{ joint a = {}b{} }}",
+        "(".repeat(deep - 1),
+        ")".repeat(deep - 1)
+    );
+    assert_eq!(codes_of(&at_limit), Vec::<&str>::new());
+}

@@ -211,6 +211,23 @@ impl Printer {
             }
             ast::Statement::Joint(joint) => self.joint(joint, 1, blank),
             ast::Statement::Orient(o) => self.orient(o, 1, blank),
+            ast::Statement::Param(param) => {
+                self.comments(&param.comments, 1, blank);
+                self.docs(&param.docs, 1);
+                let mut line = format!("param {}: {}", param.name.text, param.ty.keyword());
+                if let Some(default) = &param.default {
+                    line.push_str(&format!(" = {}", expr(default)));
+                }
+                self.line(1, &line);
+            }
+            ast::Statement::Let(binding) => {
+                self.comments(&binding.comments, 1, blank);
+                self.docs(&binding.docs, 1);
+                self.line(
+                    1,
+                    &format!("let {} = {}", binding.name.text, expr(&binding.value)),
+                );
+            }
         }
     }
 
@@ -269,12 +286,17 @@ pub fn orient_line(orient: &ast::Orient) -> String {
     line
 }
 
-/// A rule on one line.
+/// A rule on one line, with the parentheses that were written. Where an
+/// operand binds looser than its place needs (a tree built by a program,
+/// not parsed), parentheses are added, so that the text reads back as the
+/// same expression.
 pub fn expr(expr: &ast::Expr) -> String {
+    use ast::Precedence;
     match &expr.kind {
         ast::ExprKind::Name(n) => name(n),
         ast::ExprKind::Number { text, .. } => text.clone(),
         ast::ExprKind::Length { text, unit, .. } => format!("{text}{}", unit.suffix()),
+        ast::ExprKind::Degrees { text, .. } => format!("{text}deg"),
         ast::ExprKind::Call { function, args } => {
             let args: Vec<String> = args
                 .iter()
@@ -287,19 +309,47 @@ pub fn expr(expr: &ast::Expr) -> String {
         }
         ast::ExprKind::Component {
             point, component, ..
-        } => {
-            let component = match component {
-                ast::Component::Axis(axis) => axis.letter(),
-                ast::Component::Up => "up",
-            };
-            format!("{}.{component}", self::expr(point))
+        } => format!(
+            "{}.{}",
+            operand(point, Precedence::POSTFIX),
+            component.word()
+        ),
+        ast::ExprKind::Else { first, fallback } => format!(
+            "{} else {}",
+            operand(first, Precedence::SUM),
+            self::expr(fallback)
+        ),
+        ast::ExprKind::Binary {
+            op, left, right, ..
+        } => format!(
+            "{} {} {}",
+            operand(left, op.precedence()),
+            op.symbol(),
+            operand(right, op.precedence() + 1)
+        ),
+        ast::ExprKind::Negate { operand: inner } => {
+            let text = operand(inner, Precedence::NEGATE);
+            // `-3` would read back as the literal, not as a negation.
+            if text.starts_with(|c: char| c.is_ascii_digit()) {
+                format!("- {text}")
+            } else {
+                format!("-{text}")
+            }
         }
-        ast::ExprKind::Else { first, fallback } => {
-            format!("{} else {}", self::expr(first), self::expr(fallback))
-        }
+        ast::ExprKind::Paren { inner } => format!("({})", self::expr(inner)),
         // Never printed: a file with syntax errors is not formatted. Kept
         // total with a comment that says what stood there.
         ast::ExprKind::Error { .. } => "/* a rule with syntax errors */".to_string(),
+    }
+}
+
+/// An operand printed where at least `needed` binding strength is wanted,
+/// in parentheses when it binds looser.
+fn operand(inner: &ast::Expr, needed: u8) -> String {
+    if inner.precedence() < needed {
+        format!("({})", expr(inner))
+    } else {
+        expr(inner)
     }
 }
 

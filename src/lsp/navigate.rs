@@ -170,19 +170,12 @@ fn in_expr<'a>(
 pub fn visit_names<'a>(expr: &'a ast::Expr, f: &mut dyn FnMut(&'a ast::Name, bool)) {
     match &expr.kind {
         ast::ExprKind::Name(name) => f(name, false),
-        ast::ExprKind::Number { .. } | ast::ExprKind::Length { .. } => {}
-        ast::ExprKind::Call { function, args } => {
-            f(function, true);
-            for arg in args {
-                visit_names(&arg.value, f);
-            }
-        }
-        ast::ExprKind::Component { point, .. } => visit_names(point, f),
-        ast::ExprKind::Else { first, fallback } => {
-            visit_names(first, f);
-            visit_names(fallback, f);
-        }
+        ast::ExprKind::Call { function, .. } => f(function, true),
         ast::ExprKind::Error { names } => names.iter().for_each(|n| f(n, false)),
+        _ => {}
+    }
+    for child in expr.children() {
+        visit_names(child, f);
     }
 }
 

@@ -165,6 +165,7 @@ impl<'n, 'd> Checker<'n, 'd> {
                 let axis = match component {
                     Component::Axis(axis) => *axis,
                     Component::Up => self.names.up,
+                    Component::Origin => return None,
                 };
                 Some(Value::Length(Length::Component {
                     point: Box::new(inner),
@@ -184,6 +185,16 @@ impl<'n, 'd> Checker<'n, 'd> {
             ExprKind::Call { function, args } => self
                 .call(expr.span, function, args, depth)
                 .map(Value::Point),
+            ExprKind::Degrees { .. }
+            | ExprKind::Binary { .. }
+            | ExprKind::Negate { .. }
+            | ExprKind::Paren { .. } => {
+                self.errors.push(
+                    Diagnostic::new(&codes::UNKNOWN_FUNCTION, "not supported yet")
+                        .with_primary(expr.span, "not supported yet"),
+                );
+                None
+            }
             ExprKind::Error { names } => {
                 // Reported by the parser; nothing more is said about it.
                 // The markers it mentions count as used.

@@ -135,6 +135,51 @@ pub enum Statement {
     /// `orient NAME aim = POINT, up = POINT`: the orientation of an
     /// inherited joint (`joint` is always `Some` here).
     Orient(Orient),
+    /// `param NAME: Length|Number [= DEFAULT]`.
+    Param(Param),
+    /// `let NAME = VALUE`.
+    Let(Let),
+}
+
+/// `param NAME: Length|Number [= DEFAULT]`: a subject measurement, given
+/// from outside the skeleton or by its default.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Param {
+    pub comments: Vec<Comment>,
+    /// `///` lines before it.
+    pub docs: Vec<String>,
+    pub name: Name,
+    pub ty: ParamType,
+    pub ty_span: Span,
+    pub default: Option<Expr>,
+    pub span: Span,
+}
+
+/// The type a `param` is declared with, as written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ParamType {
+    Length,
+    Number,
+}
+
+impl ParamType {
+    pub fn keyword(self) -> &'static str {
+        match self {
+            ParamType::Length => "Length",
+            ParamType::Number => "Number",
+        }
+    }
+}
+
+/// `let NAME = VALUE`: a named value of any type; no joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Let {
+    pub comments: Vec<Comment>,
+    /// `///` lines before it.
+    pub docs: Vec<String>,
+    pub name: Name,
+    pub value: Expr,
+    pub span: Span,
 }
 
 /// `orient [NAME] aim = POINT, up = POINT` (either part optional): which
@@ -159,6 +204,8 @@ impl Statement {
             | Statement::Remap { span, .. } => *span,
             Statement::Joint(j) => j.span,
             Statement::Orient(o) => o.span,
+            Statement::Param(p) => p.span,
+            Statement::Let(l) => l.span,
         }
     }
 }
@@ -270,6 +317,20 @@ pub enum ExprKind {
         first: Box<Expr>,
         fallback: Box<Expr>,
     },
+    /// A number with the suffix `deg`: an angle, a Number in radians once
+    /// resolved. `value` is in degrees as written.
+    Degrees { value: f64, text: String },
+    /// `A + B`, `A - B`, `A * B`, `A / B`.
+    Binary {
+        op: BinaryOp,
+        op_span: Span,
+        left: Box<Expr>,
+        right: Box<Expr>,
+    },
+    /// `-A` (a `-` right before a digit is part of the number instead).
+    Negate { operand: Box<Expr> },
+    /// `(A)`: kept, so that `fmt` prints the parentheses that were written.
+    Paren { inner: Box<Expr> },
     /// A rule that did not parse; the syntax error is reported. The joint
     /// keeps its place in the tree so that its children are still
     /// checked, and no later stage reports anything about this rule (its
@@ -285,7 +346,94 @@ impl ExprKind {
     }
 }
 
+/// A binary operator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BinaryOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+}
+
+impl BinaryOp {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinaryOp::Add => "+",
+            BinaryOp::Sub => "-",
+            BinaryOp::Mul => "*",
+            BinaryOp::Div => "/",
+        }
+    }
+
+    /// How tightly the operator binds: `*` and `/` tighter than `+`, `-`.
+    pub fn precedence(self) -> u8 {
+        match self {
+            BinaryOp::Add | BinaryOp::Sub => Precedence::SUM,
+            BinaryOp::Mul | BinaryOp::Div => Precedence::PRODUCT,
+        }
+    }
+}
+
+/// The binding strength of each form, loosest first; the formatter puts
+/// parentheses around an operand that binds looser than its place needs.
+pub struct Precedence;
+
+impl Precedence {
+    pub const ELSE: u8 = 0;
+    pub const SUM: u8 = 1;
+    pub const PRODUCT: u8 = 2;
+    pub const NEGATE: u8 = 3;
+    pub const POSTFIX: u8 = 4;
+    pub const ATOM: u8 = 5;
+}
+
 impl Expr {
+    /// How tightly this expression binds (see [`Precedence`]).
+    pub fn precedence(&self) -> u8 {
+        match &self.kind {
+            ExprKind::Else { .. } => Precedence::ELSE,
+            ExprKind::Binary { op, .. } => op.precedence(),
+            ExprKind::Negate { .. } => Precedence::NEGATE,
+            ExprKind::Component { .. } => Precedence::POSTFIX,
+            _ => Precedence::ATOM,
+        }
+    }
+
+    /// The expressions directly inside this one, in source order (call
+    /// arguments' values included).
+    pub fn children(&self) -> Vec<&Expr> {
+        match &self.kind {
+            ExprKind::Name(_)
+            | ExprKind::Number { .. }
+            | ExprKind::Length { .. }
+            | ExprKind::Degrees { .. }
+            | ExprKind::Error { .. } => Vec::new(),
+            ExprKind::Call { args, .. } => args.iter().map(|a| &a.value).collect(),
+            ExprKind::Component { point, .. } => vec![point],
+            ExprKind::Else { first, fallback } => vec![first, fallback],
+            ExprKind::Binary { left, right, .. } => vec![left, right],
+            ExprKind::Negate { operand } => vec![operand],
+            ExprKind::Paren { inner } => vec![inner],
+        }
+    }
+
+    /// [`Expr::children`], mutably.
+    pub fn children_mut(&mut self) -> Vec<&mut Expr> {
+        match &mut self.kind {
+            ExprKind::Name(_)
+            | ExprKind::Number { .. }
+            | ExprKind::Length { .. }
+            | ExprKind::Degrees { .. }
+            | ExprKind::Error { .. } => Vec::new(),
+            ExprKind::Call { args, .. } => args.iter_mut().map(|a| &mut a.value).collect(),
+            ExprKind::Component { point, .. } => vec![point],
+            ExprKind::Else { first, fallback } => vec![first, fallback],
+            ExprKind::Binary { left, right, .. } => vec![left, right],
+            ExprKind::Negate { operand } => vec![operand],
+            ExprKind::Paren { inner } => vec![inner],
+        }
+    }
+
     /// `A else B else C` from its alternatives in order (right-associative:
     /// `A else (B else C)`); `None` for no alternatives.
     pub fn else_chain(alternatives: Vec<Expr>) -> Option<Expr> {
@@ -318,6 +466,31 @@ pub enum Component {
     Axis(Axis),
     /// `.up`: the skeleton's `up` axis.
     Up,
+    /// `F.origin`: a frame's origin.
+    Origin,
+}
+
+impl Component {
+    /// The component as written after the `.`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Component::Axis(axis) => axis.letter(),
+            Component::Up => "up",
+            Component::Origin => "origin",
+        }
+    }
+
+    /// The component of a word (`x`, `y`, `z`, `up`, `origin`).
+    pub fn from_word(word: &str) -> Option<Component> {
+        Some(match word {
+            "x" => Component::Axis(Axis::X),
+            "y" => Component::Axis(Axis::Y),
+            "z" => Component::Axis(Axis::Z),
+            "up" => Component::Up,
+            "origin" => Component::Origin,
+            _ => return None,
+        })
+    }
 }
 
 impl File {
@@ -354,30 +527,22 @@ impl File {
             };
             match &mut e.kind {
                 ExprKind::Name(n) => name(n),
-                ExprKind::Number { .. } | ExprKind::Length { .. } => {}
                 ExprKind::Call { function, args } => {
                     name(function);
-                    for arg in args {
+                    for arg in args.iter_mut() {
                         arg.span = zero;
                         if let Some(n) = &mut arg.name {
                             name(n);
                         }
-                        expr(&mut arg.value, zero);
                     }
                 }
-                ExprKind::Component {
-                    point,
-                    component_span,
-                    ..
-                } => {
-                    *component_span = zero;
-                    expr(point, zero);
-                }
-                ExprKind::Else { first, fallback } => {
-                    expr(first, zero);
-                    expr(fallback, zero);
-                }
+                ExprKind::Component { component_span, .. } => *component_span = zero,
+                ExprKind::Binary { op_span, .. } => *op_span = zero,
                 ExprKind::Error { names } => names.iter_mut().for_each(name),
+                _ => {}
+            }
+            for child in e.children_mut() {
+                expr(child, zero);
             }
         }
         fn orient(o: &mut Orient, zero: Span) {
@@ -473,6 +638,21 @@ impl File {
                             }
                             Statement::Joint(j) => joint(j, zero),
                             Statement::Orient(o) => orient(o, zero),
+                            Statement::Param(p) => {
+                                comments(&mut p.comments);
+                                name(&mut p.name);
+                                p.ty_span = zero;
+                                p.span = zero;
+                                if let Some(default) = &mut p.default {
+                                    expr(default, zero);
+                                }
+                            }
+                            Statement::Let(l) => {
+                                comments(&mut l.comments);
+                                name(&mut l.name);
+                                l.span = zero;
+                                expr(&mut l.value, zero);
+                            }
                         }
                     }
                 }

@@ -41,13 +41,22 @@ fn words(rule: Rule) -> &'static str {
         Rule::allow_stmt => "`allow`",
         Rule::remove_stmt => "`remove`",
         Rule::remap_stmt => "`remap`",
+        Rule::param_stmt | Rule::kw_param => "`param`",
+        Rule::param_type => "a type (`Length` or `Number`)",
+        Rule::let_stmt | Rule::kw_let => "`let`",
         Rule::expr_only
         | Rule::expr
         | Rule::alternative
+        | Rule::operator
+        | Rule::paren
         | Rule::arg
         | Rule::call
         | Rule::primary => "a rule",
         Rule::component => "a coordinate (`x`, `y`, `z` or `up`)",
+        Rule::plus => "`+`",
+        Rule::minus | Rule::negate => "`-`",
+        Rule::star => "`*`",
+        Rule::slash => "`/`",
         Rule::axis => "an axis (`x`, `y` or `z`)",
         Rule::name | Rule::ident | Rule::ident_char | Rule::keyword => "a name",
         Rule::string | Rule::string_inner | Rule::string_char | Rule::escape => "a string",
@@ -435,13 +444,6 @@ impl Parser<'_> {
                 return Some(format!("{rule}: write `joint {fixed}`"));
             }
         }
-        if found_text == "(" && expected.contains(&"a rule") {
-            if let Some(inside) = self.parenthesised(found_token) {
-                return Some(format!(
-                    "rules are not grouped with parentheses (`A else B` already tries `A` first): write `{inside}`"
-                ));
-            }
-        }
         // `joint knee LKNE`: the `=` is missing.
         if expected == ["`=`"] && in_joint_head && !glued {
             let head_start = text[start..].find("joint").map_or(start, |i| start + i);
@@ -494,34 +496,6 @@ impl Parser<'_> {
         None
     }
 
-    /// The text between a `(` and its `)` on the same line, when the
-    /// parentheses group a rule (the `(` follows no function name).
-    fn parenthesised(&self, open: &Token) -> Option<&str> {
-        let mut depth = 0usize;
-        let mut previous_end = open.range.start;
-        for token in lexer::Tokens::new(self.text, open.range.start) {
-            // One line only, so that an error per line never reads the
-            // rest of the file.
-            if self.text[previous_end..token.range.start].contains(['\n', '\r']) {
-                return None;
-            }
-            previous_end = token.range.end;
-            match token.kind {
-                TokenKind::Punct('(') => depth += 1,
-                TokenKind::Punct(')') => {
-                    depth = depth.saturating_sub(1);
-                    if depth == 0 {
-                        let inside = self.text[open.range.end..token.range.start].trim();
-                        return (!inside.is_empty()).then_some(inside);
-                    }
-                }
-                TokenKind::Punct('{' | '}') => return None,
-                _ => {}
-            }
-        }
-        None
-    }
-
     /// Where the run of tokens glued together (no space between) from
     /// `from` ends, on one line.
     fn glued_end(&self, from: usize) -> usize {
@@ -561,7 +535,9 @@ impl Parser<'_> {
         }
         if at_statement_start {
             match context {
-                Context::Joint(_) if ["up", "allow", "remove", "remap"].contains(&found) => {
+                Context::Joint(_)
+                    if ["up", "allow", "remove", "remap", "param", "let"].contains(&found) =>
+                {
                     return Some(format!(
                         "`{found}` belongs in the skeleton body, not in a joint block"
                     ))
@@ -579,6 +555,13 @@ impl Parser<'_> {
                     }
                 }
                 _ => {}
+            }
+        }
+        if let Some(operator) = previous.filter(|p| ["+", "-", "*", "/"].contains(p)) {
+            if STATEMENT_WORDS.contains(&found) {
+                return Some(format!(
+                    "`{operator}` needs a value after it: finish the rule, e.g. `a {operator} b`"
+                ));
             }
         }
         if expects("a name") && KEYWORDS.contains(&found) {

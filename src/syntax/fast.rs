@@ -14,7 +14,9 @@
 //!
 //! What it accepts is the grammar's `joint_head` read as PEG reads it:
 //! tokens separated by `" " | "\t" | NEWLINE`, ordered choice, greedy
-//! repetition and the `!kw_else` / `!dot` / `!lparen` guards.
+//! repetition and the `!kw_else` / `!dot` / `!lparen` guards. Arithmetic
+//! (an operator after a value, a `(` or a unary `-` before one) is left to
+//! the grammar.
 
 use std::ops::Range;
 
@@ -256,6 +258,10 @@ impl<'t> Reader<'t> {
         let mut expr = self.primary()?;
         loop {
             let (at, comment) = self.next_code()?;
+            // An operator after the value: the grammar reads arithmetic.
+            if matches!(self.byte(at), Some(b'+' | b'-' | b'*' | b'/')) {
+                return None;
+            }
             if self.byte(at) != Some(b'.') {
                 return Some(expr);
             }
@@ -264,13 +270,7 @@ impl<'t> Reader<'t> {
             }
             self.take(&(at..at + 1));
             let at = self.advance()?;
-            let component = match self.word(at) {
-                "x" => ast::Component::Axis(ast::Axis::X),
-                "y" => ast::Component::Axis(ast::Axis::Y),
-                "z" => ast::Component::Axis(ast::Axis::Z),
-                "up" => ast::Component::Up,
-                _ => return None,
-            };
+            let component = ast::Component::from_word(self.word(at))?;
             self.spend()?;
             let range = at..at + self.word(at).len();
             self.take(&range);
@@ -405,6 +405,7 @@ impl<'t> Reader<'t> {
         let span = self.span(range);
         let kind = match unit {
             "" => ast::ExprKind::Number { value, text },
+            "deg" => ast::ExprKind::Degrees { value, text },
             "mm" => ast::ExprKind::Length {
                 value,
                 text,
@@ -473,6 +474,8 @@ mod tests {
         "joint a = b\u{c}",
         "joint a = b;",
         "joint a = b\u{feff}.x",
+        "joint a = f.origin",
+        "joint a = lerp(a, b, 30deg)",
     ];
 
     /// Heads the fast path leaves to the grammar.
@@ -513,6 +516,15 @@ mod tests {
         "joint a =",
         "joint = b",
         "joint a = b /* open",
+        "joint a = b + c",
+        "joint a = b - 3mm",
+        "joint a = b -3mm",
+        "joint a = f(b * 2)",
+        "joint a = (b)",
+        "joint a = (b else c).x",
+        "joint a = - b",
+        "joint a = b / c",
+        "joint a = b /",
     ];
 
     fn contexts(head: &str) -> Vec<String> {

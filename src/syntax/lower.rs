@@ -100,6 +100,104 @@ pub(super) fn hoist_within(
     }
 }
 
+/// Whether a rule is a primary of an operand (not an operator, a unary
+/// minus or a component).
+fn is_primary(rule: Rule) -> bool {
+    !matches!(
+        rule,
+        Rule::plus | Rule::minus | Rule::star | Rule::slash | Rule::negate | Rule::component
+    )
+}
+
+/// One piece of an `alternative`'s flat list.
+enum Item {
+    Value(ast::Expr),
+    Operator(ast::BinaryOp, Span),
+    Negate(Span),
+    Component(ast::Component, Span),
+}
+
+/// Builds the tree of an `alternative` from its flat list: components
+/// first, then unary minus, then `*` and `/`, then `+` and `-` (both fold
+/// from the left). `None` for a list the grammar cannot produce.
+#[inline(never)]
+fn fold_operators(items: Vec<Item>) -> Option<ast::Expr> {
+    // The operands with the operator before each (none for the first).
+    let mut operands: Vec<(Option<(ast::BinaryOp, Span)>, ast::Expr)> = Vec::new();
+    let mut operator = None;
+    let mut negates: Vec<Span> = Vec::new();
+    let mut current: Option<ast::Expr> = None;
+    for item in items {
+        match item {
+            Item::Operator(op, span) => {
+                let value = negated(current.take()?, &mut negates);
+                operands.push((operator.replace((op, span)), value));
+            }
+            Item::Negate(span) => negates.push(span),
+            Item::Component(component, component_span) => {
+                let inner = current.take()?;
+                current = Some(ast::Expr {
+                    span: inner.span.to(component_span),
+                    kind: ast::ExprKind::Component {
+                        point: Box::new(inner),
+                        component,
+                        component_span,
+                    },
+                });
+            }
+            Item::Value(value) => current = Some(value),
+        }
+    }
+    let value = negated(current?, &mut negates);
+    operands.push((operator, value));
+    let mut terms: Vec<(Option<(ast::BinaryOp, Span)>, ast::Expr)> = Vec::new();
+    for (operator, operand) in operands {
+        match (operator, terms.pop()) {
+            (Some((op @ (ast::BinaryOp::Mul | ast::BinaryOp::Div), op_span)), Some(last)) => {
+                terms.push((last.0, binary(op, op_span, last.1, operand)));
+            }
+            (operator, last) => {
+                terms.extend(last);
+                terms.push((operator, operand));
+            }
+        }
+    }
+    let mut terms = terms.into_iter();
+    let (_, mut expr) = terms.next()?;
+    for (operator, operand) in terms {
+        let (op, op_span) = operator?;
+        expr = binary(op, op_span, expr, operand);
+    }
+    Some(expr)
+}
+
+/// `left OP right`.
+fn binary(op: ast::BinaryOp, op_span: Span, left: ast::Expr, right: ast::Expr) -> ast::Expr {
+    ast::Expr {
+        span: left.span.to(right.span),
+        kind: ast::ExprKind::Binary {
+            op,
+            op_span,
+            left: Box::new(left),
+            right: Box::new(right),
+        },
+    }
+}
+
+/// An operand with the unary minuses written before it (`--x` is
+/// `-(-x)`); `negates` is emptied.
+fn negated(mut expr: ast::Expr, negates: &mut Vec<Span>) -> ast::Expr {
+    while let Some(start) = negates.pop() {
+        expr = ast::Expr {
+            span: start.to(expr.span),
+            kind: ast::ExprKind::Negate {
+                operand: Box::new(expr),
+            },
+        };
+    }
+    expr
+}
+
 /// Resolves the escapes of a string's inside (the grammar has checked
 /// them); a `\u{...}` that is not a character is reported.
 pub(super) fn unescape(raw: &str) -> Result<String, String> {
@@ -352,41 +450,46 @@ impl<'t> Parser<'t> {
         ast::Expr::else_chain(lowered).ok_or(())
     }
 
-    /// A primary followed by `.x` components, folded from the left.
+    /// An `alternative`: operands (each unary minuses, a primary and its
+    /// `.x` components) joined by operators, in one flat list. `*` and `/`
+    /// bind tighter than `+` and `-`; both fold from the left.
     fn alternative(
         &mut self,
         offset: usize,
         pair: Pair<'t, Rule>,
         depth: usize,
     ) -> Result<ast::Expr, ()> {
-        let mut parts = code(pair).filter(|p| p.as_rule() != Rule::dot);
-        let primary = parts.next().ok_or(())?;
-        let components: Vec<Pair<'t, Rule>> = parts.collect();
-        if depth + components.len() > MAX_NESTING {
-            let span = components
-                .get(MAX_NESTING.saturating_sub(depth))
+        let parts: Vec<Pair<'t, Rule>> = code(pair).filter(|p| p.as_rule() != Rule::dot).collect();
+        // Every operator, unary minus and component is one level of the
+        // tree at most.
+        let levels = parts.iter().filter(|p| !is_primary(p.as_rule())).count();
+        if depth + levels > MAX_NESTING {
+            let span = parts
+                .iter()
+                .filter(|p| !is_primary(p.as_rule()))
+                .nth(MAX_NESTING.saturating_sub(depth))
                 .map(|p| self.pair_span(offset, p));
             return self.too_deep(span.unwrap_or(self.span(0..0)));
         }
-        let mut expr = self.primary(offset, primary, depth + components.len())?;
-        for part in components {
-            let component_span = self.pair_span(offset, &part);
-            let component = match part.as_str() {
-                "x" => ast::Component::Axis(ast::Axis::X),
-                "y" => ast::Component::Axis(ast::Axis::Y),
-                "z" => ast::Component::Axis(ast::Axis::Z),
-                _ => ast::Component::Up,
-            };
-            expr = ast::Expr {
-                span: expr.span.to(component_span),
-                kind: ast::ExprKind::Component {
-                    point: Box::new(expr),
-                    component,
-                    component_span,
-                },
-            };
+        let depth = depth + levels;
+        // This frame stays small: nested rules recurse through it.
+        let mut items = Vec::with_capacity(parts.len());
+        for part in parts {
+            let part_span = self.pair_span(offset, &part);
+            items.push(match part.as_rule() {
+                Rule::plus => Item::Operator(ast::BinaryOp::Add, part_span),
+                Rule::minus => Item::Operator(ast::BinaryOp::Sub, part_span),
+                Rule::star => Item::Operator(ast::BinaryOp::Mul, part_span),
+                Rule::slash => Item::Operator(ast::BinaryOp::Div, part_span),
+                Rule::negate => Item::Negate(part_span),
+                Rule::component => Item::Component(
+                    ast::Component::from_word(part.as_str()).ok_or(())?,
+                    part_span,
+                ),
+                _ => Item::Value(self.primary(offset, part, depth)?),
+            });
         }
-        Ok(expr)
+        fold_operators(items).ok_or(())
     }
 
     fn primary(
@@ -399,6 +502,15 @@ impl<'t> Parser<'t> {
         let kind = match pair.as_rule() {
             Rule::name => ast::ExprKind::Name(self.name(offset, pair)),
             Rule::number_lit => self.number(offset, pair)?,
+            Rule::paren => {
+                if depth >= MAX_NESTING {
+                    return self.too_deep(span);
+                }
+                let inner = code(pair).find(|p| p.as_rule() == Rule::expr).ok_or(())?;
+                ast::ExprKind::Paren {
+                    inner: Box::new(self.expr(offset, inner, depth + 1)?),
+                }
+            }
             Rule::call => {
                 if depth >= MAX_NESTING {
                     return self.too_deep(span);
@@ -452,6 +564,7 @@ impl<'t> Parser<'t> {
             return Ok(ast::ExprKind::Number { value, text });
         };
         let unit = match suffix.as_str() {
+            "deg" => return Ok(ast::ExprKind::Degrees { value, text }),
             "mm" => ast::Unit::Mm,
             "cm" => ast::Unit::Cm,
             "m" => ast::Unit::M,
@@ -461,7 +574,8 @@ impl<'t> Parser<'t> {
                 let help = if ["mm", "cm", "m"].contains(&lower.as_str()) {
                     format!("units are written in lowercase: `{text}{lower}`")
                 } else {
-                    "lengths take the unit `mm`, `cm` or `m`, such as `-20mm`".to_string()
+                    "lengths take the unit `mm`, `cm` or `m`, such as `-20mm`; angles take `deg`"
+                        .to_string()
                 };
                 self.diagnostics.push(
                     Diagnostic::new(

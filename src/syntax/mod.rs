@@ -47,6 +47,8 @@ pub const KEYWORDS: &[&str] = &[
     "allow",
     "else",
     "orient",
+    "param",
+    "let",
 ];
 
 /// Whether a name can be written without quotes: an identifier that is
@@ -196,7 +198,9 @@ struct BrokenHead<'t> {
 }
 
 const ITEM_WORDS: &[&str] = &["use", "markerset", "skeleton"];
-const STATEMENT_WORDS: &[&str] = &["joint", "up", "allow", "remove", "remap", "orient"];
+const STATEMENT_WORDS: &[&str] = &[
+    "joint", "up", "allow", "remove", "remap", "orient", "param", "let",
+];
 
 /// One entry of a joint's block.
 enum Entry {
@@ -906,6 +910,45 @@ impl<'t> Parser<'t> {
                     span,
                 })
             }
+            Rule::param_stmt => {
+                let (comments, docs) = lower::split_docs(comments);
+                let name = self.ident(offset, parts.next()?);
+                let ty = parts.find(|p| p.as_rule() == Rule::param_type)?;
+                let ty_span = self.span(offset + ty.as_span().start()..offset + ty.as_span().end());
+                let ty = match ty.as_str() {
+                    "Length" => ast::ParamType::Length,
+                    _ => ast::ParamType::Number,
+                };
+                let default = parts.find(|p| p.as_rule() == Rule::expr).map(|expr| {
+                    self.expr(offset, expr, 0).unwrap_or_else(|()| {
+                        self.poisoned_rule_in(span_range(span, self.base), false)
+                    })
+                });
+                Some(ast::Statement::Param(ast::Param {
+                    comments,
+                    docs,
+                    name,
+                    ty,
+                    ty_span,
+                    default,
+                    span,
+                }))
+            }
+            Rule::let_stmt => {
+                let (comments, docs) = lower::split_docs(comments);
+                let name = self.ident(offset, parts.next()?);
+                let expr = parts.find(|p| p.as_rule() == Rule::expr)?;
+                let value = self
+                    .expr(offset, expr, 0)
+                    .unwrap_or_else(|()| self.poisoned_rule_in(span_range(span, self.base), false));
+                Some(ast::Statement::Let(ast::Let {
+                    comments,
+                    docs,
+                    name,
+                    value,
+                    span,
+                }))
+            }
             Rule::remap_stmt => {
                 let name = self.name(offset, parts.next()?);
                 let expr = parts.find(|p| p.as_rule() == Rule::expr)?;
@@ -1084,6 +1127,7 @@ mod tests {
             include_str!("../../tests/fixtures/syntax/human_and_one_arm.skel"),
             include_str!("../../tests/fixtures/syntax/every_construct.skel"),
             include_str!("../../tests/fixtures/syntax/orient.skel"),
+            include_str!("../../tests/fixtures/syntax/joint_centres.skel"),
             include_str!("../../std-skeletons/markersets.skel"),
         ] {
             assert!(SkelParser::parse(Rule::file, text).is_ok());

@@ -193,6 +193,18 @@ impl RuleTable {
                         }
                     }
                     ast::Statement::Remove { .. } => {}
+                    // The rules may use the skeleton's parameters and
+                    // named values: they come along, a derived skeleton's
+                    // declaration replacing its base's.
+                    ast::Statement::Param(ast::Param { name, .. })
+                    | ast::Statement::Let(ast::Let { name, .. }) => {
+                        settings.retain(|s| match s {
+                            ast::Statement::Param(p) => p.name.text != name.text,
+                            ast::Statement::Let(l) => l.name.text != name.text,
+                            _ => true,
+                        });
+                        settings.push(without_comments(statement));
+                    }
                 }
             }
         }
@@ -294,6 +306,8 @@ fn without_comments(statement: &ast::Statement) -> ast::Statement {
         | ast::Statement::Remap { comments, .. } => comments.clear(),
         ast::Statement::Joint(joint) => joint.comments.clear(),
         ast::Statement::Orient(orient) => orient.comments.clear(),
+        ast::Statement::Param(param) => param.comments.clear(),
+        ast::Statement::Let(binding) => binding.comments.clear(),
     }
     statement
 }
@@ -1515,7 +1529,6 @@ fn map_expr_spans(expr: &mut ast::Expr, map: &dyn Fn(Span) -> Span) {
     expr.span = map(expr.span);
     match &mut expr.kind {
         ast::ExprKind::Name(name) => name.span = map(name.span),
-        ast::ExprKind::Number { .. } | ast::ExprKind::Length { .. } => {}
         ast::ExprKind::Call { function, args } => {
             function.span = map(function.span);
             for arg in args {
@@ -1523,26 +1536,19 @@ fn map_expr_spans(expr: &mut ast::Expr, map: &dyn Fn(Span) -> Span) {
                 if let Some(name) = &mut arg.name {
                     name.span = map(name.span);
                 }
-                map_expr_spans(&mut arg.value, map);
             }
         }
-        ast::ExprKind::Component {
-            point,
-            component_span,
-            ..
-        } => {
-            *component_span = map(*component_span);
-            map_expr_spans(point, map);
-        }
-        ast::ExprKind::Else { first, fallback } => {
-            map_expr_spans(first, map);
-            map_expr_spans(fallback, map);
-        }
+        ast::ExprKind::Component { component_span, .. } => *component_span = map(*component_span),
+        ast::ExprKind::Binary { op_span, .. } => *op_span = map(*op_span),
         ast::ExprKind::Error { names } => {
             for name in names {
                 name.span = map(name.span);
             }
         }
+        _ => {}
+    }
+    for child in expr.children_mut() {
+        map_expr_spans(child, map);
     }
 }
 
