@@ -55,7 +55,7 @@ fn skeleton(sources: &mut SourceMap) -> Skeleton {
             2 => Point::Lerp {
                 a: Box::new(m(2 * k)),
                 b: Box::new(m(2 * k + 1)),
-                t: 0.15,
+                t: skelc::resolve::ir::Number::Literal { value: 0.15, span },
                 span,
             },
             3 => Point::Offset {
@@ -105,8 +105,12 @@ fn skeleton(sources: &mut SourceMap) -> Skeleton {
         markerset: None,
         joints,
         eval_order: (0..n as u32).map(JointId).collect(),
+        order: (0..n as u32)
+            .map(|j| skelc::resolve::ir::Step::Joint(JointId(j)))
+            .collect(),
         allowed_lints: Vec::new(),
         params: Vec::new(),
+        lets: Vec::new(),
     }
 }
 
@@ -130,7 +134,8 @@ fn build_mean(path: &Path, frames: usize) -> f64 {
         scene_unit: Unit::Cm,
         maya_up: MayaUp::Y,
     };
-    let (posed, diagnostics) = eval::evaluate(&skeleton, reader, &mut sources, &options);
+    let params = eval::params::ParamValues::defaults(skeleton.params.len());
+    let (posed, diagnostics) = eval::evaluate(&skeleton, reader, &mut sources, &options, &params);
     let posed = posed.unwrap_or_else(|| panic!("the bench build failed: {diagnostics:?}"));
     let text = skelc::emit::mel::mel(&posed, &Default::default()).expect("mel");
     text.len() as f64 + posed.joints.iter().map(|j| j.position.x).sum::<f64>()

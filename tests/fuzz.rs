@@ -846,7 +846,9 @@ fn build_once(input: &[u8]) -> Result<(Vec<String>, Vec<Diagnostic>, SourceMap),
             }
         };
         let options = skelc::eval::Options::default();
-        let (posed, found) = skelc::eval::evaluate(skeleton, reader, &mut sources, &options);
+        let params = skelc::eval::params::ParamValues::defaults(skeleton.params.len());
+        let (posed, found) =
+            skelc::eval::evaluate(skeleton, reader, &mut sources, &options, &params);
         diagnostics.extend(found);
         let Some(mut posed) = posed else { continue };
         posed.file_docs = program.file_docs.clone();

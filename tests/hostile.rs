@@ -994,7 +994,8 @@ fn an_absent_marker_used_thousands_of_times_labels_ten_uses() {
     let (reader, _) = TrcReader::open("cap.trc", &capture[..], &mut sources)
         .unwrap_or_else(|d| panic!("{:?}", codes(&d)));
     let skeleton = program.skeletons.first().expect("a skeleton");
-    let found = skelc::eval::check_capture(skeleton, reader.header());
+    let params = skelc::eval::params::ParamValues::defaults(skeleton.params.len());
+    let found = skelc::eval::check_capture(skeleton, reader.header(), &params);
     let [absent] = &found[..] else {
         panic!("{:?}", codes(&found));
     };

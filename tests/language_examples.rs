@@ -37,7 +37,12 @@ fn the_copy_is_the_example_of_the_language_reference() {
     let reference = root.join("docs/language.md");
     let markdown = std::fs::read_to_string(&reference).expect("docs/language.md exists");
     let blocks = skel_blocks(&markdown);
-    assert_eq!(blocks.len(), 1, "docs/language.md has one complete example");
+    // The first example is the complete one; the later ones show one form
+    // each (checked by tests/docs.rs like every `skel` block).
+    assert!(
+        !blocks.is_empty(),
+        "docs/language.md has a complete example"
+    );
     let copy = std::fs::read_to_string(root.join(FIXTURE)).expect("the copy exists");
     assert_eq!(blocks[0], copy);
 }

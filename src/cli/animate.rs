@@ -233,7 +233,9 @@ pub fn motion<R: FrameSource + Send>(
     sink: &mut (dyn MotionSink + Send),
 ) -> Animated {
     let header = reader.header().clone();
-    let mut evaluator = FrameEvaluator::new(skeleton, &rig.points, &header, posed.space);
+    // The values the rest pose used: a default is evaluated once, there.
+    let mut evaluator =
+        FrameEvaluator::new(skeleton, &rig.points, &header, posed.space, &posed.params);
     // The gaps counted below, and their warnings, are of these markers only.
     reader.read_only(evaluator.markers());
     let centimetre = 10.0 / posed.space.scene_unit.in_mm();

@@ -479,7 +479,9 @@ fn build_into(
                         .into_iter()
                         .filter(|d| !eval::allowed_by(skeleton, d)),
                 );
-                diagnostics.extend(eval::check_capture(skeleton, reader.header()));
+                // The parameters' values come from the edge; until then, the defaults.
+                let params = eval::params::ParamValues::defaults(skeleton.params.len());
+                diagnostics.extend(eval::check_capture(skeleton, reader.header(), &params));
                 motion_header = Some(reader.header().clone());
             }
             Err(errors) => diagnostics.extend(errors),
@@ -519,7 +521,9 @@ fn build_into(
             return Ok(None);
         }
     }
-    let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, sources, &options);
+    // The parameters' values come from the edge; until then, the defaults.
+    let params = eval::params::ParamValues::defaults(skeleton.params.len());
+    let (posed, eval_diagnostics) = eval::evaluate(skeleton, reader, sources, &options, &params);
     diagnostics.extend(eval_diagnostics);
     let Some(mut posed) = posed else {
         return Ok(None);

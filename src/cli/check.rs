@@ -236,7 +236,9 @@ fn pose_checks(
             continue;
         };
         let reader = reader.keep_zeros(keep_zeros);
-        for diagnostic in crate::eval::first_frame_sanity(skeleton, reader, sources) {
+        // The parameters' values come from the edge; until then, the defaults.
+        let params = crate::eval::params::ParamValues::defaults(skeleton.params.len());
+        for diagnostic in crate::eval::first_frame_sanity(skeleton, reader, sources, &params) {
             // One cause, one warning: the key is the code and the primary
             // place (`up = y` of a base that two skeletons inherit, the
             // capture's `Units`), not the message, which names the
@@ -287,7 +289,9 @@ fn capture_checks(
     let mut seen = Vec::new();
     let mut found = Vec::new();
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
-        let mut found_here = crate::eval::check_capture(skeleton, header);
+        // The parameters' values come from the edge; until then, the defaults.
+        let params = crate::eval::params::ParamValues::defaults(skeleton.params.len());
+        let mut found_here = crate::eval::check_capture(skeleton, header, &params);
         // Against a capture of another protocol (E0407), the gaps of the
         // few markers it shares are noise beside the one cause.
         let foreign = found_here

@@ -199,6 +199,21 @@ registry! {
     DUPLICATE_REMAP = "E0230" "duplicate_remap" error,
         "a joint is remapped twice",
         "A skeleton that extends another gives an inherited joint a new rule with `remap NAME = RULE`, once. Two `remap`s of the same joint leave the reader guessing which rule the joint gets, so skelc refuses them rather than letting one silently win.\n\nExample:\n\n    skeleton mine extends human {\n        remap head = avg(LFHD, RFHD)\n        remap head = avg(LBHD, RBHD)\n    }\n\nFix: keep one `remap` for the joint; for a rule to use when a marker is missing, write `remap head = avg(LFHD, RFHD) else avg(LBHD, RBHD)`.";
+    OPERAND_TYPES = "E0231" "operand_types" error,
+        "an operator's operands have types that do not go together",
+        "Each operator takes operands of certain types (docs/language.md, \"Types and operators\"): a Point minus a Point is a Vector, a Point plus a Vector is a Point, a Direction times a Length is a Vector, a Length divided by a Length is a Number, and so on. A Point plus a Point, a Length times a Length, and the like have no meaning; the message names both operands' types, and `else` needs both alternatives of one type.\n\nExample:\n\n    let middle = LASI + RASI\n\nFix: for the midpoint write `avg(LASI, RASI)`; to move a point, add a Vector (`P + (B - A)`, `P + 10mm * F.x`).";
+    FRAME_AXES = "E0232" "frame_axes" error,
+        "`frame` is given a third axis, or fewer than two",
+        "`frame(origin = P, A1 = V1, A2 = V2)` builds a right-handed orthonormal frame from two of the axes `x`, `y` and `z`: the first points exactly along V1, the second is V2 made orthogonal to it, and the third completes the frame. A third axis would contradict the first two; with one axis the frame is not determined. (An axis given twice is E0212.)\n\nExample:\n\n    frame(origin = O, x = A - O, y = B - O, z = C - O)\n\nFix: give exactly two different axes; their order is their meaning (the first is kept exactly), and `skelc fmt` never reorders them.";
+    NAME_CLASH = "E0233" "name_clash" error,
+        "a name is both a joint, a `let`, a parameter or a marker",
+        "Joints, `let`s, parameters and the marker set's markers share one scope in a skeleton: a name in a rule must mean one thing. The diagnostic labels both declarations.\n\nExample:\n\n    param knee: Length = 50mm\n    joint knee = LKNE\n\nFix: rename one of them (joints in words, `left_knee`; parameters under their lab's names, `KneeWidth`).";
+    PARAM_TYPE_CHANGED = "E0234" "param_type_changed" error,
+        "a derived skeleton declares an inherited parameter with another type",
+        "A skeleton that `extends` another inherits its parameters and may declare one again, with the same type, to change its default. Declaring it with another type would change what every inherited rule using it means.\n\nExample:\n\n    skeleton base { param Width: Length = 80mm ... }\n    skeleton mine extends base { param Width: Number = 2 }\n\nFix: keep the base's type (`param Width: Length = 90mm`), or use a new name.";
+    LET_TOO_LARGE = "E0235" "let_too_large" error,
+        "a rule expands to too large an expression through its `let`s",
+        "Each use of a `let` evaluates its value, so a chain of `let`s that each use the one before several times multiplies: `let b = a + a`, `let c = b + b`, ... doubles with every link. skelc refuses a rule whose `let`s expand beyond its limit (of nodes or of nesting), rather than run out of memory or stack.\n\nFix: simplify the chain (a generated file?), or give intermediate results to joints.";
 
     // ---- E03xx: capture (TRC) ---------------------------------------------
     NOT_A_TRC = "E0301" "not_a_trc" error,
@@ -282,6 +297,21 @@ registry! {
     REST_CAPTURE_LACKS_MARKERS = "E0415" "rest_capture_lacks_markers" error,
         "the rest capture lacks markers the skeleton needs",
         "`--rest-trc FILE` takes the rest pose (bone lengths, joint axes) from a separate static trial, and `--trc` gives the motion. Every marker the skeleton's rules and `orient` points use must be in both captures; the static trial lacks the ones listed.\n\nFix: use a static trial of the same marker protocol, or drop `--rest-trc` to take the rest pose from the movement trial (`--frame N`).";
+    DEGENERATE_FRAME = "E0420" "degenerate_frame" error,
+        "a `frame`'s axes are zero or parallel in the selected frame",
+        "`frame(origin = P, A1 = V1, A2 = V2)` needs V1 to have a length and V2 to point away from V1's line: it is degenerate when V1 is zero or V1 and V2 are parallel (their cross product within 1e-9 of the product of their lengths). In the selected capture frame the markers that define the axes coincide or lie on one line; the message names the axes and their lengths. In `--animate` such frames are a gap of the joints that use the frame, like a degenerate `collinear`.\n\nFix: choose another frame (`--frame N`), check the markers, or define the axes from markers that are apart.";
+    PARALLEL_CROSS = "E0421" "parallel_cross" error,
+        "`cross` of two parallel vectors in the selected frame",
+        "`cross(U, V)` is the unit vector along U x V, which has no direction when U and V are parallel or one is zero (the cross product within 1e-9 of the product of their lengths). In the selected capture frame the markers behind U and V lie on one line. In `--animate` such frames are a gap of the joints that use it.\n\nFix: choose another frame, or build the vectors from markers that are not on one line.";
+    IMPOSSIBLE_CHORD = "E0422" "impossible_chord" error,
+        "a `chord`'s depth is not shorter than the distance to the joint",
+        "`chord(MARKER, toward = JOINT, plane = Q, depth = D)` places the joint centre at distance |D| from the marker, where the lines to the marker and to JOINT meet at a right angle. That needs |D| < |JOINT - MARKER|: in the selected capture frame the marker is closer to the joint than the depth. The message gives both distances. In `--animate` such frames are a gap of the joint.\n\nFix: check the depth (a subject measurement such as KneeWidth / 2 + the marker radius) and the marker placement, or choose another frame.";
+    DEGENERATE_CHORD = "E0423" "degenerate_chord" error,
+        "a `chord`'s plane point lies on the line from the marker to the joint",
+        "`chord(MARKER, toward = JOINT, plane = Q, depth = D)` works in the plane of MARKER, JOINT and Q; when Q lies on the line MARKER-JOINT there is no plane, and the side of the chord is undefined. In `--animate` such frames are a gap of the joint.\n\nFix: use a plane point off that line (a thigh or tibia wand marker), or choose another frame.";
+    PARAM_WITHOUT_VALUE = "E0424" "param_without_value" error,
+        "a parameter has no value",
+        "A `param` without a default must be given a value from outside the skeleton: `--param NAME=VALUE` on the command line (a Length with its unit, `--param LeftLegLength=940mm`), `--params FILE` (a Vicon `.vsk` or a Nexus `.mp`), or the project file's `[params]` table or `params = \"FILE\"`.\n\nFix: give the value one of those ways, or give the parameter a default (`param MarkerDiameter: Length = 14mm`).";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,
@@ -410,6 +440,12 @@ registry! {
     LERP_FRACTION = "W0003" "lerp_fraction" lint,
         "a `lerp` fraction is outside [0, 1]",
         "`lerp(A, B, T)` with T outside [0, 1] extrapolates beyond A or B, which is rarely intended.\n\nFix: use a fraction between 0 and 1, or `allow lerp_fraction`.";
+    UNUSED_LET = "W0004" "unused_let" lint,
+        "a `let` that nothing uses",
+        "A `let` names a value for rules, other `let`s and parameter defaults; one that none of them uses is most likely left over or misspelt where it was meant to be used.\n\nFix: use it, remove it, or `allow unused_let`.";
+    UNUSED_PARAM = "W0005" "unused_param" lint,
+        "a parameter that nothing uses",
+        "A `param` is a subject measurement for rules, `let`s and other parameters' defaults; one that none of them uses asks the lab for a measurement that changes nothing.\n\nFix: use it, remove it, or `allow unused_param`.";
 
     // ---- W03xx: capture lints ----------------------------------------------
     TRC_HEADER_MISMATCH = "W0301" "trc_header_mismatch" lint,

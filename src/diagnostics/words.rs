@@ -56,6 +56,20 @@ pub fn seconds(t: f64) -> String {
     }
 }
 
+/// A distance for people: at most three decimals, trailing zeros dropped
+/// (`distance(12.34567)` is `12.346`).
+pub fn distance(d: f64) -> String {
+    if !d.is_finite() {
+        return d.to_string();
+    }
+    let text = format!("{d:.3}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    match text {
+        "-0" => "0".to_string(),
+        other => other.to_string(),
+    }
+}
+
 /// The verb `is` or `are`, agreeing with a count of `n`.
 pub fn is_are(n: impl Count) -> &'static str {
     if n.is_one() {

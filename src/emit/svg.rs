@@ -763,6 +763,7 @@ mod tests {
                 capture_up: Axis::Y,
                 maya_up: MayaUp::Y,
             },
+            params: Vec::new(),
         }
     }
 

@@ -7,6 +7,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
+use super::params::UsedParam;
 use super::rules::{Compiler, Evaluator, Failure, Rule};
 use super::SceneSpace;
 use crate::capture::{Frame, TrcHeader};
@@ -37,30 +38,44 @@ pub struct Evaluated {
 
 impl FrameEvaluator {
     /// Compiles the rules of `skeleton` and the `points` for the capture
-    /// of `header`.
+    /// of `header`, with the parameter values the rest pose used (a
+    /// default is evaluated once, on the rest pose, not per frame).
     pub fn new(
         skeleton: &ir::Skeleton,
         points: &[ir::Point],
         header: &TrcHeader,
         space: SceneSpace,
+        params: &[UsedParam],
     ) -> FrameEvaluator {
         let mut slots: HashMap<String, usize> = HashMap::new();
         let mut columns = Vec::new();
+        let mut add = |p: &ir::Point| {
+            let ir::Point::Marker { name, .. } = p else {
+                return;
+            };
+            if slots.contains_key(name) {
+                return;
+            }
+            if let Some(column) = header.marker_index(name) {
+                slots.insert(name.to_string(), columns.len());
+                columns.push(column);
+            }
+        };
         for rule in skeleton.joints.iter().map(|j| &j.rule).chain(points) {
-            rule.visit_markers(&mut |name, _| {
-                if slots.contains_key(name) {
-                    return;
-                }
-                if let Some(column) = header.marker_index(name) {
-                    slots.insert(name.to_string(), columns.len());
-                    columns.push(column);
-                }
-            });
+            rule.visit(&mut add);
         }
+        for l in &skeleton.lets {
+            l.value.visit_points(&mut add);
+        }
+        let values: Vec<f64> = (0..skeleton.params.len())
+            .map(|i| params.get(i).map_or(f64::NAN, |p| p.value))
+            .collect();
         let compiler = Compiler {
             slots: &slots,
             per_mm: 1.0 / header.units.in_mm(),
             up: skeleton.up.index(),
+            lets: &skeleton.lets,
+            params: &values,
         };
         FrameEvaluator {
             joints: skeleton

@@ -29,6 +29,7 @@ use crate::diagnostics::{codes, words, Diagnostic};
 use crate::resolve::{ir, suggest};
 use crate::source::{SourceMap, Span};
 use crate::syntax::ast::Unit;
+use params::ParamValues;
 use rules::{Compiler, Evaluator, Failure, MissingUse, Rule};
 
 /// Which pose of the capture to build the skeleton in.
@@ -147,6 +148,8 @@ pub struct PosedSkeleton {
     pub joints: Vec<PosedJoint>,
     pub pose: Pose,
     pub space: SceneSpace,
+    /// The parameter values used, one per `ir::Skeleton::params`.
+    pub params: Vec<params::UsedParam>,
 }
 
 /// One joint with its position.
@@ -193,10 +196,27 @@ enum ElseContext {
     NoElse,
 }
 
+/// An expression that may use markers: a rule or `orient` point, or a
+/// `let` value or parameter default.
+#[derive(Clone, Copy)]
+enum Root<'a> {
+    Point(&'a ir::Point),
+    Value(&'a ir::Value),
+}
+
+impl<'a> Root<'a> {
+    fn visit(self, f: &mut dyn FnMut(&'a ir::Point)) {
+        match self {
+            Root::Point(p) => p.visit(f),
+            Root::Value(v) => v.visit_points(f),
+        }
+    }
+}
+
 /// The [`ElseContext`] of the marker use at `target` in `rule`: covered
 /// when the use lies inside the first alternative of an `else` (an
 /// alternative's text contains its uses, and never its fallback's).
-fn else_context(rule: &ir::Point, target: Span) -> ElseContext {
+fn else_context(rule: Root<'_>, target: Span) -> ElseContext {
     let mut has_else = false;
     let mut covered = false;
     rule.visit(&mut |p| {
@@ -216,20 +236,20 @@ fn else_context(rule: &ir::Point, target: Span) -> ElseContext {
 }
 
 impl<'a> Needed<'a> {
-    fn new(skeleton: &'a ir::Skeleton, header: &TrcHeader) -> Needed<'a> {
+    /// The markers of the rules, the `orient` points, the `let`s, and the
+    /// defaults of the parameters not `given`.
+    fn new(skeleton: &'a ir::Skeleton, header: &TrcHeader, given: &ParamValues) -> Needed<'a> {
         let mut markers: Vec<(&str, usize, Span)> = Vec::new();
         let mut contexts: Vec<(ElseContext, Span)> = Vec::new();
         let mut slots: HashMap<String, usize> = HashMap::new();
-        // An `orient` point's markers are needed like a rule's: the rest
-        // pose must have them.
-        let points = skeleton
-            .joints
-            .iter()
-            .flat_map(|j| std::iter::once(&j.rule).chain(j.orient.points()));
-        for rule in points {
-            rule.visit_markers(&mut |name, span| {
-                if let Some(&slot) = slots.get(name) {
-                    let here = else_context(rule, span);
+        let mut add = |value: Root<'a>| {
+            value.visit(&mut |p| {
+                let ir::Point::Marker { name, span } = p else {
+                    return;
+                };
+                let span = *span;
+                if let Some(&slot) = slots.get(name.as_str()) {
+                    let here = else_context(value, span);
                     if let Some(kept) = contexts.get_mut(slot) {
                         if here > kept.0 {
                             *kept = (here, span);
@@ -240,9 +260,28 @@ impl<'a> Needed<'a> {
                 if let Some(column) = header.marker_index(name) {
                     slots.insert(name.to_string(), markers.len());
                     markers.push((name, column, span));
-                    contexts.push((else_context(rule, span), span));
+                    contexts.push((else_context(value, span), span));
                 }
             });
+        };
+        // An `orient` point's markers are needed like a rule's: the rest
+        // pose must have them.
+        skeleton
+            .joints
+            .iter()
+            .flat_map(|j| std::iter::once(&j.rule).chain(j.orient.points()))
+            .for_each(|p| add(Root::Point(p)));
+        skeleton
+            .lets
+            .iter()
+            .for_each(|l| add(Root::Value(&l.value)));
+        for (i, param) in skeleton.params.iter().enumerate() {
+            if given.0.get(i).is_some_and(Option::is_some) {
+                continue;
+            }
+            if let Some(default) = &param.default {
+                add(Root::Value(default));
+            }
         }
         Needed {
             markers,
@@ -251,17 +290,38 @@ impl<'a> Needed<'a> {
         }
     }
 
-    fn compile(&self, skeleton: &ir::Skeleton, unit: Unit) -> Vec<Rule> {
-        let compiler = Compiler {
-            slots: &self.slots,
-            per_mm: 1.0 / unit.in_mm(),
-            up: skeleton.up.index(),
-        };
+    fn compiler<'c>(
+        &'c self,
+        skeleton: &'c ir::Skeleton,
+        unit: Unit,
+        params: &'c [f64],
+    ) -> Compiler<'c> {
+        compiler(skeleton, &self.slots, unit, params)
+    }
+
+    fn compile(&self, skeleton: &ir::Skeleton, unit: Unit, params: &[f64]) -> Vec<Rule> {
+        let compiler = self.compiler(skeleton, unit, params);
         skeleton
             .joints
             .iter()
             .map(|j| compiler.point(&j.rule))
             .collect()
+    }
+}
+
+/// The compiler of `skeleton`'s expressions for a capture in `unit`.
+fn compiler<'c>(
+    skeleton: &'c ir::Skeleton,
+    slots: &'c HashMap<String, usize>,
+    unit: Unit,
+    params: &'c [f64],
+) -> Compiler<'c> {
+    Compiler {
+        slots,
+        per_mm: 1.0 / unit.in_mm(),
+        up: skeleton.up.index(),
+        lets: &skeleton.lets,
+        params,
     }
 }
 
@@ -291,8 +351,12 @@ const FOREIGN_SHARE: f64 = 0.25;
 /// of a skeleton without a marker set shadows a marker of the capture.
 /// Used by `skelc build` and `skelc check --trc`; lints the skeleton allows
 /// are left out.
-pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
-    let absent = absent_markers(skeleton, header);
+pub fn check_capture(
+    skeleton: &ir::Skeleton,
+    header: &TrcHeader,
+    params: &ParamValues,
+) -> Vec<Diagnostic> {
+    let absent = absent_markers_given(skeleton, header, params);
     let mut out = match foreign_capture(skeleton, header, absent.len()) {
         Some(d) => vec![d],
         None => absent
@@ -301,33 +365,52 @@ pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnos
             .collect(),
     };
     out.extend(shadowed_markers(skeleton, header));
-    out.extend(ambiguous_markers(&Needed::new(skeleton, header), header));
+    out.extend(ambiguous_markers(
+        &Needed::new(skeleton, header, params),
+        header,
+    ));
     out.retain(|d| !allowed_by(skeleton, d));
     out
 }
 
-/// The markers the skeleton's rules and `orient` points need (no `else`
-/// covering them) that the capture of `header` lacks, each with its uses.
+/// The markers the skeleton's rules, `orient` points, `let`s and
+/// parameter defaults need (no `else` covering them) that the capture of
+/// `header` lacks, each with its uses.
 pub fn absent_markers(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<(String, Vec<Span>)> {
-    let needed = Needed::new(skeleton, header);
-    let mut rules = needed.compile(skeleton, header.units);
-    let compiler = Compiler {
-        slots: &needed.slots,
-        per_mm: 1.0 / header.units.in_mm(),
-        up: skeleton.up.index(),
-    };
-    rules.extend(
-        skeleton
-            .joints
-            .iter()
-            .flat_map(|j| j.orient.points())
-            .map(|p| compiler.point(p)),
-    );
+    absent_markers_given(
+        skeleton,
+        header,
+        &ParamValues::defaults(skeleton.params.len()),
+    )
+}
+
+/// [`absent_markers`], leaving out the defaults of the parameters given.
+fn absent_markers_given(
+    skeleton: &ir::Skeleton,
+    header: &TrcHeader,
+    given: &ParamValues,
+) -> Vec<(String, Vec<Span>)> {
+    let needed = Needed::new(skeleton, header, given);
+    // Only the markers matter here: the parameters' values do not.
+    let placeholders = vec![0.0; skeleton.params.len()];
+    let compiler = needed.compiler(skeleton, header.units, &placeholders);
+    let rules = skeleton.joints.iter().map(|j| &j.rule);
+    let orient_points = skeleton.joints.iter().flat_map(|j| j.orient.points());
+    let mut values: Vec<rules::Compiled> = rules
+        .chain(orient_points)
+        .map(|p| rules::Compiled::Point(compiler.point(p)))
+        .collect();
+    for (i, param) in skeleton.params.iter().enumerate() {
+        if given.0.get(i).is_some_and(Option::is_some) {
+            continue;
+        }
+        values.extend(param.default.as_ref().map(|d| compiler.value(d)));
+    }
     // One entry per absent marker, with its uses.
     let mut absent: Vec<(String, Vec<Span>)> = Vec::new();
     let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
-    for rule in &rules {
-        for MissingUse { name, span, .. } in rules::absent_markers(rule) {
+    for value in &values {
+        for MissingUse { name, span, .. } in rules::absent_markers_of(value) {
             match index.get(&name) {
                 Some(&i) => {
                     if let Some((_, spans)) = absent.get_mut(i) {
@@ -558,7 +641,11 @@ pub fn gap_warnings(
     summary: &CaptureSummary,
     read: &str,
 ) -> Vec<Diagnostic> {
-    let needed = Needed::new(skeleton, header);
+    let needed = Needed::new(
+        skeleton,
+        header,
+        &ParamValues::defaults(skeleton.params.len()),
+    );
     let gaps: Vec<MarkerGaps> = needed
         .markers
         .iter()
@@ -578,28 +665,39 @@ pub fn evaluate<R: FrameSource>(
     reader: R,
     sources: &mut SourceMap,
     options: &Options,
+    params: &ParamValues,
 ) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
     let header = reader.header().clone();
-    let mut diagnostics = check_capture(skeleton, &header);
+    let mut diagnostics = check_capture(skeleton, &header, params);
+    diagnostics.extend(params_without_value(skeleton, params));
     if diagnostics.iter().any(Diagnostic::is_error) {
         return (None, diagnostics);
     }
-    let needed = Needed::new(skeleton, &header);
-    let rules = needed.compile(skeleton, header.units);
-    // A complete frame has the markers of the `orient` points too.
-    let mut complete = needed.compile(skeleton, header.units);
-    let point_compiler = Compiler {
-        slots: &needed.slots,
-        per_mm: 1.0 / header.units.in_mm(),
-        up: skeleton.up.index(),
-    };
-    complete.extend(
-        skeleton
-            .joints
-            .iter()
-            .flat_map(|j| j.orient.points())
-            .map(|p| point_compiler.point(p)),
-    );
+    let needed = Needed::new(skeleton, &header, params);
+    let unit = header.units;
+    // The given values; a default is NaN until it is evaluated on the
+    // pose (choosing the pose needs only the markers).
+    let mut values: Vec<f64> = (0..skeleton.params.len())
+        .map(|i| given(params, i).map_or(f64::NAN, |g| g.value))
+        .collect();
+    // A complete frame has the markers of the `orient` points and of the
+    // defaults to evaluate too.
+    let mut complete = needed.compile(skeleton, unit, &values);
+    {
+        let compiler = needed.compiler(skeleton, unit, &values);
+        complete.extend(
+            skeleton
+                .joints
+                .iter()
+                .flat_map(|j| j.orient.points())
+                .map(|p| compiler.point(p)),
+        );
+        for (i, param) in skeleton.params.iter().enumerate() {
+            if given(params, i).is_none() {
+                complete.extend(param.default.as_ref().map(|d| compiler.value(d).as_point()));
+            }
+        }
+    }
     let mut scan = pose::Scan::new(reader, needed.markers.iter().map(|m| m.1).collect());
     let picked = pose::choose(
         &mut scan,
@@ -623,34 +721,61 @@ pub fn evaluate<R: FrameSource>(
     };
 
     let up = skeleton.up.index();
+    let per_mm = 1.0 / unit.in_mm();
     let mut positions: Vec<Option<DVec3>> = vec![None; skeleton.joints.len()];
-    let mut failures: Vec<(ir::JointId, Failure)> = Vec::new();
-    for &id in &skeleton.eval_order {
-        let Some(rule) = rules.get(id.index()) else {
-            continue;
-        };
+    let mut failures: Vec<(Subject, Failure)> = Vec::new();
+    // Joints and defaults in dependency order: a default that uses points
+    // is evaluated once, here, on the pose; a `let` is compiled into its
+    // uses.
+    for step in &skeleton.order {
+        let compiler = needed.compiler(skeleton, unit, &values);
         let evaluator = Evaluator {
             cells: &picked.cells,
             joints: &positions,
             up,
         };
-        match evaluator.point(rule) {
-            Ok(p) => {
-                if let Some(slot) = positions.get_mut(id.index()) {
-                    *slot = Some(p);
+        match *step {
+            ir::Step::Let(_) => {}
+            ir::Step::Param(id) => {
+                let i = id.index();
+                let Some(default) = skeleton.params.get(i).and_then(|p| p.default.as_ref()) else {
+                    continue;
+                };
+                if given(params, i).is_some() {
+                    continue;
+                }
+                let value = match compiler.value(default) {
+                    rules::Compiled::Length(l) => evaluator.length(&l).map(|v| v / per_mm),
+                    rules::Compiled::Number(n) => evaluator.number(&n),
+                    _ => Err(Failure::Upstream),
+                };
+                match value {
+                    Ok(v) if v.is_finite() => values[i] = v,
+                    Ok(_) => diagnostics.push(non_finite_default(skeleton, id, &picked)),
+                    Err(Failure::Upstream) => {}
+                    Err(failure) => failures.push((Subject::Param(id), failure)),
                 }
             }
-            Err(Failure::Upstream) => {}
-            Err(failure) => failures.push((id, failure)),
+            ir::Step::Joint(id) => {
+                let Some(joint) = skeleton.joints.get(id.index()) else {
+                    continue;
+                };
+                match evaluator.point(&compiler.point(&joint.rule)) {
+                    Ok(p) => {
+                        if let Some(slot) = positions.get_mut(id.index()) {
+                            *slot = Some(p);
+                        }
+                    }
+                    Err(Failure::Upstream) => {}
+                    Err(failure) => failures.push((Subject::Joint(id), failure)),
+                }
+            }
         }
     }
+    let rules = needed.compile(skeleton, unit, &values);
     // The `orient` points must be evaluable in the rest pose too: a missing
     // marker there is the joint's E0402, like one of its rule.
-    let orient_compiler = Compiler {
-        slots: &needed.slots,
-        per_mm: 1.0 / header.units.in_mm(),
-        up,
-    };
+    let orient_compiler = needed.compiler(skeleton, unit, &values);
     if failures.is_empty() {
         for (index, joint) in skeleton.joints.iter().enumerate() {
             for point in joint.orient.points() {
@@ -661,7 +786,9 @@ pub fn evaluate<R: FrameSource>(
                 };
                 match evaluator.point(&orient_compiler.point(point)) {
                     Ok(_) | Err(Failure::Upstream) => {}
-                    Err(failure) => failures.push((ir::JointId(index as u32), failure)),
+                    Err(failure) => {
+                        failures.push((Subject::Joint(ir::JointId(index as u32)), failure))
+                    }
                 }
             }
         }
@@ -681,9 +808,14 @@ pub fn evaluate<R: FrameSource>(
                 diagnostics.push(d);
             }
         }
-        for (id, failure) in failures {
-            diagnostics.push(failure_diagnostic(skeleton, id, failure, &picked, &header));
+        for (subject, failure) in failures {
+            diagnostics.push(failure_diagnostic(
+                skeleton, subject, failure, &picked, &header,
+            ));
         }
+        return (None, diagnostics);
+    }
+    if diagnostics.iter().any(Diagnostic::is_error) {
         return (None, diagnostics);
     }
 
@@ -776,7 +908,9 @@ pub fn evaluate<R: FrameSource>(
         "read",
     ));
     lints.extend(origin_lints(&rules, &needed, &picked));
-    lints.extend(pose_sanity(skeleton, &needed, &header, &picked, &positions));
+    lints.extend(pose_sanity(
+        skeleton, &needed, &header, &picked, &positions, &values,
+    ));
     if let Some(finish) = scan.finish.take() {
         // The capture's own lints (W0301, W0302) obey the skeleton's
         // `allow` too: they are reported for this build of it.
@@ -794,6 +928,7 @@ pub fn evaluate<R: FrameSource>(
         joints,
         pose: picked.pose,
         space,
+        params: params::used(skeleton, params, &values),
     };
     (Some(posed), diagnostics)
 }
@@ -805,16 +940,13 @@ fn pose_sanity(
     header: &TrcHeader,
     picked: &pose::Picked,
     positions: &[Option<DVec3>],
+    values: &[f64],
 ) -> Vec<Diagnostic> {
     let Some(evaluated) = positions.iter().copied().collect::<Option<Vec<DVec3>>>() else {
         return Vec::new();
     };
     let up = skeleton.up.index();
-    let compiler = Compiler {
-        slots: &needed.slots,
-        per_mm: 1.0 / header.units.in_mm(),
-        up,
-    };
+    let compiler = needed.compiler(skeleton, header.units, values);
     let point = |p: &ir::Point| {
         let evaluator = Evaluator {
             cells: &picked.cells,
@@ -844,8 +976,9 @@ pub fn first_frame_sanity<R: FrameSource>(
     skeleton: &ir::Skeleton,
     reader: R,
     sources: &mut SourceMap,
+    params: &ParamValues,
 ) -> Vec<Diagnostic> {
-    let (posed, diagnostics) = evaluate(skeleton, reader, sources, &Options::default());
+    let (posed, diagnostics) = evaluate(skeleton, reader, sources, &Options::default(), params);
     if posed.is_none() {
         return Vec::new();
     }
@@ -863,15 +996,122 @@ fn marker_list(names: &[&str]) -> String {
     )
 }
 
+/// What could not be evaluated: a joint's rule, or a parameter's default.
+#[derive(Debug, Clone, Copy)]
+enum Subject {
+    Joint(ir::JointId),
+    Param(ir::ParamId),
+}
+
+impl Subject {
+    /// `joint `knee``, `the default of parameter `LegLength``.
+    fn describe(self, skeleton: &ir::Skeleton) -> String {
+        match self {
+            Subject::Joint(id) => format!("joint `{}`", skeleton.joint(id).name),
+            Subject::Param(id) => format!(
+                "the default of parameter `{}`",
+                skeleton
+                    .params
+                    .get(id.index())
+                    .map_or("?", |p| p.name.as_str())
+            ),
+        }
+    }
+
+    /// Where its expression is written.
+    fn span(self, skeleton: &ir::Skeleton) -> Span {
+        match self {
+            Subject::Joint(id) => skeleton.joint(id).rule.span(),
+            Subject::Param(id) => skeleton
+                .params
+                .get(id.index())
+                .and_then(|p| p.default_span)
+                .unwrap_or(skeleton.name_span),
+        }
+    }
+
+    /// Whether its expression has an `else` on points.
+    fn has_else(self, skeleton: &ir::Skeleton) -> bool {
+        let mut has_else = false;
+        let mut find = |p: &ir::Point| has_else |= matches!(p, ir::Point::Else { .. });
+        match self {
+            Subject::Joint(id) => skeleton.joint(id).rule.visit(&mut find),
+            Subject::Param(id) => {
+                if let Some(d) = skeleton
+                    .params
+                    .get(id.index())
+                    .and_then(|p| p.default.as_ref())
+                {
+                    d.visit_points(&mut find);
+                }
+            }
+        }
+        has_else
+    }
+}
+
+/// E0424 for each parameter that has neither a value nor a default.
+fn params_without_value(skeleton: &ir::Skeleton, params: &ParamValues) -> Vec<Diagnostic> {
+    skeleton
+        .params
+        .iter()
+        .enumerate()
+        .filter(|(i, p)| p.default.is_none() && given(params, *i).is_none())
+        .map(|(_, p)| {
+            let example = match p.ty {
+                ir::ParamType::Length => "940mm",
+                ir::ParamType::Number => "0.5",
+            };
+            Diagnostic::new(
+                &codes::PARAM_WITHOUT_VALUE,
+                format!("the parameter `{}` of `{}` has no value", p.name, skeleton.name),
+            )
+            .with_primary(p.name_span, format!("a {} with no default", p.ty.keyword()))
+            .with_note("a parameter takes its value from `--param NAME=VALUE`, `--params FILE` (a Vicon `.vsk` or a Nexus `.mp`), or the project file's `[params]` table or `params = \"FILE\"`, else from its default")
+            .with_help(format!(
+                "give it a value, e.g. `--param {}={example}`, or a default: `param {}: {} = {example}`",
+                p.name,
+                p.name,
+                p.ty.keyword()
+            ))
+        })
+        .collect()
+}
+
+/// The value given from outside the skeleton for parameter `i`.
+fn given(params: &ParamValues, i: usize) -> Option<&params::GivenParam> {
+    params.0.get(i).and_then(Option::as_ref)
+}
+
+/// E0406 for a parameter default that is not a finite number on the pose.
+fn non_finite_default(
+    skeleton: &ir::Skeleton,
+    id: ir::ParamId,
+    picked: &pose::Picked,
+) -> Diagnostic {
+    let subject = Subject::Param(id);
+    Diagnostic::new(
+        &codes::NON_FINITE_RESULT,
+        format!(
+            "{} is not a finite number in {}",
+            subject.describe(skeleton),
+            picked.pose.describe()
+        ),
+    )
+    .with_primary(subject.span(skeleton), "this gives NaN or infinity")
+    .with_help("check the default for a division by zero or the square root of a negative number")
+}
+
 fn failure_diagnostic(
     skeleton: &ir::Skeleton,
-    id: ir::JointId,
+    subject: Subject,
     failure: Failure,
     picked: &pose::Picked,
     header: &TrcHeader,
 ) -> Diagnostic {
-    let joint = skeleton.joint(id);
+    let who = subject.describe(skeleton);
     let pose = picked.pose.describe();
+    let unit = header.units.suffix();
     match failure {
         Failure::Missing(uses) => {
             let mut names: Vec<&str> = Vec::new();
@@ -890,8 +1130,7 @@ fn failure_diagnostic(
             let mut d = Diagnostic::new(
                 &codes::MARKER_MISSING_IN_FRAME,
                 format!(
-                    "joint `{}` needs {}, which {verb} {where_missing}",
-                    joint.name,
+                    "{who} needs {}, which {verb} {where_missing}",
                     marker_list(&names)
                 ),
             );
@@ -946,11 +1185,7 @@ fn failure_diagnostic(
                     d = d.with_note(note);
                 }
             }
-            let mut has_else = false;
-            joint
-                .rule
-                .visit(&mut |p| has_else |= matches!(p, ir::Point::Else { .. }));
-            d.with_help(if has_else {
+            d.with_help(if subject.has_else(skeleton) {
                 "choose a frame where the markers are present (`--frame N`), end the rule's `else` chain with an alternative that does not need them, or pose from `--mean A..B`"
             } else {
                 "choose a frame where the markers are present (`--frame N`), add an `else` fallback, or pose from `--mean A..B`"
@@ -958,13 +1193,9 @@ fn failure_diagnostic(
         }
         Failure::Degenerate { span, a, b } => {
             let up = skeleton.up.letter();
-            let unit = header.units.suffix();
             Diagnostic::new(
                 &codes::DEGENERATE_COLLINEAR,
-                format!(
-                    "the `collinear` rule of joint `{}` is degenerate in {pose}",
-                    joint.name
-                ),
+                format!("the `collinear` rule of {who} is degenerate in {pose}"),
             )
             .with_primary(span, format!("its two points are at the same height ({up} = {}{unit})", a[skeleton.up.index()]))
             .with_note(format!(
@@ -973,11 +1204,67 @@ fn failure_diagnostic(
             ))
             .with_help("base `collinear` on points at different heights, or choose another frame")
         }
+        Failure::DegenerateFrame { span, first, second } => Diagnostic::new(
+            &codes::DEGENERATE_FRAME,
+            format!("the `frame` of {who} is degenerate in {pose}"),
+        )
+        .with_primary(
+            span,
+            if first > 0.0 {
+                "its two axes are parallel".to_string()
+            } else {
+                "its first axis has no length".to_string()
+            },
+        )
+        .with_note(format!(
+            "the first axis vector is {}{unit} long and the second {}{unit}; they must be apart and not on one line",
+            words::distance(first),
+            words::distance(second)
+        ))
+        .with_help("check the markers that define the axes in that frame (they coincide or lie on one line), or choose another frame"),
+        Failure::ParallelCross { span, a, b } => Diagnostic::new(
+            &codes::PARALLEL_CROSS,
+            format!("the `cross` of {who} has parallel vectors in {pose}"),
+        )
+        .with_primary(span, "its two vectors are parallel, so their cross product has no direction")
+        .with_note(format!(
+            "the vectors are {}{unit} and {}{unit} long",
+            words::distance(a),
+            words::distance(b)
+        ))
+        .with_help("build the vectors from markers that are not on one line, or choose another frame"),
+        Failure::ImpossibleChord {
+            span,
+            depth,
+            distance,
+        } => Diagnostic::new(
+            &codes::IMPOSSIBLE_CHORD,
+            format!("the `chord` of {who} has no solution in {pose}"),
+        )
+        .with_primary(
+            span,
+            format!(
+                "the depth {}{unit} is not shorter than the marker's distance to the joint, {}{unit}",
+                words::distance(depth.abs()),
+                words::distance(distance)
+            ),
+        )
+        .with_note("the chord puts the joint centre at the depth from the marker, at a right angle to the joint it aims toward: that needs the depth to be shorter than the distance")
+        .with_help("check the depth (a subject measurement) and the markers in that frame, or choose another frame"),
+        Failure::DegenerateChord { span, off_line } => Diagnostic::new(
+            &codes::DEGENERATE_CHORD,
+            format!("the plane point of the `chord` of {who} lies on the line from the marker to the joint in {pose}"),
+        )
+        .with_primary(span, format!(
+            "its plane point is {}{unit} from that line: the three points give no plane",
+            words::distance(off_line)
+        ))
+        .with_help("use a plane point off the line from the marker to the joint (a wand marker), or choose another frame"),
         Failure::Upstream => Diagnostic::new(
             &codes::NON_FINITE_RESULT,
-            format!("joint `{}` could not be evaluated", joint.name),
+            format!("{who} could not be evaluated"),
         )
-        .with_primary(joint.rule.span(), "this rule"),
+        .with_primary(subject.span(skeleton), "this rule"),
     }
 }
 

@@ -45,3 +45,65 @@ impl ParamValues {
         ParamValues(vec![None; count])
     }
 }
+
+/// A parameter's value as a build used it, for `skelc tree` and the output
+/// headers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UsedParam {
+    pub name: String,
+    pub ty: crate::resolve::ir::ParamType,
+    /// Millimetres for a Length, the number for a Number.
+    pub value: f64,
+    pub source: ParamSource,
+}
+
+impl UsedParam {
+    /// The value as the language writes it: `940mm`, `0.5`.
+    pub fn value_text(&self) -> String {
+        let number = crate::diagnostics::words::distance(self.value);
+        let number = if self.value != 0.0 && self.value.abs() < 0.001 {
+            format!("{}", self.value)
+        } else {
+            number
+        };
+        match self.ty {
+            crate::resolve::ir::ParamType::Length => format!("{number}mm"),
+            crate::resolve::ir::ParamType::Number => number,
+        }
+    }
+
+    /// Where the value came from, in words.
+    pub fn source_text(&self) -> String {
+        match &self.source {
+            ParamSource::Flag => "--param".to_string(),
+            ParamSource::ParamsFile { path, .. } => format!("--params {path}"),
+            ParamSource::ProjectTable { path, .. } => format!("[params] of {path}"),
+            ParamSource::ProjectParamsFile { path, .. } => format!("params = \"{path}\""),
+            ParamSource::Default => "default".to_string(),
+        }
+    }
+}
+
+/// The values a build used: `values` are the evaluated ones (the given
+/// values, and the defaults evaluated on the pose).
+pub fn used(
+    skeleton: &crate::resolve::ir::Skeleton,
+    given: &ParamValues,
+    values: &[f64],
+) -> Vec<UsedParam> {
+    skeleton
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| UsedParam {
+            name: p.name.clone(),
+            ty: p.ty,
+            value: values.get(i).copied().unwrap_or(f64::NAN),
+            source: given
+                .0
+                .get(i)
+                .and_then(Option::as_ref)
+                .map_or(ParamSource::Default, |g| g.source.clone()),
+        })
+        .collect()
+}

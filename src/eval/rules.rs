@@ -12,7 +12,7 @@ use crate::source::Span;
 /// The value of one needed marker in the frame being evaluated.
 pub type Cells = [Option<DVec3>];
 
-/// A rule with markers as slots.
+/// A rule (a Point) with markers as slots.
 #[derive(Debug, Clone)]
 pub enum Rule {
     /// `slot` is `None` when the capture lacks the marker: it is missing in
@@ -33,7 +33,7 @@ pub enum Rule {
     Lerp {
         a: Box<Rule>,
         b: Box<Rule>,
-        t: f64,
+        t: Number,
     },
     Offset {
         point: Box<Rule>,
@@ -44,6 +44,24 @@ pub enum Rule {
         first: Box<Rule>,
         fallback: Box<Rule>,
     },
+    /// `P + V` or, with `subtract`, `P - V`.
+    Translate {
+        point: Box<Rule>,
+        by: Box<Vector>,
+        subtract: bool,
+    },
+    Origin(Box<FrameRule>),
+    Local {
+        frame: Box<FrameRule>,
+        by: [Option<Length>; 3],
+    },
+    Chord {
+        marker: Box<Rule>,
+        toward: Box<Rule>,
+        plane: Box<Rule>,
+        depth: Length,
+        span: Span,
+    },
 }
 
 #[derive(Debug, Clone)]
@@ -52,11 +70,97 @@ pub enum Height {
     Length(Length),
 }
 
+/// A Length, in the capture's unit.
 #[derive(Debug, Clone)]
 pub enum Length {
-    /// In the capture's unit.
     Literal(f64),
     Component(Box<Rule>, usize),
+    Negate(Box<Length>),
+    Sum {
+        a: Box<Length>,
+        b: Box<Length>,
+        subtract: bool,
+    },
+    Scale {
+        length: Box<Length>,
+        by: Number,
+        divide: bool,
+    },
+    Dist(Box<Rule>, Box<Rule>),
+    Else {
+        first: Box<Length>,
+        fallback: Box<Length>,
+    },
+}
+
+#[derive(Debug, Clone)]
+pub enum Number {
+    Literal(f64),
+    Negate(Box<Number>),
+    Binary {
+        op: ir::Arith,
+        a: Box<Number>,
+        b: Box<Number>,
+    },
+    Ratio(Box<Length>, Box<Length>),
+    Function(ir::NumberFunction, Box<Number>),
+    Else {
+        first: Box<Number>,
+        fallback: Box<Number>,
+    },
+}
+
+/// A Vector or a Direction, in the capture's unit.
+#[derive(Debug, Clone)]
+pub enum Vector {
+    Difference(Box<Rule>, Box<Rule>),
+    Negate(Box<Vector>),
+    Sum {
+        a: Box<Vector>,
+        b: Box<Vector>,
+        subtract: bool,
+    },
+    Scale {
+        vector: Box<Vector>,
+        by: Number,
+        divide: bool,
+    },
+    Along {
+        direction: Box<Vector>,
+        length: Box<Length>,
+    },
+    Cross {
+        a: Box<Vector>,
+        b: Box<Vector>,
+        span: Span,
+    },
+    Axis(Box<FrameRule>, usize),
+    Else {
+        first: Box<Vector>,
+        fallback: Box<Vector>,
+    },
+}
+
+#[derive(Debug, Clone)]
+pub enum FrameRule {
+    /// The axes by index (0 x, 1 y, 2 z), the first kept exactly.
+    Build {
+        origin: Box<Rule>,
+        first: (usize, Box<Vector>),
+        second: (usize, Box<Vector>),
+        span: Span,
+    },
+    Else {
+        first: Box<FrameRule>,
+        fallback: Box<FrameRule>,
+    },
+}
+
+/// A frame's value: its origin and its three unit axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axes {
+    pub origin: DVec3,
+    pub axes: [DVec3; 3],
 }
 
 /// Why a rule could not be evaluated in a frame.
@@ -66,8 +170,37 @@ pub enum Failure {
     Missing(Vec<MissingUse>),
     /// `collinear` whose two points are at (nearly) the same height.
     Degenerate { span: Span, a: DVec3, b: DVec3 },
+    /// `frame` whose first axis is zero or whose axes are parallel: the
+    /// lengths of the two axis vectors (capture units).
+    DegenerateFrame { span: Span, first: f64, second: f64 },
+    /// `cross` of parallel vectors: their lengths.
+    ParallelCross { span: Span, a: f64, b: f64 },
+    /// `chord` whose |depth| is not below the marker's distance to the
+    /// joint (capture units).
+    ImpossibleChord {
+        span: Span,
+        depth: f64,
+        distance: f64,
+    },
+    /// `chord` whose plane point lies on the line from the marker to the
+    /// joint: its distance from that line.
+    DegenerateChord { span: Span, off_line: f64 },
     /// A joint this rule uses could not be evaluated (reported there).
     Upstream,
+}
+
+impl Failure {
+    /// Where the form that failed is written, for the frame failures.
+    pub fn form_span(&self) -> Option<Span> {
+        match self {
+            Failure::Degenerate { span, .. }
+            | Failure::DegenerateFrame { span, .. }
+            | Failure::ParallelCross { span, .. }
+            | Failure::ImpossibleChord { span, .. }
+            | Failure::DegenerateChord { span, .. } => Some(*span),
+            Failure::Missing(_) | Failure::Upstream => None,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -87,12 +220,18 @@ pub enum Usable {
     Clean,
 }
 
-/// Converts IR rules into slot form. `slots` maps marker names to slots.
+/// Converts IR rules into slot form. A `let` is compiled into each of its
+/// uses (resolve bounds what that expands to, E0235), so that evaluating a
+/// frame needs no slot per `let`; a parameter becomes its value.
 pub struct Compiler<'a> {
     pub slots: &'a HashMap<String, usize>,
     /// Capture units per millimetre.
     pub per_mm: f64,
     pub up: usize,
+    pub lets: &'a [ir::Let],
+    /// Each parameter's value: millimetres for a Length, the number for a
+    /// Number.
+    pub params: &'a [f64],
 }
 
 impl Compiler<'_> {
@@ -119,7 +258,7 @@ impl Compiler<'_> {
             ir::Point::Lerp { a, b, t, .. } => Rule::Lerp {
                 a: Box::new(self.point(a)),
                 b: Box::new(self.point(b)),
-                t: *t,
+                t: self.number(t),
             },
             ir::Point::Offset { point, by, .. } => Rule::Offset {
                 point: Box::new(self.point(point)),
@@ -134,15 +273,252 @@ impl Compiler<'_> {
                 first: Box::new(self.point(first)),
                 fallback: Box::new(self.point(fallback)),
             },
+            ir::Point::Let { id, span } => match self.let_value(*id) {
+                Some(ir::Value::Point(p)) => self.point(p),
+                _ => self.broken(*span),
+            },
+            ir::Point::Translate { op, point, by, .. } => Rule::Translate {
+                point: Box::new(self.point(point)),
+                by: Box::new(self.vector(by)),
+                subtract: *op == ir::Arith::Sub,
+            },
+            ir::Point::Origin { frame, .. } => Rule::Origin(Box::new(self.frame(frame))),
+            ir::Point::Local { frame, by, .. } => Rule::Local {
+                frame: Box::new(self.frame(frame)),
+                by: by.each_ref().map(|l| l.as_ref().map(|l| self.length(l))),
+            },
+            ir::Point::Chord {
+                marker,
+                toward,
+                plane,
+                depth,
+                span,
+            } => Rule::Chord {
+                marker: Box::new(self.point(marker)),
+                toward: Box::new(self.point(toward)),
+                plane: Box::new(self.point(plane)),
+                depth: self.length(depth),
+                span: *span,
+            },
         }
     }
 
-    fn length(&self, l: &ir::Length) -> Length {
+    fn let_value(&self, id: ir::LetId) -> Option<&ir::Value> {
+        self.lets.get(id.index()).map(|l| &l.value)
+    }
+
+    /// A point for a `let` of another type: resolve never builds one, so
+    /// this only keeps the compiler total (a marker no capture has).
+    fn broken(&self, span: Span) -> Rule {
+        Rule::Marker {
+            slot: None,
+            name: String::new(),
+            span,
+        }
+    }
+
+    fn param(&self, id: ir::ParamId) -> f64 {
+        self.params.get(id.index()).copied().unwrap_or(f64::NAN)
+    }
+
+    pub fn length(&self, l: &ir::Length) -> Length {
         match l {
             ir::Length::Literal { millimetres, .. } => Length::Literal(millimetres * self.per_mm),
             ir::Length::Component { point, axis, .. } => {
                 Length::Component(Box::new(self.point(point)), axis.index())
             }
+            ir::Length::Param { param, .. } => Length::Literal(self.param(*param) * self.per_mm),
+            ir::Length::Let { id, span } => match self.let_value(*id) {
+                Some(ir::Value::Length(l)) => self.length(l),
+                _ => Length::Component(Box::new(self.broken(*span)), 0),
+            },
+            ir::Length::Negate { operand, .. } => Length::Negate(Box::new(self.length(operand))),
+            ir::Length::Sum { op, a, b, .. } => Length::Sum {
+                a: Box::new(self.length(a)),
+                b: Box::new(self.length(b)),
+                subtract: *op == ir::Arith::Sub,
+            },
+            ir::Length::Scale { op, length, by, .. } => Length::Scale {
+                length: Box::new(self.length(length)),
+                by: self.number(by),
+                divide: *op == ir::Arith::Div,
+            },
+            ir::Length::Dist { a, b, .. } => {
+                Length::Dist(Box::new(self.point(a)), Box::new(self.point(b)))
+            }
+            ir::Length::Else {
+                first, fallback, ..
+            } => Length::Else {
+                first: Box::new(self.length(first)),
+                fallback: Box::new(self.length(fallback)),
+            },
+        }
+    }
+
+    pub fn number(&self, n: &ir::Number) -> Number {
+        match n {
+            ir::Number::Literal { value, .. } => Number::Literal(*value),
+            ir::Number::Param { param, .. } => Number::Literal(self.param(*param)),
+            ir::Number::Let { id, span } => match self.let_value(*id) {
+                Some(ir::Value::Number(n)) => self.number(n),
+                _ => Number::Ratio(
+                    Box::new(Length::Component(Box::new(self.broken(*span)), 0)),
+                    Box::new(Length::Literal(1.0)),
+                ),
+            },
+            ir::Number::Negate { operand, .. } => Number::Negate(Box::new(self.number(operand))),
+            ir::Number::Binary { op, a, b, .. } => Number::Binary {
+                op: *op,
+                a: Box::new(self.number(a)),
+                b: Box::new(self.number(b)),
+            },
+            ir::Number::Ratio { a, b, .. } => {
+                Number::Ratio(Box::new(self.length(a)), Box::new(self.length(b)))
+            }
+            ir::Number::Function { function, arg, .. } => {
+                Number::Function(*function, Box::new(self.number(arg)))
+            }
+            ir::Number::Else {
+                first, fallback, ..
+            } => Number::Else {
+                first: Box::new(self.number(first)),
+                fallback: Box::new(self.number(fallback)),
+            },
+        }
+    }
+
+    pub fn vector(&self, v: &ir::Vector) -> Vector {
+        match v {
+            ir::Vector::Let { id, span } => match self.let_value(*id) {
+                Some(ir::Value::Vector(v) | ir::Value::Direction(v)) => self.vector(v),
+                _ => Vector::Difference(Box::new(self.broken(*span)), Box::new(self.broken(*span))),
+            },
+            ir::Vector::Difference { a, b, .. } => {
+                Vector::Difference(Box::new(self.point(a)), Box::new(self.point(b)))
+            }
+            ir::Vector::Negate { operand, .. } => Vector::Negate(Box::new(self.vector(operand))),
+            ir::Vector::Sum { op, a, b, .. } => Vector::Sum {
+                a: Box::new(self.vector(a)),
+                b: Box::new(self.vector(b)),
+                subtract: *op == ir::Arith::Sub,
+            },
+            ir::Vector::Scale { op, vector, by, .. } => Vector::Scale {
+                vector: Box::new(self.vector(vector)),
+                by: self.number(by),
+                divide: *op == ir::Arith::Div,
+            },
+            ir::Vector::Along {
+                direction, length, ..
+            } => Vector::Along {
+                direction: Box::new(self.vector(direction)),
+                length: Box::new(self.length(length)),
+            },
+            ir::Vector::Cross { a, b, span } => Vector::Cross {
+                a: Box::new(self.vector(a)),
+                b: Box::new(self.vector(b)),
+                span: *span,
+            },
+            ir::Vector::Axis { frame, axis, .. } => {
+                Vector::Axis(Box::new(self.frame(frame)), axis.index())
+            }
+            ir::Vector::Else {
+                first, fallback, ..
+            } => Vector::Else {
+                first: Box::new(self.vector(first)),
+                fallback: Box::new(self.vector(fallback)),
+            },
+        }
+    }
+
+    pub fn frame(&self, f: &ir::Frame) -> FrameRule {
+        match f {
+            ir::Frame::Let { id, span } => match self.let_value(*id) {
+                Some(ir::Value::Frame(f)) => self.frame(f),
+                _ => FrameRule::Build {
+                    origin: Box::new(self.broken(*span)),
+                    first: (
+                        0,
+                        Box::new(Vector::Difference(
+                            Box::new(self.broken(*span)),
+                            Box::new(self.broken(*span)),
+                        )),
+                    ),
+                    second: (
+                        1,
+                        Box::new(Vector::Difference(
+                            Box::new(self.broken(*span)),
+                            Box::new(self.broken(*span)),
+                        )),
+                    ),
+                    span: *span,
+                },
+            },
+            ir::Frame::Build {
+                origin,
+                first,
+                second,
+                span,
+            } => FrameRule::Build {
+                origin: Box::new(self.point(origin)),
+                first: (first.0.index(), Box::new(self.vector(&first.1))),
+                second: (second.0.index(), Box::new(self.vector(&second.1))),
+                span: *span,
+            },
+            ir::Frame::Else {
+                first, fallback, ..
+            } => FrameRule::Else {
+                first: Box::new(self.frame(first)),
+                fallback: Box::new(self.frame(fallback)),
+            },
+        }
+    }
+
+    /// A value of any type, compiled (for a parameter's default).
+    pub fn value(&self, value: &ir::Value) -> Compiled {
+        match value {
+            ir::Value::Number(n) => Compiled::Number(self.number(n)),
+            ir::Value::Length(l) => Compiled::Length(self.length(l)),
+            ir::Value::Point(p) => Compiled::Point(self.point(p)),
+            ir::Value::Vector(v) | ir::Value::Direction(v) => Compiled::Vector(self.vector(v)),
+            ir::Value::Frame(f) => Compiled::Frame(self.frame(f)),
+        }
+    }
+}
+
+/// A compiled value of any type.
+#[derive(Debug, Clone)]
+pub enum Compiled {
+    Number(Number),
+    Length(Length),
+    Point(Rule),
+    Vector(Vector),
+    Frame(FrameRule),
+}
+
+impl Compiled {
+    /// A point rule that needs exactly the markers this value needs (for
+    /// choosing a pose where a default can be evaluated): the value inside
+    /// a point built around it.
+    pub fn as_point(self) -> Rule {
+        let zero = || Length::Literal(0.0);
+        match self {
+            Compiled::Point(p) => p,
+            Compiled::Length(l) => Rule::Build([l, zero(), zero()]),
+            Compiled::Number(n) => Rule::Build([
+                Length::Scale {
+                    length: Box::new(Length::Literal(1.0)),
+                    by: n,
+                    divide: false,
+                },
+                zero(),
+                zero(),
+            ]),
+            Compiled::Vector(v) => Rule::Translate {
+                point: Box::new(Rule::Build([zero(), zero(), zero()])),
+                by: Box::new(v),
+                subtract: false,
+            },
+            Compiled::Frame(f) => Rule::Origin(Box::new(f)),
         }
     }
 }
@@ -160,6 +536,12 @@ pub struct Evaluator<'a> {
     pub joints: &'a [Option<DVec3>],
     pub up: usize,
 }
+
+/// Two vectors are parallel when their cross product is within this
+/// fraction of the product of their lengths (`frame`, `cross`), and a
+/// chord's plane point is on the line when its distance from it is within
+/// this fraction of its distance from the marker.
+pub const PARALLEL_RATIO: f64 = 1e-9;
 
 impl Evaluator<'_> {
     pub fn point(&self, rule: &Rule) -> Result<DVec3, Failure> {
@@ -215,21 +597,17 @@ impl Evaluator<'_> {
                 let mut missing = Vec::new();
                 let a = keep(self.point(a), &mut missing)?;
                 let b = keep(self.point(b), &mut missing)?;
+                let t = keep(self.number(t), &mut missing)?;
                 complete(missing)?;
-                let (Some(a), Some(b)) = (a, b) else {
+                let (Some(a), Some(b), Some(t)) = (a, b, t) else {
                     return Err(Failure::Upstream);
                 };
-                Ok(a + *t * (b - a))
+                Ok(a + t * (b - a))
             }
             Rule::Offset { point, by } => {
                 let mut missing = Vec::new();
                 let base = keep(self.point(point), &mut missing)?;
-                let mut shift = DVec3::ZERO;
-                for (axis, l) in by.iter().enumerate() {
-                    if let Some(l) = l {
-                        shift[axis] = keep(self.length(l), &mut missing)?.unwrap_or(0.0);
-                    }
-                }
+                let shift = self.components(by, &mut missing)?;
                 complete(missing)?;
                 base.map(|p| p + shift).ok_or(Failure::Upstream)
             }
@@ -242,24 +620,270 @@ impl Evaluator<'_> {
                 complete(missing)?;
                 Ok(out)
             }
-            Rule::Else { first, fallback } => match self.point(first) {
-                Err(Failure::Missing(mut first_missing)) => match self.point(fallback) {
-                    Err(Failure::Missing(more)) => {
-                        first_missing.extend(more);
-                        Err(Failure::Missing(first_missing))
-                    }
-                    other => other,
-                },
-                other => other,
-            },
+            Rule::Else { first, fallback } => else_of(self.point(first), || self.point(fallback)),
+            Rule::Translate {
+                point,
+                by,
+                subtract,
+            } => {
+                let (p, v) = both(self.point(point), self.vector(by))?;
+                Ok(if *subtract { p - v } else { p + v })
+            }
+            Rule::Origin(frame) => Ok(self.frame(frame)?.origin),
+            Rule::Local { frame, by } => {
+                let mut missing = Vec::new();
+                let frame = keep(self.frame(frame), &mut missing)?;
+                let along = self.components(by, &mut missing)?;
+                complete(missing)?;
+                let frame = frame.ok_or(Failure::Upstream)?;
+                Ok(frame.origin
+                    + along.x * frame.axes[0]
+                    + along.y * frame.axes[1]
+                    + along.z * frame.axes[2])
+            }
+            Rule::Chord {
+                marker,
+                toward,
+                plane,
+                depth,
+                span,
+            } => {
+                let mut missing = Vec::new();
+                let m = keep(self.point(marker), &mut missing)?;
+                let t = keep(self.point(toward), &mut missing)?;
+                let q = keep(self.point(plane), &mut missing)?;
+                let d = keep(self.length(depth), &mut missing)?;
+                complete(missing)?;
+                let (Some(m), Some(t), Some(q), Some(d)) = (m, t, q, d) else {
+                    return Err(Failure::Upstream);
+                };
+                chord(m, t, q, d, *span)
+            }
         }
     }
 
-    fn length(&self, l: &Length) -> Result<f64, Failure> {
+    /// `offset`'s and `local`'s `x`, `y`, `z` (0 where not given).
+    fn components(
+        &self,
+        by: &[Option<Length>; 3],
+        missing: &mut Vec<MissingUse>,
+    ) -> Result<DVec3, Failure> {
+        let mut out = DVec3::ZERO;
+        for (axis, l) in by.iter().enumerate() {
+            if let Some(l) = l {
+                out[axis] = keep(self.length(l), missing)?.unwrap_or(0.0);
+            }
+        }
+        Ok(out)
+    }
+
+    pub fn length(&self, l: &Length) -> Result<f64, Failure> {
         match l {
             Length::Literal(v) => Ok(*v),
             Length::Component(p, axis) => Ok(self.point(p)?[*axis]),
+            Length::Negate(l) => Ok(-self.length(l)?),
+            Length::Sum { a, b, subtract } => {
+                let (a, b) = both(self.length(a), self.length(b))?;
+                Ok(if *subtract { a - b } else { a + b })
+            }
+            Length::Scale { length, by, divide } => {
+                let (l, n) = both(self.length(length), self.number(by))?;
+                Ok(if *divide { l / n } else { l * n })
+            }
+            Length::Dist(a, b) => {
+                let (a, b) = both(self.point(a), self.point(b))?;
+                Ok(a.distance(b))
+            }
+            Length::Else { first, fallback } => {
+                else_of(self.length(first), || self.length(fallback))
+            }
         }
+    }
+
+    pub fn number(&self, n: &Number) -> Result<f64, Failure> {
+        match n {
+            Number::Literal(v) => Ok(*v),
+            Number::Negate(n) => Ok(-self.number(n)?),
+            Number::Binary { op, a, b } => {
+                let (a, b) = both(self.number(a), self.number(b))?;
+                Ok(match op {
+                    ir::Arith::Add => a + b,
+                    ir::Arith::Sub => a - b,
+                    ir::Arith::Mul => a * b,
+                    ir::Arith::Div => a / b,
+                })
+            }
+            Number::Ratio(a, b) => {
+                let (a, b) = both(self.length(a), self.length(b))?;
+                Ok(a / b)
+            }
+            Number::Function(function, arg) => {
+                let x = self.number(arg)?;
+                Ok(match function {
+                    ir::NumberFunction::Sin => x.sin(),
+                    ir::NumberFunction::Cos => x.cos(),
+                    ir::NumberFunction::Sqrt => x.sqrt(),
+                })
+            }
+            Number::Else { first, fallback } => {
+                else_of(self.number(first), || self.number(fallback))
+            }
+        }
+    }
+
+    pub fn vector(&self, v: &Vector) -> Result<DVec3, Failure> {
+        match v {
+            Vector::Difference(a, b) => {
+                let (a, b) = both(self.point(a), self.point(b))?;
+                Ok(a - b)
+            }
+            Vector::Negate(v) => Ok(-self.vector(v)?),
+            Vector::Sum { a, b, subtract } => {
+                let (a, b) = both(self.vector(a), self.vector(b))?;
+                Ok(if *subtract { a - b } else { a + b })
+            }
+            Vector::Scale { vector, by, divide } => {
+                let (v, n) = both(self.vector(vector), self.number(by))?;
+                Ok(if *divide { v / n } else { v * n })
+            }
+            Vector::Along { direction, length } => {
+                let (d, l) = both(self.vector(direction), self.length(length))?;
+                Ok(d * l)
+            }
+            Vector::Cross { a, b, span } => {
+                let (a, b) = both(self.vector(a), self.vector(b))?;
+                let c = a.cross(b);
+                let (la, lb) = (a.length(), b.length());
+                if !above(c.length(), PARALLEL_RATIO * la * lb) {
+                    return Err(Failure::ParallelCross {
+                        span: *span,
+                        a: la,
+                        b: lb,
+                    });
+                }
+                Ok(c / c.length())
+            }
+            Vector::Axis(frame, axis) => Ok(self.frame(frame)?.axes[*axis]),
+            Vector::Else { first, fallback } => {
+                else_of(self.vector(first), || self.vector(fallback))
+            }
+        }
+    }
+
+    pub fn frame(&self, f: &FrameRule) -> Result<Axes, Failure> {
+        match f {
+            FrameRule::Build {
+                origin,
+                first,
+                second,
+                span,
+            } => {
+                let mut missing = Vec::new();
+                let o = keep(self.point(origin), &mut missing)?;
+                let v1 = keep(self.vector(&first.1), &mut missing)?;
+                let v2 = keep(self.vector(&second.1), &mut missing)?;
+                complete(missing)?;
+                let (Some(origin), Some(v1), Some(v2)) = (o, v1, v2) else {
+                    return Err(Failure::Upstream);
+                };
+                let axes =
+                    orthonormal(first.0, v1, second.0, v2).ok_or(Failure::DegenerateFrame {
+                        span: *span,
+                        first: v1.length(),
+                        second: v2.length(),
+                    })?;
+                Ok(Axes { origin, axes })
+            }
+            FrameRule::Else { first, fallback } => {
+                else_of(self.frame(first), || self.frame(fallback))
+            }
+        }
+    }
+}
+
+/// Whether `value` is above `floor`: false when either is NaN, so that a
+/// NaN input counts as degenerate.
+fn above(value: f64, floor: f64) -> bool {
+    value > floor
+}
+
+/// The right-handed orthonormal axes whose axis `i1` points exactly along
+/// `v1`, whose axis `i2` is `v2` made orthogonal to it, and whose third
+/// completes the frame (x = y x z, y = z x x, z = x x y). `None` when `v1`
+/// is zero or the two are parallel (within [`PARALLEL_RATIO`]).
+pub fn orthonormal(i1: usize, v1: DVec3, i2: usize, v2: DVec3) -> Option<[DVec3; 3]> {
+    let (l1, l2) = (v1.length(), v2.length());
+    if !above(l1, 0.0)
+        || !above(v1.cross(v2).length(), PARALLEL_RATIO * l1 * l2)
+        || i1 == i2
+        || i1 > 2
+        || i2 > 2
+    {
+        return None;
+    }
+    let e1 = v1 / l1;
+    let w = v2 - v2.dot(e1) * e1;
+    let e2 = w / w.length();
+    let mut axes = [DVec3::ZERO; 3];
+    axes[i1] = e1;
+    axes[i2] = e2;
+    let k = 3 - i1 - i2;
+    axes[k] = axes[(k + 1) % 3].cross(axes[(k + 2) % 3]);
+    Some(axes)
+}
+
+/// The chord construction of `chord(M, toward = T, plane = Q, depth = D)`:
+/// with `v = T - M`, `e = v / |v|`, `w = Q - M` and `n` the unit vector of
+/// `w - (w . e) e`, `J = M + (D^2 / |v|) e - D sqrt(1 - D^2 / |v|^2) n`.
+pub fn chord(m: DVec3, t: DVec3, q: DVec3, d: f64, span: Span) -> Result<DVec3, Failure> {
+    let v = t - m;
+    let distance = v.length();
+    if !above(distance, d.abs()) {
+        return Err(Failure::ImpossibleChord {
+            span,
+            depth: d,
+            distance,
+        });
+    }
+    let e = v / distance;
+    let w = q - m;
+    let off = w - w.dot(e) * e;
+    let off_line = off.length();
+    if !above(off_line, PARALLEL_RATIO * w.length()) {
+        return Err(Failure::DegenerateChord { span, off_line });
+    }
+    let n = off / off_line;
+    let ratio = d / distance;
+    Ok(m + (d * d / distance) * e - d * (1.0 - ratio * ratio).sqrt() * n)
+}
+
+/// `A else B`: B when A misses markers; the missing markers of both when
+/// both do.
+fn else_of<T>(
+    first: Result<T, Failure>,
+    fallback: impl FnOnce() -> Result<T, Failure>,
+) -> Result<T, Failure> {
+    match first {
+        Err(Failure::Missing(mut first_missing)) => match fallback() {
+            Err(Failure::Missing(more)) => {
+                first_missing.extend(more);
+                Err(Failure::Missing(first_missing))
+            }
+            other => other,
+        },
+        other => other,
+    }
+}
+
+/// Two operands, with the missing markers of both when they miss some.
+fn both<A, B>(a: Result<A, Failure>, b: Result<B, Failure>) -> Result<(A, B), Failure> {
+    let mut missing = Vec::new();
+    let a = keep(a, &mut missing)?;
+    let b = keep(b, &mut missing)?;
+    complete(missing)?;
+    match (a, b) {
+        (Some(a), Some(b)) => Ok((a, b)),
+        _ => Err(Failure::Upstream),
     }
 }
 
@@ -288,99 +912,221 @@ fn complete(missing: Vec<MissingUse>) -> Result<(), Failure> {
     }
 }
 
-/// Whether the frame serves `rule`, following the alternative evaluation
-/// would take. Joints count as usable: their own rules are checked too.
-pub fn usable(rule: &Rule, cells: &Cells) -> Usable {
-    match rule {
-        Rule::Marker { slot, .. } => match slot.and_then(|s| cells.get(s).copied().flatten()) {
-            None => Usable::No,
-            Some(p) if p == DVec3::ZERO => Usable::AtOrigin,
-            Some(_) => Usable::Clean,
-        },
-        Rule::Joint(_) => Usable::Clean,
-        Rule::Avg(points) => points
-            .iter()
-            .map(|p| usable(p, cells))
-            .min()
-            .unwrap_or(Usable::Clean),
-        Rule::Collinear { a, b, at, .. } => {
-            let h = match at {
-                Height::Point(p) => usable(p, cells),
-                Height::Length(l) => usable_length(l, cells),
-            };
-            usable(a, cells).min(usable(b, cells)).min(h)
+/// Any compiled node, for the walks below.
+#[derive(Clone, Copy)]
+enum Node<'a> {
+    Point(&'a Rule),
+    Length(&'a Length),
+    Number(&'a Number),
+    Vector(&'a Vector),
+    Frame(&'a FrameRule),
+}
+
+impl<'a> Node<'a> {
+    /// The two alternatives of an `else`.
+    fn alternatives(self) -> Option<(Node<'a>, Node<'a>)> {
+        Some(match self {
+            Node::Point(Rule::Else { first, fallback }) => {
+                (Node::Point(first), Node::Point(fallback))
+            }
+            Node::Length(Length::Else { first, fallback }) => {
+                (Node::Length(first), Node::Length(fallback))
+            }
+            Node::Number(Number::Else { first, fallback }) => {
+                (Node::Number(first), Node::Number(fallback))
+            }
+            Node::Vector(Vector::Else { first, fallback }) => {
+                (Node::Vector(first), Node::Vector(fallback))
+            }
+            Node::Frame(FrameRule::Else { first, fallback }) => {
+                (Node::Frame(first), Node::Frame(fallback))
+            }
+            _ => return None,
+        })
+    }
+
+    /// Calls `f` for each node directly inside this one.
+    fn children(self, f: &mut dyn FnMut(Node<'a>)) {
+        let lengths = |ls: &'a [Option<Length>; 3], f: &mut dyn FnMut(Node<'a>)| {
+            ls.iter().flatten().for_each(|l| f(Node::Length(l)))
+        };
+        match self {
+            Node::Point(rule) => match rule {
+                Rule::Marker { .. } | Rule::Joint(_) => {}
+                Rule::Avg(points) => points.iter().for_each(|p| f(Node::Point(p))),
+                Rule::Collinear { a, b, at, .. } => {
+                    f(Node::Point(a));
+                    f(Node::Point(b));
+                    match at {
+                        Height::Point(p) => f(Node::Point(p)),
+                        Height::Length(l) => f(Node::Length(l)),
+                    }
+                }
+                Rule::Lerp { a, b, t } => {
+                    f(Node::Point(a));
+                    f(Node::Point(b));
+                    f(Node::Number(t));
+                }
+                Rule::Offset { point, by } => {
+                    f(Node::Point(point));
+                    lengths(by, f);
+                }
+                Rule::Build(coordinates) => coordinates.iter().for_each(|l| f(Node::Length(l))),
+                Rule::Else { first, fallback } => {
+                    f(Node::Point(first));
+                    f(Node::Point(fallback));
+                }
+                Rule::Translate { point, by, .. } => {
+                    f(Node::Point(point));
+                    f(Node::Vector(by));
+                }
+                Rule::Origin(frame) => f(Node::Frame(frame)),
+                Rule::Local { frame, by } => {
+                    f(Node::Frame(frame));
+                    lengths(by, f);
+                }
+                Rule::Chord {
+                    marker,
+                    toward,
+                    plane,
+                    depth,
+                    ..
+                } => {
+                    f(Node::Point(marker));
+                    f(Node::Point(toward));
+                    f(Node::Point(plane));
+                    f(Node::Length(depth));
+                }
+            },
+            Node::Length(length) => match length {
+                Length::Literal(_) => {}
+                Length::Component(p, _) => f(Node::Point(p)),
+                Length::Negate(l) => f(Node::Length(l)),
+                Length::Sum { a, b, .. }
+                | Length::Else {
+                    first: a,
+                    fallback: b,
+                } => {
+                    f(Node::Length(a));
+                    f(Node::Length(b));
+                }
+                Length::Scale { length, by, .. } => {
+                    f(Node::Length(length));
+                    f(Node::Number(by));
+                }
+                Length::Dist(a, b) => {
+                    f(Node::Point(a));
+                    f(Node::Point(b));
+                }
+            },
+            Node::Number(number) => match number {
+                Number::Literal(_) => {}
+                Number::Negate(n) | Number::Function(_, n) => f(Node::Number(n)),
+                Number::Binary { a, b, .. }
+                | Number::Else {
+                    first: a,
+                    fallback: b,
+                } => {
+                    f(Node::Number(a));
+                    f(Node::Number(b));
+                }
+                Number::Ratio(a, b) => {
+                    f(Node::Length(a));
+                    f(Node::Length(b));
+                }
+            },
+            Node::Vector(vector) => match vector {
+                Vector::Difference(a, b) => {
+                    f(Node::Point(a));
+                    f(Node::Point(b));
+                }
+                Vector::Negate(v) => f(Node::Vector(v)),
+                Vector::Sum { a, b, .. }
+                | Vector::Cross { a, b, .. }
+                | Vector::Else {
+                    first: a,
+                    fallback: b,
+                } => {
+                    f(Node::Vector(a));
+                    f(Node::Vector(b));
+                }
+                Vector::Scale { vector, by, .. } => {
+                    f(Node::Vector(vector));
+                    f(Node::Number(by));
+                }
+                Vector::Along { direction, length } => {
+                    f(Node::Vector(direction));
+                    f(Node::Length(length));
+                }
+                Vector::Axis(frame, _) => f(Node::Frame(frame)),
+            },
+            Node::Frame(frame) => match frame {
+                FrameRule::Build {
+                    origin,
+                    first,
+                    second,
+                    ..
+                } => {
+                    f(Node::Point(origin));
+                    f(Node::Vector(&first.1));
+                    f(Node::Vector(&second.1));
+                }
+                FrameRule::Else { first, fallback } => {
+                    f(Node::Frame(first));
+                    f(Node::Frame(fallback));
+                }
+            },
         }
-        Rule::Lerp { a, b, .. } => usable(a, cells).min(usable(b, cells)),
-        Rule::Offset { point, by } => by
-            .iter()
-            .flatten()
-            .map(|l| usable_length(l, cells))
-            .fold(usable(point, cells), Usable::min),
-        Rule::Build(coordinates) => coordinates
-            .iter()
-            .map(|l| usable_length(l, cells))
-            .min()
-            .unwrap_or(Usable::Clean),
-        Rule::Else { first, fallback } => match usable(first, cells) {
-            Usable::No => usable(fallback, cells),
-            other => other,
-        },
     }
 }
 
-fn usable_length(l: &Length, cells: &Cells) -> Usable {
-    match l {
-        Length::Literal(_) => Usable::Clean,
-        Length::Component(p, _) => usable(p, cells),
+/// Whether the frame serves `rule`, following the alternative evaluation
+/// would take. Joints count as usable: their own rules are checked too.
+pub fn usable(rule: &Rule, cells: &Cells) -> Usable {
+    usable_node(Node::Point(rule), cells)
+}
+
+fn usable_node(node: Node<'_>, cells: &Cells) -> Usable {
+    if let Node::Point(Rule::Marker { slot, .. }) = node {
+        return match slot.and_then(|s| cells.get(s).copied().flatten()) {
+            None => Usable::No,
+            Some(p) if p == DVec3::ZERO => Usable::AtOrigin,
+            Some(_) => Usable::Clean,
+        };
     }
+    if let Some((first, fallback)) = node.alternatives() {
+        return match usable_node(first, cells) {
+            Usable::No => usable_node(fallback, cells),
+            other => other,
+        };
+    }
+    let mut out = Usable::Clean;
+    node.children(&mut |child| out = out.min(usable_node(child, cells)));
+    out
 }
 
 /// Calls `f` with every marker slot the rule would use in this frame
 /// (following the alternative evaluation takes).
 pub fn used_slots(rule: &Rule, cells: &Cells, f: &mut dyn FnMut(usize, Span)) {
-    match rule {
-        Rule::Marker { slot, span, .. } => {
-            if let Some(s) = slot {
-                f(*s, *span);
-            }
-        }
-        Rule::Joint(_) => {}
-        Rule::Avg(points) => points.iter().for_each(|p| used_slots(p, cells, f)),
-        Rule::Collinear { a, b, at, .. } => {
-            used_slots(a, cells, f);
-            used_slots(b, cells, f);
-            match at {
-                Height::Point(p) => used_slots(p, cells, f),
-                Height::Length(l) => used_length_slots(l, cells, f),
-            }
-        }
-        Rule::Lerp { a, b, .. } => {
-            used_slots(a, cells, f);
-            used_slots(b, cells, f);
-        }
-        Rule::Offset { point, by } => {
-            used_slots(point, cells, f);
-            by.iter()
-                .flatten()
-                .for_each(|l| used_length_slots(l, cells, f));
-        }
-        Rule::Build(coordinates) => coordinates
-            .iter()
-            .for_each(|l| used_length_slots(l, cells, f)),
-        Rule::Else { first, fallback } => {
-            if usable(first, cells) == Usable::No {
-                used_slots(fallback, cells, f);
-            } else {
-                used_slots(first, cells, f);
-            }
-        }
-    }
+    used_node_slots(Node::Point(rule), cells, f)
 }
 
-fn used_length_slots(l: &Length, cells: &Cells, f: &mut dyn FnMut(usize, Span)) {
-    if let Length::Component(p, _) = l {
-        used_slots(p, cells, f);
+fn used_node_slots(node: Node<'_>, cells: &Cells, f: &mut dyn FnMut(usize, Span)) {
+    if let Node::Point(Rule::Marker { slot, span, .. }) = node {
+        if let Some(s) = slot {
+            f(*s, *span);
+        }
+        return;
     }
+    if let Some((first, fallback)) = node.alternatives() {
+        if usable_node(first, cells) == Usable::No {
+            used_node_slots(fallback, cells, f);
+        } else {
+            used_node_slots(first, cells, f);
+        }
+        return;
+    }
+    node.children(&mut |child| used_node_slots(child, cells, f));
 }
 
 /// Whether the rule can be evaluated at all with the capture's marker
@@ -388,61 +1134,52 @@ fn used_length_slots(l: &Length, cells: &Cells, f: &mut dyn FnMut(usize, Span)) 
 /// markers of an alternative when another alternative is complete.
 pub fn absent_markers(rule: &Rule) -> Vec<MissingUse> {
     let mut out = Vec::new();
-    collect_absent(rule, &mut out);
+    collect_absent(Node::Point(rule), &mut out);
     out
 }
 
-fn collect_absent(rule: &Rule, out: &mut Vec<MissingUse>) {
-    match rule {
-        Rule::Marker {
-            slot: None,
-            name,
-            span,
-        } => out.push(MissingUse {
+/// [`absent_markers`] of a compiled value of any type.
+pub fn absent_markers_of(value: &Compiled) -> Vec<MissingUse> {
+    let mut out = Vec::new();
+    let node = match value {
+        Compiled::Number(n) => Node::Number(n),
+        Compiled::Length(l) => Node::Length(l),
+        Compiled::Point(p) => Node::Point(p),
+        Compiled::Vector(v) => Node::Vector(v),
+        Compiled::Frame(f) => Node::Frame(f),
+    };
+    collect_absent(node, &mut out);
+    out
+}
+
+fn collect_absent(node: Node<'_>, out: &mut Vec<MissingUse>) {
+    if let Node::Point(Rule::Marker {
+        slot: None,
+        name,
+        span,
+    }) = node
+    {
+        out.push(MissingUse {
             slot: None,
             name: name.clone(),
             span: *span,
-        }),
-        Rule::Marker { .. } | Rule::Joint(_) => {}
-        Rule::Avg(points) => points.iter().for_each(|p| collect_absent(p, out)),
-        Rule::Collinear { a, b, at, .. } => {
-            collect_absent(a, out);
-            collect_absent(b, out);
-            match at {
-                Height::Point(p) => collect_absent(p, out),
-                Height::Length(l) => collect_absent_length(l, out),
-            }
-        }
-        Rule::Lerp { a, b, .. } => {
-            collect_absent(a, out);
-            collect_absent(b, out);
-        }
-        Rule::Offset { point, by } => {
-            collect_absent(point, out);
-            by.iter()
-                .flatten()
-                .for_each(|l| collect_absent_length(l, out));
-        }
-        Rule::Build(coordinates) => coordinates
-            .iter()
-            .for_each(|l| collect_absent_length(l, out)),
-        Rule::Else { first, fallback } => {
-            let first_absent = absent_markers(first);
-            if first_absent.is_empty() {
-                return;
-            }
-            let fallback_absent = absent_markers(fallback);
-            if fallback_absent.is_empty() {
-                return;
-            }
-            out.extend(first_absent);
-            out.extend(fallback_absent);
-        }
+        });
+        return;
     }
-}
-
-fn collect_absent_length(l: &Length, out: &mut Vec<MissingUse>) {
-    if let Length::Component(p, _) = l {
-        collect_absent(p, out);
+    if let Some((first, fallback)) = node.alternatives() {
+        let mut first_absent = Vec::new();
+        collect_absent(first, &mut first_absent);
+        if first_absent.is_empty() {
+            return;
+        }
+        let mut fallback_absent = Vec::new();
+        collect_absent(fallback, &mut fallback_absent);
+        if fallback_absent.is_empty() {
+            return;
+        }
+        out.extend(first_absent);
+        out.extend(fallback_absent);
+        return;
     }
+    node.children(&mut |child| collect_absent(child, out));
 }

@@ -290,7 +290,16 @@ fn up_axis_mismatch(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
 /// evaluated).
 fn used_collinears<'r>(rule: &'r ir::Point, point: &PointIn<'_>, out: &mut Vec<&'r ir::Point>) {
     match rule {
-        ir::Point::Marker { .. } | ir::Point::Joint { .. } | ir::Point::Build { .. } => {}
+        // The joint-centre forms hold no `collinear` worth checking: a
+        // rule that wraps one in them is rare, and its own checks apply.
+        ir::Point::Marker { .. }
+        | ir::Point::Joint { .. }
+        | ir::Point::Build { .. }
+        | ir::Point::Let { .. }
+        | ir::Point::Translate { .. }
+        | ir::Point::Origin { .. }
+        | ir::Point::Local { .. }
+        | ir::Point::Chord { .. } => {}
         ir::Point::Avg { points, .. } => {
             for p in points {
                 used_collinears(p, point, out);
@@ -334,6 +343,7 @@ fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<Diagnost
             ir::Height::Length(ir::Length::Component { point: p, axis, .. }) => {
                 point(p).map(|p| p[axis.index()])
             }
+            ir::Height::Length(_) => None,
         }
     };
     let mut out = Vec::new();
@@ -459,9 +469,13 @@ mod tests {
             up_span: None,
             markerset: None,
             eval_order: (0..built.len() as u32).map(JointId).collect(),
+            order: (0..built.len() as u32)
+                .map(|j| crate::resolve::ir::Step::Joint(JointId(j)))
+                .collect(),
             joints: built,
             allowed_lints: Vec::new(),
             params: Vec::new(),
+            lets: Vec::new(),
         }
     }
 

@@ -38,6 +38,36 @@ pub enum Found<'a> {
     Allow(&'a ast::Name),
     /// A rule function's name.
     Function(&'a ast::Name),
+    /// `param NAME` or `let NAME` where it is declared.
+    ValueDef {
+        skeleton: &'a ast::Skeleton,
+        decl: Declaration<'a>,
+    },
+}
+
+/// A `param` or `let` declaration.
+#[derive(Debug, Clone, Copy)]
+pub enum Declaration<'a> {
+    Param(&'a ast::Param),
+    Let(&'a ast::Let),
+}
+
+impl<'a> Declaration<'a> {
+    pub fn name(self) -> &'a ast::Name {
+        match self {
+            Declaration::Param(p) => &p.name,
+            Declaration::Let(l) => &l.name,
+        }
+    }
+
+    /// The declarations of a skeleton's own text.
+    pub fn of(skeleton: &'a ast::Skeleton) -> impl Iterator<Item = Declaration<'a>> {
+        skeleton.body.iter().filter_map(|s| match s {
+            ast::Statement::Param(p) => Some(Declaration::Param(p)),
+            ast::Statement::Let(l) => Some(Declaration::Let(l)),
+            _ => None,
+        })
+    }
 }
 
 fn contains(span: crate::source::Span, offset: usize) -> bool {
@@ -100,6 +130,23 @@ fn in_skeleton(skeleton: &ast::Skeleton, offset: usize) -> Option<Found<'_>> {
             }
             ast::Statement::Orient(orient) => return in_orient(skeleton, orient, offset),
             ast::Statement::Joint(joint) => return in_joint(skeleton, joint, offset),
+            ast::Statement::Param(param) => {
+                if reference(&param.name) {
+                    let decl = Declaration::Param(param);
+                    return Some(Found::ValueDef { skeleton, decl });
+                }
+                return param
+                    .default
+                    .as_ref()
+                    .and_then(|d| in_expr(skeleton, d, offset));
+            }
+            ast::Statement::Let(binding) => {
+                if reference(&binding.name) {
+                    let decl = Declaration::Let(binding);
+                    return Some(Found::ValueDef { skeleton, decl });
+                }
+                return in_expr(skeleton, &binding.value, offset);
+            }
             _ => {}
         }
     }
@@ -220,6 +267,17 @@ pub fn references(skeleton: &ast::Skeleton) -> Vec<&ast::Name> {
                     }
                 });
             }
+            ast::Statement::Param(ast::Param {
+                default: Some(value),
+                ..
+            })
+            | ast::Statement::Let(ast::Let { value, .. }) => {
+                visit_names(value, &mut |n, function| {
+                    if !function {
+                        out.push(n);
+                    }
+                });
+            }
             _ => {}
         }
     }
@@ -314,6 +372,35 @@ impl<'a> World<'a> {
             for j in own_joints(s) {
                 if !out.iter().any(|o| o.name.text == j.name.text) {
                     out.push(j);
+                }
+            }
+        }
+        out
+    }
+
+    /// The `param` or `let` `name` of the skeleton (its own, else the
+    /// nearest base's), with the skeleton that declares it.
+    pub fn value(
+        &self,
+        file: &'a ast::File,
+        skeleton: &'a ast::Skeleton,
+        name: &str,
+    ) -> Option<(&'a ast::Skeleton, Declaration<'a>)> {
+        self.chain(file, skeleton).into_iter().find_map(|(_, s)| {
+            Declaration::of(s)
+                .find(|d| d.name().text == name)
+                .map(|d| (s, d))
+        })
+    }
+
+    /// Every `param` and `let` of the skeleton, inherited ones included,
+    /// each name once (a derived declaration wins).
+    pub fn values(&self, file: &'a ast::File, skeleton: &'a ast::Skeleton) -> Vec<Declaration<'a>> {
+        let mut out: Vec<Declaration<'a>> = Vec::new();
+        for (_, s) in self.chain(file, skeleton) {
+            for d in Declaration::of(s) {
+                if !out.iter().any(|o| o.name().text == d.name().text) {
+                    out.push(d);
                 }
             }
         }

@@ -52,6 +52,450 @@ pub struct Skeleton {
     /// ones first, each once (a re-declaration in a derived skeleton
     /// replaces the base's default in place).
     pub params: Vec<Param>,
+    /// The named values (`let NAME = VALUE`), inherited ones first.
+    pub lets: Vec<Let>,
+    /// Every joint, `let` and parameter once, each after everything its
+    /// rule, value or default uses (`eval_order` is its joints in the same
+    /// order).
+    pub order: Vec<Step>,
+}
+
+/// One entry of [`Skeleton::order`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Step {
+    Joint(JointId),
+    Let(LetId),
+    Param(ParamId),
+}
+
+/// Index of a named value in [`Skeleton::lets`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct LetId(pub u32);
+
+impl LetId {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// `let NAME = VALUE`: a named value; no joint is made for it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Let {
+    pub name: String,
+    pub name_span: Span,
+    pub value: Value,
+}
+
+/// A typed value of the language.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Number(Number),
+    Length(Length),
+    Point(Point),
+    Vector(Vector),
+    /// A unit vector (`cross`, a frame's axes); a Vector where one is
+    /// expected.
+    Direction(Vector),
+    Frame(Frame),
+}
+
+impl Value {
+    /// The type's name with its article, for messages: `a Length`.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Number(_) => "a Number",
+            Value::Length(_) => "a Length",
+            Value::Point(_) => "a Point",
+            Value::Vector(_) => "a Vector",
+            Value::Direction(_) => "a Direction",
+            Value::Frame(_) => "a Frame",
+        }
+    }
+
+    /// Calls `f` for every Point sub-expression (see [`Point::visit`]).
+    pub fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        match self {
+            Value::Number(n) => n.visit_points(f),
+            Value::Length(l) => l.visit_points(f),
+            Value::Point(p) => p.visit(f),
+            Value::Vector(v) | Value::Direction(v) => v.visit_points(f),
+            Value::Frame(frame) => frame.visit_points(f),
+        }
+    }
+
+    /// Calls `f` for every `let` this value uses directly.
+    pub fn visit_lets(&self, f: &mut dyn FnMut(LetId)) {
+        self.visit_leaves(&mut |leaf| {
+            if let Leaf::Let(id) = leaf {
+                f(id)
+            }
+        });
+    }
+
+    /// Calls `f` for every parameter this value uses directly.
+    pub fn visit_params(&self, f: &mut dyn FnMut(ParamId)) {
+        self.visit_leaves(&mut |leaf| {
+            if let Leaf::Param(id) = leaf {
+                f(id)
+            }
+        });
+    }
+
+    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
+        match self {
+            Value::Number(n) => n.visit_leaves(f),
+            Value::Length(l) => l.visit_leaves(f),
+            Value::Point(p) => p.visit_leaves(f),
+            Value::Vector(v) | Value::Direction(v) => v.visit_leaves(f),
+            Value::Frame(frame) => frame.visit_leaves(f),
+        }
+    }
+}
+
+/// A `let` or parameter use, for [`Value::visit_lets`].
+#[derive(Debug, Clone, Copy)]
+enum Leaf {
+    Let(LetId),
+    Param(ParamId),
+}
+
+/// `+`, `-`, `*`, `/` of two Numbers; `+` and `-` of Lengths and Vectors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Arith {
+    Add,
+    Sub,
+    Mul,
+    Div,
+}
+
+/// The functions of a Number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NumberFunction {
+    Sin,
+    Cos,
+    Sqrt,
+}
+
+/// An expression of type Number.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Number {
+    Literal {
+        value: f64,
+        span: Span,
+    },
+    Param {
+        param: ParamId,
+        span: Span,
+    },
+    Let {
+        id: LetId,
+        span: Span,
+    },
+    Negate {
+        operand: Box<Number>,
+        span: Span,
+    },
+    Binary {
+        op: Arith,
+        a: Box<Number>,
+        b: Box<Number>,
+        span: Span,
+    },
+    /// `L / L`.
+    Ratio {
+        a: Box<Length>,
+        b: Box<Length>,
+        span: Span,
+    },
+    Function {
+        function: NumberFunction,
+        arg: Box<Number>,
+        span: Span,
+    },
+    Else {
+        first: Box<Number>,
+        fallback: Box<Number>,
+        span: Span,
+    },
+}
+
+impl Number {
+    pub fn span(&self) -> Span {
+        match self {
+            Number::Literal { span, .. }
+            | Number::Param { span, .. }
+            | Number::Let { span, .. }
+            | Number::Negate { span, .. }
+            | Number::Binary { span, .. }
+            | Number::Ratio { span, .. }
+            | Number::Function { span, .. }
+            | Number::Else { span, .. } => *span,
+        }
+    }
+
+    /// The value of a literal (`lerp`'s fraction lint looks at it).
+    pub fn literal(&self) -> Option<f64> {
+        match self {
+            Number::Literal { value, .. } => Some(*value),
+            _ => None,
+        }
+    }
+
+    fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        match self {
+            Number::Literal { .. } | Number::Param { .. } | Number::Let { .. } => {}
+            Number::Negate { operand, .. } => operand.visit_points(f),
+            Number::Binary { a, b, .. }
+            | Number::Else {
+                first: a,
+                fallback: b,
+                ..
+            } => {
+                a.visit_points(f);
+                b.visit_points(f);
+            }
+            Number::Ratio { a, b, .. } => {
+                a.visit_points(f);
+                b.visit_points(f);
+            }
+            Number::Function { arg, .. } => arg.visit_points(f),
+        }
+    }
+
+    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
+        match self {
+            Number::Literal { .. } => {}
+            Number::Param { param, .. } => f(Leaf::Param(*param)),
+            Number::Let { id, .. } => f(Leaf::Let(*id)),
+            Number::Negate { operand, .. } => operand.visit_leaves(f),
+            Number::Binary { a, b, .. }
+            | Number::Else {
+                first: a,
+                fallback: b,
+                ..
+            } => {
+                a.visit_leaves(f);
+                b.visit_leaves(f);
+            }
+            Number::Ratio { a, b, .. } => {
+                a.visit_leaves(f);
+                b.visit_leaves(f);
+            }
+            Number::Function { arg, .. } => arg.visit_leaves(f),
+        }
+    }
+}
+
+/// An expression of type Vector (a displacement in the capture's unit) or
+/// Direction (a unit vector).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Vector {
+    Let {
+        id: LetId,
+        span: Span,
+    },
+    /// `A - B` of two Points.
+    Difference {
+        a: Box<Point>,
+        b: Box<Point>,
+        span: Span,
+    },
+    Negate {
+        operand: Box<Vector>,
+        span: Span,
+    },
+    /// `V + V`, `V - V` (`op` is `Add` or `Sub`).
+    Sum {
+        op: Arith,
+        a: Box<Vector>,
+        b: Box<Vector>,
+        span: Span,
+    },
+    /// `V * N`, `N * V`, `V / N` (`op` is `Mul` or `Div`).
+    Scale {
+        op: Arith,
+        vector: Box<Vector>,
+        by: Box<Number>,
+        span: Span,
+    },
+    /// `D * L`, `L * D`.
+    Along {
+        direction: Box<Vector>,
+        length: Box<Length>,
+        span: Span,
+    },
+    /// `cross(U, V)`: the unit vector along U x V.
+    Cross {
+        a: Box<Vector>,
+        b: Box<Vector>,
+        span: Span,
+    },
+    /// `F.x`, `F.y`, `F.z`.
+    Axis {
+        frame: Box<Frame>,
+        axis: Axis,
+        span: Span,
+    },
+    Else {
+        first: Box<Vector>,
+        fallback: Box<Vector>,
+        span: Span,
+    },
+}
+
+impl Vector {
+    pub fn span(&self) -> Span {
+        match self {
+            Vector::Let { span, .. }
+            | Vector::Difference { span, .. }
+            | Vector::Negate { span, .. }
+            | Vector::Sum { span, .. }
+            | Vector::Scale { span, .. }
+            | Vector::Along { span, .. }
+            | Vector::Cross { span, .. }
+            | Vector::Axis { span, .. }
+            | Vector::Else { span, .. } => *span,
+        }
+    }
+
+    fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        match self {
+            Vector::Let { .. } => {}
+            Vector::Difference { a, b, .. } => {
+                a.visit(f);
+                b.visit(f);
+            }
+            Vector::Negate { operand, .. } => operand.visit_points(f),
+            Vector::Sum { a, b, .. }
+            | Vector::Cross { a, b, .. }
+            | Vector::Else {
+                first: a,
+                fallback: b,
+                ..
+            } => {
+                a.visit_points(f);
+                b.visit_points(f);
+            }
+            Vector::Scale { vector, by, .. } => {
+                vector.visit_points(f);
+                by.visit_points(f);
+            }
+            Vector::Along {
+                direction, length, ..
+            } => {
+                direction.visit_points(f);
+                length.visit_points(f);
+            }
+            Vector::Axis { frame, .. } => frame.visit_points(f),
+        }
+    }
+
+    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
+        match self {
+            Vector::Let { id, .. } => f(Leaf::Let(*id)),
+            Vector::Difference { a, b, .. } => {
+                a.visit_leaves(f);
+                b.visit_leaves(f);
+            }
+            Vector::Negate { operand, .. } => operand.visit_leaves(f),
+            Vector::Sum { a, b, .. }
+            | Vector::Cross { a, b, .. }
+            | Vector::Else {
+                first: a,
+                fallback: b,
+                ..
+            } => {
+                a.visit_leaves(f);
+                b.visit_leaves(f);
+            }
+            Vector::Scale { vector, by, .. } => {
+                vector.visit_leaves(f);
+                by.visit_leaves(f);
+            }
+            Vector::Along {
+                direction, length, ..
+            } => {
+                direction.visit_leaves(f);
+                length.visit_leaves(f);
+            }
+            Vector::Axis { frame, .. } => frame.visit_leaves(f),
+        }
+    }
+}
+
+/// An expression of type Frame: a right-handed orthonormal frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Frame {
+    Let {
+        id: LetId,
+        span: Span,
+    },
+    /// `frame(origin = P, A1 = V1, A2 = V2)`: the first axis exactly along
+    /// V1, the second V2 made orthogonal to it, the third completing the
+    /// right-handed frame.
+    Build {
+        origin: Box<Point>,
+        first: (Axis, Box<Vector>),
+        second: (Axis, Box<Vector>),
+        span: Span,
+    },
+    Else {
+        first: Box<Frame>,
+        fallback: Box<Frame>,
+        span: Span,
+    },
+}
+
+impl Frame {
+    pub fn span(&self) -> Span {
+        match self {
+            Frame::Let { span, .. } | Frame::Build { span, .. } | Frame::Else { span, .. } => *span,
+        }
+    }
+
+    fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        match self {
+            Frame::Let { .. } => {}
+            Frame::Build {
+                origin,
+                first,
+                second,
+                ..
+            } => {
+                origin.visit(f);
+                first.1.visit_points(f);
+                second.1.visit_points(f);
+            }
+            Frame::Else {
+                first, fallback, ..
+            } => {
+                first.visit_points(f);
+                fallback.visit_points(f);
+            }
+        }
+    }
+
+    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
+        match self {
+            Frame::Let { id, .. } => f(Leaf::Let(*id)),
+            Frame::Build {
+                origin,
+                first,
+                second,
+                ..
+            } => {
+                origin.visit_leaves(f);
+                first.1.visit_leaves(f);
+                second.1.visit_leaves(f);
+            }
+            Frame::Else {
+                first, fallback, ..
+            } => {
+                first.visit_leaves(f);
+                fallback.visit_leaves(f);
+            }
+        }
+    }
 }
 
 impl Skeleton {
@@ -63,19 +507,37 @@ impl Skeleton {
         JointId(0)
     }
 
-    /// Every marker name a rule uses, each once, in first-use order.
+    /// Every marker name a rule, `orient` point, `let` or parameter
+    /// default uses, each once, in first-use order.
     pub fn markers_used(&self) -> Vec<&str> {
         let mut out: Vec<&str> = Vec::new();
+        self.visit_markers(&mut |name, _| {
+            if !out.contains(&name) {
+                out.push(name);
+            }
+        });
+        out
+    }
+
+    /// Calls `f` for every marker use of the skeleton's rules, `orient`
+    /// points, `let` values and parameter defaults.
+    pub fn visit_markers<'a>(&'a self, f: &mut dyn FnMut(&'a str, Span)) {
+        let mut each = |p: &'a Point| {
+            if let Point::Marker { name, span } = p {
+                f(name, *span);
+            }
+        };
         for joint in &self.joints {
             for point in std::iter::once(&joint.rule).chain(joint.orient.points()) {
-                point.visit_markers(&mut |name, _| {
-                    if !out.contains(&name) {
-                        out.push(name);
-                    }
-                });
+                point.visit(&mut each);
             }
         }
-        out
+        for value in self.lets.iter().map(|l| &l.value) {
+            value.visit_points(&mut each);
+        }
+        for value in self.params.iter().filter_map(|p| p.default.as_ref()) {
+            value.visit_points(&mut each);
+        }
     }
 }
 
@@ -101,6 +563,9 @@ pub struct Param {
     /// The span of the default's expression; `None` when the parameter has
     /// no default (it must then be given a value).
     pub default_span: Option<Span>,
+    /// The default, typed like the parameter (a `Value::Length` or a
+    /// `Value::Number`).
+    pub default: Option<Value>,
 }
 
 /// The type a parameter is declared with.
@@ -173,7 +638,7 @@ pub enum Point {
     Lerp {
         a: Box<Point>,
         b: Box<Point>,
-        t: f64,
+        t: Number,
         span: Span,
     },
     /// `offset(P, x = L, y = L, z = L)`: at least one of the three.
@@ -193,6 +658,31 @@ pub enum Point {
         fallback: Box<Point>,
         span: Span,
     },
+    /// A `let` of type Point.
+    Let { id: LetId, span: Span },
+    /// `P + V`, `P - V` (`op` is `Add` or `Sub`).
+    Translate {
+        op: Arith,
+        point: Box<Point>,
+        by: Box<Vector>,
+        span: Span,
+    },
+    /// `F.origin`.
+    Origin { frame: Box<Frame>, span: Span },
+    /// `local(F, x = L, y = L, z = L)`: at least one of the three.
+    Local {
+        frame: Box<Frame>,
+        by: [Option<Length>; 3],
+        span: Span,
+    },
+    /// `chord(MARKER, toward = JOINT, plane = Q, depth = D)`.
+    Chord {
+        marker: Box<Point>,
+        toward: Box<Point>,
+        plane: Box<Point>,
+        depth: Length,
+        span: Span,
+    },
 }
 
 impl Point {
@@ -205,7 +695,12 @@ impl Point {
             | Point::Lerp { span, .. }
             | Point::Offset { span, .. }
             | Point::Build { span, .. }
-            | Point::Else { span, .. } => *span,
+            | Point::Else { span, .. }
+            | Point::Let { span, .. }
+            | Point::Translate { span, .. }
+            | Point::Origin { span, .. }
+            | Point::Local { span, .. }
+            | Point::Chord { span, .. } => *span,
         }
     }
 
@@ -228,31 +723,107 @@ impl Point {
         });
     }
 
-    /// Pre-order walk over every Point sub-expression.
+    /// Pre-order walk over every Point sub-expression, through the
+    /// Lengths, Numbers, Vectors and Frames inside it (not into `let`s).
     pub fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
         f(self);
         match self {
-            Point::Marker { .. } | Point::Joint { .. } => {}
+            Point::Marker { .. } | Point::Joint { .. } | Point::Let { .. } => {}
             Point::Avg { points, .. } => points.iter().for_each(|p| p.visit(f)),
             Point::Collinear { a, b, at, .. } => {
                 a.visit(f);
                 b.visit(f);
                 at.visit(f);
             }
-            Point::Lerp { a, b, .. } => {
+            Point::Lerp { a, b, t, .. } => {
                 a.visit(f);
                 b.visit(f);
+                t.visit_points(f);
             }
             Point::Offset { point, by, .. } => {
                 point.visit(f);
-                by.iter().flatten().for_each(|l| l.visit(f));
+                by.iter().flatten().for_each(|l| l.visit_points(f));
             }
-            Point::Build { coordinates, .. } => coordinates.iter().for_each(|l| l.visit(f)),
+            Point::Build { coordinates, .. } => coordinates.iter().for_each(|l| l.visit_points(f)),
             Point::Else {
                 first, fallback, ..
             } => {
                 first.visit(f);
                 fallback.visit(f);
+            }
+            Point::Translate { point, by, .. } => {
+                point.visit(f);
+                by.visit_points(f);
+            }
+            Point::Origin { frame, .. } => frame.visit_points(f),
+            Point::Local { frame, by, .. } => {
+                frame.visit_points(f);
+                by.iter().flatten().for_each(|l| l.visit_points(f));
+            }
+            Point::Chord {
+                marker,
+                toward,
+                plane,
+                depth,
+                ..
+            } => {
+                marker.visit(f);
+                toward.visit(f);
+                plane.visit(f);
+                depth.visit_points(f);
+            }
+        }
+    }
+
+    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
+        match self {
+            Point::Let { id, .. } => f(Leaf::Let(*id)),
+            Point::Marker { .. } | Point::Joint { .. } => {}
+            Point::Avg { points, .. } => points.iter().for_each(|p| p.visit_leaves(f)),
+            Point::Collinear { a, b, at, .. } => {
+                a.visit_leaves(f);
+                b.visit_leaves(f);
+                match at {
+                    Height::Point(p) => p.visit_leaves(f),
+                    Height::Length(l) => l.visit_leaves(f),
+                }
+            }
+            Point::Lerp { a, b, t, .. } => {
+                a.visit_leaves(f);
+                b.visit_leaves(f);
+                t.visit_leaves(f);
+            }
+            Point::Offset { point, by, .. } => {
+                point.visit_leaves(f);
+                by.iter().flatten().for_each(|l| l.visit_leaves(f));
+            }
+            Point::Build { coordinates, .. } => coordinates.iter().for_each(|l| l.visit_leaves(f)),
+            Point::Else {
+                first, fallback, ..
+            } => {
+                first.visit_leaves(f);
+                fallback.visit_leaves(f);
+            }
+            Point::Translate { point, by, .. } => {
+                point.visit_leaves(f);
+                by.visit_leaves(f);
+            }
+            Point::Origin { frame, .. } => frame.visit_leaves(f),
+            Point::Local { frame, by, .. } => {
+                frame.visit_leaves(f);
+                by.iter().flatten().for_each(|l| l.visit_leaves(f));
+            }
+            Point::Chord {
+                marker,
+                toward,
+                plane,
+                depth,
+                ..
+            } => {
+                marker.visit_leaves(f);
+                toward.visit_leaves(f);
+                plane.visit_leaves(f);
+                depth.visit_leaves(f);
             }
         }
     }
@@ -270,7 +841,7 @@ impl Height {
     fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
         match self {
             Height::Point(p) => p.visit(f),
-            Height::Length(l) => l.visit(f),
+            Height::Length(l) => l.visit_points(f),
         }
     }
 }
@@ -280,11 +851,52 @@ impl Height {
 pub enum Length {
     /// A literal, stored in millimetres; `eval` converts it to the
     /// capture's unit.
-    Literal { millimetres: f64, span: Span },
+    Literal {
+        millimetres: f64,
+        span: Span,
+    },
     /// `P.x`, `P.y`, `P.z`, or `P.up` (already resolved to an axis).
     Component {
         point: Box<Point>,
         axis: Axis,
+        span: Span,
+    },
+    /// A parameter of type Length (its value in millimetres).
+    Param {
+        param: ParamId,
+        span: Span,
+    },
+    Let {
+        id: LetId,
+        span: Span,
+    },
+    Negate {
+        operand: Box<Length>,
+        span: Span,
+    },
+    /// `L + L`, `L - L` (`op` is `Add` or `Sub`).
+    Sum {
+        op: Arith,
+        a: Box<Length>,
+        b: Box<Length>,
+        span: Span,
+    },
+    /// `L * N`, `N * L`, `L / N` (`op` is `Mul` or `Div`).
+    Scale {
+        op: Arith,
+        length: Box<Length>,
+        by: Box<Number>,
+        span: Span,
+    },
+    /// `dist(A, B)`.
+    Dist {
+        a: Box<Point>,
+        b: Box<Point>,
+        span: Span,
+    },
+    Else {
+        first: Box<Length>,
+        fallback: Box<Length>,
         span: Span,
     },
 }
@@ -292,13 +904,67 @@ pub enum Length {
 impl Length {
     pub fn span(&self) -> Span {
         match self {
-            Length::Literal { span, .. } | Length::Component { span, .. } => *span,
+            Length::Literal { span, .. }
+            | Length::Component { span, .. }
+            | Length::Param { span, .. }
+            | Length::Let { span, .. }
+            | Length::Negate { span, .. }
+            | Length::Sum { span, .. }
+            | Length::Scale { span, .. }
+            | Length::Dist { span, .. }
+            | Length::Else { span, .. } => *span,
         }
     }
 
-    fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
-        if let Length::Component { point, .. } = self {
-            point.visit(f);
+    fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        match self {
+            Length::Literal { .. } | Length::Param { .. } | Length::Let { .. } => {}
+            Length::Component { point, .. } => point.visit(f),
+            Length::Negate { operand, .. } => operand.visit_points(f),
+            Length::Sum { a, b, .. }
+            | Length::Else {
+                first: a,
+                fallback: b,
+                ..
+            } => {
+                a.visit_points(f);
+                b.visit_points(f);
+            }
+            Length::Scale { length, by, .. } => {
+                length.visit_points(f);
+                by.visit_points(f);
+            }
+            Length::Dist { a, b, .. } => {
+                a.visit(f);
+                b.visit(f);
+            }
+        }
+    }
+
+    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
+        match self {
+            Length::Literal { .. } => {}
+            Length::Param { param, .. } => f(Leaf::Param(*param)),
+            Length::Let { id, .. } => f(Leaf::Let(*id)),
+            Length::Component { point, .. } => point.visit_leaves(f),
+            Length::Negate { operand, .. } => operand.visit_leaves(f),
+            Length::Sum { a, b, .. }
+            | Length::Else {
+                first: a,
+                fallback: b,
+                ..
+            } => {
+                a.visit_leaves(f);
+                b.visit_leaves(f);
+            }
+            Length::Scale { length, by, .. } => {
+                length.visit_leaves(f);
+                by.visit_leaves(f);
+            }
+            Length::Dist { a, b, .. } => {
+                a.visit_leaves(f);
+                b.visit_leaves(f);
+            }
         }
     }
 }

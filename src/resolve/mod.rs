@@ -20,6 +20,7 @@ mod rules;
 mod scope;
 mod skeleton;
 pub mod suggest;
+mod values;
 
 use std::collections::{HashMap, HashSet};
 

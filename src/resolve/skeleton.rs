@@ -5,8 +5,9 @@
 use std::collections::HashMap;
 
 use super::ir;
-use super::rules::{Checker, Names};
+use super::rules::{Checker, Names, Ref, Type};
 use super::scope::Scope;
+use super::values::{self, Declared};
 use super::{lints, order, suggest};
 use crate::diagnostics::{codes, Diagnostic, Severity};
 use crate::source::Span;
@@ -54,6 +55,8 @@ pub struct Built<'a> {
     up_span: Option<Span>,
     set: Option<&'a str>,
     allows: Vec<String>,
+    /// Its parameters and `let`s (inherited ones first).
+    declared: Declared<'a>,
     /// It, or a skeleton it extends, has errors.
     pub failed: bool,
     /// It could not be resolved at all (an `extends` cycle).
@@ -71,6 +74,7 @@ impl Built<'_> {
             up_span: None,
             set: None,
             allows: Vec::new(),
+            declared: Declared::default(),
             failed: true,
             broken: true,
             ir: None,
@@ -141,6 +145,7 @@ pub fn resolve<'a>(
         None => base.and_then(|b| b.set),
     };
     let set = set_name.and_then(|s| scope.sets.get(s));
+    let declared = Declared::collect(skeleton, base.map(|b| &b.declared), &mut errors);
 
     // The tree: inherited joints, then the edits, then the new joints.
     let mut tree = Tree {
@@ -288,23 +293,102 @@ pub fn resolve<'a>(
         }
     }
 
-    // Rules and their order.
+    // Joints, `let`s, parameters and markers share one scope.
+    let joint_names: Vec<(&ast::Name, bool)> =
+        joints.iter().map(|j| (j.name, j.inherited)).collect();
+    let clashing = declared.clashes(&joint_names, set, &mut errors);
+    let let_names: HashMap<&str, usize> = declared
+        .lets
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.text.as_str(), i))
+        .collect();
+    let param_names: HashMap<&str, (usize, ir::ParamType)> = declared
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.name.text.as_str(), (i, p.ty)))
+        .collect();
+    let let_order = declared.let_check_order(&names);
+    {
+        let uses_of = |expr: &ast::Expr| {
+            let mut out = Vec::new();
+            values::names_in(expr, &mut |n| {
+                if !names.contains_key(n.text.as_str()) {
+                    out.extend(let_names.get(n.text.as_str()).copied());
+                }
+            });
+            out
+        };
+        let others: Vec<(&ast::Name, &ast::Expr)> = joints
+            .iter()
+            .map(|j| (j.name, j.rule))
+            .chain(
+                declared
+                    .params
+                    .iter()
+                    .filter_map(|p| p.default.map(|d| (p.name, d))),
+            )
+            .collect();
+        values::expansion_limits(&declared.lets, &let_order, &others, &uses_of, &mut errors);
+    }
+
+    // Rules, values, defaults and their order.
     let mut checker = Checker::new(
         Names {
             joints: &names,
             removed: &removed,
             set,
             up,
+            lets: &let_names,
+            params: &param_names,
         },
         &mut errors,
         &mut warnings,
     );
+    // The dependency graph: joints, then `let`s, then parameters.
+    let (joint_count, let_count) = (joints.len(), declared.lets.len());
+    let node = |r: Ref| match r {
+        Ref::Joint(j) => j,
+        Ref::Let(l) => joint_count + l,
+        Ref::Param(p) => joint_count + let_count + p,
+    };
+    let mut uses: Vec<Vec<(usize, Span)>> =
+        vec![Vec::new(); joint_count + let_count + declared.params.len()];
+    let mut used: std::collections::HashSet<Ref> = Default::default();
+    let mut let_values: Vec<Option<ir::Value>> = vec![None; let_count];
+    for &i in &let_order {
+        let Some(l) = declared.lets.get(i) else {
+            continue;
+        };
+        let (value, refs) = checker.let_value(&l.name.text, l.value);
+        if let Some(ty) = checker.let_types.get_mut(i) {
+            *ty = value.as_ref().map(Type::of);
+        }
+        used.extend(refs.iter().map(|r| r.0));
+        uses[joint_count + i] = refs.into_iter().map(|(r, span)| (node(r), span)).collect();
+        let_values[i] = value;
+    }
+    let mut defaults: Vec<Option<ir::Value>> = Vec::with_capacity(declared.params.len());
+    let mut defaults_ok = true;
+    for (i, p) in declared.params.iter().enumerate() {
+        let Some(default) = p.default else {
+            defaults.push(None);
+            continue;
+        };
+        let (value, refs) = checker.param_default(&p.name.text, p.ty, default);
+        defaults_ok &= value.is_some();
+        used.extend(refs.iter().map(|r| r.0));
+        uses[joint_count + let_count + i] =
+            refs.into_iter().map(|(r, span)| (node(r), span)).collect();
+        defaults.push(value);
+    }
     let mut rules: Vec<Option<ir::Point>> = Vec::with_capacity(joints.len());
-    let mut uses: Vec<Vec<(usize, Span)>> = Vec::with_capacity(joints.len());
-    for joint in &joints {
-        let (rule, used) = checker.rule(&joint.name.text, joint.rule);
+    for (i, joint) in joints.iter().enumerate() {
+        let (rule, refs) = checker.rule(&joint.name.text, joint.rule);
         rules.push(rule);
-        uses.push(used);
+        used.extend(refs.iter().map(|r| r.0));
+        uses[i] = refs.into_iter().map(|(r, span)| (node(r), span)).collect();
     }
     // The `orient` points, checked like rules (names, types); a marker
     // named only there counts as used. They do not take part in the
@@ -323,7 +407,8 @@ pub fn resolve<'a>(
             }
             for (part, expr) in [("aim", &statement.aim), ("up", &statement.up)] {
                 let Some(expr) = expr else { continue };
-                let (point, _) = checker.rule(&joint.name.text, expr);
+                let (point, refs) = checker.rule(&joint.name.text, expr);
+                used.extend(refs.iter().map(|r| r.0));
                 match point {
                     Some(ir::Point::Joint { joint: own, span }) if own.index() == index => {
                         self_aims.push(orient_at_itself(
@@ -343,18 +428,47 @@ pub fn resolve<'a>(
         orients.push(ok.then_some(orient));
     }
     let markers_used = std::mem::take(&mut checker.markers_used);
+    used.extend(checker.suggested.drain());
     drop(checker);
     errors.append(&mut self_aims);
     warnings.append(&mut unused_ups);
-    let eval_order = match order::evaluation_order(&uses) {
+    let node_names: Vec<(&str, NodeKind)> = joints
+        .iter()
+        .map(|j| (j.name.text.as_str(), NodeKind::Joint))
+        .chain(
+            declared
+                .lets
+                .iter()
+                .map(|l| (l.name.text.as_str(), NodeKind::Let)),
+        )
+        .chain(
+            declared
+                .params
+                .iter()
+                .map(|p| (p.name.text.as_str(), NodeKind::Param)),
+        )
+        .collect();
+    let order = match order::evaluation_order(&uses) {
         Ok(order) => order,
         Err(cycles) => {
             for cycle in cycles {
-                errors.push(rule_cycle(&cycle, &joints));
+                errors.push(rule_cycle(&cycle, &node_names));
             }
             Vec::new()
         }
     };
+    let order: Vec<ir::Step> = order
+        .into_iter()
+        .map(|n| {
+            if n < joint_count {
+                ir::Step::Joint(ir::JointId(n as u32))
+            } else if n < joint_count + let_count {
+                ir::Step::Let(ir::LetId((n - joint_count) as u32))
+            } else {
+                ir::Step::Param(ir::ParamId((n - joint_count - let_count) as u32))
+            }
+        })
+        .collect();
 
     // Lints, for the file being checked.
     if lint {
@@ -389,6 +503,7 @@ pub fn resolve<'a>(
             .into_iter()
             .filter(|w| !follows_broken_joint(w, &joints)),
         );
+        warnings.extend(values::unused(&declared, &used, &clashing, name));
         warnings.retain(|w| {
             w.code
                 .lint
@@ -409,11 +524,41 @@ pub fn resolve<'a>(
             skeleton,
             &joints,
             (rules, orients),
-            eval_order,
+            order,
             (up, up_span),
             set_name,
             &allows,
         )
+        .and_then(|mut ir| {
+            ir.lets = declared
+                .lets
+                .iter()
+                .zip(let_values)
+                .map(|(l, value)| {
+                    Some(ir::Let {
+                        name: l.name.text.clone(),
+                        name_span: l.name.span,
+                        value: value?,
+                    })
+                })
+                .collect::<Option<Vec<_>>>()?;
+            if !defaults_ok {
+                return None;
+            }
+            ir.params = declared
+                .params
+                .iter()
+                .zip(defaults)
+                .map(|(p, default)| ir::Param {
+                    name: p.name.text.clone(),
+                    name_span: p.name.span,
+                    ty: p.ty,
+                    default_span: p.default.map(|d| d.span),
+                    default,
+                })
+                .collect();
+            Some(ir)
+        })
     };
     out.append(&mut errors);
     out.append(&mut warnings);
@@ -423,6 +568,7 @@ pub fn resolve<'a>(
         up_span,
         set: set_name,
         allows,
+        declared,
         failed,
         broken: false,
         ir,
@@ -708,11 +854,50 @@ fn check_roots(skeleton: &ast::Skeleton, joints: &[DraftJoint<'_>], errors: &mut
     }
 }
 
-fn rule_cycle(cycle: &[order::Link], joints: &[DraftJoint<'_>]) -> Diagnostic {
-    let name = |i: usize| joints.get(i).map_or("?", |j| j.name.text.as_str());
+/// What a node of the dependency graph is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum NodeKind {
+    Joint,
+    Let,
+    Param,
+}
+
+fn rule_cycle(cycle: &[order::Link], nodes: &[(&str, NodeKind)]) -> Diagnostic {
+    let name = |i: usize| nodes.get(i).map_or("?", |n| n.0);
+    let kind = |i: usize| nodes.get(i).map_or(NodeKind::Joint, |n| n.1);
     let mut chain: Vec<&str> = cycle.iter().map(|&(j, _)| name(j)).collect();
     if let Some(&(first, _)) = cycle.first() {
         chain.push(name(first));
+    }
+    let only_joints = cycle.iter().all(|&(j, _)| kind(j) == NodeKind::Joint);
+    if !only_joints {
+        let mut d = Diagnostic::new(
+            &codes::RULE_CYCLE,
+            format!(
+                "rules, `let`s and parameter defaults depend on each other in a cycle: {}",
+                chain.join(" -> ")
+            ),
+        );
+        for (i, &(node, span)) in cycle.iter().enumerate() {
+            let next = cycle
+                .get(i + 1)
+                .or(cycle.first())
+                .map_or("?", |&(n, _)| name(n));
+            let whose = match kind(node) {
+                NodeKind::Joint => "the rule of",
+                NodeKind::Let => "the value of",
+                NodeKind::Param => "the default of",
+            };
+            let message = format!("{whose} `{}` uses `{next}`", name(node));
+            d = if i == 0 {
+                d.with_primary(span, message)
+            } else {
+                d.with_secondary(span, message)
+            };
+        }
+        return d
+            .with_note("no order exists in which these could be evaluated")
+            .with_help("base one of them on markers, numbers and parameters only");
     }
     let mut d = Diagnostic::new(
         &codes::RULE_CYCLE,
@@ -883,7 +1068,7 @@ fn build_ir(
     skeleton: &ast::Skeleton,
     joints: &[DraftJoint<'_>],
     (rules, orients): (Vec<Option<ir::Point>>, Vec<Option<ir::Orient>>),
-    eval_order: Vec<usize>,
+    order: Vec<ir::Step>,
     (up, up_span): (Axis, Option<Span>),
     set: Option<&str>,
     allows: &[String],
@@ -918,11 +1103,16 @@ fn build_ir(
         up_span,
         markerset: set.map(String::from),
         joints: ir_joints,
-        eval_order: eval_order
-            .into_iter()
-            .map(|j| ir::JointId(j as u32))
+        eval_order: order
+            .iter()
+            .filter_map(|step| match step {
+                ir::Step::Joint(j) => Some(*j),
+                _ => None,
+            })
             .collect(),
         allowed_lints,
         params: Vec::new(),
+        lets: Vec::new(),
+        order,
     })
 }

@@ -74,7 +74,10 @@ impl Fixture {
         Point::Lerp {
             a: Box::new(a),
             b: Box::new(b),
-            t,
+            t: skelc::resolve::ir::Number::Literal {
+                value: t,
+                span: self.span(),
+            },
             span: self.span(),
         }
     }
@@ -130,9 +133,14 @@ impl Fixture {
             up_span: None,
             markerset: None,
             joints: built,
+            order: order
+                .iter()
+                .map(|&j| skelc::resolve::ir::Step::Joint(j))
+                .collect(),
             eval_order: order,
             allowed_lints: Vec::new(),
             params: Vec::new(),
+            lets: Vec::new(),
         }
     }
 
@@ -161,7 +169,8 @@ impl Fixture {
             .unwrap_or_else(|d| panic!("the test capture does not open: {d:?}"));
         assert!(warnings.is_empty(), "{warnings:?}");
         let reader = reader.keep_zeros(keep_zeros);
-        eval::evaluate(skeleton, reader, &mut self.sources, options)
+        let params = eval::params::ParamValues::defaults(skeleton.params.len());
+        eval::evaluate(skeleton, reader, &mut self.sources, options, &params)
     }
 
     pub fn render(&self, diagnostics: &[Diagnostic]) -> String {

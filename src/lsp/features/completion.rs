@@ -87,6 +87,19 @@ pub(super) fn completion(
             Some(format!("joint = {rule}")),
         ));
     }
+    for decl in world.values(root, skeleton) {
+        let (kind, detail) = match decl {
+            navigate::Declaration::Param(p) => (
+                CompletionItemKind::VARIABLE,
+                format!("param {}: {}", p.name.text, p.ty.keyword()),
+            ),
+            navigate::Declaration::Let(l) => (
+                CompletionItemKind::VARIABLE,
+                format!("let = {}", context.slice(l.value.span)),
+            ),
+        };
+        items.push(item(&decl.name().text, kind, Some(detail)));
+    }
     match world.set_of(root, skeleton) {
         Some((_, set)) => {
             for marker in &set.markers {

@@ -23,6 +23,7 @@ pub(super) fn definition(
         Found::JointDef { joint, .. } => context.location(joint.name.span),
         Found::Reference { skeleton, name } => match meaning(&world, root, skeleton, &name.text) {
             Meaning::Joint(_, joint) => context.location(joint.name.span),
+            Meaning::Value(_, decl) => context.location(decl.name().span),
             Meaning::Marker(Some(set)) => set
                 .markers
                 .iter()
@@ -42,6 +43,7 @@ pub(super) fn definition(
         Found::Use(u) => used_file(context.document, &u.path)
             .and_then(|p| crate::lsp::uri::from_path(&p))
             .map(|uri| Location::new(uri, Range::default())),
+        Found::ValueDef { decl, .. } => context.location(decl.name().span),
         Found::Allow(_) | Found::Function(_) => None,
     };
     Ok(location.map(GotoDefinitionResponse::Scalar))

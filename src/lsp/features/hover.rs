@@ -56,8 +56,25 @@ pub(super) fn hover(
                         capture_path.as_deref(),
                         keep_zeros,
                     )),
+                    Meaning::Value(owner, decl) => Some(value_hover(
+                        &context,
+                        owner,
+                        decl,
+                        capture_path.as_deref(),
+                        keep_zeros,
+                    )),
                     Meaning::Marker(set) => Some(marker_hover(&name.text, set, capture.as_deref())),
                 }
+            }
+            Found::ValueDef { skeleton, decl } => {
+                range = context.location(decl.name().span).map(|l| l.range);
+                Some(value_hover(
+                    &context,
+                    skeleton,
+                    decl,
+                    capture_path.as_deref(),
+                    keep_zeros,
+                ))
             }
             Found::MarkerDef { set, name } => {
                 range = context.location(name.span).map(|l| l.range);
@@ -174,6 +191,108 @@ pub(super) fn joint_hover(
     out
 }
 
+/// A `param` (its type, default, and its value and where it came from on
+/// the capture's rest pose) or a `let` (its value).
+pub(super) fn value_hover(
+    context: &Context<'_>,
+    skeleton: &ast::Skeleton,
+    decl: navigate::Declaration<'_>,
+    capture: Option<&Path>,
+    keep_zeros: bool,
+) -> String {
+    let param = match decl {
+        navigate::Declaration::Let(binding) => {
+            return format!(
+                "**let** `{}` of `{}`\n\n```skel\nlet {} = {}\n```",
+                binding.name.text,
+                skeleton.name.text,
+                binding.name.text,
+                context.slice(binding.value.span)
+            );
+        }
+        navigate::Declaration::Param(param) => param,
+    };
+    let default = param
+        .default
+        .as_ref()
+        .map(|d| format!(" = {}", context.slice(d.span)))
+        .unwrap_or_default();
+    let mut out = format!(
+        "**parameter** `{}` of `{}`\n\n```skel\nparam {}: {}{default}\n```",
+        param.name.text,
+        skeleton.name.text,
+        param.name.text,
+        param.ty.keyword()
+    );
+    if !param.docs.is_empty() {
+        out.push_str(&format!("\n\n{}", param.docs.join("\n")));
+    }
+    let resolved = context
+        .analysis
+        .program
+        .skeletons
+        .iter()
+        .find(|s| s.params.iter().any(|p| p.name == param.name.text));
+    let Some(ir) = resolved else {
+        return out;
+    };
+    match capture {
+        Some(capture) => out.push_str(&rest_value(ir, &param.name.text, capture, keep_zeros)),
+        None if param.default.is_none() => out.push_str(
+            "\n\nvalue: none given (`--param`, `--params FILE` or the project file's `[params]`)",
+        ),
+        None => out.push_str("\n\nvalue: its default (no capture to evaluate it on)"),
+    }
+    out
+}
+
+/// The rest pose `skelc build` uses by default, or why there is none.
+fn rest_pose(
+    ir: &crate::resolve::ir::Skeleton,
+    capture: &Path,
+    keep_zeros: bool,
+) -> Result<crate::eval::PosedSkeleton, String> {
+    let mut sources = crate::source::SourceMap::new();
+    let file = crate::cli::inputs::open_capture(capture).map_err(|_| String::new())?;
+    let name = capture.display().to_string();
+    let (reader, _) = crate::cli::inputs::read_capture_header(&name, file, &mut sources, None)
+        .map_err(|_| String::new())?;
+    let reader = reader.keep_zeros(keep_zeros);
+    let options = crate::eval::Options::default();
+    // The language server gives no parameter values: every default.
+    let params = crate::eval::params::ParamValues::defaults(ir.params.len());
+    let (posed, _) = crate::eval::evaluate(ir, reader, &mut sources, &options, &params);
+    posed.ok_or_else(|| {
+        "\n\nrest pose: cannot be evaluated on the capture (see its diagnostics)".to_string()
+    })
+}
+
+/// A parameter's value on the rest pose, with where it came from.
+fn rest_value(
+    ir: &crate::resolve::ir::Skeleton,
+    name: &str,
+    capture: &Path,
+    keep_zeros: bool,
+) -> String {
+    let posed = match rest_pose(ir, capture, keep_zeros) {
+        Ok(posed) => posed,
+        Err(why) => return why,
+    };
+    posed
+        .params
+        .iter()
+        .find(|p| p.name == name)
+        .map(|p| {
+            format!(
+                "\n\nvalue: {} ({}), on the rest pose, {}",
+                p.value_text(),
+                p.source_text(),
+                posed.pose.describe()
+            )
+        })
+        .unwrap_or_default()
+}
+
 /// The joint's position in the rest pose `skelc build` uses by default.
 pub(super) fn rest_position(
     ir: &crate::resolve::ir::Skeleton,
@@ -181,20 +300,10 @@ pub(super) fn rest_position(
     capture: &Path,
     keep_zeros: bool,
 ) -> String {
-    let mut sources = crate::source::SourceMap::new();
-    let Ok(file) = crate::cli::inputs::open_capture(capture) else {
-        return String::new();
-    };
-    let name = capture.display().to_string();
-    let Ok((reader, _)) = crate::cli::inputs::read_capture_header(&name, file, &mut sources, None)
-    else {
-        return String::new();
-    };
-    let reader = reader.keep_zeros(keep_zeros);
     let options = crate::eval::Options::default();
-    let (posed, _) = crate::eval::evaluate(ir, reader, &mut sources, &options);
-    let Some(posed) = posed else {
-        return "\n\nrest pose: cannot be evaluated on the capture (see its diagnostics)".into();
+    let posed = match rest_pose(ir, capture, keep_zeros) {
+        Ok(posed) => posed,
+        Err(why) => return why,
     };
     let Some(joint) = posed.joints.get(index) else {
         return String::new();

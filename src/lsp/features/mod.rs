@@ -171,6 +171,7 @@ impl<'d> Context<'d> {
 /// What a name used in a skeleton refers to.
 enum Meaning<'a> {
     Joint(&'a ast::Skeleton, &'a ast::Joint),
+    Value(&'a ast::Skeleton, navigate::Declaration<'a>),
     Marker(Option<&'a ast::MarkerSet>),
 }
 
@@ -180,8 +181,13 @@ fn meaning<'a>(
     skeleton: &'a ast::Skeleton,
     name: &str,
 ) -> Meaning<'a> {
-    match world.joint(root, skeleton, name) {
-        Some((_, owner, joint)) => Meaning::Joint(owner, joint),
-        None => Meaning::Marker(world.set_of(root, skeleton).map(|(_, set)| set)),
+    // A name is a joint, else a `let` or parameter, else a marker (the
+    // resolver's order).
+    if let Some((_, owner, joint)) = world.joint(root, skeleton, name) {
+        return Meaning::Joint(owner, joint);
     }
+    if let Some((owner, decl)) = world.value(root, skeleton, name) {
+        return Meaning::Value(owner, decl);
+    }
+    Meaning::Marker(world.set_of(root, skeleton).map(|(_, set)| set))
 }

@@ -1,0 +1,406 @@
+//! The joint-centre language evaluated against hand-computed values:
+//! `frame` with every pair and order of axes, `local`, `chord` on both
+//! sides, `cross`, `dist`, arithmetic and its precedence, `deg`, `let`
+//! chains, parameter defaults from the rest pose, and the failures of a
+//! frame (degenerate frames and chords, values that are not finite).
+
+mod eval_support;
+
+use glam::DVec3;
+use skelc::capture::TrcReader;
+use skelc::eval::params::{GivenParam, ParamSource, ParamValues};
+use skelc::eval::{MayaUp, Options, PoseChoice, PosedSkeleton};
+use skelc::resolve::{self, NoFiles};
+use skelc::source::SourceMap;
+use skelc::syntax::{self, ast::Unit};
+
+/// Markers, each with its position in one or more frames.
+type Markers<'a> = &'a [(&'a str, [f64; 3])];
+
+/// The capture of one frame, or of several (`frames[i]` the positions of
+/// frame i + 1), in millimetres.
+fn capture(names: &[&str], frames: &[Vec<[f64; 3]>]) -> String {
+    let rows: Vec<eval_support::Row> = frames
+        .iter()
+        .enumerate()
+        .map(|(i, cells)| {
+            (
+                i as i64 + 1,
+                i as f64 / 100.0,
+                cells.iter().map(|c| Some(*c)).collect(),
+            )
+        })
+        .collect();
+    eval_support::trc("mm", names, &rows)
+}
+
+/// Builds `text` (one skeleton, `up = y`) on the capture in frame `frame`,
+/// with the scene in millimetres and Y up: positions are the capture's.
+fn build_frames(
+    text: &str,
+    names: &[&str],
+    frames: &[Vec<[f64; 3]>],
+    frame: i64,
+    params: Option<ParamValues>,
+) -> Result<PosedSkeleton, Vec<String>> {
+    let mut sources = SourceMap::new();
+    let file = sources.add("centres.skel", text);
+    let (ast, syntax_errors) = syntax::parse(file, text);
+    let codes = |ds: &[skelc::diagnostics::Diagnostic]| -> Vec<String> {
+        ds.iter()
+            .filter(|d| d.is_error())
+            .map(|d| format!("{}: {}", d.code.id, d.message))
+            .collect()
+    };
+    if !syntax_errors.is_empty() {
+        return Err(codes(&syntax_errors));
+    }
+    let (program, diagnostics) = resolve::resolve(&ast, &mut sources, &mut NoFiles);
+    if diagnostics.iter().any(|d| d.is_error()) {
+        return Err(codes(&diagnostics));
+    }
+    let skeleton = &program.skeletons[0];
+    let trc = capture(names, frames);
+    let (reader, _) = TrcReader::open("centres.trc", trc.as_bytes(), &mut sources)
+        .unwrap_or_else(|d| panic!("the capture does not open: {d:?}"));
+    let options = Options {
+        pose: PoseChoice::Frame(frame),
+        scene_unit: Unit::Mm,
+        maya_up: MayaUp::Y,
+    };
+    let params = params.unwrap_or_else(|| ParamValues::defaults(skeleton.params.len()));
+    let (posed, diagnostics) =
+        skelc::eval::evaluate(skeleton, reader, &mut sources, &options, &params);
+    posed.ok_or_else(|| codes(&diagnostics))
+}
+
+fn build(text: &str, markers: Markers<'_>) -> Result<PosedSkeleton, Vec<String>> {
+    let names: Vec<&str> = markers.iter().map(|m| m.0).collect();
+    let cells: Vec<[f64; 3]> = markers.iter().map(|m| m.1).collect();
+    build_frames(text, &names, &[cells], 1, None)
+}
+
+fn joint(posed: &PosedSkeleton, name: &str) -> DVec3 {
+    posed
+        .joints
+        .iter()
+        .find(|j| j.name == name)
+        .unwrap_or_else(|| panic!("no joint `{name}`"))
+        .position
+}
+
+fn close(a: DVec3, b: DVec3, tolerance: f64) {
+    assert!(
+        (a - b).length() <= tolerance,
+        "{a:?} is not {b:?} (within {tolerance})"
+    );
+}
+
+/// A skeleton whose joints show a frame: its origin and the tips of its
+/// unit axes (scaled by 1mm).
+fn frame_skeleton(frame: &str) -> String {
+    format!(
+        "skeleton s {{\n    up = y\n    let f = {frame}\n    joint o = f.origin {{\n        joint ex = local(f, x = 1mm)\n        joint ey = local(f, y = 1mm)\n        joint ez = local(f, z = 1mm)\n    }}\n}}\n"
+    )
+}
+
+const O: [f64; 3] = [10.0, 20.0, 30.0];
+const P: [f64; 3] = [13.0, 24.0, 30.0];
+const Q: [f64; 3] = [12.0, 21.0, 35.0];
+
+#[test]
+fn frame_with_each_pair_and_order_of_axes_is_right_handed_and_keeps_its_first_axis() {
+    let (o, p, q) = (DVec3::from(O), DVec3::from(P), DVec3::from(Q));
+    let (v1, v2) = (p - o, q - o);
+    // By hand: V1 = (3, 4, 0) of length 5, V2 = (2, 1, 5).
+    let e1 = DVec3::new(0.6, 0.8, 0.0);
+    // V2 - (V2 . e1) e1 = (2, 1, 5) - 2 (0.6, 0.8, 0) = (0.8, -0.6, 5).
+    let e2 = DVec3::new(0.8, -0.6, 5.0) / 26.0f64.sqrt();
+    assert!((v1.normalize() - e1).length() < 1e-15);
+    assert!(((v2 - v2.dot(e1) * e1).normalize() - e2).length() < 1e-15);
+    let markers = [("O", O), ("P", P), ("Q", Q)];
+    let letters = ["x", "y", "z"];
+    let mut orders = 0;
+    for first in 0..3 {
+        for second in (0..3).filter(|&s| s != first) {
+            let text = frame_skeleton(&format!(
+                "frame(origin = O, {} = P - O, {} = Q - O)",
+                letters[first], letters[second]
+            ));
+            let posed = build(&text, &markers).unwrap_or_else(|e| panic!("{text}: {e:?}"));
+            let origin = joint(&posed, "o");
+            close(origin, o, 1e-12);
+            let axes = [
+                joint(&posed, "ex") - origin,
+                joint(&posed, "ey") - origin,
+                joint(&posed, "ez") - origin,
+            ];
+            // The first axis given exactly along V1, the second V2 made
+            // orthogonal to it.
+            close(axes[first], e1, 1e-12);
+            close(axes[second], e2, 1e-12);
+            for (i, a) in axes.iter().enumerate() {
+                assert!((a.length() - 1.0).abs() < 1e-12, "axis {i} of {text}");
+                for b in &axes[i + 1..] {
+                    assert!(a.dot(*b).abs() < 1e-12, "{text}");
+                }
+            }
+            // Right-handed: the determinant of (x, y, z) is +1.
+            let determinant = axes[0].dot(axes[1].cross(axes[2]));
+            assert!(
+                (determinant - 1.0).abs() < 1e-12,
+                "{text}: det {determinant}"
+            );
+            orders += 1;
+        }
+    }
+    assert_eq!(orders, 6);
+}
+
+#[test]
+fn local_moves_along_the_frames_axes() {
+    let text = "skeleton s {\n    up = y\n    let f = frame(origin = O, x = P - O, y = Q - O)\n    joint o = O {\n        joint hip = local(f, x = 10mm, y = -5mm, z = 2cm)\n    }\n}\n";
+    let posed = build(text, &[("O", O), ("P", P), ("Q", Q)]).unwrap();
+    let e1 = DVec3::new(0.6, 0.8, 0.0);
+    let e2 = DVec3::new(0.8, -0.6, 5.0) / 26.0f64.sqrt();
+    let e3 = e1.cross(e2);
+    let expected = DVec3::from(O) + 10.0 * e1 - 5.0 * e2 + 20.0 * e3;
+    close(joint(&posed, "hip"), expected, 1e-12);
+}
+
+const M: [f64; 3] = [10.0, 10.0, 10.0];
+const T: [f64; 3] = [10.0, 410.0, 10.0];
+const W: [f64; 3] = [110.0, 210.0, 10.0];
+
+/// The chord of the markers M, T, W above with depth `depth`, by hand: v =
+/// (0, 400, 0), e = (0, 1, 0), n = (1, 0, 0), so J = M + (D^2 / 400) e -
+/// D sqrt(1 - D^2 / 400^2) n.
+fn chord_by_hand(depth: f64) -> DVec3 {
+    let m = DVec3::from(M);
+    m + DVec3::new(0.0, depth * depth / 400.0, 0.0)
+        - depth * (1.0 - depth * depth / 160_000.0).sqrt() * DVec3::X
+}
+
+#[test]
+fn chord_on_both_sides_matches_the_closed_form_and_the_geometric_definition() {
+    for (depth, literal) in [(50.0, "50mm"), (-50.0, "-50mm"), (123.5, "12.35cm")] {
+        let text = format!(
+            "skeleton s {{\n    up = y\n    joint hip = T {{\n        joint knee = chord(M, toward = hip, plane = W, depth = {literal})\n    }}\n}}\n"
+        );
+        let posed = build(&text, &[("M", M), ("T", T), ("W", W)]).unwrap();
+        let j = joint(&posed, "knee");
+        close(j, chord_by_hand(depth), 1e-9);
+        let (m, t, w) = (DVec3::from(M), DVec3::from(T), DVec3::from(W));
+        // At distance |D| from the marker.
+        assert!(((j - m).length() - f64::abs(depth)).abs() < 1e-9);
+        // The lines J-joint and J-marker meet at a right angle.
+        assert!((j - t).dot(j - m).abs() < 1e-7);
+        // In the plane of the three points (z = 10 here).
+        assert!((j.z - 10.0).abs() < 1e-12);
+        // Away from the plane point for D > 0, on its side for D < 0.
+        let side = (j - m).dot(DVec3::X) * (w - m).dot(DVec3::X);
+        assert_eq!(side < 0.0, depth > 0.0, "depth {depth}: {j:?}");
+    }
+    // The worked numbers: D = 50 gives x = 10 - 50 sqrt(0.984375).
+    close(
+        chord_by_hand(50.0),
+        DVec3::new(10.0 - 49.607837082461074, 16.25, 10.0),
+        1e-9,
+    );
+}
+
+#[test]
+fn cross_is_the_unit_vector_along_u_x_v_and_dist_the_distance() {
+    let text = "skeleton s {\n    up = y\n    joint o = O {\n        joint wand = O + 10mm * cross(P - O, Q - O)\n        joint far = offset(O, x = dist(P, Q))\n    }\n}\n";
+    let posed = build(text, &[("O", O), ("P", P), ("Q", Q)]).unwrap();
+    // (3, 4, 0) x (2, 1, 5) = (20, -15, -5), of length sqrt(650).
+    let unit = DVec3::new(20.0, -15.0, -5.0) / 650.0f64.sqrt();
+    close(joint(&posed, "wand"), DVec3::from(O) + 10.0 * unit, 1e-12);
+    // |P - Q| = |(1, 3, -5)| = sqrt(35).
+    close(
+        joint(&posed, "far"),
+        DVec3::from(O) + DVec3::new(35.0f64.sqrt(), 0.0, 0.0),
+        1e-12,
+    );
+}
+
+#[test]
+fn arithmetic_follows_its_precedence_and_unary_minus_binds_tightest() {
+    let text = "skeleton s {\n    up = y\n    joint o = O {\n        joint a = offset(O, x = 10mm + 2 * 3mm - -4mm / 2)\n        joint b = offset(O, y = -2mm * 3 + (1 + 2) * 1mm)\n        joint c = lerp(O, P, (1 - 0.25) / 3)\n        joint d = O + (P - O) / 2 - -(Q - O) * 0\n        joint e = offset(O, z = 1cm * 2 * 3 / 4 - 1mm)\n    }\n}\n";
+    let posed = build(text, &[("O", O), ("P", P), ("Q", Q)]).unwrap();
+    let o = DVec3::from(O);
+    // 10 + 6 - (-2) = 18.
+    close(joint(&posed, "a"), o + DVec3::new(18.0, 0.0, 0.0), 1e-12);
+    // -6 + 3 = -3.
+    close(joint(&posed, "b"), o + DVec3::new(0.0, -3.0, 0.0), 1e-12);
+    // 0.75 / 3 = 0.25 of the way to P.
+    close(
+        joint(&posed, "c"),
+        o + 0.25 * DVec3::new(3.0, 4.0, 0.0),
+        1e-12,
+    );
+    close(joint(&posed, "d"), o + DVec3::new(1.5, 2.0, 0.0), 1e-12);
+    // 10 * 2 * 3 / 4 - 1 = 14 (left to right).
+    close(joint(&posed, "e"), o + DVec3::new(0.0, 0.0, 14.0), 1e-12);
+}
+
+#[test]
+fn deg_sin_cos_and_sqrt_are_numbers_in_radians() {
+    let text = "skeleton s {\n    up = y\n    joint o = O {\n        joint a = lerp(O, P, sin(30deg))\n        joint b = offset(O, x = cos(180deg) * 1mm, y = sqrt(16) * 1mm, z = 1mm * sin(0.5))\n    }\n}\n";
+    let posed = build(text, &[("O", O), ("P", P)]).unwrap();
+    let o = DVec3::from(O);
+    close(
+        joint(&posed, "a"),
+        o + 0.5 * DVec3::new(3.0, 4.0, 0.0),
+        1e-12,
+    );
+    close(
+        joint(&posed, "b"),
+        o + DVec3::new(-1.0, 4.0, 0.5f64.sin()),
+        1e-12,
+    );
+}
+
+#[test]
+fn a_let_chain_and_lets_of_every_type() {
+    let text = "skeleton s {\n    up = y\n    let a = dist(O, P)\n    let half = a / 2\n    let more = half + 1mm\n    let ratio = more / a\n    let v = P - O\n    let d = cross(v, Q - O)\n    let f = frame(origin = O, x = v, y = Q - O)\n    let p = f.origin + v * ratio\n    joint o = p {\n        joint e = offset(o, x = more)\n        joint g = O + d * 1mm\n    }\n}\n";
+    let posed = build(text, &[("O", O), ("P", P), ("Q", Q)]).unwrap();
+    let o = DVec3::from(O);
+    // a = 5, half = 2.5, more = 3.5, ratio = 0.7.
+    close(
+        joint(&posed, "o"),
+        o + 0.7 * DVec3::new(3.0, 4.0, 0.0),
+        1e-12,
+    );
+    close(
+        joint(&posed, "e"),
+        joint(&posed, "o") + DVec3::new(3.5, 0.0, 0.0),
+        1e-12,
+    );
+    close(
+        joint(&posed, "g"),
+        o + DVec3::new(20.0, -15.0, -5.0) / 650.0f64.sqrt(),
+        1e-12,
+    );
+}
+
+#[test]
+fn a_default_that_uses_points_is_evaluated_once_on_the_rest_pose() {
+    let text = "skeleton s {\n    up = y\n    param Half: Length = dist(O, P) / 2\n    param Theta: Number = 90deg\n    joint o = O {\n        joint e = offset(O, x = Half * sin(Theta))\n    }\n}\n";
+    let names = ["O", "P"];
+    let frames = vec![
+        vec![O, P],
+        vec![O, [13.0, 24.0, 30.0 + 12.0]], // |P - O| = 13 in frame 2
+    ];
+    for (frame, half) in [(1, 2.5), (2, 6.5)] {
+        let posed = build_frames(text, &names, &frames, frame, None).unwrap();
+        close(
+            joint(&posed, "e"),
+            DVec3::from(O) + DVec3::new(half, 0.0, 0.0),
+            1e-12,
+        );
+        assert_eq!(posed.params.len(), 2);
+        assert_eq!(posed.params[0].name, "Half");
+        assert!((posed.params[0].value - half).abs() < 1e-12);
+        assert_eq!(posed.params[0].source, ParamSource::Default);
+        assert!((posed.params[1].value - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    }
+    // A given value wins, and then the default's markers are not needed.
+    let given = ParamValues(vec![
+        Some(GivenParam {
+            value: 40.0,
+            source: ParamSource::Flag,
+        }),
+        None,
+    ]);
+    let posed = build_frames(
+        "skeleton s {\n    up = y\n    param Half: Length = dist(O, ABSENT) / 2\n    param Theta: Number = 90deg\n    joint o = O {\n        joint e = offset(O, x = Half * sin(Theta))\n    }\n}\n",
+        &["O"],
+        &[vec![O]],
+        1,
+        Some(given),
+    )
+    .unwrap();
+    close(
+        joint(&posed, "e"),
+        DVec3::from(O) + DVec3::new(40.0, 0.0, 0.0),
+        1e-12,
+    );
+    assert_eq!(posed.params[0].source, ParamSource::Flag);
+    assert_eq!(posed.params[0].value_text(), "40mm");
+}
+
+#[test]
+fn a_parameter_without_a_value_is_an_error_naming_it() {
+    let errors = build(
+        "skeleton s {\n    up = y\n    param LeftLegLength: Length\n    joint o = offset(O, x = LeftLegLength)\n}\n",
+        &[("O", O)],
+    )
+    .unwrap_err();
+    assert_eq!(
+        errors,
+        ["E0424: the parameter `LeftLegLength` of `s` has no value"]
+    );
+}
+
+// ---- hostile input ---------------------------------------------------------
+
+#[test]
+fn a_chord_whose_depth_equals_the_distance_is_an_error_of_the_frame() {
+    let text = "skeleton s {\n    up = y\n    joint hip = T {\n        joint knee = chord(M, toward = hip, plane = W, depth = 400mm)\n    }\n}\n";
+    let errors = build(text, &[("M", M), ("T", T), ("W", W)]).unwrap_err();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(errors[0].starts_with("E0422: the `chord` of joint `knee` has no solution"));
+    // Just below the distance it has one, on the line's perpendicular.
+    let text = text.replace("400mm", "399.999mm");
+    let posed = build(&text, &[("M", M), ("T", T), ("W", W)]).unwrap();
+    assert!(joint(&posed, "knee").is_finite());
+}
+
+#[test]
+fn coincident_markers_make_a_degenerate_frame_and_a_parallel_cross() {
+    let frame = frame_skeleton("frame(origin = O, x = P - O, y = Q - O)");
+    let errors = build(&frame, &[("O", O), ("P", O), ("Q", Q)]).unwrap_err();
+    assert!(
+        errors.iter().all(|e| e.starts_with("E0420")) && !errors.is_empty(),
+        "{errors:?}"
+    );
+    let errors = build(&frame, &[("O", O), ("P", P), ("Q", P)]).unwrap_err();
+    assert!(errors.iter().all(|e| e.starts_with("E0420")), "{errors:?}");
+    let cross = "skeleton s {\n    up = y\n    joint o = O + 1mm * cross(P - O, P - O)\n}\n";
+    let errors = build(cross, &[("O", O), ("P", P)]).unwrap_err();
+    assert_eq!(errors.len(), 1);
+    assert!(errors[0].starts_with("E0421"), "{errors:?}");
+    // A plane point on the marker-joint line: a degenerate chord.
+    let chord = "skeleton s {\n    up = y\n    joint hip = T {\n        joint knee = chord(M, toward = hip, plane = W, depth = 10mm)\n    }\n}\n";
+    let errors = build(chord, &[("M", M), ("T", T), ("W", [10.0, 210.0, 10.0])]).unwrap_err();
+    assert!(errors[0].starts_with("E0423"), "{errors:?}");
+}
+
+#[test]
+fn values_that_are_not_finite_are_caught() {
+    let text = "skeleton s {\n    up = y\n    joint o = O {\n        joint a = offset(O, x = sqrt(-1) * 1mm)\n        joint b = offset(O, y = 1mm / (dist(O, P) - 5mm) * 1mm)\n    }\n}\n";
+    let errors = build(text, &[("O", O), ("P", P)]).unwrap_err();
+    assert_eq!(errors.len(), 2, "{errors:?}");
+    assert!(errors.iter().all(|e| e.starts_with("E0406")), "{errors:?}");
+    let default = "skeleton s {\n    up = y\n    param Bad: Number = sqrt(dist(O, P) / 1mm - 6)\n    joint o = offset(O, x = Bad * 1mm)\n}\n";
+    let errors = build(default, &[("O", O), ("P", P)]).unwrap_err();
+    assert_eq!(
+        errors,
+        ["E0406: the default of parameter `Bad` is not a finite number in frame 1 (time 0 s)"]
+    );
+}
+
+#[test]
+fn a_let_cycle_is_reported_as_a_chain_and_builds_nothing() {
+    let text = "skeleton s {\n    up = y\n    let a = b + 1mm\n    let b = c * 2\n    let c = a\n    joint o = offset(O, x = a)\n}\n";
+    let errors = build(text, &[("O", O)]).unwrap_err();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(
+        errors[0].starts_with(
+            "E0208: rules, `let`s and parameter defaults depend on each other in a cycle: "
+        ),
+        "{errors:?}"
+    );
+    assert!(errors[0].contains("a -> b -> c -> a"), "{errors:?}");
+}
