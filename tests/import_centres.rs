@@ -15,8 +15,11 @@
 //!   framed centre rebuilt on the rest pose's markers lies on its
 //!   forward-kinematics position within 0.001 mm.
 //!
-//! The frame is rebuilt here as the `.skel` form `frame(origin = A, x = B -
-//! A, y = C - A)` defines it, independently of the importer's geometry.
+//! Each is checked twice: the centre rebuilt here from the importer's
+//! placement, with the frame made as the `.skel` form `frame(origin = A, x
+//! = B - A, y = C - A)` defines it (independently of the importer's
+//! geometry), and the joint of the skeleton that `skelc import` writes and
+//! `skelc build` builds on the markers.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -25,7 +28,7 @@ use std::process::Command;
 use glam::DVec3;
 use skelc::import::centres::{placements, Placement};
 use skelc::import::geometry::Transform;
-use skelc::import::{read, Model};
+use skelc::import::{maya_name, read, Model};
 use skelc::source::FileId;
 
 /// Every centre the markers determine, within this of the model's (mm).
@@ -165,6 +168,107 @@ fn judge_centres(path: &Path) -> HashMap<String, Vec<DVec3>> {
         .collect()
 }
 
+fn skelc(args: &[&str], dir: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+/// `skelc import MODEL`, then `skelc build --frame N` of the result on
+/// `trc` for each of its `frames`: each joint's position per frame (its
+/// rule's point, not a rigid skeleton's), in millimetres and the capture's
+/// axes (`maya_up` is the capture's up axis, so that nothing is turned).
+/// `extra` are more arguments for the import, then after a `--` for the
+/// build.
+fn built_joints(
+    model: &Path,
+    trc: &Path,
+    frames: usize,
+    maya_up: &str,
+    dir: &Path,
+    extra: &[&str],
+) -> HashMap<String, Vec<DVec3>> {
+    let skel = dir.join("imported.skel");
+    let path = |p: &Path| p.to_str().unwrap().to_string();
+    let (model_path, skel_path) = (path(model), path(&skel));
+    let mut import = vec!["import", model_path.as_str(), "-o", skel_path.as_str()];
+    import.extend(extra.iter().take_while(|a| **a != "--").copied());
+    let import = skelc(&import, dir);
+    assert!(
+        import.status.success(),
+        "{}",
+        String::from_utf8_lossy(&import.stderr)
+    );
+    let build_extra: Vec<&str> = extra
+        .iter()
+        .skip_while(|a| **a != "--")
+        .skip(1)
+        .copied()
+        .collect();
+    built_frames(&skel, trc, frames, maya_up, dir, &build_extra)
+}
+
+/// `skelc build --frame N` of `skel` on `trc` for each of its `frames`, as
+/// [`built_joints`].
+fn built_frames(
+    skel: &Path,
+    trc: &Path,
+    frames: usize,
+    maya_up: &str,
+    dir: &Path,
+    extra: &[&str],
+) -> HashMap<String, Vec<DVec3>> {
+    let json = dir.join("built.json");
+    let path = |p: &Path| p.to_str().unwrap().to_string();
+    let (skel_path, trc_path, json_path) = (path(skel), path(trc), path(&json));
+    let mut joints: HashMap<String, Vec<DVec3>> = HashMap::new();
+    for frame in 1..=frames {
+        let frame = frame.to_string();
+        let mut build = vec![
+            "build",
+            &skel_path,
+            "--trc",
+            &trc_path,
+            "--frame",
+            &frame,
+            "--emit",
+            "json",
+            "--scene-unit",
+            "mm",
+            "--maya-up",
+            maya_up,
+            "-o",
+            &json_path,
+        ];
+        build.extend(extra);
+        let build = skelc(&build, dir);
+        assert!(
+            build.status.success(),
+            "build {}: {}\n{}",
+            skel.display(),
+            String::from_utf8_lossy(&build.stderr),
+            std::fs::read_to_string(skel).unwrap()
+        );
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        for joint in json["joints"].as_array().unwrap() {
+            let p: Vec<f64> = joint["position"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            joints
+                .entry(joint["name"].as_str().unwrap().to_string())
+                .or_default()
+                .push(DVec3::new(p[0], p[1], p[2]));
+        }
+    }
+    joints
+}
+
 /// Runs the judge on `model` with `poses` random poses.
 fn judge(python: &Path, model: &Path, out: &Path, poses: usize) -> (PathBuf, PathBuf) {
     let stem = model.file_stem().unwrap().to_string_lossy().to_string();
@@ -199,6 +303,7 @@ fn opensim_places_every_framed_joint_centre_where_the_import_does() {
         let frames = trc_markers(&trc);
         let centres = judge_centres(&json);
         let placed = placements(&model, &|_| true);
+        let built = built_joints(&path, &trc, frames.len(), "y", out.path(), &[]);
         let mut checked = Vec::new();
         for (segment, placement) in model.segments.iter().zip(&placed) {
             let Some(placement) = placement else {
@@ -206,16 +311,20 @@ fn opensim_places_every_framed_joint_centre_where_the_import_does() {
             };
             let joint = &segment.joint.as_ref().unwrap().name;
             let truth = &centres[joint];
+            let skeleton = &built[&maya_name(&segment.name)];
             assert_eq!(truth.len(), frames.len());
+            assert_eq!(skeleton.len(), frames.len());
             for (frame, (markers, expected)) in frames.iter().zip(truth).enumerate() {
                 let got = rebuilt(&model, placement, &|name| markers[name]);
-                let off = (got - *expected).length();
-                assert!(
-                    off <= TOLERANCE_MM,
-                    "{}: joint `{joint}` off by {off} mm in frame {}",
-                    path.display(),
-                    frame + 1
-                );
+                for (what, got) in [("rebuilt", got), ("built", skeleton[frame])] {
+                    let off = (got - *expected).length();
+                    assert!(
+                        off <= TOLERANCE_MM,
+                        "{}: joint `{joint}` {what} off by {off} mm in frame {}",
+                        path.display(),
+                        frame + 1
+                    );
+                }
             }
             checked.push(joint.as_str());
         }
@@ -227,6 +336,54 @@ fn opensim_places_every_framed_joint_centre_where_the_import_does() {
             frames.len(),
             checked.join(", ")
         );
+        // Against a capture without the knee markers (as OpenSim's walking
+        // trials are), the frames are drawn from the markers it has, and
+        // the joints they place are still OpenSim's.
+        let knee = |name: &str| name.contains("Knee");
+        if model.markers.iter().any(|m| knee(&m.name)) {
+            let partial: Vec<HashMap<&str, DVec3>> = frames
+                .iter()
+                .map(|f| {
+                    f.iter()
+                        .filter(|(n, _)| !knee(n))
+                        .map(|(n, p)| (n.as_str(), *p))
+                        .collect()
+                })
+                .collect();
+            let capture = out.path().join("without_knees.trc");
+            write_trc(&capture, &partial);
+            let capture_arg = capture.to_str().unwrap().to_string();
+            let built = built_joints(
+                &path,
+                &capture,
+                frames.len(),
+                "y",
+                out.path(),
+                &["--trc", &capture_arg],
+            );
+            let placed = placements(&model, &|m| !knee(&m.name));
+            let mut framed = 0;
+            for (segment, placement) in model.segments.iter().zip(&placed) {
+                let Some(placement) = placement else {
+                    continue;
+                };
+                assert!(placement
+                    .markers
+                    .iter()
+                    .all(|&m| !knee(&model.markers[m].name)));
+                let joint = &segment.joint.as_ref().unwrap().name;
+                for (frame, expected) in centres[joint].iter().enumerate() {
+                    let off = (built[&maya_name(&segment.name)][frame] - *expected).length();
+                    assert!(
+                        off <= TOLERANCE_MM,
+                        "{}: `{joint}` off by {off} mm without the knee markers",
+                        path.display()
+                    );
+                }
+                framed += 1;
+            }
+            assert!(framed > 0);
+        }
         // Every model with a segment of three markers frames a centre.
         assert!(
             !checked.is_empty()
@@ -274,6 +431,10 @@ fn a_vicon_rest_pose_puts_every_framed_joint_on_its_forward_kinematics_position(
             })
             .collect();
         let placed = placements(&model, &|_| true);
+        let dir = tempfile::tempdir().unwrap();
+        let trc = dir.path().join("rest.trc");
+        write_trc(&trc, &[markers.clone(), markers.clone()]);
+        let built = built_joints(&path, &trc, 1, "z", dir.path(), &[]);
         let mut checked = 0;
         for (i, placement) in placed.iter().enumerate() {
             let Some(placement) = placement else {
@@ -283,14 +444,17 @@ fn a_vicon_rest_pose_puts_every_framed_joint_on_its_forward_kinematics_position(
             let joint = segment.joint.as_ref().unwrap();
             let expected = world[i].unwrap().apply(joint.in_child.unwrap());
             let got = rebuilt(&model, placement, &|name| markers[name]);
-            let off = (got - expected).length();
-            assert!(
-                off <= TOLERANCE_MM,
-                "{}: joint `{}` of `{}` off by {off} mm",
-                path.display(),
-                joint.name,
-                segment.name
-            );
+            let skeleton = built[&maya_name(&segment.name)][0];
+            for (what, got) in [("rebuilt", got), ("built", skeleton)] {
+                let off = (got - expected).length();
+                assert!(
+                    off <= TOLERANCE_MM,
+                    "{}: joint `{}` of `{}` {what} off by {off} mm",
+                    path.display(),
+                    joint.name,
+                    segment.name
+                );
+            }
             checked += 1;
         }
         eprintln!(
@@ -300,4 +464,216 @@ fn a_vicon_rest_pose_puts_every_framed_joint_on_its_forward_kinematics_position(
         );
         assert!(checked > 0, "{}: no joint framed", path.display());
     }
+}
+
+/// A TRC of `frames` (marker positions in mm, by name).
+fn write_trc(path: &Path, frames: &[HashMap<&str, DVec3>]) {
+    let mut names: Vec<&str> = frames[0].keys().copied().collect();
+    names.sort();
+    let mut text = String::from("PathFileType\t4\t(X/Y/Z)\tcapture.trc\n");
+    text.push_str("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n");
+    text.push_str(&format!(
+        "100\t100\t{}\t{}\tmm\t100\t1\t{}\n",
+        frames.len(),
+        names.len(),
+        frames.len()
+    ));
+    let columns: Vec<String> = names.iter().map(|n| format!("{n}\t\t")).collect();
+    text.push_str(&format!("Frame#\tTime\t{}\n", columns.concat().trim_end()));
+    let axes: Vec<String> = (1..=names.len())
+        .map(|i| format!("X{i}\tY{i}\tZ{i}"))
+        .collect();
+    text.push_str(&format!("\t\t{}\n\n", axes.join("\t")));
+    for (i, frame) in frames.iter().enumerate() {
+        let cells: Vec<String> = names
+            .iter()
+            .map(|n| {
+                let p = frame[n];
+                format!("{:.10}\t{:.10}\t{:.10}", p.x, p.y, p.z)
+            })
+            .collect();
+        text.push_str(&format!(
+            "{}\t{:.2}\t{}\n",
+            i + 1,
+            i as f64 / 100.0,
+            cells.join("\t")
+        ));
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+/// A Vicon subject of three segments: the hip a ball at `PRE-POSITION`,
+/// the knee a hinge `FemurLength` below it, with the given parameter
+/// element (or none).
+fn leg(parameter: &str) -> String {
+    format!(
+        r#"<KinematicModel MODEL="test" VERSION="2.5">
+  <Parameters>{parameter}</Parameters>
+  <Skeleton>
+    <Segment NAME="Pelvis">
+      <JointFree NAME="World_Pelvis"/>
+      <Segment NAME="LeftFemur">
+        <JointBall NAME="Pelvis_LeftFemur" PRE-POSITION="-60 80 -80"/>
+        <Segment NAME="LeftTibia">
+          <JointHinge NAME="LeftFemur_LeftTibia" AXIS="0 1 0" PRE-POSITION="0 10 -FemurLength"/>
+        </Segment>
+      </Segment>
+    </Segment>
+  </Skeleton>
+  <MarkerSet><Markers>
+    <Marker NAME="LASI" SEGMENT="Pelvis" POSITION="0 110 0"/>
+    <Marker NAME="RASI" SEGMENT="Pelvis" POSITION="0 -110 0"/>
+    <Marker NAME="SACR" SEGMENT="Pelvis" POSITION="-160 0 20"/>
+    <Marker NAME="LTHI" SEGMENT="LeftFemur" POSITION="0 70 -250"/>
+    <Marker NAME="LKNE" SEGMENT="LeftFemur" POSITION="0 60 -430"/>
+    <Marker NAME="LKAX" SEGMENT="LeftFemur" POSITION="-40 0 -400"/>
+  </Markers></MarkerSet>
+</KinematicModel>
+"#
+    )
+}
+
+#[test]
+fn a_position_naming_a_parameter_without_a_value_becomes_a_param() {
+    let dir = tempfile::tempdir().unwrap();
+    let valued = dir.path().join("valued.vsk");
+    let template = dir.path().join("template.vst");
+    std::fs::write(
+        &valued,
+        leg(r#"<Parameter NAME="FemurLength" VALUE="430"/>"#),
+    )
+    .unwrap();
+    std::fs::write(
+        &template,
+        leg(r#"<StaticParameter NAME="FemurLength" QUANTITY="length"/>"#),
+    )
+    .unwrap();
+    let text = |path: &Path| {
+        let output = skelc(&["import", path.to_str().unwrap()], dir.path());
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        String::from_utf8(output.stdout).unwrap()
+    };
+    let template_text = text(&template);
+    assert!(
+        template_text.contains("param FemurLength: Length"),
+        "{template_text}"
+    );
+    assert!(template_text.contains("FemurLength)"), "{template_text}");
+    assert!(!text(&valued).contains("param "));
+    // Given the value, the template's skeleton is the subject's.
+    let model = model(&valued);
+    let world = rest_pose(&model);
+    let markers: HashMap<&str, DVec3> = model
+        .markers
+        .iter()
+        .map(|m| {
+            let s = model
+                .segments
+                .iter()
+                .position(|s| Some(&s.name) == m.segment.as_ref().map(|(n, _)| n))
+                .unwrap();
+            (
+                m.name.as_str(),
+                world[s].unwrap().apply(m.position.unwrap()),
+            )
+        })
+        .collect();
+    let trc = dir.path().join("rest.trc");
+    write_trc(&trc, &[markers.clone(), markers]);
+    let subject = built_joints(&valued, &trc, 1, "z", dir.path(), &[]);
+    // The template's skeleton, given the measurement as a lab would.
+    let measured_skel = dir.path().join("measured.skel");
+    std::fs::write(
+        &measured_skel,
+        template_text.replace(
+            "param FemurLength: Length\n",
+            "param FemurLength: Length = 430mm\n",
+        ),
+    )
+    .unwrap();
+    let measured = built_frames(&measured_skel, &trc, 1, "z", dir.path(), &[]);
+    let knee = world[2].unwrap().apply(DVec3::ZERO);
+    for joints in [&subject, &measured] {
+        assert!((joints["LeftTibia"][0] - knee).length() <= TOLERANCE_MM);
+    }
+}
+
+/// OpenSim's leg models (Leg39) hang the patella on the tibia beside the
+/// talus, moved by translation coordinates: the chain's next segment (the
+/// talus, with the foot below it) comes first, so that the tibia aims down
+/// the leg, not at the kneecap; the patella, which no marker places, starts
+/// where the model's default pose puts it, in front of the knee; and the
+/// ankle, a `CustomJoint` whose translations are OpenSim 4's constant 0,
+/// only turns, so the tibia's markers place it.
+#[test]
+fn a_side_branch_never_leads_the_chain() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/import/patella.osim");
+    let skel = dir.path().join("leg.skel");
+    let output = skelc(
+        &[
+            "import",
+            model.to_str().unwrap(),
+            "-o",
+            skel.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = std::fs::read_to_string(&skel).unwrap();
+    let talus = text.find("joint talus_r = local(tibia_r_frame, ").unwrap();
+    let patella = text
+        .find("joint patella_r = local(tibia_r_frame, ")
+        .unwrap();
+    assert!(talus < patella, "{text}");
+    assert!(
+        text.contains("`ankle_r` of the model: it only turns"),
+        "{text}"
+    );
+    assert!(
+        text.contains("where the model puts `patella_r` in its default pose"),
+        "{text}"
+    );
+    // One leg: the skeleton says so, and checks without a warning.
+    assert!(text.contains("allow unpaired_joint"), "{text}");
+    let check = skelc(
+        &["check", skel.to_str().unwrap(), "--deny", "warnings"],
+        dir.path(),
+    );
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
+    // The patella sits where the model's default pose puts it: 49.6 mm in
+    // front of and 22.7 mm below the knee, in the tibia's frame.
+    let model = self::model(&model);
+    let placed =
+        skelc::import::centres::at_default_pose(&model, &|_| true, &placements(&model, &|_| true));
+    let patella = model
+        .segments
+        .iter()
+        .position(|s| s.name == "patella_r")
+        .unwrap();
+    let placement = placed[patella].as_ref().unwrap();
+    let position = |name: &str| {
+        model
+            .markers
+            .iter()
+            .find(|m| m.name == name)
+            .unwrap()
+            .position
+            .unwrap()
+    };
+    let [a, b, c] = placement.markers.map(|m| position(&model.markers[m].name));
+    let at = rebuild(a, b, c, placement.local);
+    assert!((at - DVec3::new(49.6, -22.7, 0.0)).length() < 1e-6, "{at}");
 }

@@ -101,11 +101,13 @@ fn vicon_nexus_1_subject_imports_and_builds_on_its_static_trial() {
 #[test]
 fn vicon_nexus_2_template_takes_segments_from_its_targets() {
     let (_dir, _skel, text) = import("vsk/pycgm2_LowerLimb_CGM1_KADmed.vst");
-    // Markers carry no SEGMENT in 3.2 files: the TargetSet attaches them.
+    // Markers carry no SEGMENT in 3.2 files: the TargetSet attaches them,
+    // and gives their positions (parameters of the file).
     assert!(
-        text.contains("joint Root = avg(LASI, RASI, LPSI, RPSI)"),
+        text.contains("let Root_frame = frame(origin = LASI, x = RASI - LASI, y = LPSI - LASI)"),
         "{text}"
     );
+    assert!(text.contains("joint Root = local(Root_frame, "), "{text}");
     assert!(
         text.contains("// optional (STATUS \"constraint\")"),
         "{text}"
@@ -134,7 +136,11 @@ fn opensim_3_model_imports_with_its_nested_joints() {
     // 3.x nests each joint in its child body: the tree comes from
     // `parent_body`, the markers' segments from `body`.
     assert!(
-        text.contains("joint pelvis = avg(\"R.ASIS\", \"L.ASIS\", \"V.Sacral\") {"),
+        text.contains("let pelvis_frame = frame(origin = \"R.ASIS\", x = \"L.ASIS\" - \"R.ASIS\", y = \"V.Sacral\" - \"R.ASIS\")"),
+        "{text}"
+    );
+    assert!(
+        text.contains("joint pelvis = local(pelvis_frame, "),
         "{text}"
     );
     insta::assert_snapshot!(text);
@@ -142,7 +148,7 @@ fn opensim_3_model_imports_with_its_nested_joints() {
 
 /// OpenSim's gait workflow takes the medial knee and ankle markers off
 /// after the static trial: the model has them, the walking trial not.
-/// Imported against the walking trial, every rule uses only the markers
+/// Imported against the walking trial, every frame uses only the markers
 /// it has, the markers left out are named, and the skeleton builds on it.
 #[test]
 fn opensim_3_model_imported_against_its_walking_trial_builds_on_it() {
@@ -151,7 +157,7 @@ fn opensim_3_model_imported_against_its_walking_trial_builds_on_it() {
     let (dir, skel, text) = import_with("osim/osc_subject01_v30000.osim", &["--trc", walk]);
     assert!(
         text.contains(
-            "joint femur_r = avg(\"R.Thigh.Upper\", \"R.Thigh.Front\", \"R.Thigh.Rear\") {"
+            "let femur_r_frame = frame(origin = \"R.Thigh.Upper\", x = \"R.Thigh.Front\" - \"R.Thigh.Upper\", y = \"R.Thigh.Rear\" - \"R.Thigh.Upper\")"
         ),
         "{text}"
     );
@@ -189,7 +195,9 @@ fn the_full_opensim_3_model_lacks_markers_of_the_walking_trial() {
     );
     assert_eq!(output.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(stderr.matches("error[E0401]").count(), 8, "{stderr}");
+    // The frames of the thighs use both knee markers, the right shank's
+    // frame one ankle marker, the left's both.
+    assert_eq!(stderr.matches("error[E0401]").count(), 7, "{stderr}");
 }
 
 /// Every vendored model imports and checks (the tests above, through

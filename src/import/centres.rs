@@ -33,6 +33,10 @@ pub struct Placement {
     pub markers: [usize; 3],
     /// The centre's coordinates along the frame's axes (mm).
     pub local: DVec3,
+    /// What each parameter without a value adds to `local`, per mm of it
+    /// (a Vicon template's `PRE-POSITION="0 0 -FemurLength"`), in the
+    /// order first named.
+    pub per_parameter: Vec<(String, DVec3)>,
 }
 
 /// The markers of each segment that a frame may use: the first definition
@@ -63,16 +67,8 @@ pub fn framing_markers(model: &Model, usable: &dyn Fn(&Marker) -> bool) -> Vec<V
 /// parent) span a triangle.
 pub fn placements(model: &Model, usable: &dyn Fn(&Marker) -> bool) -> Vec<Option<Placement>> {
     let on_segment = framing_markers(model, usable);
-    let frame_of = |segment: usize| -> Option<([usize; 3], Frame)> {
-        let markers = &on_segment[segment];
-        let points: Vec<DVec3> = markers
-            .iter()
-            .filter_map(|&m| model.markers[m].position)
-            .collect();
-        let [a, b, c] = widest_triangle(&points)?;
-        let frame = Frame::of_points(points[a], points[b], points[c])?;
-        Some(([markers[a], markers[b], markers[c]], frame))
-    };
+    let frames = segment_frames(model, &on_segment);
+    let frame_of = |segment: usize| frames[segment];
     model
         .segments
         .iter()
@@ -86,19 +82,88 @@ pub fn placements(model: &Model, usable: &dyn Fn(&Marker) -> bool) -> Vec<Option
                     side: Side::Child,
                     markers,
                     local: frame.local(centre),
+                    per_parameter: Vec::new(),
                 })
             });
             child.or_else(|| {
                 let parent = segment.parent?;
-                let centre = joint.in_parent?;
+                let (centre, unknowns) = match (joint.in_parent, &joint.in_parent_unknown) {
+                    (Some(centre), _) => (centre, &[][..]),
+                    (None, Some((known, unknowns))) => (*known, &unknowns[..]),
+                    (None, None) => return None,
+                };
                 let (markers, frame) = frame_of(parent)?;
+                let mut per_parameter: Vec<(String, DVec3)> = Vec::new();
+                for unknown in unknowns {
+                    let mut along = DVec3::ZERO;
+                    along[unknown.axis] = unknown.sign;
+                    let local = frame.axes.transpose() * along;
+                    match per_parameter
+                        .iter_mut()
+                        .find(|(p, _)| *p == unknown.parameter)
+                    {
+                        Some((_, sum)) => *sum += local,
+                        None => per_parameter.push((unknown.parameter.clone(), local)),
+                    }
+                }
                 Some(Placement {
                     segment: parent,
                     side: Side::Parent,
                     markers,
                     local: frame.local(centre),
+                    per_parameter,
                 })
             })
+        })
+        .collect()
+}
+
+/// For each segment without usable markers whose joint translates (and
+/// so is not placed): its centre at the model's default pose in the frame
+/// of its parent's markers, a starting point that keeps the segment off
+/// its parent's line (a patella in front of the knee, not on the shin).
+pub fn at_default_pose(
+    model: &Model,
+    usable: &dyn Fn(&Marker) -> bool,
+    placed: &[Option<Placement>],
+) -> Vec<Option<Placement>> {
+    let on_segment = framing_markers(model, usable);
+    let frames = segment_frames(model, &on_segment);
+    model
+        .segments
+        .iter()
+        .enumerate()
+        .map(|(i, segment)| {
+            if placed[i].is_some() || !on_segment[i].is_empty() {
+                return None;
+            }
+            let joint = segment.joint.as_ref()?;
+            let centre = joint.in_parent_default?;
+            let parent = segment.parent?;
+            let (markers, frame) = frames[parent]?;
+            Some(Placement {
+                segment: parent,
+                side: Side::Parent,
+                markers,
+                local: frame.local(centre),
+                per_parameter: Vec::new(),
+            })
+        })
+        .collect()
+}
+
+/// The frame of each segment's usable markers (the widest triangle).
+fn segment_frames(model: &Model, on_segment: &[Vec<usize>]) -> Vec<Option<([usize; 3], Frame)>> {
+    on_segment
+        .iter()
+        .map(|markers| {
+            let points: Vec<DVec3> = markers
+                .iter()
+                .filter_map(|&m| model.markers[m].position)
+                .collect();
+            let [a, b, c] = widest_triangle(&points)?;
+            let frame = Frame::of_points(points[a], points[b], points[c])?;
+            Some(([markers[a], markers[b], markers[c]], frame))
         })
         .collect()
 }

@@ -9,6 +9,8 @@
 //! diagnostic about a joint or a marker shows where it came from.
 
 pub mod centres;
+mod chain;
+mod frames;
 pub mod geometry;
 pub mod osim;
 pub mod vsk;
@@ -177,11 +179,28 @@ pub struct SegmentJoint {
     /// The centre in the parent segment's frame (mm), where it is fixed
     /// there.
     pub in_parent: Option<DVec3>,
+    /// The centre in the parent's frame at the model's default pose (the
+    /// same as `in_parent` for a joint that only turns), where the model
+    /// says: a starting point for a joint that translates.
+    pub in_parent_default: Option<DVec3>,
+    /// The centre in the parent's frame when it names parameters the file
+    /// gives no value (a Vicon template's `PRE-POSITION="0 0 -FemurLength"`):
+    /// the numbers, with 0 for each unknown, and the unknowns.
+    pub in_parent_unknown: Option<(DVec3, Vec<Unknown>)>,
     /// Why the centre moves in the parent (a comment's words), when it does.
     pub moves: Option<String>,
     /// The segment's frame in its parent's at the model's rest pose (Vicon:
     /// every joint at its template's mean), where the model says.
     pub rest: Option<geometry::Transform>,
+}
+
+/// A coordinate that is a parameter without a value: `sign * parameter`
+/// on `axis` (0, 1, 2 for x, y, z).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unknown {
+    pub axis: usize,
+    pub sign: f64,
+    pub parameter: String,
 }
 
 /// Three numbers separated by white space (`"0 -0.42506489 0"`).
@@ -468,7 +487,35 @@ impl Model {
                 at = p;
             }
         }
+        // The joints the markers determine, each in the frame of three
+        // markers of one segment (one `let` per framing segment).
+        let usable = |m: &Marker| !left_out.contains_key(m.name.as_str());
+        let placed = centres::placements(&self, &usable);
+        let at_default = centres::at_default_pose(&self, &usable, &placed);
+        let framing: Vec<usize> = centres::framing_markers(&self, &usable)
+            .iter()
+            .map(Vec::len)
+            .collect();
+        let mut frame_names: Vec<Option<String>> = vec![None; self.segments.len()];
+        for placement in placed.iter().chain(&at_default).flatten() {
+            let s = placement.segment;
+            if frame_names[s].is_none() {
+                let base = format!("{}_frame", joint_names[s]);
+                let mut candidate = base.clone();
+                let mut n = 2;
+                while taken.contains(&candidate) {
+                    candidate = format!("{base}_{n}");
+                    n += 1;
+                }
+                taken.insert(candidate.clone());
+                frame_names[s] = Some(candidate);
+            }
+        }
         let builder = Builder {
+            placed: &placed,
+            at_default: &at_default,
+            frame_names: &frame_names,
+            framing: &framing,
             model: &self,
             joint_names: &joint_names,
             kids: &kids,
@@ -478,6 +525,7 @@ impl Model {
             capture: capture_name,
             all_markers: &all_markers,
             extrapolates: std::cell::Cell::new(false),
+            starting_points: std::cell::Cell::new(false),
         };
         let joints: Vec<ast::Statement> = roots
             .iter()
@@ -519,6 +567,51 @@ impl Model {
                 whole,
             ));
         }
+        let lets: Vec<ast::Statement> = frame_names
+            .iter()
+            .enumerate()
+            .filter_map(|(s, frame)| {
+                let frame = frame.as_ref()?;
+                let placement = placed
+                    .iter()
+                    .chain(&at_default)
+                    .flatten()
+                    .find(|p| p.segment == s)?;
+                let markers = placement.markers.map(|m| self.markers[m].name.as_str());
+                Some(frames::frame_let(
+                    frame,
+                    markers,
+                    &self.segments[s].name,
+                    whole,
+                ))
+            })
+            .collect();
+        let mut used = HashSet::new();
+        for statement in lets.iter().chain(&joints) {
+            statement_names(statement, &mut used);
+        }
+        if self
+            .markers
+            .iter()
+            .any(|m| usable(m) && !used.contains(m.name.as_str()))
+        {
+            body.push(allow(
+                "unused_marker",
+                "a frame uses three markers of its segment; the segment's other markers stay in the set".to_string(),
+                whole,
+            ));
+        }
+        for placement in placed.iter().flatten() {
+            for (parameter, _) in &placement.per_parameter {
+                let declared = body
+                    .iter()
+                    .any(|s| matches!(s, ast::Statement::Param(p) if p.name.text == *parameter));
+                if !declared {
+                    body.push(frames::parameter(parameter, whole));
+                }
+            }
+        }
+        body.extend(lets);
         body.extend(joints);
 
         let skeleton_name = maya_name(stem);
@@ -570,7 +663,11 @@ impl Model {
         };
         let skeleton = ast::Skeleton {
             comments: vec![comment(
-                "TODO: a starter skeleton, one joint per segment of the model; every rule is a starting point to check against a capture".into(),
+                if builder.starting_points.get() {
+                    "TODO: one joint per segment of the model; those marked TODO are starting points, to check against a capture".into()
+                } else {
+                    "one joint per segment of the model, each where the model puts it".into()
+                },
                 whole,
             )],
             docs: vec![format!("`{stem}`'s segment tree.")],
@@ -703,7 +800,31 @@ fn prefixed_label<'h>(header: &'h TrcHeader, markers: &[Marker]) -> Option<&'h s
     })
 }
 
+/// Every name the rules of a statement (and its joint's children) use.
+fn statement_names<'s>(statement: &'s ast::Statement, out: &mut HashSet<&'s str>) {
+    fn joint<'j>(j: &'j ast::Joint, out: &mut HashSet<&'j str>) {
+        frames::names_in(&j.rule, out);
+        for child in &j.children {
+            joint(child, out);
+        }
+    }
+    match statement {
+        ast::Statement::Joint(j) => joint(j, out),
+        ast::Statement::Let(l) => frames::names_in(&l.value, out),
+        _ => {}
+    }
+}
+
 struct Builder<'m> {
+    /// The joints the markers determine, and the frame of each framing
+    /// segment.
+    placed: &'m [Option<centres::Placement>],
+    /// The starting point of each segment without markers whose joint
+    /// translates: its place at the model's default pose.
+    at_default: &'m [Option<centres::Placement>],
+    frame_names: &'m [Option<String>],
+    /// The usable markers with a position of each segment.
+    framing: &'m [usize],
     model: &'m Model,
     joint_names: &'m [String],
     kids: &'m [Vec<usize>],
@@ -719,6 +840,8 @@ struct Builder<'m> {
     all_markers: &'m [&'m str],
     /// Whether a joint is placed beyond its parent by a `lerp` past 1.
     extrapolates: std::cell::Cell<bool>,
+    /// Whether a joint is left at a starting point (a `// TODO`).
+    starting_points: std::cell::Cell<bool>,
 }
 
 impl Builder<'_> {
@@ -747,6 +870,33 @@ impl Builder<'_> {
             ));
         }
         comments.extend(self.left_out_comments(i));
+        if let Some(placement) = &self.placed[i] {
+            let frame = self.frame_names[placement.segment]
+                .as_deref()
+                .unwrap_or_default();
+            comments.push(comment(
+                frames::placed_comment(self.model, i, placement),
+                span,
+            ));
+            return self.finish(i, comments, frames::local_rule(frame, placement, span));
+        }
+        self.starting_points.set(true);
+        if let Some(why) = frames::unframed_reason(self.model, i, self.framing) {
+            comments.push(comment(why, span));
+        }
+        if let Some(placement) = &self.at_default[i] {
+            let frame = self.frame_names[placement.segment]
+                .as_deref()
+                .unwrap_or_default();
+            comments.push(comment(
+                format!(
+                    "TODO: a starting point: where the model puts `{}` in its default pose, in the frame of `{}`",
+                    segment.name, self.model.segments[placement.segment].name
+                ),
+                span,
+            ));
+            return self.finish(i, comments, frames::local_rule(frame, placement, span));
+        }
         let none = if self.left_out[i].is_empty() {
             "has no markers"
         } else {
@@ -844,68 +994,6 @@ impl Builder<'_> {
         .collect()
     }
 
-    /// The rule of a segment `i` without markers at the end of a chain,
-    /// beyond its parent `p` so that the bone has a length, and the words
-    /// saying where: along the parent's bone (`lerp` from the grandparent
-    /// through the parent) by the model's own offset where the model gives
-    /// both bones' lengths, else by half the parent's bone; for a parent
-    /// that is a root, the model's offset in the world's axes (else 100 mm
-    /// up).
-    fn beyond(&self, i: usize, p: usize, span: Span) -> (ast::Expr, String) {
-        let segments = &self.model.segments;
-        let joint = |s: usize| segments[s].joint.as_ref();
-        // The segment's centre from its parent's, in the parent's frame.
-        let bone = joint(i)
-            .and_then(|j| j.in_parent)
-            .zip(joint(p).and_then(|j| j.in_child))
-            .map(|(end, start)| end - start);
-        let Some(g) = segments[p].parent else {
-            let (offset, why) = match bone.filter(|b| b.length() > 0.0) {
-                Some(bone) => (
-                    bone,
-                    "offset from its parent as in the model, in the world's axes",
-                ),
-                None => {
-                    let mut up = DVec3::ZERO;
-                    up[self.model.up.unwrap_or(ast::Axis::Y).index()] = 100.0;
-                    (up, "100 mm above its parent (the model gives no offset)")
-                }
-            };
-            return (
-                offset_rule(&self.joint_names[p], offset, span),
-                why.to_string(),
-            );
-        };
-        let parent_bone = joint(p)
-            .and_then(|j| j.in_parent)
-            .zip(joint(g).and_then(|j| j.in_child))
-            .map(|(end, start)| (end - start).length());
-        self.extrapolates.set(true);
-        let (t, why) = match (bone.map(DVec3::length), parent_bone) {
-            (Some(length), Some(parent)) if length > 0.0 && parent > 0.0 => (
-                1.0 + length / parent,
-                format!(
-                    "beyond `{}` along its bone from `{}`, by the model's {} mm",
-                    segments[p].name,
-                    segments[g].name,
-                    geometry::millimetres((length * 10.0).round() / 10.0)
-                ),
-            ),
-            _ => (
-                1.5,
-                format!(
-                    "beyond `{}` along its bone from `{}`, by half that bone (the model gives no offset)",
-                    segments[p].name, segments[g].name
-                ),
-            ),
-        };
-        let t = (t * 1e4).round() / 1e4;
-        (
-            lerp(&self.joint_names[g], &self.joint_names[p], t, span),
-            why,
-        )
-    }
-
     /// The nearest segment below `i` (breadth first) with markers of its own.
     fn nearest_with_markers(&self, i: usize) -> Option<usize> {
         let mut queue: std::collections::VecDeque<usize> = self.kids[i].iter().copied().collect();
@@ -923,9 +1011,11 @@ impl Builder<'_> {
         let span = self.model.segments[i].span;
         let joint_name = &self.joint_names[i];
         // The child that continues the chain comes first (it is the one
-        // the segment aims at): a side branch such as a patella never leads.
+        // the segment aims at): a side branch such as a patella never
+        // leads, nor a child the model puts on this very joint.
         let mut kids = self.kids[i].clone();
-        kids.sort_by_key(|&k| std::cmp::Reverse(self.heights[k]));
+        kids.sort_by_key(|&k| (self.on_parent(k), std::cmp::Reverse(self.heights[k])));
+        let orient = self.aim_past(i, &kids, span).map(Box::new);
         let children: Vec<ast::Joint> = kids.iter().map(|&k| self.joint(k, Some(i))).collect();
         ast::Joint {
             comments,
@@ -933,7 +1023,7 @@ impl Builder<'_> {
             name: name(joint_name, span),
             rule,
             under: None,
-            orient: None,
+            orient,
             has_block: !children.is_empty(),
             children,
             closing_comments: Vec::new(),
@@ -947,44 +1037,6 @@ fn allow(lint: &str, why: String, span: Span) -> ast::Statement {
     ast::Statement::Allow {
         comments: vec![comment(why, span)],
         lint: name(lint, span),
-        span,
-    }
-}
-
-/// `offset(P, x = .., y = .., z = ..)`: joint `base` moved by `by` (mm,
-/// the components that are not 0).
-fn offset_rule(base: &str, by: DVec3, span: Span) -> ast::Expr {
-    let mut args = vec![ast::Arg {
-        name: None,
-        value: ast::Expr {
-            kind: ast::ExprKind::Name(name(base, span)),
-            span,
-        },
-        span,
-    }];
-    for (axis, value) in ["x", "y", "z"].into_iter().zip(by.to_array()) {
-        let text = geometry::millimetres(value);
-        if text == "0" {
-            continue;
-        }
-        args.push(ast::Arg {
-            name: Some(name(axis, span)),
-            value: ast::Expr {
-                kind: ast::ExprKind::Length {
-                    value: text.parse().unwrap_or(value),
-                    text,
-                    unit: ast::Unit::Mm,
-                },
-                span,
-            },
-            span,
-        });
-    }
-    ast::Expr {
-        kind: ast::ExprKind::Call {
-            function: name("offset", span),
-            args,
-        },
         span,
     }
 }

@@ -9,6 +9,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
+use super::geometry::euler_xyz_body_fixed;
 use super::{
     child, child_text, children, element_span, missing, nameless, text_span, Marker, Model,
     Segment, SegmentJoint,
@@ -165,8 +166,8 @@ pub fn read(
         if let Some(&c) = index.get(child_body.as_str()) {
             geometry[c] = Some(joint_geometry(
                 joint,
-                offset_translation(joint, &child_frame),
-                offset_translation(joint, &parent),
+                offset_frame(joint, &child_frame).0,
+                offset_frame(joint, &parent),
                 unit,
             ));
         }
@@ -193,7 +194,10 @@ pub fn read(
         geometry[i] = Some(joint_geometry(
             joint,
             vector(joint, "location"),
-            vector(joint, "location_in_parent"),
+            (
+                vector(joint, "location_in_parent"),
+                vector(joint, "orientation_in_parent"),
+            ),
             unit,
         ));
         link(
@@ -318,9 +322,10 @@ fn vector(node: Node, name: &str) -> Option<DVec3> {
     super::three_numbers(&text)
 }
 
-/// The translation of the joint's `PhysicalOffsetFrame` that a socket
-/// names, or zero when the socket names a body itself (its origin).
-fn offset_translation(joint: Node, frame: &str) -> Option<DVec3> {
+/// The translation and orientation of the joint's `PhysicalOffsetFrame`
+/// that a socket names, or zero when the socket names a body itself (its
+/// origin and axes).
+fn offset_frame(joint: Node, frame: &str) -> (Option<DVec3>, Option<DVec3>) {
     let offset = child(joint, "frames").and_then(|frames| {
         frames
             .children()
@@ -328,21 +333,26 @@ fn offset_translation(joint: Node, frame: &str) -> Option<DVec3> {
             .find(|f| f.attribute("name").map(str::trim) == Some(last_component(frame)))
     });
     match offset {
-        Some(offset) => vector(offset, "translation"),
-        None => Some(DVec3::ZERO),
+        Some(offset) => (
+            vector(offset, "translation"),
+            vector(offset, "orientation").or(Some(DVec3::ZERO)),
+        ),
+        None => (Some(DVec3::ZERO), Some(DVec3::ZERO)),
     }
 }
 
 /// Where a joint's centre is: the origin of its child frame, given in the
-/// child body (`child`) and in the parent body (`parent`), both in the
-/// file's unit. The centre is fixed in the parent only when the joint has
-/// no translation: a pin, weld, ball, universal or gimbal joint, or a
-/// `CustomJoint` whose three translations are the constant 0 (the gait
-/// models' knees translate with the knee angle).
+/// child body (`child`) and in the parent body (`parent`: its frame's
+/// translation and orientation there), in the file's unit. The centre is
+/// fixed in the parent only when the joint has no translation: a pin,
+/// weld, ball, universal or gimbal joint, or a `CustomJoint` whose three
+/// translations are the constant 0 (the gait models' knees translate with
+/// the knee angle). Where it translates, its place in the parent at the
+/// model's default pose is kept too, where its functions are linear.
 fn joint_geometry(
     joint: Node,
     child: Option<DVec3>,
-    parent: Option<DVec3>,
+    parent: (Option<DVec3>, Option<DVec3>),
     unit: f64,
 ) -> SegmentJoint {
     let kind = joint.tag_name().name();
@@ -351,12 +361,99 @@ fn joint_geometry(
         "CustomJoint" => custom_translation(joint),
         other => Some(format!("a `{other}` translates")),
     };
+    let (origin, orientation) = parent;
+    let at_default = match &moves {
+        None => Some(DVec3::ZERO),
+        Some(_) if kind == "CustomJoint" => default_translation(joint),
+        Some(_) => None,
+    };
+    let in_parent_default =
+        origin
+            .zip(orientation)
+            .zip(at_default)
+            .map(|((origin, orientation), by)| {
+                (origin + euler_xyz_body_fixed(orientation) * by) * unit
+            });
     SegmentJoint {
         name: joint.attribute("name").unwrap_or("").trim().to_string(),
         in_child: child.map(|c| c * unit),
-        in_parent: parent.filter(|_| moves.is_none()).map(|p| p * unit),
+        in_parent: origin.filter(|_| moves.is_none()).map(|p| p * unit),
+        in_parent_default,
         moves,
         rest: None,
+        in_parent_unknown: None,
+    }
+}
+
+/// The translation axes of a `CustomJoint`'s `SpatialTransform`, each with
+/// its function element (3.x: inside `<function>`; 4.x: the element named
+/// `function`).
+fn translation_axes<'a, 'i>(joint: Node<'a, 'i>) -> Vec<(Node<'a, 'i>, Option<Node<'a, 'i>>)> {
+    child(joint, "SpatialTransform")
+        .into_iter()
+        .flat_map(|s| children(s, "TransformAxis"))
+        .filter(|a| {
+            a.attribute("name")
+                .is_some_and(|n| n.starts_with("translation"))
+        })
+        .map(|axis| (axis, function_of(axis)))
+        .collect()
+}
+
+/// The function element of a transform axis or a `MultiplierFunction`.
+fn function_of<'a, 'i>(node: Node<'a, 'i>) -> Option<Node<'a, 'i>> {
+    child(node, "function")
+        .and_then(|f| f.children().find(Node::is_element))
+        .or_else(|| {
+            node.children()
+                .find(|c| c.is_element() && c.attribute("name") == Some("function"))
+        })
+}
+
+/// A `CustomJoint`'s translation in its parent frame at its coordinates'
+/// default values, where each translation's function is a `Constant`, a
+/// `LinearFunction` or a `MultiplierFunction` of one (a spline gives none).
+fn default_translation(joint: Node) -> Option<DVec3> {
+    let defaults: std::collections::HashMap<&str, f64> = joint
+        .descendants()
+        .filter(|n| n.is_element() && n.tag_name().name() == "Coordinate")
+        .filter_map(|c| {
+            let value = child_text(c, "default_value")?.0.parse::<f64>().ok()?;
+            Some((c.attribute("name")?.trim(), value))
+        })
+        .collect();
+    let mut sum = DVec3::ZERO;
+    for (axis, function) in translation_axes(joint) {
+        let direction = vector(axis, "axis")?;
+        let coordinate = child_text(axis, "coordinates")
+            .map(|(names, _)| names)
+            .filter(|n| !n.is_empty());
+        let q = match &coordinate {
+            Some(name) => Some(*defaults.get(name.as_str())?),
+            None => None,
+        };
+        sum += direction * value_at(function?, q)?;
+    }
+    Some(sum)
+}
+
+/// An OpenSim function's value at `q` (its coordinate's value, `None`
+/// without one), for the kinds that need no spline.
+fn value_at(function: Node, q: Option<f64>) -> Option<f64> {
+    let numbers = |name: &str| -> Option<Vec<f64>> {
+        let (text, _) = child_text(function, name)?;
+        text.split_whitespace().map(|t| t.parse().ok()).collect()
+    };
+    match function.tag_name().name() {
+        "Constant" => numbers("value")?.first().copied(),
+        "LinearFunction" => match numbers("coefficients")?[..] {
+            [slope, intercept] => Some(slope * q? + intercept),
+            _ => None,
+        },
+        "MultiplierFunction" => {
+            Some(numbers("scale")?.first()? * value_at(function_of(function)?, q)?)
+        }
+        _ => None,
     }
 }
 
@@ -364,18 +461,9 @@ fn joint_geometry(
 /// follow coordinates, or are not the constant 0), or `None` when they
 /// are all the constant 0.
 fn custom_translation(joint: Node) -> Option<String> {
-    let spatial = child(joint, "SpatialTransform");
     let mut coordinates = Vec::new();
     let mut constant_offset = false;
-    for axis in spatial
-        .into_iter()
-        .flat_map(|s| children(s, "TransformAxis"))
-        .filter(|a| {
-            a.attribute("name")
-                .is_some_and(|n| n.starts_with("translation"))
-        })
-    {
-        let function = child(axis, "function").and_then(|f| f.children().find(Node::is_element));
+    for (axis, function) in translation_axes(joint) {
         if function.is_some_and(is_zero) {
             continue;
         }
@@ -406,10 +494,7 @@ fn is_zero(function: Node) -> bool {
     match function.tag_name().name() {
         "Constant" => number("value") == Some(0.0),
         "MultiplierFunction" => {
-            number("scale") == Some(0.0)
-                || child(function, "function")
-                    .and_then(|f| f.children().find(Node::is_element))
-                    .is_some_and(is_zero)
+            number("scale") == Some(0.0) || function_of(function).is_some_and(is_zero)
         }
         _ => false,
     }

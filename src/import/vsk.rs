@@ -10,7 +10,7 @@ use glam::{DMat3, DVec3};
 use super::geometry::{helical, Transform};
 use super::{
     attribute_span, child, children, element_span, missing, nameless, Marker, Model, Segment,
-    SegmentJoint,
+    SegmentJoint, Unknown,
 };
 use crate::diagnostics::{codes, Diagnostic};
 use crate::source::FileId;
@@ -202,15 +202,7 @@ impl Parameters {
         if let Ok(value) = token.parse::<f64>() {
             return value.is_finite().then_some(value);
         }
-        let (sign, name) = match token.strip_prefix('-') {
-            Some(name) => (-1.0, name),
-            None => (1.0, token.strip_prefix('+').unwrap_or(token)),
-        };
-        // Nexus 2 templates quote some names (`'L_Femur_LKAX_x'`).
-        let name = name
-            .strip_prefix('\'')
-            .and_then(|n| n.strip_suffix('\''))
-            .unwrap_or(name);
+        let (sign, name) = signed_name(token);
         self.values.get(name).map(|v| sign * v)
     }
 
@@ -227,10 +219,52 @@ impl Parameters {
         }
     }
 
+    /// Three numbers of which some are parameters without a value (a
+    /// plain name, perhaps with a sign): the numbers with 0 for those, and
+    /// those. `None` when a token is neither.
+    fn with_unknowns(&self, text: &str) -> Option<(DVec3, Vec<Unknown>)> {
+        let tokens: Vec<&str> = text.split_whitespace().collect();
+        if tokens.len() != 3 {
+            return None;
+        }
+        let mut known = DVec3::ZERO;
+        let mut unknowns = Vec::new();
+        for (axis, token) in tokens.into_iter().enumerate() {
+            if let Some(value) = self.number(token) {
+                known[axis] = value;
+                continue;
+            }
+            let (sign, name) = signed_name(token);
+            if !crate::syntax::is_plain_name(name) {
+                return None;
+            }
+            unknowns.push(Unknown {
+                axis,
+                sign,
+                parameter: name.to_string(),
+            });
+        }
+        Some((known, unknowns))
+    }
+
     /// Any count of numbers (a joint's `MEAN`).
     fn numbers(&self, text: &str) -> Option<Vec<f64>> {
         text.split_whitespace().map(|t| self.number(t)).collect()
     }
+}
+
+/// A parameter's name in a position, with its sign: `-HipWidth`, and in
+/// Nexus 2 templates `'L_Femur_LKAX_x'` in single quotes.
+fn signed_name(token: &str) -> (f64, &str) {
+    let (sign, name) = match token.strip_prefix('-') {
+        Some(name) => (-1.0, name),
+        None => (1.0, token.strip_prefix('+').unwrap_or(token)),
+    };
+    let name = name
+        .strip_prefix('\'')
+        .and_then(|n| n.strip_suffix('\''))
+        .unwrap_or(name);
+    (sign, name)
 }
 
 /// The segment's joint: its element (`JointBall`, `JointFree`, ...; the
@@ -285,10 +319,17 @@ fn joint_geometry(segment: Node, parameters: &Parameters) -> Option<SegmentJoint
         }
         _ => None,
     };
+    let in_parent_unknown = either("PRE-POSITION", "POSITION")
+        .filter(|_| pre_position.is_none() && moves.is_none())
+        .and_then(|p| parameters.with_unknowns(p));
     Some(SegmentJoint {
         name: joint.attribute("NAME").unwrap_or("").trim().to_string(),
         in_child: post.map(|post| post.inverse().translation),
         in_parent: pre_position.filter(|_| moves.is_none()),
+        in_parent_default: rest
+            .zip(post)
+            .map(|(rest, post)| rest.apply(post.inverse().translation)),
+        in_parent_unknown,
         moves,
         rest,
     })
