@@ -297,7 +297,10 @@ fn opensim_places_every_framed_joint_centre_where_the_import_does() {
         return;
     };
     let out = tempfile::tempdir().unwrap();
-    for path in models("osim", &["osim"]) {
+    // The vendored models, and a hand-written leg with a patella moved by
+    // translation coordinates (OpenSim 4's CustomJoint functions).
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/import/patella.osim");
+    for path in models("osim", &["osim"]).into_iter().chain([fixture]) {
         let model = model(&path);
         let (trc, json) = judge(&python, &path, out.path(), 20);
         let frames = trc_markers(&trc);
@@ -327,6 +330,21 @@ fn opensim_places_every_framed_joint_centre_where_the_import_does() {
                 }
             }
             checked.push(joint.as_str());
+        }
+        // A segment no marker places whose joint translates starts where
+        // the model's default pose (frame 1) puts it.
+        let starts = skelc::import::centres::at_default_pose(&model, &|_| true, &placed);
+        for (segment, start) in model.segments.iter().zip(&starts) {
+            if start.is_none() {
+                continue;
+            }
+            let joint = &segment.joint.as_ref().unwrap().name;
+            let off = (built[&maya_name(&segment.name)][0] - centres[joint][0]).length();
+            assert!(
+                off <= TOLERANCE_MM,
+                "{}: `{joint}` starts {off} mm off the default pose",
+                path.display()
+            );
         }
         eprintln!(
             "{}: {} of {} joint centres framed by markers and on OpenSim's within {TOLERANCE_MM} mm in {} poses: {}",
@@ -435,6 +453,27 @@ fn a_vicon_rest_pose_puts_every_framed_joint_on_its_forward_kinematics_position(
         let trc = dir.path().join("rest.trc");
         write_trc(&trc, &[markers.clone(), markers.clone()]);
         let built = built_joints(&path, &trc, 1, "z", dir.path(), &[]);
+        // The imported skeleton animates on its rest pose: no joint on its
+        // first child (E0410), no axis without direction.
+        let skel = dir.path().join("imported.skel");
+        let mel = dir.path().join("animated.mel");
+        let animate = skelc(
+            &[
+                "build",
+                skel.to_str().unwrap(),
+                "--trc",
+                trc.to_str().unwrap(),
+                "--animate",
+                "-o",
+                mel.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        let stderr = String::from_utf8_lossy(&animate.stderr);
+        assert!(animate.status.success(), "{}: {stderr}", path.display());
+        for problem in ["E0410", "degenerate_orient"] {
+            assert!(!stderr.contains(problem), "{}: {stderr}", path.display());
+        }
         let mut checked = 0;
         for (i, placement) in placed.iter().enumerate() {
             let Some(placement) = placement else {
