@@ -132,6 +132,9 @@ pub fn flat(a: DVec3, b: DVec3, c: DVec3) -> bool {
 /// all on a line). Ties keep the first triple in index order, so the
 /// choice does not depend on rounding between equal candidates.
 pub fn widest_triangle(points: &[DVec3]) -> Option<[usize; 3]> {
+    if points.len() > EXHAUSTIVE_TRIANGLES {
+        return wide_triangle(points);
+    }
     let mut best: Option<([usize; 3], f64)> = None;
     for i in 0..points.len() {
         for j in i + 1..points.len() {
@@ -148,6 +151,33 @@ pub fn widest_triangle(points: &[DVec3]) -> Option<[usize; 3]> {
         }
     }
     best.map(|(triple, _)| triple)
+}
+
+/// Up to this many points, every triple is tried (a segment has a handful
+/// of markers); past it, a file could make the search take hours.
+const EXHAUSTIVE_TRIANGLES: usize = 64;
+
+/// A wide triangle of many points in O(n): the two points farthest apart
+/// along the farthest pair from the first, then the point farthest from
+/// their line.
+fn wide_triangle(points: &[DVec3]) -> Option<[usize; 3]> {
+    let farthest = |from: DVec3, skip: &[usize]| {
+        (0..points.len())
+            .filter(|i| !skip.contains(i))
+            .max_by(|&i, &j| from.distance(points[i]).total_cmp(&from.distance(points[j])))
+    };
+    let a = farthest(points[0], &[])?;
+    let b = farthest(points[a], &[a])?;
+    let c = (0..points.len())
+        .filter(|&i| i != a && i != b)
+        .max_by(|&i, &j| {
+            triangle_area(points[a], points[b], points[i])
+                .total_cmp(&triangle_area(points[a], points[b], points[j]))
+        })?;
+    let mut triple = [a, b, c];
+    triple.sort_unstable();
+    let [i, j, k] = triple;
+    (!flat(points[i], points[j], points[k])).then_some(triple)
 }
 
 /// A length in millimetres as the `.skel` writes it: at most seven
@@ -262,6 +292,10 @@ mod tests {
         assert_eq!(widest_triangle(&points[..2]), None);
         let line = [DVec3::ZERO, DVec3::X, DVec3::X * 2.0, DVec3::X * 5.0];
         assert_eq!(widest_triangle(&line), None);
+        // Many points: a wide triangle without trying every triple.
+        let mut many: Vec<DVec3> = (0..500).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+        many.push(DVec3::new(250.0, 80.0, 0.0));
+        assert_eq!(widest_triangle(&many), Some([0, 499, 500]));
         // A sliver (a knee marker pair and a thigh marker nearly on their
         // line) is a line too.
         assert!(flat(

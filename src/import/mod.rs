@@ -500,7 +500,11 @@ impl Model {
         for placement in placed.iter().chain(&at_default).flatten() {
             let s = placement.segment;
             if frame_names[s].is_none() {
-                let base = format!("{}_frame", joint_names[s]);
+                let mut base = format!("{}_frame", joint_names[s]);
+                if base.len() + 8 > syntax::MAX_NAME_BYTES {
+                    // A segment's name at the limit: the frame is numbered.
+                    base = "frame".to_string();
+                }
                 let mut candidate = base.clone();
                 let mut n = 2;
                 while taken.contains(&candidate) {
