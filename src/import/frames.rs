@@ -135,8 +135,7 @@ pub fn placed_comment(model: &Model, segment: usize, placement: &Placement) -> S
 }
 
 /// Why segment `i`'s joint is not framed by markers, for the `// TODO` of
-/// its fallback: `framing` counts the usable markers with a position of
-/// each segment.
+/// its fallback: `framing` counts the usable markers of each segment.
 pub fn unframed_reason(model: &Model, i: usize, framing: &[usize]) -> Option<String> {
     let segment = &model.segments[i];
     let joint = segment.joint.as_ref()?;

@@ -164,7 +164,10 @@ fn wide_triangle(points: &[DVec3]) -> Option<[usize; 3]> {
     let farthest = |from: DVec3, skip: &[usize]| {
         (0..points.len())
             .filter(|i| !skip.contains(i))
-            .max_by(|&i, &j| from.distance(points[i]).total_cmp(&from.distance(points[j])))
+            .max_by(|&i, &j| {
+                from.distance(points[i])
+                    .total_cmp(&from.distance(points[j]))
+            })
     };
     let a = farthest(points[0], &[])?;
     let b = farthest(points[a], &[a])?;

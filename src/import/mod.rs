@@ -492,10 +492,7 @@ impl Model {
         let usable = |m: &Marker| !left_out.contains_key(m.name.as_str());
         let placed = centres::placements(&self, &usable);
         let at_default = centres::at_default_pose(&self, &usable, &placed);
-        let framing: Vec<usize> = centres::framing_markers(&self, &usable)
-            .iter()
-            .map(Vec::len)
-            .collect();
+        let framing: Vec<usize> = on_segment.iter().map(Vec::len).collect();
         let mut frame_names: Vec<Option<String>> = vec![None; self.segments.len()];
         for placement in placed.iter().chain(&at_default).flatten() {
             let s = placement.segment;
@@ -827,7 +824,7 @@ struct Builder<'m> {
     /// translates: its place at the model's default pose.
     at_default: &'m [Option<centres::Placement>],
     frame_names: &'m [Option<String>],
-    /// The usable markers with a position of each segment.
+    /// The count of each segment's usable markers.
     framing: &'m [usize],
     model: &'m Model,
     joint_names: &'m [String],
