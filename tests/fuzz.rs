@@ -507,6 +507,23 @@ const SKEL_TOKENS: &[&str] = &[
     "collinear(",
     "offset(",
     "mid(",
+    "param",
+    "let",
+    ": Length",
+    ": Number",
+    "frame(origin = LASI, x = LASI - RASI, y = RKNE - LASI)",
+    "local(",
+    "chord(LKNE, toward = root, plane = RASI, depth = ",
+    "cross(",
+    "dist(",
+    "sqrt(",
+    "sin(",
+    ".origin",
+    "deg",
+    "+",
+    "-",
+    "*",
+    "/",
     ")",
     "(",
     "{",
@@ -558,12 +575,16 @@ fn generate_skel(rng: &mut Rng) -> Vec<u8> {
             _ => format!("j{count}"),
         };
         let number = *rng.pick(harness::HOSTILE_NUMBERS);
-        let rule = match rng.below(6) {
+        let rule = match rng.below(10) {
             0 => "LASI".to_string(),
             1 => "avg(LASI, RASI)".to_string(),
             2 => format!("lerp(LASI, RASI, {number})"),
             3 => "collinear(root, LASI, at = RASI)".to_string(),
             4 => format!("offset(LASI, y = {number}mm)"),
+            6 => format!("local(f, x = w * {number}, z = -(w - 3mm) / 2)"),
+            7 => format!("chord(LKNE, toward = root, plane = RASI, depth = {number}mm + w)"),
+            8 => "f.origin + cross(f.x, LASI - RASI) * dist(LASI, RASI)".to_string(),
+            9 => format!("(LASI else RASI) - (RASI - LASI) * sin({number}deg)"),
             _ => format!(
                 "\"{}\"",
                 rng.pick(harness::MEL_BREAKERS).replace('"', "\\\"")
@@ -592,6 +613,13 @@ fn generate_skel(rng: &mut Rng) -> Vec<u8> {
         out.push_str(" : plug_in_gait");
     }
     out.push_str(" {\n    up = y\n");
+    // The joint-centre forms the rules above use.
+    let number = *rng.pick(harness::HOSTILE_NUMBERS);
+    out.push_str(&format!(
+        "    param w: Length = {number}mm\n    let f = frame(origin = LASI, {} = LASI - RASI, {} = LKNE - LASI)\n",
+        rng.pick(&["x", "y", "z"]),
+        rng.pick(&["x", "y", "z"])
+    ));
     let mut count = 0;
     joint(rng, 1, &mut count, &mut out);
     out.push_str("}\n");
@@ -1109,7 +1137,36 @@ fn generate_build(rng: &mut Rng) -> Vec<u8> {
         "            joint toe = offset({}, y = {number}mm)\n",
         marker(rng)
     ));
-    skel.push_str("        }\n        joint mid = collinear(root, knee, at = RKNE)\n    }\n}\n");
+    skel.push_str("        }\n        joint mid = collinear(root, knee, at = RKNE)\n");
+    // The joint-centre forms, on the same hostile capture: frames, chords
+    // and cross products that may be degenerate in either frame.
+    let axes = *rng.pick(&[
+        ["x", "y"],
+        ["y", "x"],
+        ["x", "z"],
+        ["z", "x"],
+        ["y", "z"],
+        ["z", "y"],
+    ]);
+    let angle = if rng.chance(4) { number } else { "30" };
+    skel.push_str(&format!(
+        "        joint hip = local(f, x = w, y = -w / 2, z = w * sin({angle}deg)) {{\n            joint knee2 = chord({}, toward = hip, plane = {}, depth = w / 4 + {angle}mm)\n        }}\n        joint wand = f.origin + cross(f.x, {} - root) * dist({}, {})\n",
+        marker(rng),
+        marker(rng),
+        marker(rng),
+        marker(rng),
+        marker(rng)
+    ));
+    skel.push_str("    }\n");
+    skel.push_str(&format!(
+        "    param w: Length = dist({}, {}) / 2\n    let f = frame(origin = root, {} = {} - root, {} = {} - root)\n}}\n",
+        marker(rng),
+        marker(rng),
+        axes[0],
+        marker(rng),
+        axes[1],
+        marker(rng)
+    ));
     let mut trc = String::from(
         "PathFileType\t4\t(X/Y/Z)\tfuzz.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n",
     );

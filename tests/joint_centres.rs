@@ -404,3 +404,67 @@ fn a_let_cycle_is_reported_as_a_chain_and_builds_nothing() {
     );
     assert!(errors[0].contains("a -> b -> c -> a"), "{errors:?}");
 }
+
+// ---- outputs: `skelc tree` and the MEL and JSON headers --------------------
+
+fn skelc(dir: &std::path::Path, args: &[&str]) -> (String, String) {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("skelc runs");
+    (
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+const MEASURED: &str = "skeleton s {\n    up = y\n    param Depth: Length = 2cm\n    param Half: Length = dist(O, P) / 2\n    param Theta: Number\n    let f = frame(origin = O, x = P - O, y = Q - O)\n    joint o = f.origin {\n        joint a = local(f, x = Half * sin(Theta), z = -Depth)\n    }\n}\n";
+
+#[test]
+fn tree_lists_each_parameter_with_its_value_and_each_let() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(dir.path().join("m.skel"), MEASURED).expect("written");
+    let (out, err) = skelc(dir.path(), &["tree", "m.skel"]);
+    assert!(err.is_empty(), "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        &lines[1..5],
+        [
+            "param Depth: Length = 20mm  [20mm, the default]",
+            "param Half: Length = (dist(O, P) / 2)  [the default, evaluated on the rest pose]",
+            "param Theta: Number  [no value: give it with --param, --params FILE or the project file]",
+            "let f = frame(origin = O, x = (P - O), y = (Q - O))",
+        ],
+        "{out}"
+    );
+}
+
+#[test]
+fn the_mel_and_json_headers_list_the_parameter_values_used() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let text = MEASURED.replace("param Theta: Number\n", "param Theta: Number = 90deg\n");
+    std::fs::write(dir.path().join("m.skel"), text).expect("written");
+    let trc = capture(&["O", "P", "Q"], &[vec![O, P, Q]]);
+    std::fs::write(dir.path().join("c.trc"), trc).expect("written");
+    let (mel, err) = skelc(dir.path(), &["build", "m.skel", "--trc", "c.trc"]);
+    assert!(
+        mel.contains("// param Depth = 20mm (default)\n"),
+        "{mel}{err}"
+    );
+    assert!(mel.contains("// param Half = 2.5mm (default)\n"), "{mel}");
+    let (json, err) = skelc(
+        dir.path(),
+        &["build", "m.skel", "--trc", "c.trc", "--emit", "json"],
+    );
+    let document: serde_json::Value =
+        serde_json::from_str(&json).unwrap_or_else(|e| panic!("{e}: {json}{err}"));
+    assert_eq!(
+        document["params"],
+        serde_json::json!([
+            {"name": "Depth", "type": "Length", "value": 20.0, "unit": "mm", "source": "default"},
+            {"name": "Half", "type": "Length", "value": 2.5, "unit": "mm", "source": "default"},
+            {"name": "Theta", "type": "Number", "value": std::f64::consts::FRAC_PI_2, "source": "default"}
+        ])
+    );
+}

@@ -384,3 +384,62 @@ fn the_project_file_names_the_capture_and_its_problems_are_diagnostics() {
     );
     client.shutdown();
 }
+
+/// A skeleton of the joint-centre language on the capture: parameters
+/// (one from the rest pose) and `let`s.
+const CENTRES: &str = "\
+skeleton c {
+    param Width: Length = 20mm
+    param Half: Length = dist(A, C) / 2
+    let f = frame(origin = A, x = C - A, y = B - A)
+    joint root = local(f, x = Half, y = Width) {
+        joint knee = f.origin
+    }
+}
+";
+
+#[test]
+fn params_and_lets_complete_hover_with_their_values_and_go_to_their_declarations() {
+    let mut client = Client::start(&[("capture.trc", CAPTURE)], json!({ "trc": "capture.trc" }));
+    client.open("c.skel", CENTRES);
+    let _ = client.diagnostics("c.skel");
+    let completion = client.result(
+        "textDocument/completion",
+        doc(&client, "c.skel", at(CENTRES, "local(", 0, 6)),
+    );
+    let labels: Vec<String> = completion
+        .as_array()
+        .expect("a list")
+        .iter()
+        .map(|i| {
+            format!(
+                "{} ({})",
+                i["label"].as_str().unwrap_or(""),
+                i["detail"].as_str().unwrap_or("")
+            )
+        })
+        .collect();
+    for expected in [
+        "Width (param Width: Length)",
+        "Half (param Half: Length)",
+        "f (let = frame(origin = A, x = C - A, y = B - A))",
+        "chord (chord(MARKER, toward = JOINT, plane = Q, depth = D))",
+        "frame (frame(origin = P, A1 = V1, A2 = V2))",
+    ] {
+        assert!(
+            labels.iter().any(|l| l == expected),
+            "{expected} in {labels:?}"
+        );
+    }
+    let mut answers = Vec::new();
+    for (needle, nth) in [("Half", 1), ("Width", 1), ("f", 1)] {
+        let at = at(CENTRES, needle, nth, 0);
+        let hover = client.result("textDocument/hover", doc(&client, "c.skel", at.clone()));
+        let definition = client.result("textDocument/definition", doc(&client, "c.skel", at));
+        answers.push(
+            json!({ "on": format!("{needle} #{nth}"), "hover": hover, "definition": definition }),
+        );
+    }
+    insta::assert_json_snapshot!("params_and_lets", client.redact(&Value::Array(answers)));
+    client.shutdown();
+}

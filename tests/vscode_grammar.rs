@@ -173,6 +173,8 @@ const KEYWORD_SCOPES: &[(&str, &str)] = &[
     ("else", "keyword.control.else.skel"),
     ("orient", "keyword.other.orient.skel"),
     ("aim", "keyword.other.aim.skel"),
+    ("param", "storage.type.param.skel"),
+    ("let", "storage.type.let.skel"),
 ];
 
 /// Other constructs of `docs/language.md` and the scope the fixtures
@@ -205,6 +207,10 @@ const CONSTRUCT_SCOPES: &[&str] = &[
     "punctuation.separator.comma.skel",
     "punctuation.separator.colon.skel",
     "keyword.operator.assignment.skel",
+    "keyword.operator.arithmetic.skel",
+    "support.type.skel",
+    "variable.other.constant.param.skel",
+    "variable.other.constant.let.skel",
 ];
 
 #[test]
@@ -238,16 +244,18 @@ fn the_fixtures_cover_every_keyword_function_and_construct() {
         );
     }
 
-    // The rule functions the resolver knows, from its own table.
+    // The functions the resolver knows, from its own table.
     let rules =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/resolve/rules.rs"))
             .expect("the resolver's rules");
     let table = rules
-        .lines()
-        .find(|l| l.starts_with("const FUNCTIONS"))
-        .expect("the table of rule functions");
-    let functions: Vec<&str> = table.split('"').skip(1).step_by(2).collect();
-    assert_eq!(functions.len(), 5, "{table}");
+        .split("pub const SIGNATURES")
+        .nth(1)
+        .and_then(|rest| rest.split("];").next())
+        .expect("the table of functions");
+    // Each entry is ("name", "signature"): every other string is a name.
+    let functions: Vec<&str> = table.split('"').skip(1).step_by(4).collect();
+    assert_eq!(functions.len(), 13, "{table}");
     let grammar = std::fs::read_to_string(extension().join("syntaxes/skel.tmLanguage.json"))
         .expect("the grammar");
     for function in functions {

@@ -41,7 +41,16 @@ pub fn run(args: TreeArgs) -> miette::Result<Outcome> {
             "there is no skeleton to show"
         ));
     }
-    let text: Vec<String> = chosen.iter().map(|s| render(s)).collect();
+    // The parameters' values come from the edge; until then, the defaults.
+    let text: Vec<String> = chosen
+        .iter()
+        .map(|s| {
+            render(
+                s,
+                &crate::eval::params::ParamValues::defaults(s.params.len()),
+            )
+        })
+        .collect();
     print!("{}", text.join("\n"));
     Ok(Outcome::Success)
 }
@@ -73,9 +82,10 @@ fn orientation(skeleton: &ir::Skeleton, joint: &ir::Joint) -> String {
     format!("{aim}, {up}")
 }
 
-/// The tree of one skeleton: a header line, then every joint with its
+/// The tree of one skeleton: a header line, its parameters (each with its
+/// value and where it came from) and `let`s, then every joint with its
 /// rule, drawn with box-drawing characters.
-pub fn render(skeleton: &ir::Skeleton) -> String {
+pub fn render(skeleton: &ir::Skeleton, params: &crate::eval::params::ParamValues) -> String {
     let mut out = format!("skeleton {}", skeleton.name);
     if let Some(set) = &skeleton.markerset {
         out.push_str(&format!(" : {set}"));
@@ -85,6 +95,51 @@ pub fn render(skeleton: &ir::Skeleton) -> String {
         skeleton.up.letter(),
         crate::diagnostics::words::count(skeleton.joints.len(), "joint")
     ));
+    let known = crate::eval::params::constant_values(skeleton, params);
+    for (i, param) in skeleton.params.iter().enumerate() {
+        let default = param
+            .default
+            .as_ref()
+            .map(|d| format!(" = {}", print::value(skeleton, d)))
+            .unwrap_or_default();
+        let given = params.0.get(i).and_then(Option::as_ref);
+        let value = match (known.get(i).copied().flatten(), given, &param.default) {
+            (Some(v), Some(g), _) => {
+                let used = crate::eval::params::UsedParam {
+                    name: param.name.clone(),
+                    ty: param.ty,
+                    value: v,
+                    source: g.source.clone(),
+                };
+                format!("{} from {}", used.value_text(), used.source_text())
+            }
+            (Some(v), None, _) => {
+                let used = crate::eval::params::UsedParam {
+                    name: param.name.clone(),
+                    ty: param.ty,
+                    value: v,
+                    source: crate::eval::params::ParamSource::Default,
+                };
+                format!("{}, the default", used.value_text())
+            }
+            (None, _, Some(_)) => "the default, evaluated on the rest pose".to_string(),
+            (None, _, None) => {
+                "no value: give it with --param, --params FILE or the project file".to_string()
+            }
+        };
+        out.push_str(&format!(
+            "param {}: {}{default}  [{value}]\n",
+            param.name,
+            param.ty.keyword()
+        ));
+    }
+    for binding in &skeleton.lets {
+        out.push_str(&format!(
+            "let {} = {}\n",
+            binding.name,
+            print::value(skeleton, &binding.value)
+        ));
+    }
     // (joint, prefix of its children's lines, whether it is a last child)
     let mut stack: Vec<(ir::JointId, String, Option<bool>)> =
         vec![(skeleton.root(), String::new(), None)];

@@ -22,7 +22,38 @@ struct Document<'a> {
     frame: FrameField,
     unit: &'static str,
     up: &'static str,
+    /// The parameter values used (absent for a skeleton without any).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    params: Vec<ParamEntry>,
     joints: Vec<JointEntry>,
+}
+
+/// A parameter's value: `{"name": "LeftLegLength", "type": "Length",
+/// "value": 940.0, "unit": "mm", "source": "default"}` (no unit for a
+/// Number).
+#[derive(Serialize)]
+struct ParamEntry {
+    name: String,
+    #[serde(rename = "type")]
+    ty: &'static str,
+    value: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+    source: String,
+}
+
+fn param_entries(posed: &PosedSkeleton) -> Vec<ParamEntry> {
+    posed
+        .params
+        .iter()
+        .map(|p| ParamEntry {
+            name: p.name.clone(),
+            ty: p.ty.keyword(),
+            value: p.value,
+            unit: (p.ty == crate::resolve::ir::ParamType::Length).then_some("mm"),
+            source: p.source_text(),
+        })
+        .collect()
 }
 
 #[derive(Serialize)]
@@ -71,6 +102,7 @@ pub fn json(posed: &PosedSkeleton, prefix: &str) -> Result<String, String> {
         },
         unit: posed.space.scene_unit.suffix(),
         up: posed.space.maya_up.letter(),
+        params: param_entries(posed),
         joints,
     };
     let mut text = serde_json::to_string_pretty(&document).map_err(|e| e.to_string())?;

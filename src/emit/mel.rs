@@ -159,6 +159,17 @@ fn script(
         line(&mut out, &format!("rest pose capture: {rest}"));
     }
     line(&mut out, &format!("pose: {}", posed.pose.explain()));
+    for param in &posed.params {
+        line(
+            &mut out,
+            &format!(
+                "param {} = {} ({})",
+                param.name,
+                param.value_text(),
+                param.source_text()
+            ),
+        );
+    }
     line(&mut out, &format!("units: {}", space.describe_units()));
     line(
         &mut out,

@@ -107,3 +107,54 @@ pub fn used(
         })
         .collect()
 }
+
+/// The value of each parameter known without a capture: the given ones,
+/// and the defaults that use no marker or joint (those are evaluated on
+/// the rest pose only, `None` here), in millimetres or plain numbers.
+pub fn constant_values(
+    skeleton: &crate::resolve::ir::Skeleton,
+    given: &ParamValues,
+) -> Vec<Option<f64>> {
+    use super::rules::{Compiled, Compiler, Evaluator};
+    use crate::resolve::ir::Step;
+    let n = skeleton.params.len();
+    let mut values = vec![f64::NAN; n];
+    let mut known = vec![None; n];
+    let slots = std::collections::HashMap::new();
+    for step in &skeleton.order {
+        let Step::Param(id) = *step else { continue };
+        let i = id.index();
+        if let Some(g) = given.0.get(i).and_then(Option::as_ref) {
+            values[i] = g.value;
+            known[i] = Some(g.value);
+            continue;
+        }
+        let Some(default) = skeleton.params.get(i).and_then(|p| p.default.as_ref()) else {
+            continue;
+        };
+        let compiler = Compiler {
+            slots: &slots,
+            // Millimetres in, millimetres out.
+            per_mm: 1.0,
+            up: skeleton.up.index(),
+            lets: &skeleton.lets,
+            params: &values,
+        };
+        // No cells and no joints: a default that needs them fails.
+        let evaluator = Evaluator {
+            cells: &[],
+            joints: &[],
+            up: skeleton.up.index(),
+        };
+        let value = match compiler.value(default) {
+            Compiled::Length(l) => evaluator.length(&l).ok(),
+            Compiled::Number(n) => evaluator.number(&n).ok(),
+            _ => None,
+        };
+        if let Some(v) = value.filter(|v| v.is_finite()) {
+            values[i] = v;
+            known[i] = Some(v);
+        }
+    }
+    known
+}

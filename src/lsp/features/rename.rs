@@ -31,13 +31,15 @@ pub(super) fn rename(
         Some(Found::Reference { skeleton, name }) => {
             match meaning(&world, root, skeleton, &name.text) {
                 Meaning::Joint(owner, joint) => (owner, joint),
-                Meaning::Value(..) => return Err((
-                    ErrorCode::InvalidParams,
-                    format!(
+                Meaning::Value(..) => {
+                    return Err((
+                        ErrorCode::InvalidParams,
+                        format!(
                         "renaming the `let` or parameter `{}` is not supported: rename it by hand",
                         name.text
                     ),
-                )),
+                    ))
+                }
                 Meaning::Marker(_) => {
                     return Err((
                         ErrorCode::InvalidParams,
