@@ -468,3 +468,62 @@ fn the_mel_and_json_headers_list_the_parameter_values_used() {
         ])
     );
 }
+
+/// A degenerate frame in one frame of the capture is an error of that
+/// frame for a static build, and a gap (like a degenerate `collinear`)
+/// in `--animate`, which interpolates over it.
+#[test]
+fn a_degenerate_frame_in_one_capture_frame_is_a_gap_of_the_animation() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let skel = "skeleton s {\n    up = y\n    allow up_axis_mismatch\n    let f = frame(origin = A, x = B - A, y = C - A)\n    joint root = A {\n        joint hip = local(f, x = 50mm, y = 20mm) {\n            joint knee = chord(D, toward = hip, plane = C, depth = 30mm)\n        }\n    }\n}\n";
+    std::fs::write(dir.path().join("a.skel"), skel).expect("written");
+    let frames: Vec<Vec<[f64; 3]>> = (1..=10)
+        .map(|i| {
+            let c = if i == 5 {
+                [210.0, 1000.0, 0.0] // on the line A-B: the frame is degenerate
+            } else {
+                [10.0, 1100.0, 0.0]
+            };
+            vec![
+                [10.0, 1000.0, 0.0],
+                [110.0, 1000.0, 0.0],
+                c,
+                [60.0, 600.0, f64::from(i)],
+            ]
+        })
+        .collect();
+    std::fs::write(
+        dir.path().join("a.trc"),
+        capture(&["A", "B", "C", "D"], &frames),
+    )
+    .expect("written");
+    let status = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .expect("skelc runs")
+    };
+    let still = status(&["build", "a.skel", "--trc", "a.trc", "--frame", "5"]);
+    assert_eq!(still.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&still.stderr).contains("error[E0420]"));
+    let animated = status(&[
+        "build",
+        "a.skel",
+        "--trc",
+        "a.trc",
+        "--animate",
+        "--emit",
+        "bvh",
+        "-o",
+        "a.bvh",
+    ]);
+    assert_eq!(
+        animated.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&animated.stderr)
+    );
+    let bvh = std::fs::read_to_string(dir.path().join("a.bvh")).expect("the BVH");
+    assert!(bvh.contains("Frames: 10"), "{bvh}");
+}
