@@ -404,3 +404,126 @@ fn a_let_cycle_is_reported_as_a_chain_and_builds_nothing() {
     );
     assert!(errors[0].contains("a -> b -> c -> a"), "{errors:?}");
 }
+
+// ---- outputs: `skelc tree` and the MEL and JSON headers --------------------
+
+fn skelc(dir: &std::path::Path, args: &[&str]) -> (String, String) {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("skelc runs");
+    (
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+const MEASURED: &str = "skeleton s {\n    up = y\n    param Depth: Length = 2cm\n    param Half: Length = dist(O, P) / 2\n    param Theta: Number\n    let f = frame(origin = O, x = P - O, y = Q - O)\n    joint o = f.origin {\n        joint a = local(f, x = Half * sin(Theta), z = -Depth)\n    }\n}\n";
+
+#[test]
+fn tree_lists_each_parameter_with_its_value_and_each_let() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(dir.path().join("m.skel"), MEASURED).expect("written");
+    let (out, err) = skelc(dir.path(), &["tree", "m.skel"]);
+    assert!(err.is_empty(), "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        &lines[1..5],
+        [
+            "param Depth: Length = 20mm  [20mm, the default]",
+            "param Half: Length = (dist(O, P) / 2)  [the default, evaluated on the rest pose]",
+            "param Theta: Number  [no value: give it with --param, --params FILE or the project file]",
+            "let f = frame(origin = O, x = (P - O), y = (Q - O))",
+        ],
+        "{out}"
+    );
+}
+
+#[test]
+fn the_mel_and_json_headers_list_the_parameter_values_used() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let text = MEASURED.replace("param Theta: Number\n", "param Theta: Number = 90deg\n");
+    std::fs::write(dir.path().join("m.skel"), text).expect("written");
+    let trc = capture(&["O", "P", "Q"], &[vec![O, P, Q]]);
+    std::fs::write(dir.path().join("c.trc"), trc).expect("written");
+    let (mel, err) = skelc(dir.path(), &["build", "m.skel", "--trc", "c.trc"]);
+    assert!(
+        mel.contains("// param Depth = 20mm (default)\n"),
+        "{mel}{err}"
+    );
+    assert!(mel.contains("// param Half = 2.5mm (default)\n"), "{mel}");
+    let (json, err) = skelc(
+        dir.path(),
+        &["build", "m.skel", "--trc", "c.trc", "--emit", "json"],
+    );
+    let document: serde_json::Value =
+        serde_json::from_str(&json).unwrap_or_else(|e| panic!("{e}: {json}{err}"));
+    assert_eq!(
+        document["params"],
+        serde_json::json!([
+            {"name": "Depth", "type": "Length", "value": 20.0, "unit": "mm", "source": "default"},
+            {"name": "Half", "type": "Length", "value": 2.5, "unit": "mm", "source": "default"},
+            {"name": "Theta", "type": "Number", "value": std::f64::consts::FRAC_PI_2, "source": "default"}
+        ])
+    );
+}
+
+/// A degenerate frame in one frame of the capture is an error of that
+/// frame for a static build, and a gap (like a degenerate `collinear`)
+/// in `--animate`, which interpolates over it.
+#[test]
+fn a_degenerate_frame_in_one_capture_frame_is_a_gap_of_the_animation() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let skel = "skeleton s {\n    up = y\n    allow up_axis_mismatch\n    let f = frame(origin = A, x = B - A, y = C - A)\n    joint root = A {\n        joint hip = local(f, x = 50mm, y = 20mm) {\n            joint knee = chord(D, toward = hip, plane = C, depth = 30mm)\n        }\n    }\n}\n";
+    std::fs::write(dir.path().join("a.skel"), skel).expect("written");
+    let frames: Vec<Vec<[f64; 3]>> = (1..=10)
+        .map(|i| {
+            let c = if i == 5 {
+                [210.0, 1000.0, 0.0] // on the line A-B: the frame is degenerate
+            } else {
+                [10.0, 1100.0, 0.0]
+            };
+            vec![
+                [10.0, 1000.0, 0.0],
+                [110.0, 1000.0, 0.0],
+                c,
+                [60.0, 600.0, f64::from(i)],
+            ]
+        })
+        .collect();
+    std::fs::write(
+        dir.path().join("a.trc"),
+        capture(&["A", "B", "C", "D"], &frames),
+    )
+    .expect("written");
+    let status = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_skelc"))
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .expect("skelc runs")
+    };
+    let still = status(&["build", "a.skel", "--trc", "a.trc", "--frame", "5"]);
+    assert_eq!(still.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&still.stderr).contains("error[E0420]"));
+    let animated = status(&[
+        "build",
+        "a.skel",
+        "--trc",
+        "a.trc",
+        "--animate",
+        "--emit",
+        "bvh",
+        "-o",
+        "a.bvh",
+    ]);
+    assert_eq!(
+        animated.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&animated.stderr)
+    );
+    let bvh = std::fs::read_to_string(dir.path().join("a.bvh")).expect("the BVH");
+    assert!(bvh.contains("Frames: 10"), "{bvh}");
+}
