@@ -10,6 +10,7 @@
 
 pub mod centres;
 mod chain;
+pub mod decode;
 mod frames;
 pub mod geometry;
 pub mod osim;
