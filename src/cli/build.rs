@@ -64,6 +64,10 @@ pub struct BuildArgs {
     /// Maya's up axis [default: y, or `maya-up` of skelc.toml].
     #[arg(long = "maya-up", value_enum)]
     pub maya_up: Option<MayaUp>,
+    /// The capture's vertical axis, over the skeleton's `up` [default: the
+    /// skeleton's `up`, or `capture-up` of skelc.toml].
+    #[arg(long = "capture-up", value_enum, value_name = "AXIS")]
+    pub capture_up: Option<CaptureAxis>,
     /// Orient every joint: X toward its first child, Y toward its second
     /// (or the world up), written as each joint's jointOrient.
     #[arg(long, value_enum, value_name = "ORDER", num_args = 0..=1, default_missing_value = "xyz")]
@@ -86,6 +90,16 @@ pub struct BuildArgs {
     /// or `fps` of skelc.toml].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub fps: Option<u32>,
+    /// Each bone's rest length with `--animate`: the rest pose's, or the
+    /// median over the animated frames (for markerless captures, whose
+    /// static frames are noisy); the rest directions are the rest pose's.
+    #[arg(
+        long = "rest-lengths",
+        value_enum,
+        value_name = "FROM",
+        requires = "animate"
+    )]
+    pub rest_lengths: Option<RestLengths>,
     /// Prefix every joint name (several characters in one scene); `chr:`
     /// puts the joints in the Maya namespace `chr` (nested: `a:b:`).
     #[arg(long, value_name = "P")]
@@ -93,6 +107,8 @@ pub struct BuildArgs {
     /// A rule table for XML joints without rules: FILE.skel[:SKELETON].
     #[arg(long, value_name = "FILE.skel[:SKELETON]")]
     pub rules: Option<String>,
+    #[command(flatten)]
+    pub place: super::place::PlaceArgs,
     #[command(flatten)]
     pub picture: super::picture::PictureArgs,
     #[command(flatten)]
@@ -145,6 +161,34 @@ pub enum SceneUnit {
 pub enum MayaUp {
     Y,
     Z,
+}
+
+/// Where the rest pose's bone lengths come from (`--rest-lengths`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RestLengths {
+    /// The rest pose's own.
+    Pose,
+    /// Each bone's median rule length over the animated frames.
+    Median,
+}
+
+/// An axis of the capture (`--capture-up`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CaptureAxis {
+    X,
+    Y,
+    Z,
+}
+
+impl CaptureAxis {
+    pub(crate) fn axis(self) -> crate::syntax::ast::Axis {
+        use crate::syntax::ast::Axis;
+        match self {
+            CaptureAxis::X => Axis::X,
+            CaptureAxis::Y => Axis::Y,
+            CaptureAxis::Z => Axis::Z,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -269,6 +313,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         .transpose()?;
     args.picture
         .check(args.emit == Emit::Svg, range.is_some())?;
+    super::place::check(&args.place, settings.maya_up)?;
     if args.emit == Emit::Bvh && range.is_none() {
         return Err(miette!(
             help = "add `--animate` (every frame) or `--animate A..B`",
@@ -520,6 +565,7 @@ fn build_into(
         pose: plan.pose,
         scene_unit: settings.scene_unit,
         maya_up: settings.maya_up,
+        capture_up: settings.capture_up,
     };
     let trc_header = reader.header().clone();
     if args.rest_trc.is_some() {
@@ -536,6 +582,12 @@ fn build_into(
         return Ok(None);
     };
     posed.file_docs = plan.file_docs.to_vec();
+    if super::place::asked(&args.place) {
+        if let Err(d) = super::place::place(&args.place, skeleton, &mut posed) {
+            diagnostics.push(d);
+            return Ok(None);
+        }
+    }
     if args.rest_trc.is_some() {
         // The motion's capture; the rest pose's is named beside it.
         posed.capture_file = trc_name.clone();
@@ -554,6 +606,12 @@ fn build_into(
                 .push(format!("skelc: using {}", posed.pose.explain()));
         }
     }
+    if let (Some(found), false) = (&posed.found_up, machine) {
+        built
+            .messages
+            .push(format!("skelc: {}", found.explain(&posed.pose)));
+    }
+
     let picture = super::picture::Capture {
         path: capture,
         unit: args.capture_unit,
@@ -563,6 +621,17 @@ fn build_into(
     let rest_frames = plan.gltf_form.is_some() || args.emit == Emit::Usda;
     if plan.range.is_none() && args.orient.is_none() && !rest_frames {
         return emit_static(plan, &posed, picture, diagnostics).map(|b| Some(Payload::Bytes(b)));
+    }
+    if let (Some(range), Some(RestLengths::Median)) = (plan.range, args.rest_lengths) {
+        let again = super::inputs::open_capture(capture)?;
+        // The motion pass reports the header's problems.
+        let mut scratch = SourceMap::new();
+        if let Ok((reader, _)) =
+            super::inputs::read_capture_header(&trc_name, again, &mut scratch, args.capture_unit)
+        {
+            let reader = reader.keep_zeros(settings.keep_zeros);
+            super::animate::median_rest_lengths(skeleton, &mut posed, reader, range);
+        }
     }
     let (rig, rest, warnings) = super::animate::rest_frames(skeleton, &posed, &trc_header);
     diagnostics.extend(warnings);

@@ -22,13 +22,14 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-pub use space::{MayaUp, SceneSpace};
+pub use sanity::CaptureUp;
+pub use space::{MayaUp, Placement, SceneSpace};
 
 use crate::capture::{CaptureSummary, GapKind, MarkerGaps, TrcHeader};
 use crate::diagnostics::{codes, words, Diagnostic};
 use crate::resolve::{ir, suggest};
 use crate::source::{SourceMap, Span};
-use crate::syntax::ast::Unit;
+use crate::syntax::ast::{Axis, Unit};
 use params::ParamValues;
 use rules::{Compiler, Evaluator, Failure, MissingUse, Rule};
 
@@ -54,6 +55,9 @@ pub struct Options {
     /// Maya's scene unit (centimetres unless the scene says otherwise).
     pub scene_unit: Unit,
     pub maya_up: MayaUp,
+    /// The capture's vertical axis, when the command line or the project
+    /// file says it: it wins over the skeleton's `up`.
+    pub capture_up: Option<CaptureUp>,
 }
 
 impl Default for Options {
@@ -62,6 +66,39 @@ impl Default for Options {
             pose: PoseChoice::FirstComplete,
             scene_unit: Unit::Cm,
             maya_up: MayaUp::Y,
+            capture_up: None,
+        }
+    }
+}
+
+/// What `up = auto` found in the rest pose.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FoundUp {
+    /// The pose stands along `axis`: from the joint `from` (the root) up
+    /// to the joint `to`.
+    Along {
+        axis: Axis,
+        from: String,
+        to: String,
+    },
+    /// The pose does not say (no spine, or one upside down): the default
+    /// `y` is kept; `why` in words.
+    CannotTell { why: String },
+}
+
+impl FoundUp {
+    /// The finding in words, with the flag that overrides it, for the
+    /// build's line on stderr.
+    pub fn explain(&self, pose: &Pose) -> String {
+        match self {
+            FoundUp::Along { axis, from, to } => format!(
+                "the capture stands along `{}` in {}, from `{from}` up to `{to}` (`--capture-up AXIS` says otherwise)",
+                axis.letter(),
+                pose.describe()
+            ),
+            FoundUp::CannotTell { why } => format!(
+                "cannot tell which axis the capture stands along ({why}), so its vertical is `y`; `--capture-up AXIS` says it"
+            ),
         }
     }
 }
@@ -150,6 +187,25 @@ pub struct PosedSkeleton {
     pub space: SceneSpace,
     /// The parameter values used, one per `ir::Skeleton::params`.
     pub params: Vec<params::UsedParam>,
+    /// What `up = auto` found (None when the skeleton gives its axis, or
+    /// the build was told it).
+    pub found_up: Option<FoundUp>,
+}
+
+impl PosedSkeleton {
+    /// Moves the pose by `placement` (`--place`, `--face`), and keeps it in
+    /// [`PosedSkeleton::space`], so that every frame evaluated in this
+    /// space (`frames::FrameEvaluator`) is placed alike.
+    pub fn place(&mut self, placement: Placement) {
+        let up = self.space.maya_up;
+        for joint in &mut self.joints {
+            joint.position = placement.apply(joint.position, up);
+            for point in joint.orient.iter_mut().flatten() {
+                *point = placement.apply(*point, up);
+            }
+        }
+        self.space.placement = placement;
+    }
 }
 
 /// One joint with its position.
@@ -699,6 +755,50 @@ pub fn evaluate<R: FrameSource>(
     options: &Options,
     params: &ParamValues,
 ) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
+    match options.capture_up {
+        Some(given) => evaluate_standing(
+            &skeleton.standing_along(given.axis),
+            reader,
+            sources,
+            options,
+            params,
+        ),
+        None => evaluate_standing(skeleton, reader, sources, options, params),
+    }
+}
+
+/// `up = auto`: the axis the rest pose stands along, from the root up its
+/// spine ([`sanity::spine`]). The joints that give it (the root, the head)
+/// seldom depend on `up`, so the pose evaluated with the default `y` says.
+fn find_up(skeleton: &ir::Skeleton, positions: &[Option<DVec3>]) -> FoundUp {
+    let Some(spine) = sanity::spine(skeleton, positions) else {
+        return FoundUp::CannotTell {
+            why: "the skeleton has no spine from its root, or it has no length in this pose"
+                .to_string(),
+        };
+    };
+    let from = skeleton.joint(skeleton.root()).name.clone();
+    let to = skeleton.joint(spine.end).name.clone();
+    match spine.stands_along() {
+        (axis, true) => FoundUp::Along { axis, from, to },
+        (axis, false) => FoundUp::CannotTell {
+            why: format!(
+                "from `{from}` to `{to}` the pose runs down `{}`",
+                axis.letter()
+            ),
+        },
+    }
+}
+
+/// [`evaluate`] once the vertical axis is the skeleton's `up` (or is to
+/// be found, for `up = auto`).
+fn evaluate_standing<R: FrameSource>(
+    skeleton: &ir::Skeleton,
+    reader: R,
+    sources: &mut SourceMap,
+    options: &Options,
+    params: &ParamValues,
+) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
     let header = reader.header().clone();
     let mut diagnostics = check_capture(skeleton, &header, params);
     diagnostics.extend(params_without_value(skeleton, params));
@@ -752,6 +852,29 @@ pub fn evaluate<R: FrameSource>(
         }
     };
 
+    let found_up = skeleton.up_auto.then(|| {
+        // The spine's direction, from the joints on the pose as the
+        // skeleton stands (its defaults on a scratch copy).
+        let mut scratch = values.clone();
+        let (positions, _) = in_order(
+            skeleton,
+            &needed,
+            unit,
+            &picked,
+            params,
+            &mut scratch,
+            &mut Vec::new(),
+        );
+        find_up(skeleton, &positions)
+    });
+    let standing;
+    let skeleton = match &found_up {
+        Some(FoundUp::Along { axis, .. }) if *axis != skeleton.up => {
+            standing = skeleton.standing_along(*axis);
+            &standing
+        }
+        _ => skeleton,
+    };
     let up = skeleton.up.index();
     let (positions, mut failures) = in_order(
         skeleton,
@@ -814,6 +937,7 @@ pub fn evaluate<R: FrameSource>(
         scene_unit: options.scene_unit,
         capture_up: skeleton.up,
         maya_up: options.maya_up,
+        placement: Placement::default(),
     };
     let mut joints = Vec::with_capacity(skeleton.joints.len());
     let mut lints = Vec::new();
@@ -898,8 +1022,12 @@ pub fn evaluate<R: FrameSource>(
         "read",
     ));
     lints.extend(origin_lints(&rules, &needed, &picked));
+    let facts = SanityFacts {
+        capture_up: options.capture_up,
+        editable: crate::std_skeletons::std_name(sources.name(skeleton.name_span.file)).is_none(),
+    };
     lints.extend(pose_sanity(
-        skeleton, &needed, &header, &picked, &positions, &values,
+        skeleton, &needed, &header, &picked, &positions, &values, &facts,
     ));
     if let Some(finish) = scan.finish.take() {
         // The capture's own lints (W0301, W0302) obey the skeleton's
@@ -919,6 +1047,7 @@ pub fn evaluate<R: FrameSource>(
         pose: picked.pose,
         space,
         params: params::used(skeleton, params, &values),
+        found_up,
     };
     (Some(posed), diagnostics)
 }
@@ -989,6 +1118,12 @@ fn in_order(
     (positions, failures)
 }
 
+/// What the pose sanity lints know of the build besides the pose.
+struct SanityFacts {
+    capture_up: Option<CaptureUp>,
+    editable: bool,
+}
+
 /// The pose sanity lints ([`sanity`]) of the evaluated pose.
 fn pose_sanity(
     skeleton: &ir::Skeleton,
@@ -997,6 +1132,7 @@ fn pose_sanity(
     picked: &pose::Picked,
     positions: &[Option<DVec3>],
     values: &[f64],
+    build: &SanityFacts,
 ) -> Vec<Diagnostic> {
     let Some(evaluated) = positions.iter().copied().collect::<Option<Vec<DVec3>>>() else {
         return Vec::new();
@@ -1014,6 +1150,8 @@ fn pose_sanity(
     let pose = picked.pose.describe();
     let facts = sanity::PoseFacts {
         skeleton,
+        capture_up: build.capture_up,
+        editable: build.editable,
         positions: &evaluated,
         unit: header.units,
         units_span: header.units_span,
@@ -1032,9 +1170,14 @@ pub fn first_frame_sanity<R: FrameSource>(
     skeleton: &ir::Skeleton,
     reader: R,
     sources: &mut SourceMap,
+    capture_up: Option<CaptureUp>,
     params: &ParamValues,
 ) -> Vec<Diagnostic> {
-    let (posed, diagnostics) = evaluate(skeleton, reader, sources, &Options::default(), params);
+    let options = Options {
+        capture_up,
+        ..Options::default()
+    };
+    let (posed, diagnostics) = evaluate(skeleton, reader, sources, &options, params);
     if posed.is_none() {
         return Vec::new();
     }

@@ -545,7 +545,7 @@ impl Model {
                     format!("{format}'s world is {} up", axis.letter()),
                     whole,
                 )],
-                axis,
+                axis: ast::UpAxis::Axis(axis),
                 axis_span: whole,
                 span: whole,
             });

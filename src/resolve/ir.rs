@@ -37,8 +37,12 @@ pub struct Skeleton {
     pub name_span: Span,
     /// `///` lines before the skeleton.
     pub docs: Vec<String>,
-    /// The capture's vertical axis (`up = ...`, default `y`).
+    /// The capture's vertical axis (`up = ...`, default `y`); with
+    /// `up = auto`, `y` until `eval` finds the axis the rest pose stands
+    /// along (see [`Skeleton::standing_along`]).
     pub up: Axis,
+    /// `up = auto`: `up` is the default, to be found from the rest pose.
+    pub up_auto: bool,
     /// Where `up` was set (in this skeleton or the base it inherits it
     /// from); None when it is the default `y`.
     pub up_span: Option<Span>,
@@ -499,6 +503,17 @@ impl Frame {
 }
 
 impl Skeleton {
+    /// This skeleton with `up` the capture's vertical axis as the build
+    /// found it (`--capture-up`, the project file, or the axis of `up =
+    /// auto`): what every stage after the rest pose evaluates with.
+    pub fn standing_along(&self, up: Axis) -> Skeleton {
+        Skeleton {
+            up,
+            up_auto: false,
+            ..self.clone()
+        }
+    }
+
     pub fn joint(&self, id: JointId) -> &Joint {
         &self.joints[id.index()]
     }
@@ -855,10 +870,16 @@ pub enum Length {
         millimetres: f64,
         span: Span,
     },
-    /// `P.x`, `P.y`, `P.z`, or `P.up` (already resolved to an axis).
+    /// `P.x`, `P.y`, `P.z`.
     Component {
         point: Box<Point>,
         axis: Axis,
+        span: Span,
+    },
+    /// `P.up`: along the skeleton's `up`, which `--capture-up` or `up =
+    /// auto` may settle only when the skeleton is built on a capture.
+    Up {
+        point: Box<Point>,
         span: Span,
     },
     /// A parameter of type Length (its value in millimetres).
@@ -906,6 +927,7 @@ impl Length {
         match self {
             Length::Literal { span, .. }
             | Length::Component { span, .. }
+            | Length::Up { span, .. }
             | Length::Param { span, .. }
             | Length::Let { span, .. }
             | Length::Negate { span, .. }
@@ -919,7 +941,7 @@ impl Length {
     fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
         match self {
             Length::Literal { .. } | Length::Param { .. } | Length::Let { .. } => {}
-            Length::Component { point, .. } => point.visit(f),
+            Length::Component { point, .. } | Length::Up { point, .. } => point.visit(f),
             Length::Negate { operand, .. } => operand.visit_points(f),
             Length::Sum { a, b, .. }
             | Length::Else {
@@ -946,7 +968,7 @@ impl Length {
             Length::Literal { .. } => {}
             Length::Param { param, .. } => f(Leaf::Param(*param)),
             Length::Let { id, .. } => f(Leaf::Let(*id)),
-            Length::Component { point, .. } => point.visit_leaves(f),
+            Length::Component { point, .. } | Length::Up { point, .. } => point.visit_leaves(f),
             Length::Negate { operand, .. } => operand.visit_leaves(f),
             Length::Sum { a, b, .. }
             | Length::Else {
