@@ -155,6 +155,26 @@ struct RowHistory {
     reported_blank: bool,
     reported_numbering: bool,
     reported_time: bool,
+    /// The TAB fields of the last row read, to tell a last line cut short
+    /// from the rows before it.
+    last_fields: usize,
+    /// The last line, cut in the middle (see [`TrcReader::is_cut_row`]).
+    cut_row: Option<CutRow>,
+}
+
+/// A last line that stops in the middle of a row: no line end and fewer
+/// fields than the row before it.
+#[derive(Debug)]
+struct CutRow {
+    /// Its 1-based line.
+    line: usize,
+    fields: usize,
+    text: String,
+}
+
+/// The TAB-separated fields of a line.
+fn field_count(line: &[u8]) -> usize {
+    memchr::memchr_iter(b'\t', line).count() + 1
 }
 
 /// Reads a TRC capture row by row.
@@ -193,6 +213,10 @@ pub const MAX_LINE_BYTES: usize = 16 * 1024 * 1024;
 enum LineRead {
     /// A line is in the buffer.
     Line,
+    /// The last line of the input is in the buffer, and the input ended
+    /// before its line end: a file without a final newline, or one cut
+    /// in the middle of its last line.
+    Unterminated,
     /// The input has ended.
     End,
     /// The line was longer than [`MAX_LINE_BYTES`]: it was read to its end
@@ -239,7 +263,11 @@ fn read_line<R: BufRead>(input: &mut R, buffer: &mut Vec<u8>) -> std::io::Result
     while buffer.last() == Some(&b'\r') {
         buffer.pop();
     }
-    Ok(LineRead::Line)
+    Ok(if found_end {
+        LineRead::Line
+    } else {
+        LineRead::Unterminated
+    })
 }
 
 /// The error for a line above [`MAX_LINE_BYTES`]; `span` covers the start
@@ -297,7 +325,7 @@ impl<R: BufRead> TrcReader<R> {
                     too_long = Some((index, bytes));
                     break;
                 }
-                Ok(LineRead::Line) => {
+                Ok(LineRead::Line | LineRead::Unterminated) => {
                     let mut bytes: &[u8] = &line;
                     if index == 0 {
                         bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
@@ -403,6 +431,19 @@ impl<R: BufRead> TrcReader<R> {
                 }
                 match read_line(&mut self.input, &mut self.line) {
                     Ok(LineRead::Line) => {}
+                    Ok(LineRead::Unterminated) => {
+                        if self.is_cut_row() {
+                            // The row is not read: its missing cells are
+                            // the cut, not gaps of its markers.
+                            self.at_end = true;
+                            self.history.cut_row = Some(CutRow {
+                                line: self.next_line + 1,
+                                fields: field_count(&self.line),
+                                text: line_text(&self.line),
+                            });
+                            return Ok(false);
+                        }
+                    }
                     Ok(LineRead::End) => {
                         self.at_end = true;
                         return Ok(false);
@@ -450,8 +491,19 @@ impl<R: BufRead> TrcReader<R> {
                 return Err(self.row_diagnostic(problem, line_index, sources));
             }
             self.check_order(frame, line_index, sources);
+            self.history.last_fields = field_count(&self.line);
             return Ok(true);
         }
+    }
+
+    /// Whether the line in the buffer, the input's last and without a line
+    /// end, stops in the middle of a row: it has fewer fields than the row
+    /// before it (a file whose last row is whole but lacks a final newline
+    /// is read as usual).
+    fn is_cut_row(&self) -> bool {
+        self.history.rows > 0
+            && !self.line.iter().all(|b| b.is_ascii_whitespace())
+            && field_count(&self.line) < self.history.last_fields
     }
 
     /// Adds the current line to `sources` as a one-line snippet, so that a
@@ -615,14 +667,20 @@ impl<R: BufRead> TrcReader<R> {
     /// rows, frame numbering); call after the last frame. When reading
     /// stopped early, only the warnings about the rows read are returned.
     /// A capture without a single row is an error here.
-    pub fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
-        let _ = sources;
-        let mut diagnostics = self.warnings;
+    pub fn finish(mut self, sources: &mut SourceMap) -> Vec<Diagnostic> {
+        let mut diagnostics = std::mem::take(&mut self.warnings);
         let header = &self.header;
         if !self.at_end {
             return diagnostics;
         }
         let rows = self.history.rows + self.history.failed_rows;
+        if let Some(cut) = &self.history.cut_row {
+            diagnostics.push(self.cut_row_warning(cut, sources));
+            // The declared count is off because of the cut, which the
+            // warning says; a second warning would send the user to
+            // re-export the header.
+            return diagnostics;
+        }
         if rows == 0 {
             diagnostics.push(
                 Diagnostic::new(
@@ -656,6 +714,37 @@ impl<R: BufRead> TrcReader<R> {
             }
         }
         diagnostics
+    }
+
+    /// W0315: the last line stops in the middle of a row; the rows before
+    /// it were read.
+    fn cut_row_warning(&self, cut: &CutRow, sources: &mut SourceMap) -> Diagnostic {
+        let header = &self.header;
+        let snippet = sources.add_snippet(header.file_name.clone(), cut.text.clone(), cut.line - 1);
+        let end = sources_len(sources, snippet);
+        let mut d = Diagnostic::new(
+            &codes::CAPTURE_CUT_SHORT,
+            format!(
+                "the capture `{}` ends in the middle of its last row (line {}): frame {} is the last whole frame",
+                header.file_name, cut.line, self.history.last_number
+            ),
+        )
+        .with_primary(
+            Span::new(snippet, end..end),
+            format!(
+                "the file ends here, after {} of a row's {} fields",
+                cut.fields, self.history.last_fields
+            ),
+        )
+        .with_note("the cut row is not read; its missing cells are not counted as gaps");
+        if let (Some(declared), Some(span)) = (header.declared_frames, header.declared_frames_span) {
+            d = d.with_secondary(span, format!("`NumFrames` is {declared}")).with_note(format!(
+                "the header declares {}; the file holds {}",
+                words::count(declared, "frame"),
+                words::count(self.history.rows + self.history.failed_rows, "whole row")
+            ));
+        }
+        d.with_help("copy the file again from the capture system; an interrupted transfer is the usual cause")
     }
 
     /// Reads every remaining row and counts frames, gaps and exact zeros

@@ -242,6 +242,13 @@ registry! {
         "a rule uses a label the C3D capture has twice",
         "C3D files often repeat a label (placeholder points, the raw and the processed copy of a marker). skelc reads such files and warns (W0311), but a rule that uses a repeated label cannot know which of the points it means, so it is an error naming both points.\n\nExample: a BTS file whose POINT:LABELS holds `c7` as point 19 and again as point 23, and a rule `joint neck = c7`.\n\nFix: rename one of the points in the capture (POINT:LABELS), or use another marker in the rule.";
 
+    SEVERAL_SUBJECTS = "E0315" "several_subjects" error,
+        "the capture holds several subjects and none was chosen",
+        "Vicon Nexus labels a subject's markers `SUBJECT:MARKER` (`Justin:LFHD`). When every prefixed label has the same prefix, skelc strips it for matching and says which subject it used. A capture whose labels carry several prefixes holds several subjects in one take, and a build or check that needs markers must be told which one the skeleton is: the error lists the subjects.\n\nExample: a take of two actors, labelled `Anna:LFHD` ... and `Ben:LFHD` ...\n\nFix: pass `--subject NAME` (`skelc markers` lists the subjects); a batch over one capture with `--subject A --subject B` builds one skeleton per subject.";
+    UNKNOWN_SUBJECT = "E0316" "unknown_subject" error,
+        "`--subject` names a subject the capture does not hold",
+        "`--subject NAME` picks the markers labelled `NAME:MARKER`; the capture has no label with that prefix. The error lists the subjects it has, with the closest one when the name looks misspelt (subject names are compared exactly, case included).\n\nFix: pass one of the subjects `skelc markers` lists.";
+
     // ---- E04xx: evaluation --------------------------------------------------
     MARKER_NOT_IN_CAPTURE = "E0401" "marker_not_in_capture" error,
         "the skeleton needs a marker that the capture does not have",
@@ -431,6 +438,13 @@ registry! {
     MODEL_MARKERS_NOT_IN_CAPTURE = "W0313" "model_markers_not_in_capture" lint,
         "markers of an imported model are not usable in the capture",
         "`skelc import MODEL --trc CAPTURE` draws every joint's rule only from the model's markers that the capture has, once. A marker the capture lacks (the medial knee and ankle markers of a gait protocol are taken off after the static trial) or labels two points is left out of every rule; the `.skel` names it in a comment above its joint and in the marker set. A segment left with none of its markers is placed like a segment without markers (halfway between its parent and the segment below it, or at its parent).\n\nExample: an OpenSim gait model imported against its walking trial, which has `R.Thigh.Upper`, `R.Thigh.Front` and `R.Thigh.Rear` but not `R.Knee.Lat` and `R.Knee.Med`: `joint femur_r = avg(\"R.Thigh.Upper\", \"R.Thigh.Front\", \"R.Thigh.Rear\")`.\n\nFix: none needed; import against a trial that has every marker (the static trial) to use them all.";
+
+    C3D_POINTER_PAST_SECTION = "W0314" "c3d_pointer_past_section" lint,
+        "a C3D parameter record points past the end of the parameter section",
+        "Each record of the parameter section holds a pointer to the next one. Some writers (an SGI/MIPS integer file of the C3D.org samples) leave garbage in the last record's pointer: the record and its data lie well inside the section, the rest of the section is zeros, and the pointer points past the section's end. skelc reads the chain up to that record, as py-c3d and ezc3d do, and says at which byte the pointer is. Only a record whose own bytes do not fit in the section is damage (E0312).\n\nFix: none needed if the capture reads as expected (`skelc markers`); a C3D editor that rewrites the file repairs the pointer.";
+    CAPTURE_CUT_SHORT = "W0315" "capture_cut_short" lint,
+        "the capture ends in the middle of a frame",
+        "The file stops inside a frame: a C3D whose data section ends inside a frame, or a TRC whose last row stops in the middle of a line (no line end, fewer cells than the other rows). A broken or interrupted transfer is the usual cause. skelc reads the whole frames before the cut and says which frame is the last whole one; the cut frame is not read, and its missing cells are not counted as marker gaps.\n\nFix: copy the file again from the capture system; the whole frames can be used as they are (`--frame`, `--animate A..B`).";
 
     // ---- W04xx: runtime lints ----------------------------------------------
     ZERO_LENGTH_BONE = "W0401" "zero_length_bone" lint,

@@ -109,6 +109,9 @@ pub struct C3dReader<R: BufRead> {
     keep_zeros: bool,
     /// The description's line about the frames, for data problems.
     frames_span: Span,
+    /// The warning of a file cut inside its data, after its whole frames
+    /// were read; [`C3dReader::finish`] returns it.
+    cut: Option<Diagnostic>,
 }
 
 /// The description of a C3D file that the [`SourceMap`] holds in place of
@@ -668,10 +671,34 @@ impl<R: BufRead> C3dReader<R> {
             first_label_range = Some(d.line("POINT:LABELS: no points", "POINT:LABELS"));
         }
 
+        let stray = p.stray_pointer.as_ref().map(|stray| {
+            let line = format!(
+                "parameter chain: ends at {}, whose pointer (byte {}) points at byte {}, past the section's end at byte {}",
+                stray.record, stray.offset, stray.target, stray.section_end
+            );
+            (d.line(&line, &format!("byte {}", stray.offset)), stray)
+        });
         let file = sources.add(format!("{file_name} (parameters)"), d.text);
         let span = |r: std::ops::Range<usize>| Span::new(file, r);
         let marker_row_span = span(first_label_range.unwrap_or(0..0));
         let mut warnings = Vec::new();
+        if let Some((range, stray)) = stray {
+            warnings.push(
+                Diagnostic::new(
+                    &codes::C3D_POINTER_PAST_SECTION,
+                    format!(
+                        "the pointer after the parameter record `{}` of `{file_name}` (byte {}) points past the end of the parameter section",
+                        stray.record, stray.offset
+                    ),
+                )
+                .with_primary(span(range), format!("points at byte {}", stray.target))
+                .with_note(format!(
+                    "the section ends at byte {}; skelc reads the parameters up to `{}`, as py-c3d and ezc3d do",
+                    stray.section_end, stray.record
+                ))
+                .with_help("none needed if the capture reads as expected; a C3D editor that saves the file again repairs the pointer"),
+            );
+        }
         for (range, pending) in later {
             let help = "pass `--capture-unit m` (or `cm`, `mm`) to give the capture's unit, or `allow c3d_units_assumed` once checked";
             let (message, label) = match pending {
@@ -853,6 +880,7 @@ impl<R: BufRead> C3dReader<R> {
             at_end: false,
             keep_zeros: false,
             frames_span: span(frames_range),
+            cut: None,
         };
         Ok((reader, warnings))
     }
@@ -885,8 +913,9 @@ impl<R: BufRead> C3dReader<R> {
     }
 
     /// Reads the next frame into `frame`. `Ok(false)` after the last
-    /// declared frame. A frame the file does not hold (it ends early) is an
-    /// error with the byte offset; reading stops there.
+    /// declared frame, or at a frame the file does not hold whole (it was
+    /// cut: a warning from [`C3dReader::finish`]). A file that ends before
+    /// its first whole frame is an error with the byte offset.
     pub fn next_frame(
         &mut self,
         frame: &mut Frame,
@@ -920,6 +949,35 @@ impl<R: BufRead> C3dReader<R> {
         if got < self.buffer.len() {
             self.at_end = true;
             let end = offset + got as u64;
+            if self.frames_read > 0 {
+                // A cut file holds whole frames: they are read, and the cut
+                // is one warning at the end.
+                let last = number - 1;
+                let inside = if got == 0 { "before" } else { "inside" };
+                self.cut = Some(
+                    Diagnostic::new(
+                        &codes::CAPTURE_CUT_SHORT,
+                        format!(
+                            "the C3D file `{}` ends at byte {end}, {inside} frame {number}: frame {last} is the last whole frame",
+                            self.header.file_name
+                        ),
+                    )
+                    .with_primary(
+                        self.frames_span,
+                        format!(
+                            "frame {number} should be at bytes {offset} to {}",
+                            offset + self.info.frame_bytes as u64 - 1
+                        ),
+                    )
+                    .with_note(format!(
+                        "the file declares {} and holds {}; skelc reads those",
+                        words::count(self.info.frames, "frame"),
+                        words::count(self.frames_read, "whole frame")
+                    ))
+                    .with_help(TRUNCATED_HELP),
+                );
+                return Ok(false);
+            }
             return Err(Diagnostic::new(
                 &codes::TRUNCATED_C3D,
                 format!(
@@ -957,10 +1015,13 @@ impl<R: BufRead> C3dReader<R> {
         Ok(true)
     }
 
-    /// Warnings that need the whole file; a capture without frames is an
-    /// error here.
+    /// Warnings that need the whole file (a file cut inside its data); a
+    /// capture without frames is an error here.
     pub fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
         let _ = sources;
+        if let Some(cut) = self.cut {
+            return vec![cut];
+        }
         if self.at_end && self.info.frames == 0 {
             let (message, label) = if self.info.points == 0 {
                 (

@@ -195,6 +195,22 @@ pub struct Parameters {
     pub processor: Processor,
     pub groups: Vec<Group>,
     pub parameters: Vec<Parameter>,
+    /// A record's pointer to the next that points past the section's end,
+    /// where the chain was taken to end.
+    pub stray_pointer: Option<StrayPointer>,
+}
+
+/// A pointer to the next record that points past the parameter section's
+/// end: the chain ends at its record (which fitted), with a warning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrayPointer {
+    /// Byte offset of the pointer in the file.
+    pub offset: u64,
+    /// The record it ends (`POINT:LABELS`).
+    pub record: String,
+    /// Where it points, and where the section ends (byte offsets).
+    pub target: u64,
+    pub section_end: u64,
 }
 
 /// A damaged record: where and what.
@@ -213,13 +229,16 @@ const MAX_RECORDS: usize = 40_000;
 impl Parameters {
     /// Parses the records of a parameter section (`bytes` starts with its
     /// 4-byte header). The chain ends at a record with a zero-length name,
-    /// a zero pointer, or the end of the section.
+    /// a zero pointer, the end of the section, or a pointer past it (kept
+    /// in [`Parameters::stray_pointer`]). Only a record whose own bytes run
+    /// past the section, or a pointer that goes backwards, is damage.
     pub fn parse(bytes: Vec<u8>, offset: u64, processor: Processor) -> Result<Parameters, Damage> {
         let mut groups = Vec::new();
         let mut parameters = Vec::new();
         let len = bytes.len();
         let at = |pos: usize| offset + pos as u64;
         let mut pos = 4usize;
+        let mut stray_pointer = None;
         for _ in 0..MAX_RECORDS {
             if pos + 2 > len {
                 break;
@@ -321,16 +340,16 @@ impl Parameters {
             let new = name_end + next as usize;
             if new >= len {
                 // The last record of some writers points just past the
-                // section; a pointer further out is damage.
+                // section. A pointer further out ends the chain too, as
+                // py-c3d and ezc3d read it (a MIPS writer leaves garbage in
+                // the last record's pointer): the record itself fitted, so
+                // only the reader's word on it is owed.
                 if new > len + 512 {
-                    return Err(Damage {
+                    stray_pointer = Some(StrayPointer {
                         offset: at(name_end),
-                        what: format!(
-                            "the pointer to the record after `{}` points at byte {}, past the end of the parameter section at byte {}",
-                            record_name(&groups, &parameters),
-                            at(new),
-                            at(len)
-                        ),
+                        record: record_name(&groups, &parameters),
+                        target: at(new),
+                        section_end: at(len),
                     });
                 }
                 break;
@@ -342,6 +361,7 @@ impl Parameters {
             processor,
             groups,
             parameters,
+            stray_pointer,
         })
     }
 
