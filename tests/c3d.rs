@@ -229,8 +229,11 @@ fn empty_and_repeated_labels_are_warnings_and_the_file_is_read() {
 /// Cut the file at every section boundary and inside each section: always
 /// an error with the byte offset (or the frames before the cut), never a
 /// panic.
+/// A file cut before its first whole frame is an error with the byte
+/// offset; one cut later holds its whole frames, read, and the cut is one
+/// warning (W0315) naming the last whole frame.
 #[test]
-fn a_truncated_file_is_an_error_with_the_byte_offset() {
+fn a_truncated_file_is_an_error_or_its_whole_frames_with_a_warning() {
     let mut c3d = C3d::new(&["A", "B", "C"], sample(3, 4));
     c3d.analog_words = 2;
     let bytes = c3d.bytes();
@@ -272,19 +275,52 @@ fn a_truncated_file_is_an_error_with_the_byte_offset() {
             }
             Ok((mut reader, _)) => {
                 assert!(cut >= data, "cut at {cut} opened");
-                let error = read_all(&mut reader, &mut sources).expect_err("frames missing");
-                assert_eq!(error.code.id, "E0311");
-                assert!(
-                    error.message.contains(&format!("ends at byte {cut}")),
-                    "{}",
-                    error.message
-                );
                 let whole = (cut - data) / frame;
-                assert_eq!(reader.rows_read(), whole as u64, "cut at {cut}");
-                check_labels(&[error], &sources);
+                let problem = if whole == 0 {
+                    let error = read_all(&mut reader, &mut sources).expect_err("no whole frame");
+                    assert_eq!(error.code.id, "E0311");
+                    assert_eq!(reader.rows_read(), 0, "cut at {cut}");
+                    error
+                } else {
+                    let frames = read_all(&mut reader, &mut sources).expect("whole frames");
+                    assert_eq!(frames.len(), whole, "cut at {cut}");
+                    let warnings = reader.finish(&mut sources);
+                    assert_eq!(warnings.len(), 1, "cut at {cut}: {warnings:?}");
+                    assert_eq!(warnings[0].code.id, "W0315");
+                    assert!(
+                        warnings[0]
+                            .message
+                            .ends_with(&format!("frame {whole} is the last whole frame")),
+                        "{}",
+                        warnings[0].message
+                    );
+                    warnings[0].clone()
+                };
+                assert!(
+                    problem.message.contains(&format!("ends at byte {cut}")),
+                    "{}",
+                    problem.message
+                );
+                check_labels(&[problem], &sources);
             }
         }
     }
+}
+
+/// The bytes of `c3d` with the last parameter record's pointer (that of
+/// POINT:LABELS, the writer's last) made garbage pointing far past the
+/// section, as a MIPS/SGI writer of the C3D.org samples leaves it.
+fn garbage_last_pointer(c3d: &C3d) -> Vec<u8> {
+    let bytes = c3d.bytes();
+    let labels = bytes
+        .windows(6)
+        .position(|w| w == b"LABELS")
+        .expect("a LABELS record");
+    let garbage = match c3d.processor {
+        Proc::Mips => 0x3a7fu16.to_be_bytes(),
+        _ => 0x3a7fu16.to_le_bytes(),
+    };
+    patched(&bytes, labels + 6, &garbage)
 }
 
 fn patched(bytes: &[u8], at: usize, with: &[u8]) -> Vec<u8> {
@@ -303,11 +339,6 @@ fn bad_pointers_and_huge_counts_are_errors_not_panics() {
         (
             "pointer backwards",
             patched(&bytes, group_pointer, &(-40i16).to_le_bytes()),
-            "E0312",
-        ),
-        (
-            "pointer far out",
-            patched(&bytes, group_pointer, &(30000i16).to_le_bytes()),
             "E0312",
         ),
         ("no processor", patched(&bytes, 512 + 3, &[7]), "E0310"),
@@ -361,23 +392,34 @@ fn bad_pointers_and_huge_counts_are_errors_not_panics() {
         check_labels(&errors, &sources);
     }
 
+    // A pointer far past the section ends the chain there with a warning
+    // (W0314): the first group's, and every parameter after it is left
+    // out, so the header's fallbacks serve.
+    let far = patched(&bytes, group_pointer, &(30000i16).to_le_bytes());
+    let mut sources = SourceMap::new();
+    let (_, warnings) = open("far.c3d", far, &mut sources).expect("opens");
+    assert_eq!(warnings[0].code.id, "W0314", "{warnings:?}");
+    assert!(warnings[0].message.contains(&format!("(byte {group_pointer})")));
+    check_labels(&warnings, &sources);
+
     // A frame count far above the data: the frames there are read, then
-    // an error at the first missing one; nothing is sized by the count.
+    // the cut is a warning; nothing is sized by the count.
     let mut huge = C3d::new(&["A"], sample(1, 2));
     huge.header_only = true;
     let mut bytes = huge.bytes();
     bytes[8..10].copy_from_slice(&65000u16.to_le_bytes());
     let mut sources = SourceMap::new();
     let (mut reader, _) = open("huge.c3d", bytes, &mut sources).expect("opens");
-    let error = read_all(&mut reader, &mut sources).expect_err("short");
-    assert_eq!(error.code.id, "E0311");
-    assert!(
-        error.message.contains("declares 65000 frames"),
-        "{}",
-        error.message
-    );
+    let frames = read_all(&mut reader, &mut sources).expect("the whole frames");
     // The writer pads the data to a block: 512 bytes hold 32 frames.
-    assert_eq!(reader.rows_read(), 32);
+    assert_eq!(frames.len(), 32);
+    let warnings = reader.finish(&mut sources);
+    assert_eq!(warnings[0].code.id, "W0315");
+    assert!(
+        warnings[0].notes[0].contains("declares 65000 frames"),
+        "{:?}",
+        warnings[0].notes
+    );
 }
 
 /// A float POINT:USED (found by the fuzzer: 2e12 points made the reader
@@ -590,8 +632,17 @@ fn case_inputs() -> Vec<(&'static str, Vec<u8>)> {
     let (_, data, _) = good.layout();
     let mut cut = good.bytes();
     cut[8..10].copy_from_slice(&10u16.to_le_bytes());
-    cut.truncate(data + 3 * 32 + 10);
+    // Inside the first frame: no whole frame to read.
+    cut.truncate(data + 10);
     cases.push(("E0311-truncated-c3d/take.c3d", cut));
+    let mut cut = good.bytes();
+    cut[8..10].copy_from_slice(&10u16.to_le_bytes());
+    cut.truncate(data + 3 * 32 + 10);
+    cases.push(("W0315-capture-cut-short-c3d/take.c3d", cut));
+    cases.push((
+        "W0314-c3d-pointer-past-section/take.c3d",
+        garbage_last_pointer(&good),
+    ));
     let group_pointer = 512 + 4 + 2 + 5;
     cases.push((
         "E0312-corrupt-c3d/take.c3d",

@@ -352,13 +352,38 @@ pub fn motion_lints(
 }
 
 /// The time steps of the animated frames, counted as they are read: the
-/// steps more than 1% off `1 / rate`, and the first of them.
+/// steps that differ from `1 / rate` by more than the written times allow,
+/// and the first of them.
+///
+/// Times are written rounded (OpenSim writes milliseconds: steps of 0.016
+/// and 0.017 s at 60 Hz), so a step may differ from `1 / rate` by less
+/// than one unit of the last decimal written (each of its two times by
+/// less than half of one) and still be regular; and by 1% of the step,
+/// for times written as sums of floats. The decimals are those of the
+/// most precise time seen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeSteps {
     step: f64,
     previous: Option<(i64, f64)>,
+    /// The most decimals a time needed so far (at most [`MAX_DECIMALS`]).
+    decimals: u32,
     count: u64,
     first: Option<(i64, i64, f64)>,
+}
+
+/// Times with more decimals than this are taken as exact: the 1% rule
+/// alone judges them.
+const MAX_DECIMALS: u32 = 9;
+
+/// The decimals `time` is written with: the fewest that give it back
+/// (to a thousandth of the last one, for the float noise of a parse).
+fn decimals_of(time: f64) -> u32 {
+    (0..MAX_DECIMALS)
+        .find(|&d| {
+            let scaled = time * 10f64.powi(d as i32);
+            (scaled - scaled.round()).abs() < 1e-3
+        })
+        .unwrap_or(MAX_DECIMALS)
 }
 
 impl TimeSteps {
@@ -366,16 +391,36 @@ impl TimeSteps {
         TimeSteps {
             step: 1.0 / rate,
             previous: None,
+            decimals: 0,
             count: 0,
             first: None,
         }
     }
 
+    /// The unit of the times' last decimal: a step of rounded times is
+    /// less than this from its true value (0 for times taken as exact).
+    fn rounding(&self) -> f64 {
+        if self.decimals >= MAX_DECIMALS {
+            0.0
+        } else {
+            10f64.powi(-(self.decimals as i32))
+        }
+    }
+
+    /// Whether a step `dt` is off `1 / rate` by more than 1% and by as
+    /// much as the rounding (a hair less: the float noise of the
+    /// subtraction).
+    fn irregular(&self, dt: f64) -> bool {
+        let off = (dt - self.step).abs();
+        off > 0.01 * self.step && off >= self.rounding() * (1.0 - 1e-6)
+    }
+
     /// The next animated frame's Frame# and Time.
     pub fn add(&mut self, number: i64, time: f64) {
+        self.decimals = self.decimals.max(decimals_of(time));
         if let Some((previous, before)) = self.previous {
             let dt = time - before;
-            if (dt - self.step).abs() > 0.01 * self.step {
+            if self.irregular(dt) {
                 self.count += 1;
                 self.first.get_or_insert((previous, number, dt));
             }
@@ -384,8 +429,8 @@ impl TimeSteps {
     }
 }
 
-/// W0412: a time step more than 1% off `1 / rate` (for BVH, which holds
-/// one frame time).
+/// W0412: a time step off `1 / rate` by more than 1% and the rounding of
+/// the written times (for BVH, which holds one frame time).
 pub fn irregular_rate(header: &TrcHeader, steps: &TimeSteps) -> Option<Diagnostic> {
     let step = 1.0 / header.data_rate;
     if !step.is_finite() || step <= 0.0 {
@@ -394,8 +439,6 @@ pub fn irregular_rate(header: &TrcHeader, steps: &TimeSteps) -> Option<Diagnosti
     let count = steps.count;
     let first = steps.first;
     let (a, b, dt) = first?;
-    // Rounded to a nanosecond: the difference of two times as written.
-    let dt = (dt * 1e9).round() / 1e9;
     Some(
         Diagnostic::new(
             &codes::IRREGULAR_RATE,
@@ -409,10 +452,56 @@ pub fn irregular_rate(header: &TrcHeader, steps: &TimeSteps) -> Option<Diagnosti
             format!("the BVH's frame time is 1 / {} s", header.data_rate),
         )
         .with_note(format!(
-            "the step from frame {a} to frame {b} is {dt} s, more than 1% off {step} s ({} {} so)",
+            "the step from frame {a} to frame {b} is {} s, {} s off {} s ({} {} so)",
+            words::seconds(dt),
+            words::seconds((dt - step).abs()),
+            words::seconds(step),
             words::count(count, "step"),
-            if count == 1 { "is" } else { "are" }
+            words::is_are(count)
         ))
+        .with_note(if steps.rounding() > 0.0 {
+            format!(
+                "the times are written to {} s, so a regular step is less than {} s off 1 / rate; this one is more than 1% off too",
+                words::seconds(steps.rounding()),
+                words::seconds(steps.rounding())
+            )
+        } else {
+            "a step is irregular when it is more than 1% off 1 / rate".to_string()
+        })
         .with_help("resample the capture to a constant rate, correct its `DataRate`, or `allow irregular_rate`"),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn steps(rate: f64, times: &[f64]) -> TimeSteps {
+        let mut steps = TimeSteps::new(rate);
+        for (n, &t) in times.iter().enumerate() {
+            steps.add(n as i64 + 1, t);
+        }
+        steps
+    }
+
+    #[test]
+    fn times_rounded_to_the_millisecond_are_a_regular_rate() {
+        // OpenSim's 60 Hz: 0, 0.017, 0.033, 0.050, ...
+        let times: Vec<f64> = (0..120)
+            .map(|n| (f64::from(n) / 60.0 * 1000.0).round() / 1000.0)
+            .collect();
+        let regular = steps(60.0, &times);
+        assert_eq!(regular.count, 0, "{regular:?}");
+        assert_eq!(regular.rounding(), 0.001);
+        // A dropped frame is a step of 0.033 s: irregular.
+        let mut dropped = times.clone();
+        dropped.remove(50);
+        assert_eq!(steps(60.0, &dropped).count, 1);
+        // Exact floats are judged by the 1% rule alone.
+        let exact: Vec<f64> = (0..10).map(|n| f64::from(n) / 60.0).collect();
+        let judged = steps(60.0, &exact);
+        assert_eq!((judged.count, judged.rounding()), (0, 0.0));
+        // Two decimals at 100 Hz: a step of 0.02 s is a whole unit off.
+        assert_eq!(steps(100.0, &[0.0, 0.01, 0.03]).count, 1);
+    }
 }

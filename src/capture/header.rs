@@ -528,7 +528,11 @@ pub(crate) fn parse(
             orig_data_start_frame,
             header_file: file,
             c3d: None,
-        },
+            subjects: Vec::new(),
+            subject: None,
+            dropped: Vec::new(),
+        }
+        .with_subjects(),
         warnings,
         line5_is_data,
     })

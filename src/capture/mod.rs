@@ -12,6 +12,7 @@
 
 pub mod c3d;
 mod header;
+pub mod labels;
 mod read_ahead;
 mod row;
 mod source;
@@ -77,12 +78,33 @@ pub struct TrcHeader {
     /// Set when the capture is a C3D file: its processor, storage and
     /// layout. The spans above then point into the description.
     pub c3d: Option<C3dInfo>,
+    /// The subjects of the labels (`Justin` of `Justin:LFHD`), each once,
+    /// in the order of their first label.
+    pub subjects: Vec<String>,
+    /// The subject whose prefix rules leave out: the only one, or the one
+    /// `--subject` picked ([`TrcHeader::choose_subject`]).
+    pub subject: Option<String>,
+    /// Columns no rule means by their label: copies of a repeated label
+    /// that are a gap in every frame ([`TrcHeader::drop_empty_copies`]).
+    pub dropped: Vec<usize>,
 }
 
 impl TrcHeader {
-    /// The index of a marker by exact name.
+    /// The column a rule's marker `name` means (see
+    /// [`TrcHeader::columns_named`]): the first of them.
     pub fn marker_index(&self, name: &str) -> Option<usize> {
-        self.markers.iter().position(|m| m.name == name)
+        self.columns_named(name).first().copied()
+    }
+
+    /// The subject fields of a header whose markers are `markers`: their
+    /// subjects, and the only one chosen.
+    fn with_subjects(mut self) -> TrcHeader {
+        self.subjects = labels::subjects(&self.markers);
+        self.subject = match self.subjects.as_slice() {
+            [only] => Some(only.clone()),
+            _ => None,
+        };
+        self
     }
 
     /// The 0-based data columns (TAB fields of a row) of marker `index`:

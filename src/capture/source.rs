@@ -178,6 +178,28 @@ impl<R: BufRead> CaptureReader<R> {
         }
     }
 
+    fn header_mut(&mut self) -> &mut TrcHeader {
+        match self {
+            CaptureReader::Trc(r) => &mut r.header,
+            CaptureReader::C3d(r) => r.header_mut(),
+        }
+    }
+
+    /// See [`TrcHeader::choose_subject`]: the subject whose prefix rules
+    /// leave out (`--subject`, or the only one).
+    pub fn choose_subject(&mut self, wanted: Option<&str>) -> Result<(), Diagnostic> {
+        self.header_mut().choose_subject(wanted)
+    }
+
+    /// Drops the copies of repeated labels that are a gap in every frame
+    /// of `summary` (a pass over the same capture) and adds a note on
+    /// each to its W0311 in `warnings` (see
+    /// [`TrcHeader::drop_empty_copies`]).
+    pub fn drop_empty_copies(&mut self, summary: &CaptureSummary, warnings: &mut [Diagnostic]) {
+        let dropped = self.header_mut().drop_empty_copies(summary);
+        super::labels::note_dropped_copies(&dropped, warnings);
+    }
+
     /// See [`TrcReader::keep_zeros`].
     pub fn keep_zeros(self, keep: bool) -> CaptureReader<R> {
         match self {

@@ -151,7 +151,13 @@ pub(super) fn run(
 
 /// Builds one capture and writes its output unless it has errors.
 fn build_one(plan: &Plan<'_>, levels: &LintLevels, sources: &SourceMap, job: &Job<'_>) -> Done {
-    let built = build::build_capture(plan, job.capture, Some(job.output), sources.clone());
+    let built = build::build_capture(
+        plan,
+        job.capture,
+        job.subject,
+        Some(job.output),
+        sources.clone(),
+    );
     let diagnostics = levels.apply(built.diagnostics);
     let errors = diagnostics.iter().any(Diagnostic::is_error);
     let (written, failure) = match built.output {

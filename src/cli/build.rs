@@ -39,6 +39,12 @@ pub struct BuildArgs {
     /// The skeleton to build, when the file has several.
     #[arg(long, value_name = "NAME")]
     pub skeleton: Option<String>,
+    /// The subject to build from a capture whose labels are
+    /// `SUBJECT:MARKER` of several subjects; given again (`--subject A
+    /// --subject B`), one skeleton per subject, named by `{subject}` in
+    /// `-o`.
+    #[arg(long, value_name = "NAME")]
+    pub subject: Vec<String>,
     /// Pose from this frame (the Frame# as written in the capture).
     #[arg(long, value_name = "N", conflicts_with_all = ["time", "mean"], allow_negative_numbers = true)]
     pub frame: Option<i64>,
@@ -243,12 +249,16 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         _ => PoseChoice::FirstComplete,
     };
     let prefix = args.prefix.clone().unwrap_or_default();
-    crate::emit::names::check_prefix(&prefix).map_err(|reason| {
-        miette!(
-            help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
-            "{reason}"
-        )
-    })?;
+    for subject in args.subject.iter().map(Some).chain([None]) {
+        crate::emit::names::check_prefix(&prefix_for(&prefix, &args.subject, subject.map(String::as_str))).map_err(
+            |reason| {
+                miette!(
+                    help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
+                    "{reason}"
+                )
+            },
+        )?;
+    }
     let levels = args.lints.checked_levels()?;
     // The project file (skelc.toml) fills in what the flags leave out.
     let mut sources = SourceMap::new();
@@ -285,6 +295,7 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     template::plan_outputs(
         template.as_ref(),
         &settings.trc,
+        &args.subject,
         args.skeleton.as_deref(),
         ext,
     )?;
@@ -308,7 +319,14 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         }
     };
     let skeleton_name = skeleton.map(|s| s.name.as_str());
-    let outputs = template::plan_outputs(template.as_ref(), &settings.trc, skeleton_name, ext)?;
+    let outputs = template::plan_outputs(
+        template.as_ref(),
+        &settings.trc,
+        &args.subject,
+        skeleton_name,
+        ext,
+    )?;
+    let takes = template::takes(&settings.trc, &args.subject);
     // An output named after a skeleton that could not be chosen is not
     // checked: the skeleton's problems are reported instead.
     let named = skeleton.is_some() || !template.as_ref().is_some_and(Template::names_skeleton);
@@ -333,16 +351,16 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
         range,
         settings: &settings,
         gltf_form,
-        progress: settings.trc.len() == 1
+        progress: takes.len() == 1
             && !args.format.is_machine_readable()
             && std::io::IsTerminal::is_terminal(&std::io::stderr()),
         // A batch on several cores keeps them busy with its captures; a
         // capture's own threads would only share the cores with them.
-        motion_threads: settings.trc.len() == 1 || rayon::current_num_threads() < 2,
+        motion_threads: takes.len() == 1 || rayon::current_num_threads() < 2,
     };
-    match (settings.trc.as_slice(), outputs.as_slice()) {
-        ([capture], [path]) => {
-            let built = build_capture(&plan, capture, path.as_deref(), compiled.sources);
+    match (takes.as_slice(), outputs.as_slice()) {
+        ([(capture, subject)], [path]) => {
+            let built = build_capture(&plan, capture, *subject, path.as_deref(), compiled.sources);
             for message in &built.messages {
                 eprintln!("{message}");
             }
@@ -357,13 +375,13 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
             )
         }
         _ => {
-            let jobs: Vec<Job<'_>> = settings
-                .trc
+            let jobs: Vec<Job<'_>> = takes
                 .iter()
                 .zip(&outputs)
-                .filter_map(|(capture, output)| {
+                .filter_map(|(&(capture, subject), output)| {
                     Some(Job {
                         capture,
+                        subject,
                         output: output.as_deref()?,
                     })
                 })
@@ -373,14 +391,30 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     }
 }
 
-/// One capture of a batch and where its output goes.
+/// One capture of a batch (and its subject, with `--subject`) and where
+/// its output goes.
 pub(super) struct Job<'a> {
     pub capture: &'a Path,
+    pub subject: Option<&'a str>,
     pub output: &'a Path,
+}
+
+/// The joints' prefix of a build of `subject`: `--prefix` as given, or,
+/// when several subjects are built, the prefix and the subject as a Maya
+/// namespace of its own (`--prefix chr:` gives `chr:Anna:`), so that the
+/// skeletons can share a scene.
+fn prefix_for(prefix: &str, subjects: &[String], subject: Option<&str>) -> String {
+    match subject {
+        Some(subject) if subjects.len() > 1 && !prefix.is_empty() => {
+            format!("{prefix}{subject}:")
+        }
+        _ => prefix.to_string(),
+    }
 }
 
 /// What every capture of a build shares: the command line, the skeleton
 /// (parsed and resolved once) and the options read from the arguments.
+#[derive(Clone)]
 pub(super) struct Plan<'a> {
     pub args: &'a BuildArgs,
     pub skeleton: &'a ir::Skeleton,
@@ -429,6 +463,7 @@ pub(super) struct Built {
 pub(super) fn build_capture(
     plan: &Plan<'_>,
     capture: &Path,
+    subject: Option<&str>,
     output: Option<&Path>,
     sources: SourceMap,
 ) -> Built {
@@ -439,7 +474,11 @@ pub(super) fn build_capture(
         frames: None,
         output: Ok(None),
     };
-    built.output = build_into(plan, capture, output, &mut built);
+    let plan = Plan {
+        prefix: prefix_for(&plan.prefix, &plan.args.subject, subject),
+        ..plan.clone()
+    };
+    built.output = build_into(&plan, capture, subject, output, &mut built);
     built
 }
 
@@ -448,6 +487,7 @@ pub(super) fn build_capture(
 fn build_into(
     plan: &Plan<'_>,
     capture: &Path,
+    subject: Option<&str>,
     output: Option<&Path>,
     built: &mut Built,
 ) -> miette::Result<Option<Payload>> {
@@ -470,8 +510,13 @@ fn build_into(
     // own problems, the markers it lacks), then the static trial's markers.
     let mut motion_header = None;
     if let Some(motion_trc) = motion_trc {
-        match super::inputs::read_capture_header(&trc_name, motion_trc, sources, args.capture_unit)
-        {
+        match super::inputs::read_capture_header(
+            &trc_name,
+            motion_trc,
+            sources,
+            args.capture_unit,
+            subject,
+        ) {
             Ok((reader, warnings)) => {
                 built.frames = reader.header().declared_frames;
                 diagnostics.extend(
@@ -488,11 +533,17 @@ fn build_into(
             return Ok(None);
         }
     }
+    let machine = args.format.is_machine_readable();
     let reader =
-        match super::inputs::read_capture_header(&rest_name, trc, sources, args.capture_unit) {
+        match super::inputs::read_capture_header(&rest_name, trc, sources, args.capture_unit, subject) {
             Ok((reader, warnings)) => {
                 if args.rest_trc.is_none() {
                     built.frames = reader.header().declared_frames;
+                }
+                if let (Some(subject), false) = (&reader.header().subject, machine) {
+                    built.messages.push(format!(
+                        "skelc: using subject `{subject}` of `{rest_name}`: its labels `{subject}:NAME` are the markers `NAME`"
+                    ));
                 }
                 // The capture's lints obey the skeleton's `allow`.
                 diagnostics.extend(
@@ -529,7 +580,6 @@ fn build_into(
         // The motion's capture; the rest pose's is named beside it.
         posed.capture_file = trc_name.clone();
     }
-    let machine = args.format.is_machine_readable();
     if let eval::Pose::Frame {
         chosen: eval::Chosen::FirstComplete | eval::Chosen::FirstPresent,
         ..
@@ -547,6 +597,7 @@ fn build_into(
         path: capture,
         unit: args.capture_unit,
         keep_zeros: settings.keep_zeros,
+        subject,
     };
     if plan.range.is_none() && args.orient.is_none() && plan.gltf_form.is_none() {
         return emit_static(plan, &posed, picture, diagnostics).map(|b| Some(Payload::Bytes(b)));
@@ -579,7 +630,7 @@ fn build_into(
     diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
     let again = super::inputs::open_capture(capture)?;
     let reader =
-        match super::inputs::read_capture_header(&trc_name, again, sources, args.capture_unit) {
+        match super::inputs::read_capture_header(&trc_name, again, sources, args.capture_unit, subject) {
             // The header's warnings were reported by the first pass (or, with
             // `--rest-trc`, before it).
             Ok((reader, _)) => reader.keep_zeros(settings.keep_zeros),

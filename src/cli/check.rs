@@ -29,6 +29,10 @@ pub struct CheckArgs {
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
     #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
     pub capture_unit: Option<super::build::SceneUnit>,
+    /// The subject to check against, in a capture whose labels are
+    /// `SUBJECT:MARKER` of several subjects.
+    #[arg(long, value_name = "NAME")]
+    pub subject: Option<String>,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
     pub format: Format,
@@ -77,7 +81,14 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
         let keep_zeros = super::project::keep_zeros(args.keep_zeros, args.no_keep_zeros, project);
         for trc in &captures {
             let (problems, frames) =
-                check_capture(trc, keep_zeros, args.capture_unit, &programs, &mut sources)?;
+                check_capture(
+                    trc,
+                    keep_zeros,
+                    args.capture_unit,
+                    args.subject.as_deref(),
+                    &programs,
+                    &mut sources,
+                )?;
             checked.push((trc.display().to_string(), levels.apply(problems), frames));
         }
         diagnostics.extend(levels.apply(found));
@@ -178,13 +189,14 @@ pub(crate) fn check_capture(
     path: &Path,
     keep_zeros: bool,
     unit: Option<super::build::SceneUnit>,
+    subject: Option<&str>,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<(Vec<Diagnostic>, Option<u64>)> {
     let name = path.display().to_string();
     let file = super::inputs::open_capture(path)?;
     let (reader, mut diagnostics) =
-        match super::inputs::read_capture_header(&name, file, sources, unit) {
+        match super::inputs::read_capture_header(&name, file, sources, unit, subject) {
             Ok(opened) => opened,
             Err(problems) if problems.is_empty() => {
                 // The reader always explains why it could not read a header;
@@ -206,7 +218,7 @@ pub(crate) fn check_capture(
         diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
-    diagnostics.extend(pose_checks(path, keep_zeros, unit, programs, sources)?);
+    diagnostics.extend(pose_checks(path, keep_zeros, unit, subject, programs, sources)?);
     Ok((diagnostics, Some(summary.frames)))
 }
 
@@ -223,6 +235,7 @@ fn pose_checks(
     path: &Path,
     keep_zeros: bool,
     unit: Option<super::build::SceneUnit>,
+    subject: Option<&str>,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
@@ -232,7 +245,9 @@ fn pose_checks(
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
         let file = super::inputs::open_capture(path)?;
         // The header's problems were reported by the first reading.
-        let Ok((reader, _)) = super::inputs::read_capture_header(&name, file, sources, unit) else {
+        let Ok((reader, _)) =
+            super::inputs::read_capture_header(&name, file, sources, unit, subject)
+        else {
             continue;
         };
         let reader = reader.keep_zeros(keep_zeros);

@@ -170,7 +170,7 @@ fn capture_header(
     let file = super::inputs::open_capture(path)?;
     let name = path.display().to_string();
     Ok(
-        match super::inputs::read_capture_header(&name, file, sources, None) {
+        match super::inputs::read_capture_header(&name, file, sources, None, None) {
             Ok((reader, _warnings)) => Ok(reader.header().clone()),
             Err(errors) => Err(errors),
         },

@@ -185,18 +185,52 @@ pub type OpenedCapture = Result<
 >;
 
 /// Reads the header of a capture file (TRC or C3D, by content) opened by
-/// [`open_capture`], through the one read buffer every command uses.
+/// [`open_capture`], through the one read buffer every command uses, and
+/// makes the choices on its labels: the subject whose prefix rules leave
+/// out (`subject`, from `--subject`, or the only one; E0316 for one the
+/// capture does not hold), and, for a C3D that repeats labels, the copies
+/// that are a gap in every frame, which rules leave out (found by a pass
+/// over the file before it is read again from its start).
 pub fn read_capture_header(
     name: &str,
     file: std::fs::File,
     sources: &mut crate::source::SourceMap,
     unit: Option<super::build::SceneUnit>,
+    subject: Option<&str>,
 ) -> OpenedCapture {
+    use std::io::Seek as _;
     let options = crate::capture::OpenOptions {
         unit: unit.map(super::build::SceneUnit::unit),
     };
-    let input = std::io::BufReader::with_capacity(CAPTURE_BUFFER_BYTES, file);
-    crate::capture::open(name, input, sources, options)
+    let rewind = file.try_clone().ok();
+    let open = |file: std::fs::File, sources: &mut crate::source::SourceMap| {
+        let input = std::io::BufReader::with_capacity(CAPTURE_BUFFER_BYTES, file);
+        let (mut reader, warnings) = crate::capture::open(name, input, sources, options)?;
+        reader.choose_subject(subject).map_err(|d| vec![d])?;
+        OpenedCapture::Ok((reader, warnings))
+    };
+    let (reader, warnings) = open(file, sources)?;
+    if !reader.header().has_repeated_labels() {
+        return Ok((reader, warnings));
+    }
+    // Not a file that can be read twice (a pipe): every copy is kept.
+    let Some(mut again) = rewind.filter(|mut f| f.stream_position().is_ok()) else {
+        return Ok((reader, warnings));
+    };
+    let labels = reader.header().marker_row_span;
+    // The pass's own problems are those of the reading that follows.
+    let (summary, _) = reader.summarize(&mut crate::source::SourceMap::new());
+    if let Err(err) = again.rewind() {
+        return Err(vec![Diagnostic::new(
+            &codes::NOT_A_TRC,
+            format!("`{name}` could not be read again from its start: {}", plain_io_error(&err)),
+        )
+        .with_primary(labels, "its repeated labels need a second reading")
+        .with_help("check that the file is readable and not being written to")]);
+    }
+    let (mut reader, mut warnings) = open(again, sources)?;
+    reader.drop_empty_copies(&summary, &mut warnings);
+    Ok((reader, warnings))
 }
 
 /// Opens a capture (TRC or C3D: [`read_capture_header`] tells them

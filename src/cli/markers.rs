@@ -37,7 +37,7 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
     let file = super::inputs::open_capture(&args.capture)?;
     let mut sources = SourceMap::new();
     let (reader, mut diagnostics) =
-        match super::inputs::read_capture_header(&name, file, &mut sources, args.capture_unit) {
+        match super::inputs::read_capture_header(&name, file, &mut sources, args.capture_unit, None) {
             Ok(opened) => opened,
             Err(errors) => {
                 super::report(&errors, &sources);
@@ -72,12 +72,12 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
 /// `empty` and `nan` (gaps written so) are keyed by marker name in the
 /// capture's column order, like `markers`.
 ///
-/// The markers are named by [`marker_keys`], so that every key of an
+/// The markers are named by [`crate::capture::labels::keys`], so that every key of an
 /// object is unique even where a C3D capture repeats a label.
 fn json(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> String {
     let empty: Vec<u64> = summary.gaps.iter().map(|g| g.empty).collect();
     let nan: Vec<u64> = summary.gaps.iter().map(|g| g.nan).collect();
-    let keys = marker_keys(header);
+    let keys = crate::capture::labels::keys(&header.markers);
     let document = Document {
         file: &header.file_name,
         markers: keys.iter().map(String::as_str).collect(),
@@ -93,6 +93,7 @@ fn json(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Strin
         empty: PerMarker(&keys, &empty),
         nan: PerMarker(&keys, &nan),
         keep_zeros,
+        subjects: &header.subjects,
         processor: header.c3d.as_ref().map(|c| c.processor.name()),
         storage: header.c3d.as_ref().map(|c| c.storage.name()),
     };
@@ -118,6 +119,9 @@ struct Document<'a> {
     empty: PerMarker<'a>,
     nan: PerMarker<'a>,
     keep_zeros: bool,
+    /// The subjects of `SUBJECT:MARKER` labels, when there are any.
+    #[serde(skip_serializing_if = "<[String]>::is_empty")]
+    subjects: &'a [String],
     /// C3D only: `Intel`, `DEC` or `MIPS`.
     #[serde(skip_serializing_if = "Option::is_none")]
     processor: Option<&'static str>,
@@ -127,7 +131,7 @@ struct Document<'a> {
 }
 
 /// A count per marker, serialized as an object keyed by
-/// [`marker_keys`] in the capture's column order (a `serde_json::Map`
+/// [`crate::capture::labels::keys`] in the capture's column order (a `serde_json::Map`
 /// would sort it by name).
 struct PerMarker<'a>(&'a [String], &'a [u64]);
 
@@ -135,34 +139,6 @@ impl Serialize for PerMarker<'_> {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         serializer.collect_map(self.0.iter().zip(self.1))
     }
-}
-
-/// One unique name per marker column, in column order: its label, except
-/// for a label already used by an earlier column (a C3D capture may
-/// repeat labels), which is written `LABEL#N`, N its 1-based point index
-/// (the `point N` of diagnostics). Without repeated labels the keys are
-/// the labels. `#N` is added again in the unlikely case that the capture
-/// has a label spelt like the key already.
-fn marker_keys(header: &TrcHeader) -> Vec<String> {
-    let labels: std::collections::HashSet<&str> =
-        header.markers.iter().map(|m| m.name.as_str()).collect();
-    let mut used: std::collections::HashSet<String> = std::collections::HashSet::new();
-    header
-        .markers
-        .iter()
-        .enumerate()
-        .map(|(index, marker)| {
-            let mut key = marker.name.clone();
-            if used.contains(&key) {
-                key = format!("{key}#{}", index + 1);
-                while used.contains(&key) || labels.contains(key.as_str()) {
-                    key = format!("{key}#{}", index + 1);
-                }
-            }
-            used.insert(key.clone());
-            key
-        })
-        .collect()
 }
 
 /// A table for people: the capture's facts, then one line per marker
@@ -188,6 +164,9 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
     out.push_str(&format!("rate     {} Hz\n", header.data_rate));
     out.push_str(&format!("units    {}\n", header.units.suffix()));
     out.push_str(&format!("markers  {}\n", header.markers.len()));
+    if !header.subjects.is_empty() {
+        out.push_str(&format!("subjects {}\n", header.subjects.join(", ")));
+    }
     if let Some(c3d) = &header.c3d {
         out.push_str(&format!(
             "format   C3D, {} processor, {} data\n",
@@ -196,7 +175,7 @@ fn human(header: &TrcHeader, summary: &CaptureSummary, keep_zeros: bool) -> Stri
         ));
     }
     if !header.markers.is_empty() {
-        let keys = marker_keys(header);
+        let keys = crate::capture::labels::keys(&header.markers);
         let width = keys
             .iter()
             .map(|k| k.chars().count())

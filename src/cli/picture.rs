@@ -49,6 +49,8 @@ pub struct Capture<'a> {
     pub path: &'a Path,
     pub unit: Option<SceneUnit>,
     pub keep_zeros: bool,
+    /// The subject built (`--subject`).
+    pub subject: Option<&'a str>,
 }
 
 impl PictureArgs {
@@ -347,7 +349,7 @@ fn markers(
     let mut scratch = SourceMap::default();
     let name = capture.path.display().to_string();
     let Ok((reader, _)) =
-        super::inputs::read_capture_header(&name, file, &mut scratch, capture.unit)
+        super::inputs::read_capture_header(&name, file, &mut scratch, capture.unit, capture.subject)
     else {
         return Ok(Vec::new());
     };

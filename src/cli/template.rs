@@ -8,7 +8,7 @@ use std::path::{Component, Path, PathBuf};
 use miette::miette;
 
 /// The placeholders a template may hold, in the order the help lists them.
-pub const PLACEHOLDERS: [&str; 3] = ["stem", "skeleton", "ext"];
+pub const PLACEHOLDERS: [&str; 4] = ["stem", "skeleton", "ext", "subject"];
 
 /// One piece of a template.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -20,6 +20,8 @@ enum Piece {
     Skeleton,
     /// `{ext}`: the extension of what `--emit` writes (`mel`, `json`, ...).
     Ext,
+    /// `{subject}`: the subject built (`--subject`), empty without one.
+    Subject,
 }
 
 /// A parsed `-o` value.
@@ -37,6 +39,8 @@ pub struct Values<'a> {
     /// `None` before the skeleton is known: `{skeleton}` stays as written.
     pub skeleton: Option<&'a str>,
     pub ext: &'a str,
+    /// The subject of `--subject` built from the capture, if any.
+    pub subject: Option<&'a str>,
 }
 
 impl Template {
@@ -79,11 +83,12 @@ impl Template {
                         "stem" => Piece::Stem,
                         "skeleton" => Piece::Skeleton,
                         "ext" => Piece::Ext,
+                        "subject" => Piece::Subject,
                         "" => {
                             return Err(malformed(
                                 &written,
                                 "`{}` names no placeholder".to_string(),
-                                "write a placeholder inside the braces (`{stem}`, `{skeleton}` or `{ext}`)",
+                                "write a placeholder inside the braces (`{stem}`, `{skeleton}`, `{ext}` or `{subject}`)",
                             ))
                         }
                         other => return Err(unknown_placeholder(&written, other)),
@@ -122,6 +127,12 @@ impl Template {
         self.pieces.contains(&Piece::Stem)
     }
 
+    /// Whether the output differs from subject to subject: it holds
+    /// `{subject}`.
+    pub fn varies_by_subject(&self) -> bool {
+        self.pieces.contains(&Piece::Subject)
+    }
+
     /// Whether the template holds `{skeleton}`.
     pub fn names_skeleton(&self) -> bool {
         self.pieces.contains(&Piece::Skeleton)
@@ -144,6 +155,7 @@ impl Template {
                     None => out.push_str("{skeleton}"),
                 },
                 Piece::Ext => out.push_str(values.ext),
+                Piece::Subject => out.push_str(values.subject.unwrap_or_default()),
             }
         }
         PathBuf::from(out)
@@ -189,68 +201,107 @@ fn unknown_placeholder(written: &str, name: &str) -> miette::Report {
     )
 }
 
-/// Refuses, before anything is read, a run over several captures whose
-/// outputs cannot be told apart: no `-o` (the outputs would all go to
-/// stdout), an `-o` without `{stem}` (E0610), or two captures whose names
-/// give the same output (E0611). Returns each capture's output path
+/// The builds of a run: each capture, once per subject of `--subject`
+/// (once, with no subject, without the flag), capture by capture.
+pub fn takes<'a>(captures: &'a [PathBuf], subjects: &'a [String]) -> Vec<(&'a Path, Option<&'a str>)> {
+    captures
+        .iter()
+        .flat_map(|capture| {
+            let subjects: Vec<Option<&str>> = match subjects {
+                [] => vec![None],
+                several => several.iter().map(|s| Some(s.as_str())).collect(),
+            };
+            subjects.into_iter().map(move |s| (capture.as_path(), s))
+        })
+        .collect()
+}
+
+/// Refuses, before anything is read, a run of several builds (captures,
+/// or subjects of one capture, see [`takes`]) whose outputs cannot be told
+/// apart: no `-o` (the outputs would all go to stdout), an `-o` without
+/// `{stem}` for several captures or without `{subject}` for several
+/// subjects (E0610), or two builds whose names give the same output
+/// (E0611). Returns each build's output path, in the order of [`takes`]
 /// (`{skeleton}` filled when `skeleton` is known, else left as written).
 pub fn plan_outputs(
     template: Option<&Template>,
     captures: &[PathBuf],
+    subjects: &[String],
     skeleton: Option<&str>,
     ext: &str,
 ) -> miette::Result<Vec<Option<PathBuf>>> {
+    let takes = takes(captures, subjects);
     let Some(template) = template else {
-        if captures.len() > 1 {
+        if takes.len() > 1 {
+            let (what, placeholder) = if captures.len() > 1 {
+                (format!("{} captures are built", captures.len()), "stem")
+            } else {
+                (format!("{} subjects are built", subjects.len()), "subject")
+            };
             return Err(miette!(
                 code = "E0610",
                 help = format!(
-                    "name the outputs with a template, e.g. `-o out/{{stem}}.{ext}` (one file per capture)"
+                    "name the outputs with a template, e.g. `-o out/{{{placeholder}}}.{ext}` (one file per {})",
+                    if placeholder == "stem" { "capture" } else { "subject" }
                 ),
-                "{} captures are built, but there is no `-o`: their outputs cannot all go to stdout",
-                captures.len()
+                "{what}, but there is no `-o`: their outputs cannot all go to stdout"
             ));
         }
-        return Ok(vec![None; captures.len()]);
+        return Ok(vec![None; takes.len()]);
     };
     if captures.len() > 1 && !template.varies_by_capture() {
         return Err(miette!(
             code = "E0610",
             help = format!(
                 "put `{{stem}}` (the capture's name) in the output, e.g. `-o {}`",
-                suggested_template(template.written(), ext)
+                suggested_template(template.written(), ext, "stem")
             ),
             "{} captures are built into the one output `{}`: each would replace the last",
             captures.len(),
             template.written()
         ));
     }
-    let outputs: Vec<PathBuf> = captures
+    if subjects.len() > 1 && !template.varies_by_subject() {
+        return Err(miette!(
+            code = "E0610",
+            help = format!(
+                "put `{{subject}}` (the subject's name) in the output, e.g. `-o {}`",
+                suggested_template(template.written(), ext, "subject")
+            ),
+            "{} subjects are built into the one output `{}`: each would replace the last",
+            subjects.len(),
+            template.written()
+        ));
+    }
+    let outputs: Vec<PathBuf> = takes
         .iter()
-        .map(|capture| {
+        .map(|&(capture, subject)| {
             template.fill(Values {
                 capture,
                 skeleton,
                 ext,
+                subject,
             })
         })
         .collect();
     for (later, output) in outputs.iter().enumerate() {
         let key = lexical(output);
         if let Some(first) = outputs[..later].iter().position(|o| lexical(o) == key) {
-            let (a, b) = (&captures[first], &captures[later]);
+            let ((a, subject_a), (b, subject_b)) = (takes[first], takes[later]);
             let same_capture = lexical(a) == lexical(b);
-            let (message, help) = if same_capture {
-                let message = if a == b {
-                    format!("the capture `{}` is given twice", a.display())
-                } else {
-                    format!(
+            let (message, help) = if same_capture && subject_a == subject_b {
+                let message = match (a == b, subject_a) {
+                    (_, Some(subject)) if subjects.iter().filter(|s| *s == subject).count() > 1 => {
+                        format!("the subject `{subject}` is given twice")
+                    }
+                    (true, _) => format!("the capture `{}` is given twice", a.display()),
+                    (false, _) => format!(
                         "the capture `{}` is given twice (the second time as `{}`)",
                         a.display(),
                         b.display()
-                    )
+                    ),
                 };
-                (message, "give each capture once".to_string())
+                (message, "give each capture and subject once".to_string())
             } else {
                 (
                     format!(
@@ -271,7 +322,7 @@ pub fn plan_outputs(
 
 /// `-o out/rig.mel` with `{stem}` put before the extension
 /// (`out/rig-{stem}.mel`), or `out/{stem}.EXT` for a folder-like value.
-fn suggested_template(written: &str, ext: &str) -> String {
+fn suggested_template(written: &str, ext: &str, placeholder: &str) -> String {
     let path = Path::new(written);
     let folder = path
         .parent()
@@ -280,12 +331,15 @@ fn suggested_template(written: &str, ext: &str) -> String {
         .unwrap_or_default();
     match (path.file_stem(), path.extension()) {
         (Some(stem), Some(extension)) => format!(
-            "{folder}{}-{{stem}}.{}",
+            "{folder}{}-{{{placeholder}}}.{}",
             stem.to_string_lossy(),
             extension.to_string_lossy()
         ),
-        (Some(stem), None) => format!("{folder}{}-{{stem}}.{ext}", stem.to_string_lossy()),
-        _ => format!("{folder}{{stem}}.{ext}"),
+        (Some(stem), None) => format!(
+            "{folder}{}-{{{placeholder}}}.{ext}",
+            stem.to_string_lossy()
+        ),
+        _ => format!("{folder}{{{placeholder}}}.{ext}"),
     }
 }
 
@@ -309,6 +363,7 @@ mod tests {
                 capture: Path::new(capture),
                 skeleton: Some("hero"),
                 ext: "mel",
+                subject: Some("Anna"),
             })
             .display()
             .to_string()
@@ -323,6 +378,7 @@ mod tests {
         );
         assert_eq!(filled("out/{{x}}-{stem}", "w.trc"), "out/{x}-w");
         assert_eq!(filled("plain.mel", "w.trc"), "plain.mel");
+        assert_eq!(filled("out/{stem}-{subject}.mel", "w.trc"), "out/w-Anna.mel");
     }
 
     fn code_of(result: miette::Result<Template>) -> String {
@@ -358,24 +414,24 @@ mod tests {
     fn several_captures_need_distinct_outputs() {
         let captures = [PathBuf::from("a/walk.trc"), PathBuf::from("b/walk.c3d")];
         let plain = Template::parse(Path::new("out.mel")).expect("valid");
-        let err = plan_outputs(Some(&plain), &captures, None, "mel").expect_err("one file");
+        let err = plan_outputs(Some(&plain), &captures, &[], None, "mel").expect_err("one file");
         assert_eq!(err.code().map(|c| c.to_string()).as_deref(), Some("E0610"));
         let help = err.help().map(|h| h.to_string()).unwrap_or_default();
         assert!(help.contains("`-o out-{stem}.mel`"), "{help}");
-        let err = plan_outputs(None, &captures, None, "mel").expect_err("stdout");
+        let err = plan_outputs(None, &captures, &[], None, "mel").expect_err("stdout");
         assert_eq!(err.code().map(|c| c.to_string()).as_deref(), Some("E0610"));
         let stem = Template::parse(Path::new("out/{stem}.mel")).expect("valid");
-        let err = plan_outputs(Some(&stem), &captures, None, "mel").expect_err("same name");
+        let err = plan_outputs(Some(&stem), &captures, &[], None, "mel").expect_err("same name");
         assert_eq!(err.code().map(|c| c.to_string()).as_deref(), Some("E0611"));
         assert!(err.to_string().contains("`out/walk.mel`"), "{err}");
         let twice = [PathBuf::from("walk.trc"), PathBuf::from("./walk.trc")];
-        let err = plan_outputs(Some(&stem), &twice, None, "mel").expect_err("twice");
+        let err = plan_outputs(Some(&stem), &twice, &[], None, "mel").expect_err("twice");
         assert_eq!(
             err.to_string(),
             "the capture `walk.trc` is given twice (the second time as `./walk.trc`)"
         );
         let distinct = [PathBuf::from("walk.trc"), PathBuf::from("run.trc")];
-        let planned = plan_outputs(Some(&stem), &distinct, None, "mel").expect("distinct");
+        let planned = plan_outputs(Some(&stem), &distinct, &[], None, "mel").expect("distinct");
         assert_eq!(
             planned,
             [
@@ -383,5 +439,33 @@ mod tests {
                 Some(PathBuf::from("out/run.mel"))
             ]
         );
+    }
+
+    #[test]
+    fn several_subjects_of_one_capture_need_distinct_outputs() {
+        let capture = [PathBuf::from("takes/duet.c3d")];
+        let subjects = ["Anna".to_string(), "Ben".to_string()];
+        let stem = Template::parse(Path::new("out/{stem}.mel")).expect("valid");
+        let err = plan_outputs(Some(&stem), &capture, &subjects, None, "mel").expect_err("one");
+        assert_eq!(err.code().map(|c| c.to_string()).as_deref(), Some("E0610"));
+        let help = err.help().map(|h| h.to_string()).unwrap_or_default();
+        assert!(help.contains("`-o out/{stem}-{subject}.mel`"), "{help}");
+        let err = plan_outputs(None, &capture, &subjects, None, "mel").expect_err("stdout");
+        assert!(err.to_string().starts_with("2 subjects are built"), "{err}");
+        let named = Template::parse(Path::new("out/{stem}-{subject}.mel")).expect("valid");
+        let planned = plan_outputs(Some(&named), &capture, &subjects, None, "mel").expect("two");
+        assert_eq!(
+            planned,
+            [
+                Some(PathBuf::from("out/duet-Anna.mel")),
+                Some(PathBuf::from("out/duet-Ben.mel"))
+            ]
+        );
+        let twice = ["Anna".to_string(), "Anna".to_string()];
+        let err = plan_outputs(Some(&named), &capture, &twice, None, "mel").expect_err("twice");
+        assert_eq!(err.to_string(), "the subject `Anna` is given twice");
+        // One subject of one capture is a single build, to stdout if need be.
+        let one = plan_outputs(None, &capture, &subjects[..1], None, "mel").expect("one");
+        assert_eq!(one, [None]);
     }
 }

@@ -293,11 +293,15 @@ const FOREIGN_SHARE: f64 = 0.25;
 /// are left out.
 pub fn check_capture(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<Diagnostic> {
     let absent = absent_markers(skeleton, header);
-    let mut out = match foreign_capture(skeleton, header, absent.len()) {
-        Some(d) => vec![d],
-        None => absent
-            .into_iter()
-            .map(|(name, spans)| marker_not_in_capture(&name, &spans, header))
+    let absent_names: Vec<&str> = absent.iter().map(|(name, _)| name.as_str()).collect();
+    let unchosen = header.unchosen_subject(&absent_names);
+    let mut out = match (unchosen, foreign_capture(skeleton, header, absent.len())) {
+        // Every subject has the markers: the cause is the missing choice.
+        (Some(d), _) => vec![d],
+        (None, Some(d)) => vec![d],
+        (None, None) => absent
+            .iter()
+            .map(|(name, spans)| marker_not_in_capture(name, spans, header))
             .collect(),
     };
     out.extend(shadowed_markers(skeleton, header));
@@ -350,14 +354,7 @@ pub fn absent_markers(skeleton: &ir::Skeleton, header: &TrcHeader) -> Vec<(Strin
 fn ambiguous_markers(needed: &Needed, header: &TrcHeader) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     for &(name, column, span) in &needed.markers {
-        let Some(other) = header
-            .markers
-            .iter()
-            .enumerate()
-            .skip(column + 1)
-            .find(|(_, m)| m.name == name)
-            .map(|(i, _)| i)
-        else {
+        let Some(other) = header.columns_named(name).get(1).copied() else {
             continue;
         };
         let mut d = Diagnostic::new(
@@ -375,9 +372,14 @@ fn ambiguous_markers(needed: &Needed, header: &TrcHeader) -> Vec<Diagnostic> {
                 d = d.with_secondary(marker.span, format!("`{name}` (point {})", index + 1));
             }
         }
+        let key = |index: usize| format!("\"{name}#{}\"", index + 1);
         out.push(
             d.with_note("the capture labels both points the same; skelc cannot tell which one the rule means")
-                .with_help("rename one of the points in the capture (POINT:LABELS), or use another marker"),
+                .with_help(format!(
+                    "name the point in the rule by its number, as `skelc markers` lists repeated labels: {} or {}; or rename one of them in the capture (POINT:LABELS)",
+                    key(column),
+                    key(other)
+                )),
         );
     }
     out
@@ -412,7 +414,7 @@ fn marker_not_in_capture(name: &str, spans: &[Span], header: &TrcHeader) -> Diag
             header.file_name,
             words::count(header.markers.len(), "marker")
         ));
-    let close = suggest::suggest(name, header.markers.iter().map(|m| m.name.as_str()));
+    let close = suggest::suggest(name, header.rule_names());
     d.with_help(suggest::did_you_mean(&close).unwrap_or_else(|| {
         "correct the marker name, add an `else` fallback, or use a capture of the right protocol"
             .to_string()

@@ -93,6 +93,7 @@ pub fn analyze(
             capture,
             settings.keep_zeros,
             None,
+            None,
             std::slice::from_ref(&program),
             &mut sources,
         ) {
@@ -132,7 +133,7 @@ pub fn read_capture(path: &Path, keep_zeros: bool) -> Option<CaptureFacts> {
     let file = crate::cli::inputs::open_capture(path).ok()?;
     let name = path.display().to_string();
     let (reader, _) =
-        crate::cli::inputs::read_capture_header(&name, file, &mut sources, None).ok()?;
+        crate::cli::inputs::read_capture_header(&name, file, &mut sources, None, None).ok()?;
     let header = reader.header().clone();
     let (summary, _) = reader.keep_zeros(keep_zeros).summarize(&mut sources);
     Some(CaptureFacts {

@@ -870,7 +870,11 @@ impl<R: BufRead> C3dReader<R> {
             orig_data_start_frame: Some(first_frame),
             header_file: file,
             c3d: Some(info.clone()),
-        };
+            subjects: Vec::new(),
+            subject: None,
+            dropped: Vec::new(),
+        }
+        .with_subjects();
         let reader = C3dReader {
             header,
             info,
@@ -887,6 +891,12 @@ impl<R: BufRead> C3dReader<R> {
 
     pub fn header(&self) -> &TrcHeader {
         &self.header
+    }
+
+    /// For the choices made on the labels after opening (the subject, the
+    /// copies dropped): `capture::CaptureReader` makes them.
+    pub(in crate::capture) fn header_mut(&mut self) -> &mut TrcHeader {
+        &mut self.header
     }
 
     pub fn info(&self) -> &C3dInfo {
