@@ -505,17 +505,16 @@ impl Model {
 impl Model {
     /// The model's markers the capture of `header` cannot give a rule:
     /// absent from it, or the label of two of its points.
+    /// The capture's points are matched as a build matches a rule's
+    /// markers (`TrcHeader::columns_named`: behind the subject's prefix,
+    /// without the copies of a repeated label that are always a gap).
     fn left_out(&self, header: &TrcHeader) -> HashMap<&str, LeftOut> {
-        let mut points: HashMap<&str, usize> = HashMap::new();
-        for column in &header.markers {
-            *points.entry(column.name.as_str()).or_default() += 1;
-        }
         self.markers
             .iter()
-            .filter_map(|m| match points.get(m.name.as_str()) {
-                Some(1) => None,
-                Some(_) => Some((m.name.as_str(), LeftOut::Repeated)),
-                None => Some((m.name.as_str(), LeftOut::Absent)),
+            .filter_map(|m| match header.columns_named(&m.name).len() {
+                1 => None,
+                0 => Some((m.name.as_str(), LeftOut::Absent)),
+                _ => Some((m.name.as_str(), LeftOut::Repeated)),
             })
             .collect()
     }
@@ -551,7 +550,7 @@ impl Model {
             if let Some(label) = prefixed_label(header, &self.markers) {
                 let prefix = &label[..=label.rfind(':').unwrap_or_default()];
                 d = d.with_note(format!(
-                    "the capture's labels carry the subject prefix `{prefix}`; a rule names a marker by its whole label (`\"{label}\"`)"
+                    "the capture's labels carry the prefixes of several subjects, such as `{prefix}`; a rule names such a marker by its whole label (`\"{label}\"`)"
                 ));
             }
             return Some(d.with_help(
