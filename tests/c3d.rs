@@ -665,6 +665,14 @@ fn case_inputs() -> Vec<(&'static str, Vec<u8>)> {
     cases.push(("W0310-c3d-units-assumed/take.c3d", no_units.bytes()));
     let repeated = base(&["c7", "RASI", "c7", "T10", "c7", "T10"]);
     cases.push(("W0311-c3d-duplicate-label/take.c3d", repeated.bytes()));
+    // Motion Analysis: the second RANK and RKNE a gap in every frame.
+    let mut gap_copies = base(&["RANK", "RKNE", "LASI", "RANK", "RKNE"]);
+    for frame in &mut gap_copies.frames {
+        for (p, point) in frame.iter_mut().enumerate() {
+            *point = (p < 3).then_some([10.0 * p as f32, 20.0, 400.0]);
+        }
+    }
+    cases.push(("W0311-c3d-duplicate-label-gap-copy/take.c3d", gap_copies.bytes()));
     cases.push(("E0401-marker-not-in-c3d/take.c3d", good.bytes()));
     let blank = base(&["LASI", "", "RASI", ""]);
     cases.push(("W0312-c3d-empty-label/take.c3d", blank.bytes()));

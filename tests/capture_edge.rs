@@ -124,11 +124,14 @@ fn cr_cr_lf_line_ends_are_stripped() {
 }
 
 #[test]
-fn a_truncated_last_row_leaves_its_markers_missing() {
+/// A last row cut in the middle of the line (no line end, fewer cells
+/// than the rows before) is a broken transfer: W0315, and the row is not
+/// read, so its missing cells are no gaps.
+fn a_truncated_last_row_is_a_warning_and_is_not_read() {
     let r = snapshot("truncated_last_row.trc");
-    assert!(codes(&r).is_empty());
-    assert_eq!(r.frames.len(), 3);
-    assert_eq!(r.frames[2].positions, [None, None]);
+    assert_eq!(codes(&r), ["W0315"]);
+    assert_eq!(r.frames.len(), 2);
+    assert!(r.frames.iter().all(|f| f.gaps.iter().all(Option::is_none)));
 }
 
 #[test]

@@ -254,8 +254,12 @@ fn every_vendored_model_with_a_capture_of_its_protocol_builds_on_it() {
     }
 }
 
+/// Every label of the CMU take is `Justin:` and a marker name: the
+/// model's markers are found behind the subject's prefix, as a build finds
+/// a rule's (a capture of another protocol is E0529, shown by its case in
+/// `tests/diagnostics/`).
 #[test]
-fn a_capture_of_another_protocol_is_refused_and_nothing_is_written() {
+fn a_prefixed_capture_is_matched_behind_its_subject() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let model = data("vsk/nimble_Nick01.vsk");
     let capture = data("c3d/nimble_cmu_dribble_shoot_basketball.c3d");
@@ -270,11 +274,14 @@ fn a_capture_of_another_protocol_is_refused_and_nothing_is_written() {
         ],
         dir.path(),
     );
-    assert_eq!(output.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("error[E0529]"), "{stderr}");
-    assert!(stderr.contains("`\"Justin:LFHD\"`"), "{stderr}");
-    assert!(!dir.path().join("nick.skel").exists());
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("E0529"), "{stderr}");
+    // The markers Nick's model has and the take lacks are named, the
+    // shared ones are not.
+    assert!(stderr.contains("warning[W0313"), "{stderr}");
+    let skel = std::fs::read_to_string(dir.path().join("nick.skel")).expect("written");
+    assert!(skel.contains("LFHD"), "{skel}");
 }
 
 /// A label the C3D capture gives two points is left out like an absent

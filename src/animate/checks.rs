@@ -452,21 +452,22 @@ pub fn irregular_rate(header: &TrcHeader, steps: &TimeSteps) -> Option<Diagnosti
             format!("the BVH's frame time is 1 / {} s", header.data_rate),
         )
         .with_note(format!(
-            "the step from frame {a} to frame {b} is {} s, {} s off {} s ({} {} so)",
+            "the step from frame {a} to frame {b} is {} s, where 1 / {} is {} s ({} {} so)",
             words::seconds(dt),
-            words::seconds((dt - step).abs()),
+            header.data_rate,
             words::seconds(step),
             words::count(count, "step"),
             words::is_are(count)
         ))
         .with_note(if steps.rounding() > 0.0 {
             format!(
-                "the times are written to {} s, so a regular step is less than {} s off 1 / rate; this one is more than 1% off too",
+                "the times are written to {} s, so the steps of a regular capture are less than {} s off {} s (and this one is more than 1% off)",
                 words::seconds(steps.rounding()),
-                words::seconds(steps.rounding())
+                words::seconds(steps.rounding()),
+                words::seconds(step)
             )
         } else {
-            "a step is irregular when it is more than 1% off 1 / rate".to_string()
+            "a step more than 1% off 1 / rate is irregular".to_string()
         })
         .with_help("resample the capture to a constant rate, correct its `DataRate`, or `allow irregular_rate`"),
     )

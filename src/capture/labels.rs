@@ -242,6 +242,14 @@ pub fn note_dropped_copies(dropped: &[DroppedCopies], warnings: &mut [Diagnostic
             continue;
         };
         let points: Vec<String> = copies.dropped.iter().map(|i| (i + 1).to_string()).collect();
+        // The label is no longer ambiguous: W0311's word on rules that use
+        // it gives way to which point they read.
+        warning.notes.retain(|n| !n.contains("a rule that uses this label is an error"));
+        warning.help = Some(format!(
+            "none needed: a rule that uses `{}` reads point {}",
+            copies.label,
+            copies.kept + 1
+        ));
         warning.notes.push(format!(
             "{} {} {} a gap in every frame, so rules leave {} out: `{}` is point {}",
             words::noun_for(points.len(), "point"),
