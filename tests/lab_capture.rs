@@ -483,3 +483,56 @@ fn rounded_times_of_a_regular_capture_are_not_an_irregular_rate() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(count(&err, "W0412"), 0, "{err}");
 }
+
+// ---- check --trc beside build --animate -------------------------------------
+
+/// The warning codes of a human rendering, each once, sorted.
+fn codes_of(stderr: &str) -> Vec<String> {
+    let mut codes: Vec<String> = stderr
+        .lines()
+        .filter_map(|l| l.strip_prefix("warning["))
+        .filter_map(|l| l.split(['(', ']']).next())
+        .map(str::to_string)
+        .collect();
+    codes.sort();
+    codes.dedup();
+    codes
+}
+
+/// `docs/build.md`: `check --trc` reports every warning `build --animate`
+/// (for a BVH, the most checked output) gives that is not about the chosen
+/// frame (W0401 and W0403 are): the motion's W0410, W0411 and W0412 too.
+#[test]
+fn check_trc_warns_of_what_build_animate_warns_of() {
+    let cases = Path::new(ROOT).join("tests/diagnostics");
+    let mut runs = 0;
+    for case in [
+        "W0410-degenerate-orient-frames",
+        "W0411-bone-stretch",
+        "W0412-irregular-rate",
+    ] {
+        let dir = cases.join(case);
+        let (_, built, code) = skelc_in(
+            &dir,
+            &["build", "h.skel", "--trc", "cap.trc", "--animate", "--emit", "bvh"],
+        );
+        assert_eq!(code, 0, "{case}: {built}");
+        let (_, checked, _) = skelc_in(&dir, &["check", "h.skel", "--trc", "cap.trc"]);
+        let frame_bound = ["W0401", "W0403"];
+        let expected: Vec<String> = codes_of(&built)
+            .into_iter()
+            .filter(|c| !frame_bound.contains(&c.as_str()))
+            .collect();
+        assert!(!expected.is_empty(), "{case}: {built}");
+        assert_eq!(codes_of(&checked), expected, "{case}:\n{built}\n---\n{checked}");
+        runs += 1;
+    }
+    assert_eq!(runs, 3);
+    // And on a real walk, where there is nothing of the kind to report,
+    // neither warns of the motion.
+    let walk = "examples/std-human/nimble_WeirdFormatTests_markers.trc";
+    let (_, checked, _) = skelc(&["check", "std/human", "--trc", walk]);
+    for code in ["W0410", "W0411", "W0412"] {
+        assert_eq!(count(&checked, code), 0, "{checked}");
+    }
+}

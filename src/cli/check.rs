@@ -80,15 +80,24 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
         };
         let keep_zeros = super::project::keep_zeros(args.keep_zeros, args.no_keep_zeros, project);
         for trc in &captures {
-            let (problems, frames) =
-                check_capture(
+            let (mut problems, frames) = check_capture(
+                trc,
+                keep_zeros,
+                args.capture_unit,
+                args.subject.as_deref(),
+                &programs,
+                &mut sources,
+            )?;
+            if !problems.iter().any(Diagnostic::is_error) {
+                problems.extend(motion_checks(
                     trc,
                     keep_zeros,
                     args.capture_unit,
                     args.subject.as_deref(),
                     &programs,
                     &mut sources,
-                )?;
+                )?);
+            }
             checked.push((trc.display().to_string(), levels.apply(problems), frames));
         }
         diagnostics.extend(levels.apply(found));
@@ -271,6 +280,92 @@ fn pose_checks(
         }
     }
     Ok(found)
+}
+
+/// The lints of `build --animate` over the whole capture that no single
+/// frame shows: W0410 `degenerate_orient` and W0411 `bone_stretch` (from
+/// `build`'s default rest pose, the first complete frame) and W0412
+/// `irregular_rate` (which a BVH would have), for every skeleton. Each skeleton's motion is solved as
+/// `build --animate` solves it, into a sink that keeps nothing. The
+/// command line runs them; the language server leaves them out (a whole
+/// motion on every edit). A warning that several skeletons share (the
+/// capture's rate) is given once.
+fn motion_checks(
+    path: &Path,
+    keep_zeros: bool,
+    unit: Option<super::build::SceneUnit>,
+    subject: Option<&str>,
+    programs: &[ir::Program],
+    sources: &mut SourceMap,
+) -> miette::Result<Vec<Diagnostic>> {
+    use crate::diagnostics::codes;
+    let name = path.display().to_string();
+    let mut found: Vec<Diagnostic> = Vec::new();
+    for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
+        // The capture's own problems were reported by the first reading,
+        // and the rest pose's by the pose checks.
+        let read = |sources: &mut SourceMap| -> miette::Result<Option<_>> {
+            let file = super::inputs::open_capture(path)?;
+            Ok(super::inputs::read_capture_header(&name, file, sources, unit, subject)
+                .ok()
+                .map(|(reader, _)| reader.keep_zeros(keep_zeros)))
+        };
+        let Some(reader) = read(sources)? else {
+            continue;
+        };
+        let header = reader.header().clone();
+        let (posed, _) = crate::eval::evaluate(skeleton, reader, sources, &Default::default());
+        let Some(posed) = posed else {
+            continue;
+        };
+        let (rig, rest, _) = super::animate::rest_frames(skeleton, &posed, &header);
+        let (Ok(rest), Some(reader)) = (rest, read(sources)?) else {
+            continue;
+        };
+        let animated = super::animate::motion(
+            skeleton,
+            &rig,
+            &rest,
+            &posed,
+            reader,
+            sources,
+            super::animate::Range::All,
+            false,
+            true,
+            &mut Discard,
+        );
+        for d in animated.diagnostics {
+            let wanted = [
+                &codes::DEGENERATE_ORIENT,
+                &codes::BONE_STRETCH,
+                &codes::IRREGULAR_RATE,
+            ]
+            .contains(&d.code);
+            if wanted && !found.iter().any(|f| f.code == d.code && f.message == d.message) {
+                found.push(d);
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// The motion sink of [`motion_checks`]: it asks for BVH's angles (so
+/// that the motion's BVH-only lint is made) and keeps nothing.
+struct Discard;
+
+impl crate::emit::animation::MotionSink for Discard {
+    fn angles(&self) -> crate::animate::motion::Angles {
+        crate::animate::motion::Angles {
+            maya: false,
+            bvh: true,
+        }
+    }
+    fn frame(&mut self, _: &crate::animate::motion::FrameOut) -> Result<(), String> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// The problems of every resolved skeleton of `programs` against the
