@@ -399,7 +399,9 @@ fn bad_pointers_and_huge_counts_are_errors_not_panics() {
     let mut sources = SourceMap::new();
     let (_, warnings) = open("far.c3d", far, &mut sources).expect("opens");
     assert_eq!(warnings[0].code.id, "W0314", "{warnings:?}");
-    assert!(warnings[0].message.contains(&format!("(byte {group_pointer})")));
+    assert!(warnings[0]
+        .message
+        .contains(&format!("(byte {group_pointer})")));
     check_labels(&warnings, &sources);
 
     // A frame count far above the data: the frames there are read, then
@@ -672,7 +674,10 @@ fn case_inputs() -> Vec<(&'static str, Vec<u8>)> {
             *point = (p < 3).then_some([10.0 * p as f32, 20.0, 400.0]);
         }
     }
-    cases.push(("W0311-c3d-duplicate-label-gap-copy/take.c3d", gap_copies.bytes()));
+    cases.push((
+        "W0311-c3d-duplicate-label-gap-copy/take.c3d",
+        gap_copies.bytes(),
+    ));
     cases.push(("E0401-marker-not-in-c3d/take.c3d", good.bytes()));
     let blank = base(&["LASI", "", "RASI", ""]);
     cases.push(("W0312-c3d-empty-label/take.c3d", blank.bytes()));

@@ -86,9 +86,7 @@ fn the_cmu_c3d_builds_std_human_with_its_one_subject() {
     assert_eq!(count(&err, "E0407") + count(&err, "E0401"), 0, "{err}");
     let joints = joints(&json(&out));
     assert_eq!(joints.len(), 19);
-    assert!(joints
-        .iter()
-        .all(|(_, p)| p.iter().all(|v| v.is_finite())));
+    assert!(joints.iter().all(|(_, p)| p.iter().all(|v| v.is_finite())));
     // The head is the mean of the four head markers, read under their
     // prefix: about 1.6 m above the feet in a standing frame.
     let height = |name: &str| {
@@ -211,21 +209,41 @@ fn a_two_subject_capture_needs_a_subject_and_builds_each() {
     assert_eq!(code, 0, "{err}");
     let build = |subject: &str| {
         let (out, err, code) = run(&[
-            "build", "duo.skel", "--trc", "duet.c3d", "--subject", subject, "--emit", "json",
+            "build",
+            "duo.skel",
+            "--trc",
+            "duet.c3d",
+            "--subject",
+            subject,
+            "--emit",
+            "json",
         ]);
         assert_eq!(code, 0, "{err}");
-        assert!(err.starts_with(&format!("skelc: using subject `{subject}`")), "{err}");
+        assert!(
+            err.starts_with(&format!("skelc: using subject `{subject}`")),
+            "{err}"
+        );
         joints(&json(&out))
     };
     let (anna, ben) = (build("Anna"), build("Ben"));
     // The capture is in mm, the scene in cm: Ben stands 100 cm along x.
-    assert!((ben[0].1[0] - anna[0].1[0] - 100.0).abs() < 1e-6, "{anna:?} {ben:?}");
+    assert!(
+        (ben[0].1[0] - anna[0].1[0] - 100.0).abs() < 1e-6,
+        "{anna:?} {ben:?}"
+    );
 
     // A rule naming a label in full reads it whatever the subject.
     let full = DUO.replace("joint head = LFHD", "joint head = \"Anna:LFHD\"");
     std::fs::write(dir.path().join("full.skel"), full).expect("write");
     let (out, err, code) = run(&[
-        "build", "full.skel", "--trc", "duet.c3d", "--subject", "Ben", "--emit", "json",
+        "build",
+        "full.skel",
+        "--trc",
+        "duet.c3d",
+        "--subject",
+        "Ben",
+        "--emit",
+        "json",
     ]);
     assert_eq!(code, 0, "{err}");
     let mixed = joints(&json(&out));
@@ -244,8 +262,18 @@ fn a_batch_builds_one_skeleton_per_subject() {
     std::fs::create_dir(dir.path().join("out")).expect("mkdir");
     let run = |args: &[&str]| skelc_in(dir.path(), args);
     let (_, err, code) = run(&[
-        "build", "duo.skel", "--trc", "duet.c3d", "--subject", "Anna", "--subject", "Ben",
-        "--emit", "json", "-o", "out/{stem}.json",
+        "build",
+        "duo.skel",
+        "--trc",
+        "duet.c3d",
+        "--subject",
+        "Anna",
+        "--subject",
+        "Ben",
+        "--emit",
+        "json",
+        "-o",
+        "out/{stem}.json",
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("E0610"), "{err}");
@@ -303,7 +331,9 @@ fn a_repeated_label_whose_copy_is_always_a_gap_is_not_ambiguous() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(count(&err, "W0311"), 4, "{err}");
     assert!(
-        err.contains("= note: point 6 is a gap in every frame, so rules leave it out: `RANK` is point 1"),
+        err.contains(
+            "= note: point 6 is a gap in every frame, so rules leave it out: `RANK` is point 1"
+        ),
         "{err}"
     );
     // `markers` still lists every point, by its key.
@@ -332,7 +362,11 @@ fn a_repeated_label_with_data_twice_is_named_by_its_point() {
         })
         .collect();
     let dir = tempfile::tempdir().expect("temp dir");
-    std::fs::write(dir.path().join("bts.c3d"), C3d::new(&labels, frames).bytes()).expect("write");
+    std::fs::write(
+        dir.path().join("bts.c3d"),
+        C3d::new(&labels, frames).bytes(),
+    )
+    .expect("write");
     let skel = |marker: &str| {
         format!("skeleton neck {{\n    up = z\n    joint root = RASI {{\n        joint neck = {marker}\n    }}\n}}\n")
     };
@@ -359,7 +393,10 @@ fn a_repeated_label_with_data_twice_is_named_by_its_point() {
 /// section's end: read, with W0314 naming the pointer's byte.
 #[test]
 fn a_garbage_last_parameter_pointer_is_a_warning() {
-    let mut c3d = C3d::new(&["LASI", "RASI", "LFHD"], vec![vec![Some([1.0, 2.0, 3.0]); 3]; 4]);
+    let mut c3d = C3d::new(
+        &["LASI", "RASI", "LFHD"],
+        vec![vec![Some([1.0, 2.0, 3.0]); 3]; 4],
+    );
     c3d.processor = Proc::Mips;
     c3d.scale = 0.5;
     let mut bytes = c3d.bytes();
@@ -376,7 +413,10 @@ fn a_garbage_last_parameter_pointer_is_a_warning() {
     assert!(err.contains(&format!("(byte {})", labels + 6)), "{err}");
     let doc = json(&out);
     assert_eq!(doc["markers"], serde_json::json!(["LASI", "RASI", "LFHD"]));
-    assert_eq!((doc["frames"].as_u64(), doc["processor"].as_str()), (Some(4), Some("MIPS")));
+    assert_eq!(
+        (doc["frames"].as_u64(), doc["processor"].as_str()),
+        (Some(4), Some("MIPS"))
+    );
 }
 
 // ---- captures cut short -----------------------------------------------------
@@ -392,7 +432,16 @@ fn a_cut_c3d_animates_its_whole_frames_with_one_warning() {
     // frames (187 to 467) and a piece of frame 468.
     std::fs::write(dir.path().join("cut.c3d"), &bytes[..100_000]).expect("write");
     let run = |args: &[&str]| skelc_in(dir.path(), args);
-    let common = ["build", "std/human", "--skeleton", "human", "--trc", "cut.c3d", "--emit", "json"];
+    let common = [
+        "build",
+        "std/human",
+        "--skeleton",
+        "human",
+        "--trc",
+        "cut.c3d",
+        "--emit",
+        "json",
+    ];
     let with = |extra: &[&str]| {
         let mut args = common.to_vec();
         args.extend(extra);
@@ -444,7 +493,10 @@ fn a_trc_cut_mid_row_is_a_warning_and_its_cells_are_no_gaps() {
     let (cut_doc, err) = markers("cut.trc");
     assert_eq!(count(&err, "W0315"), 1, "{err}");
     assert_eq!(count(&err, "W0301"), 0, "{err}");
-    assert!(err.contains("ends in the middle of its last row (line 207)"), "{err}");
+    assert!(
+        err.contains("ends in the middle of its last row (line 207)"),
+        "{err}"
+    );
     assert!(!err.contains("re-export"), "{err}");
     let (whole_doc, _) = markers("whole.trc");
     assert_eq!(cut_doc["frames"], whole_doc["frames"]);
@@ -514,7 +566,15 @@ fn check_trc_warns_of_what_build_animate_warns_of() {
         let dir = cases.join(case);
         let (_, built, code) = skelc_in(
             &dir,
-            &["build", "h.skel", "--trc", "cap.trc", "--animate", "--emit", "bvh"],
+            &[
+                "build",
+                "h.skel",
+                "--trc",
+                "cap.trc",
+                "--animate",
+                "--emit",
+                "bvh",
+            ],
         );
         assert_eq!(code, 0, "{case}: {built}");
         let (_, checked, _) = skelc_in(&dir, &["check", "h.skel", "--trc", "cap.trc"]);
@@ -524,7 +584,11 @@ fn check_trc_warns_of_what_build_animate_warns_of() {
             .filter(|c| !frame_bound.contains(&c.as_str()))
             .collect();
         assert!(!expected.is_empty(), "{case}: {built}");
-        assert_eq!(codes_of(&checked), expected, "{case}:\n{built}\n---\n{checked}");
+        assert_eq!(
+            codes_of(&checked),
+            expected,
+            "{case}:\n{built}\n---\n{checked}"
+        );
         runs += 1;
     }
     assert_eq!(runs, 3);

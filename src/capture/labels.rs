@@ -137,10 +137,7 @@ impl TrcHeader {
         let listed: Vec<&str> = self.subjects.iter().map(String::as_str).collect();
         let d = Diagnostic::new(
             &codes::UNKNOWN_SUBJECT,
-            format!(
-                "the capture `{}` has no subject `{wanted}`",
-                self.file_name
-            ),
+            format!("the capture `{}` has no subject `{wanted}`", self.file_name),
         )
         .with_primary(self.marker_row_span, "the capture's labels");
         let d = match listed.as_slice() {
@@ -154,9 +151,10 @@ impl TrcHeader {
                     words::noun_for(listed.len(), "subject"),
                     suggest::list(&listed)
                 ))
-                .with_help(suggest::did_you_mean(&close).unwrap_or_else(|| {
-                    format!("pass one of them: `--subject {}`", listed[0])
-                }))
+                .with_help(
+                    suggest::did_you_mean(&close)
+                        .unwrap_or_else(|| format!("pass one of them: `--subject {}`", listed[0])),
+                )
             }
         };
         Err(d)
@@ -196,7 +194,8 @@ impl TrcHeader {
     /// `summary` counted, where another copy is not: the label then means
     /// that one. Returns, per label, the copies dropped and the one kept.
     pub fn drop_empty_copies(&mut self, summary: &CaptureSummary) -> Vec<DroppedCopies> {
-        let empty = |i: usize| summary.frames > 0 && summary.missing.get(i) == Some(&summary.frames);
+        let empty =
+            |i: usize| summary.frames > 0 && summary.missing.get(i) == Some(&summary.frames);
         let mut done: Vec<DroppedCopies> = Vec::new();
         for (index, marker) in self.markers.iter().enumerate() {
             if done.iter().any(|d| d.label == marker.name) {
@@ -244,7 +243,9 @@ pub fn note_dropped_copies(dropped: &[DroppedCopies], warnings: &mut [Diagnostic
         let points: Vec<String> = copies.dropped.iter().map(|i| (i + 1).to_string()).collect();
         // The label is no longer ambiguous: W0311's word on rules that use
         // it gives way to which point they read.
-        warning.notes.retain(|n| !n.contains("a rule that uses this label is an error"));
+        warning
+            .notes
+            .retain(|n| !n.contains("a rule that uses this label is an error"));
         warning.help = Some(format!(
             "none needed: a rule that uses `{}` reads point {}",
             copies.label,
@@ -284,10 +285,15 @@ mod tests {
             text.push_str(&format!("\t{label}\t\t"));
         }
         text.push_str("\n\t\tX1\n");
-        let row: Vec<String> = (0..labels.len() * 3).map(|v| format!("{}", v + 1)).collect();
+        let row: Vec<String> = (0..labels.len() * 3)
+            .map(|v| format!("{}", v + 1))
+            .collect();
         text.push_str(&format!("1\t0\t{}\n", row.join("\t")));
-        let (reader, _) = super::super::TrcReader::open("t.trc", std::io::Cursor::new(text), &mut sources)
-            .unwrap_or_else(|e| panic!("{:?}", e.iter().map(|d| &d.message).collect::<Vec<_>>()));
+        let (reader, _) =
+            super::super::TrcReader::open("t.trc", std::io::Cursor::new(text), &mut sources)
+                .unwrap_or_else(|e| {
+                    panic!("{:?}", e.iter().map(|d| &d.message).collect::<Vec<_>>())
+                });
         reader.header().clone()
     }
 
@@ -316,7 +322,8 @@ mod tests {
         let e = h.choose_subject(Some("Bne")).expect_err("E0316");
         assert_eq!(e.code.id, "E0316");
         assert_eq!(e.help.as_deref(), Some("did you mean `Ben`?"));
-        h.choose_subject(Some("Ben")).expect("a subject of the capture");
+        h.choose_subject(Some("Ben"))
+            .expect("a subject of the capture");
         assert_eq!(h.marker_index("LFHD"), Some(1));
         assert_eq!(h.marker_index("RFHD"), Some(3));
         assert_eq!(h.marker_index("Anna:RFHD"), Some(2));

@@ -759,12 +759,15 @@ impl<R: BufRead> TrcReader<R> {
             ),
         )
         .with_note("the cut row is not read; its missing cells are not counted as gaps");
-        if let (Some(declared), Some(span)) = (header.declared_frames, header.declared_frames_span) {
-            d = d.with_secondary(span, format!("`NumFrames` is {declared}")).with_note(format!(
-                "the header declares {}; the file holds {}",
-                words::count(declared, "frame"),
-                words::count(self.history.rows + self.history.failed_rows, "whole row")
-            ));
+        if let (Some(declared), Some(span)) = (header.declared_frames, header.declared_frames_span)
+        {
+            d = d
+                .with_secondary(span, format!("`NumFrames` is {declared}"))
+                .with_note(format!(
+                    "the header declares {}; the file holds {}",
+                    words::count(declared, "frame"),
+                    words::count(self.history.rows + self.history.failed_rows, "whole row")
+                ));
         }
         d.with_help("copy the file again from the capture system; an interrupted transfer is the usual cause")
     }

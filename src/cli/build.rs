@@ -250,14 +250,17 @@ pub fn run(args: BuildArgs) -> miette::Result<Outcome> {
     };
     let prefix = args.prefix.clone().unwrap_or_default();
     for subject in args.subject.iter().map(Some).chain([None]) {
-        crate::emit::names::check_prefix(&prefix_for(&prefix, &args.subject, subject.map(String::as_str))).map_err(
-            |reason| {
-                miette!(
-                    help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
-                    "{reason}"
-                )
-            },
-        )?;
+        crate::emit::names::check_prefix(&prefix_for(
+            &prefix,
+            &args.subject,
+            subject.map(String::as_str),
+        ))
+        .map_err(|reason| {
+            miette!(
+                help = "e.g. `--prefix hero_`, or `--prefix chr:` for the Maya namespace `chr`",
+                "{reason}"
+            )
+        })?;
     }
     let levels = args.lints.checked_levels()?;
     // The project file (skelc.toml) fills in what the flags leave out.
@@ -534,30 +537,35 @@ fn build_into(
         }
     }
     let machine = args.format.is_machine_readable();
-    let reader =
-        match super::inputs::read_capture_header(&rest_name, trc, sources, args.capture_unit, subject) {
-            Ok((reader, warnings)) => {
-                if args.rest_trc.is_none() {
-                    built.frames = reader.header().declared_frames;
-                }
-                if let (Some(subject), false) = (&reader.header().subject, machine) {
-                    built.messages.push(format!(
+    let reader = match super::inputs::read_capture_header(
+        &rest_name,
+        trc,
+        sources,
+        args.capture_unit,
+        subject,
+    ) {
+        Ok((reader, warnings)) => {
+            if args.rest_trc.is_none() {
+                built.frames = reader.header().declared_frames;
+            }
+            if let (Some(subject), false) = (&reader.header().subject, machine) {
+                built.messages.push(format!(
                         "skelc: using subject `{subject}` of `{rest_name}`: its labels `{subject}:NAME` are the markers `NAME`"
                     ));
-                }
-                // The capture's lints obey the skeleton's `allow`.
-                diagnostics.extend(
-                    warnings
-                        .into_iter()
-                        .filter(|d| !eval::allowed_by(skeleton, d)),
-                );
-                reader.keep_zeros(settings.keep_zeros)
             }
-            Err(errors) => {
-                diagnostics.extend(errors);
-                return Ok(None);
-            }
-        };
+            // The capture's lints obey the skeleton's `allow`.
+            diagnostics.extend(
+                warnings
+                    .into_iter()
+                    .filter(|d| !eval::allowed_by(skeleton, d)),
+            );
+            reader.keep_zeros(settings.keep_zeros)
+        }
+        Err(errors) => {
+            diagnostics.extend(errors);
+            return Ok(None);
+        }
+    };
     let options = eval::Options {
         pose: plan.pose,
         scene_unit: settings.scene_unit,
@@ -629,16 +637,21 @@ fn build_into(
     // read to reach the rest pose.
     diagnostics.retain(|d| d.code != &codes::MARKER_GAP);
     let again = super::inputs::open_capture(capture)?;
-    let reader =
-        match super::inputs::read_capture_header(&trc_name, again, sources, args.capture_unit, subject) {
-            // The header's warnings were reported by the first pass (or, with
-            // `--rest-trc`, before it).
-            Ok((reader, _)) => reader.keep_zeros(settings.keep_zeros),
-            Err(errors) => {
-                diagnostics.extend(errors);
-                return Ok(None);
-            }
-        };
+    let reader = match super::inputs::read_capture_header(
+        &trc_name,
+        again,
+        sources,
+        args.capture_unit,
+        subject,
+    ) {
+        // The header's warnings were reported by the first pass (or, with
+        // `--rest-trc`, before it).
+        Ok((reader, _)) => reader.keep_zeros(settings.keep_zeros),
+        Err(errors) => {
+            diagnostics.extend(errors);
+            return Ok(None);
+        }
+    };
     let animation = emit::animation::Animation {
         rate: reader.header().data_rate,
         ..animation

@@ -227,7 +227,9 @@ pub(crate) fn check_capture(
         diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
-    diagnostics.extend(pose_checks(path, keep_zeros, unit, subject, programs, sources)?);
+    diagnostics.extend(pose_checks(
+        path, keep_zeros, unit, subject, programs, sources,
+    )?);
     Ok((diagnostics, Some(summary.frames)))
 }
 
@@ -306,9 +308,11 @@ fn motion_checks(
         // and the rest pose's by the pose checks.
         let read = |sources: &mut SourceMap| -> miette::Result<Option<_>> {
             let file = super::inputs::open_capture(path)?;
-            Ok(super::inputs::read_capture_header(&name, file, sources, unit, subject)
-                .ok()
-                .map(|(reader, _)| reader.keep_zeros(keep_zeros)))
+            Ok(
+                super::inputs::read_capture_header(&name, file, sources, unit, subject)
+                    .ok()
+                    .map(|(reader, _)| reader.keep_zeros(keep_zeros)),
+            )
         };
         let Some(reader) = read(sources)? else {
             continue;
@@ -341,7 +345,11 @@ fn motion_checks(
                 &codes::IRREGULAR_RATE,
             ]
             .contains(&d.code);
-            if wanted && !found.iter().any(|f| f.code == d.code && f.message == d.message) {
+            if wanted
+                && !found
+                    .iter()
+                    .any(|f| f.code == d.code && f.message == d.message)
+            {
                 found.push(d);
             }
         }

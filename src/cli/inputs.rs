@@ -223,7 +223,10 @@ pub fn read_capture_header(
     if let Err(err) = again.rewind() {
         return Err(vec![Diagnostic::new(
             &codes::NOT_A_TRC,
-            format!("`{name}` could not be read again from its start: {}", plain_io_error(&err)),
+            format!(
+                "`{name}` could not be read again from its start: {}",
+                plain_io_error(&err)
+            ),
         )
         .with_primary(labels, "its repeated labels need a second reading")
         .with_help("check that the file is readable and not being written to")]);

@@ -36,14 +36,19 @@ pub fn run(args: MarkersArgs) -> miette::Result<Outcome> {
     let name = args.capture.display().to_string();
     let file = super::inputs::open_capture(&args.capture)?;
     let mut sources = SourceMap::new();
-    let (reader, mut diagnostics) =
-        match super::inputs::read_capture_header(&name, file, &mut sources, args.capture_unit, None) {
-            Ok(opened) => opened,
-            Err(errors) => {
-                super::report(&errors, &sources);
-                return Ok(Outcome::ProblemsFound);
-            }
-        };
+    let (reader, mut diagnostics) = match super::inputs::read_capture_header(
+        &name,
+        file,
+        &mut sources,
+        args.capture_unit,
+        None,
+    ) {
+        Ok(opened) => opened,
+        Err(errors) => {
+            super::report(&errors, &sources);
+            return Ok(Outcome::ProblemsFound);
+        }
+    };
     let header = reader.header().clone();
     let reader = reader.keep_zeros(args.keep_zeros);
     let (summary, scan_diagnostics) = reader.summarize(&mut sources);

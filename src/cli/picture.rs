@@ -348,9 +348,13 @@ fn markers(
     // nothing.
     let mut scratch = SourceMap::default();
     let name = capture.path.display().to_string();
-    let Ok((reader, _)) =
-        super::inputs::read_capture_header(&name, file, &mut scratch, capture.unit, capture.subject)
-    else {
+    let Ok((reader, _)) = super::inputs::read_capture_header(
+        &name,
+        file,
+        &mut scratch,
+        capture.unit,
+        capture.subject,
+    ) else {
         return Ok(Vec::new());
     };
     let mut reader = reader.keep_zeros(capture.keep_zeros);

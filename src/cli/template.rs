@@ -203,7 +203,10 @@ fn unknown_placeholder(written: &str, name: &str) -> miette::Report {
 
 /// The builds of a run: each capture, once per subject of `--subject`
 /// (once, with no subject, without the flag), capture by capture.
-pub fn takes<'a>(captures: &'a [PathBuf], subjects: &'a [String]) -> Vec<(&'a Path, Option<&'a str>)> {
+pub fn takes<'a>(
+    captures: &'a [PathBuf],
+    subjects: &'a [String],
+) -> Vec<(&'a Path, Option<&'a str>)> {
     captures
         .iter()
         .flat_map(|capture| {
@@ -335,10 +338,7 @@ fn suggested_template(written: &str, ext: &str, placeholder: &str) -> String {
             stem.to_string_lossy(),
             extension.to_string_lossy()
         ),
-        (Some(stem), None) => format!(
-            "{folder}{}-{{{placeholder}}}.{ext}",
-            stem.to_string_lossy()
-        ),
+        (Some(stem), None) => format!("{folder}{}-{{{placeholder}}}.{ext}", stem.to_string_lossy()),
         _ => format!("{folder}{{{placeholder}}}.{ext}"),
     }
 }
@@ -378,7 +378,10 @@ mod tests {
         );
         assert_eq!(filled("out/{{x}}-{stem}", "w.trc"), "out/{x}-w");
         assert_eq!(filled("plain.mel", "w.trc"), "plain.mel");
-        assert_eq!(filled("out/{stem}-{subject}.mel", "w.trc"), "out/w-Anna.mel");
+        assert_eq!(
+            filled("out/{stem}-{subject}.mel", "w.trc"),
+            "out/w-Anna.mel"
+        );
     }
 
     fn code_of(result: miette::Result<Template>) -> String {

@@ -186,7 +186,8 @@ pub(super) fn rest_position(
         return String::new();
     };
     let name = capture.display().to_string();
-    let Ok((reader, _)) = crate::cli::inputs::read_capture_header(&name, file, &mut sources, None, None)
+    let Ok((reader, _)) =
+        crate::cli::inputs::read_capture_header(&name, file, &mut sources, None, None)
     else {
         return String::new();
     };
