@@ -98,9 +98,11 @@ pub(super) fn completion(
             }
         }
         None => {
-            for column in capture.iter().flat_map(|c| &c.header.markers) {
+            // The names rules give the markers: without the subject's
+            // prefix (`LFHD` of `Justin:LFHD`).
+            for name in capture.iter().flat_map(|c| c.header.rule_names()) {
                 items.push(item(
-                    &column.name,
+                    name,
                     CompletionItemKind::CONSTANT,
                     Some("marker of the capture".into()),
                 ));

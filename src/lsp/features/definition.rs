@@ -47,9 +47,10 @@ pub(super) fn definition(
     Ok(location.map(GotoDefinitionResponse::Scalar))
 }
 
-/// The column of the capture's header that names `marker`.
+/// The column of the capture's header that a rule's `marker` means (as a
+/// build matches it: behind a subject's prefix too).
 pub(super) fn capture_column(capture: &CaptureFacts, marker: &str) -> Option<Location> {
-    let column = capture.header.markers.iter().find(|m| m.name == marker)?;
+    let column = capture.header.markers.get(capture.header.marker_index(marker)?)?;
     let mut location = crate::lsp::convert::location(&capture.sources, column.span)?;
     location.uri = crate::lsp::uri::from_path(&capture.path)?;
     Some(location)
