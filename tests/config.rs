@@ -137,6 +137,10 @@ fn allow_and_deny_of_the_file_add_to_the_command_lines() {
         "marker_gap",
         "--allow",
         "trc_odd_layout",
+        // The hand hangs from the root: it stretches over the take, as
+        // `build --animate` would warn and so `check --trc` does.
+        "--allow",
+        "bone_stretch",
     ]);
     assert_eq!((code, stderr.as_str()), (0, ""));
 

@@ -98,8 +98,8 @@ const EXAMPLES: &[Example] = &[
                 mel: "human_gait2354.bvh",
                 base: "human_gait2354",
                 // Its times are rounded to the millisecond (steps of 16 and
-                // 17 ms at 60 Hz); a BVH has one frame time.
-                warnings: &["warning[W0412]: the capture `osm_Gait2354_subject01_walk1.trc` has irregular time steps, but a BVH holds one frame time"],
+                // 17 ms at 60 Hz): a regular rate, no W0412.
+                warnings: &[],
             },
         ],
     },
