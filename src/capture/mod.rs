@@ -177,8 +177,7 @@ struct RowHistory {
     reported_blank: bool,
     reported_numbering: bool,
     reported_time: bool,
-    /// The TAB fields of the last row read, to tell a last line cut short
-    /// from the rows before it.
+    /// The TAB fields of the row before a cut one (set with `cut_row`).
     last_fields: usize,
     /// The last line, cut in the middle (see [`TrcReader::is_cut_row`]).
     cut_row: Option<CutRow>,
@@ -210,6 +209,13 @@ pub struct TrcReader<R: BufRead> {
     input: R,
     /// The current line's bytes, line end removed; reused for every row.
     line: Vec<u8>,
+    /// The last row read, when `line` holds a later line: the two buffers
+    /// swap at each row, so that a last line cut short can be told from
+    /// the row before it without counting the fields of every row.
+    previous_row: Vec<u8>,
+    /// `line` holds the row last returned (it goes to `previous_row`
+    /// before the next line is read).
+    line_is_row: bool,
     /// 0-based index of the next line to read.
     next_line: usize,
     /// Line 5 was a data row and sits in `line`, not yet returned.
@@ -386,6 +392,8 @@ impl<R: BufRead> TrcReader<R> {
             header: parsed.header,
             input,
             line,
+            previous_row: Vec::new(),
+            line_is_row: false,
             next_line: lines_read,
             pending_row: parsed.line5_is_data,
             at_end: false,
@@ -451,6 +459,9 @@ impl<R: BufRead> TrcReader<R> {
                 if self.at_end {
                     return Ok(false);
                 }
+                if std::mem::take(&mut self.line_is_row) {
+                    std::mem::swap(&mut self.line, &mut self.previous_row);
+                }
                 match read_line(&mut self.input, &mut self.line) {
                     Ok(LineRead::Line) => {}
                     Ok(LineRead::Unterminated) => {
@@ -458,6 +469,7 @@ impl<R: BufRead> TrcReader<R> {
                             // The row is not read: its missing cells are
                             // the cut, not gaps of its markers.
                             self.at_end = true;
+                            self.history.last_fields = field_count(&self.previous_row);
                             self.history.cut_row = Some(CutRow {
                                 line: self.next_line + 1,
                                 fields: field_count(&self.line),
@@ -513,7 +525,7 @@ impl<R: BufRead> TrcReader<R> {
                 return Err(self.row_diagnostic(problem, line_index, sources));
             }
             self.check_order(frame, line_index, sources);
-            self.history.last_fields = field_count(&self.line);
+            self.line_is_row = true;
             return Ok(true);
         }
     }
@@ -525,7 +537,7 @@ impl<R: BufRead> TrcReader<R> {
     fn is_cut_row(&self) -> bool {
         self.history.rows > 0
             && !self.line.iter().all(|b| b.is_ascii_whitespace())
-            && field_count(&self.line) < self.history.last_fields
+            && field_count(&self.line) < field_count(&self.previous_row)
     }
 
     /// Adds the current line to `sources` as a one-line snippet, so that a

@@ -50,7 +50,10 @@ pub(super) fn definition(
 /// The column of the capture's header that a rule's `marker` means (as a
 /// build matches it: behind a subject's prefix too).
 pub(super) fn capture_column(capture: &CaptureFacts, marker: &str) -> Option<Location> {
-    let column = capture.header.markers.get(capture.header.marker_index(marker)?)?;
+    let column = capture
+        .header
+        .markers
+        .get(capture.header.marker_index(marker)?)?;
     let mut location = crate::lsp::convert::location(&capture.sources, column.span)?;
     location.uri = crate::lsp::uri::from_path(&capture.path)?;
     Some(location)
