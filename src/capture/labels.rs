@@ -119,15 +119,20 @@ impl TrcHeader {
         Vec::new()
     }
 
+    /// The subject of the labels, when they have one alone.
+    pub(super) fn only_subject(&self) -> Option<String> {
+        match self.subjects.as_slice() {
+            [only] => Some(only.clone()),
+            _ => None,
+        }
+    }
+
     /// Picks the subject whose prefix rules leave out: `wanted`
     /// (`--subject`), or else the only subject the labels have. An unknown
     /// `wanted` is E0316, with the subjects the capture has.
     pub fn choose_subject(&mut self, wanted: Option<&str>) -> Result<(), Diagnostic> {
         let Some(wanted) = wanted else {
-            self.subject = match self.subjects.as_slice() {
-                [only] => Some(only.clone()),
-                _ => None,
-            };
+            self.subject = self.only_subject();
             return Ok(());
         };
         if self.subjects.iter().any(|s| s == wanted) {

@@ -100,10 +100,7 @@ impl TrcHeader {
     /// subjects, and the only one chosen.
     fn with_subjects(mut self) -> TrcHeader {
         self.subjects = labels::subjects(&self.markers);
-        self.subject = match self.subjects.as_slice() {
-            [only] => Some(only.clone()),
-            _ => None,
-        };
+        self.subject = self.only_subject();
         self
     }
 
