@@ -101,6 +101,7 @@ fn skeleton(sources: &mut SourceMap) -> Skeleton {
         name_span: span,
         docs: Vec::new(),
         up: Axis::Y,
+        up_auto: false,
         up_span: None,
         markerset: None,
         joints,
@@ -129,6 +130,7 @@ fn build_mean(path: &Path, frames: usize) -> f64 {
         },
         scene_unit: Unit::Cm,
         maya_up: MayaUp::Y,
+        capture_up: None,
     };
     let (posed, diagnostics) = eval::evaluate(&skeleton, reader, &mut sources, &options);
     let posed = posed.unwrap_or_else(|| panic!("the bench build failed: {diagnostics:?}"));

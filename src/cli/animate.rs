@@ -197,6 +197,42 @@ pub struct Animated {
 /// writer's own reason is the one reported).
 const STOPPED: &str = "the output stopped taking frames";
 
+/// `--rest-lengths median`: gives every bone of the rest pose its median
+/// rule length over the frames of `range` of the capture behind `reader`
+/// (its direction kept, and each joint's `orient` points moved with it, so
+/// that the rest frames keep their axes). The motion pass reports the
+/// capture's problems; this reading says nothing.
+pub fn median_rest_lengths<R: FrameSource>(
+    skeleton: &ir::Skeleton,
+    posed: &mut PosedSkeleton,
+    mut reader: R,
+    range: Range,
+) {
+    let header = reader.header().clone();
+    let mut evaluator = FrameEvaluator::new(skeleton, &[], &header, posed.space);
+    reader.read_only(evaluator.markers());
+    let parents: Vec<Option<usize>> = posed.joints.iter().map(|j| j.parent).collect();
+    let mut lengths = rest::BoneLengths::new(&parents);
+    let mut frame = Frame::default();
+    let mut evaluated = Evaluated::default();
+    let mut scratch = SourceMap::new();
+    while let Ok(true) = reader.next_frame(&mut frame, &mut scratch) {
+        if range.contains(frame.number) {
+            evaluator.evaluate(&frame, &mut evaluated);
+            lengths.add(&evaluated.joints);
+        }
+    }
+    let positions: Vec<glam::DVec3> = posed.joints.iter().map(|j| j.position).collect();
+    let moved = rest::with_lengths(&positions, &parents, &lengths.medians());
+    for ((joint, old), new) in posed.joints.iter_mut().zip(&positions).zip(moved) {
+        let shift = new - *old;
+        joint.position = new;
+        for point in joint.orient.iter_mut().flatten() {
+            *point += shift;
+        }
+    }
+}
+
 /// The solver's consumer: each solved frame goes into `batch`, on its way
 /// to the writer, unless the writer has `stopped`.
 fn keep<'b>(
@@ -523,4 +559,59 @@ pub fn rest_capture_lacks(
             "use a static trial of the same marker protocol, or drop `--rest-trc` to take the rest pose from `{motion}` (`--frame N`)"
         )),
     )
+}
+
+/// Which keys of an animated output must come in order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyKind {
+    /// glTF's key times: seconds as float32 (E0803).
+    GltfKeyTimes,
+    /// USD's time codes: `1 + (t - t0) * fps` at 6 decimals (E0810).
+    UsdTimeCodes,
+}
+
+/// E0803 or E0810: the keys of the animated output do not increase at
+/// `problem.at` (`header` is the motion's capture).
+pub fn times_not_increasing(
+    header: &crate::capture::TrcHeader,
+    problem: &emit::animation::NotIncreasing,
+    kind: KeyKind,
+) -> Diagnostic {
+    let (code, keys, label, same) = match kind {
+        KeyKind::GltfKeyTimes => (
+            &codes::KEY_TIMES_NOT_INCREASING,
+            "glTF key times",
+            "glTF keys each frame at its `Time`, not at this rate",
+            "the same float32 time",
+        ),
+        KeyKind::UsdTimeCodes => (
+            &codes::TIME_CODES_NOT_INCREASING,
+            "USD time codes",
+            "USD keys each frame at a time code from its `Time`, not from this rate",
+            "the same time code at 6 decimals",
+        ),
+    };
+    let (a, ta) = problem.before;
+    let (b, tb) = problem.at;
+    let note = if problem.in_capture {
+        format!(
+            "frame {b} is at {tb} s from the first animated frame, frame {a} before it at {ta} s"
+        )
+    } else {
+        format!(
+            "frame {a} at {ta} s and frame {b} at {tb} s from the first animated frame are {same}"
+        )
+    };
+    Diagnostic::new(
+        code,
+        format!(
+            "the times of the capture `{}` do not increase at frame {b}, but {keys} must",
+            header.file_name
+        ),
+    )
+    .with_primary(header.data_rate_span, label)
+    .with_note(note)
+    .with_help(format!(
+        "correct the capture's time column, or animate a range without frame {b} (`--animate A..B`)"
+    ))
 }

@@ -29,6 +29,10 @@ pub struct CheckArgs {
     /// The unit of a C3D capture that does not say (no POINT:UNITS).
     #[arg(long = "capture-unit", value_enum, value_name = "UNIT")]
     pub capture_unit: Option<super::build::SceneUnit>,
+    /// The capture's vertical axis, over the skeleton's `up` [default: the
+    /// skeleton's `up`, or `capture-up` of skelc.toml].
+    #[arg(long = "capture-up", value_enum, value_name = "AXIS")]
+    pub capture_up: Option<super::build::CaptureAxis>,
     /// The subject to check against, in a capture whose labels are
     /// `SUBJECT:MARKER` of several subjects.
     #[arg(long, value_name = "NAME")]
@@ -79,24 +83,17 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
             (given, _) => given.to_vec(),
         };
         let keep_zeros = super::project::keep_zeros(args.keep_zeros, args.no_keep_zeros, project);
+        let capture_up = super::project::capture_up(args.capture_up, project);
         for trc in &captures {
-            let (mut problems, frames) = check_capture(
-                trc,
+            let reading = Reading {
                 keep_zeros,
-                args.capture_unit,
-                args.subject.as_deref(),
-                &programs,
-                &mut sources,
-            )?;
+                unit: args.capture_unit,
+                capture_up,
+                subject: args.subject.as_deref(),
+            };
+            let (mut problems, frames) = check_capture(trc, &reading, &programs, &mut sources)?;
             if !problems.iter().any(Diagnostic::is_error) {
-                problems.extend(motion_checks(
-                    trc,
-                    keep_zeros,
-                    args.capture_unit,
-                    args.subject.as_deref(),
-                    &programs,
-                    &mut sources,
-                )?);
+                problems.extend(motion_checks(trc, &reading, &programs, &mut sources)?);
             }
             checked.push((trc.display().to_string(), levels.apply(problems), frames));
         }
@@ -196,29 +193,32 @@ fn outcome(tally: Tally) -> Outcome {
 /// read. The language server runs it too, for the project's capture.
 pub(crate) fn check_capture(
     path: &Path,
-    keep_zeros: bool,
-    unit: Option<super::build::SceneUnit>,
-    subject: Option<&str>,
+    reading: &Reading,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<(Vec<Diagnostic>, Option<u64>)> {
     let name = path.display().to_string();
     let file = super::inputs::open_capture(path)?;
-    let (reader, mut diagnostics) =
-        match super::inputs::read_capture_header(&name, file, sources, unit, subject) {
-            Ok(opened) => opened,
-            Err(problems) if problems.is_empty() => {
-                // The reader always explains why it could not read a header;
-                // this keeps the run honest if it ever does not.
-                return Err(miette!(
-                    help = "check that the file is a TRC capture",
-                    "cannot read the header of the capture `{name}`"
-                ));
-            }
-            Err(problems) => return Ok((problems, None)),
-        };
+    let (reader, mut diagnostics) = match super::inputs::read_capture_header(
+        &name,
+        file,
+        sources,
+        reading.unit,
+        reading.subject,
+    ) {
+        Ok(opened) => opened,
+        Err(problems) if problems.is_empty() => {
+            // The reader always explains why it could not read a header;
+            // this keeps the run honest if it ever does not.
+            return Err(miette!(
+                help = "check that the file is a TRC capture",
+                "cannot read the header of the capture `{name}`"
+            ));
+        }
+        Err(problems) => return Ok((problems, None)),
+    };
     let header = reader.header().clone();
-    let (summary, rows) = reader.keep_zeros(keep_zeros).summarize(sources);
+    let (summary, rows) = reader.keep_zeros(reading.keep_zeros).summarize(sources);
     diagnostics.extend(rows);
     // The capture's own lints (W0301, W0302) are reported once, for every
     // skeleton checked against it: silenced when each of them allows it.
@@ -227,10 +227,18 @@ pub(crate) fn check_capture(
         diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
-    diagnostics.extend(pose_checks(
-        path, keep_zeros, unit, subject, programs, sources,
-    )?);
+    diagnostics.extend(pose_checks(path, reading, programs, sources)?);
     Ok((diagnostics, Some(summary.frames)))
+}
+
+/// How a capture is read for its checks: the flags and project keys that
+/// `build` reads it with too.
+pub(crate) struct Reading<'a> {
+    pub keep_zeros: bool,
+    pub unit: Option<super::build::SceneUnit>,
+    pub capture_up: Option<crate::eval::CaptureUp>,
+    /// `--subject`: the subject of a capture of several.
+    pub subject: Option<&'a str>,
 }
 
 /// A diagnostic's code and primary place (file name and byte range).
@@ -244,9 +252,7 @@ type Place = (&'static str, Option<(String, u32, u32)>);
 /// file name, as in [`capture_checks`]).
 fn pose_checks(
     path: &Path,
-    keep_zeros: bool,
-    unit: Option<super::build::SceneUnit>,
-    subject: Option<&str>,
+    reading: &Reading,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
@@ -257,12 +263,14 @@ fn pose_checks(
         let file = super::inputs::open_capture(path)?;
         // The header's problems were reported by the first reading.
         let Ok((reader, _)) =
-            super::inputs::read_capture_header(&name, file, sources, unit, subject)
+            super::inputs::read_capture_header(&name, file, sources, reading.unit, reading.subject)
         else {
             continue;
         };
-        let reader = reader.keep_zeros(keep_zeros);
-        for diagnostic in crate::eval::first_frame_sanity(skeleton, reader, sources) {
+        let reader = reader.keep_zeros(reading.keep_zeros);
+        for diagnostic in
+            crate::eval::first_frame_sanity(skeleton, reader, sources, reading.capture_up)
+        {
             // One cause, one warning: the key is the code and the primary
             // place (`up = y` of a base that two skeletons inherit, the
             // capture's `Units`), not the message, which names the
@@ -294,9 +302,7 @@ fn pose_checks(
 /// capture's rate) is given once.
 fn motion_checks(
     path: &Path,
-    keep_zeros: bool,
-    unit: Option<super::build::SceneUnit>,
-    subject: Option<&str>,
+    reading: &Reading,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<Vec<Diagnostic>> {
@@ -308,17 +314,25 @@ fn motion_checks(
         // and the rest pose's by the pose checks.
         let read = |sources: &mut SourceMap| -> miette::Result<Option<_>> {
             let file = super::inputs::open_capture(path)?;
-            Ok(
-                super::inputs::read_capture_header(&name, file, sources, unit, subject)
-                    .ok()
-                    .map(|(reader, _)| reader.keep_zeros(keep_zeros)),
+            Ok(super::inputs::read_capture_header(
+                &name,
+                file,
+                sources,
+                reading.unit,
+                reading.subject,
             )
+            .ok()
+            .map(|(reader, _)| reader.keep_zeros(reading.keep_zeros)))
         };
         let Some(reader) = read(sources)? else {
             continue;
         };
         let header = reader.header().clone();
-        let (posed, _) = crate::eval::evaluate(skeleton, reader, sources, &Default::default());
+        let options = crate::eval::Options {
+            capture_up: reading.capture_up,
+            ..Default::default()
+        };
+        let (posed, _) = crate::eval::evaluate(skeleton, reader, sources, &options);
         let Some(posed) = posed else {
             continue;
         };

@@ -5,8 +5,8 @@
 //! `skelc explain CODE`, the SARIF rules and `docs/diagnostics.md` all come
 //! from this table. Ranges by stage: E00xx input text and limits, E01xx
 //! syntax, E02xx resolution and checking, E03xx capture, E04xx evaluation,
-//! E05xx XML, E06xx output, E07xx the project file, E08xx glTF and SVG
-//! output; W00xx static lints, W03xx capture lints, W04xx runtime lints,
+//! E05xx XML, E06xx output, E07xx the project file, E08xx glTF, SVG and
+//! USD output; W00xx static lints, W03xx capture lints, W04xx runtime lints,
 //! W05xx XML lints, W06xx batch lints, W08xx glTF and SVG lints.
 
 use super::Severity;
@@ -77,7 +77,7 @@ registry! {
     // ---- E00xx: input text and limits ------------------------------------
     INVALID_UTF8 = "E0001" "invalid_utf8" error,
         "the file is not valid UTF-8",
-        "The file contains bytes that are not valid UTF-8. skelc reads `.skel`, `.xml` and `.trc` files as UTF-8 text (ASCII is valid UTF-8).\n\nThe diagnostic gives the byte offset of the first invalid byte. Files saved by some Windows tools are in Windows-1252 or UTF-16.\n\nFix: re-save the file as UTF-8.";
+        "The file contains bytes that are not valid UTF-8. skelc reads `.skel`, `.xml` and `.trc` files as UTF-8 text (ASCII is valid UTF-8).\n\nThe diagnostic gives the byte offset of the first invalid byte. Files saved by some Windows tools are in Windows-1252 or UTF-16. (In an OpenSim model, such bytes in free text only, such as `<publications>`, are read as Windows-1252 with the warning W0530.)\n\nFix: re-save the file as UTF-8.";
     FILE_TOO_LARGE = "E0002" "file_too_large" error,
         "the file is larger than skelc accepts for its kind",
         "skelc refuses `.skel` and `.xml` files above a fixed size limit so that a wrong or hostile input cannot exhaust memory. Captures (`.trc`) are streamed and have no such limit.\n\nFix: check that the right file was passed; skeleton definitions are small.";
@@ -202,8 +202,8 @@ registry! {
 
     // ---- E03xx: capture (TRC) ---------------------------------------------
     NOT_A_TRC = "E0301" "not_a_trc" error,
-        "the file is not a TRC capture",
-        "A TRC file starts with `PathFileType`, then the header keys, the marker names and the data rows.\n\nFix: pass a `.trc` marker capture.";
+        "the file is not a TRC or C3D capture",
+        "A TRC file starts with `PathFileType`, then the header keys, the marker names and the data rows; a C3D file starts with its header block (the number of its parameter block, then the byte 0x50). skelc recognises a capture by its content: this file is neither.\n\nFix: pass a `.trc` or `.c3d` marker capture.";
     COMMA_SEPARATED_TRC = "E0302" "comma_separated_trc" error,
         "the TRC file is comma-separated",
         "TRC files are TAB-separated. This one was re-saved as CSV (every delimiter is a comma), which skelc does not read, because the marker columns cannot be recovered reliably.\n\nFix: export the capture again as TRC from the original tool, or replace the commas with TABs.";
@@ -289,6 +289,9 @@ registry! {
     REST_CAPTURE_LACKS_MARKERS = "E0415" "rest_capture_lacks_markers" error,
         "the rest capture lacks markers the skeleton needs",
         "`--rest-trc FILE` takes the rest pose (bone lengths, joint axes) from a separate static trial, and `--trc` gives the motion. Every marker the skeleton's rules and `orient` points use must be in both captures; the static trial lacks the ones listed.\n\nFix: use a static trial of the same marker protocol, or drop `--rest-trc` to take the rest pose from the movement trial (`--frame N`).";
+    CANNOT_FACE = "E0440" "cannot_face" error,
+        "`--face` cannot tell which way the character faces",
+        "`--face +z` turns the character about the vertical so that it faces +Z, in the rest pose and every frame alike. Which way it faces now comes from its left and right joints, as the pictures of `--emit svg` find it: the mean level direction from each right joint to its left partner (the tops of the sided chains, hips and shoulders, when there are such pairs) is its left, and its front is left x up (Maya's convention: a character facing +Z has its left on +X).\n\nA skeleton without a mirror pair (`left_knee` and `right_knee`, `knee_l` and `knee_r`, `LeftKnee` and `RightKnee`), or whose pairs are stacked one above the other in the rest pose, does not say which way it faces.\n\nFix: name mirror joints by a side convention; for a pose where the pairs are not side by side, take the rest pose from a standing frame (`--frame N`); or build without `--face`.";
 
     // ---- E05xx: XML ---------------------------------------------------------
     MALFORMED_XML = "E0501" "malformed_xml" error,
@@ -406,6 +409,13 @@ registry! {
     KEY_TIMES_NOT_INCREASING = "E0803" "key_times_not_increasing" error,
         "the key times of a glTF animation do not increase",
         "glTF keys each frame at its time in seconds from the first animated frame, written as a 32-bit float, and requires every key to come strictly after the one before. In this capture the `Time` of a frame is not after the frame before's (time going backwards or repeating: a take stitched from several, a writer's bug), or two times are so close, so far from the first frame, that float32 cannot tell them apart (about 1 in 16 million of the time from the start).\n\nExample: a TRC whose rows 120 and 121 both have `Time` 1.19.\n\nFix: correct or resample the capture's time column, or animate a range without the problem (`--animate A..B`).";
+    // ---- E081x: USD output --------------------------------------------------
+    TIME_CODES_NOT_INCREASING = "E0810" "time_codes_not_increasing" error,
+        "the time codes of a USD animation do not increase",
+        "`--emit usda` keys each frame at the time code `1 + (t - t0) x fps`, where `t` is the frame's `Time` and `t0` the first animated frame's (the MEL's key times), written with 6 decimals, and USD's time samples must each come strictly after the one before. In this capture the `Time` of a frame is not after the frame before's (time going backwards or repeating: a take stitched from several, a writer's bug), or two frames are so close that their time codes are the same at 6 decimals.\n\nExample: a TRC whose rows 120 and 121 both have `Time` 1.19.\n\nFix: correct or resample the capture's time column, or animate a range without the problem (`--animate A..B`).";
+    USDA_NAMED_BINARY = "E0811" "usda_named_binary" error,
+        "a USD text layer would be written to a `.usdc` or `.usdz` file",
+        "`--emit usda` writes USD's text format, but the output's name ends in `.usdc` (USD's binary format) or `.usdz` (a zipped package): USD chooses the reader by the extension, and would fail on text. skelc refuses before doing any work. `.usda` is the text format's own extension; `.usd` holds either, and readers look at the content.\n\nExample:\n\n    skelc build human.skel --trc walk.trc --animate --emit usda -o walk.usdc\n\nFix: name the file `walk.usda` (or `walk.usd`); convert it to binary with USD's own tools when a binary layer is wanted (`usdcat walk.usda -o walk.usdc`, or `Sdf.Layer.FindOrOpen(\"walk.usda\").Export(\"walk.usdc\")` in Python).";
 
     // ---- W00xx: static lints ------------------------------------------------
     UNUSED_MARKER = "W0001" "unused_marker" lint,
@@ -461,7 +471,7 @@ registry! {
         "In a skeleton without a marker set, a name in a rule means the joint when a joint has that name, and the capture's marker otherwise. A joint named like a marker of the capture therefore hides that marker from every rule, silently. (With a marker set, a name that is both is error E0207.)\n\nExample:\n\n    skeleton s { joint LKNE = avg(LASI, RASI) { joint shin = LKNE } }\n\nbuilt on a capture with a marker `LKNE`: `shin` is placed on the joint, not on the marker.\n\nFix: rename the joint (joints are usually named in words, `left_knee`), or give the skeleton a marker set (`skeleton s : plug_in_gait`) so that names are checked; or `allow joint_shadows_marker`.";
     UP_AXIS_MISMATCH = "W0405" "up_axis_mismatch" lint,
         "the skeleton's `up` axis disagrees with the pose",
-        "The pose the skeleton was built in (with `check --trc`, the first complete frame) does not stand along the skeleton's `up` axis (`y` unless `up = ...` says otherwise).\n\nskelc follows the skeleton's spine: from the root, the joint below it that is not sided (not `left_*`, `r_*`, `LeftArm`, ...) with the most joints below it, and so on down to a joint with no unsided child, normally the head. When the direction from the root to that joint is more than 60 degrees away from `up`, the lint fires and names the axis that direction is closest to; `-z` means the head is below the root along `z`. A skeleton whose spine has fewer than two bones, or whose spine's end is closer to the root than a tenth of the skeleton's size, is not checked.\n\nExample: a Z-up capture (most lab systems, OpenSim after rotation) with a skeleton that keeps the default `up = y`: the spine lies along `z`, and `collinear` heights, `.up` and Maya's axes all come out wrong.\n\nFix: write `up = z` (the suggested axis) in the skeleton. When the suggestion is a negative axis, the capture is upside down along it, which `up` cannot express: re-export the capture with a positive vertical axis. A character that is not upright in that pose (lying, crawling): `allow up_axis_mismatch`.";
+        "The pose the skeleton was built in (with `check --trc`, the first complete frame) does not stand along the capture's vertical axis: the skeleton's `up` (`y` unless `up = ...` says otherwise), or the axis `--capture-up` or `capture-up` in `skelc.toml` gives.\n\nskelc follows the skeleton's spine: from the root, the joint below it that is not sided (not `left_*`, `r_*`, `LeftArm`, ...) with the most joints below it, and so on down to a joint with no unsided child, normally the head. When the direction from the root to that joint is more than 60 degrees away from `up`, the lint fires and names the axis that direction is closest to; `-z` means the head is below the root along `z`. A spine of fewer than two bones in a skeleton with left and right joints (a Vicon subject imported with `skelc import`) is judged from the root toward the highest joint instead: the unsided joint farthest from the root. Other spines of fewer than two bones, and spines whose end is closer to the root than a tenth of the skeleton's size, are not checked. When `collinear` rules land outside their segments because of the wrong axis, a note names them instead of a `collinear_outside` warning each.\n\nExample: a Z-up capture (most lab systems, OpenSim after rotation) with a skeleton that keeps the default `up = y`: the spine lies along `z`, and `collinear` heights, `.up` and Maya's axes all come out wrong.\n\nFix: say the capture's axis with `--capture-up z` (the suggested axis) or `capture-up = \"z\"` in `skelc.toml`, which leave the skeleton's file alone (a std skeleton cannot be edited); in your own skeleton, `up = z` or `up = auto` (the axis the rest pose stands along) does it too. When the suggestion is a negative axis, the capture is upside down along it, which `up` cannot express: re-export the capture with a positive vertical axis. A character that is not upright in that pose (lying, crawling): `allow up_axis_mismatch`.";
     IMPLAUSIBLE_SCALE = "W0406" "implausible_scale" lint,
         "the skeleton's size is implausible in the capture's unit",
         "The skeleton's size in the pose it was built in (with `check --trc`, the first complete frame), read in the unit the capture declares (`Units` in its header), is outside 0.3 m to 3 m. The size is the longest side of the box around every joint: a standing human's height, a T-pose's arm span. Skeletons of fewer than three joints are not checked.\n\nA capture whose header says `mm` but whose values are metres gives a character 1.7 mm tall; one that says `m` but holds millimetres, one 1.7 km tall. The message names the unit (`mm`, `cm` or `m`) that would give a plausible size, the one closest to a typical 1.7 m.\n\nExample: a TRC exported with `Units mm` whose LASI is at `0.12 0.95 0.31`.\n\nFix: correct the `Units` value in the capture's header (line 3) to the unit of its values, and re-export it if the tool that wrote it is wrong. For a very small or very large character: `allow implausible_scale`.";
@@ -480,6 +490,11 @@ registry! {
     UNUSED_ORIENT_UP = "W0413" "unused_orient_up" lint,
         "an `orient up` on a joint without an aim point is not used",
         "A joint's up point turns its Y axis toward it about its X axis, which points at its aim point. A leaf (a joint without children) has no default aim, so without `orient aim = ...` it has no X axis of its own: it keeps its parent's axes and turns with it, and its `up` says nothing.\n\nExample:\n\n    joint ankle = LANK {\n        orient up = LTOE\n    }\n\nFix: give the joint an aim too (`orient aim = LTOE, up = LHEE`), or remove the `up`; `allow unused_orient_up` to keep it.";
+
+    // ---- W05xx: XML lints ---------------------------------------------------
+    WINDOWS_1252_TEXT = "W0530" "windows_1252_text" lint,
+        "an OpenSim model's free text holds bytes that are not UTF-8, read as Windows-1252",
+        "An `.osim` file is UTF-8, but editors and lab tools on Windows often write its free text in Windows-1252, where `é` is the one byte 0xE9. Where such a byte lies in free text, which no joint, body or marker is read from (the text of `<credits>` and `<publications>`, and comments), skelc reads it as its Windows-1252 character and imports the model. Anywhere else (a name, a number, a tag) the file is refused as not UTF-8 (E0001).\n\nExample:\n\n    <publications>Ren\\xE9 Descartes</publications>\n\nFix: re-save the model as UTF-8; or `allow windows_1252_text`.";
 
     // ---- W08xx: glTF lints --------------------------------------------------
     KEY_TIME_PRECISION = "W0801" "key_time_precision" lint,

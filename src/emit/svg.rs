@@ -762,7 +762,9 @@ mod tests {
                 scene_unit: Unit::Cm,
                 capture_up: Axis::Y,
                 maya_up: MayaUp::Y,
+                placement: Default::default(),
             },
+            found_up: None,
         }
     }
 

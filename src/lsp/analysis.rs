@@ -22,6 +22,8 @@ pub struct Settings {
     pub capture: Option<PathBuf>,
     pub levels: LintLevels,
     pub keep_zeros: bool,
+    /// `capture-up` of the project file.
+    pub capture_up: Option<crate::eval::CaptureUp>,
 }
 
 /// A document after the front end (and the capture checks).
@@ -89,11 +91,15 @@ pub fn analyze(
     let skeleton_files = sources.len();
     let mut capture_failure = None;
     if let Some(capture) = &settings.capture {
+        let reading = crate::cli::check::Reading {
+            keep_zeros: settings.keep_zeros,
+            unit: None,
+            capture_up: settings.capture_up,
+            subject: None,
+        };
         match crate::cli::check::check_capture(
             capture,
-            settings.keep_zeros,
-            None,
-            None,
+            &reading,
             std::slice::from_ref(&program),
             &mut sources,
         ) {

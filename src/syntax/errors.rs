@@ -48,7 +48,7 @@ fn words(rule: Rule) -> &'static str {
         | Rule::call
         | Rule::primary => "a rule",
         Rule::component => "a coordinate (`x`, `y`, `z` or `up`)",
-        Rule::axis => "an axis (`x`, `y` or `z`)",
+        Rule::axis => "an axis (`x`, `y`, `z` or `auto`)",
         Rule::name | Rule::ident | Rule::ident_char | Rule::keyword => "a name",
         Rule::string | Rule::string_inner | Rule::string_char | Rule::escape => "a string",
         Rule::number_lit | Rule::number => "a number",
@@ -406,8 +406,8 @@ impl Parser<'_> {
             ));
         }
         if previous_text == "="
-            && expected.contains(&"an axis (`x`, `y` or `z`)")
-            && ["X", "Y", "Z"].contains(&found_text)
+            && expected.contains(&"an axis (`x`, `y`, `z` or `auto`)")
+            && ["X", "Y", "Z", "AUTO", "Auto"].contains(&found_text)
         {
             return Some(format!(
                 "axes are written in lowercase: `up = {}`",

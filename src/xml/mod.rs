@@ -328,12 +328,18 @@ pub fn document(file: FileId, text: &str) -> Result<roxmltree::Document<'_>, Dia
         table_mismatch_reported: false,
         element_names: Default::default(),
     };
-    let options = roxmltree::ParsingOptions {
+    roxmltree::Document::parse_with_options(text, parsing_options())
+        .map_err(|error| reader.xml_error(&error))
+}
+
+/// The front end's rules for roxmltree: no DTD, so no entity is expanded
+/// or fetched; at most [`MAX_NODES`] nodes.
+pub fn parsing_options<'input>() -> roxmltree::ParsingOptions<'input> {
+    roxmltree::ParsingOptions {
         allow_dtd: false,
         nodes_limit: MAX_NODES,
         ..roxmltree::ParsingOptions::default()
-    };
-    roxmltree::Document::parse_with_options(text, options).map_err(|error| reader.xml_error(&error))
+    }
 }
 
 struct Reader<'t> {
@@ -367,12 +373,7 @@ impl<'t> Reader<'t> {
     }
 
     fn read(&mut self) -> ast::File {
-        let options = roxmltree::ParsingOptions {
-            allow_dtd: false,
-            nodes_limit: MAX_NODES,
-            ..roxmltree::ParsingOptions::default()
-        };
-        let document = match roxmltree::Document::parse_with_options(self.text, options) {
+        let document = match roxmltree::Document::parse_with_options(self.text, parsing_options()) {
             Ok(document) => document,
             Err(error) => {
                 let diagnostic = self.xml_error(&error);
@@ -553,9 +554,10 @@ impl<'t> Reader<'t> {
                 "markerset" => markerset = self.whole_name(&attribute, &value, "marker set"),
                 "up" => {
                     let axis = match value.text.trim() {
-                        "x" => Some(ast::Axis::X),
-                        "y" => Some(ast::Axis::Y),
-                        "z" => Some(ast::Axis::Z),
+                        "x" => Some(ast::UpAxis::Axis(ast::Axis::X)),
+                        "y" => Some(ast::UpAxis::Axis(ast::Axis::Y)),
+                        "z" => Some(ast::UpAxis::Axis(ast::Axis::Z)),
+                        "auto" => Some(ast::UpAxis::Auto),
                         _ => None,
                     };
                     let span = self.span(attribute.range_value());
@@ -571,7 +573,7 @@ impl<'t> Reader<'t> {
                                 &codes::INVALID_XML_ATTRIBUTE_VALUE,
                                 format!("`{}` is not an axis", value.text),
                             )
-                            .with_primary(span, "expected `x`, `y` or `z`")
+                            .with_primary(span, "expected `x`, `y`, `z` or `auto`")
                             .with_help("write `up=\"y\"` when the capture's vertical axis is Y"),
                         ),
                     }
