@@ -88,12 +88,13 @@ fn the_cmu_c3d_builds_std_human_with_its_one_subject() {
     assert_eq!(joints.len(), 19);
     assert!(joints.iter().all(|(_, p)| p.iter().all(|v| v.is_finite())));
     // The head is the mean of the four head markers, read under their
-    // prefix: about 1.6 m above the feet in a standing frame.
+    // prefix: about 1.6 m above the feet in a standing frame (std human's
+    // `up = auto` finds the take's Z up; Maya's is Y).
     let height = |name: &str| {
         joints
             .iter()
             .find(|(n, _)| n == name)
-            .map(|(_, p)| p[2])
+            .map(|(_, p)| p[1])
             .expect(name)
     };
     assert!(height("head") - height("left_toe") > 120.0, "{joints:?}");
