@@ -209,7 +209,8 @@ pub fn median_rest_lengths<R: FrameSource>(
     range: Range,
 ) {
     let header = reader.header().clone();
-    let mut evaluator = FrameEvaluator::new(skeleton, &[], &header, posed.space);
+    // The values the rest pose used: a default is evaluated once, there.
+    let mut evaluator = FrameEvaluator::new(skeleton, &[], &header, posed.space, &posed.params);
     reader.read_only(evaluator.markers());
     let parents: Vec<Option<usize>> = posed.joints.iter().map(|j| j.parent).collect();
     let mut lengths = rest::BoneLengths::new(&parents);
@@ -269,7 +270,9 @@ pub fn motion<R: FrameSource + Send>(
     sink: &mut (dyn MotionSink + Send),
 ) -> Animated {
     let header = reader.header().clone();
-    let mut evaluator = FrameEvaluator::new(skeleton, &rig.points, &header, posed.space);
+    // The values the rest pose used: a default is evaluated once, there.
+    let mut evaluator =
+        FrameEvaluator::new(skeleton, &rig.points, &header, posed.space, &posed.params);
     // The gaps counted below, and their warnings, are of these markers only.
     reader.read_only(evaluator.markers());
     let centimetre = 10.0 / posed.space.scene_unit.in_mm();

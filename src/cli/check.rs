@@ -268,8 +268,10 @@ fn pose_checks(
             continue;
         };
         let reader = reader.keep_zeros(reading.keep_zeros);
+        // The parameters' values come from the edge; until then, the defaults.
+        let params = crate::eval::params::ParamValues::defaults(skeleton.params.len());
         for diagnostic in
-            crate::eval::first_frame_sanity(skeleton, reader, sources, reading.capture_up)
+            crate::eval::first_frame_sanity(skeleton, reader, sources, reading.capture_up, &params)
         {
             // One cause, one warning: the key is the code and the primary
             // place (`up = y` of a base that two skeletons inherit, the
@@ -332,7 +334,9 @@ fn motion_checks(
             capture_up: reading.capture_up,
             ..Default::default()
         };
-        let (posed, _) = crate::eval::evaluate(skeleton, reader, sources, &options);
+        // The parameters' defaults, as the pose checks take them.
+        let params = crate::eval::params::ParamValues::defaults(skeleton.params.len());
+        let (posed, _) = crate::eval::evaluate(skeleton, reader, sources, &options, &params);
         let Some(posed) = posed else {
             continue;
         };
@@ -419,7 +423,9 @@ fn capture_checks(
     let mut seen = Vec::new();
     let mut found = Vec::new();
     for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
-        let mut found_here = crate::eval::check_capture(skeleton, header);
+        // The parameters' values come from the edge; until then, the defaults.
+        let params = crate::eval::params::ParamValues::defaults(skeleton.params.len());
+        let mut found_here = crate::eval::check_capture(skeleton, header, &params);
         // Against a capture of another protocol (E0407), the gaps of the
         // few markers it shares are noise beside the one cause.
         let foreign = found_here

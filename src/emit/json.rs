@@ -24,7 +24,38 @@ struct Document<'a> {
     up: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     placement: Option<PlacementField>,
+    /// The parameter values used (absent for a skeleton without any).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    params: Vec<ParamEntry>,
     joints: Vec<JointEntry>,
+}
+
+/// A parameter's value: `{"name": "LeftLegLength", "type": "Length",
+/// "value": 940.0, "unit": "mm", "source": "default"}` (no unit for a
+/// Number).
+#[derive(Serialize)]
+struct ParamEntry {
+    name: String,
+    #[serde(rename = "type")]
+    ty: &'static str,
+    value: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+    source: String,
+}
+
+fn param_entries(posed: &PosedSkeleton) -> Vec<ParamEntry> {
+    posed
+        .params
+        .iter()
+        .map(|p| ParamEntry {
+            name: p.name.clone(),
+            ty: p.ty.keyword(),
+            value: p.value,
+            unit: (p.ty == crate::resolve::ir::ParamType::Length).then_some("mm"),
+            source: p.source_text(),
+        })
+        .collect()
 }
 
 /// `placement`, with `--place` or `--face`: the turn about Maya's up axis
@@ -92,6 +123,7 @@ pub fn json(posed: &PosedSkeleton, prefix: &str) -> Result<String, String> {
         unit: posed.space.scene_unit.suffix(),
         up: posed.space.maya_up.letter(),
         placement: PlacementField::of(posed),
+        params: param_entries(posed),
         joints,
     };
     let mut text = serde_json::to_string_pretty(&document).map_err(|e| e.to_string())?;
@@ -243,6 +275,7 @@ fn animation_head(
                 trc: trc.to_string(),
             },
         },
+        params: param_entries(posed),
         joints,
         frames: Vec::new(),
     };
@@ -288,6 +321,9 @@ struct AnimatedDocument<'a> {
     rate: f64,
     fps: u32,
     rest: RestField,
+    /// The parameter values used (absent for a skeleton without any).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    params: Vec<ParamEntry>,
     joints: Vec<AnimatedJoint>,
     frames: Vec<AnimatedFrame>,
 }

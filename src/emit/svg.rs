@@ -764,6 +764,7 @@ mod tests {
                 maya_up: MayaUp::Y,
                 placement: Default::default(),
             },
+            params: Vec::new(),
             found_up: None,
         }
     }

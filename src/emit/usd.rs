@@ -612,6 +612,7 @@ mod tests {
                 maya_up: MayaUp::Y,
                 placement: Default::default(),
             },
+            params: Vec::new(),
             found_up: None,
         };
         let rig = Rig {

@@ -518,7 +518,16 @@ fn up_axis_mismatch(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
 /// evaluated).
 fn used_collinears<'r>(rule: &'r ir::Point, point: &PointIn<'_>, out: &mut Vec<&'r ir::Point>) {
     match rule {
-        ir::Point::Marker { .. } | ir::Point::Joint { .. } | ir::Point::Build { .. } => {}
+        // The joint-centre forms hold no `collinear` worth checking: a
+        // rule that wraps one in them is rare, and its own checks apply.
+        ir::Point::Marker { .. }
+        | ir::Point::Joint { .. }
+        | ir::Point::Build { .. }
+        | ir::Point::Let { .. }
+        | ir::Point::Translate { .. }
+        | ir::Point::Origin { .. }
+        | ir::Point::Local { .. }
+        | ir::Point::Chord { .. } => {}
         ir::Point::Avg { points, .. } => {
             for p in points {
                 used_collinears(p, point, out);
@@ -564,6 +573,7 @@ fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<(String,
                 point(p).map(|p| p[axis.index()])
             }
             ir::Height::Length(ir::Length::Up { point: p, .. }) => point(p).map(|p| p[up]),
+            ir::Height::Length(_) => None,
         }
     };
     let mut out = Vec::new();
@@ -693,9 +703,13 @@ mod tests {
             up_span: None,
             markerset: None,
             eval_order: (0..built.len() as u32).map(JointId).collect(),
+            order: (0..built.len() as u32)
+                .map(|j| crate::resolve::ir::Step::Joint(JointId(j)))
+                .collect(),
             joints: built,
             allowed_lints: Vec::new(),
             params: Vec::new(),
+            lets: Vec::new(),
         }
     }
 
