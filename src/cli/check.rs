@@ -33,6 +33,10 @@ pub struct CheckArgs {
     /// skeleton's `up`, or `capture-up` of skelc.toml].
     #[arg(long = "capture-up", value_enum, value_name = "AXIS")]
     pub capture_up: Option<super::build::CaptureAxis>,
+    /// The subject to check against, in a capture whose labels are
+    /// `SUBJECT:MARKER` of several subjects.
+    #[arg(long, value_name = "NAME")]
+    pub subject: Option<String>,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value = "human")]
     pub format: Format,
@@ -81,14 +85,16 @@ pub fn run(args: CheckArgs) -> miette::Result<Outcome> {
         let keep_zeros = super::project::keep_zeros(args.keep_zeros, args.no_keep_zeros, project);
         let capture_up = super::project::capture_up(args.capture_up, project);
         for trc in &captures {
-            let (problems, frames) = check_capture(
-                trc,
+            let reading = Reading {
                 keep_zeros,
-                args.capture_unit,
+                unit: args.capture_unit,
                 capture_up,
-                &programs,
-                &mut sources,
-            )?;
+                subject: args.subject.as_deref(),
+            };
+            let (mut problems, frames) = check_capture(trc, &reading, &programs, &mut sources)?;
+            if !problems.iter().any(Diagnostic::is_error) {
+                problems.extend(motion_checks(trc, &reading, &programs, &mut sources)?);
+            }
             checked.push((trc.display().to_string(), levels.apply(problems), frames));
         }
         diagnostics.extend(levels.apply(found));
@@ -187,29 +193,32 @@ fn outcome(tally: Tally) -> Outcome {
 /// read. The language server runs it too, for the project's capture.
 pub(crate) fn check_capture(
     path: &Path,
-    keep_zeros: bool,
-    unit: Option<super::build::SceneUnit>,
-    capture_up: Option<crate::eval::CaptureUp>,
+    reading: &Reading,
     programs: &[ir::Program],
     sources: &mut SourceMap,
 ) -> miette::Result<(Vec<Diagnostic>, Option<u64>)> {
     let name = path.display().to_string();
     let file = super::inputs::open_capture(path)?;
-    let (reader, mut diagnostics) =
-        match super::inputs::read_capture_header(&name, file, sources, unit) {
-            Ok(opened) => opened,
-            Err(problems) if problems.is_empty() => {
-                // The reader always explains why it could not read a header;
-                // this keeps the run honest if it ever does not.
-                return Err(miette!(
-                    help = "check that the file is a TRC capture",
-                    "cannot read the header of the capture `{name}`"
-                ));
-            }
-            Err(problems) => return Ok((problems, None)),
-        };
+    let (reader, mut diagnostics) = match super::inputs::read_capture_header(
+        &name,
+        file,
+        sources,
+        reading.unit,
+        reading.subject,
+    ) {
+        Ok(opened) => opened,
+        Err(problems) if problems.is_empty() => {
+            // The reader always explains why it could not read a header;
+            // this keeps the run honest if it ever does not.
+            return Err(miette!(
+                help = "check that the file is a TRC capture",
+                "cannot read the header of the capture `{name}`"
+            ));
+        }
+        Err(problems) => return Ok((problems, None)),
+    };
     let header = reader.header().clone();
-    let (summary, rows) = reader.keep_zeros(keep_zeros).summarize(sources);
+    let (summary, rows) = reader.keep_zeros(reading.keep_zeros).summarize(sources);
     diagnostics.extend(rows);
     // The capture's own lints (W0301, W0302) are reported once, for every
     // skeleton checked against it: silenced when each of them allows it.
@@ -218,20 +227,18 @@ pub(crate) fn check_capture(
         diagnostics.retain(|d| !skeletons.iter().all(|s| crate::eval::allowed_by(s, d)));
     }
     diagnostics.extend(capture_checks(&header, &summary, programs, sources));
-    let reading = Reading {
-        keep_zeros,
-        unit,
-        capture_up,
-    };
-    diagnostics.extend(pose_checks(path, &reading, programs, sources)?);
+    diagnostics.extend(pose_checks(path, reading, programs, sources)?);
     Ok((diagnostics, Some(summary.frames)))
 }
 
-/// How the capture is read for the pose checks.
-struct Reading {
-    keep_zeros: bool,
-    unit: Option<super::build::SceneUnit>,
-    capture_up: Option<crate::eval::CaptureUp>,
+/// How a capture is read for its checks: the flags and project keys that
+/// `build` reads it with too.
+pub(crate) struct Reading<'a> {
+    pub keep_zeros: bool,
+    pub unit: Option<super::build::SceneUnit>,
+    pub capture_up: Option<crate::eval::CaptureUp>,
+    /// `--subject`: the subject of a capture of several.
+    pub subject: Option<&'a str>,
 }
 
 /// A diagnostic's code and primary place (file name and byte range).
@@ -256,7 +263,7 @@ fn pose_checks(
         let file = super::inputs::open_capture(path)?;
         // The header's problems were reported by the first reading.
         let Ok((reader, _)) =
-            super::inputs::read_capture_header(&name, file, sources, reading.unit)
+            super::inputs::read_capture_header(&name, file, sources, reading.unit, reading.subject)
         else {
             continue;
         };
@@ -285,6 +292,106 @@ fn pose_checks(
         }
     }
     Ok(found)
+}
+
+/// The lints of `build --animate` over the whole capture that no single
+/// frame shows: W0410 `degenerate_orient` and W0411 `bone_stretch` (from
+/// `build`'s default rest pose, the first complete frame) and W0412
+/// `irregular_rate` (which a BVH would have), for every skeleton. Each skeleton's motion is solved as
+/// `build --animate` solves it, into a sink that keeps nothing. The
+/// command line runs them; the language server leaves them out (a whole
+/// motion on every edit). A warning that several skeletons share (the
+/// capture's rate) is given once.
+fn motion_checks(
+    path: &Path,
+    reading: &Reading,
+    programs: &[ir::Program],
+    sources: &mut SourceMap,
+) -> miette::Result<Vec<Diagnostic>> {
+    use crate::diagnostics::codes;
+    let name = path.display().to_string();
+    let mut found: Vec<Diagnostic> = Vec::new();
+    for skeleton in programs.iter().flat_map(|program| &program.skeletons) {
+        // The capture's own problems were reported by the first reading,
+        // and the rest pose's by the pose checks.
+        let read = |sources: &mut SourceMap| -> miette::Result<Option<_>> {
+            let file = super::inputs::open_capture(path)?;
+            Ok(super::inputs::read_capture_header(
+                &name,
+                file,
+                sources,
+                reading.unit,
+                reading.subject,
+            )
+            .ok()
+            .map(|(reader, _)| reader.keep_zeros(reading.keep_zeros)))
+        };
+        let Some(reader) = read(sources)? else {
+            continue;
+        };
+        let header = reader.header().clone();
+        let options = crate::eval::Options {
+            capture_up: reading.capture_up,
+            ..Default::default()
+        };
+        // The parameters' defaults, as the pose checks take them.
+        let params = crate::eval::params::ParamValues::defaults(skeleton.params.len());
+        let (posed, _) = crate::eval::evaluate(skeleton, reader, sources, &options, &params);
+        let Some(posed) = posed else {
+            continue;
+        };
+        let (rig, rest, _) = super::animate::rest_frames(skeleton, &posed, &header);
+        let (Ok(rest), Some(reader)) = (rest, read(sources)?) else {
+            continue;
+        };
+        let animated = super::animate::motion(
+            skeleton,
+            &rig,
+            &rest,
+            &posed,
+            reader,
+            sources,
+            super::animate::Range::All,
+            false,
+            true,
+            &mut Discard,
+        );
+        for d in animated.diagnostics {
+            let wanted = [
+                &codes::DEGENERATE_ORIENT,
+                &codes::BONE_STRETCH,
+                &codes::IRREGULAR_RATE,
+            ]
+            .contains(&d.code);
+            if wanted
+                && !found
+                    .iter()
+                    .any(|f| f.code == d.code && f.message == d.message)
+            {
+                found.push(d);
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// The motion sink of [`motion_checks`]: it asks for BVH's angles (so
+/// that the motion's BVH-only lint is made) and keeps nothing.
+struct Discard;
+
+impl crate::emit::animation::MotionSink for Discard {
+    fn angles(&self) -> crate::animate::motion::Angles {
+        crate::animate::motion::Angles {
+            maya: false,
+            bvh: true,
+        }
+    }
+    fn frame(&mut self, _: &crate::animate::motion::FrameOut) -> Result<(), String> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// The problems of every resolved skeleton of `programs` against the

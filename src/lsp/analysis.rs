@@ -91,11 +91,15 @@ pub fn analyze(
     let skeleton_files = sources.len();
     let mut capture_failure = None;
     if let Some(capture) = &settings.capture {
+        let reading = crate::cli::check::Reading {
+            keep_zeros: settings.keep_zeros,
+            unit: None,
+            capture_up: settings.capture_up,
+            subject: None,
+        };
         match crate::cli::check::check_capture(
             capture,
-            settings.keep_zeros,
-            None,
-            settings.capture_up,
+            &reading,
             std::slice::from_ref(&program),
             &mut sources,
         ) {
@@ -135,7 +139,7 @@ pub fn read_capture(path: &Path, keep_zeros: bool) -> Option<CaptureFacts> {
     let file = crate::cli::inputs::open_capture(path).ok()?;
     let name = path.display().to_string();
     let (reader, _) =
-        crate::cli::inputs::read_capture_header(&name, file, &mut sources, None).ok()?;
+        crate::cli::inputs::read_capture_header(&name, file, &mut sources, None, None).ok()?;
     let header = reader.header().clone();
     let (summary, _) = reader.keep_zeros(keep_zeros).summarize(&mut sources);
     Some(CaptureFacts {
