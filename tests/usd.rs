@@ -638,3 +638,29 @@ fn a_rest_pose_from_a_static_trial_is_named_in_the_provenance() {
         read.doc
     );
 }
+
+#[test]
+fn the_parameters_used_are_in_the_provenance() {
+    let arm = arm_folder(WITH_GAP);
+    // A wrist placed by two parameters: one measured on the rest pose
+    // (the forearm's length), one a plain default.
+    let skel = "skeleton arm {\n    param Forearm: Length = dist(E, W)\n    param Share: Number = 0.5\n    joint shoulder = S {\n        joint elbow = E {\n            joint wrist = E + (W - E) * (Share * Forearm / dist(E, W))\n        }\n    }\n}\n";
+    std::fs::write(arm.path().join("arm.skel"), skel).expect("write");
+    for animate in [false, true] {
+        let mut args = vec!["build", "arm.skel", "--trc", "arm.trc", "--frame", "1"];
+        if animate {
+            args.push("--animate");
+        }
+        let (text, read) = layer(arm.path(), &args);
+        check_layer(&read, 3, animate.then_some(4), "params");
+        // The rest pose's forearm is 30 cm, given in millimetres.
+        assert_eq!(read.custom["Forearm"], "300mm (default)", "{text}");
+        assert_eq!(read.custom["Share"], "0.5 (default)", "{text}");
+        assert!(text.contains("dictionary params = {"), "{text}");
+        assert!(
+            read.doc.contains("param Forearm = 300mm (default)\n"),
+            "{}",
+            read.doc
+        );
+    }
+}

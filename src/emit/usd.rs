@@ -289,6 +289,24 @@ fn provenance(out: &mut String, posed: &PosedSkeleton, prefix: &str, animation: 
             usd_string(&value, false)
         );
     }
+    // The subject parameters the joints were built with, each as the
+    // language writes its value and where it came from (a parameter's
+    // name is a `.skel` identifier, so it is a valid key).
+    if !posed.params.is_empty() {
+        out.push_str("            dictionary params = {\n");
+        for param in &posed.params {
+            let _ = writeln!(
+                out,
+                "                string {} = {}",
+                param.name,
+                usd_string(
+                    &format!("{} ({})", param.value_text(), param.source_text()),
+                    false
+                )
+            );
+        }
+        out.push_str("            }\n");
+    }
     out.push_str("        }\n    }\n");
 }
 
@@ -308,6 +326,14 @@ fn doc(posed: &PosedSkeleton, animation: &Animation) -> String {
         lines.push(format!("rest pose capture: {rest}"));
     }
     lines.push(format!("pose: {}", posed.pose.explain()));
+    for param in &posed.params {
+        lines.push(format!(
+            "param {} = {} ({})",
+            param.name,
+            param.value_text(),
+            param.source_text()
+        ));
+    }
     lines.push(format!("units: {}", space.describe_units()));
     if let Some(placed) = space.describe_placement() {
         lines.push(format!("placed: {placed}"));
