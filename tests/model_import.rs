@@ -67,24 +67,31 @@ fn import_with(model: &str, extra: &[&str]) -> (tempfile::TempDir, PathBuf, Stri
     (dir, skel, text)
 }
 
+/// A Vicon model's import declares the subject's static parameters: the
+/// shared subject's `.vsk` gives them (a template's measurements too).
+fn subject_params(skel: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(skel).unwrap_or_default();
+    if text.contains("allow unused_param") {
+        let subject = data("vsk/pycgm_59993_Frame_SM.vsk");
+        vec!["--params".to_string(), subject.display().to_string()]
+    } else {
+        Vec::new()
+    }
+}
+
 fn builds(skel: &Path, capture: &str, dir: &Path) -> String {
     let mel = dir.join("out.mel");
     let capture = data(capture);
-    // A Vicon model's import declares the subject's parameters: the
-    // subject's `.vsk` gives them (a template's measurements too).
-    let subject = data("vsk/pycgm_59993_Frame_SM.vsk");
     let mut args = vec![
-        "build",
-        skel.to_str().unwrap(),
-        "--trc",
-        capture.to_str().unwrap(),
-        "-o",
-        mel.to_str().unwrap(),
+        "build".to_string(),
+        skel.display().to_string(),
+        "--trc".to_string(),
+        capture.display().to_string(),
+        "-o".to_string(),
+        mel.display().to_string(),
     ];
-    let declares = std::fs::read_to_string(skel).is_ok_and(|text| text.contains("    param "));
-    if declares {
-        args.extend(["--params", subject.to_str().unwrap()]);
-    }
+    args.extend(subject_params(skel));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let output = skelc(&args, dir);
     assert!(
         output.status.success(),
@@ -106,11 +113,13 @@ fn vicon_nexus_1_subject_imports_and_builds_on_its_static_trial() {
 #[test]
 fn vicon_nexus_2_template_takes_segments_from_its_targets() {
     let (_dir, _skel, text) = import("vsk/pycgm2_LowerLimb_CGM1_KADmed.vst");
-    // Markers carry no SEGMENT in 3.2 files: the TargetSet attaches them.
+    // Markers carry no SEGMENT in 3.2 files: the TargetSet attaches them,
+    // and gives their positions (parameters of the file).
     assert!(
-        text.contains("joint Root = avg(LASI, RASI, LPSI, RPSI)"),
+        text.contains("let Root_frame = frame(origin = LASI, x = RASI - LASI, y = LPSI - LASI)"),
         "{text}"
     );
+    assert!(text.contains("joint Root = local(Root_frame, "), "{text}");
     assert!(
         text.contains("// optional (STATUS \"constraint\")"),
         "{text}"
@@ -139,7 +148,11 @@ fn opensim_3_model_imports_with_its_nested_joints() {
     // 3.x nests each joint in its child body: the tree comes from
     // `parent_body`, the markers' segments from `body`.
     assert!(
-        text.contains("joint pelvis = avg(\"R.ASIS\", \"L.ASIS\", \"V.Sacral\") {"),
+        text.contains("let pelvis_frame = frame(origin = \"R.ASIS\", x = \"L.ASIS\" - \"R.ASIS\", y = \"V.Sacral\" - \"R.ASIS\")"),
+        "{text}"
+    );
+    assert!(
+        text.contains("joint pelvis = local(pelvis_frame, "),
         "{text}"
     );
     insta::assert_snapshot!(text);
@@ -147,7 +160,7 @@ fn opensim_3_model_imports_with_its_nested_joints() {
 
 /// OpenSim's gait workflow takes the medial knee and ankle markers off
 /// after the static trial: the model has them, the walking trial not.
-/// Imported against the walking trial, every rule uses only the markers
+/// Imported against the walking trial, every frame uses only the markers
 /// it has, the markers left out are named, and the skeleton builds on it.
 #[test]
 fn opensim_3_model_imported_against_its_walking_trial_builds_on_it() {
@@ -156,7 +169,7 @@ fn opensim_3_model_imported_against_its_walking_trial_builds_on_it() {
     let (dir, skel, text) = import_with("osim/osc_subject01_v30000.osim", &["--trc", walk]);
     assert!(
         text.contains(
-            "joint femur_r = avg(\"R.Thigh.Upper\", \"R.Thigh.Front\", \"R.Thigh.Rear\") {"
+            "let femur_r_frame = frame(origin = \"R.Thigh.Upper\", x = \"R.Thigh.Front\" - \"R.Thigh.Upper\", y = \"R.Thigh.Rear\" - \"R.Thigh.Upper\")"
         ),
         "{text}"
     );
@@ -194,20 +207,26 @@ fn the_full_opensim_3_model_lacks_markers_of_the_walking_trial() {
     );
     assert_eq!(output.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(stderr.matches("error[E0401]").count(), 8, "{stderr}");
+    // The frames of the thighs use both knee markers, the right shank's
+    // frame one ankle marker, the left's both.
+    assert_eq!(stderr.matches("error[E0401]").count(), 7, "{stderr}");
 }
 
 /// Every vendored model imports and checks (the tests above, through
-/// `import`), and every one with a capture of its protocol in
-/// `tests/data/` builds on it, imported against it (`--trc`). A model
-/// vendored later must be added here.
+/// `import`), a two-sided complete one with `--deny warnings`, and every
+/// one with a capture of its protocol in `tests/data/` builds and animates
+/// on it, imported against it (`--trc`), with no joint on its first child
+/// (E0410) and no orientation left undefined (`degenerate_orient`). A
+/// model vendored later must be added here.
 #[test]
 fn every_vendored_model_with_a_capture_of_its_protocol_builds_on_it() {
-    let table: &[(&str, Option<&str>)] = &[
+    // (model, capture, two-sided and complete)
+    let table: &[(&str, Option<&str>, bool)] = &[
         // The same subject's static trial (Nexus 1.8.5).
         (
             "vsk/pycgm_59993_Frame_SM.vsk",
             Some("c3d/pycgm_59993_Frame_Static.c3d"),
+            true,
         ),
         // CGM1 is Plug-in Gait's lower body; the static trial above has
         // its markers, not the knee alignment devices (KAD) and medial
@@ -215,19 +234,26 @@ fn every_vendored_model_with_a_capture_of_its_protocol_builds_on_it() {
         (
             "vsk/pycgm2_LowerLimb_CGM1_KADmed.vst",
             Some("c3d/pycgm_59993_Frame_Static.c3d"),
+            true,
         ),
         // A Vicon Blade 53-marker set (ARIEL, LFSH, LIEL, LMWT, ...): no
         // capture of it is public in the shared data. The CMU take of
         // the same repository is another set and its labels carry the
         // prefix `Justin:`, so importing against it is E0529 (see
         // `tests/diagnostics/E0529-*` and the test below).
-        ("vsk/nimble_Nick01.vsk", None),
-        ("osim/osm_arm26.osim", Some("trc/osm_arm26_elbow_flex.trc")),
+        ("vsk/nimble_Nick01.vsk", None, true),
+        // One arm: `allow unpaired_joint`.
+        (
+            "osim/osm_arm26.osim",
+            Some("trc/osm_arm26_elbow_flex.trc"),
+            false,
+        ),
         // The walking trial lacks the 8 medial markers of the static one
         // (which is not public with it).
         (
             "osim/osc_subject01_v30000.osim",
             Some("trc/osm_Gait2354_subject01_walk1.trc"),
+            true,
         ),
     ];
     let mut vendored: Vec<String> = ["vsk", "osim"]
@@ -244,23 +270,71 @@ fn every_vendored_model_with_a_capture_of_its_protocol_builds_on_it() {
         })
         .collect();
     vendored.sort();
-    let mut listed: Vec<String> = table.iter().map(|(m, _)| m.to_string()).collect();
+    let mut listed: Vec<String> = table.iter().map(|(m, _, _)| m.to_string()).collect();
     listed.sort();
     assert_eq!(vendored, listed, "every vendored model is in the table");
-    for (model, capture) in table {
+    for &(model, capture, complete) in table {
+        let (dir, skel, _) = import(model);
+        if complete {
+            let check = skelc(
+                &["check", skel.to_str().unwrap(), "--deny", "warnings"],
+                dir.path(),
+            );
+            assert!(
+                check.status.success(),
+                "check --deny warnings {model}: {}",
+                String::from_utf8_lossy(&check.stderr)
+            );
+        }
         let Some(capture) = capture else {
-            import(model);
             continue;
         };
         let path = data(capture);
         let (dir, skel, text) = import_with(model, &["--trc", path.to_str().unwrap()]);
         assert!(text.contains("joint "), "{model}: {text}");
         builds(&skel, capture, dir.path());
+        animates(&skel, capture, dir.path());
     }
 }
 
+/// `build --animate` on the capture: no joint coincides with its first
+/// child and every orientation is defined.
+fn animates(skel: &Path, capture: &str, dir: &Path) {
+    let mel = dir.join("animated.mel");
+    let capture = data(capture);
+    let mut args = vec![
+        "build".to_string(),
+        skel.display().to_string(),
+        "--trc".to_string(),
+        capture.display().to_string(),
+        "--animate".to_string(),
+        "-o".to_string(),
+        mel.display().to_string(),
+    ];
+    args.extend(subject_params(skel));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let output = skelc(&args, dir);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        output.status.success(),
+        "build --animate {}: {stderr}",
+        skel.display()
+    );
+    for problem in ["E0410", "degenerate_orient"] {
+        assert!(
+            !stderr.contains(problem),
+            "build --animate {}: {stderr}",
+            skel.display()
+        );
+    }
+}
+
+/// Every label of the CMU take is `Justin:` and a marker name: the
+/// model's markers are found behind the subject's prefix, as a build finds
+/// a rule's (a capture of another protocol is E0529, shown by its case in
+/// `tests/diagnostics/`).
 #[test]
-fn a_capture_of_another_protocol_is_refused_and_nothing_is_written() {
+fn a_prefixed_capture_is_matched_behind_its_subject() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let model = data("vsk/nimble_Nick01.vsk");
     let capture = data("c3d/nimble_cmu_dribble_shoot_basketball.c3d");
@@ -275,11 +349,14 @@ fn a_capture_of_another_protocol_is_refused_and_nothing_is_written() {
         ],
         dir.path(),
     );
-    assert_eq!(output.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("error[E0529]"), "{stderr}");
-    assert!(stderr.contains("`\"Justin:LFHD\"`"), "{stderr}");
-    assert!(!dir.path().join("nick.skel").exists());
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("E0529"), "{stderr}");
+    // The markers Nick's model has and the take lacks are named, the
+    // shared ones are not.
+    assert!(stderr.contains("warning[W0313"), "{stderr}");
+    let skel = std::fs::read_to_string(dir.path().join("nick.skel")).expect("written");
+    assert!(skel.contains("LFHD"), "{skel}");
 }
 
 /// A label the C3D capture gives two points is left out like an absent

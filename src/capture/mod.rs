@@ -12,6 +12,7 @@
 
 pub mod c3d;
 mod header;
+pub mod labels;
 mod read_ahead;
 mod row;
 mod source;
@@ -77,12 +78,30 @@ pub struct TrcHeader {
     /// Set when the capture is a C3D file: its processor, storage and
     /// layout. The spans above then point into the description.
     pub c3d: Option<C3dInfo>,
+    /// The subjects of the labels (`Justin` of `Justin:LFHD`), each once,
+    /// in the order of their first label.
+    pub subjects: Vec<String>,
+    /// The subject whose prefix rules leave out: the only one, or the one
+    /// `--subject` picked ([`TrcHeader::choose_subject`]).
+    pub subject: Option<String>,
+    /// Columns no rule means by their label: copies of a repeated label
+    /// that are a gap in every frame ([`TrcHeader::drop_empty_copies`]).
+    pub dropped: Vec<usize>,
 }
 
 impl TrcHeader {
-    /// The index of a marker by exact name.
+    /// The column a rule's marker `name` means (see
+    /// [`TrcHeader::columns_named`]): the first of them.
     pub fn marker_index(&self, name: &str) -> Option<usize> {
-        self.markers.iter().position(|m| m.name == name)
+        self.columns_named(name).first().copied()
+    }
+
+    /// The subject fields of a header whose markers are `markers`: their
+    /// subjects, and the only one chosen.
+    fn with_subjects(mut self) -> TrcHeader {
+        self.subjects = labels::subjects(&self.markers);
+        self.subject = self.only_subject();
+        self
     }
 
     /// The 0-based data columns (TAB fields of a row) of marker `index`:
@@ -155,6 +174,25 @@ struct RowHistory {
     reported_blank: bool,
     reported_numbering: bool,
     reported_time: bool,
+    /// The TAB fields of the row before a cut one (set with `cut_row`).
+    last_fields: usize,
+    /// The last line, cut in the middle (see [`TrcReader::is_cut_row`]).
+    cut_row: Option<CutRow>,
+}
+
+/// A last line that stops in the middle of a row: no line end and fewer
+/// fields than the row before it.
+#[derive(Debug)]
+struct CutRow {
+    /// Its 1-based line.
+    line: usize,
+    fields: usize,
+    text: String,
+}
+
+/// The TAB-separated fields of a line.
+fn field_count(line: &[u8]) -> usize {
+    memchr::memchr_iter(b'\t', line).count() + 1
 }
 
 /// Reads a TRC capture row by row.
@@ -168,6 +206,13 @@ pub struct TrcReader<R: BufRead> {
     input: R,
     /// The current line's bytes, line end removed; reused for every row.
     line: Vec<u8>,
+    /// The last row read, when `line` holds a later line: the two buffers
+    /// swap at each row, so that a last line cut short can be told from
+    /// the row before it without counting the fields of every row.
+    previous_row: Vec<u8>,
+    /// `line` holds the row last returned (it goes to `previous_row`
+    /// before the next line is read).
+    line_is_row: bool,
     /// 0-based index of the next line to read.
     next_line: usize,
     /// Line 5 was a data row and sits in `line`, not yet returned.
@@ -193,6 +238,10 @@ pub const MAX_LINE_BYTES: usize = 16 * 1024 * 1024;
 enum LineRead {
     /// A line is in the buffer.
     Line,
+    /// The last line of the input is in the buffer, and the input ended
+    /// before its line end: a file without a final newline, or one cut
+    /// in the middle of its last line.
+    Unterminated,
     /// The input has ended.
     End,
     /// The line was longer than [`MAX_LINE_BYTES`]: it was read to its end
@@ -239,7 +288,11 @@ fn read_line<R: BufRead>(input: &mut R, buffer: &mut Vec<u8>) -> std::io::Result
     while buffer.last() == Some(&b'\r') {
         buffer.pop();
     }
-    Ok(LineRead::Line)
+    Ok(if found_end {
+        LineRead::Line
+    } else {
+        LineRead::Unterminated
+    })
 }
 
 /// The error for a line above [`MAX_LINE_BYTES`]; `span` covers the start
@@ -297,7 +350,7 @@ impl<R: BufRead> TrcReader<R> {
                     too_long = Some((index, bytes));
                     break;
                 }
-                Ok(LineRead::Line) => {
+                Ok(LineRead::Line | LineRead::Unterminated) => {
                     let mut bytes: &[u8] = &line;
                     if index == 0 {
                         bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
@@ -336,6 +389,8 @@ impl<R: BufRead> TrcReader<R> {
             header: parsed.header,
             input,
             line,
+            previous_row: Vec::new(),
+            line_is_row: false,
             next_line: lines_read,
             pending_row: parsed.line5_is_data,
             at_end: false,
@@ -401,8 +456,25 @@ impl<R: BufRead> TrcReader<R> {
                 if self.at_end {
                     return Ok(false);
                 }
+                if std::mem::take(&mut self.line_is_row) {
+                    std::mem::swap(&mut self.line, &mut self.previous_row);
+                }
                 match read_line(&mut self.input, &mut self.line) {
                     Ok(LineRead::Line) => {}
+                    Ok(LineRead::Unterminated) => {
+                        if self.is_cut_row() {
+                            // The row is not read: its missing cells are
+                            // the cut, not gaps of its markers.
+                            self.at_end = true;
+                            self.history.last_fields = field_count(&self.previous_row);
+                            self.history.cut_row = Some(CutRow {
+                                line: self.next_line + 1,
+                                fields: field_count(&self.line),
+                                text: line_text(&self.line),
+                            });
+                            return Ok(false);
+                        }
+                    }
                     Ok(LineRead::End) => {
                         self.at_end = true;
                         return Ok(false);
@@ -450,8 +522,19 @@ impl<R: BufRead> TrcReader<R> {
                 return Err(self.row_diagnostic(problem, line_index, sources));
             }
             self.check_order(frame, line_index, sources);
+            self.line_is_row = true;
             return Ok(true);
         }
+    }
+
+    /// Whether the line in the buffer, the input's last and without a line
+    /// end, stops in the middle of a row: it has fewer fields than the row
+    /// before it (a file whose last row is whole but lacks a final newline
+    /// is read as usual).
+    fn is_cut_row(&self) -> bool {
+        self.history.rows > 0
+            && !self.line.iter().all(|b| b.is_ascii_whitespace())
+            && field_count(&self.line) < field_count(&self.previous_row)
     }
 
     /// Adds the current line to `sources` as a one-line snippet, so that a
@@ -615,14 +698,20 @@ impl<R: BufRead> TrcReader<R> {
     /// rows, frame numbering); call after the last frame. When reading
     /// stopped early, only the warnings about the rows read are returned.
     /// A capture without a single row is an error here.
-    pub fn finish(self, sources: &mut SourceMap) -> Vec<Diagnostic> {
-        let _ = sources;
-        let mut diagnostics = self.warnings;
+    pub fn finish(mut self, sources: &mut SourceMap) -> Vec<Diagnostic> {
+        let mut diagnostics = std::mem::take(&mut self.warnings);
         let header = &self.header;
         if !self.at_end {
             return diagnostics;
         }
         let rows = self.history.rows + self.history.failed_rows;
+        if let Some(cut) = &self.history.cut_row {
+            diagnostics.push(self.cut_row_warning(cut, sources));
+            // The declared count is off because of the cut, which the
+            // warning says; a second warning would send the user to
+            // re-export the header.
+            return diagnostics;
+        }
         if rows == 0 {
             diagnostics.push(
                 Diagnostic::new(
@@ -656,6 +745,40 @@ impl<R: BufRead> TrcReader<R> {
             }
         }
         diagnostics
+    }
+
+    /// W0315: the last line stops in the middle of a row; the rows before
+    /// it were read.
+    fn cut_row_warning(&self, cut: &CutRow, sources: &mut SourceMap) -> Diagnostic {
+        let header = &self.header;
+        let snippet = sources.add_snippet(header.file_name.clone(), cut.text.clone(), cut.line - 1);
+        let end = sources_len(sources, snippet);
+        let mut d = Diagnostic::new(
+            &codes::CAPTURE_CUT_SHORT,
+            format!(
+                "the capture `{}` ends in the middle of its last row (line {}): frame {} is the last whole frame",
+                header.file_name, cut.line, self.history.last_number
+            ),
+        )
+        .with_primary(
+            Span::new(snippet, end..end),
+            format!(
+                "the file ends here, after {} of a row's {} fields",
+                cut.fields, self.history.last_fields
+            ),
+        )
+        .with_note("the cut row is not read; its missing cells are not counted as gaps");
+        if let (Some(declared), Some(span)) = (header.declared_frames, header.declared_frames_span)
+        {
+            d = d
+                .with_secondary(span, format!("`NumFrames` is {declared}"))
+                .with_note(format!(
+                    "the header declares {}; the file holds {}",
+                    words::count(declared, "frame"),
+                    words::count(self.history.rows + self.history.failed_rows, "whole row")
+                ));
+        }
+        d.with_help("copy the file again from the capture system; an interrupted transfer is the usual cause")
     }
 
     /// Reads every remaining row and counts frames, gaps and exact zeros

@@ -49,6 +49,8 @@ pub struct Capture<'a> {
     pub path: &'a Path,
     pub unit: Option<SceneUnit>,
     pub keep_zeros: bool,
+    /// The subject built (`--subject`).
+    pub subject: Option<&'a str>,
 }
 
 impl PictureArgs {
@@ -346,9 +348,13 @@ fn markers(
     // nothing.
     let mut scratch = SourceMap::default();
     let name = capture.path.display().to_string();
-    let Ok((reader, _)) =
-        super::inputs::read_capture_header(&name, file, &mut scratch, capture.unit)
-    else {
+    let Ok((reader, _)) = super::inputs::read_capture_header(
+        &name,
+        file,
+        &mut scratch,
+        capture.unit,
+        capture.subject,
+    ) else {
         return Ok(Vec::new());
     };
     let mut reader = reader.keep_zeros(capture.keep_zeros);

@@ -8,12 +8,18 @@
 //! Spans point at the elements of the model file, so that a later stage's
 //! diagnostic about a joint or a marker shows where it came from.
 
+pub mod centres;
+mod chain;
 pub mod decode;
+mod frames;
+pub mod geometry;
 pub mod osim;
 pub mod params;
 pub mod vsk;
 
 use std::collections::{HashMap, HashSet};
+
+use glam::DVec3;
 
 use crate::capture::TrcHeader;
 use crate::diagnostics::{codes, Diagnostic};
@@ -76,6 +82,20 @@ pub fn parse_against(
     stem: &str,
     capture: Option<Capture>,
 ) -> (Option<ast::File>, Vec<Diagnostic>) {
+    let (model, mut diagnostics) = read(file, text);
+    let Some(model) = model else {
+        return (None, diagnostics);
+    };
+    let ast = model.into_ast(file, stem, capture, &mut diagnostics);
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return (None, diagnostics);
+    }
+    (ast, diagnostics)
+}
+
+/// Reads a model file of either kind into its [`Model`] (markers, segment
+/// tree and geometry); `None` when an error leaves no model.
+pub fn read(file: FileId, text: &str) -> (Option<Model>, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
     let document = match crate::xml::document(file, text) {
         Ok(document) => document,
@@ -100,14 +120,7 @@ pub fn parse_against(
             None
         }
     };
-    let Some(model) = model else {
-        return (None, diagnostics);
-    };
-    let ast = model.into_ast(file, stem, capture, &mut diagnostics);
-    if diagnostics.iter().any(Diagnostic::is_error) {
-        return (None, diagnostics);
-    }
-    (ast, diagnostics)
+    (model, diagnostics)
 }
 
 /// The capture a model is imported against: its header's markers decide
@@ -140,6 +153,8 @@ pub struct Marker {
     pub optional: Option<String>,
     /// The segment it is attached to and where that is said.
     pub segment: Option<(String, Span)>,
+    /// Where it sits in its segment's frame (mm), when the model says.
+    pub position: Option<DVec3>,
 }
 
 /// A segment (Vicon) or body (OpenSim).
@@ -149,6 +164,52 @@ pub struct Segment {
     pub span: Span,
     /// The index of the parent segment; `None` for a root.
     pub parent: Option<usize>,
+    /// The joint that attaches it to its parent (or to the world), where
+    /// the model places it.
+    pub joint: Option<SegmentJoint>,
+}
+
+/// A segment's joint as the model places it. Its centre is the origin of
+/// the joint's child frame: fixed in the segment, and fixed in the parent
+/// too when the joint only turns.
+#[derive(Debug, Clone, Default)]
+pub struct SegmentJoint {
+    /// The joint's name in the model (`hip_r`, `Pelvis_LeftFemur`).
+    pub name: String,
+    /// The centre in the segment's own frame (mm).
+    pub in_child: Option<DVec3>,
+    /// The centre in the parent segment's frame (mm), where it is fixed
+    /// there.
+    pub in_parent: Option<DVec3>,
+    /// The centre in the parent's frame at the model's default pose (the
+    /// same as `in_parent` for a joint that only turns), where the model
+    /// says: a starting point for a joint that translates.
+    pub in_parent_default: Option<DVec3>,
+    /// The centre in the parent's frame when it names parameters the file
+    /// gives no value (a Vicon template's `PRE-POSITION="0 0 -FemurLength"`):
+    /// the numbers, with 0 for each unknown, and the unknowns.
+    pub in_parent_unknown: Option<(DVec3, Vec<Unknown>)>,
+    /// Why the centre moves in the parent (a comment's words), when it does.
+    pub moves: Option<String>,
+    /// The segment's frame in its parent's at the model's rest pose (Vicon:
+    /// every joint at its template's mean), where the model says.
+    pub rest: Option<geometry::Transform>,
+}
+
+/// A coordinate that is a parameter without a value: `sign * parameter`
+/// on `axis` (0, 1, 2 for x, y, z).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unknown {
+    pub axis: usize,
+    pub sign: f64,
+    pub parameter: String,
+}
+
+/// Three numbers separated by white space (`"0 -0.42506489 0"`).
+pub fn three_numbers(text: &str) -> Option<DVec3> {
+    let mut numbers = text.split_whitespace().map(|t| t.parse::<f64>().ok());
+    let v = DVec3::new(numbers.next()??, numbers.next()??, numbers.next()??);
+    (numbers.next().is_none() && v.is_finite()).then_some(v)
 }
 
 /// What a model file holds for a skeleton: its markers and its segment
@@ -165,6 +226,8 @@ pub struct Model {
     pub segment_word: &'static str,
     /// A Vicon subject's static parameters, written as `param` lines.
     pub params: Vec<params::StaticParameter>,
+    /// The vertical axis of the format's world: OpenSim's Y, Vicon's Z.
+    pub up: Option<ast::Axis>,
 }
 
 /// The span of an element's start tag name (`<Segment`).
@@ -417,22 +480,147 @@ impl Model {
             .map(|m| m.name.as_str())
             .filter(|m| !left_out.contains_key(m))
             .collect();
+        let mut heights = vec![0; self.segments.len()];
+        for i in 0..self.segments.len() {
+            // Each segment raises its ancestors' heights (a tree without
+            // loops: the readers refused those).
+            let (mut at, mut height) = (i, 0);
+            while let Some(p) = self.segments[at].parent {
+                height += 1;
+                heights[p] = heights[p].max(height);
+                at = p;
+            }
+        }
+        // The joints the markers determine, each in the frame of three
+        // markers of one segment (one `let` per framing segment).
+        let usable = |m: &Marker| !left_out.contains_key(m.name.as_str());
+        let placed = centres::placements(&self, &usable);
+        let at_default = centres::at_default_pose(&self, &usable, &placed);
+        let framing: Vec<usize> = on_segment.iter().map(Vec::len).collect();
+        let mut frame_names: Vec<Option<String>> = vec![None; self.segments.len()];
+        for placement in placed.iter().chain(&at_default).flatten() {
+            let s = placement.segment;
+            if frame_names[s].is_none() {
+                let mut base = format!("{}_frame", joint_names[s]);
+                if base.len() + 8 > syntax::MAX_NAME_BYTES {
+                    // A segment's name at the limit: the frame is numbered.
+                    base = "frame".to_string();
+                }
+                let mut candidate = base.clone();
+                let mut n = 2;
+                while taken.contains(&candidate) {
+                    candidate = format!("{base}_{n}");
+                    n += 1;
+                }
+                taken.insert(candidate.clone());
+                frame_names[s] = Some(candidate);
+            }
+        }
         let builder = Builder {
+            placed: &placed,
+            at_default: &at_default,
+            frame_names: &frame_names,
+            framing: &framing,
             model: &self,
             joint_names: &joint_names,
             kids: &kids,
+            heights: &heights,
             on_segment: &on_segment,
             left_out: &left_on_segment,
             capture: capture_name,
             all_markers: &all_markers,
+            extrapolates: std::cell::Cell::new(false),
+            starting_points: std::cell::Cell::new(false),
         };
-        // The subject's measurements first, then the joints.
-        let mut body = params::statements(file, &self.params, &taken);
-        body.extend(
-            roots
-                .iter()
-                .map(|&r| ast::Statement::Joint(builder.joint(r, None))),
-        );
+        let joints: Vec<ast::Statement> = roots
+            .iter()
+            .map(|&r| ast::Statement::Joint(builder.joint(r, None)))
+            .collect();
+        let mut body = Vec::new();
+        if let Some(axis) = self.up {
+            let format = if axis == ast::Axis::Y {
+                "OpenSim"
+            } else {
+                "Vicon"
+            };
+            body.push(ast::Statement::Up {
+                comments: vec![comment(
+                    format!("{format}'s world is {} up", axis.letter()),
+                    whole,
+                )],
+                axis: ast::UpAxis::Axis(axis),
+                axis_span: whole,
+                span: whole,
+            });
+        }
+        if let Some((joint, partner)) = joint_names.iter().find_map(|j| {
+            Some((
+                j,
+                crate::resolve::lints::partner(j).filter(|p| !joint_names.contains(p))?,
+            ))
+        }) {
+            body.push(allow(
+                "unpaired_joint",
+                format!("the model has one side only: `{joint}` has no `{partner}`"),
+                whole,
+            ));
+        }
+        if builder.extrapolates.get() {
+            body.push(allow(
+                "lerp_fraction",
+                "a segment without markers at the end of a chain is placed beyond its parent, along the parent's bone".to_string(),
+                whole,
+            ));
+        }
+        let lets: Vec<ast::Statement> = frame_names
+            .iter()
+            .enumerate()
+            .filter_map(|(s, frame)| {
+                let frame = frame.as_ref()?;
+                let placement = placed
+                    .iter()
+                    .chain(&at_default)
+                    .flatten()
+                    .find(|p| p.segment == s)?;
+                let markers = placement.markers.map(|m| self.markers[m].name.as_str());
+                Some(frames::frame_let(
+                    frame,
+                    markers,
+                    &self.segments[s].name,
+                    whole,
+                ))
+            })
+            .collect();
+        let mut used = HashSet::new();
+        for statement in lets.iter().chain(&joints) {
+            statement_names(statement, &mut used);
+        }
+        if self
+            .markers
+            .iter()
+            .any(|m| usable(m) && !used.contains(m.name.as_str()))
+        {
+            body.push(allow(
+                "unused_marker",
+                "a frame uses three markers of its segment; the segment's other markers stay in the set".to_string(),
+                whole,
+            ));
+        }
+        // The subject's measurements (its static parameters), then the
+        // parameters the joints' placements need that they do not hold.
+        body.extend(params::statements(file, &self.params, &taken));
+        for placement in placed.iter().flatten() {
+            for (parameter, _) in &placement.per_parameter {
+                let declared = body
+                    .iter()
+                    .any(|s| matches!(s, ast::Statement::Param(p) if p.name.text == *parameter));
+                if !declared {
+                    body.push(frames::parameter(parameter, whole));
+                }
+            }
+        }
+        body.extend(lets);
+        body.extend(joints);
 
         let skeleton_name = maya_name(stem);
         let markerset_name = format!("{skeleton_name}_markers");
@@ -483,7 +671,11 @@ impl Model {
         };
         let skeleton = ast::Skeleton {
             comments: vec![comment(
-                "TODO: a starter skeleton, one joint per segment of the model; every rule is a starting point to check against a capture".into(),
+                if builder.starting_points.get() {
+                    "TODO: one joint per segment of the model; those marked TODO are starting points, to check against a capture".into()
+                } else {
+                    "one joint per segment of the model, each where the model puts it".into()
+                },
                 whole,
             )],
             docs: vec![format!("`{stem}`'s segment tree.")],
@@ -512,17 +704,16 @@ impl Model {
 impl Model {
     /// The model's markers the capture of `header` cannot give a rule:
     /// absent from it, or the label of two of its points.
+    /// The capture's points are matched as a build matches a rule's
+    /// markers (`TrcHeader::columns_named`: behind the subject's prefix,
+    /// without the copies of a repeated label that are always a gap).
     fn left_out(&self, header: &TrcHeader) -> HashMap<&str, LeftOut> {
-        let mut points: HashMap<&str, usize> = HashMap::new();
-        for column in &header.markers {
-            *points.entry(column.name.as_str()).or_default() += 1;
-        }
         self.markers
             .iter()
-            .filter_map(|m| match points.get(m.name.as_str()) {
-                Some(1) => None,
-                Some(_) => Some((m.name.as_str(), LeftOut::Repeated)),
-                None => Some((m.name.as_str(), LeftOut::Absent)),
+            .filter_map(|m| match header.columns_named(&m.name).len() {
+                1 => None,
+                0 => Some((m.name.as_str(), LeftOut::Absent)),
+                _ => Some((m.name.as_str(), LeftOut::Repeated)),
             })
             .collect()
     }
@@ -558,7 +749,7 @@ impl Model {
             if let Some(label) = prefixed_label(header, &self.markers) {
                 let prefix = &label[..=label.rfind(':').unwrap_or_default()];
                 d = d.with_note(format!(
-                    "the capture's labels carry the subject prefix `{prefix}`; a rule names a marker by its whole label (`\"{label}\"`)"
+                    "the capture's labels carry the prefixes of several subjects, such as `{prefix}`; a rule names such a marker by its whole label (`\"{label}\"`)"
                 ));
             }
             return Some(d.with_help(
@@ -616,10 +807,37 @@ fn prefixed_label<'h>(header: &'h TrcHeader, markers: &[Marker]) -> Option<&'h s
     })
 }
 
+/// Every name the rules of a statement (and its joint's children) use.
+fn statement_names<'s>(statement: &'s ast::Statement, out: &mut HashSet<&'s str>) {
+    fn joint<'j>(j: &'j ast::Joint, out: &mut HashSet<&'j str>) {
+        frames::names_in(&j.rule, out);
+        for child in &j.children {
+            joint(child, out);
+        }
+    }
+    match statement {
+        ast::Statement::Joint(j) => joint(j, out),
+        ast::Statement::Let(l) => frames::names_in(&l.value, out),
+        _ => {}
+    }
+}
+
 struct Builder<'m> {
+    /// The joints the markers determine, and the frame of each framing
+    /// segment.
+    placed: &'m [Option<centres::Placement>],
+    /// The starting point of each segment without markers whose joint
+    /// translates: its place at the model's default pose.
+    at_default: &'m [Option<centres::Placement>],
+    frame_names: &'m [Option<String>],
+    /// The count of each segment's usable markers.
+    framing: &'m [usize],
     model: &'m Model,
     joint_names: &'m [String],
     kids: &'m [Vec<usize>],
+    /// The height of each segment's subtree (a leaf's is 0): the child
+    /// that continues a chain is the tallest.
+    heights: &'m [usize],
     /// The markers of each segment that its rule may use.
     on_segment: &'m [Vec<&'m str>],
     /// The markers of each segment left out for the capture, and why.
@@ -627,6 +845,10 @@ struct Builder<'m> {
     /// The capture's name, when imported against one.
     capture: Option<&'m str>,
     all_markers: &'m [&'m str],
+    /// Whether a joint is placed beyond its parent by a `lerp` past 1.
+    extrapolates: std::cell::Cell<bool>,
+    /// Whether a joint is left at a starting point (a `// TODO`).
+    starting_points: std::cell::Cell<bool>,
 }
 
 impl Builder<'_> {
@@ -655,6 +877,33 @@ impl Builder<'_> {
             ));
         }
         comments.extend(self.left_out_comments(i));
+        if let Some(placement) = &self.placed[i] {
+            let frame = self.frame_names[placement.segment]
+                .as_deref()
+                .unwrap_or_default();
+            comments.push(comment(
+                frames::placed_comment(self.model, i, placement),
+                span,
+            ));
+            return self.finish(i, comments, frames::local_rule(frame, placement, span));
+        }
+        self.starting_points.set(true);
+        if let Some(why) = frames::unframed_reason(self.model, i, self.framing) {
+            comments.push(comment(why, span));
+        }
+        if let Some(placement) = &self.at_default[i] {
+            let frame = self.frame_names[placement.segment]
+                .as_deref()
+                .unwrap_or_default();
+            comments.push(comment(
+                format!(
+                    "TODO: a starting point: where the model puts `{}` in its default pose, in the frame of `{}`",
+                    segment.name, self.model.segments[placement.segment].name
+                ),
+                span,
+            ));
+            return self.finish(i, comments, frames::local_rule(frame, placement, span));
+        }
         let none = if self.left_out[i].is_empty() {
             "has no markers"
         } else {
@@ -690,17 +939,21 @@ impl Builder<'_> {
                             segment.name, self.model.segments[d].name
                         );
                         comments.push(comment(comments_text, span));
-                        let rule = lerp(&self.joint_names[p], &self.joint_names[d], span);
+                        let rule = lerp(&self.joint_names[p], &self.joint_names[d], 0.5, span);
                         return self.finish(i, comments, rule);
                     }
                     (None, _) if !below.is_empty() => (
                         below,
                         format!("TODO: a starting point: `{}` {none}; the average of the markers below it", segment.name),
                     ),
-                    (Some(p), None) => (
-                        vec![self.joint_names[p].clone()],
-                        format!("TODO: a starting point: `{}` {none}; placed at its parent (offset it)", segment.name),
-                    ),
+                    (Some(p), None) => {
+                        let (rule, why) = self.beyond(i, p, span);
+                        comments.push(comment(
+                            format!("TODO: a starting point: `{}` {none}; {why}", segment.name),
+                            span,
+                        ));
+                        return self.finish(i, comments, rule);
+                    }
                     (None, _) => (
                         self.all_markers.iter().map(|m| m.to_string()).collect(),
                         format!("TODO: a starting point: `{}` {none}; the average of all markers", segment.name),
@@ -764,17 +1017,20 @@ impl Builder<'_> {
     fn finish(&self, i: usize, comments: Vec<ast::Comment>, rule: ast::Expr) -> ast::Joint {
         let span = self.model.segments[i].span;
         let joint_name = &self.joint_names[i];
-        let children: Vec<ast::Joint> = self.kids[i]
-            .iter()
-            .map(|&k| self.joint(k, Some(i)))
-            .collect();
+        // The child that continues the chain comes first (it is the one
+        // the segment aims at): a side branch such as a patella never
+        // leads, nor a child the model puts on this very joint.
+        let mut kids = self.kids[i].clone();
+        kids.sort_by_key(|&k| (self.on_parent(k), std::cmp::Reverse(self.heights[k])));
+        let orient = self.aim_past(i, &kids, span).map(Box::new);
+        let children: Vec<ast::Joint> = kids.iter().map(|&k| self.joint(k, Some(i))).collect();
         ast::Joint {
             comments,
             docs: Vec::new(),
             name: name(joint_name, span),
             rule,
             under: None,
-            orient: None,
+            orient,
             has_block: !children.is_empty(),
             children,
             closing_comments: Vec::new(),
@@ -783,8 +1039,17 @@ impl Builder<'_> {
     }
 }
 
-/// `lerp(A, B, 0.5)`: halfway from joint `a` to joint `b`.
-fn lerp(a: &str, b: &str, span: Span) -> ast::Expr {
+/// `allow LINT` with a comment saying why.
+fn allow(lint: &str, why: String, span: Span) -> ast::Statement {
+    ast::Statement::Allow {
+        comments: vec![comment(why, span)],
+        lint: name(lint, span),
+        span,
+    }
+}
+
+/// `lerp(A, B, T)`: from joint `a` toward joint `b` by the fraction `t`.
+fn lerp(a: &str, b: &str, t: f64, span: Span) -> ast::Expr {
     let arg = |kind: ast::ExprKind| ast::Arg {
         name: None,
         value: ast::Expr { kind, span },
@@ -797,8 +1062,8 @@ fn lerp(a: &str, b: &str, span: Span) -> ast::Expr {
                 arg(ast::ExprKind::Name(name(a, span))),
                 arg(ast::ExprKind::Name(name(b, span))),
                 arg(ast::ExprKind::Number {
-                    value: 0.5,
-                    text: "0.5".to_string(),
+                    value: t,
+                    text: format!("{t}"),
                 }),
             ],
         },

@@ -7,8 +7,12 @@
 
 use std::collections::HashMap;
 
+use glam::DVec3;
+
+use super::geometry::euler_xyz_body_fixed;
 use super::{
-    child, child_text, children, element_span, missing, nameless, text_span, Marker, Model, Segment,
+    child, child_text, children, element_span, missing, nameless, text_span, Marker, Model,
+    Segment, SegmentJoint,
 };
 use crate::diagnostics::{codes, Diagnostic};
 use crate::resolve::suggest;
@@ -49,6 +53,7 @@ pub fn read(
             (m, v) => format!("the OpenSim model `{m}` (Version {v})"),
         },
         segment_word: "body",
+        up: Some(crate::syntax::ast::Axis::Y),
         ..Model::default()
     };
     let Some(bodyset) = child(model_node, "BodySet") else {
@@ -85,9 +90,12 @@ pub fn read(
             name: name.to_string(),
             span: super::attribute_span(file, *body, "name"),
             parent: None,
+            joint: None,
         });
     }
     let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
+    let unit = millimetres_per_unit(model_node);
+    let mut geometry: Vec<Option<SegmentJoint>> = vec![None; model.segments.len()];
     // Each body's parent: (parent body or None for the ground, where said).
     let mut parents: Vec<Option<(Option<usize>, Span)>> = vec![None; model.segments.len()];
     let mut link = |joint: &str,
@@ -155,6 +163,14 @@ pub fn read(
         let (parent_body, parent_span) = frame_body(file, joint, &parent, parent_node);
         let (child_body, child_span) = frame_body(file, joint, &child_frame, child_node);
         let joint_name = joint.attribute("name").unwrap_or("").trim();
+        if let Some(&c) = index.get(child_body.as_str()) {
+            geometry[c] = Some(joint_geometry(
+                joint,
+                offset_frame(joint, &child_frame).0,
+                offset_frame(joint, &parent),
+                unit,
+            ));
+        }
         link(
             joint_name,
             &child_body,
@@ -175,6 +191,15 @@ pub fn read(
         };
         let name = names[i].clone();
         let joint_name = joint.attribute("name").unwrap_or("").trim();
+        geometry[i] = Some(joint_geometry(
+            joint,
+            vector(joint, "location"),
+            (
+                vector(joint, "location_in_parent"),
+                vector(joint, "orientation_in_parent"),
+            ),
+            unit,
+        ));
         link(
             joint_name,
             &name,
@@ -184,8 +209,9 @@ pub fn read(
             diagnostics,
         );
     }
-    for (i, parent) in parents.iter().enumerate() {
+    for (i, (parent, joint)) in parents.iter().zip(geometry).enumerate() {
         model.segments[i].parent = parent.and_then(|(p, _)| p);
+        model.segments[i].joint = joint;
     }
     // A loop never reaches the ground; a chain deeper than the joints of
     // a skeleton may nest is refused before it is walked again.
@@ -256,6 +282,7 @@ pub fn read(
             span: super::attribute_span(file, marker, "name"),
             optional: None,
             segment,
+            position: vector(marker, "location").map(|p| p * unit),
         });
     }
     Some(model)
@@ -277,4 +304,198 @@ fn frame_body(file: FileId, joint: Node, frame: &str, node: Node) -> (String, Sp
         );
     }
     (last_component(frame).to_string(), text_span(file, node))
+}
+
+/// Millimetres per unit of the model's lengths (`length_units`; OpenSim's
+/// default is metres).
+fn millimetres_per_unit(model: Node) -> f64 {
+    match child_text(model, "length_units").map(|(text, _)| text.to_ascii_lowercase()) {
+        Some(unit) if unit == "millimeters" || unit == "millimetres" || unit == "mm" => 1.0,
+        Some(unit) if unit == "centimeters" || unit == "centimetres" || unit == "cm" => 10.0,
+        _ => 1000.0,
+    }
+}
+
+/// Three numbers, as a child element's text (`<location>0 -0.42 0</location>`).
+fn vector(node: Node, name: &str) -> Option<DVec3> {
+    let (text, _) = child_text(node, name)?;
+    super::three_numbers(&text)
+}
+
+/// The translation and orientation of the joint's `PhysicalOffsetFrame`
+/// that a socket names, or zero when the socket names a body itself (its
+/// origin and axes).
+fn offset_frame(joint: Node, frame: &str) -> (Option<DVec3>, Option<DVec3>) {
+    let offset = child(joint, "frames").and_then(|frames| {
+        frames
+            .children()
+            .filter(Node::is_element)
+            .find(|f| f.attribute("name").map(str::trim) == Some(last_component(frame)))
+    });
+    match offset {
+        Some(offset) => (
+            vector(offset, "translation"),
+            vector(offset, "orientation").or(Some(DVec3::ZERO)),
+        ),
+        None => (Some(DVec3::ZERO), Some(DVec3::ZERO)),
+    }
+}
+
+/// Where a joint's centre is: the origin of its child frame, given in the
+/// child body (`child`) and in the parent body (`parent`: its frame's
+/// translation and orientation there), in the file's unit. The centre is
+/// fixed in the parent only when the joint has no translation: a pin,
+/// weld, ball, universal or gimbal joint, or a `CustomJoint` whose three
+/// translations are the constant 0 (the gait models' knees translate with
+/// the knee angle). Where it translates, its place in the parent at the
+/// model's default pose is kept too, where its functions are linear.
+fn joint_geometry(
+    joint: Node,
+    child: Option<DVec3>,
+    parent: (Option<DVec3>, Option<DVec3>),
+    unit: f64,
+) -> SegmentJoint {
+    let kind = joint.tag_name().name();
+    let moves = match kind {
+        "PinJoint" | "WeldJoint" | "BallJoint" | "UniversalJoint" | "GimbalJoint" => None,
+        "CustomJoint" => custom_translation(joint),
+        other => Some(format!("a `{other}` translates")),
+    };
+    let (origin, orientation) = parent;
+    let at_default = match &moves {
+        None => Some(DVec3::ZERO),
+        Some(_) if kind == "CustomJoint" => default_translation(joint),
+        Some(_) => None,
+    };
+    let in_parent_default =
+        origin
+            .zip(orientation)
+            .zip(at_default)
+            .map(|((origin, orientation), by)| {
+                (origin + euler_xyz_body_fixed(orientation) * by) * unit
+            });
+    SegmentJoint {
+        name: joint.attribute("name").unwrap_or("").trim().to_string(),
+        in_child: child.map(|c| c * unit),
+        in_parent: origin.filter(|_| moves.is_none()).map(|p| p * unit),
+        in_parent_default,
+        moves,
+        rest: None,
+        in_parent_unknown: None,
+    }
+}
+
+/// The translation axes of a `CustomJoint`'s `SpatialTransform`, each with
+/// its function element (3.x: inside `<function>`; 4.x: the element named
+/// `function`).
+fn translation_axes<'a, 'i>(joint: Node<'a, 'i>) -> Vec<(Node<'a, 'i>, Option<Node<'a, 'i>>)> {
+    child(joint, "SpatialTransform")
+        .into_iter()
+        .flat_map(|s| children(s, "TransformAxis"))
+        .filter(|a| {
+            a.attribute("name")
+                .is_some_and(|n| n.starts_with("translation"))
+        })
+        .map(|axis| (axis, function_of(axis)))
+        .collect()
+}
+
+/// The function element of a transform axis or a `MultiplierFunction`.
+fn function_of<'a, 'i>(node: Node<'a, 'i>) -> Option<Node<'a, 'i>> {
+    child(node, "function")
+        .and_then(|f| f.children().find(Node::is_element))
+        .or_else(|| {
+            node.children()
+                .find(|c| c.is_element() && c.attribute("name") == Some("function"))
+        })
+}
+
+/// A `CustomJoint`'s translation in its parent frame at its coordinates'
+/// default values, where each translation's function is a `Constant`, a
+/// `LinearFunction` or a `MultiplierFunction` of one (a spline gives none).
+fn default_translation(joint: Node) -> Option<DVec3> {
+    let defaults: std::collections::HashMap<&str, f64> = joint
+        .descendants()
+        .filter(|n| n.is_element() && n.tag_name().name() == "Coordinate")
+        .filter_map(|c| {
+            let value = child_text(c, "default_value")?.0.parse::<f64>().ok()?;
+            Some((c.attribute("name")?.trim(), value))
+        })
+        .collect();
+    let mut sum = DVec3::ZERO;
+    for (axis, function) in translation_axes(joint) {
+        let direction = vector(axis, "axis")?;
+        let coordinate = child_text(axis, "coordinates")
+            .map(|(names, _)| names)
+            .filter(|n| !n.is_empty());
+        let q = match &coordinate {
+            Some(name) => Some(*defaults.get(name.as_str())?),
+            None => None,
+        };
+        sum += direction * value_at(function?, q)?;
+    }
+    Some(sum)
+}
+
+/// An OpenSim function's value at `q` (its coordinate's value, `None`
+/// without one), for the kinds that need no spline.
+fn value_at(function: Node, q: Option<f64>) -> Option<f64> {
+    let numbers = |name: &str| -> Option<Vec<f64>> {
+        let (text, _) = child_text(function, name)?;
+        text.split_whitespace().map(|t| t.parse().ok()).collect()
+    };
+    match function.tag_name().name() {
+        "Constant" => numbers("value")?.first().copied(),
+        "LinearFunction" => match numbers("coefficients")?[..] {
+            [slope, intercept] => Some(slope * q? + intercept),
+            _ => None,
+        },
+        "MultiplierFunction" => {
+            Some(numbers("scale")?.first()? * value_at(function_of(function)?, q)?)
+        }
+        _ => None,
+    }
+}
+
+/// Why a `CustomJoint`'s centre moves in its parent (its translations
+/// follow coordinates, or are not the constant 0), or `None` when they
+/// are all the constant 0.
+fn custom_translation(joint: Node) -> Option<String> {
+    let mut coordinates = Vec::new();
+    let mut constant_offset = false;
+    for (axis, function) in translation_axes(joint) {
+        if function.is_some_and(is_zero) {
+            continue;
+        }
+        match child_text(axis, "coordinates") {
+            Some((names, _)) if !names.is_empty() => {
+                for name in names.split_whitespace() {
+                    if !coordinates.iter().any(|c| c == name) {
+                        coordinates.push(name.to_string());
+                    }
+                }
+            }
+            _ => constant_offset = true,
+        }
+    }
+    if !coordinates.is_empty() {
+        let names: Vec<String> = coordinates.iter().map(|c| format!("`{c}`")).collect();
+        return Some(format!("its translations follow {}", names.join(" and ")));
+    }
+    constant_offset.then(|| "it has a constant translation after its rotations".to_string())
+}
+
+/// Whether an OpenSim function is the constant 0 (a `Constant` of value
+/// 0, or a `MultiplierFunction` of one, or by the scale 0).
+fn is_zero(function: Node) -> bool {
+    let number = |name: &str| {
+        child_text(function, name).and_then(|(text, _)| text.trim().parse::<f64>().ok())
+    };
+    match function.tag_name().name() {
+        "Constant" => number("value") == Some(0.0),
+        "MultiplierFunction" => {
+            number("scale") == Some(0.0) || function_of(function).is_some_and(is_zero)
+        }
+        _ => false,
+    }
 }

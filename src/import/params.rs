@@ -325,7 +325,7 @@ pub fn statements(
             });
             let unit = if p.length { " mm" } else { "" };
             let value = match (&p.value, &p.prior) {
-                (Some(value), _) => format!("the `.vsk`'s value: {value}{unit}"),
+                (Some(value), _) => format!("the file's value: {value}{unit}"),
                 (None, Some(prior)) => {
                     format!("no value in the file, Vicon's prior: {prior}{unit}")
                 }
@@ -606,10 +606,10 @@ mod tests {
             "param HJCy: Length = (200mm / 2) - (C * sin(Theta))",
             "param RKNEy: Length = -LeftLegLength / 2",
             "param Ratio: Number = C / LeftLegLength",
-            "// the `.vsk`'s value: 800 mm (give it with `--params FILE`)",
-            "// Vicon's expression `LeftLegLength * C` does not translate; the `.vsk`'s value: 0 mm",
+            "// the file's value: 800 mm (give it with `--params FILE`)",
+            "// Vicon's expression `LeftLegLength * C` does not translate; the file's value: 0 mm",
             "param Area: Length",
-            "// Vicon's expression `Missing + 1` does not translate; the `.vsk`'s value: 3 mm",
+            "// Vicon's expression `Missing + 1` does not translate; the file's value: 3 mm",
         ] {
             assert!(lines.contains(&expected), "{expected}\n{printed}");
         }

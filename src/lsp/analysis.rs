@@ -105,11 +105,15 @@ pub fn analyze(
         );
         let (params, problems) = params.unwrap_or_default();
         diagnostics.extend(problems);
+        let reading = crate::cli::check::Reading {
+            keep_zeros: settings.keep_zeros,
+            unit: None,
+            capture_up: settings.capture_up,
+            subject: None,
+        };
         match crate::cli::check::check_capture(
             capture,
-            settings.keep_zeros,
-            None,
-            settings.capture_up,
+            &reading,
             std::slice::from_ref(&program),
             &params,
             &mut sources,
@@ -150,7 +154,7 @@ pub fn read_capture(path: &Path, keep_zeros: bool) -> Option<CaptureFacts> {
     let file = crate::cli::inputs::open_capture(path).ok()?;
     let name = path.display().to_string();
     let (reader, _) =
-        crate::cli::inputs::read_capture_header(&name, file, &mut sources, None).ok()?;
+        crate::cli::inputs::read_capture_header(&name, file, &mut sources, None, None).ok()?;
     let header = reader.header().clone();
     let (summary, _) = reader.keep_zeros(keep_zeros).summarize(&mut sources);
     Some(CaptureFacts {

@@ -255,8 +255,9 @@ fn rest_pose(
     let mut sources = crate::source::SourceMap::new();
     let file = crate::cli::inputs::open_capture(capture).map_err(|_| String::new())?;
     let name = capture.display().to_string();
-    let (reader, _) = crate::cli::inputs::read_capture_header(&name, file, &mut sources, None)
-        .map_err(|_| String::new())?;
+    let (reader, _) =
+        crate::cli::inputs::read_capture_header(&name, file, &mut sources, None, None)
+            .map_err(|_| String::new())?;
     let reader = reader.keep_zeros(keep_zeros);
     let options = crate::eval::Options::default();
     // The language server gives no parameter values: every default.
