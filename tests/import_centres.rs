@@ -201,13 +201,29 @@ fn built_joints(
         "{}",
         String::from_utf8_lossy(&import.stderr)
     );
-    let build_extra: Vec<&str> = extra
+    let mut build_extra: Vec<&str> = extra
         .iter()
         .skip_while(|a| **a != "--")
         .skip(1)
         .copied()
         .collect();
+    let subject = subject_params(&skel);
+    build_extra.extend(subject.iter().map(String::as_str));
     built_frames(&skel, trc, frames, maya_up, dir, &build_extra)
+}
+
+/// A Vicon model's import declares the subject's static parameters
+/// (`allow unused_param` above them): the shared subject's `.vsk` gives
+/// them, for a template too.
+fn subject_params(skel: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(skel).unwrap_or_default();
+    if text.contains("allow unused_param") {
+        let subject =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/vsk/pycgm_59993_Frame_SM.vsk");
+        vec!["--params".to_string(), subject.display().to_string()]
+    } else {
+        Vec::new()
+    }
 }
 
 /// `skelc build --frame N` of `skel` on `trc` for each of its `frames`, as
@@ -457,18 +473,18 @@ fn a_vicon_rest_pose_puts_every_framed_joint_on_its_forward_kinematics_position(
         // first child (E0410), no axis without direction.
         let skel = dir.path().join("imported.skel");
         let mel = dir.path().join("animated.mel");
-        let animate = skelc(
-            &[
-                "build",
-                skel.to_str().unwrap(),
-                "--trc",
-                trc.to_str().unwrap(),
-                "--animate",
-                "-o",
-                mel.to_str().unwrap(),
-            ],
-            dir.path(),
-        );
+        let mut args = vec![
+            "build".to_string(),
+            skel.display().to_string(),
+            "--trc".to_string(),
+            trc.display().to_string(),
+            "--animate".to_string(),
+            "-o".to_string(),
+            mel.display().to_string(),
+        ];
+        args.extend(subject_params(&skel));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let animate = skelc(&args, dir.path());
         let stderr = String::from_utf8_lossy(&animate.stderr);
         assert!(animate.status.success(), "{}: {stderr}", path.display());
         for problem in ["E0410", "degenerate_orient"] {

@@ -140,10 +140,20 @@ fn import_against_a_prefixed_capture_uses_the_same_matching() {
         .unwrap_or_default()
         .to_string();
     assert!(!absent.contains("LFHD"), "{err}");
-    // And the imported skeleton builds on that capture.
+    // And the imported skeleton builds on that capture (its `.vsk` gives
+    // the static parameters its import declares).
     let (_, err, code) = skelc_in(
         dir.path(),
-        &["build", "subject.skel", "--trc", &capture, "--emit", "json"],
+        &[
+            "build",
+            "subject.skel",
+            "--trc",
+            &capture,
+            "--params",
+            &model,
+            "--emit",
+            "json",
+        ],
     );
     assert_eq!(code, 0, "{err}");
 }
