@@ -565,3 +565,60 @@ fn a_derived_skeleton_inherits_params_and_lets_and_may_change_a_default() {
     close(joint(&posed, "a"), o + DVec3::new(50.0, 0.0, 0.0), 1e-12);
     close(joint(&posed, "b"), o + DVec3::new(0.0, 50.0, 0.0), 1e-12);
 }
+
+#[test]
+fn a_parameter_only_a_removed_joint_needed_needs_no_value() {
+    // `arm` needs `ArmLength`, through a `let`; the derived `trunk`
+    // removes the arm, so a lab that measured no arm can still build it.
+    let text = "skeleton body {\n    up = y\n    param ArmLength: Length\n    param Reach: Length = ArmLength * 2\n    let hand_at = offset(O, x = Reach)\n    joint o = O {\n        joint arm = hand_at\n        joint head = offset(O, y = 100mm)\n    }\n}\n\nskeleton trunk extends body {\n    remove arm\n}\n";
+    let mut sources = SourceMap::new();
+    let file = sources.add("derived.skel", text);
+    let (ast, errors) = syntax::parse(file, text);
+    assert!(errors.is_empty(), "{errors:?}");
+    let (program, diagnostics) = resolve::resolve(&ast, &mut sources, &mut NoFiles);
+    assert!(diagnostics.iter().all(|d| !d.is_error()), "{diagnostics:?}");
+    let options = Options {
+        pose: PoseChoice::Frame(1),
+        scene_unit: Unit::Mm,
+        maya_up: MayaUp::Y,
+        capture_up: None,
+    };
+    let trc = capture(&["O"], &[vec![O]]);
+    let mut built = |name: &str| {
+        let skeleton = program
+            .skeletons
+            .iter()
+            .find(|s| s.name == name)
+            .expect("the skeleton");
+        let (reader, _) = TrcReader::open("c.trc", trc.as_bytes(), &mut sources).expect("opens");
+        let params = ParamValues::defaults(skeleton.params.len());
+        let (posed, found) =
+            skelc::eval::evaluate(skeleton, reader, &mut sources, &options, &params);
+        let errors: Vec<String> = found
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| format!("{}: {}", d.code.id, d.message))
+            .collect();
+        (posed, errors, skeleton.needed_params())
+    };
+    // The base needs both parameters (`Reach` through the `let`, and
+    // `ArmLength` through `Reach`'s default), and has no value for one.
+    let (posed, errors, needed) = built("body");
+    assert!(posed.is_none());
+    assert_eq!(needed, [true, true]);
+    assert_eq!(
+        errors,
+        ["E0424: the parameter `ArmLength` of `body` has no value"]
+    );
+    // The trunk needs neither: it builds, and its headers list no value.
+    let (posed, errors, needed) = built("trunk");
+    assert_eq!(needed, [false, false]);
+    assert!(errors.is_empty(), "{errors:?}");
+    let posed = posed.expect("the trunk builds");
+    assert_eq!(posed.params_used().count(), 0);
+    close(
+        joint(&posed, "head"),
+        DVec3::from(O) + DVec3::new(0.0, 100.0, 0.0),
+        1e-9,
+    );
+}

@@ -184,3 +184,54 @@ fn a_files_zero_is_not_measured_and_the_build_says_so_once() {
     assert_eq!(stderr.matches(note).count(), 1, "{stderr}");
     assert!(folder.path("out/capture.mel").is_file() && folder.path("out/second.mel").is_file());
 }
+
+#[test]
+fn cgm_lower_needs_only_the_legs_measurements() {
+    // A lab that measured the legs only: the arms' parameters (no
+    // defaults) belong to joints `cgm_lower` removes.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let static_trial = root.join("tests/data/c3d/pycgm_59993_Frame_Static.c3d");
+    let legs = [
+        "LeftLegLength=940mm",
+        "RightLegLength=940mm",
+        "LeftKneeWidth=105mm",
+        "RightKneeWidth=105mm",
+        "LeftAnkleWidth=70mm",
+        "RightAnkleWidth=70mm",
+    ];
+    let run = |skeleton: &str| {
+        let mut command = Command::new(SKELC);
+        command.args(["build", "std/cgm", "--skeleton", skeleton, "--trc"]);
+        command.arg(&static_trial);
+        for value in legs {
+            command.args(["--param", value]);
+        }
+        command
+            .args(["--emit", "json"])
+            .output()
+            .expect("skelc runs")
+    };
+    let lower = run("cgm_lower");
+    assert!(
+        lower.status.success(),
+        "{}",
+        String::from_utf8_lossy(&lower.stderr)
+    );
+    let json: Value = serde_json::from_slice(&lower.stdout).expect("JSON");
+    let names: Vec<&str> = json["params"]
+        .as_array()
+        .expect("params")
+        .iter()
+        .filter_map(|p| p["name"].as_str())
+        .collect();
+    assert!(names.contains(&"LeftKneeWidth"), "{names:?}");
+    assert!(!names.iter().any(|n| n.contains("Elbow")), "{names:?}");
+    // The full body still needs the arms' measurements, and says which.
+    let full = run("cgm");
+    assert_eq!(full.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&full.stderr);
+    assert!(
+        stderr.contains("the parameter `LeftElbowWidth` of `cgm` has no value"),
+        "{stderr}"
+    );
+}

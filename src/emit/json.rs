@@ -46,8 +46,7 @@ struct ParamEntry {
 
 fn param_entries(posed: &PosedSkeleton) -> Vec<ParamEntry> {
     posed
-        .params
-        .iter()
+        .params_used()
         .map(|p| ParamEntry {
             name: p.name.clone(),
             ty: p.ty.keyword(),

@@ -159,7 +159,7 @@ fn script(
         line(&mut out, &format!("rest pose capture: {rest}"));
     }
     line(&mut out, &format!("pose: {}", posed.pose.explain()));
-    for param in &posed.params {
+    for param in posed.params_used() {
         line(
             &mut out,
             &format!(

@@ -292,9 +292,9 @@ fn provenance(out: &mut String, posed: &PosedSkeleton, prefix: &str, animation: 
     // The subject parameters the joints were built with, each as the
     // language writes its value and where it came from (a parameter's
     // name is a `.skel` identifier, so it is a valid key).
-    if !posed.params.is_empty() {
+    if posed.params_used().next().is_some() {
         out.push_str("            dictionary params = {\n");
-        for param in &posed.params {
+        for param in posed.params_used() {
             let _ = writeln!(
                 out,
                 "                string {} = {}",
@@ -326,7 +326,7 @@ fn doc(posed: &PosedSkeleton, animation: &Animation) -> String {
         lines.push(format!("rest pose capture: {rest}"));
     }
     lines.push(format!("pose: {}", posed.pose.explain()));
-    for param in &posed.params {
+    for param in posed.params_used() {
         lines.push(format!(
             "param {} = {} ({})",
             param.name,

@@ -193,6 +193,16 @@ pub struct PosedSkeleton {
 }
 
 impl PosedSkeleton {
+    /// The parameters whose values the build used, for the output
+    /// headers: [`PosedSkeleton::params`] less those that nothing needed
+    /// and nothing gave a value ([`ir::Skeleton::needed_params`]: a
+    /// removed limb's measurement), whose value is NaN because it was
+    /// never evaluated (a given value or an evaluated default is finite:
+    /// E0718 and E0406 refuse the others).
+    pub fn params_used(&self) -> impl Iterator<Item = &params::UsedParam> {
+        self.params.iter().filter(|p| !p.value.is_nan())
+    }
+
     /// Moves the pose by `placement` (`--place`, `--face`), and keeps it in
     /// [`PosedSkeleton::space`], so that every frame evaluated in this
     /// space (`frames::FrameEvaluator`) is placed alike.
@@ -331,8 +341,9 @@ impl<'a> Needed<'a> {
             .lets
             .iter()
             .for_each(|l| add(Root::Value(&l.value)));
+        let needed_params = skeleton.needed_params();
         for (i, param) in skeleton.params.iter().enumerate() {
-            if given.0.get(i).is_some_and(Option::is_some) {
+            if given.0.get(i).is_some_and(Option::is_some) || !needed_params[i] {
                 continue;
             }
             if let Some(default) = &param.default {
@@ -460,8 +471,9 @@ fn absent_markers_given(
         .chain(orient_points)
         .map(|p| rules::Compiled::Point(compiler.point(p)))
         .collect();
+    let needed_params = skeleton.needed_params();
     for (i, param) in skeleton.params.iter().enumerate() {
-        if given.0.get(i).is_some_and(Option::is_some) {
+        if given.0.get(i).is_some_and(Option::is_some) || !needed_params[i] {
             continue;
         }
         values.extend(param.default.as_ref().map(|d| compiler.value(d)));
@@ -826,8 +838,9 @@ fn evaluate_standing<R: FrameSource>(
                 .flat_map(|j| j.orient.points())
                 .map(|p| compiler.point(p)),
         );
+        let needed_params = skeleton.needed_params();
         for (i, param) in skeleton.params.iter().enumerate() {
-            if given(params, i).is_none() {
+            if given(params, i).is_none() && needed_params[i] {
                 complete.extend(param.default.as_ref().map(|d| compiler.value(d).as_point()));
             }
         }
@@ -1072,6 +1085,9 @@ fn in_order(
     let per_mm = 1.0 / unit.in_mm();
     let mut positions: Vec<Option<DVec3>> = vec![None; skeleton.joints.len()];
     let mut failures: Vec<(Subject, Failure)> = Vec::new();
+    // A default nothing needs is left unevaluated (NaN): it may use what
+    // the capture lacks, a removed limb's markers.
+    let needed_params = skeleton.needed_params();
     for step in &skeleton.order {
         let compiler = needed.compiler(skeleton, unit, values);
         let evaluator = Evaluator {
@@ -1086,7 +1102,7 @@ fn in_order(
                 let Some(default) = skeleton.params.get(i).and_then(|p| p.default.as_ref()) else {
                     continue;
                 };
-                if given(params, i).is_some() {
+                if given(params, i).is_some() || !needed_params[i] {
                     continue;
                 }
                 let value = match compiler.value(default) {
@@ -1251,13 +1267,15 @@ impl Subject {
     }
 }
 
-/// E0424 for each parameter that has neither a value nor a default.
+/// E0424 for each parameter the joints need that has neither a value nor
+/// a default.
 fn params_without_value(skeleton: &ir::Skeleton, params: &ParamValues) -> Vec<Diagnostic> {
+    let needed = skeleton.needed_params();
     skeleton
         .params
         .iter()
         .enumerate()
-        .filter(|(i, p)| p.default.is_none() && given(params, *i).is_none())
+        .filter(|(i, p)| needed[*i] && p.default.is_none() && given(params, *i).is_none())
         .map(|(_, p)| {
             let example = match p.ty {
                 ir::ParamType::Length => "940mm",

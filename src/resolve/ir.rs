@@ -503,6 +503,41 @@ impl Frame {
 }
 
 impl Skeleton {
+    /// Which parameters the joints need (`true` at a parameter's index):
+    /// those their rules and `orient` points use, directly or through
+    /// `let`s and the defaults of other needed parameters. A parameter
+    /// that nothing needs (a removed limb's measurement, in a derived
+    /// skeleton such as `std/cgm`'s `cgm_lower`) need not be given a value.
+    pub fn needed_params(&self) -> Vec<bool> {
+        let mut needed = vec![false; self.params.len()];
+        let mut lets_seen = vec![false; self.lets.len()];
+        let mut pending: Vec<Leaf> = Vec::new();
+        for joint in &self.joints {
+            for point in std::iter::once(&joint.rule).chain(joint.orient.points()) {
+                point.visit_leaves(&mut |leaf| pending.push(leaf));
+            }
+        }
+        while let Some(leaf) = pending.pop() {
+            match leaf {
+                Leaf::Let(id) => {
+                    if !std::mem::replace(&mut lets_seen[id.index()], true) {
+                        self.lets[id.index()]
+                            .value
+                            .visit_leaves(&mut |leaf| pending.push(leaf));
+                    }
+                }
+                Leaf::Param(id) => {
+                    if !std::mem::replace(&mut needed[id.index()], true) {
+                        if let Some(default) = &self.params[id.index()].default {
+                            default.visit_leaves(&mut |leaf| pending.push(leaf));
+                        }
+                    }
+                }
+            }
+        }
+        needed
+    }
+
     /// This skeleton with `up` the capture's vertical axis as the build
     /// found it (`--capture-up`, the project file, or the axis of `up =
     /// auto`): what every stage after the rest pose evaluates with.
