@@ -279,3 +279,46 @@ fn rest_lengths_median_takes_each_bones_median_over_the_animated_frames() {
     ]);
     assert_eq!(code, 2, "{stderr}");
 }
+
+#[test]
+fn the_gltf_asset_holds_the_placement_as_the_json_does() {
+    let args = |emit: &'static str| {
+        [
+            "build",
+            "std/human",
+            "--skeleton",
+            "human",
+            "--trc",
+            CAPTURE,
+            "--place",
+            "origin",
+            "--face",
+            "+z",
+            "--emit",
+            emit,
+        ]
+    };
+    let (code, gltf, stderr) = skelc(&args("gltf"));
+    assert_eq!(code, 0, "{stderr}");
+    let gltf: Value = serde_json::from_str(&gltf).expect("the glTF is JSON");
+    let (code, json, stderr) = skelc(&args("json"));
+    assert_eq!(code, 0, "{stderr}");
+    let json: Value = serde_json::from_str(&json).expect("JSON");
+    let placement = &gltf["asset"]["extras"]["skelc"]["placement"];
+    assert!(placement["turn"].is_number(), "{gltf}");
+    assert_eq!(placement, &json["placement"]);
+    // Without a placement the asset has no extras.
+    let (code, plain, _) = skelc(&[
+        "build",
+        "std/human",
+        "--skeleton",
+        "human",
+        "--trc",
+        CAPTURE,
+        "--emit",
+        "gltf",
+    ]);
+    assert_eq!(code, 0);
+    let plain: Value = serde_json::from_str(&plain).expect("JSON");
+    assert!(plain["asset"].get("extras").is_none(), "{plain}");
+}

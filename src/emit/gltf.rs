@@ -222,6 +222,16 @@ pub fn check_key_times(keys: &Keys) -> Result<Option<Imprecise>, NotIncreasing> 
     Ok(imprecise)
 }
 
+/// The asset's `extras` with `--place`/`--face`: `{"skelc": {"placement":
+/// {"turn": DEGREES, "offset": [X, Y, Z]}}}`, the same field as the JSON
+/// output's (the turn about the up axis, then the move in scene units), so
+/// that a pipeline can undo it; `None` without a placement.
+fn placement_extras(posed: &PosedSkeleton) -> Option<Box<serde_json::value::RawValue>> {
+    let placement = super::json::PlacementField::of(posed)?;
+    let note = serde_json::json!({ "skelc": { "placement": placement } });
+    serde_json::value::RawValue::from_string(note.to_string()).ok()
+}
+
 /// The glTF asset of `posed` with the rest frames of `animation` and, when
 /// given, its `keys`, joint names with `prefix`, in `form`. `Err` (a plain
 /// reason) when a number is not finite or a GLB would pass 4 GiB.
@@ -240,6 +250,7 @@ pub fn gltf(
     let mut root = json::Root {
         asset: json::Asset {
             generator: Some(format!("skelc {}", env!("CARGO_PKG_VERSION"))),
+            extras: placement_extras(posed),
             ..Default::default()
         },
         ..Default::default()

@@ -60,13 +60,13 @@ fn param_entries(posed: &PosedSkeleton) -> Vec<ParamEntry> {
 /// `placement`, with `--place` or `--face`: the turn about Maya's up axis
 /// (degrees) and then the move (scene units) applied to every position.
 #[derive(Serialize)]
-struct PlacementField {
+pub(crate) struct PlacementField {
     turn: f64,
     offset: [f64; 3],
 }
 
 impl PlacementField {
-    fn of(posed: &PosedSkeleton) -> Option<PlacementField> {
+    pub(crate) fn of(posed: &PosedSkeleton) -> Option<PlacementField> {
         let p = posed.space.placement;
         (!p.is_identity()).then(|| PlacementField {
             turn: p.turn_degrees,
