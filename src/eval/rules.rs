@@ -322,6 +322,10 @@ impl Compiler<'_> {
     }
 
     pub fn length(&self, l: &ir::Length) -> Length {
+        fold_length(self.length_node(l))
+    }
+
+    fn length_node(&self, l: &ir::Length) -> Length {
         match l {
             ir::Length::Literal { millimetres, .. } => Length::Literal(millimetres * self.per_mm),
             ir::Length::Component { point, axis, .. } => {
@@ -357,6 +361,10 @@ impl Compiler<'_> {
     }
 
     pub fn number(&self, n: &ir::Number) -> Number {
+        fold_number(self.number_node(n))
+    }
+
+    fn number_node(&self, n: &ir::Number) -> Number {
         match n {
             ir::Number::Literal { value, .. } => Number::Literal(*value),
             ir::Number::Param { param, .. } => Number::Literal(self.param(*param)),
@@ -530,6 +538,42 @@ impl Compiled {
 pub const DEGENERATE_RATIO: f64 = 1e-6;
 
 /// Evaluates rules against one frame's cells.
+/// A Length whose operands are all literals (parameters, constants, `sin`
+/// of one), as its value: computed once when the rules are compiled
+/// instead of in every frame. Inlined `let`s repeat such formulas in each
+/// of their uses (`std/cgm`'s hip regression in both hips); folding
+/// bottom-up makes a whole constant subtree one literal. The value is the
+/// evaluator's own arithmetic, so it is the one a frame would compute.
+fn fold_length(node: Length) -> Length {
+    let literal = |l: &Length| matches!(l, Length::Literal(_));
+    let constant = match &node {
+        Length::Negate(l) => literal(l),
+        Length::Sum { a, b, .. } => literal(a) && literal(b),
+        Length::Scale { length, by, .. } => literal(length) && matches!(by, Number::Literal(_)),
+        _ => false,
+    };
+    match constant.then(|| Evaluator::CONSTANT.length(&node)) {
+        Some(Ok(value)) => Length::Literal(value),
+        _ => node,
+    }
+}
+
+/// [`fold_length`] for a Number.
+fn fold_number(node: Number) -> Number {
+    let literal = |n: &Number| matches!(n, Number::Literal(_));
+    let length = |l: &Length| matches!(l, Length::Literal(_));
+    let constant = match &node {
+        Number::Negate(n) | Number::Function(_, n) => literal(n),
+        Number::Binary { a, b, .. } => literal(a) && literal(b),
+        Number::Ratio(a, b) => length(a) && length(b),
+        _ => false,
+    };
+    match constant.then(|| Evaluator::CONSTANT.number(&node)) {
+        Some(Ok(value)) => Number::Literal(value),
+        _ => node,
+    }
+}
+
 pub struct Evaluator<'a> {
     pub cells: &'a Cells,
     /// Positions of joints evaluated so far (`None`: not evaluated or
@@ -543,6 +587,15 @@ pub struct Evaluator<'a> {
 /// chord's plane point is on the line when its distance from it is within
 /// this fraction of its distance from the marker.
 pub const PARALLEL_RATIO: f64 = 1e-9;
+
+impl Evaluator<'static> {
+    /// An evaluator of expressions that read no capture cell and no joint.
+    const CONSTANT: Evaluator<'static> = Evaluator {
+        cells: &[],
+        joints: &[],
+        up: 1,
+    };
+}
 
 impl Evaluator<'_> {
     pub fn point(&self, rule: &Rule) -> Result<DVec3, Failure> {
@@ -1183,4 +1236,46 @@ fn collect_absent(node: Node<'_>, out: &mut Vec<MissingUse>) {
         return;
     }
     node.children(&mut |child| collect_absent(child, out));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constant_formulas_fold_to_one_literal_and_capture_reads_do_not() {
+        // (0.1288 * 940 - 48.56) * cos(0.5): every operand a literal.
+        let node = fold_length(Length::Scale {
+            length: Box::new(fold_length(Length::Sum {
+                a: Box::new(fold_length(Length::Scale {
+                    length: Box::new(Length::Literal(940.0)),
+                    by: Number::Literal(0.1288),
+                    divide: false,
+                })),
+                b: Box::new(Length::Literal(48.56)),
+                subtract: true,
+            })),
+            by: fold_number(Number::Function(
+                ir::NumberFunction::Cos,
+                Box::new(Number::Literal(0.5)),
+            )),
+            divide: false,
+        });
+        match node {
+            Length::Literal(v) => assert_eq!(v, (940.0 * 0.1288 - 48.56) * 0.5f64.cos()),
+            other => panic!("not folded: {other:?}"),
+        }
+        // A coordinate of a joint is read per frame: kept as a tree.
+        let node = fold_length(Length::Sum {
+            a: Box::new(Length::Component(Box::new(Rule::Joint(0)), 1)),
+            b: Box::new(Length::Literal(1.0)),
+            subtract: false,
+        });
+        assert!(matches!(node, Length::Sum { .. }), "{node:?}");
+        let ratio = fold_number(Number::Ratio(
+            Box::new(Length::Literal(3.0)),
+            Box::new(Length::Literal(4.0)),
+        ));
+        assert!(matches!(ratio, Number::Literal(v) if v == 0.75));
+    }
 }
