@@ -442,6 +442,26 @@ fn tree_lists_each_parameter_with_its_value_and_each_let() {
 }
 
 #[test]
+fn tree_keeps_an_else_inside_another_form_in_its_parentheses() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let text = "skeleton s {\n    up = y\n    let f = frame(origin = O, x = P - (Q else O), y = Q - O)\n    joint o = f.origin else O {\n        joint a = local(f, x = 1mm) else P else Q\n    }\n}\n";
+    std::fs::write(dir.path().join("e.skel"), text).expect("written");
+    let (out, err) = skelc(dir.path(), &["tree", "e.skel"]);
+    assert!(err.is_empty(), "{err}");
+    // Inside the subtraction the `else` keeps its parentheses; a whole
+    // rule's alternatives are written bare.
+    assert!(
+        out.contains("let f = frame(origin = O, x = (P - (Q else O)), y = (Q - O))"),
+        "{out}"
+    );
+    assert!(out.contains("\no = f.origin else O  ["), "{out}");
+    assert!(
+        out.contains("── a = local(f, x = 1mm) else P else Q  ["),
+        "{out}"
+    );
+}
+
+#[test]
 fn the_mel_and_json_headers_list_the_parameter_values_used() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let text = MEASURED.replace("param Theta: Number\n", "param Theta: Number = 90deg\n");

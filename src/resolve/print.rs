@@ -8,8 +8,24 @@ use super::ir::{
 /// millimetres (the IR keeps no unit), `.up` as written.
 pub fn rule(skeleton: &Skeleton, point: &Point) -> String {
     let mut out = String::new();
-    write_point(skeleton, point, &mut out);
+    write_alternatives(skeleton, point, &mut out);
     out
+}
+
+/// `A else B else C` without parentheses, as a whole rule is written;
+/// inside another form an `else` is parenthesised ([`write_point`]), so
+/// that `x = O - (SACR else avg(LPSI, RPSI))` keeps its meaning.
+fn write_alternatives(skeleton: &Skeleton, point: &Point, out: &mut String) {
+    match point {
+        Point::Else {
+            first, fallback, ..
+        } => {
+            write_point(skeleton, first, out);
+            out.push_str(" else ");
+            write_alternatives(skeleton, fallback, out);
+        }
+        _ => write_point(skeleton, point, out),
+    }
 }
 
 fn write_point(skeleton: &Skeleton, point: &Point, out: &mut String) {
@@ -75,12 +91,10 @@ fn write_point(skeleton: &Skeleton, point: &Point, out: &mut String) {
             }
             out.push(')');
         }
-        Point::Else {
-            first, fallback, ..
-        } => {
-            write_point(skeleton, first, out);
-            out.push_str(" else ");
-            write_point(skeleton, fallback, out);
+        Point::Else { .. } => {
+            out.push('(');
+            write_alternatives(skeleton, point, out);
+            out.push(')');
         }
         Point::Let { id, .. } => write_let(skeleton, id.index(), out),
         Point::Translate { op, point, by, .. } => {
@@ -131,7 +145,7 @@ pub fn value(skeleton: &Skeleton, value: &Value) -> String {
     match value {
         Value::Number(n) => write_number(skeleton, n, &mut out),
         Value::Length(l) => write_length(skeleton, l, &mut out),
-        Value::Point(p) => write_point(skeleton, p, &mut out),
+        Value::Point(p) => write_alternatives(skeleton, p, &mut out),
         Value::Vector(v) | Value::Direction(v) => write_vector(skeleton, v, &mut out),
         Value::Frame(f) => write_frame(skeleton, f, &mut out),
     }
