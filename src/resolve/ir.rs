@@ -118,12 +118,22 @@ impl Value {
 
     /// Calls `f` for every Point sub-expression (see [`Point::visit`]).
     pub fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+        self.visit_nodes(&mut |node| {
+            if let Node::Point(p) = node {
+                f(p)
+            }
+        });
+    }
+
+    /// Every sub-expression, of every type, in pre-order: the one walk
+    /// that the visits of points, `let`s and parameters filter.
+    fn visit_nodes<'a>(&'a self, f: &mut dyn FnMut(Node<'a>)) {
         match self {
-            Value::Number(n) => n.visit_points(f),
-            Value::Length(l) => l.visit_points(f),
-            Value::Point(p) => p.visit(f),
-            Value::Vector(v) | Value::Direction(v) => v.visit_points(f),
-            Value::Frame(frame) => frame.visit_points(f),
+            Value::Number(n) => n.visit_nodes(f),
+            Value::Length(l) => l.visit_nodes(f),
+            Value::Point(p) => p.visit_nodes(f),
+            Value::Vector(v) | Value::Direction(v) => v.visit_nodes(f),
+            Value::Frame(frame) => frame.visit_nodes(f),
         }
     }
 
@@ -146,13 +156,7 @@ impl Value {
     }
 
     fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
-        match self {
-            Value::Number(n) => n.visit_leaves(f),
-            Value::Length(l) => l.visit_leaves(f),
-            Value::Point(p) => p.visit_leaves(f),
-            Value::Vector(v) | Value::Direction(v) => v.visit_leaves(f),
-            Value::Frame(frame) => frame.visit_leaves(f),
-        }
+        self.visit_nodes(&mut |node| node.leaf().into_iter().for_each(&mut *f));
     }
 }
 
@@ -161,6 +165,32 @@ impl Value {
 enum Leaf {
     Let(LetId),
     Param(ParamId),
+}
+
+/// One sub-expression of the typed IR, for the one walk over it.
+#[derive(Clone, Copy)]
+enum Node<'a> {
+    Number(&'a Number),
+    Length(&'a Length),
+    Point(&'a Point),
+    Vector(&'a Vector),
+    Frame(&'a Frame),
+}
+
+impl Node<'_> {
+    /// The `let` or parameter this node names, if it is such a leaf.
+    fn leaf(self) -> Option<Leaf> {
+        match self {
+            Node::Number(Number::Let { id, .. })
+            | Node::Length(Length::Let { id, .. })
+            | Node::Point(Point::Let { id, .. })
+            | Node::Vector(Vector::Let { id, .. })
+            | Node::Frame(Frame::Let { id, .. }) => Some(Leaf::Let(*id)),
+            Node::Number(Number::Param { param, .. })
+            | Node::Length(Length::Param { param, .. }) => Some(Leaf::Param(*param)),
+            _ => None,
+        }
+    }
 }
 
 /// `+`, `-`, `*`, `/` of two Numbers; `+` and `-` of Lengths and Vectors.
@@ -245,47 +275,25 @@ impl Number {
         }
     }
 
-    fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+    fn visit_nodes<'a>(&'a self, f: &mut dyn FnMut(Node<'a>)) {
+        f(Node::Number(self));
         match self {
             Number::Literal { .. } | Number::Param { .. } | Number::Let { .. } => {}
-            Number::Negate { operand, .. } => operand.visit_points(f),
+            Number::Negate { operand, .. } => operand.visit_nodes(f),
             Number::Binary { a, b, .. }
             | Number::Else {
                 first: a,
                 fallback: b,
                 ..
             } => {
-                a.visit_points(f);
-                b.visit_points(f);
+                a.visit_nodes(f);
+                b.visit_nodes(f);
             }
             Number::Ratio { a, b, .. } => {
-                a.visit_points(f);
-                b.visit_points(f);
+                a.visit_nodes(f);
+                b.visit_nodes(f);
             }
-            Number::Function { arg, .. } => arg.visit_points(f),
-        }
-    }
-
-    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
-        match self {
-            Number::Literal { .. } => {}
-            Number::Param { param, .. } => f(Leaf::Param(*param)),
-            Number::Let { id, .. } => f(Leaf::Let(*id)),
-            Number::Negate { operand, .. } => operand.visit_leaves(f),
-            Number::Binary { a, b, .. }
-            | Number::Else {
-                first: a,
-                fallback: b,
-                ..
-            } => {
-                a.visit_leaves(f);
-                b.visit_leaves(f);
-            }
-            Number::Ratio { a, b, .. } => {
-                a.visit_leaves(f);
-                b.visit_leaves(f);
-            }
-            Number::Function { arg, .. } => arg.visit_leaves(f),
+            Number::Function { arg, .. } => arg.visit_nodes(f),
         }
     }
 }
@@ -362,14 +370,15 @@ impl Vector {
         }
     }
 
-    fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+    fn visit_nodes<'a>(&'a self, f: &mut dyn FnMut(Node<'a>)) {
+        f(Node::Vector(self));
         match self {
             Vector::Let { .. } => {}
             Vector::Difference { a, b, .. } => {
-                a.visit(f);
-                b.visit(f);
+                a.visit_nodes(f);
+                b.visit_nodes(f);
             }
-            Vector::Negate { operand, .. } => operand.visit_points(f),
+            Vector::Negate { operand, .. } => operand.visit_nodes(f),
             Vector::Sum { a, b, .. }
             | Vector::Cross { a, b, .. }
             | Vector::Else {
@@ -377,52 +386,20 @@ impl Vector {
                 fallback: b,
                 ..
             } => {
-                a.visit_points(f);
-                b.visit_points(f);
+                a.visit_nodes(f);
+                b.visit_nodes(f);
             }
             Vector::Scale { vector, by, .. } => {
-                vector.visit_points(f);
-                by.visit_points(f);
+                vector.visit_nodes(f);
+                by.visit_nodes(f);
             }
             Vector::Along {
                 direction, length, ..
             } => {
-                direction.visit_points(f);
-                length.visit_points(f);
+                direction.visit_nodes(f);
+                length.visit_nodes(f);
             }
-            Vector::Axis { frame, .. } => frame.visit_points(f),
-        }
-    }
-
-    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
-        match self {
-            Vector::Let { id, .. } => f(Leaf::Let(*id)),
-            Vector::Difference { a, b, .. } => {
-                a.visit_leaves(f);
-                b.visit_leaves(f);
-            }
-            Vector::Negate { operand, .. } => operand.visit_leaves(f),
-            Vector::Sum { a, b, .. }
-            | Vector::Cross { a, b, .. }
-            | Vector::Else {
-                first: a,
-                fallback: b,
-                ..
-            } => {
-                a.visit_leaves(f);
-                b.visit_leaves(f);
-            }
-            Vector::Scale { vector, by, .. } => {
-                vector.visit_leaves(f);
-                by.visit_leaves(f);
-            }
-            Vector::Along {
-                direction, length, ..
-            } => {
-                direction.visit_leaves(f);
-                length.visit_leaves(f);
-            }
-            Vector::Axis { frame, .. } => frame.visit_leaves(f),
+            Vector::Axis { frame, .. } => frame.visit_nodes(f),
         }
     }
 }
@@ -457,7 +434,8 @@ impl Frame {
         }
     }
 
-    fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+    fn visit_nodes<'a>(&'a self, f: &mut dyn FnMut(Node<'a>)) {
+        f(Node::Frame(self));
         match self {
             Frame::Let { .. } => {}
             Frame::Build {
@@ -466,37 +444,15 @@ impl Frame {
                 second,
                 ..
             } => {
-                origin.visit(f);
-                first.1.visit_points(f);
-                second.1.visit_points(f);
+                origin.visit_nodes(f);
+                first.1.visit_nodes(f);
+                second.1.visit_nodes(f);
             }
             Frame::Else {
                 first, fallback, ..
             } => {
-                first.visit_points(f);
-                fallback.visit_points(f);
-            }
-        }
-    }
-
-    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
-        match self {
-            Frame::Let { id, .. } => f(Leaf::Let(*id)),
-            Frame::Build {
-                origin,
-                first,
-                second,
-                ..
-            } => {
-                origin.visit_leaves(f);
-                first.1.visit_leaves(f);
-                second.1.visit_leaves(f);
-            }
-            Frame::Else {
-                first, fallback, ..
-            } => {
-                first.visit_leaves(f);
-                fallback.visit_leaves(f);
+                first.visit_nodes(f);
+                fallback.visit_nodes(f);
             }
         }
     }
@@ -776,92 +732,51 @@ impl Point {
     /// Pre-order walk over every Point sub-expression, through the
     /// Lengths, Numbers, Vectors and Frames inside it (not into `let`s).
     pub fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
-        f(self);
-        match self {
-            Point::Marker { .. } | Point::Joint { .. } | Point::Let { .. } => {}
-            Point::Avg { points, .. } => points.iter().for_each(|p| p.visit(f)),
-            Point::Collinear { a, b, at, .. } => {
-                a.visit(f);
-                b.visit(f);
-                at.visit(f);
+        self.visit_nodes(&mut |node| {
+            if let Node::Point(p) = node {
+                f(p)
             }
-            Point::Lerp { a, b, t, .. } => {
-                a.visit(f);
-                b.visit(f);
-                t.visit_points(f);
-            }
-            Point::Offset { point, by, .. } => {
-                point.visit(f);
-                by.iter().flatten().for_each(|l| l.visit_points(f));
-            }
-            Point::Build { coordinates, .. } => coordinates.iter().for_each(|l| l.visit_points(f)),
-            Point::Else {
-                first, fallback, ..
-            } => {
-                first.visit(f);
-                fallback.visit(f);
-            }
-            Point::Translate { point, by, .. } => {
-                point.visit(f);
-                by.visit_points(f);
-            }
-            Point::Origin { frame, .. } => frame.visit_points(f),
-            Point::Local { frame, by, .. } => {
-                frame.visit_points(f);
-                by.iter().flatten().for_each(|l| l.visit_points(f));
-            }
-            Point::Chord {
-                marker,
-                toward,
-                plane,
-                depth,
-                ..
-            } => {
-                marker.visit(f);
-                toward.visit(f);
-                plane.visit(f);
-                depth.visit_points(f);
-            }
-        }
+        });
     }
 
     fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
+        self.visit_nodes(&mut |node| node.leaf().into_iter().for_each(&mut *f));
+    }
+
+    fn visit_nodes<'a>(&'a self, f: &mut dyn FnMut(Node<'a>)) {
+        f(Node::Point(self));
         match self {
-            Point::Let { id, .. } => f(Leaf::Let(*id)),
-            Point::Marker { .. } | Point::Joint { .. } => {}
-            Point::Avg { points, .. } => points.iter().for_each(|p| p.visit_leaves(f)),
+            Point::Marker { .. } | Point::Joint { .. } | Point::Let { .. } => {}
+            Point::Avg { points, .. } => points.iter().for_each(|p| p.visit_nodes(f)),
             Point::Collinear { a, b, at, .. } => {
-                a.visit_leaves(f);
-                b.visit_leaves(f);
-                match at {
-                    Height::Point(p) => p.visit_leaves(f),
-                    Height::Length(l) => l.visit_leaves(f),
-                }
+                a.visit_nodes(f);
+                b.visit_nodes(f);
+                at.visit_nodes(f);
             }
             Point::Lerp { a, b, t, .. } => {
-                a.visit_leaves(f);
-                b.visit_leaves(f);
-                t.visit_leaves(f);
+                a.visit_nodes(f);
+                b.visit_nodes(f);
+                t.visit_nodes(f);
             }
             Point::Offset { point, by, .. } => {
-                point.visit_leaves(f);
-                by.iter().flatten().for_each(|l| l.visit_leaves(f));
+                point.visit_nodes(f);
+                by.iter().flatten().for_each(|l| l.visit_nodes(f));
             }
-            Point::Build { coordinates, .. } => coordinates.iter().for_each(|l| l.visit_leaves(f)),
+            Point::Build { coordinates, .. } => coordinates.iter().for_each(|l| l.visit_nodes(f)),
             Point::Else {
                 first, fallback, ..
             } => {
-                first.visit_leaves(f);
-                fallback.visit_leaves(f);
+                first.visit_nodes(f);
+                fallback.visit_nodes(f);
             }
             Point::Translate { point, by, .. } => {
-                point.visit_leaves(f);
-                by.visit_leaves(f);
+                point.visit_nodes(f);
+                by.visit_nodes(f);
             }
-            Point::Origin { frame, .. } => frame.visit_leaves(f),
+            Point::Origin { frame, .. } => frame.visit_nodes(f),
             Point::Local { frame, by, .. } => {
-                frame.visit_leaves(f);
-                by.iter().flatten().for_each(|l| l.visit_leaves(f));
+                frame.visit_nodes(f);
+                by.iter().flatten().for_each(|l| l.visit_nodes(f));
             }
             Point::Chord {
                 marker,
@@ -870,10 +785,10 @@ impl Point {
                 depth,
                 ..
             } => {
-                marker.visit_leaves(f);
-                toward.visit_leaves(f);
-                plane.visit_leaves(f);
-                depth.visit_leaves(f);
+                marker.visit_nodes(f);
+                toward.visit_nodes(f);
+                plane.visit_nodes(f);
+                depth.visit_nodes(f);
             }
         }
     }
@@ -888,10 +803,10 @@ pub enum Height {
 }
 
 impl Height {
-    fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+    fn visit_nodes<'a>(&'a self, f: &mut dyn FnMut(Node<'a>)) {
         match self {
-            Height::Point(p) => p.visit(f),
-            Height::Length(l) => l.visit_points(f),
+            Height::Point(p) => p.visit_nodes(f),
+            Height::Length(l) => l.visit_nodes(f),
         }
     }
 }
@@ -973,54 +888,28 @@ impl Length {
         }
     }
 
-    fn visit_points<'a>(&'a self, f: &mut dyn FnMut(&'a Point)) {
+    fn visit_nodes<'a>(&'a self, f: &mut dyn FnMut(Node<'a>)) {
+        f(Node::Length(self));
         match self {
             Length::Literal { .. } | Length::Param { .. } | Length::Let { .. } => {}
-            Length::Component { point, .. } | Length::Up { point, .. } => point.visit(f),
-            Length::Negate { operand, .. } => operand.visit_points(f),
+            Length::Component { point, .. } | Length::Up { point, .. } => point.visit_nodes(f),
+            Length::Negate { operand, .. } => operand.visit_nodes(f),
             Length::Sum { a, b, .. }
             | Length::Else {
                 first: a,
                 fallback: b,
                 ..
             } => {
-                a.visit_points(f);
-                b.visit_points(f);
+                a.visit_nodes(f);
+                b.visit_nodes(f);
             }
             Length::Scale { length, by, .. } => {
-                length.visit_points(f);
-                by.visit_points(f);
+                length.visit_nodes(f);
+                by.visit_nodes(f);
             }
             Length::Dist { a, b, .. } => {
-                a.visit(f);
-                b.visit(f);
-            }
-        }
-    }
-
-    fn visit_leaves(&self, f: &mut dyn FnMut(Leaf)) {
-        match self {
-            Length::Literal { .. } => {}
-            Length::Param { param, .. } => f(Leaf::Param(*param)),
-            Length::Let { id, .. } => f(Leaf::Let(*id)),
-            Length::Component { point, .. } | Length::Up { point, .. } => point.visit_leaves(f),
-            Length::Negate { operand, .. } => operand.visit_leaves(f),
-            Length::Sum { a, b, .. }
-            | Length::Else {
-                first: a,
-                fallback: b,
-                ..
-            } => {
-                a.visit_leaves(f);
-                b.visit_leaves(f);
-            }
-            Length::Scale { length, by, .. } => {
-                length.visit_leaves(f);
-                by.visit_leaves(f);
-            }
-            Length::Dist { a, b, .. } => {
-                a.visit_leaves(f);
-                b.visit_leaves(f);
+                a.visit_nodes(f);
+                b.visit_nodes(f);
             }
         }
     }
