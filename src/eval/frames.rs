@@ -8,23 +8,22 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 use super::params::UsedParam;
-use super::rules::{Compiler, Evaluator, Failure, Rule};
-use super::SceneSpace;
+use super::program::{Builder, Program, Vec3};
+use super::rules::Compiler;
+use super::{SceneMap, SceneSpace};
 use crate::capture::{Frame, TrcHeader};
 use crate::resolve::ir;
 
 /// The compiled rules of a skeleton and its extra points.
 #[derive(Debug)]
 pub struct FrameEvaluator {
-    joints: Vec<Rule>,
-    points: Vec<Rule>,
-    eval_order: Vec<usize>,
+    program: Program,
+    /// The register of each joint's value (`None`: not evaluated).
+    joints: Vec<Option<Vec3>>,
+    points: Vec<Vec3>,
     /// The capture column of each slot: the only markers it reads.
     columns: Vec<usize>,
-    cells: Vec<Option<DVec3>>,
-    capture_positions: Vec<Option<DVec3>>,
-    up: usize,
-    space: SceneSpace,
+    scene: SceneMap,
 }
 
 /// One frame's rule positions in scene space: `None` where a rule cannot
@@ -79,19 +78,32 @@ impl FrameEvaluator {
             lets: &skeleton.lets,
             params: &values,
         };
+        // Joints in evaluation order, so that a rule finds the joints it
+        // uses compiled; then the extra points, which may use any joint.
+        let mut builder = Builder::new(
+            skeleton.joints.len(),
+            columns.len(),
+            space.capture_up.index(),
+        );
+        let mut joints = vec![None; skeleton.joints.len()];
+        for &id in &skeleton.eval_order {
+            let (Some(joint), Some(slot)) =
+                (skeleton.joints.get(id.index()), joints.get_mut(id.index()))
+            else {
+                continue;
+            };
+            *slot = Some(builder.joint(id.index(), &compiler.point(&joint.rule)));
+        }
+        let points = points
+            .iter()
+            .map(|p| builder.point(&compiler.point(p)))
+            .collect();
         FrameEvaluator {
-            joints: skeleton
-                .joints
-                .iter()
-                .map(|j| compiler.point(&j.rule))
-                .collect(),
-            points: points.iter().map(|p| compiler.point(p)).collect(),
-            eval_order: skeleton.eval_order.iter().map(|j| j.index()).collect(),
-            cells: vec![None; columns.len()],
+            program: builder.finish(),
+            joints,
+            points,
             columns,
-            capture_positions: vec![None; skeleton.joints.len()],
-            up: space.capture_up.index(),
-            space,
+            scene: space.map(),
         }
     }
 
@@ -103,49 +115,24 @@ impl FrameEvaluator {
 
     /// Evaluates `frame` into `out`.
     pub fn evaluate(&mut self, frame: &Frame, out: &mut Evaluated) {
-        for (cell, &column) in self.cells.iter_mut().zip(&self.columns) {
-            *cell = frame
-                .positions
-                .get(column)
-                .copied()
-                .flatten()
-                .filter(|p| p.is_finite());
+        for (slot, &column) in self.columns.iter().enumerate() {
+            let position = frame.positions.get(column).copied().flatten();
+            self.program
+                .set_marker(slot, position.filter(|p| p.is_finite()));
         }
-        self.capture_positions.iter_mut().for_each(|p| *p = None);
-        for &j in &self.eval_order {
-            let Some(rule) = self.joints.get(j) else {
-                continue;
-            };
-            let evaluator = Evaluator {
-                cells: &self.cells,
-                joints: &self.capture_positions,
-                up: self.up,
-            };
-            let value = finite(evaluator.point(rule));
-            if let Some(slot) = self.capture_positions.get_mut(j) {
-                *slot = value;
-            }
-        }
-        let evaluator = Evaluator {
-            cells: &self.cells,
-            joints: &self.capture_positions,
-            up: self.up,
-        };
+        self.program.run();
+        let (program, scene) = (&self.program, &self.scene);
         out.points.clear();
         out.points.extend(
             self.points
                 .iter()
-                .map(|rule| finite(evaluator.point(rule)).map(|p| self.space.to_scene(p))),
+                .map(|&r| program.value(r).map(|p| scene.to_scene(p))),
         );
         out.joints.clear();
-        out.joints.extend(
-            self.capture_positions
-                .iter()
-                .map(|p| p.map(|p| self.space.to_scene(p)).filter(|p| p.is_finite())),
-        );
+        out.joints.extend(self.joints.iter().map(|r| {
+            r.and_then(|r| program.value(r))
+                .map(|p| scene.to_scene(p))
+                .filter(|p| p.is_finite())
+        }));
     }
-}
-
-fn finite(result: Result<DVec3, Failure>) -> Option<DVec3> {
-    result.ok().filter(|p| p.is_finite())
 }

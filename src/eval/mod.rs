@@ -12,6 +12,7 @@
 pub mod frames;
 pub mod params;
 mod pose;
+pub mod program;
 mod protocols;
 pub mod rules;
 pub mod sanity;
@@ -23,7 +24,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 pub use sanity::CaptureUp;
-pub use space::{MayaUp, Placement, SceneSpace};
+pub use space::{MayaUp, Placement, SceneMap, SceneSpace};
 
 use crate::capture::{CaptureSummary, GapKind, MarkerGaps, TrcHeader};
 use crate::diagnostics::{codes, words, Diagnostic};

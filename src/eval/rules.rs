@@ -163,6 +163,13 @@ pub struct Axes {
     pub axes: [DVec3; 3],
 }
 
+impl Axes {
+    /// The point `along` (x, y, z in the frame's axes) from the origin.
+    pub fn at(&self, along: DVec3) -> DVec3 {
+        self.origin + along.x * self.axes[0] + along.y * self.axes[1] + along.z * self.axes[2]
+    }
+}
+
 /// Why a rule could not be evaluated in a frame.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Failure {
@@ -639,13 +646,7 @@ impl Evaluator<'_> {
                 let (Some(a), Some(b), Some(h)) = (a, b, h) else {
                     return Err(Failure::Upstream);
                 };
-                let rise = b[self.up] - a[self.up];
-                let level = rise.abs() <= DEGENERATE_RATIO * (b - a).length();
-                if level || rise.is_nan() {
-                    return Err(Failure::Degenerate { span: *span, a, b });
-                }
-                let s = (h - a[self.up]) / rise;
-                Ok(a + s * (b - a))
+                collinear(a, b, h, self.up).ok_or(Failure::Degenerate { span: *span, a, b })
             }
             Rule::Lerp { a, b, t } => {
                 let mut missing = Vec::new();
@@ -689,11 +690,7 @@ impl Evaluator<'_> {
                 let frame = keep(self.frame(frame), &mut missing)?;
                 let along = self.components(by, &mut missing)?;
                 complete(missing)?;
-                let frame = frame.ok_or(Failure::Upstream)?;
-                Ok(frame.origin
-                    + along.x * frame.axes[0]
-                    + along.y * frame.axes[1]
-                    + along.z * frame.axes[2])
+                Ok(frame.ok_or(Failure::Upstream)?.at(along))
             }
             Rule::Chord {
                 marker,
@@ -711,7 +708,17 @@ impl Evaluator<'_> {
                 let (Some(m), Some(t), Some(q), Some(d)) = (m, t, q, d) else {
                     return Err(Failure::Upstream);
                 };
-                chord(m, t, q, d, *span)
+                chord(m, t, q, d).map_err(|problem| match problem {
+                    ChordProblem::Impossible { distance } => Failure::ImpossibleChord {
+                        span: *span,
+                        depth: d,
+                        distance,
+                    },
+                    ChordProblem::Degenerate { off_line } => Failure::DegenerateChord {
+                        span: *span,
+                        off_line,
+                    },
+                })
             }
         }
     }
@@ -806,16 +813,11 @@ impl Evaluator<'_> {
             }
             Vector::Cross { a, b, span } => {
                 let (a, b) = both(self.vector(a), self.vector(b))?;
-                let c = a.cross(b);
-                let (la, lb) = (a.length(), b.length());
-                if !above(c.length(), PARALLEL_RATIO * la * lb) {
-                    return Err(Failure::ParallelCross {
-                        span: *span,
-                        a: la,
-                        b: lb,
-                    });
-                }
-                Ok(c / c.length())
+                unit_cross(a, b).ok_or(Failure::ParallelCross {
+                    span: *span,
+                    a: a.length(),
+                    b: b.length(),
+                })
             }
             Vector::Axis(frame, axis) => Ok(self.frame(frame)?.axes[*axis]),
             Vector::Else { first, fallback } => {
@@ -866,9 +868,11 @@ fn above(value: f64, floor: f64) -> bool {
 /// completes the frame (x = y x z, y = z x x, z = x x y). `None` when `v1`
 /// is zero or the two are parallel (within [`PARALLEL_RATIO`]).
 pub fn orthonormal(i1: usize, v1: DVec3, i2: usize, v2: DVec3) -> Option<[DVec3; 3]> {
-    let (l1, l2) = (v1.length(), v2.length());
+    // Squared, so that only the normalisations take a square root.
+    let l1 = v1.length();
+    let bound = PARALLEL_RATIO * PARALLEL_RATIO * v1.length_squared() * v2.length_squared();
     if !above(l1, 0.0)
-        || !above(v1.cross(v2).length(), PARALLEL_RATIO * l1 * l2)
+        || !above(v1.cross(v2).length_squared(), bound)
         || i1 == i2
         || i1 > 2
         || i2 > 2
@@ -886,29 +890,62 @@ pub fn orthonormal(i1: usize, v1: DVec3, i2: usize, v2: DVec3) -> Option<[DVec3;
     Some(axes)
 }
 
+/// Why a `chord` has no point: the depth is not below the marker's
+/// distance to the joint, or the plane point lies on their line (its
+/// distance from it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ChordProblem {
+    Impossible { distance: f64 },
+    Degenerate { off_line: f64 },
+}
+
 /// The chord construction of `chord(M, toward = T, plane = Q, depth = D)`:
 /// with `v = T - M`, `e = v / |v|`, `w = Q - M` and `n` the unit vector of
 /// `w - (w . e) e`, `J = M + (D^2 / |v|) e - D sqrt(1 - D^2 / |v|^2) n`.
-pub fn chord(m: DVec3, t: DVec3, q: DVec3, d: f64, span: Span) -> Result<DVec3, Failure> {
+pub fn chord(m: DVec3, t: DVec3, q: DVec3, d: f64) -> Result<DVec3, ChordProblem> {
     let v = t - m;
     let distance = v.length();
     if !above(distance, d.abs()) {
-        return Err(Failure::ImpossibleChord {
-            span,
-            depth: d,
-            distance,
-        });
+        return Err(ChordProblem::Impossible { distance });
     }
     let e = v / distance;
     let w = q - m;
     let off = w - w.dot(e) * e;
     let off_line = off.length();
-    if !above(off_line, PARALLEL_RATIO * w.length()) {
-        return Err(Failure::DegenerateChord { span, off_line });
+    if !above(
+        off_line * off_line,
+        PARALLEL_RATIO * PARALLEL_RATIO * w.length_squared(),
+    ) {
+        return Err(ChordProblem::Degenerate { off_line });
     }
     let n = off / off_line;
     let ratio = d / distance;
     Ok(m + (d * d / distance) * e - d * (1.0 - ratio * ratio).sqrt() * n)
+}
+
+/// The point of the line through `a` and `b` at height `h` along axis
+/// `up`; `None` when the line is (nearly) level ([`DEGENERATE_RATIO`]) or
+/// a height is NaN.
+pub fn collinear(a: DVec3, b: DVec3, h: f64, up: usize) -> Option<DVec3> {
+    let rise = b[up] - a[up];
+    let level = rise.abs() <= DEGENERATE_RATIO * (b - a).length();
+    if level || rise.is_nan() {
+        return None;
+    }
+    let s = (h - a[up]) / rise;
+    Some(a + s * (b - a))
+}
+
+/// The unit vector of `a x b`; `None` when they are parallel (within
+/// [`PARALLEL_RATIO`] of the product of their lengths).
+pub fn unit_cross(a: DVec3, b: DVec3) -> Option<DVec3> {
+    let c = a.cross(b);
+    // Squared: one square root, the normalisation's.
+    let bound = PARALLEL_RATIO * PARALLEL_RATIO * a.length_squared() * b.length_squared();
+    if !above(c.length_squared(), bound) {
+        return None;
+    }
+    Some(c / c.length())
 }
 
 /// `A else B`: B when A misses markers; the missing markers of both when

@@ -95,10 +95,41 @@ impl Placement {
 
     /// Places a scene point.
     pub fn apply(&self, p: DVec3, up: MayaUp) -> DVec3 {
+        place(self.motion(up), p)
+    }
+
+    /// The turn about `up` and the offset after it; `None` for the
+    /// identity.
+    fn motion(&self, up: MayaUp) -> Option<(glam::DQuat, DVec3)> {
         if self.is_identity() {
-            return p;
+            return None;
         }
-        glam::DQuat::from_axis_angle(up.vector(), self.turn_degrees.to_radians()) * p + self.offset
+        let turn = glam::DQuat::from_axis_angle(up.vector(), self.turn_degrees.to_radians());
+        Some((turn, self.offset))
+    }
+}
+
+fn place(motion: Option<(glam::DQuat, DVec3)>, p: DVec3) -> DVec3 {
+    match motion {
+        None => p,
+        Some((turn, offset)) => turn * p + offset,
+    }
+}
+
+/// [`SceneSpace::to_scene`] with what it derives from the space (the axes
+/// taken, the scale, the placement's turn) made once, for the points of
+/// every frame of the animate pass.
+#[derive(Debug, Clone, Copy)]
+pub struct SceneMap {
+    rotation: [(f64, usize); 3],
+    scale: f64,
+    motion: Option<(glam::DQuat, DVec3)>,
+}
+
+impl SceneMap {
+    pub fn to_scene(&self, p: DVec3) -> DVec3 {
+        let [x, y, z] = self.rotation.map(|(sign, from)| sign * p[from]);
+        place(self.motion, DVec3::new(x, y, z) * self.scale)
     }
 }
 
@@ -124,9 +155,15 @@ impl SceneSpace {
 
     /// Maps a point in capture units and axes to scene units and axes.
     pub fn to_scene(&self, p: DVec3) -> DVec3 {
-        let [x, y, z] = self.rotation().map(|(sign, from)| sign * p[from]);
-        self.placement
-            .apply(DVec3::new(x, y, z) * self.scale(), self.maya_up)
+        self.map().to_scene(p)
+    }
+
+    pub fn map(&self) -> SceneMap {
+        SceneMap {
+            rotation: self.rotation(),
+            scale: self.scale(),
+            motion: self.placement.motion(self.maya_up),
+        }
     }
 
     /// For each Maya axis (X, Y, Z): the sign and the capture axis it takes.

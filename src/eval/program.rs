@@ -1,0 +1,655 @@
+//! The rules of the animate pass as one flat program: every distinct
+//! subexpression of every joint's rule is one instruction, run once per
+//! frame into a register of its own.
+//!
+//! The rule trees ([`super::rules`]) are what a diagnostic needs (which
+//! markers are missing, where each form is written), and inline each
+//! `let` into all of its uses. A long take needs only each joint's value:
+//! here a `let` used three times (std/cgm's `thorax_frame`), or the same
+//! `avg(LASI, RASI)` written in two rules, is computed once per frame, and
+//! a frame is one pass over an array instead of a walk of a tree.
+//!
+//! The program computes exactly what [`super::rules::Evaluator`] computes,
+//! with the same arithmetic in the same order (the geometry helpers are
+//! shared), so the animate pass gives the values of the rest pose's
+//! evaluation bit for bit. Only the reason of a failure is dropped: a
+//! register knows whether a marker is missing (which an `else` covers) or
+//! the value failed otherwise (which it does not), not which marker.
+//! Both alternatives of an `else` are computed; with no side effects that
+//! changes no value.
+
+use std::collections::HashMap;
+
+use glam::DVec3;
+
+use super::rules::{
+    chord, collinear, orthonormal, unit_cross, Axes, FrameRule, Height, Length, Number, Rule,
+    Vector,
+};
+use crate::resolve::ir::{Arith, NumberFunction};
+
+/// What a register holds after a frame ran.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+enum State {
+    Known,
+    /// A marker it uses is missing in this frame: an `else` may cover it.
+    Missing,
+    /// It cannot be evaluated (a degenerate form, a joint that failed):
+    /// no `else` covers it.
+    Failed,
+}
+
+/// A register of points and vectors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Vec3(u32);
+
+/// A register of Lengths and Numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct Scalar(u32);
+
+/// A register of frames.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct FrameReg(u32);
+
+/// One instruction: the register it writes is the next one of its type,
+/// numbered in order, so a value is written only after its operands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Op {
+    /// A joint's value for the rules that use it: failed unless finite.
+    Joint(Vec3),
+    /// The operands' registers are `avg_operands[start..start + len]`.
+    Avg {
+        start: u32,
+        len: u32,
+    },
+    Collinear(Vec3, Vec3, Scalar),
+    Lerp(Vec3, Vec3, Scalar),
+    Offset(Vec3, [Scalar; 3]),
+    Build([Scalar; 3]),
+    ElseVec3(Vec3, Vec3),
+    Translate(Vec3, Vec3, bool),
+    Origin(FrameReg),
+    Local(FrameReg, [Scalar; 3]),
+    Chord(Vec3, Vec3, Vec3, Scalar),
+    Difference(Vec3, Vec3),
+    NegateVec3(Vec3),
+    SumVec3(Vec3, Vec3, bool),
+    Scale(Vec3, Scalar, bool),
+    Along(Vec3, Scalar),
+    Cross(Vec3, Vec3),
+    Axis(FrameReg, u8),
+    Component(Vec3, u8),
+    NegateScalar(Scalar),
+    Arith(Arith, Scalar, Scalar),
+    Dist(Vec3, Vec3),
+    Function(NumberFunction, Scalar),
+    ElseScalar(Scalar, Scalar),
+    Frame {
+        origin: Vec3,
+        first: (u8, Vec3),
+        second: (u8, Vec3),
+    },
+    ElseFrame(FrameReg, FrameReg),
+}
+
+/// One instruction's result, for the register file of its type.
+enum Out {
+    Vec3((State, DVec3)),
+    Scalar((State, f64)),
+    Frame((State, Axes)),
+}
+
+/// Values of one type with their states.
+#[derive(Debug, Clone)]
+struct Registers<T>(Vec<(State, T)>);
+
+impl<T> Default for Registers<T> {
+    fn default() -> Self {
+        Registers(Vec::new())
+    }
+}
+
+impl<T: Copy + Default> Registers<T> {
+    fn push(&mut self, value: T, state: State) -> u32 {
+        self.0.push((state, value));
+        (self.0.len() - 1) as u32
+    }
+
+    #[inline]
+    fn get(&self, r: u32) -> (State, T) {
+        self.0
+            .get(r as usize)
+            .copied()
+            .unwrap_or((State::Failed, T::default()))
+    }
+
+    #[inline]
+    fn set(&mut self, r: u32, out: (State, T)) {
+        if let Some(slot) = self.0.get_mut(r as usize) {
+            *slot = out;
+        }
+    }
+}
+
+impl Default for Axes {
+    fn default() -> Axes {
+        Axes {
+            origin: DVec3::ZERO,
+            axes: [DVec3::X, DVec3::Y, DVec3::Z],
+        }
+    }
+}
+
+/// The compiled program and its registers.
+#[derive(Debug, Clone, Default)]
+pub struct Program {
+    code: Vec<Op>,
+    /// The register each instruction writes (of its type's file).
+    dests: Vec<u32>,
+    avg_operands: Vec<Vec3>,
+    vec3: Registers<DVec3>,
+    scalar: Registers<f64>,
+    frame: Registers<Axes>,
+    up: usize,
+    /// The marker slots: the first registers of points.
+    markers: usize,
+}
+
+/// Builds a [`Program`] from compiled rules, one instruction per distinct
+/// subexpression.
+pub struct Builder {
+    program: Program,
+    seen: HashMap<Op, u32>,
+    /// `Avg` operand lists already stored, to share them.
+    avgs: HashMap<Vec<Vec3>, (u32, u32)>,
+    literals: HashMap<u64, Scalar>,
+    /// The register of each joint's value once its rule is compiled.
+    joints: Vec<Option<Vec3>>,
+    missing: Vec3,
+    failed: Vec3,
+}
+
+impl Builder {
+    /// A builder for a skeleton of `joints` joints on a capture of
+    /// `markers` marker slots (the first registers, which
+    /// [`Program::set_marker`] fills), standing along axis `up`.
+    pub fn new(joints: usize, markers: usize, up: usize) -> Builder {
+        let mut program = Program {
+            up,
+            markers,
+            ..Program::default()
+        };
+        for _ in 0..markers {
+            program.vec3.push(DVec3::ZERO, State::Missing);
+        }
+        let missing = Vec3(program.vec3.push(DVec3::ZERO, State::Missing));
+        let failed = Vec3(program.vec3.push(DVec3::ZERO, State::Failed));
+        Builder {
+            program,
+            seen: HashMap::new(),
+            avgs: HashMap::new(),
+            literals: HashMap::new(),
+            joints: vec![None; joints],
+            missing,
+            failed,
+        }
+    }
+
+    /// Compiles the rule of joint `joint`, whose value the rules compiled
+    /// after it may use, and returns the register of that value. Joints
+    /// must come in evaluation order: a rule using a joint not compiled
+    /// yet fails, as the evaluator finds such a joint not evaluated.
+    pub fn joint(&mut self, joint: usize, rule: &Rule) -> Vec3 {
+        let value = self.point(rule);
+        let out = self.emit(Op::Joint(value));
+        if let Some(slot) = self.joints.get_mut(joint) {
+            *slot = Some(Vec3(out));
+        }
+        Vec3(out)
+    }
+
+    pub fn finish(self) -> Program {
+        self.program
+    }
+
+    /// Appends `op` unless the same instruction exists; its register.
+    fn emit(&mut self, op: Op) -> u32 {
+        if let Some(&r) = self.seen.get(&op) {
+            return r;
+        }
+        let dest = match op {
+            Op::Component(..)
+            | Op::NegateScalar(_)
+            | Op::Arith(..)
+            | Op::Dist(..)
+            | Op::Function(..)
+            | Op::ElseScalar(..) => self.program.scalar.push(0.0, State::Failed),
+            Op::Frame { .. } | Op::ElseFrame(..) => {
+                self.program.frame.push(Axes::default(), State::Failed)
+            }
+            _ => self.program.vec3.push(DVec3::ZERO, State::Failed),
+        };
+        self.program.code.push(op);
+        self.program.dests.push(dest);
+        self.seen.insert(op, dest);
+        dest
+    }
+
+    fn vec3(&mut self, op: Op) -> Vec3 {
+        Vec3(self.emit(op))
+    }
+
+    fn scalar_op(&mut self, op: Op) -> Scalar {
+        Scalar(self.emit(op))
+    }
+
+    fn literal(&mut self, value: f64) -> Scalar {
+        if let Some(&r) = self.literals.get(&value.to_bits()) {
+            return r;
+        }
+        let r = Scalar(self.program.scalar.push(value, State::Known));
+        self.literals.insert(value.to_bits(), r);
+        r
+    }
+
+    pub fn point(&mut self, rule: &Rule) -> Vec3 {
+        match rule {
+            Rule::Marker { slot: Some(s), .. } if *s < self.program.markers => Vec3(*s as u32),
+            Rule::Marker { .. } => self.missing,
+            Rule::Joint(j) => self
+                .joints
+                .get(*j)
+                .copied()
+                .flatten()
+                .unwrap_or(self.failed),
+            Rule::Avg(points) => {
+                let operands: Vec<Vec3> = points.iter().map(|p| self.point(p)).collect();
+                let (start, len) = match self.avgs.get(&operands) {
+                    Some(&range) => range,
+                    None => {
+                        let start = self.program.avg_operands.len() as u32;
+                        self.program.avg_operands.extend_from_slice(&operands);
+                        let range = (start, operands.len() as u32);
+                        self.avgs.insert(operands, range);
+                        range
+                    }
+                };
+                self.vec3(Op::Avg { start, len })
+            }
+            Rule::Collinear { a, b, at, .. } => {
+                let (a, b) = (self.point(a), self.point(b));
+                let h = match at {
+                    Height::Point(p) => {
+                        let p = self.point(p);
+                        self.scalar_op(Op::Component(p, self.program.up as u8))
+                    }
+                    Height::Length(l) => self.length(l),
+                };
+                self.vec3(Op::Collinear(a, b, h))
+            }
+            Rule::Lerp { a, b, t } => {
+                let (a, b, t) = (self.point(a), self.point(b), self.number(t));
+                self.vec3(Op::Lerp(a, b, t))
+            }
+            Rule::Offset { point, by } => {
+                let point = self.point(point);
+                let by = self.components(by);
+                self.vec3(Op::Offset(point, by))
+            }
+            Rule::Build(coordinates) => {
+                let c = [
+                    self.length(&coordinates[0]),
+                    self.length(&coordinates[1]),
+                    self.length(&coordinates[2]),
+                ];
+                self.vec3(Op::Build(c))
+            }
+            Rule::Else { first, fallback } => {
+                let (a, b) = (self.point(first), self.point(fallback));
+                self.vec3(Op::ElseVec3(a, b))
+            }
+            Rule::Translate {
+                point,
+                by,
+                subtract,
+            } => {
+                let (p, v) = (self.point(point), self.vector(by));
+                self.vec3(Op::Translate(p, v, *subtract))
+            }
+            Rule::Origin(frame) => {
+                let f = self.frame(frame);
+                self.vec3(Op::Origin(f))
+            }
+            Rule::Local { frame, by } => {
+                let f = self.frame(frame);
+                let by = self.components(by);
+                self.vec3(Op::Local(f, by))
+            }
+            Rule::Chord {
+                marker,
+                toward,
+                plane,
+                depth,
+                ..
+            } => {
+                let (m, t, q) = (self.point(marker), self.point(toward), self.point(plane));
+                let d = self.length(depth);
+                self.vec3(Op::Chord(m, t, q, d))
+            }
+        }
+    }
+
+    /// `offset`'s and `local`'s `x`, `y`, `z`: 0 where not given, as the
+    /// evaluator takes them.
+    fn components(&mut self, by: &[Option<Length>; 3]) -> [Scalar; 3] {
+        let mut out = [Scalar(0); 3];
+        for (slot, l) in out.iter_mut().zip(by) {
+            *slot = match l {
+                Some(l) => self.length(l),
+                None => self.literal(0.0),
+            };
+        }
+        out
+    }
+
+    fn length(&mut self, l: &Length) -> Scalar {
+        match l {
+            Length::Literal(v) => self.literal(*v),
+            Length::Component(p, axis) => {
+                let p = self.point(p);
+                self.scalar_op(Op::Component(p, *axis as u8))
+            }
+            Length::Negate(l) => {
+                let l = self.length(l);
+                self.scalar_op(Op::NegateScalar(l))
+            }
+            Length::Sum { a, b, subtract } => {
+                let (a, b) = (self.length(a), self.length(b));
+                let op = if *subtract { Arith::Sub } else { Arith::Add };
+                self.scalar_op(Op::Arith(op, a, b))
+            }
+            Length::Scale { length, by, divide } => {
+                let (l, n) = (self.length(length), self.number(by));
+                let op = if *divide { Arith::Div } else { Arith::Mul };
+                self.scalar_op(Op::Arith(op, l, n))
+            }
+            Length::Dist(a, b) => {
+                let (a, b) = (self.point(a), self.point(b));
+                self.scalar_op(Op::Dist(a, b))
+            }
+            Length::Else { first, fallback } => {
+                let (a, b) = (self.length(first), self.length(fallback));
+                self.scalar_op(Op::ElseScalar(a, b))
+            }
+        }
+    }
+
+    fn number(&mut self, n: &Number) -> Scalar {
+        match n {
+            Number::Literal(v) => self.literal(*v),
+            Number::Negate(n) => {
+                let n = self.number(n);
+                self.scalar_op(Op::NegateScalar(n))
+            }
+            Number::Binary { op, a, b } => {
+                let (a, b) = (self.number(a), self.number(b));
+                self.scalar_op(Op::Arith(*op, a, b))
+            }
+            Number::Ratio(a, b) => {
+                let (a, b) = (self.length(a), self.length(b));
+                self.scalar_op(Op::Arith(Arith::Div, a, b))
+            }
+            Number::Function(function, arg) => {
+                let x = self.number(arg);
+                self.scalar_op(Op::Function(*function, x))
+            }
+            Number::Else { first, fallback } => {
+                let (a, b) = (self.number(first), self.number(fallback));
+                self.scalar_op(Op::ElseScalar(a, b))
+            }
+        }
+    }
+
+    fn vector(&mut self, v: &Vector) -> Vec3 {
+        match v {
+            Vector::Difference(a, b) => {
+                let (a, b) = (self.point(a), self.point(b));
+                self.vec3(Op::Difference(a, b))
+            }
+            Vector::Negate(v) => {
+                let v = self.vector(v);
+                self.vec3(Op::NegateVec3(v))
+            }
+            Vector::Sum { a, b, subtract } => {
+                let (a, b) = (self.vector(a), self.vector(b));
+                self.vec3(Op::SumVec3(a, b, *subtract))
+            }
+            Vector::Scale { vector, by, divide } => {
+                let (v, n) = (self.vector(vector), self.number(by));
+                self.vec3(Op::Scale(v, n, *divide))
+            }
+            Vector::Along { direction, length } => {
+                let (d, l) = (self.vector(direction), self.length(length));
+                self.vec3(Op::Along(d, l))
+            }
+            Vector::Cross { a, b, .. } => {
+                let (a, b) = (self.vector(a), self.vector(b));
+                self.vec3(Op::Cross(a, b))
+            }
+            Vector::Axis(frame, axis) => {
+                let f = self.frame(frame);
+                self.vec3(Op::Axis(f, *axis as u8))
+            }
+            Vector::Else { first, fallback } => {
+                let (a, b) = (self.vector(first), self.vector(fallback));
+                self.vec3(Op::ElseVec3(a, b))
+            }
+        }
+    }
+
+    fn frame(&mut self, f: &FrameRule) -> FrameReg {
+        match f {
+            FrameRule::Build {
+                origin,
+                first,
+                second,
+                ..
+            } => {
+                let origin = self.point(origin);
+                let v1 = self.vector(&first.1);
+                let v2 = self.vector(&second.1);
+                FrameReg(self.emit(Op::Frame {
+                    origin,
+                    first: (first.0 as u8, v1),
+                    second: (second.0 as u8, v2),
+                }))
+            }
+            FrameRule::Else { first, fallback } => {
+                let (a, b) = (self.frame(first), self.frame(fallback));
+                FrameReg(self.emit(Op::ElseFrame(a, b)))
+            }
+        }
+    }
+}
+
+/// `A else B`: B when A misses a marker; A otherwise (known or failed).
+fn else_of<T>(first: (State, T), fallback: (State, T)) -> (State, T) {
+    match first.0 {
+        State::Missing => fallback,
+        _ => first,
+    }
+}
+
+impl Program {
+    /// The position of marker slot `slot` in the frame to run (`None`
+    /// where missing).
+    pub fn set_marker(&mut self, slot: usize, position: Option<DVec3>) {
+        if slot < self.markers {
+            self.vec3.set(
+                slot as u32,
+                position.map_or((State::Missing, DVec3::ZERO), |p| (State::Known, p)),
+            );
+        }
+    }
+
+    /// Runs every instruction on the frame whose markers are set.
+    pub fn run(&mut self) {
+        for i in 0..self.code.len() {
+            let (Some(&op), Some(&dest)) = (self.code.get(i), self.dests.get(i)) else {
+                break;
+            };
+            match self.compute(op) {
+                Out::Vec3(out) => self.vec3.set(dest, out),
+                Out::Scalar(out) => self.scalar.set(dest, out),
+                Out::Frame(out) => self.frame.set(dest, out),
+            }
+        }
+    }
+
+    /// The value of one instruction from its operands: the worst of their
+    /// states unless all are known (an `else` chooses instead).
+    #[inline(always)]
+    fn compute(&self, op: Op) -> Out {
+        let v = |r: Vec3| self.vec3.get(r.0);
+        let s = |r: Scalar| self.scalar.get(r.0);
+        let f = |r: FrameReg| self.frame.get(r.0);
+        match op {
+            Op::Joint(r) => Out::Vec3(match v(r) {
+                (State::Known, p) if p.is_finite() => (State::Known, p),
+                _ => (State::Failed, DVec3::ZERO),
+            }),
+            Op::Avg { start, len } => {
+                let range = start as usize..(start + len) as usize;
+                let operands = self.avg_operands.get(range).unwrap_or(&[]);
+                let mut state = State::Known;
+                let mut sum = DVec3::ZERO;
+                for &r in operands {
+                    let (st, p) = v(r);
+                    state = state.max(st);
+                    sum += p;
+                }
+                Out::Vec3((state, sum / operands.len().max(1) as f64))
+            }
+            Op::Collinear(a, b, h) => Out::Vec3(known3(v(a), v(b), s(h), |a, b, h| {
+                collinear(a, b, h, self.up)
+            })),
+            Op::Lerp(a, b, t) => {
+                Out::Vec3(known3(v(a), v(b), s(t), |a, b, t| Some(a + t * (b - a))))
+            }
+            Op::Offset(p, by) => {
+                Out::Vec3(known2(v(p), components(&s, by), |p, shift| Some(p + shift)))
+            }
+            Op::Build(c) => Out::Vec3(components(&s, c)),
+            Op::ElseVec3(a, b) => Out::Vec3(else_of(v(a), v(b))),
+            Op::Translate(p, by, subtract) => Out::Vec3(known2(v(p), v(by), |p, by| {
+                Some(if subtract { p - by } else { p + by })
+            })),
+            Op::Origin(frame) => Out::Vec3(known1(f(frame), |f| Some(f.origin))),
+            Op::Local(frame, by) => Out::Vec3(known2(f(frame), components(&s, by), |f, along| {
+                Some(f.at(along))
+            })),
+            Op::Chord(m, t, q, d) => {
+                let place = known3(v(m), v(t), v(q), |m, t, q| Some((m, t, q)));
+                Out::Vec3(known2(place, s(d), |(m, t, q), d| chord(m, t, q, d).ok()))
+            }
+            Op::Difference(a, b) => Out::Vec3(known2(v(a), v(b), |a, b| Some(a - b))),
+            Op::NegateVec3(a) => Out::Vec3(known1(v(a), |a| Some(-a))),
+            Op::SumVec3(a, b, subtract) => Out::Vec3(known2(v(a), v(b), |a, b| {
+                Some(if subtract { a - b } else { a + b })
+            })),
+            Op::Scale(a, n, divide) => Out::Vec3(known2(v(a), s(n), |a, n| {
+                Some(if divide { a / n } else { a * n })
+            })),
+            Op::Along(d, l) => Out::Vec3(known2(v(d), s(l), |d, l| Some(d * l))),
+            Op::Cross(a, b) => Out::Vec3(known2(v(a), v(b), unit_cross)),
+            Op::Axis(frame, axis) => {
+                Out::Vec3(known1(f(frame), |f| f.axes.get(axis as usize).copied()))
+            }
+            Op::Component(p, axis) => {
+                Out::Scalar(known1(v(p), |p| p.to_array().get(axis as usize).copied()))
+            }
+            Op::NegateScalar(a) => Out::Scalar(known1(s(a), |a| Some(-a))),
+            Op::Arith(op, a, b) => Out::Scalar(known2(s(a), s(b), |a, b| {
+                Some(match op {
+                    Arith::Add => a + b,
+                    Arith::Sub => a - b,
+                    Arith::Mul => a * b,
+                    Arith::Div => a / b,
+                })
+            })),
+            Op::Dist(a, b) => Out::Scalar(known2(v(a), v(b), |a, b| Some(a.distance(b)))),
+            Op::Function(function, x) => Out::Scalar(known1(s(x), |x| {
+                Some(match function {
+                    NumberFunction::Sin => x.sin(),
+                    NumberFunction::Cos => x.cos(),
+                    NumberFunction::Sqrt => x.sqrt(),
+                })
+            })),
+            Op::ElseScalar(a, b) => Out::Scalar(else_of(s(a), s(b))),
+            Op::Frame {
+                origin,
+                first,
+                second,
+            } => {
+                let vectors = known2(v(first.1), v(second.1), |a, b| Some((a, b)));
+                Out::Frame(known2(v(origin), vectors, |origin, (v1, v2)| {
+                    let axes = orthonormal(first.0 as usize, v1, second.0 as usize, v2)?;
+                    Some(Axes { origin, axes })
+                }))
+            }
+            Op::ElseFrame(a, b) => Out::Frame(else_of(f(a), f(b))),
+        }
+    }
+
+    /// The value of register `r` after [`Program::run`]: `None` unless
+    /// it was evaluated and is finite.
+    pub fn value(&self, r: Vec3) -> Option<DVec3> {
+        match self.vec3.get(r.0) {
+            (State::Known, p) if p.is_finite() => Some(p),
+            _ => None,
+        }
+    }
+
+    /// The number of instructions (each distinct subexpression once).
+    pub fn len(&self) -> usize {
+        self.code.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.code.is_empty()
+    }
+}
+
+/// The three coordinates, 0 where not given, as one vector.
+fn components(s: &impl Fn(Scalar) -> (State, f64), c: [Scalar; 3]) -> (State, DVec3) {
+    let [x, y, z] = c.map(s);
+    let state = x.0.max(y.0).max(z.0);
+    (state, DVec3::new(x.1, y.1, z.1))
+}
+
+/// An operation of known operands; failed when `f` finds no value.
+fn known1<A, T: Default>(a: (State, A), f: impl FnOnce(A) -> Option<T>) -> (State, T) {
+    match a.0 {
+        State::Known => f(a.1).map_or((State::Failed, T::default()), |v| (State::Known, v)),
+        state => (state, T::default()),
+    }
+}
+
+fn known2<A, B, T: Default>(
+    a: (State, A),
+    b: (State, B),
+    f: impl FnOnce(A, B) -> Option<T>,
+) -> (State, T) {
+    known1((a.0.max(b.0), (a.1, b.1)), |(a, b)| f(a, b))
+}
+
+fn known3<A, B, C, T: Default>(
+    a: (State, A),
+    b: (State, B),
+    c: (State, C),
+    f: impl FnOnce(A, B, C) -> Option<T>,
+) -> (State, T) {
+    known1((a.0.max(b.0).max(c.0), (a.1, b.1, c.1)), |(a, b, c)| {
+        f(a, b, c)
+    })
+}
