@@ -174,12 +174,27 @@ fn compare<R: FrameSource>(
         .cloned()
         .collect();
     let mut evaluator = FrameEvaluator::new(skeleton, &points, &header, posed.space, &posed.params);
+    let mut frames = Vec::new();
     let mut frame = Frame::default();
-    let mut out = Evaluated::default();
-    let mut seen = Seen::default();
     while reader.next_frame(&mut frame, sources).expect("a clean row") {
         disturb(&mut frame);
-        evaluator.evaluate(&frame, &mut out);
+        frames.push(frame.clone());
+    }
+    // One frame at a time, as a single frame is evaluated, and all at
+    // once, as the pass evaluates a batch: many runs of the program's
+    // lanes, and a last one that is not full. Every seventh frame is not
+    // wanted and keeps what its `Evaluated` held.
+    let untouched = Evaluated {
+        joints: vec![Some(DVec3::splat(-1.0))],
+        points: Vec::new(),
+    };
+    let mut together = vec![untouched.clone(); frames.len()];
+    let wanted = |f: &Frame| f.number % 7 != 0;
+    evaluator.evaluate_frames(&frames, &mut together, wanted);
+    let mut seen = Seen::default();
+    let mut out = Evaluated::default();
+    for (frame, batched) in frames.iter().zip(&together) {
+        evaluator.evaluate(frame, &mut out);
         let expected = by_rule_trees(
             skeleton,
             &points,
@@ -187,7 +202,7 @@ fn compare<R: FrameSource>(
             &evaluator,
             posed.space,
             &posed.params,
-            &frame,
+            frame,
         );
         assert_eq!(
             bits(&out.joints),
@@ -201,10 +216,27 @@ fn compare<R: FrameSource>(
             "points of frame {}",
             frame.number
         );
+        if wanted(frame) {
+            assert_eq!(
+                bits(&batched.joints),
+                bits(&expected.joints),
+                "batched {}",
+                frame.number
+            );
+            assert_eq!(
+                bits(&batched.points),
+                bits(&expected.points),
+                "batched {}",
+                frame.number
+            );
+        } else {
+            assert_eq!(batched, &untouched, "frame {} is not wanted", frame.number);
+        }
         seen.frames += 1;
         seen.known += out.joints.iter().flatten().count();
         seen.failed += out.joints.iter().filter(|p| p.is_none()).count();
     }
+    assert!(frames.len() > 2 * skelc::eval::program::LANES);
     seen
 }
 

@@ -34,14 +34,15 @@ pub struct FrameBatch<P> {
 
 impl<P: Default> FrameBatch<P> {
     /// Reads the next `BATCH` (256) frames of `reader` into the batch (or the
-    /// rest of them), with `prepare` filling a `P` from each (what each
-    /// frame needs before its consumer sees it: evaluating the skeleton's
-    /// rules on it, say). Returns whether the capture ended.
+    /// rest of them), then has `prepare` fill the `P` of each frame from
+    /// the frames read (what each needs before its consumer sees it:
+    /// the skeleton's rules evaluated on it, say), all at once so that it
+    /// may work on many frames together. Returns whether the capture ended.
     pub fn fill<R: FrameSource>(
         &mut self,
         reader: &mut R,
         sources: &mut SourceMap,
-        mut prepare: impl FnMut(&Frame, &mut P),
+        prepare: impl FnOnce(&[Frame], &mut [P]),
     ) -> bool {
         self.len = 0;
         self.problems.clear();
@@ -53,14 +54,13 @@ impl<P: Default> FrameBatch<P> {
             }
             let frame = &mut self.frames[self.len];
             match reader.next_frame(frame, sources) {
-                Ok(true) => {
-                    prepare(frame, &mut self.prepared[self.len]);
-                    self.len += 1;
-                }
+                Ok(true) => self.len += 1,
                 Ok(false) => self.last = true,
                 Err(problem) => self.problems.push((self.len, problem)),
             }
         }
+        let len = self.len;
+        prepare(&self.frames[..len], &mut self.prepared[..len]);
         self.last
     }
 
@@ -131,7 +131,12 @@ mod tests {
             TrcReader::open("t.trc", text.as_bytes(), &mut sources).expect("a header");
         let mut seen = Vec::new();
         // The prepared value travels with its own frame.
-        let prepare = |frame: &Frame, doubled: &mut i64| *doubled = 2 * frame.number;
+        let prepare = |frames: &[Frame], doubled: &mut [i64]| {
+            assert_eq!(frames.len(), doubled.len());
+            for (frame, doubled) in frames.iter().zip(doubled) {
+                *doubled = 2 * frame.number;
+            }
+        };
         let mut batch = FrameBatch::default();
         loop {
             let last = batch.fill(&mut reader, &mut sources, prepare);

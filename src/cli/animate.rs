@@ -302,12 +302,12 @@ pub fn motion<R: FrameSource + Send>(
     stages::run(
         workers,
         |batch: &mut FrameBatch<Evaluated>| {
-            batch.fill(&mut reader, sources, |frame: &Frame, evaluated| {
-                if range.contains(frame.number) {
+            batch.fill(&mut reader, sources, |frames: &[Frame], evaluated| {
+                for frame in frames.iter().filter(|f| range.contains(f.number)) {
                     gaps.add(frame);
                     steps.add(frame.number, frame.time);
-                    evaluator.evaluate(frame, evaluated);
                 }
+                evaluator.evaluate_frames(frames, evaluated, |f| range.contains(f.number));
             })
         },
         |read: Option<&mut FrameBatch<Evaluated>>, out: &mut SolvedBatch| {

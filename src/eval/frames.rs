@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 use super::params::UsedParam;
-use super::program::{Builder, Program, Vec3};
+use super::program::{Builder, Program, Vec3, LANES};
 use super::rules::Compiler;
 use super::{SceneMap, SceneSpace};
 use crate::capture::{Frame, TrcHeader};
@@ -115,22 +115,63 @@ impl FrameEvaluator {
 
     /// Evaluates `frame` into `out`.
     pub fn evaluate(&mut self, frame: &Frame, out: &mut Evaluated) {
-        for (slot, &column) in self.columns.iter().enumerate() {
-            let position = frame.positions.get(column).copied().flatten();
-            self.program
-                .set_marker(slot, position.filter(|p| p.is_finite()));
+        self.evaluate_frames(
+            std::slice::from_ref(frame),
+            std::slice::from_mut(out),
+            |_| true,
+        );
+    }
+
+    /// Evaluates each frame of `frames` that `wanted` takes into the
+    /// `Evaluated` at its index in `outs` (the others are left as they
+    /// are), [`LANES`] frames to a run of the program.
+    pub fn evaluate_frames(
+        &mut self,
+        frames: &[Frame],
+        outs: &mut [Evaluated],
+        wanted: impl Fn(&Frame) -> bool,
+    ) {
+        let mut chosen = [0usize; LANES];
+        let mut taken = frames
+            .iter()
+            .enumerate()
+            .take(outs.len())
+            .filter(|(_, f)| wanted(f))
+            .map(|(i, _)| i)
+            .peekable();
+        while taken.peek().is_some() {
+            let mut lanes = 0;
+            for (slot, index) in chosen.iter_mut().zip(taken.by_ref()) {
+                *slot = index;
+                lanes += 1;
+            }
+            for (lane, &index) in chosen.iter().take(lanes).enumerate() {
+                let positions = &frames[index].positions;
+                for (slot, &column) in self.columns.iter().enumerate() {
+                    let position = positions.get(column).copied().flatten();
+                    self.program
+                        .set_marker(slot, lane, position.filter(|p| p.is_finite()));
+                }
+            }
+            self.program.run(lanes);
+            for (lane, &index) in chosen.iter().take(lanes).enumerate() {
+                self.write(lane, &mut outs[index]);
+            }
         }
-        self.program.run();
+    }
+
+    /// Lane `lane` of the last run into `out`, in scene space.
+    fn write(&self, lane: usize, out: &mut Evaluated) {
         let (program, scene) = (&self.program, &self.scene);
         out.points.clear();
         out.points.extend(
             self.points
                 .iter()
-                .map(|&r| program.value(r).map(|p| scene.to_scene(p))),
+                .map(|&r| program.value(r, lane).map(|p| scene.to_scene(p))),
         );
         out.joints.clear();
         out.joints.extend(self.joints.iter().map(|r| {
-            r.and_then(|r| program.value(r))
+            r.and_then(|r| program.value(r, lane))
                 .map(|p| scene.to_scene(p))
                 .filter(|p| p.is_finite())
         }));

@@ -1,13 +1,14 @@
 //! The rules of the animate pass as one flat program: every distinct
 //! subexpression of every joint's rule is one instruction, run once per
-//! frame into a register of its own.
+//! frame into a register of its own, for [`LANES`] frames at a time.
 //!
 //! The rule trees ([`super::rules`]) are what a diagnostic needs (which
 //! markers are missing, where each form is written), and inline each
 //! `let` into all of its uses. A long take needs only each joint's value:
 //! here a `let` used three times (std/cgm's `thorax_frame`), or the same
 //! `avg(LASI, RASI)` written in two rules, is computed once per frame, and
-//! a frame is one pass over an array instead of a walk of a tree.
+//! frames go through one pass over an array instead of a walk of a tree
+//! each.
 //!
 //! The program computes exactly what [`super::rules::Evaluator`] computes,
 //! with the same arithmetic in the same order (the geometry helpers are
@@ -92,16 +93,22 @@ enum Op {
     ElseFrame(FrameReg, FrameReg),
 }
 
-/// One instruction's result, for the register file of its type.
-enum Out {
-    Vec3((State, DVec3)),
-    Scalar((State, f64)),
-    Frame((State, Axes)),
+/// The frames a program runs at once: each instruction over all of them,
+/// so that the frames' independent arithmetic overlaps (one frame's square
+/// root in flight behind the next's) and each instruction is dispatched
+/// once for them all.
+pub const LANES: usize = 32;
+
+/// One register: its value and state in each frame (lane) of a run.
+#[derive(Debug, Clone)]
+struct Lanes<T> {
+    states: [State; LANES],
+    values: [T; LANES],
 }
 
-/// Values of one type with their states.
+/// The registers of one type.
 #[derive(Debug, Clone)]
-struct Registers<T>(Vec<(State, T)>);
+struct Registers<T>(Vec<Lanes<T>>);
 
 impl<T> Default for Registers<T> {
     fn default() -> Self {
@@ -110,33 +117,47 @@ impl<T> Default for Registers<T> {
 }
 
 impl<T: Copy + Default> Registers<T> {
+    /// A register holding `value` in every lane (a constant, or the
+    /// first value of a computed one).
     fn push(&mut self, value: T, state: State) -> u32 {
-        self.0.push((state, value));
+        self.0.push(Lanes {
+            states: [state; LANES],
+            values: [value; LANES],
+        });
         (self.0.len() - 1) as u32
     }
 
     #[inline]
-    fn get(&self, r: u32) -> (State, T) {
-        self.0
-            .get(r as usize)
-            .copied()
-            .unwrap_or((State::Failed, T::default()))
+    fn get(&self, r: u32, lane: usize) -> (State, T) {
+        match self.0.get(r as usize) {
+            Some(lanes) if lane < LANES => (lanes.states[lane], lanes.values[lane]),
+            _ => (State::Failed, T::default()),
+        }
     }
 
     #[inline]
-    fn set(&mut self, r: u32, out: (State, T)) {
-        if let Some(slot) = self.0.get_mut(r as usize) {
-            *slot = out;
+    fn set(&mut self, r: u32, lane: usize, out: (State, T)) {
+        if let Some(lanes) = self.0.get_mut(r as usize) {
+            if lane < LANES {
+                lanes.states[lane] = out.0;
+                lanes.values[lane] = out.1;
+            }
         }
     }
 }
 
+impl Axes {
+    /// The capture's own axes at its origin: what a frame register holds
+    /// before its first run.
+    pub const IDENTITY: Axes = Axes {
+        origin: DVec3::ZERO,
+        axes: [DVec3::X, DVec3::Y, DVec3::Z],
+    };
+}
+
 impl Default for Axes {
     fn default() -> Axes {
-        Axes {
-            origin: DVec3::ZERO,
-            axes: [DVec3::X, DVec3::Y, DVec3::Z],
-        }
+        Axes::IDENTITY
     }
 }
 
@@ -217,17 +238,10 @@ impl Builder {
         if let Some(&r) = self.seen.get(&op) {
             return r;
         }
-        let dest = match op {
-            Op::Component(..)
-            | Op::NegateScalar(_)
-            | Op::Arith(..)
-            | Op::Dist(..)
-            | Op::Function(..)
-            | Op::ElseScalar(..) => self.program.scalar.push(0.0, State::Failed),
-            Op::Frame { .. } | Op::ElseFrame(..) => {
-                self.program.frame.push(Axes::default(), State::Failed)
-            }
-            _ => self.program.vec3.push(DVec3::ZERO, State::Failed),
+        let dest = match op.writes() {
+            File::Scalar => self.program.scalar.push(0.0, State::Failed),
+            File::Frame => self.program.frame.push(Axes::default(), State::Failed),
+            File::Vec3 => self.program.vec3.push(DVec3::ZERO, State::Failed),
         };
         self.program.code.push(op);
         self.program.dests.push(dest);
@@ -481,150 +495,373 @@ fn else_of<T>(first: (State, T), fallback: (State, T)) -> (State, T) {
 }
 
 impl Program {
-    /// The position of marker slot `slot` in the frame to run (`None`
-    /// where missing).
-    pub fn set_marker(&mut self, slot: usize, position: Option<DVec3>) {
+    /// The position of marker slot `slot` in lane `lane` of the next run
+    /// (`None` where missing).
+    pub fn set_marker(&mut self, slot: usize, lane: usize, position: Option<DVec3>) {
         if slot < self.markers {
-            self.vec3.set(
-                slot as u32,
-                position.map_or((State::Missing, DVec3::ZERO), |p| (State::Known, p)),
-            );
+            let out = position.map_or((State::Missing, DVec3::ZERO), |p| (State::Known, p));
+            self.vec3.set(slot as u32, lane, out);
         }
     }
 
-    /// Runs every instruction on the frame whose markers are set.
-    pub fn run(&mut self) {
+    /// Runs every instruction on the first `lanes` lanes (at most
+    /// [`LANES`]), whose markers are set.
+    pub fn run(&mut self, lanes: usize) {
+        let lanes = lanes.min(LANES);
         for i in 0..self.code.len() {
             let (Some(&op), Some(&dest)) = (self.code.get(i), self.dests.get(i)) else {
                 break;
             };
-            match self.compute(op) {
-                Out::Vec3(out) => self.vec3.set(dest, out),
-                Out::Scalar(out) => self.scalar.set(dest, out),
-                Out::Frame(out) => self.frame.set(dest, out),
+            // An instruction's operands are registers made before the one
+            // it writes: those of its own type lie below it.
+            let dest = dest as usize;
+            let (vec3, scalar, frame) = (&mut self.vec3.0, &mut self.scalar.0, &mut self.frame.0);
+            let (avg_operands, up) = (&self.avg_operands[..], self.up);
+            match op.writes() {
+                File::Vec3 => {
+                    let at = dest.min(vec3.len());
+                    let (below, rest) = vec3.split_at_mut(at);
+                    let view = View {
+                        vec3: below,
+                        scalar,
+                        frame,
+                        avg_operands,
+                        up,
+                    };
+                    if let Some(out) = rest.first_mut() {
+                        view.vec3_op(op, out, lanes);
+                    }
+                }
+                File::Scalar => {
+                    let at = dest.min(scalar.len());
+                    let (below, rest) = scalar.split_at_mut(at);
+                    let view = View {
+                        vec3,
+                        scalar: below,
+                        frame,
+                        avg_operands,
+                        up,
+                    };
+                    if let Some(out) = rest.first_mut() {
+                        view.scalar_op(op, out, lanes);
+                    }
+                }
+                File::Frame => {
+                    let at = dest.min(frame.len());
+                    let (below, rest) = frame.split_at_mut(at);
+                    let view = View {
+                        vec3,
+                        scalar,
+                        frame: below,
+                        avg_operands,
+                        up,
+                    };
+                    if let Some(out) = rest.first_mut() {
+                        view.frame_op(op, out, lanes);
+                    }
+                }
             }
         }
     }
 
-    /// The value of one instruction from its operands: the worst of their
-    /// states unless all are known (an `else` chooses instead).
-    #[inline(always)]
-    fn compute(&self, op: Op) -> Out {
-        let v = |r: Vec3| self.vec3.get(r.0);
-        let s = |r: Scalar| self.scalar.get(r.0);
-        let f = |r: FrameReg| self.frame.get(r.0);
+    /// The value of register `r` in lane `lane` after [`Program::run`]:
+    /// `None` unless it was evaluated and is finite.
+    pub fn value(&self, r: Vec3, lane: usize) -> Option<DVec3> {
+        match self.vec3.get(r.0, lane) {
+            (State::Known, p) if p.is_finite() => Some(p),
+            _ => None,
+        }
+    }
+}
+
+/// The registers an instruction reads: of its own type only those below
+/// the one it writes.
+struct View<'a> {
+    vec3: &'a [Lanes<DVec3>],
+    scalar: &'a [Lanes<f64>],
+    frame: &'a [Lanes<Axes>],
+    avg_operands: &'a [Vec3],
+    up: usize,
+}
+
+/// Which registers an instruction writes.
+enum File {
+    Vec3,
+    Scalar,
+    Frame,
+}
+
+impl Op {
+    fn writes(self) -> File {
+        match self {
+            Op::Component(..)
+            | Op::NegateScalar(_)
+            | Op::Arith(..)
+            | Op::Dist(..)
+            | Op::Function(..)
+            | Op::ElseScalar(..) => File::Scalar,
+            Op::Frame { .. } | Op::ElseFrame(..) => File::Frame,
+            _ => File::Vec3,
+        }
+    }
+}
+
+/// What a register the program does not have reads as (never met: an
+/// operand is always made before its instruction).
+static FAILED_VEC3: Lanes<DVec3> = Lanes {
+    states: [State::Failed; LANES],
+    values: [DVec3::ZERO; LANES],
+};
+static FAILED_SCALAR: Lanes<f64> = Lanes {
+    states: [State::Failed; LANES],
+    values: [0.0; LANES],
+};
+static FAILED_FRAME: Lanes<Axes> = Lanes {
+    states: [State::Failed; LANES],
+    values: [Axes::IDENTITY; LANES],
+};
+
+/// Lane `lane` of a register.
+#[inline(always)]
+fn at<T: Copy>(register: &Lanes<T>, lane: usize) -> (State, T) {
+    (register.states[lane], register.values[lane])
+}
+
+/// Writes `value(lane)` into each of the first `lanes` lanes of `out`.
+#[inline(always)]
+fn fill<T>(out: &mut Lanes<T>, lanes: usize, value: impl Fn(usize) -> (State, T)) {
+    for lane in 0..lanes.min(LANES) {
+        let (state, v) = value(lane);
+        out.states[lane] = state;
+        out.values[lane] = v;
+    }
+}
+
+// Each instruction is one loop over the lanes: the value of each from its
+// operands, the worst of their states unless all are known (an `else`
+// chooses instead).
+impl View<'_> {
+    fn v(&self, r: Vec3) -> &Lanes<DVec3> {
+        self.vec3.get(r.0 as usize).unwrap_or(&FAILED_VEC3)
+    }
+
+    fn s(&self, r: Scalar) -> &Lanes<f64> {
+        self.scalar.get(r.0 as usize).unwrap_or(&FAILED_SCALAR)
+    }
+
+    fn f(&self, r: FrameReg) -> &Lanes<Axes> {
+        self.frame.get(r.0 as usize).unwrap_or(&FAILED_FRAME)
+    }
+
+    /// `offset`'s and `local`'s three coordinates, 0 where not given.
+    fn components(&self, c: [Scalar; 3]) -> [&Lanes<f64>; 3] {
+        c.map(|r| self.s(r))
+    }
+
+    fn vec3_op(&self, op: Op, out: &mut Lanes<DVec3>, lanes: usize) {
+        let vector = |[x, y, z]: [&Lanes<f64>; 3], l: usize| {
+            let state = x.states[l].max(y.states[l]).max(z.states[l]);
+            (state, DVec3::new(x.values[l], y.values[l], z.values[l]))
+        };
         match op {
-            Op::Joint(r) => Out::Vec3(match v(r) {
-                (State::Known, p) if p.is_finite() => (State::Known, p),
-                _ => (State::Failed, DVec3::ZERO),
-            }),
+            Op::Joint(r) => {
+                let r = self.v(r);
+                fill(out, lanes, |l| match at(r, l) {
+                    (State::Known, p) if p.is_finite() => (State::Known, p),
+                    _ => (State::Failed, DVec3::ZERO),
+                })
+            }
             Op::Avg { start, len } => {
                 let range = start as usize..(start + len) as usize;
                 let operands = self.avg_operands.get(range).unwrap_or(&[]);
-                let mut state = State::Known;
-                let mut sum = DVec3::ZERO;
+                let count = operands.len().max(1) as f64;
+                // Summed in the operands' order, as the rule trees sum.
+                fill(out, lanes, |_| (State::Known, DVec3::ZERO));
                 for &r in operands {
-                    let (st, p) = v(r);
-                    state = state.max(st);
-                    sum += p;
+                    let r = self.v(r);
+                    for l in 0..lanes.min(LANES) {
+                        out.states[l] = out.states[l].max(r.states[l]);
+                        out.values[l] += r.values[l];
+                    }
                 }
-                Out::Vec3((state, sum / operands.len().max(1) as f64))
+                for l in 0..lanes.min(LANES) {
+                    out.values[l] /= count;
+                }
             }
-            Op::Collinear(a, b, h) => Out::Vec3(known3(v(a), v(b), s(h), |a, b, h| {
-                collinear(a, b, h, self.up)
-            })),
+            Op::Collinear(a, b, h) => {
+                let (a, b, h) = (self.v(a), self.v(b), self.s(h));
+                fill(out, lanes, |l| {
+                    known3(at(a, l), at(b, l), at(h, l), |a, b, h| {
+                        collinear(a, b, h, self.up)
+                    })
+                })
+            }
             Op::Lerp(a, b, t) => {
-                Out::Vec3(known3(v(a), v(b), s(t), |a, b, t| Some(a + t * (b - a))))
+                let (a, b, t) = (self.v(a), self.v(b), self.s(t));
+                fill(out, lanes, |l| {
+                    known3(at(a, l), at(b, l), at(t, l), |a, b, t| {
+                        Some(a + t * (b - a))
+                    })
+                })
             }
             Op::Offset(p, by) => {
-                Out::Vec3(known2(v(p), components(&s, by), |p, shift| Some(p + shift)))
+                let (p, by) = (self.v(p), self.components(by));
+                fill(out, lanes, |l| {
+                    known2(at(p, l), vector(by, l), |p, shift| Some(p + shift))
+                })
             }
-            Op::Build(c) => Out::Vec3(components(&s, c)),
-            Op::ElseVec3(a, b) => Out::Vec3(else_of(v(a), v(b))),
-            Op::Translate(p, by, subtract) => Out::Vec3(known2(v(p), v(by), |p, by| {
-                Some(if subtract { p - by } else { p + by })
-            })),
-            Op::Origin(frame) => Out::Vec3(known1(f(frame), |f| Some(f.origin))),
-            Op::Local(frame, by) => Out::Vec3(known2(f(frame), components(&s, by), |f, along| {
-                Some(f.at(along))
-            })),
+            Op::Build(c) => {
+                let c = self.components(c);
+                fill(out, lanes, |l| vector(c, l))
+            }
+            Op::ElseVec3(a, b) => {
+                let (a, b) = (self.v(a), self.v(b));
+                fill(out, lanes, |l| else_of(at(a, l), at(b, l)))
+            }
+            Op::Translate(p, by, subtract) => {
+                let (p, by) = (self.v(p), self.v(by));
+                fill(out, lanes, |l| {
+                    known2(at(p, l), at(by, l), |p, by| {
+                        Some(if subtract { p - by } else { p + by })
+                    })
+                })
+            }
+            Op::Origin(frame) => {
+                let frame = self.f(frame);
+                fill(out, lanes, |l| known1(at(frame, l), |f| Some(f.origin)))
+            }
+            Op::Local(frame, by) => {
+                let (frame, by) = (self.f(frame), self.components(by));
+                fill(out, lanes, |l| {
+                    known2(at(frame, l), vector(by, l), |f, along| Some(f.at(along)))
+                })
+            }
             Op::Chord(m, t, q, d) => {
-                let place = known3(v(m), v(t), v(q), |m, t, q| Some((m, t, q)));
-                Out::Vec3(known2(place, s(d), |(m, t, q), d| chord(m, t, q, d).ok()))
+                let (m, t, q, d) = (self.v(m), self.v(t), self.v(q), self.s(d));
+                fill(out, lanes, |l| {
+                    let place = known3(at(m, l), at(t, l), at(q, l), |m, t, q| Some((m, t, q)));
+                    known2(place, at(d, l), |(m, t, q), d| chord(m, t, q, d).ok())
+                })
             }
-            Op::Difference(a, b) => Out::Vec3(known2(v(a), v(b), |a, b| Some(a - b))),
-            Op::NegateVec3(a) => Out::Vec3(known1(v(a), |a| Some(-a))),
-            Op::SumVec3(a, b, subtract) => Out::Vec3(known2(v(a), v(b), |a, b| {
-                Some(if subtract { a - b } else { a + b })
-            })),
-            Op::Scale(a, n, divide) => Out::Vec3(known2(v(a), s(n), |a, n| {
-                Some(if divide { a / n } else { a * n })
-            })),
-            Op::Along(d, l) => Out::Vec3(known2(v(d), s(l), |d, l| Some(d * l))),
-            Op::Cross(a, b) => Out::Vec3(known2(v(a), v(b), unit_cross)),
+            Op::Difference(a, b) => {
+                let (a, b) = (self.v(a), self.v(b));
+                fill(out, lanes, |l| {
+                    known2(at(a, l), at(b, l), |a, b| Some(a - b))
+                })
+            }
+            Op::NegateVec3(a) => {
+                let a = self.v(a);
+                fill(out, lanes, |l| known1(at(a, l), |a| Some(-a)))
+            }
+            Op::SumVec3(a, b, subtract) => {
+                let (a, b) = (self.v(a), self.v(b));
+                fill(out, lanes, |l| {
+                    known2(at(a, l), at(b, l), |a, b| {
+                        Some(if subtract { a - b } else { a + b })
+                    })
+                })
+            }
+            Op::Scale(a, n, divide) => {
+                let (a, n) = (self.v(a), self.s(n));
+                fill(out, lanes, |l| {
+                    known2(at(a, l), at(n, l), |a, n| {
+                        Some(if divide { a / n } else { a * n })
+                    })
+                })
+            }
+            Op::Along(d, length) => {
+                let (d, length) = (self.v(d), self.s(length));
+                fill(out, lanes, |l| {
+                    known2(at(d, l), at(length, l), |d, length| Some(d * length))
+                })
+            }
+            Op::Cross(a, b) => {
+                let (a, b) = (self.v(a), self.v(b));
+                fill(out, lanes, |l| known2(at(a, l), at(b, l), unit_cross))
+            }
             Op::Axis(frame, axis) => {
-                Out::Vec3(known1(f(frame), |f| f.axes.get(axis as usize).copied()))
+                let frame = self.f(frame);
+                fill(out, lanes, |l| {
+                    known1(at(frame, l), |f| f.axes.get(axis as usize).copied())
+                })
             }
+            _ => fill(out, lanes, |_| (State::Failed, DVec3::ZERO)),
+        }
+    }
+
+    fn scalar_op(&self, op: Op, out: &mut Lanes<f64>, lanes: usize) {
+        match op {
             Op::Component(p, axis) => {
-                Out::Scalar(known1(v(p), |p| p.to_array().get(axis as usize).copied()))
+                let p = self.v(p);
+                fill(out, lanes, |l| {
+                    known1(at(p, l), |p| p.to_array().get(axis as usize).copied())
+                })
             }
-            Op::NegateScalar(a) => Out::Scalar(known1(s(a), |a| Some(-a))),
-            Op::Arith(op, a, b) => Out::Scalar(known2(s(a), s(b), |a, b| {
-                Some(match op {
-                    Arith::Add => a + b,
-                    Arith::Sub => a - b,
-                    Arith::Mul => a * b,
-                    Arith::Div => a / b,
+            Op::NegateScalar(a) => {
+                let a = self.s(a);
+                fill(out, lanes, |l| known1(at(a, l), |a| Some(-a)))
+            }
+            Op::Arith(op, a, b) => {
+                let (a, b) = (self.s(a), self.s(b));
+                fill(out, lanes, |l| {
+                    known2(at(a, l), at(b, l), |a, b| {
+                        Some(match op {
+                            Arith::Add => a + b,
+                            Arith::Sub => a - b,
+                            Arith::Mul => a * b,
+                            Arith::Div => a / b,
+                        })
+                    })
                 })
-            })),
-            Op::Dist(a, b) => Out::Scalar(known2(v(a), v(b), |a, b| Some(a.distance(b)))),
-            Op::Function(function, x) => Out::Scalar(known1(s(x), |x| {
-                Some(match function {
-                    NumberFunction::Sin => x.sin(),
-                    NumberFunction::Cos => x.cos(),
-                    NumberFunction::Sqrt => x.sqrt(),
+            }
+            Op::Dist(a, b) => {
+                let (a, b) = (self.v(a), self.v(b));
+                fill(out, lanes, |l| {
+                    known2(at(a, l), at(b, l), |a, b| Some(a.distance(b)))
                 })
-            })),
-            Op::ElseScalar(a, b) => Out::Scalar(else_of(s(a), s(b))),
+            }
+            Op::Function(function, x) => {
+                let x = self.s(x);
+                fill(out, lanes, |l| {
+                    known1(at(x, l), |x| {
+                        Some(match function {
+                            NumberFunction::Sin => x.sin(),
+                            NumberFunction::Cos => x.cos(),
+                            NumberFunction::Sqrt => x.sqrt(),
+                        })
+                    })
+                })
+            }
+            Op::ElseScalar(a, b) => {
+                let (a, b) = (self.s(a), self.s(b));
+                fill(out, lanes, |l| else_of(at(a, l), at(b, l)))
+            }
+            _ => fill(out, lanes, |_| (State::Failed, 0.0)),
+        }
+    }
+
+    fn frame_op(&self, op: Op, out: &mut Lanes<Axes>, lanes: usize) {
+        match op {
             Op::Frame {
                 origin,
                 first,
                 second,
             } => {
-                let vectors = known2(v(first.1), v(second.1), |a, b| Some((a, b)));
-                Out::Frame(known2(v(origin), vectors, |origin, (v1, v2)| {
-                    let axes = orthonormal(first.0 as usize, v1, second.0 as usize, v2)?;
-                    Some(Axes { origin, axes })
-                }))
+                let (origin, v1, v2) = (self.v(origin), self.v(first.1), self.v(second.1));
+                fill(out, lanes, |l| {
+                    known3(at(origin, l), at(v1, l), at(v2, l), |origin, v1, v2| {
+                        let axes = orthonormal(first.0 as usize, v1, second.0 as usize, v2)?;
+                        Some(Axes { origin, axes })
+                    })
+                })
             }
-            Op::ElseFrame(a, b) => Out::Frame(else_of(f(a), f(b))),
+            Op::ElseFrame(a, b) => {
+                let (a, b) = (self.f(a), self.f(b));
+                fill(out, lanes, |l| else_of(at(a, l), at(b, l)))
+            }
+            _ => fill(out, lanes, |_| (State::Failed, Axes::IDENTITY)),
         }
     }
-
-    /// The value of register `r` after [`Program::run`]: `None` unless
-    /// it was evaluated and is finite.
-    pub fn value(&self, r: Vec3) -> Option<DVec3> {
-        match self.vec3.get(r.0) {
-            (State::Known, p) if p.is_finite() => Some(p),
-            _ => None,
-        }
-    }
-
-    /// The number of instructions (each distinct subexpression once).
-    pub fn len(&self) -> usize {
-        self.code.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.code.is_empty()
-    }
-}
-
-/// The three coordinates, 0 where not given, as one vector.
-fn components(s: &impl Fn(Scalar) -> (State, f64), c: [Scalar; 3]) -> (State, DVec3) {
-    let [x, y, z] = c.map(s);
-    let state = x.0.max(y.0).max(z.0);
-    (state, DVec3::new(x.1, y.1, z.1))
 }
 
 /// An operation of known operands; failed when `f` finds no value.

@@ -121,15 +121,19 @@ fn place(motion: Option<(glam::DQuat, DVec3)>, p: DVec3) -> DVec3 {
 /// every frame of the animate pass.
 #[derive(Debug, Clone, Copy)]
 pub struct SceneMap {
-    rotation: [(f64, usize); 3],
-    scale: f64,
+    /// The capture axis each scene axis takes.
+    from: [usize; 3],
+    /// Its sign times the scale: `(sign * c) * scale` and
+    /// `c * (sign * scale)` are the same number, the sign being exact.
+    factor: [f64; 3],
     motion: Option<(glam::DQuat, DVec3)>,
 }
 
 impl SceneMap {
     pub fn to_scene(&self, p: DVec3) -> DVec3 {
-        let [x, y, z] = self.rotation.map(|(sign, from)| sign * p[from]);
-        place(self.motion, DVec3::new(x, y, z) * self.scale)
+        let c = p.to_array();
+        let [x, y, z] = [0, 1, 2].map(|i| c[self.from[i] % 3] * self.factor[i]);
+        place(self.motion, DVec3::new(x, y, z))
     }
 }
 
@@ -159,9 +163,10 @@ impl SceneSpace {
     }
 
     pub fn map(&self) -> SceneMap {
+        let (rotation, scale) = (self.rotation(), self.scale());
         SceneMap {
-            rotation: self.rotation(),
-            scale: self.scale(),
+            from: rotation.map(|(_, from)| from),
+            factor: rotation.map(|(sign, _)| sign * scale),
             motion: self.placement.motion(self.maya_up),
         }
     }
