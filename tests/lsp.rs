@@ -413,6 +413,77 @@ skeleton c {
 }
 ";
 
+/// The hover text at the first `needle` of `text` in `file`.
+fn hover_text(client: &mut Client, file: &str, text: &str, needle: &str) -> String {
+    // The second `Width` and `Half` are uses; `root` is written once.
+    let nth = usize::from(needle != "root");
+    let hover = client.result(
+        "textDocument/hover",
+        doc(client, file, at(text, needle, nth, 0)),
+    );
+    hover["contents"]["value"]
+        .as_str()
+        .unwrap_or_default()
+        .to_string()
+}
+
+#[test]
+fn hover_gives_the_value_the_project_file_gives_with_or_without_a_capture() {
+    // `Width` from the project's `[params]`; `Half`'s default uses
+    // points, so only a capture gives it.
+    let mut client = Client::start(
+        &[
+            ("capture.trc", CAPTURE),
+            (
+                "posed/skelc.toml",
+                "trc = \"../capture.trc\"\n[params]\nWidth = \"35mm\"\n",
+            ),
+            ("bare/skelc.toml", "[params]\nWidth = \"35mm\"\n"),
+            ("plain/skelc.toml", "trc = \"../capture.trc\"\n"),
+        ],
+        Value::Null,
+    );
+    client.open("bare/c.skel", CENTRES);
+    let _ = client.diagnostics("bare/c.skel");
+    let width = hover_text(&mut client, "bare/c.skel", CENTRES, "Width");
+    assert!(
+        width.contains("\n\nvalue: 35mm ([params] of ") && width.ends_with("bare/skelc.toml)"),
+        "{width}"
+    );
+    let half = hover_text(&mut client, "bare/c.skel", CENTRES, "Half");
+    assert!(
+        half.ends_with(
+            "value: its default, evaluated on the rest pose (no capture to evaluate it on)"
+        ),
+        "{half}"
+    );
+    client.open("posed/c.skel", CENTRES);
+    let _ = client.diagnostics("posed/c.skel");
+    let width = hover_text(&mut client, "posed/c.skel", CENTRES, "Width");
+    assert!(
+        width.contains("\n\nvalue: 35mm ([params] of ")
+            && width.contains("posed/skelc.toml), on the rest pose, frame 1"),
+        "{width}"
+    );
+    // The joint's rest position is the one the project's value gives:
+    // `root = local(f, x = Half, y = Width)` moves with `Width`.
+    client.open("plain/c.skel", CENTRES);
+    let _ = client.diagnostics("plain/c.skel");
+    let rest = |hover: &str| {
+        hover
+            .split("rest pose, ")
+            .nth(1)
+            .unwrap_or_default()
+            .to_string()
+    };
+    let with_35mm = rest(&hover_text(&mut client, "posed/c.skel", CENTRES, "root"));
+    let with_default = rest(&hover_text(&mut client, "plain/c.skel", CENTRES, "root"));
+    assert!(with_35mm.starts_with("frame 1"), "{with_35mm}");
+    assert!(with_default.starts_with("frame 1"), "{with_default}");
+    assert_ne!(with_35mm, with_default);
+    client.shutdown();
+}
+
 #[test]
 fn params_and_lets_complete_hover_with_their_values_and_go_to_their_declarations() {
     let mut client = Client::start(&[("capture.trc", CAPTURE)], json!({ "trc": "capture.trc" }));

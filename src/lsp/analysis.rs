@@ -44,6 +44,9 @@ pub struct Analysis {
     pub skeleton_files: usize,
     /// Why the capture could not be read, when it could not.
     pub capture_failure: Option<String>,
+    /// Each skeleton's parameter values from the project file (`[params]`,
+    /// `params = "FILE"`), in the order of `program.skeletons`.
+    pub params: Vec<crate::eval::params::ParamValues>,
 }
 
 impl Analysis {
@@ -93,18 +96,19 @@ pub fn analyze(
     diagnostics.extend(found);
     let skeleton_files = sources.len();
     let mut capture_failure = None;
+    // The project file's parameter values, as `skelc check` takes them
+    // (with or without a capture); a parameter file that cannot be read
+    // leaves the defaults.
+    let params = crate::cli::params::for_programs(
+        &crate::cli::params::ParamArgs::default(),
+        settings.project.as_ref(),
+        std::slice::from_ref(&program),
+        false,
+        &mut sources,
+    );
+    let (params, problems) = params.unwrap_or_default();
+    diagnostics.extend(problems);
     if let Some(capture) = &settings.capture {
-        // The project file's parameter values, as `skelc check` takes them;
-        // a parameter file that cannot be read leaves the defaults.
-        let params = crate::cli::params::for_programs(
-            &crate::cli::params::ParamArgs::default(),
-            settings.project.as_ref(),
-            std::slice::from_ref(&program),
-            false,
-            &mut sources,
-        );
-        let (params, problems) = params.unwrap_or_default();
-        diagnostics.extend(problems);
         let reading = crate::cli::check::Reading {
             keep_zeros: settings.keep_zeros,
             unit: None,
@@ -135,6 +139,7 @@ pub fn analyze(
         loaded: loader.loaded,
         skeleton_files,
         capture_failure,
+        params: params.into_iter().next().unwrap_or_default(),
     }
 }
 

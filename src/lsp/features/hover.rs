@@ -186,7 +186,8 @@ pub(super) fn joint_hover(
         point(&resolved_joint.orient.up, "the second child (default)")
     ));
     if let Some(capture) = capture {
-        out.push_str(&rest_position(ir, index, capture, keep_zeros));
+        let given = given_params(context, ir);
+        out.push_str(&rest_position(ir, index, capture, keep_zeros, &given));
     }
     out
 }
@@ -236,14 +237,54 @@ pub(super) fn value_hover(
     let Some(ir) = resolved else {
         return out;
     };
-    match capture {
-        Some(capture) => out.push_str(&rest_value(ir, &param.name.text, capture, keep_zeros)),
+    let given = given_params(context, ir);
+    if let Some(capture) = capture {
+        out.push_str(&rest_value(
+            ir,
+            &param.name.text,
+            capture,
+            keep_zeros,
+            &given,
+        ));
+        return out;
+    }
+    // No capture: the project file's value, or a default that uses no
+    // point, is known; a default that uses points waits for a rest pose.
+    let known = crate::eval::params::constant_values(ir, &given);
+    let values: Vec<f64> = known.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+    let used = crate::eval::params::used(ir, &given, &values);
+    let index = ir.params.iter().position(|p| p.name == param.name.text);
+    match index.and_then(|i| Some((known.get(i).copied().flatten()?, used.get(i)?))) {
+        Some((_, used)) => out.push_str(&format!(
+            "\n\nvalue: {} ({})",
+            used.value_text(),
+            used.source_text()
+        )),
         None if param.default.is_none() => out.push_str(
             "\n\nvalue: none given (`--param`, `--params FILE` or the project file's `[params]`)",
         ),
-        None => out.push_str("\n\nvalue: its default (no capture to evaluate it on)"),
+        None => out.push_str(
+            "\n\nvalue: its default, evaluated on the rest pose (no capture to evaluate it on)",
+        ),
     }
     out
+}
+
+/// The parameter values the project file gives skeleton `ir` (every
+/// default where it gives none).
+fn given_params(
+    context: &Context<'_>,
+    ir: &crate::resolve::ir::Skeleton,
+) -> crate::eval::params::ParamValues {
+    let analysis = context.analysis;
+    analysis
+        .program
+        .skeletons
+        .iter()
+        .position(|s| std::ptr::eq(s, ir))
+        .and_then(|i| analysis.params.get(i))
+        .cloned()
+        .unwrap_or_else(|| crate::eval::params::ParamValues::defaults(ir.params.len()))
 }
 
 /// The rest pose `skelc build` uses by default, or why there is none.
@@ -251,6 +292,7 @@ fn rest_pose(
     ir: &crate::resolve::ir::Skeleton,
     capture: &Path,
     keep_zeros: bool,
+    params: &crate::eval::params::ParamValues,
 ) -> Result<crate::eval::PosedSkeleton, String> {
     let mut sources = crate::source::SourceMap::new();
     let file = crate::cli::inputs::open_capture(capture).map_err(|_| String::new())?;
@@ -260,9 +302,7 @@ fn rest_pose(
             .map_err(|_| String::new())?;
     let reader = reader.keep_zeros(keep_zeros);
     let options = crate::eval::Options::default();
-    // The language server gives no parameter values: every default.
-    let params = crate::eval::params::ParamValues::defaults(ir.params.len());
-    let (posed, _) = crate::eval::evaluate(ir, reader, &mut sources, &options, &params);
+    let (posed, _) = crate::eval::evaluate(ir, reader, &mut sources, &options, params);
     posed.ok_or_else(|| {
         "\n\nrest pose: cannot be evaluated on the capture (see its diagnostics)".to_string()
     })
@@ -274,8 +314,9 @@ fn rest_value(
     name: &str,
     capture: &Path,
     keep_zeros: bool,
+    params: &crate::eval::params::ParamValues,
 ) -> String {
-    let posed = match rest_pose(ir, capture, keep_zeros) {
+    let posed = match rest_pose(ir, capture, keep_zeros, params) {
         Ok(posed) => posed,
         Err(why) => return why,
     };
@@ -300,9 +341,10 @@ pub(super) fn rest_position(
     index: usize,
     capture: &Path,
     keep_zeros: bool,
+    params: &crate::eval::params::ParamValues,
 ) -> String {
     let options = crate::eval::Options::default();
-    let posed = match rest_pose(ir, capture, keep_zeros) {
+    let posed = match rest_pose(ir, capture, keep_zeros, params) {
         Ok(posed) => posed,
         Err(why) => return why,
     };
