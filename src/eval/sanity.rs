@@ -513,47 +513,106 @@ fn up_axis_mismatch(facts: &PoseFacts<'_>) -> Option<Diagnostic> {
     })
 }
 
-/// One `collinear` sub-expression that the joint's evaluation used (an
-/// `else` alternative only when the ones before it could not be
-/// evaluated).
-fn used_collinears<'r>(rule: &'r ir::Point, point: &PointIn<'_>, out: &mut Vec<&'r ir::Point>) {
-    match rule {
-        // The joint-centre forms hold no `collinear` worth checking: a
-        // rule that wraps one in them is rare, and its own checks apply.
-        ir::Point::Marker { .. }
-        | ir::Point::Joint { .. }
-        | ir::Point::Build { .. }
-        | ir::Point::Let { .. }
-        | ir::Point::Translate { .. }
-        | ir::Point::Origin { .. }
-        | ir::Point::Local { .. }
-        | ir::Point::Chord { .. } => {}
-        ir::Point::Avg { points, .. } => {
-            for p in points {
-                used_collinears(p, point, out);
+/// The `collinear` sub-expressions that a joint's evaluation used, found
+/// through every form that holds a point (`let`s followed to their
+/// values); an `else` of points counts the alternative the evaluation
+/// took (the first that can be evaluated). An `else` of vectors or frames
+/// is not followed: which alternative it took needs their values, and a
+/// `collinear` inside one is rare.
+struct Collinears<'r, 'p> {
+    lets: &'r [ir::Let],
+    point: &'p PointIn<'p>,
+    out: Vec<&'r ir::Point>,
+}
+
+impl<'r> Collinears<'r, '_> {
+    fn point(&mut self, rule: &'r ir::Point) {
+        match rule {
+            ir::Point::Marker { .. } | ir::Point::Joint { .. } | ir::Point::Build { .. } => {}
+            ir::Point::Let { id, .. } => self.let_value(*id),
+            ir::Point::Avg { points, .. } => points.iter().for_each(|p| self.point(p)),
+            ir::Point::Collinear { a, b, at, .. } => {
+                self.out.push(rule);
+                self.point(a);
+                self.point(b);
+                if let ir::Height::Point(h) = at {
+                    self.point(h);
+                }
+            }
+            ir::Point::Lerp { a, b, .. } => {
+                self.point(a);
+                self.point(b);
+            }
+            ir::Point::Offset { point, .. } => self.point(point),
+            ir::Point::Else {
+                first, fallback, ..
+            } => {
+                if (self.point)(first).is_some() {
+                    self.point(first);
+                } else {
+                    self.point(fallback);
+                }
+            }
+            ir::Point::Translate { point, by, .. } => {
+                self.point(point);
+                self.vector(by);
+            }
+            ir::Point::Origin { frame, .. } | ir::Point::Local { frame, .. } => self.frame(frame),
+            ir::Point::Chord {
+                marker,
+                toward,
+                plane,
+                ..
+            } => {
+                self.point(marker);
+                self.point(toward);
+                self.point(plane);
             }
         }
-        ir::Point::Collinear { a, b, at, .. } => {
-            out.push(rule);
-            used_collinears(a, point, out);
-            used_collinears(b, point, out);
-            if let ir::Height::Point(h) = at {
-                used_collinears(h, point, out);
+    }
+
+    fn vector(&mut self, vector: &'r ir::Vector) {
+        match vector {
+            ir::Vector::Let { id, .. } => self.let_value(*id),
+            ir::Vector::Difference { a, b, .. } => {
+                self.point(a);
+                self.point(b);
             }
-        }
-        ir::Point::Lerp { a, b, .. } => {
-            used_collinears(a, point, out);
-            used_collinears(b, point, out);
-        }
-        ir::Point::Offset { point: p, .. } => used_collinears(p, point, out),
-        ir::Point::Else {
-            first, fallback, ..
-        } => {
-            if point(first).is_some() {
-                used_collinears(first, point, out);
-            } else {
-                used_collinears(fallback, point, out);
+            ir::Vector::Negate { operand: v, .. }
+            | ir::Vector::Scale { vector: v, .. }
+            | ir::Vector::Along { direction: v, .. } => self.vector(v),
+            ir::Vector::Sum { a, b, .. } | ir::Vector::Cross { a, b, .. } => {
+                self.vector(a);
+                self.vector(b);
             }
+            ir::Vector::Axis { frame, .. } => self.frame(frame),
+            ir::Vector::Else { .. } => {}
+        }
+    }
+
+    fn frame(&mut self, frame: &'r ir::Frame) {
+        match frame {
+            ir::Frame::Let { id, .. } => self.let_value(*id),
+            ir::Frame::Build {
+                origin,
+                first,
+                second,
+                ..
+            } => {
+                self.point(origin);
+                self.vector(&first.1);
+                self.vector(&second.1);
+            }
+            ir::Frame::Else { .. } => {}
+        }
+    }
+
+    fn let_value(&mut self, id: ir::LetId) {
+        match self.lets.get(id.index()).map(|l| &l.value) {
+            Some(ir::Value::Point(p)) => self.point(p),
+            Some(ir::Value::Vector(v) | ir::Value::Direction(v)) => self.vector(v),
+            Some(ir::Value::Frame(f)) => self.frame(f),
+            _ => {}
         }
     }
 }
@@ -577,13 +636,23 @@ fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<(String,
         }
     };
     let mut out = Vec::new();
+    // A `let` used by several joints is one rule: one warning, for the
+    // first joint that uses it.
+    let mut reported = Vec::new();
     for joint in &skeleton.joints {
-        let mut found = Vec::new();
-        used_collinears(&joint.rule, point, &mut found);
-        for rule in found {
+        let mut found = Collinears {
+            lets: &skeleton.lets,
+            point,
+            out: Vec::new(),
+        };
+        found.point(&joint.rule);
+        for rule in found.out {
             let ir::Point::Collinear { a, b, at, span } = rule else {
                 continue;
             };
+            if reported.contains(span) {
+                continue;
+            }
             let (Some(pa), Some(pb), Some(h)) = (point(a), point(b), height(at)) else {
                 continue;
             };
@@ -600,6 +669,7 @@ fn collinear_outside(facts: &PoseFacts<'_>, point: &PointIn<'_>) -> Vec<(String,
             if outside <= MAX_OUTSIDE_SEGMENTS {
                 continue;
             }
+            reported.push(*span);
             out.push((
                 joint.name.clone(),
                 collinear_diagnostic(
@@ -872,6 +942,67 @@ mod tests {
             let found = lints_of(&s, &standing(1), Unit::M);
             assert_eq!(found.len(), expected, "at = {h}: {found:?}");
         }
+    }
+
+    /// A `collinear` inside the joint-centre forms is checked too: under
+    /// `P + V`, in a frame's origin under `local`, and in a `let` that two
+    /// joints use (one warning, for the first).
+    #[test]
+    fn a_collinear_inside_other_forms_and_lets_is_checked_once() {
+        let outside = |file: u32| Point::Collinear {
+            a: Box::new(marker("LOW")),
+            b: Box::new(marker("HIGH")),
+            at: ir::Height::Length(ir::Length::Literal {
+                millimetres: 3000.0,
+                span: span(),
+            }),
+            span: Span::new(FileId(file), 0..1),
+        };
+        let vector = || ir::Vector::Difference {
+            a: Box::new(marker("HIGH")),
+            b: Box::new(marker("MID")),
+            span: span(),
+        };
+        let translate = |point: Point| Point::Translate {
+            op: ir::Arith::Add,
+            point: Box::new(point),
+            by: Box::new(vector()),
+            span: span(),
+        };
+        let framed = |origin: Point| Point::Local {
+            frame: Box::new(ir::Frame::Build {
+                origin: Box::new(origin),
+                first: (Axis::X, Box::new(vector())),
+                second: (Axis::Z, Box::new(vector())),
+                span: span(),
+            }),
+            by: [None, None, None],
+            span: span(),
+        };
+        let mut s = human(Axis::Y);
+        s.joints[1].rule = translate(outside(1));
+        assert_eq!(lints_of(&s, &standing(1), Unit::M), ["collinear_outside"]);
+        s.joints[1].rule = framed(outside(1));
+        assert_eq!(lints_of(&s, &standing(1), Unit::M), ["collinear_outside"]);
+        // A point `let` with the rule, used by two joints.
+        s.lets.push(ir::Let {
+            name: "high".into(),
+            name_span: span(),
+            value: ir::Value::Point(outside(1)),
+        });
+        let the_let = || Point::Let {
+            id: ir::LetId(0),
+            span: span(),
+        };
+        s.joints[1].rule = translate(the_let());
+        s.joints[2].rule = the_let();
+        assert_eq!(lints_of(&s, &standing(1), Unit::M), ["collinear_outside"]);
+        // Two rules of their own: two warnings.
+        s.joints[2].rule = outside(2);
+        assert_eq!(
+            lints_of(&s, &standing(1), Unit::M),
+            ["collinear_outside", "collinear_outside"]
+        );
     }
 
     /// Only the `else` alternative that was used is checked.
