@@ -235,3 +235,71 @@ fn cgm_lower_needs_only_the_legs_measurements() {
         "{stderr}"
     );
 }
+
+/// A measurement with no value is E0424 where the skeleton is evaluated
+/// (`check --trc`), and no problem for `check` alone, which evaluates
+/// nothing: a skeleton of subject measurements lints clean in CI.
+#[test]
+fn check_asks_for_a_value_only_when_it_evaluates_on_a_capture() {
+    let folder = Folder::new(None);
+    let check = |args: &[&str]| {
+        let out = Command::new(SKELC)
+            .arg("check")
+            .args(args)
+            .current_dir(folder.path("."))
+            .env("NO_COLOR", "1")
+            .output()
+            .expect("skelc runs");
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, stderr) = check(&["legs.skel", "--deny", "warnings"]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let (code, stderr) = check(&["legs.skel", "--trc", "capture.trc"]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("E0424") && stderr.contains("Drop"),
+        "{stderr}"
+    );
+    let (code, stderr) = check(&["legs.skel", "--trc", "capture.trc", "--param", "Drop=200mm"]);
+    assert_eq!(code, Some(0), "{stderr}");
+}
+
+/// `check --trc` reports what stops `build` on its default pose (the
+/// first complete frame): here a frame whose first axis is zero there.
+#[test]
+fn check_reports_the_frame_failures_that_stop_the_build() {
+    let folder = Folder::new(None);
+    std::fs::write(
+        folder.path("flat.skel"),
+        "skeleton flat {\n    up = y\n    joint root = avg(LASI, RASI) {\n        joint knee = local(frame(origin = LASI, y = LASI - LASI, x = LKNE - LASI), x = 10mm)\n    }\n}\n",
+    )
+    .expect("write the skeleton");
+    let run = |command: &str| {
+        let out = Command::new(SKELC)
+            .args([command, "flat.skel", "--trc", "capture.trc"])
+            .args(if command == "build" {
+                &["-o", "flat.mel"][..]
+            } else {
+                &[][..]
+            })
+            .current_dir(folder.path("."))
+            .env("NO_COLOR", "1")
+            .output()
+            .expect("skelc runs");
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    for command in ["build", "check"] {
+        let (code, stderr) = run(command);
+        assert_eq!(code, Some(1), "{command}: {stderr}");
+        assert!(
+            stderr.contains("error[E0420]: the `frame` of joint `knee` is degenerate in frame 1"),
+            "{command}: {stderr}"
+        );
+    }
+}

@@ -413,12 +413,13 @@ pub fn allowed_by(skeleton: &ir::Skeleton, diagnostic: &Diagnostic) -> bool {
 /// absent marker (the cause is the capture, not each rule).
 const FOREIGN_SHARE: f64 = 0.25;
 
-/// The checks that need only the capture's header: every marker the
-/// skeleton needs (outside an `else` alternative that covers it) is in the
-/// capture, the capture is of the skeleton's protocol at all, and no joint
-/// of a skeleton without a marker set shadows a marker of the capture.
-/// Used by `skelc build` and `skelc check --trc`; lints the skeleton allows
-/// are left out.
+/// The checks that need only the capture's header (and the parameters'
+/// values): every marker the skeleton needs (outside an `else`
+/// alternative that covers it) is in the capture, the capture is of the
+/// skeleton's protocol at all, no joint of a skeleton without a marker set
+/// shadows a marker of the capture, and every parameter the joints need
+/// has a value (E0424). Used by `skelc build` and `skelc check --trc`;
+/// lints the skeleton allows are left out.
 pub fn check_capture(
     skeleton: &ir::Skeleton,
     header: &TrcHeader,
@@ -441,6 +442,7 @@ pub fn check_capture(
         &Needed::new(skeleton, header, params),
         header,
     ));
+    out.extend(params_without_value(skeleton, params));
     out.retain(|d| !allowed_by(skeleton, d));
     out
 }
@@ -816,7 +818,6 @@ fn evaluate_standing<R: FrameSource>(
 ) -> (Option<PosedSkeleton>, Vec<Diagnostic>) {
     let header = reader.header().clone();
     let mut diagnostics = check_capture(skeleton, &header, params);
-    diagnostics.extend(params_without_value(skeleton, params));
     if diagnostics.iter().any(Diagnostic::is_error) {
         return (None, diagnostics);
     }
@@ -1182,9 +1183,10 @@ fn pose_sanity(
 
 /// The pose sanity lints of `skeleton` on the first complete frame of the
 /// capture behind `reader` (what `build` warns about with its default
-/// pose), for `skelc check --trc`. Errors and the other lints of that
-/// evaluation are left to the whole-capture checks; a skeleton that cannot
-/// be evaluated there has no pose to check.
+/// pose), and the errors of that frame's evaluation that would stop the
+/// build (a degenerate `frame`, an impossible `chord`, ...), for `skelc
+/// check --trc`. The capture's and the header's problems, and the other
+/// lints of that evaluation, are left to the whole-capture checks.
 pub fn first_frame_sanity<R: FrameSource>(
     skeleton: &ir::Skeleton,
     reader: R,
@@ -1196,15 +1198,24 @@ pub fn first_frame_sanity<R: FrameSource>(
         capture_up,
         ..Options::default()
     };
-    let (posed, diagnostics) = evaluate(skeleton, reader, sources, &options, params);
-    if posed.is_none() {
-        return Vec::new();
-    }
+    let (_, diagnostics) = evaluate(skeleton, reader, sources, &options, params);
     diagnostics
         .into_iter()
-        .filter(|d| sanity::CODES.contains(&d.code))
+        .filter(|d| sanity::CODES.contains(&d.code) || FRAME_FAILURES.contains(&d.code))
         .collect()
 }
+
+/// The errors of one capture frame's evaluation (not of the capture's
+/// header, which the checks before it report): on `build`'s default pose
+/// they stop the build, so `check --trc` reports them too.
+const FRAME_FAILURES: [&codes::Code; 6] = [
+    &codes::DEGENERATE_COLLINEAR,
+    &codes::NON_FINITE_RESULT,
+    &codes::DEGENERATE_FRAME,
+    &codes::PARALLEL_CROSS,
+    &codes::IMPOSSIBLE_CHORD,
+    &codes::DEGENERATE_CHORD,
+];
 
 fn marker_list(names: &[&str]) -> String {
     format!(
