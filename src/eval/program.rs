@@ -637,6 +637,64 @@ fn fill<T>(out: &mut Lanes<T>, lanes: usize, value: impl Fn(usize) -> (State, T)
     }
 }
 
+// The operations that always have a value, lane by lane without a
+// branch: the state is the worst of the operands' states, and the value
+// is computed whatever they are (a lane that is not known is never read
+// as a value).
+
+#[inline(always)]
+fn map1<A: Copy, T>(out: &mut Lanes<T>, lanes: usize, a: &Lanes<A>, f: impl Fn(A) -> T) {
+    for l in 0..lanes.min(LANES) {
+        out.states[l] = a.states[l];
+        out.values[l] = f(a.values[l]);
+    }
+}
+
+#[inline(always)]
+fn map2<A: Copy, B: Copy, T>(
+    out: &mut Lanes<T>,
+    lanes: usize,
+    (a, b): (&Lanes<A>, &Lanes<B>),
+    f: impl Fn(A, B) -> T,
+) {
+    for l in 0..lanes.min(LANES) {
+        out.states[l] = a.states[l].max(b.states[l]);
+        out.values[l] = f(a.values[l], b.values[l]);
+    }
+}
+
+#[inline(always)]
+fn map3<A: Copy, B: Copy, C: Copy, T>(
+    out: &mut Lanes<T>,
+    lanes: usize,
+    (a, b, c): (&Lanes<A>, &Lanes<B>, &Lanes<C>),
+    f: impl Fn(A, B, C) -> T,
+) {
+    for l in 0..lanes.min(LANES) {
+        out.states[l] = a.states[l].max(b.states[l]).max(c.states[l]);
+        out.values[l] = f(a.values[l], b.values[l], c.values[l]);
+    }
+}
+
+/// [`map2`] of a value and the three coordinates of `offset` or `local`.
+#[inline(always)]
+fn map_along<A: Copy, T>(
+    out: &mut Lanes<T>,
+    lanes: usize,
+    a: &Lanes<A>,
+    [x, y, z]: [&Lanes<f64>; 3],
+    f: impl Fn(A, DVec3) -> T,
+) {
+    for l in 0..lanes.min(LANES) {
+        let state = x.states[l].max(y.states[l]).max(z.states[l]);
+        out.states[l] = a.states[l].max(state);
+        out.values[l] = f(
+            a.values[l],
+            DVec3::new(x.values[l], y.values[l], z.values[l]),
+        );
+    }
+}
+
 // Each instruction is one loop over the lanes: the value of each from its
 // operands, the worst of their states unless all are known (an `else`
 // chooses instead).
@@ -659,10 +717,6 @@ impl View<'_> {
     }
 
     fn vec3_op(&self, op: Op, out: &mut Lanes<DVec3>, lanes: usize) {
-        let vector = |[x, y, z]: [&Lanes<f64>; 3], l: usize| {
-            let state = x.states[l].max(y.states[l]).max(z.states[l]);
-            (state, DVec3::new(x.values[l], y.values[l], z.values[l]))
-        };
         match op {
             Op::Joint(r) => {
                 let r = self.v(r);
@@ -697,44 +751,32 @@ impl View<'_> {
                 })
             }
             Op::Lerp(a, b, t) => {
-                let (a, b, t) = (self.v(a), self.v(b), self.s(t));
-                fill(out, lanes, |l| {
-                    known3(at(a, l), at(b, l), at(t, l), |a, b, t| {
-                        Some(a + t * (b - a))
-                    })
-                })
+                let operands = (self.v(a), self.v(b), self.s(t));
+                map3(out, lanes, operands, |a, b, t| a + t * (b - a))
             }
             Op::Offset(p, by) => {
                 let (p, by) = (self.v(p), self.components(by));
-                fill(out, lanes, |l| {
-                    known2(at(p, l), vector(by, l), |p, shift| Some(p + shift))
-                })
+                map_along(out, lanes, p, by, |p, shift| p + shift)
             }
             Op::Build(c) => {
-                let c = self.components(c);
-                fill(out, lanes, |l| vector(c, l))
+                let [x, y, z] = self.components(c);
+                map3(out, lanes, (x, y, z), DVec3::new)
             }
             Op::ElseVec3(a, b) => {
                 let (a, b) = (self.v(a), self.v(b));
                 fill(out, lanes, |l| else_of(at(a, l), at(b, l)))
             }
             Op::Translate(p, by, subtract) => {
-                let (p, by) = (self.v(p), self.v(by));
-                fill(out, lanes, |l| {
-                    known2(at(p, l), at(by, l), |p, by| {
-                        Some(if subtract { p - by } else { p + by })
-                    })
-                })
+                let operands = (self.v(p), self.v(by));
+                match subtract {
+                    true => map2(out, lanes, operands, |p, by| p - by),
+                    false => map2(out, lanes, operands, |p, by| p + by),
+                }
             }
-            Op::Origin(frame) => {
-                let frame = self.f(frame);
-                fill(out, lanes, |l| known1(at(frame, l), |f| Some(f.origin)))
-            }
+            Op::Origin(frame) => map1(out, lanes, self.f(frame), |f| f.origin),
             Op::Local(frame, by) => {
                 let (frame, by) = (self.f(frame), self.components(by));
-                fill(out, lanes, |l| {
-                    known2(at(frame, l), vector(by, l), |f, along| Some(f.at(along)))
-                })
+                map_along(out, lanes, frame, by, |f, along| f.at(along))
             }
             Op::Chord(m, t, q, d) => {
                 let (m, t, q, d) = (self.v(m), self.v(t), self.v(q), self.s(d));
@@ -743,38 +785,25 @@ impl View<'_> {
                     known2(place, at(d, l), |(m, t, q), d| chord(m, t, q, d).ok())
                 })
             }
-            Op::Difference(a, b) => {
-                let (a, b) = (self.v(a), self.v(b));
-                fill(out, lanes, |l| {
-                    known2(at(a, l), at(b, l), |a, b| Some(a - b))
-                })
-            }
-            Op::NegateVec3(a) => {
-                let a = self.v(a);
-                fill(out, lanes, |l| known1(at(a, l), |a| Some(-a)))
-            }
+            Op::Difference(a, b) => map2(out, lanes, (self.v(a), self.v(b)), |a, b| a - b),
+            Op::NegateVec3(a) => map1(out, lanes, self.v(a), |a| -a),
             Op::SumVec3(a, b, subtract) => {
-                let (a, b) = (self.v(a), self.v(b));
-                fill(out, lanes, |l| {
-                    known2(at(a, l), at(b, l), |a, b| {
-                        Some(if subtract { a - b } else { a + b })
-                    })
-                })
+                let operands = (self.v(a), self.v(b));
+                match subtract {
+                    true => map2(out, lanes, operands, |a, b| a - b),
+                    false => map2(out, lanes, operands, |a, b| a + b),
+                }
             }
             Op::Scale(a, n, divide) => {
-                let (a, n) = (self.v(a), self.s(n));
-                fill(out, lanes, |l| {
-                    known2(at(a, l), at(n, l), |a, n| {
-                        Some(if divide { a / n } else { a * n })
-                    })
-                })
+                let operands = (self.v(a), self.s(n));
+                match divide {
+                    true => map2(out, lanes, operands, |a, n| a / n),
+                    false => map2(out, lanes, operands, |a, n| a * n),
+                }
             }
-            Op::Along(d, length) => {
-                let (d, length) = (self.v(d), self.s(length));
-                fill(out, lanes, |l| {
-                    known2(at(d, l), at(length, l), |d, length| Some(d * length))
-                })
-            }
+            Op::Along(d, length) => map2(out, lanes, (self.v(d), self.s(length)), |d, length| {
+                d * length
+            }),
             Op::Cross(a, b) => {
                 let (a, b) = (self.v(a), self.v(b));
                 fill(out, lanes, |l| known2(at(a, l), at(b, l), unit_cross))
@@ -797,40 +826,24 @@ impl View<'_> {
                     known1(at(p, l), |p| p.to_array().get(axis as usize).copied())
                 })
             }
-            Op::NegateScalar(a) => {
-                let a = self.s(a);
-                fill(out, lanes, |l| known1(at(a, l), |a| Some(-a)))
-            }
+            Op::NegateScalar(a) => map1(out, lanes, self.s(a), |a| -a),
             Op::Arith(op, a, b) => {
-                let (a, b) = (self.s(a), self.s(b));
-                fill(out, lanes, |l| {
-                    known2(at(a, l), at(b, l), |a, b| {
-                        Some(match op {
-                            Arith::Add => a + b,
-                            Arith::Sub => a - b,
-                            Arith::Mul => a * b,
-                            Arith::Div => a / b,
-                        })
-                    })
-                })
+                let operands = (self.s(a), self.s(b));
+                match op {
+                    Arith::Add => map2(out, lanes, operands, |a, b| a + b),
+                    Arith::Sub => map2(out, lanes, operands, |a, b| a - b),
+                    Arith::Mul => map2(out, lanes, operands, |a, b| a * b),
+                    Arith::Div => map2(out, lanes, operands, |a, b| a / b),
+                }
             }
-            Op::Dist(a, b) => {
-                let (a, b) = (self.v(a), self.v(b));
-                fill(out, lanes, |l| {
-                    known2(at(a, l), at(b, l), |a, b| Some(a.distance(b)))
-                })
-            }
+            Op::Dist(a, b) => map2(out, lanes, (self.v(a), self.v(b)), |a, b| a.distance(b)),
             Op::Function(function, x) => {
                 let x = self.s(x);
-                fill(out, lanes, |l| {
-                    known1(at(x, l), |x| {
-                        Some(match function {
-                            NumberFunction::Sin => x.sin(),
-                            NumberFunction::Cos => x.cos(),
-                            NumberFunction::Sqrt => x.sqrt(),
-                        })
-                    })
-                })
+                match function {
+                    NumberFunction::Sin => map1(out, lanes, x, f64::sin),
+                    NumberFunction::Cos => map1(out, lanes, x, f64::cos),
+                    NumberFunction::Sqrt => map1(out, lanes, x, f64::sqrt),
+                }
             }
             Op::ElseScalar(a, b) => {
                 let (a, b) = (self.s(a), self.s(b));
