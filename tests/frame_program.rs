@@ -10,15 +10,13 @@
 
 mod eval_support;
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use glam::DVec3;
-use skelc::capture::{self, Frame, FrameSource, OpenOptions, TrcHeader, TrcReader};
+use skelc::capture::{self, Frame, FrameSource, OpenOptions, TrcReader};
 use skelc::eval::frames::{Evaluated, FrameEvaluator};
-use skelc::eval::params::{ParamValues, UsedParam};
-use skelc::eval::rules::{Compiler, Evaluator};
-use skelc::eval::{self, MayaUp, Options, PoseChoice, PosedSkeleton, SceneSpace};
+use skelc::eval::params::ParamValues;
+use skelc::eval::{self, MayaUp, Options, PoseChoice, PosedSkeleton};
 use skelc::resolve::{self, ir, NoFiles};
 use skelc::source::SourceMap;
 use skelc::syntax::{self, ast::Unit};
@@ -75,79 +73,6 @@ impl Random {
     }
 }
 
-/// The rule trees' values of one frame, as the animate pass computed them
-/// before it had a program: each joint in evaluation order from the
-/// joints before it, then the extra points; into scene space.
-fn by_rule_trees(
-    skeleton: &ir::Skeleton,
-    points: &[ir::Point],
-    header: &TrcHeader,
-    evaluator: &FrameEvaluator,
-    space: SceneSpace,
-    params: &[UsedParam],
-    frame: &Frame,
-) -> Evaluated {
-    let slots: HashMap<String, usize> = evaluator
-        .markers()
-        .iter()
-        .enumerate()
-        .map(|(slot, &column)| (header.markers[column].name.clone(), slot))
-        .collect();
-    let cells: Vec<Option<DVec3>> = evaluator
-        .markers()
-        .iter()
-        .map(|&column| frame.positions[column].filter(|p| p.is_finite()))
-        .collect();
-    let values: Vec<f64> = (0..skeleton.params.len())
-        .map(|i| params.get(i).map_or(f64::NAN, |p| p.value))
-        .collect();
-    let up = space.capture_up.index();
-    let compiler = Compiler {
-        slots: &slots,
-        per_mm: 1.0 / header.units.in_mm(),
-        up,
-        lets: &skeleton.lets,
-        params: &values,
-    };
-    let mut positions = vec![None; skeleton.joints.len()];
-    for id in &skeleton.eval_order {
-        let rule = compiler.point(&skeleton.joints[id.index()].rule);
-        let value = Evaluator {
-            cells: &cells,
-            joints: &positions,
-            up,
-        }
-        .point(&rule);
-        positions[id.index()] = value.ok().filter(|p| p.is_finite());
-    }
-    let tree = Evaluator {
-        cells: &cells,
-        joints: &positions,
-        up,
-    };
-    Evaluated {
-        joints: positions
-            .iter()
-            .map(|p| p.map(|p| space.to_scene(p)).filter(|p| p.is_finite()))
-            .collect(),
-        points: points
-            .iter()
-            .map(|p| {
-                let value = tree.point(&compiler.point(p)).ok();
-                value.filter(|p| p.is_finite()).map(|p| space.to_scene(p))
-            })
-            .collect(),
-    }
-}
-
-/// The bits of each value, so that -0.0 and 0.0 differ too.
-fn bits(values: &[Option<DVec3>]) -> Vec<Option<[u64; 3]>> {
-    values
-        .iter()
-        .map(|v| v.map(|p| p.to_array().map(f64::to_bits)))
-        .collect()
-}
-
 /// What the comparison met: frames, and joint values known and not.
 #[derive(Debug, Default)]
 struct Seen {
@@ -195,7 +120,7 @@ fn compare<R: FrameSource>(
     let mut out = Evaluated::default();
     for (frame, batched) in frames.iter().zip(&together) {
         evaluator.evaluate(frame, &mut out);
-        let expected = by_rule_trees(
+        let expected = eval_support::by_rule_trees(
             skeleton,
             &points,
             &header,
@@ -205,27 +130,27 @@ fn compare<R: FrameSource>(
             frame,
         );
         assert_eq!(
-            bits(&out.joints),
-            bits(&expected.joints),
+            eval_support::bits(&out.joints),
+            eval_support::bits(&expected.joints),
             "joints of frame {}",
             frame.number
         );
         assert_eq!(
-            bits(&out.points),
-            bits(&expected.points),
+            eval_support::bits(&out.points),
+            eval_support::bits(&expected.points),
             "points of frame {}",
             frame.number
         );
         if wanted(frame) {
             assert_eq!(
-                bits(&batched.joints),
-                bits(&expected.joints),
+                eval_support::bits(&batched.joints),
+                eval_support::bits(&expected.joints),
                 "batched {}",
                 frame.number
             );
             assert_eq!(
-                bits(&batched.points),
-                bits(&expected.points),
+                eval_support::bits(&batched.points),
+                eval_support::bits(&expected.points),
                 "batched {}",
                 frame.number
             );

@@ -8,6 +8,8 @@
 
 #[path = "c3d_support/mod.rs"]
 mod c3d_support;
+#[path = "eval_support/mod.rs"]
+mod eval_support;
 #[path = "fuzz/harness.rs"]
 mod harness;
 
@@ -901,8 +903,66 @@ fn build_once(input: &[u8]) -> Result<(Vec<String>, Vec<Diagnostic>, SourceMap),
             &mut diagnostics,
             &mut mels,
         )?;
+        program_matches_the_rule_trees(skeleton, &posed, trc, &mut sources)?;
     }
     Ok((mels, diagnostics, sources))
+}
+
+/// The animate pass's program (`eval::program`) gives the rule trees'
+/// values bit for bit on every frame of the capture, one frame at a time
+/// and the whole capture at once.
+fn program_matches_the_rule_trees(
+    skeleton: &skelc::resolve::ir::Skeleton,
+    posed: &skelc::eval::PosedSkeleton,
+    trc: &[u8],
+    sources: &mut SourceMap,
+) -> Result<(), Finding> {
+    use skelc::eval::frames::{Evaluated, FrameEvaluator};
+    let Ok((mut reader, _)) = TrcReader::open("fuzz.trc", trc, sources) else {
+        return Ok(());
+    };
+    let header = reader.header().clone();
+    let points: Vec<skelc::resolve::ir::Point> = skeleton
+        .joints
+        .iter()
+        .flat_map(|j| std::iter::once(&j.rule).chain(j.orient.points()))
+        .cloned()
+        .collect();
+    let mut evaluator = FrameEvaluator::new(skeleton, &points, &header, posed.space, &posed.params);
+    let mut frames = Vec::new();
+    let mut frame = Frame::default();
+    while let Ok(true) = reader.next_frame(&mut frame, sources) {
+        frames.push(frame.clone());
+    }
+    let mut together = vec![Evaluated::default(); frames.len()];
+    evaluator.evaluate_frames(&frames, &mut together, |_| true);
+    let mut one = Evaluated::default();
+    for (frame, batched) in frames.iter().zip(&together) {
+        evaluator.evaluate(frame, &mut one);
+        let expected = eval_support::by_rule_trees(
+            skeleton,
+            &points,
+            &header,
+            &evaluator,
+            posed.space,
+            &posed.params,
+            frame,
+        );
+        for (what, got) in [("one frame", &one), ("batched", batched)] {
+            let same = eval_support::bits(&got.joints) == eval_support::bits(&expected.joints)
+                && eval_support::bits(&got.points) == eval_support::bits(&expected.points);
+            if !same {
+                return Err(Finding::new(
+                    "program",
+                    format!(
+                        "frame {} ({what}): the program gives {:?}, the rule trees {:?}",
+                        frame.number, got, expected
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `build --animate` in-process on every frame, with every emit kind: the
@@ -1251,6 +1311,12 @@ fn generate_build(rng: &mut Rng) -> Vec<u8> {
         marker(rng)
     ));
     skel.push_str("        }\n        joint mid = collinear(root, knee, at = RKNE)\n");
+    // An `else` whose first alternative is the hostile name, which the
+    // capture lacks (the random choices of the rest stay as they were).
+    let absent = breaker.replace('\\', "\\\\").replace('"', "\\\"");
+    skel.push_str(&format!(
+        "        joint spare = \"{absent}\" else lerp(LASI, mid, 0.25)\n"
+    ));
     // The joint-centre forms, on the same hostile capture: frames, chords
     // and cross products that may be degenerate in either frame.
     let axes = *rng.pick(&[

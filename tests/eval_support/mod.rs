@@ -233,3 +233,76 @@ pub fn assert_close(actual: [f64; 3], expected: [f64; 3]) {
         assert!((a - e).abs() < 1e-9, "{actual:?} != {expected:?}");
     }
 }
+
+/// The rule trees' values of one frame, as the animate pass computed them
+/// before it had a program: each joint in evaluation order from the
+/// joints before it, then the extra points; into scene space.
+pub fn by_rule_trees(
+    skeleton: &skelc::resolve::ir::Skeleton,
+    points: &[skelc::resolve::ir::Point],
+    header: &skelc::capture::TrcHeader,
+    evaluator: &skelc::eval::frames::FrameEvaluator,
+    space: skelc::eval::SceneSpace,
+    params: &[skelc::eval::params::UsedParam],
+    frame: &skelc::capture::Frame,
+) -> skelc::eval::frames::Evaluated {
+    let slots: std::collections::HashMap<String, usize> = evaluator
+        .markers()
+        .iter()
+        .enumerate()
+        .map(|(slot, &column)| (header.markers[column].name.clone(), slot))
+        .collect();
+    let cells: Vec<Option<glam::DVec3>> = evaluator
+        .markers()
+        .iter()
+        .map(|&column| frame.positions[column].filter(|p| p.is_finite()))
+        .collect();
+    let values: Vec<f64> = (0..skeleton.params.len())
+        .map(|i| params.get(i).map_or(f64::NAN, |p| p.value))
+        .collect();
+    let up = space.capture_up.index();
+    let compiler = skelc::eval::rules::Compiler {
+        slots: &slots,
+        per_mm: 1.0 / header.units.in_mm(),
+        up,
+        lets: &skeleton.lets,
+        params: &values,
+    };
+    let mut positions = vec![None; skeleton.joints.len()];
+    for id in &skeleton.eval_order {
+        let rule = compiler.point(&skeleton.joints[id.index()].rule);
+        let value = skelc::eval::rules::Evaluator {
+            cells: &cells,
+            joints: &positions,
+            up,
+        }
+        .point(&rule);
+        positions[id.index()] = value.ok().filter(|p| p.is_finite());
+    }
+    let tree = skelc::eval::rules::Evaluator {
+        cells: &cells,
+        joints: &positions,
+        up,
+    };
+    skelc::eval::frames::Evaluated {
+        joints: positions
+            .iter()
+            .map(|p| p.map(|p| space.to_scene(p)).filter(|p| p.is_finite()))
+            .collect(),
+        points: points
+            .iter()
+            .map(|p| {
+                let value = tree.point(&compiler.point(p)).ok();
+                value.filter(|p| p.is_finite()).map(|p| space.to_scene(p))
+            })
+            .collect(),
+    }
+}
+
+/// The bits of each value, so that -0.0 and 0.0 differ too.
+pub fn bits(values: &[Option<glam::DVec3>]) -> Vec<Option<[u64; 3]>> {
+    values
+        .iter()
+        .map(|v| v.map(|p| p.to_array().map(f64::to_bits)))
+        .collect()
+}
