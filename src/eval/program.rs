@@ -11,9 +11,12 @@
 //! each.
 //!
 //! The program computes exactly what [`super::rules::Evaluator`] computes,
-//! with the same arithmetic in the same order (the geometry helpers are
-//! shared), so the animate pass gives the values of the rest pose's
-//! evaluation bit for bit. Only the reason of a failure is dropped: a
+//! with the same arithmetic in the same order, so the animate pass gives
+//! the values of the rest pose's evaluation bit for bit. The geometry
+//! helpers are shared, except that `chord` and `frame`, the costly ones,
+//! are written again over arrays of lanes (so that two frames share each
+//! square root and division instruction); `tests/frame_program.rs` and the
+//! fuzz `build` target hold them to the trees' bits. Only the reason of a failure is dropped: a
 //! register knows whether a marker is missing (which an `else` covers) or
 //! the value failed otherwise (which it does not), not which marker.
 //! Both alternatives of an `else` are computed; with no side effects that
@@ -24,8 +27,8 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 use super::rules::{
-    chord, collinear, orthonormal, unit_cross, Axes, FrameRule, Height, Length, Number, Rule,
-    Vector,
+    collinear, completed, unit_cross, Axes, FrameRule, Height, Length, Number, Rule, Vector,
+    PARALLEL_RATIO,
 };
 use crate::resolve::ir::{Arith, NumberFunction};
 
@@ -779,11 +782,8 @@ impl View<'_> {
                 map_along(out, lanes, frame, by, |f, along| f.at(along))
             }
             Op::Chord(m, t, q, d) => {
-                let (m, t, q, d) = (self.v(m), self.v(t), self.v(q), self.s(d));
-                fill(out, lanes, |l| {
-                    let place = known3(at(m, l), at(t, l), at(q, l), |m, t, q| Some((m, t, q)));
-                    known2(place, at(d, l), |(m, t, q), d| chord(m, t, q, d).ok())
-                })
+                let operands = (self.v(m), self.v(t), self.v(q), self.s(d));
+                chord_lanes(out, lanes, operands)
             }
             Op::Difference(a, b) => map2(out, lanes, (self.v(a), self.v(b)), |a, b| a - b),
             Op::NegateVec3(a) => map1(out, lanes, self.v(a), |a| -a),
@@ -861,12 +861,8 @@ impl View<'_> {
                 second,
             } => {
                 let (origin, v1, v2) = (self.v(origin), self.v(first.1), self.v(second.1));
-                fill(out, lanes, |l| {
-                    known3(at(origin, l), at(v1, l), at(v2, l), |origin, v1, v2| {
-                        let axes = orthonormal(first.0 as usize, v1, second.0 as usize, v2)?;
-                        Some(Axes { origin, axes })
-                    })
-                })
+                let axes = (usize::from(first.0), usize::from(second.0));
+                frame_lanes(out, lanes, (origin, v1, v2), axes)
             }
             Op::ElseFrame(a, b) => {
                 let (a, b) = (self.f(a), self.f(b));
@@ -902,4 +898,158 @@ fn known3<A, B, C, T: Default>(
     known1((a.0.max(b.0).max(c.0), (a.1, b.1, c.1)), |(a, b, c)| {
         f(a, b, c)
     })
+}
+
+/// The components of one register's lanes, an array each, so that the
+/// arithmetic over them can work on several frames per instruction.
+struct Columns {
+    x: [f64; LANES],
+    y: [f64; LANES],
+    z: [f64; LANES],
+}
+
+impl Columns {
+    fn of(register: &Lanes<DVec3>) -> Columns {
+        let mut out = Columns {
+            x: [0.0; LANES],
+            y: [0.0; LANES],
+            z: [0.0; LANES],
+        };
+        for (l, v) in register.values.iter().enumerate() {
+            out.x[l] = v.x;
+            out.y[l] = v.y;
+            out.z[l] = v.z;
+        }
+        out
+    }
+}
+
+/// `(a.x * b.x + a.y * b.y) + a.z * b.z`, in `DVec3::dot`'s order.
+#[inline(always)]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] * b[0]) + (a[1] * b[1]) + (a[2] * b[2])
+}
+
+/// [`super::rules::chord`] on every lane: its arithmetic, operation for
+/// operation in the same order, over arrays and without a branch, so that
+/// the square roots and divisions of two frames go through one
+/// instruction; a lane whose chord has no point is failed.
+/// `tests/frame_program.rs` holds the two to the same bits.
+// The lane loops index several arrays by the lane: a counted loop over
+// them is what the compiler turns into instructions on two frames.
+#[allow(clippy::needless_range_loop)]
+fn chord_lanes(
+    out: &mut Lanes<DVec3>,
+    lanes: usize,
+    (m, t, q, d): (&Lanes<DVec3>, &Lanes<DVec3>, &Lanes<DVec3>, &Lanes<f64>),
+) {
+    let (mc, tc, qc) = (Columns::of(m), Columns::of(t), Columns::of(q));
+    let mut result = Columns {
+        x: [0.0; LANES],
+        y: [0.0; LANES],
+        z: [0.0; LANES],
+    };
+    let mut has_point = [false; LANES];
+    for l in 0..LANES {
+        let (mx, my, mz) = (mc.x[l], mc.y[l], mc.z[l]);
+        let depth = d.values[l];
+        let v = [tc.x[l] - mx, tc.y[l] - my, tc.z[l] - mz];
+        let distance = dot(v, v).sqrt();
+        let e = [v[0] / distance, v[1] / distance, v[2] / distance];
+        let w = [qc.x[l] - mx, qc.y[l] - my, qc.z[l] - mz];
+        let along = dot(w, e);
+        let off = [
+            w[0] - along * e[0],
+            w[1] - along * e[1],
+            w[2] - along * e[2],
+        ];
+        let off_line = dot(off, off).sqrt();
+        has_point[l] = distance > depth.abs()
+            && off_line * off_line > PARALLEL_RATIO * PARALLEL_RATIO * dot(w, w);
+        let n = [off[0] / off_line, off[1] / off_line, off[2] / off_line];
+        let ratio = depth / distance;
+        let toward = depth * depth / distance;
+        let aside = depth * (1.0 - ratio * ratio).sqrt();
+        result.x[l] = (mx + toward * e[0]) - aside * n[0];
+        result.y[l] = (my + toward * e[1]) - aside * n[1];
+        result.z[l] = (mz + toward * e[2]) - aside * n[2];
+    }
+    for l in 0..lanes.min(LANES) {
+        let state = m.states[l]
+            .max(t.states[l])
+            .max(q.states[l])
+            .max(d.states[l]);
+        out.states[l] = match state {
+            State::Known if !has_point[l] => State::Failed,
+            state => state,
+        };
+        out.values[l] = DVec3::new(result.x[l], result.y[l], result.z[l]);
+    }
+}
+
+/// [`super::rules::orthonormal`] on every lane, as [`chord_lanes`] is
+/// `chord`: the normalisations over arrays, then each lane's axes
+/// completed; a lane whose vectors are zero or parallel is failed.
+// The lane loops index several arrays by the lane: a counted loop over
+// them is what the compiler turns into instructions on two frames.
+#[allow(clippy::needless_range_loop)]
+fn frame_lanes(
+    out: &mut Lanes<Axes>,
+    lanes: usize,
+    (origin, v1, v2): (&Lanes<DVec3>, &Lanes<DVec3>, &Lanes<DVec3>),
+    (i1, i2): (usize, usize),
+) {
+    let (a, b) = (Columns::of(v1), Columns::of(v2));
+    let mut e1 = Columns {
+        x: [0.0; LANES],
+        y: [0.0; LANES],
+        z: [0.0; LANES],
+    };
+    let mut e2 = Columns {
+        x: [0.0; LANES],
+        y: [0.0; LANES],
+        z: [0.0; LANES],
+    };
+    let mut spans = [false; LANES];
+    for l in 0..LANES {
+        let v = [a.x[l], a.y[l], a.z[l]];
+        let u = [b.x[l], b.y[l], b.z[l]];
+        let l1 = dot(v, v).sqrt();
+        let bound = PARALLEL_RATIO * PARALLEL_RATIO * dot(v, v) * dot(u, u);
+        // `v x u` as `DVec3::cross` writes it.
+        let c = [
+            v[1] * u[2] - u[1] * v[2],
+            v[2] * u[0] - u[2] * v[0],
+            v[0] * u[1] - u[0] * v[1],
+        ];
+        spans[l] = l1 > 0.0 && dot(c, c) > bound;
+        let first = [v[0] / l1, v[1] / l1, v[2] / l1];
+        let along = dot(u, first);
+        let w = [
+            u[0] - along * first[0],
+            u[1] - along * first[1],
+            u[2] - along * first[2],
+        ];
+        let length = dot(w, w).sqrt();
+        e1.x[l] = first[0];
+        e1.y[l] = first[1];
+        e1.z[l] = first[2];
+        e2.x[l] = w[0] / length;
+        e2.y[l] = w[1] / length;
+        e2.z[l] = w[2] / length;
+    }
+    let axes_exist = i1 != i2 && i1 <= 2 && i2 <= 2;
+    for l in 0..lanes.min(LANES) {
+        let state = origin.states[l].max(v1.states[l]).max(v2.states[l]);
+        out.states[l] = match state {
+            State::Known if !(spans[l] && axes_exist) => State::Failed,
+            state => state,
+        };
+        let first = DVec3::new(e1.x[l], e1.y[l], e1.z[l]);
+        let second = DVec3::new(e2.x[l], e2.y[l], e2.z[l]);
+        out.values[l] = Axes {
+            origin: origin.values[l],
+            axes: completed(i1, first, i2, second),
+        };
+    }
 }

@@ -882,12 +882,18 @@ pub fn orthonormal(i1: usize, v1: DVec3, i2: usize, v2: DVec3) -> Option<[DVec3;
     let e1 = v1 / l1;
     let w = v2 - v2.dot(e1) * e1;
     let e2 = w / w.length();
+    Some(completed(i1, e1, i2, e2))
+}
+
+/// The axes with `e1` as axis `i1`, `e2` as axis `i2` (two different
+/// axes, each below 3) and the third completing the right-handed frame.
+pub fn completed(i1: usize, e1: DVec3, i2: usize, e2: DVec3) -> [DVec3; 3] {
     let mut axes = [DVec3::ZERO; 3];
-    axes[i1] = e1;
-    axes[i2] = e2;
-    let k = 3 - i1 - i2;
+    axes[i1 % 3] = e1;
+    axes[i2 % 3] = e2;
+    let k = (3 - i1 % 3 - i2 % 3) % 3;
     axes[k] = axes[(k + 1) % 3].cross(axes[(k + 2) % 3]);
-    Some(axes)
+    axes
 }
 
 /// Why a `chord` has no point: the depth is not below the marker's
