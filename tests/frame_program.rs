@@ -92,12 +92,7 @@ fn compare<R: FrameSource>(
     mut disturb: impl FnMut(&mut Frame),
 ) -> Seen {
     let header = reader.header().clone();
-    let points: Vec<ir::Point> = skeleton
-        .joints
-        .iter()
-        .flat_map(|j| std::iter::once(&j.rule).chain(j.orient.points()))
-        .cloned()
-        .collect();
+    let points = eval_support::rules_and_orient_points(skeleton);
     let mut evaluator = FrameEvaluator::new(skeleton, &points, &header, posed.space, &posed.params);
     let mut frames = Vec::new();
     let mut frame = Frame::default();
@@ -283,11 +278,13 @@ fn std_skeleton<R: FrameSource>(
     }
 }
 
-#[test]
-fn std_cgm_gives_the_rule_trees_values_on_the_vicon_trial_with_gaps() {
-    let open = |sources: &mut SourceMap| {
-        let path = "tests/data/c3d/pycgm_59993_Frame_Static.c3d";
-        let file = std::fs::File::open(Path::new(ROOT).join(path)).expect("vendored");
+/// Opens the capture at `path` (from the repository's root) each time it
+/// is called.
+fn opener(
+    path: &'static str,
+) -> impl Fn(&mut SourceMap) -> capture::CaptureReader<std::io::BufReader<std::fs::File>> {
+    move |sources: &mut SourceMap| {
+        let file = std::fs::File::open(Path::new(ROOT).join(path)).expect("the capture");
         capture::open(
             path,
             std::io::BufReader::new(file),
@@ -296,7 +293,12 @@ fn std_cgm_gives_the_rule_trees_values_on_the_vicon_trial_with_gaps() {
         )
         .expect("the trial opens")
         .0
-    };
+    }
+}
+
+#[test]
+fn std_cgm_gives_the_rule_trees_values_on_the_vicon_trial_with_gaps() {
+    let open = opener("tests/data/c3d/pycgm_59993_Frame_Static.c3d");
     let params = |skeleton: &ir::Skeleton, sources: &mut SourceMap| {
         let args = skelc::cli::params::ParamArgs {
             param: Vec::new(),
@@ -311,18 +313,7 @@ fn std_cgm_gives_the_rule_trees_values_on_the_vicon_trial_with_gaps() {
 
 #[test]
 fn std_human_gives_the_rule_trees_values_on_its_walking_trial_with_gaps() {
-    let open = |sources: &mut SourceMap| {
-        let path = "examples/std-human/nimble_WeirdFormatTests_markers.trc";
-        let file = std::fs::File::open(Path::new(ROOT).join(path)).expect("shipped");
-        capture::open(
-            path,
-            std::io::BufReader::new(file),
-            sources,
-            OpenOptions::default(),
-        )
-        .expect("the trial opens")
-        .0
-    };
+    let open = opener("examples/std-human/nimble_WeirdFormatTests_markers.trc");
     let params =
         |skeleton: &ir::Skeleton, _: &mut SourceMap| ParamValues::defaults(skeleton.params.len());
     let seeds = [(11, 0.0, 0.0), (12, 0.05, 0.0), (13, 0.02, 0.02)];

@@ -922,12 +922,7 @@ fn program_matches_the_rule_trees(
         return Ok(());
     };
     let header = reader.header().clone();
-    let points: Vec<skelc::resolve::ir::Point> = skeleton
-        .joints
-        .iter()
-        .flat_map(|j| std::iter::once(&j.rule).chain(j.orient.points()))
-        .cloned()
-        .collect();
+    let points = eval_support::rules_and_orient_points(skeleton);
     let mut evaluator = FrameEvaluator::new(skeleton, &points, &header, posed.space, &posed.params);
     let mut frames = Vec::new();
     let mut frame = Frame::default();

@@ -909,12 +909,14 @@ struct Columns {
 }
 
 impl Columns {
+    const ZERO: Columns = Columns {
+        x: [0.0; LANES],
+        y: [0.0; LANES],
+        z: [0.0; LANES],
+    };
+
     fn of(register: &Lanes<DVec3>) -> Columns {
-        let mut out = Columns {
-            x: [0.0; LANES],
-            y: [0.0; LANES],
-            z: [0.0; LANES],
-        };
+        let mut out = Columns::ZERO;
         for (l, v) in register.values.iter().enumerate() {
             out.x[l] = v.x;
             out.y[l] = v.y;
@@ -944,11 +946,7 @@ fn chord_lanes(
     (m, t, q, d): (&Lanes<DVec3>, &Lanes<DVec3>, &Lanes<DVec3>, &Lanes<f64>),
 ) {
     let (mc, tc, qc) = (Columns::of(m), Columns::of(t), Columns::of(q));
-    let mut result = Columns {
-        x: [0.0; LANES],
-        y: [0.0; LANES],
-        z: [0.0; LANES],
-    };
+    let mut result = Columns::ZERO;
     let mut has_point = [false; LANES];
     for l in 0..LANES {
         let (mx, my, mz) = (mc.x[l], mc.y[l], mc.z[l]);
@@ -1000,16 +998,8 @@ fn frame_lanes(
     (i1, i2): (usize, usize),
 ) {
     let (a, b) = (Columns::of(v1), Columns::of(v2));
-    let mut e1 = Columns {
-        x: [0.0; LANES],
-        y: [0.0; LANES],
-        z: [0.0; LANES],
-    };
-    let mut e2 = Columns {
-        x: [0.0; LANES],
-        y: [0.0; LANES],
-        z: [0.0; LANES],
-    };
+    let mut e1 = Columns::ZERO;
+    let mut e2 = Columns::ZERO;
     let mut spans = [false; LANES];
     for l in 0..LANES {
         let v = [a.x[l], a.y[l], a.z[l]];

@@ -306,3 +306,16 @@ pub fn bits(values: &[Option<glam::DVec3>]) -> Vec<Option<[u64; 3]>> {
         .map(|v| v.map(|p| p.to_array().map(f64::to_bits)))
         .collect()
 }
+
+/// The extra points the program comparisons evaluate after the joints:
+/// each joint's rule again and its `orient` points.
+pub fn rules_and_orient_points(
+    skeleton: &skelc::resolve::ir::Skeleton,
+) -> Vec<skelc::resolve::ir::Point> {
+    skeleton
+        .joints
+        .iter()
+        .flat_map(|j| std::iter::once(&j.rule).chain(j.orient.points()))
+        .cloned()
+        .collect()
+}

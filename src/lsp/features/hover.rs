@@ -254,8 +254,9 @@ pub(super) fn value_hover(
     let values: Vec<f64> = known.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
     let used = crate::eval::params::used(ir, &given, &values);
     let index = ir.params.iter().position(|p| p.name == param.name.text);
-    match index.and_then(|i| Some((known.get(i).copied().flatten()?, used.get(i)?))) {
-        Some((_, used)) => out.push_str(&format!(
+    let known_here = index.filter(|&i| known.get(i).copied().flatten().is_some());
+    match known_here.and_then(|i| used.get(i)) {
+        Some(used) => out.push_str(&format!(
             "\n\nvalue: {} ({})",
             used.value_text(),
             used.source_text()
